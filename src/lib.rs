@@ -1,0 +1,35 @@
+//! # craneplan
+//!
+//! Minimum-time trajectory planning for overhead cranes under swing, velocity, acceleration
+//! and jerk limits, after Zhang, Fang and Sun (IEEE TIE 2014). The pipeline, one module each:
+//!
+//! [`model`] (linearized crane, eq. 2, 7-9, 41-43) → [`discretize`] (exact ZOH, eq. 10-11) →
+//! [`lp`] (feasibility LP for a horizon, eq. 33-39) → [`search`] (least horizon, Algorithm 1)
+//! → [`verify`] (independent re-simulation) → [`plan`] (the verified answer) →
+//! [`output`] (table, JSON, CSV) and [`problem_file`] (TOML input).
+//!
+//! ```no_run
+//! let problem = craneplan::problem_file::load("examples/paper-simulation.toml".as_ref())?;
+//! let plan = craneplan::plan(&problem)?;
+//! println!("arrives in {:?} s", plan.arrival_time());
+//! # Ok::<(), craneplan::Error>(())
+//! ```
+
+pub mod closed_form;
+pub mod discretize;
+pub mod error;
+pub mod lp;
+pub mod model;
+pub mod output;
+pub mod plan;
+pub mod problem;
+pub mod problem_file;
+pub mod search;
+pub mod trajectory;
+pub mod verify;
+
+pub use error::Error;
+pub use model::ModelKind;
+pub use plan::{plan, plan_with, Plan, Status};
+pub use problem::Problem;
+pub use trajectory::Trajectory;

@@ -1,0 +1,256 @@
+//! The sparse feasibility LP for a horizon of `N` samples (paper eq. 33-39, Remark 2).
+//!
+//! Variables are the inputs `u_0 … u_{N-1}` and the free states `q_1 … q_{N-1}`, interleaved
+//! in time (`u_0, q_1, u_1, q_2, …, u_{N-1}`), so the constraint matrix is banded; `q_0` is the
+//! start and `q_N` the target at rest, both constants. Rows:
+//!
+//! * dynamics, eq. (10): `q_{k+1} − G q_k − H u_k = 0` for `k = 0 … N−1`;
+//! * C1, C2 (and C3 on the acceleration state of the jerk model): `|θ_k| ≤ θ_max`,
+//!   `|v_k| ≤ v_max` (`|a_k| ≤ a_max`) for `k = 1 … N−1`;
+//! * the input bound, C3 or C4: `|u_k| ≤ u_max` for `k = 0 … N−1`;
+//! * optionally no overshoot: `s x_k ≤ s x_f` with `s` the direction of the move.
+//!
+//! Writing the states as variables (instead of substituting eq. 12) keeps the matrix sparse:
+//! `O(N)` nonzeros instead of `O(N²)`.
+
+use super::{FeasibilityLp, SparseRows};
+use crate::discretize::DiscreteModel;
+use crate::model::{ModelKind, ACC, OMEGA, THETA, V, X};
+use crate::problem::Problem;
+use nalgebra::DVector;
+
+/// The LP for one horizon, with the map from variables back to inputs and states.
+#[derive(Debug, Clone)]
+pub struct HorizonLp {
+    /// Horizon `N` (samples).
+    pub horizon: usize,
+    /// State dimension `n` (4 or 5).
+    pub state_dim: usize,
+    /// The LP itself.
+    pub lp: FeasibilityLp,
+    /// A priori bound on `|z_i|` for every feasible `z`, implied by the rows (used to turn an
+    /// approximate Farkas certificate into a proof, see [`super::certificate`]).
+    pub variable_bounds: Vec<f64>,
+}
+
+/// The initial state `q0` of `problem` as a vector of the model's dimension.
+pub fn start_state(problem: &Problem) -> DVector<f64> {
+    let s = &problem.start;
+    let q = DVector::from_vec(vec![s.position, s.velocity, s.swing_angle, s.swing_rate]);
+    match problem.model_kind() {
+        ModelKind::Acceleration => q,
+        ModelKind::Jerk => q.push(s.acceleration),
+    }
+}
+
+/// The target state `q_f`: at `x_f`, at rest, no swing.
+pub fn target_state(problem: &Problem) -> DVector<f64> {
+    let mut q = DVector::zeros(problem.model_kind().state_dim());
+    q[X] = problem.target.position;
+    q
+}
+
+impl HorizonLp {
+    /// Builds the LP deciding whether `problem` can arrive in `horizon ≥ 1` samples.
+    pub fn build(problem: &Problem, model: &DiscreteModel, horizon: usize) -> Self {
+        assert!(horizon >= 1, "a horizon has at least one sample");
+        let n = model.g.nrows();
+        let mut this = HorizonLp {
+            horizon,
+            state_dim: n,
+            lp: FeasibilityLp {
+                num_vars: horizon * (n + 1) - n,
+                ..Default::default()
+            },
+            variable_bounds: Vec::new(),
+        };
+        this.add_dynamics(problem, model);
+        this.add_bounds(problem);
+        this.variable_bounds = this.a_priori_bounds(problem, model);
+        this
+    }
+
+    /// Variable index of the input `u_k`, `k < N`.
+    pub fn input_index(&self, k: usize) -> usize {
+        k * (self.state_dim + 1)
+    }
+
+    /// Variable index of state component `i` at sample `k`, for `1 ≤ k ≤ N−1`.
+    pub fn state_index(&self, k: usize, i: usize) -> Option<usize> {
+        (k >= 1 && k < self.horizon).then(|| (k - 1) * (self.state_dim + 1) + 1 + i)
+    }
+
+    /// The input sequence `u_0 … u_{N-1}` read from a solution `z`.
+    pub fn inputs(&self, z: &[f64]) -> Vec<f64> {
+        (0..self.horizon).map(|k| z[self.input_index(k)]).collect()
+    }
+
+    fn add_dynamics(&mut self, problem: &Problem, model: &DiscreteModel) {
+        let (n, horizon) = (self.state_dim, self.horizon);
+        let g_q0 = &model.g * start_state(problem);
+        let qf = target_state(problem);
+        for k in 0..horizon {
+            for i in 0..n {
+                let mut rhs = 0.0;
+                if k == 0 {
+                    rhs += g_q0[i];
+                }
+                if k + 1 == horizon {
+                    rhs -= qf[i];
+                }
+                let row = self.lp.equalities.push_row(rhs);
+                if let Some(next) = self.state_index(k + 1, i) {
+                    self.lp.equalities.add(row, next, 1.0);
+                }
+                for j in 0..n {
+                    if let Some(col) = self.state_index(k, j) {
+                        self.lp.equalities.add(row, col, -model.g[(i, j)]);
+                    }
+                }
+                let u = self.input_index(k);
+                self.lp.equalities.add(row, u, -model.h[i]);
+            }
+        }
+    }
+
+    fn add_bounds(&mut self, problem: &Problem) {
+        let limits = &problem.limits;
+        let mut bounded = vec![(V, limits.velocity), (THETA, limits.swing_angle)];
+        if problem.model_kind() == ModelKind::Jerk {
+            bounded.push((ACC, limits.acceleration));
+        }
+        for k in 1..self.horizon {
+            for &(i, bound) in &bounded {
+                let col = self.state_index(k, i).expect("k in 1..N");
+                add_box(&mut self.lp.inequalities, col, bound);
+            }
+            if problem.planner.no_overshoot {
+                let s = problem.direction();
+                let col = self.state_index(k, X).expect("k in 1..N");
+                let row = self.lp.inequalities.push_row(s * problem.target.position);
+                self.lp.inequalities.add(row, col, s);
+            }
+        }
+        for k in 0..self.horizon {
+            let col = self.input_index(k);
+            add_box(&mut self.lp.inequalities, col, problem.input_limit());
+        }
+    }
+
+    /// Bounds on every variable that any feasible point obeys:
+    /// `|u| ≤ u_max`, `|v| ≤ v_max`, `|θ| ≤ θ_max`, `|a| ≤ a_max` directly;
+    /// `|x_k| ≤ |x_0| + k (T v_max + T² a_max/2 + T³ j_max/6)` from the position row of eq. (10);
+    /// `|ω_k| ≤ (θ_max (1 + |G_θθ|) + |G_θa| a_max + |H_θ| u_max) / G_θω` from its swing row
+    /// (`G_θω = sin(wT)/w > 0` because `T` is under half a period).
+    fn a_priori_bounds(&self, problem: &Problem, model: &DiscreteModel) -> Vec<f64> {
+        let l = &problem.limits;
+        let t = model.sample_period;
+        let u_max = problem.input_limit();
+        let j_max = l.jerk.unwrap_or(0.0);
+        let dx = t * l.velocity + t * t * l.acceleration / 2.0 + t * t * t * j_max / 6.0;
+        let g_theta_a = if model.kind == ModelKind::Jerk {
+            model.g[(THETA, ACC)].abs()
+        } else {
+            0.0
+        };
+        let omega_max = (l.swing_angle * (1.0 + model.g[(THETA, THETA)].abs())
+            + g_theta_a * l.acceleration
+            + model.h[THETA].abs() * u_max)
+            / model.g[(THETA, OMEGA)];
+        let mut bounds = vec![u_max; self.lp.num_vars];
+        for k in 1..self.horizon {
+            let per_state = [
+                problem.start.position.abs() + k as f64 * dx,
+                l.velocity,
+                l.swing_angle,
+                omega_max,
+                l.acceleration,
+            ];
+            for (i, &b) in per_state.iter().enumerate().take(self.state_dim) {
+                bounds[self.state_index(k, i).expect("k in 1..N")] = b;
+            }
+        }
+        bounds
+    }
+}
+
+/// Adds `z_col ≤ bound` and `−z_col ≤ bound`.
+fn add_box(rows: &mut SparseRows, col: usize, bound: f64) {
+    for sign in [1.0, -1.0] {
+        let row = rows.push_row(bound);
+        rows.add(row, col, sign);
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use crate::discretize::zero_order_hold;
+    use crate::model::ContinuousModel;
+    use crate::problem::{Crane, Limits, Planner, Start, Target};
+
+    fn problem(jerk: Option<f64>) -> Problem {
+        Problem {
+            crane: Crane {
+                rope_length: 1.2,
+                gravity: 9.8,
+            },
+            start: Start::default(),
+            target: Target { position: 1.0 },
+            limits: Limits {
+                swing_angle: 0.1,
+                velocity: 2.0,
+                acceleration: 1.0,
+                jerk,
+            },
+            planner: Planner {
+                sample_period: 0.1,
+                no_overshoot: true,
+                max_duration: 60.0,
+            },
+        }
+    }
+
+    #[test]
+    fn a_simulated_trajectory_satisfies_the_dynamics_rows() {
+        // Any input sequence, simulated with eq. (10) and ending exactly at the target
+        // by construction of the right-hand side, must satisfy the equality rows.
+        for jerk in [None, Some(2.0)] {
+            let p = problem(jerk);
+            let kind = p.model_kind();
+            let model = zero_order_hold(
+                &ContinuousModel::crane(kind, p.crane.rope_length, p.crane.gravity),
+                p.planner.sample_period,
+            );
+            let horizon = 7;
+            let inputs: Vec<f64> = (0..horizon).map(|k| (k as f64 * 0.7).sin()).collect();
+            let mut q = start_state(&p);
+            let lp = HorizonLp::build(&p, &model, horizon);
+            let mut z = vec![0.0; lp.lp.num_vars];
+            for (k, &u) in inputs.iter().enumerate() {
+                z[lp.input_index(k)] = u;
+                q = model.step(&q, u);
+                for i in 0..lp.state_dim {
+                    if let Some(col) = lp.state_index(k + 1, i) {
+                        z[col] = q[i];
+                    }
+                }
+            }
+            // The last step lands at q, not at the target: the violation is exactly |q - qf|.
+            let miss = (&q - target_state(&p)).abs().max();
+            let violation = lp.lp.equalities.max_violation(&z, true);
+            assert!((violation - miss).abs() < 1e-12, "{violation} vs {miss}");
+            assert_eq!(lp.lp.equalities.len(), horizon * lp.state_dim);
+        }
+    }
+
+    #[test]
+    fn rows_count_every_bound() {
+        let p = problem(Some(2.0));
+        let model = zero_order_hold(&ContinuousModel::crane(ModelKind::Jerk, 1.2, 9.8), 0.1);
+        let lp = HorizonLp::build(&p, &model, 5);
+        // 4 free samples × (3 boxes × 2 + 1 no-overshoot) + 5 inputs × 2.
+        assert_eq!(lp.lp.inequalities.len(), 4 * 7 + 10);
+        assert_eq!(lp.lp.num_vars, 5 * 6 - 5);
+    }
+}

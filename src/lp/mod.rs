@@ -1,0 +1,117 @@
+//! The feasibility linear program for a fixed horizon, and the solver interface.
+//!
+//! An LP here is "find `z` with `A_eq z = b_eq` and `A_le z ≤ b_le`" (paper eq. 33-39, with
+//! no objective). [`formulation`] builds it for the crane; a [`LpBackend`] answers it;
+//! [`certificate`] checks a claimed infeasibility independently.
+
+pub mod certificate;
+pub mod clarabel_backend;
+pub mod formulation;
+
+pub use clarabel_backend::ClarabelBackend;
+pub use formulation::HorizonLp;
+
+/// Sparse rows `A z (=|≤) b` in triplet form.
+#[derive(Debug, Clone, Default, PartialEq)]
+pub struct SparseRows {
+    /// Row index of each nonzero.
+    pub row: Vec<usize>,
+    /// Column (variable) index of each nonzero.
+    pub col: Vec<usize>,
+    /// Value of each nonzero.
+    pub val: Vec<f64>,
+    /// Right-hand side, one entry per row.
+    pub rhs: Vec<f64>,
+}
+
+impl SparseRows {
+    /// Number of rows.
+    pub fn len(&self) -> usize {
+        self.rhs.len()
+    }
+
+    /// Whether there are no rows.
+    pub fn is_empty(&self) -> bool {
+        self.rhs.is_empty()
+    }
+
+    /// Starts a new row with right-hand side `rhs`; returns its index.
+    pub fn push_row(&mut self, rhs: f64) -> usize {
+        self.rhs.push(rhs);
+        self.rhs.len() - 1
+    }
+
+    /// Adds `val` at (`row`, `col`); zeros are skipped.
+    pub fn add(&mut self, row: usize, col: usize, val: f64) {
+        if val != 0.0 {
+            self.row.push(row);
+            self.col.push(col);
+            self.val.push(val);
+        }
+    }
+
+    /// `Aᵀ y` for a vector `y` over the rows, accumulated into `out` (length = variables).
+    pub fn add_transpose_times(&self, y: &[f64], out: &mut [f64]) {
+        for ((&r, &c), &v) in self.row.iter().zip(&self.col).zip(&self.val) {
+            out[c] += v * y[r];
+        }
+    }
+
+    /// Largest violation of `A z = b` (when `equality`) or `A z ≤ b` at `z`.
+    pub fn max_violation(&self, z: &[f64], equality: bool) -> f64 {
+        let mut az = vec![0.0; self.len()];
+        for ((&r, &c), &v) in self.row.iter().zip(&self.col).zip(&self.val) {
+            az[r] += v * z[c];
+        }
+        az.iter()
+            .zip(&self.rhs)
+            .map(|(lhs, rhs)| {
+                if equality {
+                    (lhs - rhs).abs()
+                } else {
+                    lhs - rhs
+                }
+            })
+            .fold(0.0, f64::max)
+    }
+}
+
+/// A feasibility LP: find `z` with `equalities` holding and `inequalities` (`≤`) holding.
+#[derive(Debug, Clone, Default, PartialEq)]
+pub struct FeasibilityLp {
+    /// Number of variables.
+    pub num_vars: usize,
+    /// `A_eq z = b_eq`.
+    pub equalities: SparseRows,
+    /// `A_le z ≤ b_le`.
+    pub inequalities: SparseRows,
+}
+
+/// A solver's answer to a feasibility LP.
+#[derive(Debug, Clone, PartialEq)]
+pub enum LpAnswer {
+    /// A point the solver claims satisfies every row.
+    Feasible(Vec<f64>),
+    /// A Farkas certificate the solver claims proves infeasibility.
+    Infeasible(FarkasCertificate),
+    /// The solver stopped without an answer (iteration limit, numerical trouble, ...).
+    Failed(String),
+}
+
+/// Multipliers `y = (y_eq, y_le)`, `y_le ≥ 0`, with `A_eqᵀ y_eq + A_leᵀ y_le = 0` and
+/// `b_eqᵀ y_eq + b_leᵀ y_le < 0`: no `z` can satisfy the LP (Farkas' lemma).
+#[derive(Debug, Clone, PartialEq)]
+pub struct FarkasCertificate {
+    /// Multipliers of the equality rows (free sign).
+    pub y_eq: Vec<f64>,
+    /// Multipliers of the inequality rows (nonnegative).
+    pub y_le: Vec<f64>,
+}
+
+/// A linear-programming backend. Implementations must be deterministic for a given LP.
+pub trait LpBackend {
+    /// A short name for reports, e.g. `"clarabel"`.
+    fn name(&self) -> &'static str;
+    /// Decides the feasibility of `lp`.
+    fn solve(&self, lp: &FeasibilityLp) -> LpAnswer;
+}

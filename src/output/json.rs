@@ -1,0 +1,59 @@
+//! JSON report of a plan. Field names are an interface:
+//! `status`, `model`, `sample_period`, `samples`, `arrival_time`, `infeasible_samples`,
+//! `lp_solves`, `solve_time_ms`, `trajectory` (`t`, `x`, `v`, `theta`, `omega`, `a`, `jerk`),
+//! plus `verification` (extremes as re-simulated), `infeasibility_certificate` (the Farkas
+//! check at `N* − 1`), `limits`, and `message` when there is no plan.
+
+use crate::lp::certificate::InfeasibilityCheck;
+use crate::plan::{Plan, Status};
+use crate::problem::Limits;
+use crate::trajectory::Trajectory;
+use crate::verify::Verification;
+use serde::Serialize;
+
+#[derive(Serialize)]
+struct PlanJson<'a> {
+    status: Status,
+    model: &'static str,
+    sample_period: f64,
+    #[serde(skip_serializing_if = "Option::is_none")]
+    samples: Option<usize>,
+    #[serde(skip_serializing_if = "Option::is_none")]
+    arrival_time: Option<f64>,
+    #[serde(skip_serializing_if = "Option::is_none")]
+    infeasible_samples: Option<Option<usize>>,
+    lp_solves: usize,
+    solve_time_ms: f64,
+    limits: &'a Limits,
+    #[serde(skip_serializing_if = "Option::is_none")]
+    verification: Option<&'a Verification>,
+    #[serde(skip_serializing_if = "Option::is_none")]
+    infeasibility_certificate: Option<&'a InfeasibilityCheck>,
+    #[serde(skip_serializing_if = "Option::is_none")]
+    message: Option<&'a str>,
+    #[serde(skip_serializing_if = "Option::is_none")]
+    trajectory: Option<&'a Trajectory>,
+}
+
+/// The plan as pretty-printed JSON with a trailing newline.
+pub fn plan_json(plan: &Plan, limits: &Limits) -> String {
+    let cert = plan.certificate.as_ref();
+    let doc = PlanJson {
+        status: plan.status,
+        model: plan.model.name(),
+        sample_period: plan.sample_period,
+        samples: cert.map(|c| c.samples),
+        arrival_time: plan.arrival_time(),
+        infeasible_samples: cert.map(|c| c.infeasible_samples),
+        lp_solves: plan.lp_solves,
+        solve_time_ms: plan.solve_time.as_secs_f64() * 1e3,
+        limits,
+        verification: plan.verification.as_ref(),
+        infeasibility_certificate: cert.and_then(|c| c.infeasibility.as_ref()),
+        message: plan.message.as_deref(),
+        trajectory: plan.trajectory.as_ref(),
+    };
+    let mut text = serde_json::to_string_pretty(&doc).expect("plan JSON serializes");
+    text.push('\n');
+    text
+}

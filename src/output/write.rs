@@ -1,0 +1,50 @@
+//! Files appear whole or not at all: write to a temporary file beside the target, then rename.
+
+use crate::error::Error;
+use std::io::Write;
+use std::path::Path;
+
+/// Writes `contents` to `path` atomically (same-directory temporary file, then rename).
+pub fn write_atomic(path: &Path, contents: &str) -> Result<(), Error> {
+    let fail = |source| Error::Output {
+        path: path.to_path_buf(),
+        source,
+    };
+    let dir = match path.parent() {
+        Some(d) if !d.as_os_str().is_empty() => d,
+        _ => Path::new("."),
+    };
+    let mut tmp = tempfile::Builder::new()
+        .prefix(".craneplan-")
+        .tempfile_in(dir)
+        .map_err(fail)?;
+    tmp.write_all(contents.as_bytes()).map_err(fail)?;
+    tmp.as_file().sync_all().map_err(fail)?;
+    tmp.persist(path).map_err(|e| fail(e.error))?;
+    Ok(())
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn writes_whole_and_leaves_no_temporary() {
+        let dir = tempfile::tempdir().unwrap();
+        let path = dir.path().join("out.json");
+        write_atomic(&path, "{}\n").unwrap();
+        assert_eq!(std::fs::read_to_string(&path).unwrap(), "{}\n");
+        assert_eq!(std::fs::read_dir(dir.path()).unwrap().count(), 1);
+    }
+
+    #[test]
+    fn a_missing_directory_is_an_error_naming_the_file() {
+        let dir = tempfile::tempdir().unwrap();
+        let path = dir.path().join("no/such/dir/out.json");
+        let msg = write_atomic(&path, "x").unwrap_err().to_string();
+        assert!(
+            msg.starts_with("cannot write ") && msg.contains("out.json"),
+            "{msg}"
+        );
+    }
+}

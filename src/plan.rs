@@ -1,0 +1,118 @@
+//! The planner's front door: validate, search, and return a verified plan or a status.
+
+use crate::error::Error;
+use crate::lp::{ClarabelBackend, LpBackend};
+use crate::model::ModelKind;
+use crate::problem::Problem;
+use crate::search::{minimum_horizon, Certificate, SearchOutcome};
+use crate::trajectory::Trajectory;
+use crate::verify::Verification;
+use serde::Serialize;
+use std::time::{Duration, Instant};
+
+/// How planning ended. "No plan" is an answer, not an error.
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Serialize)]
+#[serde(rename_all = "snake_case")]
+pub enum Status {
+    /// A minimum-time plan, verified, with its certificate.
+    Optimal,
+    /// Nothing arrives within `planner.max_duration`.
+    Infeasible,
+    /// The LP solver gave no answer, or a plan it returned failed verification.
+    SolverFailure,
+}
+
+impl Status {
+    /// The name used in reports: `optimal`, `infeasible`, `solver_failure`.
+    pub fn name(self) -> &'static str {
+        match self {
+            Status::Optimal => "optimal",
+            Status::Infeasible => "infeasible",
+            Status::SolverFailure => "solver_failure",
+        }
+    }
+}
+
+/// The result of planning one problem.
+#[derive(Debug, Clone, PartialEq)]
+pub struct Plan {
+    /// How planning ended.
+    pub status: Status,
+    /// Which model was planned on.
+    pub model: ModelKind,
+    /// Sample period `T` (s).
+    pub sample_period: f64,
+    /// `N*` and the evidence for it (optimal plans only).
+    pub certificate: Option<Certificate>,
+    /// The verified trajectory (optimal plans only).
+    pub trajectory: Option<Trajectory>,
+    /// The trajectory's extremes as verified (optimal plans only).
+    pub verification: Option<Verification>,
+    /// Number of LPs solved.
+    pub lp_solves: usize,
+    /// Wall time of the whole search, every LP and every verification included.
+    pub solve_time: Duration,
+    /// Why there is no plan (non-optimal plans only).
+    pub message: Option<String>,
+}
+
+impl Plan {
+    /// Arrival time `N* T` (s), for an optimal plan.
+    pub fn arrival_time(&self) -> Option<f64> {
+        self.certificate
+            .map(|c| c.samples as f64 * self.sample_period)
+    }
+}
+
+/// Plans `problem` with the trusted backend (Clarabel).
+pub fn plan(problem: &Problem) -> Result<Plan, Error> {
+    plan_with(problem, &ClarabelBackend)
+}
+
+/// Plans `problem` with `backend`. Errors only for an invalid problem.
+pub fn plan_with(problem: &Problem, backend: &dyn LpBackend) -> Result<Plan, Error> {
+    problem.validate()?;
+    let started = Instant::now();
+    let result = minimum_horizon(problem, backend);
+    let mut plan = Plan {
+        status: Status::Optimal,
+        model: problem.model_kind(),
+        sample_period: problem.planner.sample_period,
+        certificate: None,
+        trajectory: None,
+        verification: None,
+        lp_solves: result.probes.len(),
+        solve_time: started.elapsed(),
+        message: None,
+    };
+    match result.outcome {
+        SearchOutcome::Found {
+            certificate,
+            plan: verified,
+        } => {
+            plan.certificate = Some(certificate);
+            plan.trajectory = Some(verified.trajectory);
+            plan.verification = Some(verified.verification);
+        }
+        SearchOutcome::NoPlan {
+            max_samples,
+            by_bound,
+        } => {
+            plan.status = Status::Infeasible;
+            let why = if by_bound {
+                "even the rigid-body time-optimal move (no swing limit) takes longer"
+            } else {
+                "the feasibility LP at the cap is infeasible"
+            };
+            plan.message = Some(format!(
+                "no plan arrives within planner.max_duration = {} s ({max_samples} samples): {why}",
+                problem.planner.max_duration
+            ));
+        }
+        SearchOutcome::Failed { samples, reason } => {
+            plan.status = Status::SolverFailure;
+            plan.message = Some(format!("solver failure at N = {samples}: {reason}"));
+        }
+    }
+    Ok(plan)
+}

@@ -1,0 +1,342 @@
+//! The planning problem: crane, start state, target, limits and planner settings.
+//!
+//! Field names match the keys of the problem file (see the README). Units are SI, angles in
+//! radians. [`Problem::validate`] enforces every rule the planner relies on and names the key,
+//! the value and the rule when one is broken.
+
+use crate::error::Error;
+use crate::model::ModelKind;
+use serde::{Deserialize, Serialize};
+
+/// Default gravity (m/s²) when `crane.gravity` is absent.
+pub const DEFAULT_GRAVITY: f64 = 9.81;
+/// Default cap on the arrival time searched, `planner.max_duration` (s).
+pub const DEFAULT_MAX_DURATION: f64 = 600.0;
+/// Largest horizon (samples) the planner may be asked to consider:
+/// `max_duration / sample_period` must not exceed it. At this size one LP has about a million
+/// variables and takes seconds; beyond it, raise the sample period or lower the cap.
+pub const MAX_HORIZON_SAMPLES: usize = 200_000;
+/// The sample period may be at most this fraction of the pendulum's period `2π √(l/g)`.
+/// Coarser sampling loses the swing between samples (and at half a period the swing becomes
+/// uncontrollable from the sampled input).
+pub const MAX_SAMPLE_PERIOD_FRACTION: f64 = 0.25;
+
+/// Crane geometry.
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+#[serde(deny_unknown_fields)]
+pub struct Crane {
+    /// Rope length `l` (m), > 0.
+    pub rope_length: f64,
+    /// Gravity `g` (m/s²), > 0.
+    #[serde(default = "default_gravity")]
+    pub gravity: f64,
+}
+
+fn default_gravity() -> f64 {
+    DEFAULT_GRAVITY
+}
+
+/// The initial state `q0`. Every field defaults to 0.
+#[derive(Debug, Clone, Copy, PartialEq, Default, Serialize, Deserialize)]
+#[serde(deny_unknown_fields, default)]
+pub struct Start {
+    /// Trolley position `x0` (m).
+    pub position: f64,
+    /// Trolley velocity `v0` (m/s).
+    pub velocity: f64,
+    /// Swing angle `θ0` (rad).
+    pub swing_angle: f64,
+    /// Swing rate `ω0` (rad/s).
+    pub swing_rate: f64,
+    /// Trolley acceleration `a0` (m/s²); jerk-driven model only.
+    pub acceleration: f64,
+}
+
+/// The target: the crane ends at `position` at rest, with no swing.
+#[derive(Debug, Clone, Copy, PartialEq, Serialize, Deserialize)]
+#[serde(deny_unknown_fields)]
+pub struct Target {
+    /// Target trolley position `x_f` (m).
+    pub position: f64,
+}
+
+/// Bounds C1-C4 of the paper, eq. (16)-(18) and (44).
+#[derive(Debug, Clone, Copy, PartialEq, Serialize, Deserialize)]
+#[serde(deny_unknown_fields)]
+pub struct Limits {
+    /// C1: `|θ| ≤ θ_max` (rad), > 0.
+    pub swing_angle: f64,
+    /// C2: `|v| ≤ v_max` (m/s), > 0.
+    pub velocity: f64,
+    /// C3: `|a| ≤ a_max` (m/s²), > 0.
+    pub acceleration: f64,
+    /// C4: `|j| ≤ j_max` (m/s³), > 0. When present the jerk-driven model is used.
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub jerk: Option<f64>,
+}
+
+/// Settings of the search.
+#[derive(Debug, Clone, Copy, PartialEq, Serialize, Deserialize)]
+#[serde(deny_unknown_fields)]
+pub struct Planner {
+    /// Sample period `T` (s), > 0 and at most a quarter of the pendulum period.
+    pub sample_period: f64,
+    /// Remark 2: never pass the target (`x(k) ≤ x_f` on a move in the positive direction,
+    /// `x(k) ≥ x_f` otherwise).
+    #[serde(default)]
+    pub no_overshoot: bool,
+    /// Cap on the arrival time searched (s); beyond it the answer is "no plan".
+    #[serde(default = "default_max_duration")]
+    pub max_duration: f64,
+}
+
+fn default_max_duration() -> f64 {
+    DEFAULT_MAX_DURATION
+}
+
+/// A complete planning problem.
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+#[serde(deny_unknown_fields)]
+pub struct Problem {
+    /// Crane geometry.
+    pub crane: Crane,
+    /// Initial state (defaults to rest at the origin).
+    #[serde(default)]
+    pub start: Start,
+    /// Target position.
+    pub target: Target,
+    /// Bounds on swing, velocity, acceleration and optionally jerk.
+    pub limits: Limits,
+    /// Search settings.
+    pub planner: Planner,
+}
+
+impl Problem {
+    /// The model the limits call for: jerk-driven when `limits.jerk` is set.
+    pub fn model_kind(&self) -> ModelKind {
+        match self.limits.jerk {
+            Some(_) => ModelKind::Jerk,
+            None => ModelKind::Acceleration,
+        }
+    }
+
+    /// The bound on the model's input: `a_max` or `j_max`.
+    pub fn input_limit(&self) -> f64 {
+        self.limits.jerk.unwrap_or(self.limits.acceleration)
+    }
+
+    /// Pendulum natural frequency `w = √(g/l)` (rad/s).
+    pub fn swing_frequency(&self) -> f64 {
+        (self.crane.gravity / self.crane.rope_length).sqrt()
+    }
+
+    /// Largest horizon searched: `floor(max_duration / T)` samples.
+    pub fn max_samples(&self) -> usize {
+        (self.planner.max_duration / self.planner.sample_period + 1e-9).floor() as usize
+    }
+
+    /// Direction of the move: +1 when `x_f ≥ x0`, -1 otherwise.
+    pub fn direction(&self) -> f64 {
+        if self.target.position >= self.start.position {
+            1.0
+        } else {
+            -1.0
+        }
+    }
+
+    /// Checks every rule on values, ranges and the start state.
+    pub fn validate(&self) -> Result<(), Error> {
+        self.validate_values()?;
+        self.validate_start()?;
+        self.validate_sampling()
+    }
+
+    fn validate_values(&self) -> Result<(), Error> {
+        positive("crane.rope_length", self.crane.rope_length, "m")?;
+        positive("crane.gravity", self.crane.gravity, "m/s^2")?;
+        let s = &self.start;
+        finite("start.position", s.position, "m")?;
+        finite("start.velocity", s.velocity, "m/s")?;
+        finite("start.swing_angle", s.swing_angle, "rad")?;
+        finite("start.swing_rate", s.swing_rate, "rad/s")?;
+        finite("start.acceleration", s.acceleration, "m/s^2")?;
+        finite("target.position", self.target.position, "m")?;
+        positive("limits.swing_angle", self.limits.swing_angle, "rad")?;
+        positive("limits.velocity", self.limits.velocity, "m/s")?;
+        positive("limits.acceleration", self.limits.acceleration, "m/s^2")?;
+        if let Some(j) = self.limits.jerk {
+            positive("limits.jerk", j, "m/s^3")?;
+        }
+        positive("planner.sample_period", self.planner.sample_period, "s")?;
+        positive("planner.max_duration", self.planner.max_duration, "s")?;
+        if self.limits.swing_angle >= std::f64::consts::FRAC_PI_2 {
+            return Err(Error::invalid(
+                "limits.swing_angle",
+                self.limits.swing_angle,
+                "must be < pi/2 rad (the model is a small-angle linearization)",
+            ));
+        }
+        Ok(())
+    }
+
+    fn validate_start(&self) -> Result<(), Error> {
+        let (s, l) = (&self.start, &self.limits);
+        within(
+            "start.velocity",
+            s.velocity,
+            "limits.velocity",
+            l.velocity,
+            "m/s",
+        )?;
+        within(
+            "start.swing_angle",
+            s.swing_angle,
+            "limits.swing_angle",
+            l.swing_angle,
+            "rad",
+        )?;
+        match self.model_kind() {
+            ModelKind::Jerk => within(
+                "start.acceleration",
+                s.acceleration,
+                "limits.acceleration",
+                l.acceleration,
+                "m/s^2",
+            ),
+            ModelKind::Acceleration if s.acceleration != 0.0 => Err(Error::invalid(
+                "start.acceleration",
+                s.acceleration,
+                "must be 0 unless limits.jerk is set: the acceleration-driven model has no \
+                 acceleration state (m/s^2)",
+            )),
+            ModelKind::Acceleration => Ok(()),
+        }
+    }
+
+    fn validate_sampling(&self) -> Result<(), Error> {
+        let t = self.planner.sample_period;
+        let period = 2.0 * std::f64::consts::PI / self.swing_frequency();
+        let coarsest = MAX_SAMPLE_PERIOD_FRACTION * period;
+        if t > coarsest {
+            return Err(Error::invalid(
+                "planner.sample_period",
+                t,
+                format!(
+                    "must be at most a quarter of the pendulum period 2 pi sqrt(l/g) = {period:.4} s, \
+                     i.e. <= {coarsest:.4} s"
+                ),
+            ));
+        }
+        let samples = self.planner.max_duration / t;
+        if samples > MAX_HORIZON_SAMPLES as f64 {
+            return Err(Error::invalid(
+                "planner.sample_period",
+                t,
+                format!(
+                    "with planner.max_duration = {} s the horizon reaches {samples:.0} samples, \
+                     more than the {MAX_HORIZON_SAMPLES} allowed: raise planner.sample_period or \
+                     lower planner.max_duration",
+                    self.planner.max_duration
+                ),
+            ));
+        }
+        if self.max_samples() == 0 {
+            return Err(Error::invalid(
+                "planner.max_duration",
+                self.planner.max_duration,
+                format!("must be at least one sample period ({t} s)"),
+            ));
+        }
+        Ok(())
+    }
+}
+
+fn finite(key: &str, value: f64, unit: &str) -> Result<(), Error> {
+    if value.is_finite() {
+        Ok(())
+    } else {
+        Err(Error::invalid(
+            key,
+            value,
+            format!("must be a finite number ({unit})"),
+        ))
+    }
+}
+
+fn positive(key: &str, value: f64, unit: &str) -> Result<(), Error> {
+    finite(key, value, unit)?;
+    if value > 0.0 {
+        Ok(())
+    } else {
+        Err(Error::invalid(key, value, format!("must be > 0 ({unit})")))
+    }
+}
+
+fn within(key: &str, value: f64, limit_key: &str, limit: f64, unit: &str) -> Result<(), Error> {
+    if value.abs() <= limit {
+        Ok(())
+    } else {
+        Err(Error::invalid(
+            key,
+            value,
+            format!("the start already breaks {limit_key} = {limit}: |{key}| must be <= {limit} ({unit})"),
+        ))
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    pub(crate) fn paper_simulation() -> Problem {
+        Problem {
+            crane: Crane {
+                rope_length: 1.2,
+                gravity: 9.8,
+            },
+            start: Start::default(),
+            target: Target { position: 10.0 },
+            limits: Limits {
+                swing_angle: 0.1,
+                velocity: 2.0,
+                acceleration: 1.0,
+                jerk: None,
+            },
+            planner: Planner {
+                sample_period: 0.02,
+                no_overshoot: false,
+                max_duration: 600.0,
+            },
+        }
+    }
+
+    #[test]
+    fn the_paper_case_is_valid() {
+        assert!(paper_simulation().validate().is_ok());
+    }
+
+    #[test]
+    fn a_start_outside_the_limits_names_both_keys() {
+        let mut p = paper_simulation();
+        p.start.swing_angle = -0.2;
+        let msg = p.validate().unwrap_err().to_string();
+        assert!(msg.starts_with("start.swing_angle = -0.2:"), "{msg}");
+        assert!(msg.contains("limits.swing_angle = 0.1"), "{msg}");
+    }
+
+    #[test]
+    fn a_coarse_sample_period_is_refused() {
+        let mut p = paper_simulation();
+        p.planner.sample_period = 0.6; // quarter period is 0.5494 s
+        let msg = p.validate().unwrap_err().to_string();
+        assert!(msg.contains("quarter of the pendulum period"), "{msg}");
+    }
+
+    #[test]
+    fn a_horizon_too_long_is_refused() {
+        let mut p = paper_simulation();
+        p.planner.sample_period = 0.001;
+        let msg = p.validate().unwrap_err().to_string();
+        assert!(msg.contains("600000 samples"), "{msg}");
+    }
+}

@@ -1,0 +1,277 @@
+//! Reading a problem from a TOML file, with errors that name the file, line, key and rule.
+//!
+//! Reading goes in four passes: TOML syntax; the schema (every table and key known, suggesting
+//! the nearest one for a typo; required keys present; numbers where numbers belong); serde
+//! into [`Problem`]; and [`Problem::validate`] for ranges and the start state.
+
+use crate::error::Error;
+use crate::problem::Problem;
+use std::collections::HashMap;
+use std::path::Path;
+use toml::de::{DeTable, DeValue};
+
+/// The kind of value a key takes, with its unit for messages.
+#[derive(Debug, Clone, Copy)]
+enum Kind {
+    Number(&'static str),
+    Bool,
+}
+
+/// One key of the file format: name, whether it is required, and its kind.
+type KeySpec = (&'static str, bool, Kind);
+
+/// The file format: each table with its keys. Keep in step with [`crate::problem`].
+const SCHEMA: &[(&str, bool, &[KeySpec])] = &[
+    (
+        "crane",
+        true,
+        &[
+            ("rope_length", true, Kind::Number("m")),
+            ("gravity", false, Kind::Number("m/s^2")),
+        ],
+    ),
+    (
+        "start",
+        false,
+        &[
+            ("position", false, Kind::Number("m")),
+            ("velocity", false, Kind::Number("m/s")),
+            ("swing_angle", false, Kind::Number("rad")),
+            ("swing_rate", false, Kind::Number("rad/s")),
+            ("acceleration", false, Kind::Number("m/s^2")),
+        ],
+    ),
+    ("target", true, &[("position", true, Kind::Number("m"))]),
+    (
+        "limits",
+        true,
+        &[
+            ("swing_angle", true, Kind::Number("rad")),
+            ("velocity", true, Kind::Number("m/s")),
+            ("acceleration", true, Kind::Number("m/s^2")),
+            ("jerk", false, Kind::Number("m/s^3")),
+        ],
+    ),
+    (
+        "planner",
+        true,
+        &[
+            ("sample_period", true, Kind::Number("s")),
+            ("no_overshoot", false, Kind::Bool),
+            ("max_duration", false, Kind::Number("s")),
+        ],
+    ),
+];
+
+/// Reads and validates the problem in `path`.
+pub fn load(path: &Path) -> Result<Problem, Error> {
+    let text = std::fs::read_to_string(path).map_err(|e| Error::ProblemFile {
+        path: path.to_path_buf(),
+        message: format!("cannot read the problem file: {e}"),
+    })?;
+    parse(&text).map_err(|message| Error::ProblemFile {
+        path: path.to_path_buf(),
+        message,
+    })
+}
+
+/// Parses and validates problem-file text; the error is a message without the file name.
+pub fn parse(text: &str) -> Result<Problem, String> {
+    let root = DeTable::parse(text).map_err(|e| {
+        located(
+            text,
+            e.span(),
+            &format!("TOML syntax: {}", e.message().trim()),
+        )
+    })?;
+    let lines = check_schema(text, root.get_ref())?;
+    let problem: Problem =
+        toml::from_str(text).map_err(|e| located(text, e.span(), e.message().trim()))?;
+    problem.validate().map_err(|e| match &e {
+        Error::InvalidParameter { key, .. } => match lines.get(key.as_str()) {
+            Some(line) => format!("line {line}: {e}"),
+            None => e.to_string(),
+        },
+        _ => e.to_string(),
+    })?;
+    Ok(problem)
+}
+
+/// Checks tables, keys and kinds; returns the line of every key present (`table.key` → line).
+fn check_schema(text: &str, root: &DeTable) -> Result<HashMap<String, usize>, String> {
+    let mut lines = HashMap::new();
+    for (name, value) in root {
+        let name = name.get_ref().as_ref();
+        let Some((_, _, keys)) = SCHEMA.iter().find(|(t, _, _)| *t == name) else {
+            let known: Vec<&str> = SCHEMA.iter().map(|(t, _, _)| *t).collect();
+            let msg = format!("unknown table [{name}]{}", suggestion(name, &known, ""));
+            return Err(located(text, Some(value.span()), &msg));
+        };
+        let Some(table) = value.get_ref().as_table() else {
+            let msg = format!("{name} must be a table ([{name}])");
+            return Err(located(text, Some(value.span()), &msg));
+        };
+        for (key, value) in table {
+            let key = key.get_ref().as_ref();
+            let dotted = format!("{name}.{key}");
+            let Some((_, _, kind)) = keys.iter().find(|(k, _, _)| *k == key) else {
+                let known: Vec<&str> = keys.iter().map(|(k, _, _)| *k).collect();
+                let hint = suggestion(key, &known, &format!("{name}.")) + &elsewhere(key, name);
+                let msg = format!("unknown key {dotted}{hint}");
+                return Err(located(text, Some(value.span()), &msg));
+            };
+            check_kind(text, &dotted, value.get_ref(), *kind, value.span())?;
+            lines.insert(dotted, line_col(text, value.span().start).0);
+        }
+    }
+    check_required(root)?;
+    Ok(lines)
+}
+
+fn check_kind(
+    text: &str,
+    dotted: &str,
+    value: &DeValue,
+    kind: Kind,
+    span: std::ops::Range<usize>,
+) -> Result<(), String> {
+    let ok = match kind {
+        Kind::Number(_) => value.is_float() || value.is_integer(),
+        Kind::Bool => value.is_bool(),
+    };
+    if ok {
+        return Ok(());
+    }
+    let shown = text.get(span.clone()).unwrap_or("?").trim();
+    let rule = match kind {
+        Kind::Number(unit) => format!("must be a number ({unit})"),
+        Kind::Bool => "must be true or false".to_string(),
+    };
+    let msg = format!("{dotted} = {shown}: {rule}, not a {}", value.type_str());
+    Err(located(text, Some(span), &msg))
+}
+
+fn check_required(root: &DeTable) -> Result<(), String> {
+    for (name, required, keys) in SCHEMA {
+        let table = root
+            .iter()
+            .find(|(k, _)| k.get_ref().as_ref() == *name)
+            .and_then(|(_, v)| v.get_ref().as_table());
+        let Some(table) = table else {
+            if *required {
+                return Err(format!("missing table [{name}]"));
+            }
+            continue;
+        };
+        for (key, key_required, kind) in keys.iter() {
+            let present = table.iter().any(|(k, _)| k.get_ref().as_ref() == *key);
+            if *key_required && !present {
+                let unit = match kind {
+                    Kind::Number(u) => format!(" ({u})"),
+                    Kind::Bool => String::new(),
+                };
+                return Err(format!("missing key {name}.{key}{unit} in [{name}]"));
+            }
+        }
+    }
+    Ok(())
+}
+
+/// `", did you mean prefix.best?"` when a known name is close to `name`.
+fn suggestion(name: &str, known: &[&str], prefix: &str) -> String {
+    let best = known
+        .iter()
+        .map(|k| (strsim::damerau_levenshtein(name, k), *k))
+        .min();
+    match best {
+        Some((d, k)) if d <= (name.len() / 3).max(2) => format!(", did you mean {prefix}{k}?"),
+        _ => {
+            let list: Vec<String> = known.iter().map(|k| format!("{prefix}{k}")).collect();
+            format!(" (known: {})", list.join(", "))
+        }
+    }
+}
+
+/// A note when `key` belongs to another table.
+fn elsewhere(key: &str, table: &str) -> String {
+    SCHEMA
+        .iter()
+        .filter(|(t, _, keys)| *t != table && keys.iter().any(|(k, _, _)| *k == key))
+        .map(|(t, _, _)| format!("; {key} is a key of [{t}]"))
+        .next()
+        .unwrap_or_default()
+}
+
+/// Prefixes `msg` with `line L, column C` of the span's start, when known.
+fn located(text: &str, span: Option<std::ops::Range<usize>>, msg: &str) -> String {
+    match span {
+        Some(span) => {
+            let (line, col) = line_col(text, span.start);
+            format!("line {line}, column {col}: {msg}")
+        }
+        None => msg.to_string(),
+    }
+}
+
+/// 1-based line and column (in characters) of byte offset `at`.
+fn line_col(text: &str, at: usize) -> (usize, usize) {
+    let before = &text[..at.min(text.len())];
+    let line = before.matches('\n').count() + 1;
+    let col = before.rsplit('\n').next().unwrap_or("").chars().count() + 1;
+    (line, col)
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    const FULL: &str = r#"
+[crane]
+rope_length = 1.2
+gravity = 9.8
+[start]
+position = 0.0
+velocity = 0.0
+swing_angle = 0.0
+swing_rate = 0.0
+acceleration = 0.0
+[target]
+position = 10
+[limits]
+swing_angle = 0.1
+velocity = 2.0
+acceleration = 1.0
+jerk = 2.0
+[planner]
+sample_period = 0.02
+no_overshoot = false
+max_duration = 600.0
+"#;
+
+    #[test]
+    fn every_schema_key_is_accepted() {
+        // Guards the schema against drifting from the serde structs.
+        let p = parse(FULL).unwrap();
+        assert_eq!(p.limits.jerk, Some(2.0));
+        assert_eq!(p.target.position, 10.0);
+        let keys: usize = SCHEMA.iter().map(|(_, _, k)| k.len()).sum();
+        assert_eq!(FULL.matches(" = ").count(), keys);
+    }
+
+    #[test]
+    fn a_typo_gets_the_nearest_key_and_its_line() {
+        let text = FULL.replace("rope_length", "rope_lenght");
+        let msg = parse(&text).unwrap_err();
+        assert_eq!(
+            msg,
+            "line 3, column 15: unknown key crane.rope_lenght, did you mean crane.rope_length?"
+        );
+    }
+
+    #[test]
+    fn a_range_error_names_its_line() {
+        let text = FULL.replace("swing_angle = 0.1", "swing_angle = -0.1");
+        let msg = parse(&text).unwrap_err();
+        assert_eq!(msg, "line 14: limits.swing_angle = -0.1: must be > 0 (rad)");
+    }
+}

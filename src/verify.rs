@@ -1,0 +1,178 @@
+//! Independent verification of a plan: re-simulate from the inputs alone, check every limit.
+//!
+//! The re-simulation uses the closed-form interval solution ([`crate::closed_form`]), not the
+//! matrix exponential the LP was built from, and starts from the problem's own start state.
+//! It checks, at every sample `k = 0 … N`:
+//!
+//! * C1 `|θ_k| ≤ θ_max`, C2 `|v_k| ≤ v_max`, C3 `|a_k| ≤ a_max`, C4 `|j_k| ≤ j_max`, each
+//!   within a relative tolerance [`LIMIT_TOLERANCE`];
+//! * no overshoot, when asked, `s (x_k − x_f) ≤ TERMINAL_TOLERANCE`;
+//! * arrival: `|x_N − x_f|`, `|v_N|`, `|θ_N|`, `|ω_N|`, `|a_N|` each at most
+//!   [`TERMINAL_TOLERANCE`] (in m, m/s, rad, rad/s, m/s²).
+//!
+//! The LP solver works to a relative accuracy of about 1e-8; the tolerances leave room for
+//! that and for rounding over a long horizon, and no more.
+
+use crate::closed_form::{advance, CraneState};
+use crate::model::ModelKind;
+use crate::problem::Problem;
+use crate::trajectory::Trajectory;
+use serde::Serialize;
+
+/// Relative tolerance on C1-C4: a limit `L` is met when `|value| ≤ L (1 + LIMIT_TOLERANCE)`.
+pub const LIMIT_TOLERANCE: f64 = 1e-6;
+/// Absolute tolerance on the terminal state (m, m/s, rad, rad/s, m/s²) and on overshoot (m).
+pub const TERMINAL_TOLERANCE: f64 = 1e-6;
+
+/// The extremes of a verified plan.
+#[derive(Debug, Clone, Copy, PartialEq, Serialize)]
+pub struct Verification {
+    /// `max |θ_k|` (rad).
+    pub max_swing: f64,
+    /// `max |v_k|` (m/s).
+    pub max_velocity: f64,
+    /// `max |a_k|` (m/s²).
+    pub max_acceleration: f64,
+    /// `max |j_k|` (m/s³), jerk model only.
+    pub max_jerk: Option<f64>,
+    /// Largest terminal deviation from rest at the target, over all components.
+    pub terminal_error: f64,
+}
+
+/// A plan that passed verification: its inputs, the re-simulated trajectory and its extremes.
+#[derive(Debug, Clone, PartialEq)]
+pub struct VerifiedPlan {
+    /// The model's input at samples `0 … N−1`.
+    pub inputs: Vec<f64>,
+    /// The re-simulated trajectory, `N + 1` samples.
+    pub trajectory: Trajectory,
+    /// Its extremes.
+    pub verification: Verification,
+}
+
+/// A broken check: what, where and by how much.
+#[derive(Debug, Clone, PartialEq, thiserror::Error)]
+#[error("{0}")]
+pub struct VerificationFailure(pub String);
+
+/// Re-simulates `inputs` (the model's input held over each sample) from the problem's start.
+pub fn simulate(problem: &Problem, inputs: &[f64]) -> Trajectory {
+    let (l, g) = (problem.crane.rope_length, problem.crane.gravity);
+    let dt = problem.planner.sample_period;
+    let kind = problem.model_kind();
+    let s = &problem.start;
+    let mut state = CraneState {
+        x: s.position,
+        v: s.velocity,
+        theta: s.swing_angle,
+        omega: s.swing_rate,
+        a: s.acceleration,
+    };
+    let mut tr = Trajectory {
+        t: Vec::with_capacity(inputs.len() + 1),
+        x: Vec::with_capacity(inputs.len() + 1),
+        v: Vec::with_capacity(inputs.len() + 1),
+        theta: Vec::with_capacity(inputs.len() + 1),
+        omega: Vec::with_capacity(inputs.len() + 1),
+        a: Vec::with_capacity(inputs.len() + 1),
+        jerk: (kind == ModelKind::Jerk).then(|| Vec::with_capacity(inputs.len() + 1)),
+    };
+    for k in 0..=inputs.len() {
+        let u = inputs.get(k).copied().unwrap_or(0.0);
+        let jerk = match kind {
+            ModelKind::Acceleration => {
+                state.a = u;
+                0.0
+            }
+            ModelKind::Jerk => u,
+        };
+        tr.t.push(k as f64 * dt);
+        tr.x.push(state.x);
+        tr.v.push(state.v);
+        tr.theta.push(state.theta);
+        tr.omega.push(state.omega);
+        tr.a.push(state.a);
+        if let Some(j) = tr.jerk.as_mut() {
+            j.push(jerk);
+        }
+        state = advance(state, jerk, dt, l, g);
+    }
+    tr
+}
+
+/// Re-simulates `inputs` and checks every limit and the arrival; see the module docs.
+pub fn verify(problem: &Problem, inputs: Vec<f64>) -> Result<VerifiedPlan, VerificationFailure> {
+    let tr = simulate(problem, &inputs);
+    let lim = &problem.limits;
+    check_limit("swing angle (C1)", &tr.t, &tr.theta, lim.swing_angle, "rad")?;
+    check_limit("velocity (C2)", &tr.t, &tr.v, lim.velocity, "m/s")?;
+    check_limit("acceleration (C3)", &tr.t, &tr.a, lim.acceleration, "m/s^2")?;
+    if let (Some(j), Some(j_max)) = (&tr.jerk, lim.jerk) {
+        check_limit("jerk (C4)", &tr.t, j, j_max, "m/s^3")?;
+    }
+    if problem.planner.no_overshoot {
+        check_overshoot(problem, &tr)?;
+    }
+    let terminal_error = check_arrival(problem, &tr)?;
+    let verification = Verification {
+        max_swing: Trajectory::max_abs(&tr.theta),
+        max_velocity: Trajectory::max_abs(&tr.v),
+        max_acceleration: Trajectory::max_abs(&tr.a),
+        max_jerk: tr.jerk.as_deref().map(Trajectory::max_abs),
+        terminal_error,
+    };
+    Ok(VerifiedPlan {
+        inputs,
+        trajectory: tr,
+        verification,
+    })
+}
+
+fn check_limit(
+    name: &str,
+    t: &[f64],
+    values: &[f64],
+    limit: f64,
+    unit: &str,
+) -> Result<(), VerificationFailure> {
+    let allowed = limit * (1.0 + LIMIT_TOLERANCE);
+    match values.iter().position(|v| v.abs() > allowed) {
+        None => Ok(()),
+        Some(k) => Err(VerificationFailure(format!(
+            "re-simulation breaks the {name} limit at t = {:.4} s: |{}| > {limit} {unit}",
+            t[k], values[k]
+        ))),
+    }
+}
+
+fn check_overshoot(problem: &Problem, tr: &Trajectory) -> Result<(), VerificationFailure> {
+    let (s, xf) = (problem.direction(), problem.target.position);
+    match tr.x.iter().position(|x| s * (x - xf) > TERMINAL_TOLERANCE) {
+        None => Ok(()),
+        Some(k) => Err(VerificationFailure(format!(
+            "re-simulation overshoots the target {xf} m at t = {:.4} s: x = {} m",
+            tr.t[k], tr.x[k]
+        ))),
+    }
+}
+
+fn check_arrival(problem: &Problem, tr: &Trajectory) -> Result<f64, VerificationFailure> {
+    let last = tr.t.len() - 1;
+    let errors = [
+        ("x - x_f", tr.x[last] - problem.target.position, "m"),
+        ("v", tr.v[last], "m/s"),
+        ("theta", tr.theta[last], "rad"),
+        ("omega", tr.omega[last], "rad/s"),
+        ("a", tr.a[last], "m/s^2"),
+    ];
+    for (name, err, unit) in errors {
+        if err.abs() > TERMINAL_TOLERANCE {
+            return Err(VerificationFailure(format!(
+                "re-simulation does not arrive at rest: at t = {:.4} s {name} = {err:e} {unit}, \
+                 tolerance {TERMINAL_TOLERANCE:e}",
+                tr.t[last]
+            )));
+        }
+    }
+    Ok(errors.iter().fold(0.0, |m, e| m.max(e.1.abs())))
+}
