@@ -42,7 +42,7 @@ impl LpBackend for ClarabelBackend {
             SupportedConeT::NonnegativeConeT(le.len()),
         ];
         let settings = DefaultSettings {
-            verbose: false,
+            verbose: std::env::var("CRANEPLAN_VERBOSE").is_ok(),
             ..DefaultSettings::default()
         };
         let mut solver = match DefaultSolver::new(&p, &c, &a, &b, &cones, settings) {

@@ -12,6 +12,13 @@
 //!
 //! Writing the states as variables (instead of substituting eq. 12) keeps the matrix sparse:
 //! `O(N)` nonzeros instead of `O(N²)`.
+//!
+//! The variables are scaled deviations from the target, `ζ_{k,i} = (q_{k,i} − q_{f,i}) / s_i`
+//! and `ζ_{u,k} = u_k / s_u`, with `s` the natural size of each quantity (its limit; the move
+//! length for `x`; `θ_max w` for `ω`), and each dynamics row is divided by `s_i`. Since
+//! `G q_f = q_f`, the deviations obey the same eq. (10). Every variable is then of order one,
+//! which the interior-point method needs on fine sample periods (at `T = 0.005 s` the jerk
+//! enters `x` through `T³/6 ≈ 2e-8`).
 
 use super::{FeasibilityLp, SparseRows};
 use crate::discretize::DiscreteModel;
@@ -31,6 +38,12 @@ pub struct HorizonLp {
     /// A priori bound on `|z_i|` for every feasible `z`, implied by the rows (used to turn an
     /// approximate Farkas certificate into a proof, see [`super::certificate`]).
     pub variable_bounds: Vec<f64>,
+    /// Scale `s_i` of each state component.
+    pub state_scale: Vec<f64>,
+    /// Scale `s_u` of the input.
+    pub input_scale: f64,
+    /// The target state `q_f`.
+    target: DVector<f64>,
 }
 
 /// The initial state `q0` of `problem` as a vector of the model's dimension.
@@ -63,6 +76,9 @@ impl HorizonLp {
                 ..Default::default()
             },
             variable_bounds: Vec::new(),
+            state_scale: state_scales(problem, model),
+            input_scale: problem.input_limit(),
+            target: target_state(problem),
         };
         this.add_dynamics(problem, model);
         this.add_bounds(problem);
@@ -82,33 +98,35 @@ impl HorizonLp {
 
     /// The input sequence `u_0 … u_{N-1}` read from a solution `z`.
     pub fn inputs(&self, z: &[f64]) -> Vec<f64> {
-        (0..self.horizon).map(|k| z[self.input_index(k)]).collect()
+        (0..self.horizon)
+            .map(|k| self.input_scale * z[self.input_index(k)])
+            .collect()
+    }
+
+    /// The variable value `ζ_{k,i}` that encodes state value `q_i` (inverse of the scaling).
+    pub fn encode_state(&self, i: usize, q_i: f64) -> f64 {
+        (q_i - self.target[i]) / self.state_scale[i]
     }
 
     fn add_dynamics(&mut self, problem: &Problem, model: &DiscreteModel) {
         let (n, horizon) = (self.state_dim, self.horizon);
-        let g_q0 = &model.g * start_state(problem);
-        let qf = target_state(problem);
+        let s = self.state_scale.clone();
+        let deviation0 = &model.g * (start_state(problem) - &self.target);
         for k in 0..horizon {
             for i in 0..n {
-                let mut rhs = 0.0;
-                if k == 0 {
-                    rhs += g_q0[i];
-                }
-                if k + 1 == horizon {
-                    rhs -= qf[i];
-                }
+                let rhs = if k == 0 { deviation0[i] / s[i] } else { 0.0 };
                 let row = self.lp.equalities.push_row(rhs);
                 if let Some(next) = self.state_index(k + 1, i) {
                     self.lp.equalities.add(row, next, 1.0);
                 }
                 for j in 0..n {
                     if let Some(col) = self.state_index(k, j) {
-                        self.lp.equalities.add(row, col, -model.g[(i, j)]);
+                        self.lp.equalities.add(row, col, -model.g[(i, j)] * s[j] / s[i]);
                     }
                 }
                 let u = self.input_index(k);
-                self.lp.equalities.add(row, u, -model.h[i]);
+                let h = -model.h[i] * self.input_scale / s[i];
+                self.lp.equalities.add(row, u, h);
             }
         }
     }
@@ -122,24 +140,26 @@ impl HorizonLp {
         for k in 1..self.horizon {
             for &(i, bound) in &bounded {
                 let col = self.state_index(k, i).expect("k in 1..N");
-                add_box(&mut self.lp.inequalities, col, bound);
+                add_box(&mut self.lp.inequalities, col, bound / self.state_scale[i]);
             }
             if problem.planner.no_overshoot {
-                let s = problem.direction();
+                // s (x_k − x_f) ≤ 0, in deviation variables.
                 let col = self.state_index(k, X).expect("k in 1..N");
-                let row = self.lp.inequalities.push_row(s * problem.target.position);
-                self.lp.inequalities.add(row, col, s);
+                let row = self.lp.inequalities.push_row(0.0);
+                self.lp.inequalities.add(row, col, problem.direction());
             }
         }
         for k in 0..self.horizon {
             let col = self.input_index(k);
-            add_box(&mut self.lp.inequalities, col, problem.input_limit());
+            let bound = problem.input_limit() / self.input_scale;
+            add_box(&mut self.lp.inequalities, col, bound);
         }
     }
 
     /// Bounds on every variable that any feasible point obeys:
     /// `|u| ≤ u_max`, `|v| ≤ v_max`, `|θ| ≤ θ_max`, `|a| ≤ a_max` directly;
-    /// `|x_k| ≤ |x_0| + k (T v_max + T² a_max/2 + T³ j_max/6)` from the position row of eq. (10);
+    /// `|x_k − x_f| ≤ |x_0 − x_f| + k (T v_max + T² a_max/2 + T³ j_max/6)` from the position
+    /// row of eq. (10);
     /// `|ω_k| ≤ (θ_max (1 + |G_θθ|) + |G_θa| a_max + |H_θ| u_max) / G_θω` from its swing row
     /// (`G_θω = sin(wT)/w > 0` because `T` is under half a period).
     fn a_priori_bounds(&self, problem: &Problem, model: &DiscreteModel) -> Vec<f64> {
@@ -157,21 +177,38 @@ impl HorizonLp {
             + g_theta_a * l.acceleration
             + model.h[THETA].abs() * u_max)
             / model.g[(THETA, OMEGA)];
-        let mut bounds = vec![u_max; self.lp.num_vars];
+        let mut bounds = vec![u_max / self.input_scale; self.lp.num_vars];
+        let x_offset = (problem.start.position - problem.target.position).abs();
         for k in 1..self.horizon {
             let per_state = [
-                problem.start.position.abs() + k as f64 * dx,
+                x_offset + k as f64 * dx,
                 l.velocity,
                 l.swing_angle,
                 omega_max,
                 l.acceleration,
             ];
             for (i, &b) in per_state.iter().enumerate().take(self.state_dim) {
-                bounds[self.state_index(k, i).expect("k in 1..N")] = b;
+                bounds[self.state_index(k, i).expect("k in 1..N")] = b / self.state_scale[i];
             }
         }
         bounds
     }
+}
+
+/// The natural size of each state component: the move length (at least one sample at full
+/// speed) for `x`, the limits for `v`, `θ`, `a`, and `θ_max w` for `ω`.
+fn state_scales(problem: &Problem, model: &DiscreteModel) -> Vec<f64> {
+    let l = &problem.limits;
+    let move_length = (problem.target.position - problem.start.position).abs();
+    let x_scale = move_length.max(l.velocity * model.sample_period);
+    let all = [
+        x_scale,
+        l.velocity,
+        l.swing_angle,
+        l.swing_angle * problem.swing_frequency(),
+        l.acceleration,
+    ];
+    all[..model.g.nrows()].to_vec()
 }
 
 /// Adds `z_col ≤ bound` and `−z_col ≤ bound`.
@@ -228,16 +265,22 @@ mod tests {
             let lp = HorizonLp::build(&p, &model, horizon);
             let mut z = vec![0.0; lp.lp.num_vars];
             for (k, &u) in inputs.iter().enumerate() {
-                z[lp.input_index(k)] = u;
+                z[lp.input_index(k)] = u / lp.input_scale;
                 q = model.step(&q, u);
                 for i in 0..lp.state_dim {
                     if let Some(col) = lp.state_index(k + 1, i) {
-                        z[col] = q[i];
+                        z[col] = lp.encode_state(i, q[i]);
                     }
                 }
             }
-            // The last step lands at q, not at the target: the violation is exactly |q - qf|.
-            let miss = (&q - target_state(&p)).abs().max();
+            for (got, want) in lp.inputs(&z).iter().zip(&inputs) {
+                assert!((got - want).abs() < 1e-15);
+            }
+            // The last step lands at q, not at the target: the violation of the scaled rows
+            // is exactly the largest scaled miss |q_i - q_f,i| / s_i.
+            let miss = (0..lp.state_dim)
+                .map(|i| lp.encode_state(i, q[i]).abs())
+                .fold(0.0, f64::max);
             let violation = lp.lp.equalities.max_violation(&z, true);
             assert!((violation - miss).abs() < 1e-12, "{violation} vs {miss}");
             assert_eq!(lp.lp.equalities.len(), horizon * lp.state_dim);
