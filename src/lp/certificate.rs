@@ -4,25 +4,33 @@
 //! `rᵀz = yᵀA z ≤ yᵀb` with `r = Aᵀy` (equality rows contribute `y_eqᵀ b_eq` exactly,
 //! inequality rows at most `y_leᵀ b_le`). When every feasible `z` also obeys `|z_i| ≤ R_i`,
 //! `rᵀz ≥ −Σ|r_i| R_i`, so `Σ|r_i| R_i < −yᵀb` leaves no feasible `z`. A solver's certificate
-//! satisfies `r = 0` only approximately; this test makes it exact, up to floating-point
-//! rounding in the sums, which it accounts for with a relative margin.
+//! satisfies `r = 0` only approximately; this test makes it exact.
+//!
+//! Floating-point rounding is bounded, not guessed: a computed sum of `k` products differs from
+//! the exact one by at most `γ_k Σ|products|`, `γ_k = k u / (1 − k u)`, `u = 2⁻⁵³` (Higham,
+//! *Accuracy and Stability of Numerical Algorithms*, eq. 3.5). The test adds these bounds to
+//! the residual term and subtracts them from the gap. What is proven is the infeasibility of
+//! the LP exactly as built, in floating point.
 
 use super::{FarkasCertificate, FeasibilityLp};
 use serde::Serialize;
-
-/// Relative allowance for rounding in the sums: the gap must exceed the residual term by this
-/// fraction of the largest summand.
-pub const ROUNDING_MARGIN: f64 = 1e-12;
 
 /// What the check found.
 #[derive(Debug, Clone, Copy, PartialEq, Serialize)]
 pub struct InfeasibilityCheck {
     /// `yᵀb` with `y_le` clipped at 0; negative for a useful certificate.
     pub farkas_value: f64,
-    /// `Σ |(Aᵀy)_i| R_i`: how far the certificate is from an exact one.
+    /// Upper bound on `Σ |(Aᵀy)_i| R_i`, rounding included: how far from exact the
+    /// certificate is.
     pub residual_term: f64,
-    /// Whether `residual_term < −farkas_value` (with the rounding margin): infeasibility proven.
+    /// Whether `residual_term < −farkas_value` after rounding bounds: infeasibility proven.
     pub proven: bool,
+}
+
+/// `γ_k`: bound on the relative rounding error of a sum of `k` floating-point products.
+fn gamma(k: usize) -> f64 {
+    let ku = k as f64 * (f64::EPSILON / 2.0);
+    ku / (1.0 - ku)
 }
 
 /// Checks `certificate` for `lp` whose feasible points obey `|z_i| ≤ bounds[i]`.
@@ -33,24 +41,33 @@ pub fn check(
 ) -> InfeasibilityCheck {
     let y_le: Vec<f64> = certificate.y_le.iter().map(|y| y.max(0.0)).collect();
     let y_eq = &certificate.y_eq;
+    // r = Aᵀy and Σ|A_ji y_j| per column, for its rounding bound.
     let mut r = vec![0.0; lp.num_vars];
-    lp.equalities.add_transpose_times(y_eq, &mut r);
-    lp.inequalities.add_transpose_times(&y_le, &mut r);
-    let dot = |y: &[f64], b: &[f64]| y.iter().zip(b).map(|(a, b)| a * b).sum::<f64>();
-    let farkas_value = dot(y_eq, &lp.equalities.rhs) + dot(&y_le, &lp.inequalities.rhs);
-    let residual_term: f64 = r.iter().zip(bounds).map(|(ri, bi)| ri.abs() * bi).sum();
-    let scale = y_eq
+    let mut r_abs = vec![0.0; lp.num_vars];
+    let mut terms = vec![0usize; lp.num_vars];
+    for (rows, y) in [(&lp.equalities, y_eq.as_slice()), (&lp.inequalities, &y_le)] {
+        for ((&row, &col), &val) in rows.row.iter().zip(&rows.col).zip(&rows.val) {
+            r[col] += val * y[row];
+            r_abs[col] += (val * y[row]).abs();
+            terms[col] += 1;
+        }
+    }
+    let products = y_eq
         .iter()
         .zip(&lp.equalities.rhs)
         .chain(y_le.iter().zip(&lp.inequalities.rhs))
-        .map(|(y, b)| (y * b).abs())
-        .fold(0.0, f64::max);
-    let proven = farkas_value < 0.0
-        && residual_term + ROUNDING_MARGIN * scale * (lp.num_vars as f64) < -farkas_value;
+        .map(|(y, b)| y * b);
+    let (farkas_value, farkas_abs) = products.fold((0.0, 0.0), |(s, a), p| (s + p, a + p.abs()));
+    let rows = lp.equalities.len() + lp.inequalities.len();
+    let farkas_error = gamma(rows) * farkas_abs;
+    let residual: f64 = (0..lp.num_vars)
+        .map(|i| (r[i].abs() + gamma(terms[i]) * r_abs[i]) * bounds[i])
+        .sum();
+    let residual_term = residual * (1.0 + gamma(lp.num_vars + 1));
     InfeasibilityCheck {
         farkas_value,
         residual_term,
-        proven,
+        proven: residual_term < -farkas_value - farkas_error,
     }
 }
 

@@ -121,7 +121,9 @@ impl HorizonLp {
                 }
                 for j in 0..n {
                     if let Some(col) = self.state_index(k, j) {
-                        self.lp.equalities.add(row, col, -model.g[(i, j)] * s[j] / s[i]);
+                        self.lp
+                            .equalities
+                            .add(row, col, -model.g[(i, j)] * s[j] / s[i]);
                     }
                 }
                 let u = self.input_index(k);

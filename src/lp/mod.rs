@@ -6,6 +6,7 @@
 
 pub mod certificate;
 pub mod clarabel_backend;
+mod costate;
 pub mod formulation;
 
 pub use clarabel_backend::ClarabelBackend;

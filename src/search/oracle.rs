@@ -67,7 +67,15 @@ impl<'a> HorizonOracle<'a> {
                 Probe::Feasible(Box::new(plan))
             }
             LpAnswer::Infeasible(cert) => {
-                Probe::Infeasible(certificate::check(&lp.lp, &lp.variable_bounds, &cert))
+                let rebuilt = lp.rebuild_certificate(&cert);
+                let check = certificate::check(&lp.lp, &lp.variable_bounds, &rebuilt);
+                Probe::Infeasible(if check.proven {
+                    check
+                } else {
+                    // The solver's own multipliers may still prove it where rebuilding lost
+                    // accuracy; report the better of the two.
+                    certificate::check(&lp.lp, &lp.variable_bounds, &cert)
+                })
             }
             LpAnswer::Failed(reason) => return Err((samples, reason)),
         };

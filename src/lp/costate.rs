@@ -1,0 +1,62 @@
+//! Rebuilding a solver's Farkas certificate so that it is exact by construction.
+//!
+//! An interior-point method returns multipliers `y = (λ, μ)` that satisfy `Aᵀy = 0` only to
+//! its tolerance, and near the feasibility boundary `‖y‖` is large, so the residual can hide
+//! the proof. The horizon LP's structure lets us rebuild `y` from the solver's inequality
+//! multipliers `μ ≥ 0` on the states and its last costate `λ_{N−1}` alone:
+//!
+//! * a state column `ζ_{k,i}` (`1 ≤ k ≤ N−1`) appears with coefficient 1 in dynamics row
+//!   `(k−1, i)`, in the rows of step `k` (as `−G̃`) and in its bound rows, so its column of
+//!   `Aᵀy = 0` fixes `λ_{k−1,i} = −(Σ_{r∈step k} A_{r,c} λ_r + Σ_bounds ± μ)`: the costate
+//!   recursion `λ_{k−1} = G̃ᵀλ_k − ν_k`, run backward from `k = N−1`;
+//! * an input column `ζ_{u,k}` appears in the rows of step `k` (as `−h̃`) and its two bound rows,
+//!   so `μ⁺_k − μ⁻_k = −Σ_r A_{r,c} λ_r`, met with `μ⁺_k = max(−d, 0)`, `μ⁻_k = max(d, 0)`.
+//!
+//! Every column of `Aᵀy` is then zero up to rounding, and whether `bᵀy < 0` decides the proof.
+//! The check itself stays in [`super::certificate`], which sees only the LP and `y`.
+
+use super::{FarkasCertificate, HorizonLp};
+
+impl HorizonLp {
+    /// The solver's certificate with the costates and input multipliers recomputed exactly.
+    pub fn rebuild_certificate(&self, cert: &FarkasCertificate) -> FarkasCertificate {
+        let (n, horizon) = (self.state_dim, self.horizon);
+        let eq = &self.lp.equalities;
+        let le = &self.lp.inequalities;
+        let mut eq_by_col: Vec<Vec<(usize, f64)>> = vec![Vec::new(); self.lp.num_vars];
+        for ((&r, &c), &v) in eq.row.iter().zip(&eq.col).zip(&eq.val) {
+            eq_by_col[c].push((r, v));
+        }
+        let mut le_by_col: Vec<Vec<(usize, f64)>> = vec![Vec::new(); self.lp.num_vars];
+        for ((&r, &c), &v) in le.row.iter().zip(&le.col).zip(&le.val) {
+            le_by_col[c].push((r, v));
+        }
+        let mut mu: Vec<f64> = cert.y_le.iter().map(|m| m.max(0.0)).collect();
+        let mut lambda = cert.y_eq.clone();
+        for k in (1..horizon).rev() {
+            for i in 0..n {
+                let col = self.state_index(k, i).expect("k in 1..N");
+                let pivot = (k - 1) * n + i;
+                let coupled: f64 = eq_by_col[col]
+                    .iter()
+                    .filter(|(r, _)| *r != pivot)
+                    .map(|(r, v)| v * lambda[*r])
+                    .sum();
+                let bounds: f64 = le_by_col[col].iter().map(|(r, v)| v * mu[*r]).sum();
+                lambda[pivot] = -(coupled + bounds);
+            }
+        }
+        for k in 0..horizon {
+            let col = self.input_index(k);
+            let d: f64 = eq_by_col[col].iter().map(|(r, v)| v * lambda[*r]).sum();
+            for &(r, sign) in &le_by_col[col] {
+                // The bound row with coefficient `sign` takes the part of −d of its sign.
+                mu[r] = (-d * sign).max(0.0);
+            }
+        }
+        FarkasCertificate {
+            y_eq: lambda,
+            y_le: mu,
+        }
+    }
+}
