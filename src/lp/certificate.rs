@@ -87,6 +87,7 @@ mod tests {
             num_vars: 1,
             equalities: SparseRows::default(),
             inequalities: le,
+            relaxation_weights: vec![1.0, 2.0],
         }
     }
 

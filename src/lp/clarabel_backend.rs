@@ -1,8 +1,10 @@
 //! The trusted backend: Clarabel's interior-point method on the sparse LP.
 //!
-//! Clarabel solves `min ½zᵀPz + cᵀz  s.t.  A z + s = b, s ∈ K`. A feasibility LP maps to
-//! `P = 0`, `c = 0`, `A = [A_eq; A_le]`, `K = {0}^{m_eq} × ℝ₊^{m_le}`. On infeasibility Clarabel
-//! returns the Farkas multipliers in its dual vector `z`.
+//! Clarabel solves `min ½xᵀPx + cᵀx  s.t.  A x + s = b, s ∈ K` with dual `max −bᵀy` s.t.
+//! `Aᵀy + c = 0`, `y ∈ K*`. The margin LP of a feasibility LP maps to `x = (z, t)`, `P = 0`,
+//! `c = e_t`, `A = [[A_eq, 0]; [A_le, −w]]`, `K = {0}^{m_eq} × ℝ₊^{m_le}`. At the optimum
+//! `Aᵀy = 0` on the `z` columns and `bᵀy = −t*`; when even the equalities are infeasible
+//! Clarabel returns the Farkas multipliers in its dual vector instead.
 
 use super::{FarkasCertificate, FeasibilityLp, LpAnswer, LpBackend};
 use clarabel::algebra::CscMatrix;
@@ -19,24 +21,26 @@ impl LpBackend for ClarabelBackend {
 
     fn solve(&self, lp: &FeasibilityLp) -> LpAnswer {
         let (eq, le) = (&lp.equalities, &lp.inequalities);
-        let m_eq = eq.len();
-        let rows = eq
-            .row
-            .iter()
-            .copied()
-            .chain(le.row.iter().map(|r| r + m_eq));
-        let cols = eq.col.iter().chain(&le.col).copied();
-        let vals = eq.val.iter().chain(&le.val).copied();
-        let a = CscMatrix::new_from_triplets(
-            m_eq + le.len(),
-            lp.num_vars,
-            rows.collect(),
-            cols.collect(),
-            vals.collect(),
-        );
+        let (m_eq, n) = (eq.len(), lp.num_vars);
+        let eq_entries = eq.row.iter().zip(&eq.col).zip(&eq.val);
+        let le_entries = le.row.iter().zip(&le.col).zip(&le.val);
+        let t_column = lp.relaxation_weights.iter().enumerate();
+        let entries = eq_entries
+            .map(|((&r, &c), &v)| (r, c, v))
+            .chain(le_entries.map(|((&r, &c), &v)| (r + m_eq, c, v)))
+            .chain(t_column.map(|(r, &w)| (r + m_eq, n, -w)))
+            .filter(|e| e.2 != 0.0);
+        let (mut rows, mut cols, mut vals) = (Vec::new(), Vec::new(), Vec::new());
+        for (r, c, v) in entries {
+            rows.push(r);
+            cols.push(c);
+            vals.push(v);
+        }
+        let a = CscMatrix::new_from_triplets(m_eq + le.len(), n + 1, rows, cols, vals);
         let b: Vec<f64> = eq.rhs.iter().chain(&le.rhs).copied().collect();
-        let p = CscMatrix::zeros((lp.num_vars, lp.num_vars));
-        let c = vec![0.0; lp.num_vars];
+        let p = CscMatrix::zeros((n + 1, n + 1));
+        let mut c = vec![0.0; n + 1];
+        c[n] = 1.0;
         let cones = [
             SupportedConeT::ZeroConeT(m_eq),
             SupportedConeT::NonnegativeConeT(le.len()),
@@ -51,13 +55,18 @@ impl LpBackend for ClarabelBackend {
         };
         solver.solve();
         let sol = &solver.solution;
+        let multipliers = || FarkasCertificate {
+            y_eq: sol.z[..m_eq].to_vec(),
+            y_le: sol.z[m_eq..].to_vec(),
+        };
         match sol.status {
-            SolverStatus::Solved | SolverStatus::AlmostSolved => LpAnswer::Feasible(sol.x.clone()),
+            SolverStatus::Solved | SolverStatus::AlmostSolved => LpAnswer::Margin {
+                margin: sol.x[n],
+                z: sol.x[..n].to_vec(),
+                dual: multipliers(),
+            },
             SolverStatus::PrimalInfeasible | SolverStatus::AlmostPrimalInfeasible => {
-                LpAnswer::Infeasible(FarkasCertificate {
-                    y_eq: sol.z[..m_eq].to_vec(),
-                    y_le: sol.z[m_eq..].to_vec(),
-                })
+                LpAnswer::Infeasible(multipliers())
             }
             other => LpAnswer::Failed(format!(
                 "clarabel stopped with status {other:?} after {} iterations",

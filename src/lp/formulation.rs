@@ -10,6 +10,9 @@
 //! * the input bound, C3 or C4: `|u_k| ≤ u_max` for `k = 0 … N−1`;
 //! * optionally no overshoot: `s x_k ≤ s x_f` with `s` the direction of the move.
 //!
+//! Each inequality row carries its weight in the margin LP (see [`super`]): the bound itself
+//! for the limits, the move length for no overshoot.
+//!
 //! Writing the states as variables (instead of substituting eq. 12) keeps the matrix sparse:
 //! `O(N)` nonzeros instead of `O(N²)`.
 //!
@@ -20,7 +23,7 @@
 //! which the interior-point method needs on fine sample periods (at `T = 0.005 s` the jerk
 //! enters `x` through `T³/6 ≈ 2e-8`).
 
-use super::{FeasibilityLp, SparseRows};
+use super::FeasibilityLp;
 use crate::discretize::DiscreteModel;
 use crate::model::{ModelKind, ACC, OMEGA, THETA, V, X};
 use crate::problem::Problem;
@@ -142,19 +145,21 @@ impl HorizonLp {
         for k in 1..self.horizon {
             for &(i, bound) in &bounded {
                 let col = self.state_index(k, i).expect("k in 1..N");
-                add_box(&mut self.lp.inequalities, col, bound / self.state_scale[i]);
+                add_box(&mut self.lp, col, bound / self.state_scale[i]);
             }
             if problem.planner.no_overshoot {
                 // s (x_k − x_f) ≤ 0, in deviation variables.
                 let col = self.state_index(k, X).expect("k in 1..N");
+                // Relaxed by t times the move length in the margin LP.
                 let row = self.lp.inequalities.push_row(0.0);
                 self.lp.inequalities.add(row, col, problem.direction());
+                self.lp.relaxation_weights.push(1.0);
             }
         }
         for k in 0..self.horizon {
             let col = self.input_index(k);
             let bound = problem.input_limit() / self.input_scale;
-            add_box(&mut self.lp.inequalities, col, bound);
+            add_box(&mut self.lp, col, bound);
         }
     }
 
@@ -213,11 +218,12 @@ fn state_scales(problem: &Problem, model: &DiscreteModel) -> Vec<f64> {
     all[..model.g.nrows()].to_vec()
 }
 
-/// Adds `z_col ≤ bound` and `−z_col ≤ bound`.
-fn add_box(rows: &mut SparseRows, col: usize, bound: f64) {
+/// Adds `z_col ≤ bound` and `−z_col ≤ bound`, each relaxed by `t · bound` in the margin LP.
+fn add_box(lp: &mut FeasibilityLp, col: usize, bound: f64) {
     for sign in [1.0, -1.0] {
-        let row = rows.push_row(bound);
-        rows.add(row, col, sign);
+        let row = lp.inequalities.push_row(bound);
+        lp.inequalities.add(row, col, sign);
+        lp.relaxation_weights.push(bound);
     }
 }
 

@@ -3,6 +3,15 @@
 //! An LP here is "find `z` with `A_eq z = b_eq` and `A_le z ≤ b_le`" (paper eq. 33-39, with
 //! no objective). [`formulation`] builds it for the crane; a [`LpBackend`] answers it;
 //! [`certificate`] checks a claimed infeasibility independently.
+//!
+//! Backends answer it through the *margin* LP
+//! `min t  s.t.  A_eq z = b_eq,  A_le z ≤ b_le + t w`, with `w ≥ 0` a weight per inequality
+//! row (the size of the bound, so `t` is the relative relaxation of every limit at once).
+//! It is feasible whenever the equalities are, and bounded (`t ≥ −1` follows from the input
+//! bounds), so an interior-point method converges to an optimum `t*` instead of having to
+//! detect infeasibility, which Clarabel failed to do near the boundary (iteration limit)
+//! on pure feasibility LPs. The original LP is feasible iff `t* ≤ 0`; when `t* > 0` the dual
+//! solution `y` (with `Aᵀy = 0` on the `z` columns and `bᵀy = −t*`) is a Farkas certificate.
 
 pub mod certificate;
 pub mod clarabel_backend;
@@ -86,14 +95,24 @@ pub struct FeasibilityLp {
     pub equalities: SparseRows,
     /// `A_le z ≤ b_le`.
     pub inequalities: SparseRows,
+    /// Weight `w_r ≥ 0` of each inequality row in the margin LP (see the module docs).
+    pub relaxation_weights: Vec<f64>,
 }
 
-/// A solver's answer to a feasibility LP.
+/// A solver's answer to the margin LP of a feasibility LP.
 #[derive(Debug, Clone, PartialEq)]
 pub enum LpAnswer {
-    /// A point the solver claims satisfies every row.
-    Feasible(Vec<f64>),
-    /// A Farkas certificate the solver claims proves infeasibility.
+    /// The optimal margin `t*`, its point `z` (feasible for the original LP when `t* ≤ 0`)
+    /// and the dual multipliers `y` (a Farkas certificate for the original LP when `t* > 0`).
+    Margin {
+        /// Optimal relative relaxation `t*` of every limit.
+        margin: f64,
+        /// The point at the optimum.
+        z: Vec<f64>,
+        /// The dual multipliers at the optimum.
+        dual: FarkasCertificate,
+    },
+    /// The equalities cannot hold whatever the limits: a Farkas certificate.
     Infeasible(FarkasCertificate),
     /// The solver stopped without an answer (iteration limit, numerical trouble, ...).
     Failed(String),
@@ -113,6 +132,6 @@ pub struct FarkasCertificate {
 pub trait LpBackend {
     /// A short name for reports, e.g. `"clarabel"`.
     fn name(&self) -> &'static str;
-    /// Decides the feasibility of `lp`.
+    /// Solves the margin LP of `lp`.
     fn solve(&self, lp: &FeasibilityLp) -> LpAnswer;
 }

@@ -4,7 +4,7 @@
 //! plus `verification` (extremes as re-simulated), `infeasibility_certificate` (the Farkas
 //! check at `N* − 1`), `limits`, and `message` when there is no plan.
 
-use crate::lp::certificate::InfeasibilityCheck;
+use crate::search::Infeasibility;
 use crate::plan::{Plan, Status};
 use crate::problem::Limits;
 use crate::trajectory::Trajectory;
@@ -28,7 +28,9 @@ struct PlanJson<'a> {
     #[serde(skip_serializing_if = "Option::is_none")]
     verification: Option<&'a Verification>,
     #[serde(skip_serializing_if = "Option::is_none")]
-    infeasibility_certificate: Option<&'a InfeasibilityCheck>,
+    infeasibility_certificate: Option<&'a Infeasibility>,
+    #[serde(skip_serializing_if = "Option::is_none")]
+    limit_slack: Option<f64>,
     #[serde(skip_serializing_if = "Option::is_none")]
     message: Option<&'a str>,
     #[serde(skip_serializing_if = "Option::is_none")]
@@ -50,6 +52,7 @@ pub fn plan_json(plan: &Plan, limits: &Limits) -> String {
         limits,
         verification: plan.verification.as_ref(),
         infeasibility_certificate: cert.and_then(|c| c.infeasibility.as_ref()),
+        limit_slack: cert.map(|c| c.limit_slack),
         message: plan.message.as_deref(),
         trajectory: plan.trajectory.as_ref(),
     };

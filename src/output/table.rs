@@ -38,7 +38,7 @@ pub fn plan_table(plan: &Plan, problem: &Problem) -> String {
         (Some(n), Some(c)) => writeln!(
             w,
             "  certificate       {n} samples infeasible (Farkas check {})",
-            if c.proven {
+            if c.farkas.proven {
                 "proven"
             } else {
                 "inconclusive; solver's word"

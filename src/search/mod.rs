@@ -18,9 +18,8 @@
 pub mod bounds;
 mod oracle;
 
-pub use oracle::{HorizonOracle, Probe};
+pub use oracle::{HorizonOracle, Infeasibility, Probe};
 
-use crate::lp::certificate::InfeasibilityCheck;
 use crate::lp::LpBackend;
 use crate::problem::Problem;
 use crate::verify::{verify, VerifiedPlan};
@@ -31,11 +30,13 @@ use serde::Serialize;
 pub struct Certificate {
     /// `N*`: the LP at this horizon is feasible and its plan verifies.
     pub samples: usize,
+    /// Relative slack of every limit in the plan at `N*` (`−t*` of its margin LP, ≥ 0).
+    pub limit_slack: f64,
     /// `N* − 1`, shown infeasible; `None` when `N* = 0`.
     pub infeasible_samples: Option<usize>,
-    /// The check of the solver's Farkas certificate at `N* − 1`; `None` when `N* − 1 = 0`
-    /// (zero samples cannot reach a target different from the start).
-    pub infeasibility: Option<InfeasibilityCheck>,
+    /// The evidence at `N* − 1`; `None` when `N* − 1 = 0` (zero samples cannot reach a
+    /// target different from the start).
+    pub infeasibility: Option<Infeasibility>,
 }
 
 /// How the search ended.
@@ -92,6 +93,7 @@ fn search(problem: &Problem, oracle: &mut HorizonOracle) -> Result<SearchOutcome
     if oracle.start_is_target() {
         let certificate = Certificate {
             samples: 0,
+            limit_slack: 0.0,
             infeasible_samples: None,
             infeasibility: None,
         };
@@ -111,8 +113,8 @@ fn search(problem: &Problem, oracle: &mut HorizonOracle) -> Result<SearchOutcome
     }
     // Invariant: `lo` infeasible (by the bound, by N = 0, or by `lo_check`), `hi` feasible.
     let mut lo = lower - 1;
-    let mut lo_check: Option<InfeasibilityCheck> = None;
-    let (mut hi, mut plan) = match gallop(oracle, &mut lo, &mut lo_check, lower, max_samples)? {
+    let mut lo_check: Option<Infeasibility> = None;
+    let (mut hi, (mut plan, mut slack)) = match gallop(oracle, &mut lo, &mut lo_check, lower, max_samples)? {
         Some(found) => found,
         None => {
             return Ok(SearchOutcome::NoPlan {
@@ -125,7 +127,7 @@ fn search(problem: &Problem, oracle: &mut HorizonOracle) -> Result<SearchOutcome
         while hi - lo > 1 {
             let mid = lo + (hi - lo) / 2;
             match oracle.probe(mid)? {
-                Probe::Feasible(p) => (hi, plan) = (mid, p),
+                Probe::Feasible { plan: p, slack: s } => (hi, plan, slack) = (mid, p, s),
                 Probe::Infeasible(check) => (lo, lo_check) = (mid, Some(check)),
             }
         }
@@ -138,11 +140,12 @@ fn search(problem: &Problem, oracle: &mut HorizonOracle) -> Result<SearchOutcome
                 break;
             }
             // The bound said infeasible and the LP disagrees: trust neither, search below.
-            Probe::Feasible(p) => (hi, plan, lo) = (lo, p, 0),
+            Probe::Feasible { plan: p, slack: s } => (hi, plan, slack, lo) = (lo, p, s, 0),
         }
     }
     let certificate = Certificate {
         samples: hi,
+        limit_slack: slack,
         infeasible_samples: Some(lo),
         infeasibility: lo_check,
     };
@@ -153,15 +156,15 @@ fn search(problem: &Problem, oracle: &mut HorizonOracle) -> Result<SearchOutcome
 fn gallop(
     oracle: &mut HorizonOracle,
     lo: &mut usize,
-    lo_check: &mut Option<InfeasibilityCheck>,
+    lo_check: &mut Option<Infeasibility>,
     lower: usize,
     max_samples: usize,
-) -> Result<Option<(usize, Box<VerifiedPlan>)>, Failure> {
+) -> Result<Option<(usize, (Box<VerifiedPlan>, f64))>, Failure> {
     let mut step = (lower / 10).max(1);
     loop {
         let candidate = (*lo + step).min(max_samples);
         match oracle.probe(candidate)? {
-            Probe::Feasible(p) => return Ok(Some((candidate, p))),
+            Probe::Feasible { plan, slack } => return Ok(Some((candidate, (plan, slack)))),
             Probe::Infeasible(check) => {
                 (*lo, *lo_check) = (candidate, Some(check));
                 if candidate == max_samples {

@@ -5,18 +5,34 @@ use super::Failure;
 use crate::discretize::{zero_order_hold, DiscreteModel};
 use crate::lp::certificate::{self, InfeasibilityCheck};
 use crate::lp::formulation::{start_state, target_state};
-use crate::lp::{HorizonLp, LpAnswer, LpBackend};
+use crate::lp::{FarkasCertificate, HorizonLp, LpAnswer, LpBackend};
 use crate::model::ContinuousModel;
 use crate::problem::Problem;
 use crate::verify::{verify, VerifiedPlan};
+use serde::Serialize;
 
 /// A checked answer.
 #[derive(Debug, Clone, PartialEq)]
 pub enum Probe {
     /// A plan that re-simulates within every limit.
-    Feasible(Box<VerifiedPlan>),
-    /// Infeasible, with the check of the solver's Farkas certificate.
-    Infeasible(InfeasibilityCheck),
+    Feasible {
+        /// The verified plan.
+        plan: Box<VerifiedPlan>,
+        /// `−t*`: every limit holds with this relative slack to spare (≥ 0).
+        slack: f64,
+    },
+    /// No plan at this horizon.
+    Infeasible(Infeasibility),
+}
+
+/// The evidence that a horizon is infeasible.
+#[derive(Debug, Clone, Copy, PartialEq, Serialize)]
+pub struct Infeasibility {
+    /// `t* > 0`: the relative relaxation of every limit that would make the horizon feasible;
+    /// `None` when the start cannot reach the target in so few samples whatever the limits.
+    pub limit_shortfall: Option<f64>,
+    /// The independent check of the Farkas certificate.
+    pub farkas: InfeasibilityCheck,
 }
 
 /// Builds, solves and checks feasibility LPs for one problem; records every solve.
@@ -24,7 +40,7 @@ pub struct HorizonOracle<'a> {
     problem: &'a Problem,
     backend: &'a dyn LpBackend,
     model: DiscreteModel,
-    /// Every LP solved: `(N, whether the solver called it feasible)`.
+    /// Every LP solved: `(N, feasible)`.
     pub probes: Vec<(usize, bool)>,
 }
 
@@ -52,11 +68,8 @@ impl<'a> HorizonOracle<'a> {
     /// Decides horizon `samples ≥ 1`; a plan that fails verification is an error.
     pub fn probe(&mut self, samples: usize) -> Result<Probe, Failure> {
         let lp = HorizonLp::build(self.problem, &self.model, samples);
-        let answer = self.backend.solve(&lp.lp);
-        self.probes
-            .push((samples, matches!(answer, LpAnswer::Feasible(_))));
-        let probe = match answer {
-            LpAnswer::Feasible(z) => {
+        let probe = match self.backend.solve(&lp.lp) {
+            LpAnswer::Margin { margin, z, .. } if margin <= 0.0 => {
                 let plan = verify(self.problem, lp.inputs(&z)).map_err(|e| {
                     let reason = format!(
                         "{} reported N = {samples} feasible, but {e}",
@@ -64,21 +77,33 @@ impl<'a> HorizonOracle<'a> {
                     );
                     (samples, reason)
                 })?;
-                Probe::Feasible(Box::new(plan))
+                Probe::Feasible {
+                    plan: Box::new(plan),
+                    slack: -margin,
+                }
             }
-            LpAnswer::Infeasible(cert) => {
-                let rebuilt = lp.rebuild_certificate(&cert);
-                let check = certificate::check(&lp.lp, &lp.variable_bounds, &rebuilt);
-                Probe::Infeasible(if check.proven {
-                    check
-                } else {
-                    // The solver's own multipliers may still prove it where rebuilding lost
-                    // accuracy; report the better of the two.
-                    certificate::check(&lp.lp, &lp.variable_bounds, &cert)
-                })
-            }
+            LpAnswer::Margin { margin, dual, .. } => Probe::Infeasible(Infeasibility {
+                limit_shortfall: Some(margin),
+                farkas: best_check(&lp, &dual),
+            }),
+            LpAnswer::Infeasible(cert) => Probe::Infeasible(Infeasibility {
+                limit_shortfall: None,
+                farkas: best_check(&lp, &cert),
+            }),
             LpAnswer::Failed(reason) => return Err((samples, reason)),
         };
+        self.probes
+            .push((samples, matches!(probe, Probe::Feasible { .. })));
         Ok(probe)
+    }
+}
+
+/// Checks the rebuilt certificate, and the solver's own where rebuilding did not prove it.
+fn best_check(lp: &HorizonLp, cert: &FarkasCertificate) -> InfeasibilityCheck {
+    let rebuilt = certificate::check(&lp.lp, &lp.variable_bounds, &lp.rebuild_certificate(cert));
+    if rebuilt.proven {
+        rebuilt
+    } else {
+        certificate::check(&lp.lp, &lp.variable_bounds, cert)
     }
 }
