@@ -8,6 +8,11 @@ use crate::error::Error;
 use crate::model::ModelKind;
 use serde::{Deserialize, Serialize};
 
+/// Largest magnitude accepted for any value, in its SI unit (m, m/s, rad, s, ...). Cranes
+/// live far inside it; beyond it the LP's scaling would lose accuracy.
+pub const MAX_MAGNITUDE: f64 = 1e6;
+/// Smallest rope length, gravity, limit, sample period and cap accepted, in SI units.
+pub const MIN_POSITIVE: f64 = 1e-6;
 /// Default gravity (m/s²) when `crane.gravity` is absent.
 pub const DEFAULT_GRAVITY: f64 = 9.81;
 /// Default cap on the arrival time searched, `planner.max_duration` (s).
@@ -130,9 +135,10 @@ impl Problem {
         (self.crane.gravity / self.crane.rope_length).sqrt()
     }
 
-    /// Largest horizon searched: `floor(max_duration / T)` samples.
+    /// Largest horizon searched: `floor(max_duration / T)` samples (saturating).
     pub fn max_samples(&self) -> usize {
-        (self.planner.max_duration / self.planner.sample_period + 1e-9).floor() as usize
+        let samples = (self.planner.max_duration / self.planner.sample_period) * (1.0 + 1e-12);
+        samples.floor().min(usize::MAX as f64) as usize
     }
 
     /// Direction of the move: +1 when `x_f ≥ x0`, -1 otherwise.
@@ -218,22 +224,24 @@ impl Problem {
         let period = 2.0 * std::f64::consts::PI / self.swing_frequency();
         let coarsest = MAX_SAMPLE_PERIOD_FRACTION * period;
         if t > coarsest {
+            // Shown rounded down, so that the value printed is itself allowed.
+            let shown = (coarsest * 1e4).floor() / 1e4;
             return Err(Error::invalid(
                 "planner.sample_period",
                 t,
                 format!(
                     "must be at most a quarter of the pendulum period 2 pi sqrt(l/g) = {period:.4} s, \
-                     i.e. <= {coarsest:.4} s"
+                     i.e. <= {shown} s"
                 ),
             ));
         }
-        let samples = self.planner.max_duration / t;
-        if samples > MAX_HORIZON_SAMPLES as f64 {
+        let samples = self.max_samples();
+        if samples > MAX_HORIZON_SAMPLES {
             return Err(Error::invalid(
                 "planner.sample_period",
                 t,
                 format!(
-                    "with planner.max_duration = {} s the horizon reaches {samples:.0} samples, \
+                    "with planner.max_duration = {} s the horizon reaches {samples} samples, \
                      more than the {MAX_HORIZON_SAMPLES} allowed: raise planner.sample_period or \
                      lower planner.max_duration",
                     self.planner.max_duration

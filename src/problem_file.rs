@@ -77,13 +77,7 @@ pub fn load(path: &Path) -> Result<Problem, Error> {
 
 /// Parses and validates problem-file text; the error is a message without the file name.
 pub fn parse(text: &str) -> Result<Problem, String> {
-    let root = DeTable::parse(text).map_err(|e| {
-        located(
-            text,
-            e.span(),
-            &format!("TOML syntax: {}", e.message().trim()),
-        )
-    })?;
+    let root = DeTable::parse(text).map_err(|e| syntax_error(text, &e))?;
     let lines = check_schema(text, root.get_ref())?;
     let problem: Problem =
         toml::from_str(text).map_err(|e| located(text, e.span(), e.message().trim()))?;
@@ -97,28 +91,51 @@ pub fn parse(text: &str) -> Result<Problem, String> {
     Ok(problem)
 }
 
+/// A TOML syntax error with its place and the offending line quoted.
+fn syntax_error(text: &str, e: &toml::de::Error) -> String {
+    let quoted = e
+        .span()
+        .map(|span| line_col(text, span.start).0)
+        .and_then(|line| text.lines().nth(line - 1))
+        .map(|line| format!(": `{}`", line.trim()))
+        .unwrap_or_default();
+    let msg = format!("TOML syntax: {}{quoted}", e.message().trim());
+    located(text, e.span(), &msg)
+}
+
 /// Checks tables, keys and kinds; returns the line of every key present (`table.key` → line).
 fn check_schema(text: &str, root: &DeTable) -> Result<HashMap<String, usize>, String> {
     let mut lines = HashMap::new();
-    for (name, value) in root {
-        let name = name.get_ref().as_ref();
+    for (name_spanned, value) in root {
+        let name = name_spanned.get_ref().as_ref();
+        let at_name = Some(name_spanned.span());
+        let Some(table) = value.get_ref().as_table() else {
+            let msg = match tables_with(name).as_str() {
+                "" if SCHEMA.iter().any(|(t, _, _)| *t == name) => {
+                    format!("{name} must be a table ([{name}])")
+                }
+                "" => format!("unknown top-level key {name}: every key belongs in a table"),
+                tables => format!("{name} must be inside a table: it is a key of {tables}"),
+            };
+            return Err(located(text, at_name, &msg));
+        };
         let Some((_, _, keys)) = SCHEMA.iter().find(|(t, _, _)| *t == name) else {
             let known: Vec<&str> = SCHEMA.iter().map(|(t, _, _)| *t).collect();
             let msg = format!("unknown table [{name}]{}", suggestion(name, &known, ""));
             return Err(located(text, Some(value.span()), &msg));
         };
-        let Some(table) = value.get_ref().as_table() else {
-            let msg = format!("{name} must be a table ([{name}])");
-            return Err(located(text, Some(value.span()), &msg));
-        };
-        for (key, value) in table {
-            let key = key.get_ref().as_ref();
+        for (key_spanned, value) in table {
+            let key = key_spanned.get_ref().as_ref();
             let dotted = format!("{name}.{key}");
             let Some((_, _, kind)) = keys.iter().find(|(k, _, _)| *k == key) else {
                 let known: Vec<&str> = keys.iter().map(|(k, _, _)| *k).collect();
-                let hint = suggestion(key, &known, &format!("{name}.")) + &elsewhere(key, name);
+                let mut hint = suggestion(key, &known, &format!("{name}."));
+                let elsewhere = tables_with(key);
+                if !elsewhere.is_empty() {
+                    hint += &format!("; {key} is a key of {elsewhere}");
+                }
                 let msg = format!("unknown key {dotted}{hint}");
-                return Err(located(text, Some(value.span()), &msg));
+                return Err(located(text, Some(key_spanned.span()), &msg));
             };
             check_kind(text, &dotted, value.get_ref(), *kind, value.span())?;
             lines.insert(dotted, line_col(text, value.span().start).0);
@@ -135,20 +152,36 @@ fn check_kind(
     kind: Kind,
     span: std::ops::Range<usize>,
 ) -> Result<(), String> {
-    let ok = match kind {
-        Kind::Number(_) => value.is_float() || value.is_integer(),
-        Kind::Bool => value.is_bool(),
-    };
-    if ok {
-        return Ok(());
-    }
     let shown = text.get(span.clone()).unwrap_or("?").trim();
-    let rule = match kind {
-        Kind::Number(unit) => format!("must be a number ({unit})"),
-        Kind::Bool => "must be true or false".to_string(),
+    let rule = match (kind, value) {
+        (Kind::Number(_), DeValue::Float(_)) | (Kind::Bool, DeValue::Boolean(_)) => return Ok(()),
+        (Kind::Number(unit), DeValue::Integer(i)) => {
+            let digits = i.as_str().replace('_', "");
+            if i64::from_str_radix(&digits, i.radix()).is_ok() {
+                return Ok(());
+            }
+            format!("must be a number ({unit}); an integer this large does not fit in 64 bits, write it as a float")
+        }
+        (Kind::Number(unit), _) => format!(
+            "must be a number ({unit}), not {}",
+            with_article(value.type_str())
+        ),
+        (Kind::Bool, _) => format!(
+            "must be true or false, not {}",
+            with_article(value.type_str())
+        ),
     };
-    let msg = format!("{dotted} = {shown}: {rule}, not a {}", value.type_str());
-    Err(located(text, Some(span), &msg))
+    Err(located(
+        text,
+        Some(span),
+        &format!("{dotted} = {shown}: {rule}"),
+    ))
+}
+
+/// `"a string"`, `"an integer"`.
+fn with_article(noun: &str) -> String {
+    let vowel = noun.starts_with(['a', 'e', 'i', 'o', 'u']);
+    format!("{} {noun}", if vowel { "an" } else { "a" })
 }
 
 fn check_required(root: &DeTable) -> Result<(), String> {
@@ -192,14 +225,14 @@ fn suggestion(name: &str, known: &[&str], prefix: &str) -> String {
     }
 }
 
-/// A note when `key` belongs to another table.
-fn elsewhere(key: &str, table: &str) -> String {
-    SCHEMA
+/// The tables that have `key`, as `[start] and [limits]`; empty when none does.
+fn tables_with(key: &str) -> String {
+    let tables: Vec<String> = SCHEMA
         .iter()
-        .filter(|(t, _, keys)| *t != table && keys.iter().any(|(k, _, _)| *k == key))
-        .map(|(t, _, _)| format!("; {key} is a key of [{t}]"))
-        .next()
-        .unwrap_or_default()
+        .filter(|(_, _, keys)| keys.iter().any(|(k, _, _)| *k == key))
+        .map(|(t, _, _)| format!("[{t}]"))
+        .collect();
+    tables.join(" and ")
 }
 
 /// Prefixes `msg` with `line L, column C` of the span's start, when known.
@@ -264,7 +297,7 @@ max_duration = 600.0
         let msg = parse(&text).unwrap_err();
         assert_eq!(
             msg,
-            "line 3, column 15: unknown key crane.rope_lenght, did you mean crane.rope_length?"
+            "line 3, column 1: unknown key crane.rope_lenght, did you mean crane.rope_length?"
         );
     }
 

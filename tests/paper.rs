@@ -116,6 +116,12 @@ fn no_overshoot_and_negative_moves() {
     let mut fenced = mirrored.clone();
     fenced.planner.no_overshoot = true;
     let fenced_plan = optimal(&fenced);
-    assert!(fenced_plan.trajectory.as_ref().unwrap().x.iter().all(|&x| x >= -1e-6));
+    assert!(fenced_plan
+        .trajectory
+        .as_ref()
+        .unwrap()
+        .x
+        .iter()
+        .all(|&x| x >= -1e-6));
     assert!(samples(&fenced_plan) >= samples(&back));
 }

@@ -24,7 +24,12 @@ fn feasible_problem() -> impl Strategy<Value = Problem> {
     (
         (0.3f64..4.0, 9.7f64..9.9),
         (-3.0f64..3.0, 0.05f64..6.0, any::<bool>()),
-        (0.02f64..0.2, 0.2f64..3.0, 0.1f64..2.0, prop::option::of(0.5f64..5.0)),
+        (
+            0.02f64..0.2,
+            0.2f64..3.0,
+            0.1f64..2.0,
+            prop::option::of(0.5f64..5.0),
+        ),
         (-0.5f64..0.5, -0.5f64..0.5, -0.3f64..0.3, -0.5f64..0.5),
         (0.04f64..0.2, any::<bool>()),
     )
@@ -73,8 +78,20 @@ fn rk4_resimulate(p: &Problem, tr: &Trajectory) -> Vec<[f64; 5]> {
         [q[1], a, q[3], -(g / l) * q[2] - a / l, j]
     };
     let s = &p.start;
-    let mut q = [s.position, s.velocity, s.swing_angle, s.swing_rate, s.acceleration];
-    let input = |k: usize| if jerk_model { tr.jerk.as_ref().unwrap()[k] } else { tr.a[k] };
+    let mut q = [
+        s.position,
+        s.velocity,
+        s.swing_angle,
+        s.swing_rate,
+        s.acceleration,
+    ];
+    let input = |k: usize| {
+        if jerk_model {
+            tr.jerk.as_ref().unwrap()[k]
+        } else {
+            tr.a[k]
+        }
+    };
     let substeps = 40;
     let h = p.planner.sample_period / substeps as f64;
     let mut out = vec![q];
@@ -86,7 +103,9 @@ fn rk4_resimulate(p: &Problem, tr: &Trajectory) -> Vec<[f64; 5]> {
             let k2 = f(add(q, k1, h / 2.0), u);
             let k3 = f(add(q, k2, h / 2.0), u);
             let k4 = f(add(q, k3, h), u);
-            q = std::array::from_fn(|i| q[i] + h / 6.0 * (k1[i] + 2.0 * k2[i] + 2.0 * k3[i] + k4[i]));
+            q = std::array::from_fn(|i| {
+                q[i] + h / 6.0 * (k1[i] + 2.0 * k2[i] + 2.0 * k3[i] + k4[i])
+            });
         }
         out.push(q);
     }

@@ -1,12 +1,13 @@
 //! JSON report of a plan. Field names are an interface:
 //! `status`, `model`, `sample_period`, `samples`, `arrival_time`, `infeasible_samples`,
 //! `lp_solves`, `solve_time_ms`, `trajectory` (`t`, `x`, `v`, `theta`, `omega`, `a`, `jerk`),
-//! plus `verification` (extremes as re-simulated), `infeasibility_certificate` (the Farkas
-//! check at `N* − 1`), `limits`, and `message` when there is no plan.
+//! plus `limits`, `verification` (extremes as re-simulated), `certificate` (`limit_slack` at
+//! `N*`; at `N* − 1` the `limit_shortfall` and the `farkas` check), and `message` when there
+//! is no plan.
 
-use crate::search::Infeasibility;
 use crate::plan::{Plan, Status};
 use crate::problem::Limits;
+use crate::search::{Certificate, Infeasibility};
 use crate::trajectory::Trajectory;
 use crate::verify::Verification;
 use serde::Serialize;
@@ -28,13 +29,27 @@ struct PlanJson<'a> {
     #[serde(skip_serializing_if = "Option::is_none")]
     verification: Option<&'a Verification>,
     #[serde(skip_serializing_if = "Option::is_none")]
-    infeasibility_certificate: Option<&'a Infeasibility>,
-    #[serde(skip_serializing_if = "Option::is_none")]
-    limit_slack: Option<f64>,
+    certificate: Option<CertificateJson<'a>>,
     #[serde(skip_serializing_if = "Option::is_none")]
     message: Option<&'a str>,
     #[serde(skip_serializing_if = "Option::is_none")]
     trajectory: Option<&'a Trajectory>,
+}
+
+#[derive(Serialize)]
+struct CertificateJson<'a> {
+    limit_slack: f64,
+    #[serde(flatten, skip_serializing_if = "Option::is_none")]
+    infeasible: Option<&'a Infeasibility>,
+}
+
+impl<'a> From<&'a Certificate> for CertificateJson<'a> {
+    fn from(c: &'a Certificate) -> Self {
+        CertificateJson {
+            limit_slack: c.limit_slack,
+            infeasible: c.infeasibility.as_ref(),
+        }
+    }
 }
 
 /// The plan as pretty-printed JSON with a trailing newline.
@@ -51,8 +66,7 @@ pub fn plan_json(plan: &Plan, limits: &Limits) -> String {
         solve_time_ms: plan.solve_time.as_secs_f64() * 1e3,
         limits,
         verification: plan.verification.as_ref(),
-        infeasibility_certificate: cert.and_then(|c| c.infeasibility.as_ref()),
-        limit_slack: cert.map(|c| c.limit_slack),
+        certificate: cert.map(CertificateJson::from),
         message: plan.message.as_deref(),
         trajectory: plan.trajectory.as_ref(),
     };

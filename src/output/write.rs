@@ -14,10 +14,26 @@ pub fn write_atomic(path: &Path, contents: &str) -> Result<(), Error> {
         Some(d) if !d.as_os_str().is_empty() => d,
         _ => Path::new("."),
     };
-    let mut tmp = tempfile::Builder::new()
-        .prefix(".craneplan-")
-        .tempfile_in(dir)
-        .map_err(fail)?;
+    if !dir.is_dir() {
+        let missing = std::io::Error::new(
+            std::io::ErrorKind::NotFound,
+            format!("no directory {}", dir.display()),
+        );
+        return Err(fail(missing));
+    }
+    let mut builder = tempfile::Builder::new();
+    builder.prefix(".craneplan-");
+    // A new file gets the usual permissions (0666 less the umask), not the private 0600 of
+    // a temporary file.
+    #[cfg(unix)]
+    {
+        use std::os::unix::fs::PermissionsExt;
+        builder.permissions(std::fs::Permissions::from_mode(0o666));
+    }
+    let mut tmp = builder.tempfile_in(dir).map_err(|e| {
+        // tempfile names its random file in the error; name only the target.
+        fail(std::io::Error::from(e.kind()))
+    })?;
     tmp.write_all(contents.as_bytes()).map_err(fail)?;
     tmp.as_file().sync_all().map_err(fail)?;
     tmp.persist(path).map_err(|e| fail(e.error))?;

@@ -111,67 +111,84 @@ fn search(problem: &Problem, oracle: &mut HorizonOracle) -> Result<SearchOutcome
             by_bound: true,
         });
     }
-    // Invariant: `lo` infeasible (by the bound, by N = 0, or by `lo_check`), `hi` feasible.
-    let mut lo = lower - 1;
-    let mut lo_check: Option<Infeasibility> = None;
-    let (mut hi, (mut plan, mut slack)) = match gallop(oracle, &mut lo, &mut lo_check, lower, max_samples)? {
-        Some(found) => found,
-        None => {
+    let mut bracket = Bracket {
+        lo: lower - 1,
+        lo_evidence: None,
+        hi: None,
+    };
+    // Gallop: steps of max(1, lower/10), doubling, until a horizon is feasible.
+    let mut step = (lower / 10).max(1);
+    while bracket.hi.is_none() {
+        if bracket.lo >= max_samples {
             return Ok(SearchOutcome::NoPlan {
                 max_samples,
                 by_bound: false,
-            })
+            });
         }
-    };
+        let candidate = (bracket.lo + step).min(max_samples);
+        bracket.record(candidate, oracle.probe(candidate)?);
+        step *= 2;
+    }
+    // Bisect, then make sure N* - 1 has an LP's evidence, not only the bound's.
     loop {
-        while hi - lo > 1 {
-            let mid = lo + (hi - lo) / 2;
-            match oracle.probe(mid)? {
-                Probe::Feasible { plan: p, slack: s } => (hi, plan, slack) = (mid, p, s),
-                Probe::Infeasible(check) => (lo, lo_check) = (mid, Some(check)),
-            }
+        while bracket.hi_samples() - bracket.lo > 1 {
+            let mid = bracket.lo + (bracket.hi_samples() - bracket.lo) / 2;
+            bracket.record(mid, oracle.probe(mid)?);
         }
-        if lo == 0 || lo_check.is_some() {
+        if bracket.lo == 0 || bracket.lo_evidence.is_some() {
             break;
         }
-        match oracle.probe(lo)? {
-            Probe::Infeasible(check) => {
-                lo_check = Some(check);
-                break;
-            }
-            // The bound said infeasible and the LP disagrees: trust neither, search below.
-            Probe::Feasible { plan: p, slack: s } => (hi, plan, slack, lo) = (lo, p, s, 0),
-        }
+        let lo = bracket.lo;
+        bracket.record(lo, oracle.probe(lo)?);
     }
+    let hi = bracket.hi.expect("the gallop found a feasible horizon");
     let certificate = Certificate {
-        samples: hi,
-        limit_slack: slack,
-        infeasible_samples: Some(lo),
-        infeasibility: lo_check,
+        samples: hi.samples,
+        limit_slack: hi.slack,
+        infeasible_samples: Some(bracket.lo),
+        infeasibility: bracket.lo_evidence,
     };
-    Ok(SearchOutcome::Found { certificate, plan })
+    Ok(SearchOutcome::Found {
+        certificate,
+        plan: hi.plan,
+    })
 }
 
-/// Steps up from `lo` by `max(1, lower/10)`, doubling, until a feasible horizon.
-fn gallop(
-    oracle: &mut HorizonOracle,
-    lo: &mut usize,
-    lo_check: &mut Option<Infeasibility>,
-    lower: usize,
-    max_samples: usize,
-) -> Result<Option<(usize, (Box<VerifiedPlan>, f64))>, Failure> {
-    let mut step = (lower / 10).max(1);
-    loop {
-        let candidate = (*lo + step).min(max_samples);
-        match oracle.probe(candidate)? {
-            Probe::Feasible { plan, slack } => return Ok(Some((candidate, (plan, slack)))),
-            Probe::Infeasible(check) => {
-                (*lo, *lo_check) = (candidate, Some(check));
-                if candidate == max_samples {
-                    return Ok(None);
+/// A feasible horizon with its verified plan.
+struct Feasible {
+    samples: usize,
+    plan: Box<VerifiedPlan>,
+    slack: f64,
+}
+
+/// The search state: `lo` is infeasible (by the bound, by `N = 0`, or by `lo_evidence`),
+/// `hi` is the least horizon found feasible.
+struct Bracket {
+    lo: usize,
+    lo_evidence: Option<Infeasibility>,
+    hi: Option<Feasible>,
+}
+
+impl Bracket {
+    fn hi_samples(&self) -> usize {
+        self.hi.as_ref().map_or(usize::MAX, |h| h.samples)
+    }
+
+    fn record(&mut self, samples: usize, probe: Probe) {
+        match probe {
+            Probe::Feasible { plan, slack } => {
+                self.hi = Some(Feasible {
+                    samples,
+                    plan,
+                    slack,
+                });
+                if samples <= self.lo {
+                    // The bound said infeasible and the LP disagrees: trust neither and
+                    // search down to N = 0, the one horizon surely infeasible.
+                    (self.lo, self.lo_evidence) = (0, None);
                 }
-                step *= 2;
             }
+            Probe::Infeasible(evidence) => (self.lo, self.lo_evidence) = (samples, Some(evidence)),
         }
     }
 }
