@@ -1,0 +1,33 @@
+//! Whole-plan time (search, every LP, verification) on the paper's cases.
+//! Run: `cargo bench --bench plan`.
+
+use craneplan::{plan, problem_file, Problem};
+use criterion::{criterion_group, criterion_main, Criterion};
+use std::time::Duration;
+
+fn example(name: &str, sample_period: f64) -> Problem {
+    let path = format!("{}/examples/{name}.toml", env!("CARGO_MANIFEST_DIR"));
+    let mut p = problem_file::load(path.as_ref()).expect("example loads");
+    p.planner.sample_period = sample_period;
+    p
+}
+
+fn paper_cases(c: &mut Criterion) {
+    let mut group = c.benchmark_group("plan");
+    group
+        .sample_size(10)
+        .warm_up_time(Duration::from_secs(1))
+        .measurement_time(Duration::from_secs(5));
+    for name in ["paper-simulation", "paper-simulation-jerk"] {
+        for t in [0.1, 0.02, 0.01] {
+            let problem = example(name, t);
+            group.bench_function(format!("{name}/T={t}"), |b| {
+                b.iter(|| plan(&problem).expect("valid"))
+            });
+        }
+    }
+    group.finish();
+}
+
+criterion_group!(benches, paper_cases);
+criterion_main!(benches);
