@@ -35,7 +35,7 @@ impl LpBackend for Optimist {
     }
 }
 
-/// Delegates to clarabel and records the horizons asked (by the number of inputs).
+/// Delegates to clarabel and records the horizons asked (4 dynamics rows per sample).
 struct Recorder(RefCell<Vec<usize>>);
 
 impl LpBackend for Recorder {
@@ -43,8 +43,7 @@ impl LpBackend for Recorder {
         "recorder"
     }
     fn solve(&self, lp: &FeasibilityLp) -> LpAnswer {
-        // 4 states + 1 input per sample, minus the 4 fixed final states.
-        self.0.borrow_mut().push((lp.num_vars + 4) / 5);
+        self.0.borrow_mut().push(lp.equalities.len() / 4);
         ClarabelBackend.solve(lp)
     }
 }
