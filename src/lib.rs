@@ -5,7 +5,7 @@
 //!
 //! [`model`] (linearized crane, eq. 2, 7-9, 41-43) → [`discretize`] (exact ZOH, eq. 10-11) →
 //! [`lp`] (feasibility LP for a horizon, eq. 33-39) → [`search`] (least horizon, Algorithm 1)
-//! → [`verify`] (independent re-simulation) → [`plan`] (the verified answer) →
+//! → [`verify`] (independent re-simulation) → [`mod@plan`] (the verified answer) →
 //! [`output`] (table, JSON, CSV) and [`problem_file`] (TOML input).
 //!
 //! ```no_run
