@@ -96,13 +96,19 @@ pub fn plan_with(problem: &Problem, backend: &dyn LpBackend) -> Result<Plan, Err
         }
         SearchOutcome::NoPlan {
             max_samples,
-            by_bound,
+            at_cap,
         } => {
             plan.status = Status::Infeasible;
-            let why = if by_bound {
-                "even the rigid-body time-optimal move (no swing limit) takes longer"
-            } else {
-                "the feasibility LP at the cap is infeasible"
+            let why = match at_cap.and_then(|e| e.limit_shortfall) {
+                None if at_cap.is_none() => {
+                    "even the rigid-body time-optimal move (no swing limit) takes longer"
+                        .to_string()
+                }
+                None => "the target cannot be reached in that many samples".to_string(),
+                Some(s) => format!(
+                    "at the cap every limit would have to be {:.3} % looser",
+                    100.0 * s
+                ),
             };
             plan.message = Some(format!(
                 "no plan arrives within planner.max_duration = {} s ({max_samples} samples): {why}",

@@ -53,8 +53,9 @@ pub enum SearchOutcome {
     NoPlan {
         /// The cap searched (samples).
         max_samples: usize,
-        /// Whether the rigid-body bound alone already exceeds the cap (no LP needed).
-        by_bound: bool,
+        /// The LP's evidence at the cap; `None` when the rigid-body bound alone exceeds the
+        /// cap (no LP needed).
+        at_cap: Option<Infeasibility>,
     },
     /// A solver gave no answer, or a plan it returned failed verification.
     Failed {
@@ -108,7 +109,7 @@ fn search(problem: &Problem, oracle: &mut HorizonOracle) -> Result<SearchOutcome
     if lower > max_samples {
         return Ok(SearchOutcome::NoPlan {
             max_samples,
-            by_bound: true,
+            at_cap: None,
         });
     }
     let mut bracket = Bracket {
@@ -122,7 +123,7 @@ fn search(problem: &Problem, oracle: &mut HorizonOracle) -> Result<SearchOutcome
         if bracket.lo >= max_samples {
             return Ok(SearchOutcome::NoPlan {
                 max_samples,
-                by_bound: false,
+                at_cap: bracket.lo_evidence,
             });
         }
         let candidate = (bracket.lo + step).min(max_samples);
