@@ -54,9 +54,107 @@ pub fn advance(
     }
 }
 
+/// Exact `max |θ(τ)|` over `0 ≤ τ ≤ duration` from `state` under constant `jerk`.
+///
+/// With `C`, `D` as in [`advance`], `θ'(τ) = −j/g + R w cos(wτ + φ)` where `R = √(C² + D²)`
+/// and `φ = atan2(C, D)`. Interior extrema solve `cos(wτ + φ) = j/(g w R)`, i.e.
+/// `wτ = ±acos(j/(g w R)) − φ + 2πm`; the maximum is at one of them or at an end.
+pub fn max_abs_swing(
+    state: CraneState,
+    jerk: f64,
+    duration: f64,
+    rope_length: f64,
+    gravity: f64,
+) -> f64 {
+    let w = (gravity / rope_length).sqrt();
+    let big_c = state.theta + state.a / gravity;
+    let big_d = (state.omega + jerk / gravity) / w;
+    let r = big_c.hypot(big_d);
+    let at = |tau: f64| advance(state, jerk, tau, rope_length, gravity).theta.abs();
+    let mut best = at(0.0).max(at(duration));
+    let c = jerk / (gravity * w * r);
+    if r == 0.0 || c.abs() > 1.0 {
+        return best;
+    }
+    let phi = big_c.atan2(big_d);
+    let period = 2.0 * std::f64::consts::PI;
+    for root in [c.acos(), -c.acos()] {
+        // wτ = root − φ + 2πm for every m with 0 < τ < duration.
+        let first = ((phi - root) / period).ceil();
+        let mut m = first;
+        loop {
+            let tau = (root - phi + period * m) / w;
+            if tau >= duration {
+                break;
+            }
+            if tau > 0.0 {
+                best = best.max(at(tau));
+            }
+            m += 1.0;
+        }
+    }
+    best
+}
+
 #[cfg(test)]
 mod tests {
     use super::*;
+
+    #[test]
+    fn the_swing_maximum_matches_a_dense_search() {
+        let (l, g) = (1.2, 9.8);
+        let cases = [
+            (
+                CraneState {
+                    theta: 0.05,
+                    omega: -0.2,
+                    a: 0.8,
+                    ..Default::default()
+                },
+                0.0,
+                0.1,
+            ),
+            (
+                CraneState {
+                    theta: -0.02,
+                    omega: 0.3,
+                    a: -1.0,
+                    ..Default::default()
+                },
+                2.0,
+                0.5,
+            ),
+            (
+                CraneState {
+                    theta: 0.0,
+                    omega: 0.0,
+                    a: 1.0,
+                    ..Default::default()
+                },
+                0.0,
+                5.0,
+            ),
+            (
+                CraneState {
+                    theta: 0.01,
+                    omega: 0.01,
+                    a: 0.0,
+                    ..Default::default()
+                },
+                -3.0,
+                0.02,
+            ),
+        ];
+        for (s, j, d) in cases {
+            let exact = max_abs_swing(s, j, d, l, g);
+            let steps = 200_000;
+            let dense = (0..=steps)
+                .map(|i| advance(s, j, d * i as f64 / steps as f64, l, g).theta.abs())
+                .fold(0.0, f64::max);
+            assert!(exact >= dense - 1e-15, "{exact} < {dense}");
+            assert!(exact - dense < 1e-9, "{exact} vs {dense}");
+        }
+    }
 
     #[test]
     fn free_pendulum_rotates_in_phase_space() {

@@ -15,13 +15,19 @@
 //! # Ok::<(), craneplan::Error>(())
 //! ```
 
+pub mod baselines;
 pub mod closed_form;
+pub mod compare;
 pub mod discretize;
 pub mod error;
+pub mod evaluate;
 pub mod lp;
+pub mod metrics;
 pub mod model;
+pub mod motion;
 pub mod output;
 pub mod plan;
+pub mod plot;
 pub mod problem;
 pub mod problem_file;
 pub mod search;
