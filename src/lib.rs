@@ -8,6 +8,10 @@
 //! → [`verify`] (independent re-simulation) → [`mod@plan`] (the verified answer) →
 //! [`output`] (table, JSON, CSV) and [`problem_file`] (TOML input).
 //!
+//! Rooms of their own, importing the core and never imported by it: [`motion`] (continuous
+//! trolley motions) and [`metrics`] (their exact extremes), [`baselines`] (bang-bang, ZV/ZVD
+//! input shaping) and [`compare`], [`evaluate`] (judging recorded motions), [`plot`].
+//!
 //! ```no_run
 //! let problem = craneplan::problem_file::load("examples/paper-simulation.toml".as_ref())?;
 //! let plan = craneplan::plan(&problem)?;
