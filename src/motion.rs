@@ -167,10 +167,7 @@ mod tests {
     use super::*;
 
     fn crane() -> Crane {
-        Crane {
-            rope_length: 1.2,
-            gravity: 9.8,
-        }
+        Crane::new(1.2, 9.8)
     }
 
     #[test]

@@ -26,7 +26,15 @@ pub const MAX_HORIZON_SAMPLES: usize = 200_000;
 /// uncontrollable from the sampled input).
 pub const MAX_SAMPLE_PERIOD_FRACTION: f64 = 0.25;
 
-/// Crane geometry.
+/// Default trolley mass `M` (kg), used only by closed-loop simulation.
+pub const DEFAULT_TROLLEY_MASS: f64 = 7.0;
+/// Default payload mass `m` (kg), used only by closed-loop simulation.
+pub const DEFAULT_PAYLOAD_MASS: f64 = 1.0;
+/// Default viscous friction of the trolley on its rail (N·s/m), closed-loop simulation only.
+pub const DEFAULT_FRICTION: f64 = 5.0;
+
+/// Crane geometry and, for closed-loop simulation, its masses and friction. The mass defaults
+/// model a laboratory testbed of the paper's size (sec. V-B); planning never uses them.
 #[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
 #[serde(deny_unknown_fields)]
 pub struct Crane {
@@ -35,10 +43,44 @@ pub struct Crane {
     /// Gravity `g` (m/s²), > 0.
     #[serde(default = "default_gravity")]
     pub gravity: f64,
+    /// Trolley mass `M` (kg), > 0.
+    #[serde(default = "default_trolley_mass")]
+    pub trolley_mass: f64,
+    /// Payload mass `m` (kg), > 0.
+    #[serde(default = "default_payload_mass")]
+    pub payload_mass: f64,
+    /// Viscous friction coefficient of the trolley (N·s/m), ≥ 0.
+    #[serde(default = "default_friction")]
+    pub friction: f64,
 }
 
 fn default_gravity() -> f64 {
     DEFAULT_GRAVITY
+}
+
+fn default_trolley_mass() -> f64 {
+    DEFAULT_TROLLEY_MASS
+}
+
+fn default_payload_mass() -> f64 {
+    DEFAULT_PAYLOAD_MASS
+}
+
+fn default_friction() -> f64 {
+    DEFAULT_FRICTION
+}
+
+impl Crane {
+    /// A crane with rope length `l` and gravity `g`, and the default masses and friction.
+    pub fn new(rope_length: f64, gravity: f64) -> Self {
+        Crane {
+            rope_length,
+            gravity,
+            trolley_mass: DEFAULT_TROLLEY_MASS,
+            payload_mass: DEFAULT_PAYLOAD_MASS,
+            friction: DEFAULT_FRICTION,
+        }
+    }
 }
 
 /// The initial state `q0`. Every field defaults to 0.
@@ -93,6 +135,62 @@ pub struct Planner {
     /// Cap on the arrival time searched (s); beyond it the answer is "no plan".
     #[serde(default = "default_max_duration")]
     pub max_duration: f64,
+    /// Keep every limit for all `t`, not only at the samples.
+    #[serde(default)]
+    pub between_samples: bool,
+    /// The pendulum the plan must hold on: the small-angle model or the nonlinear eq. (1).
+    #[serde(default)]
+    pub model: SwingModel,
+}
+
+/// Which pendulum a plan is made for.
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Default, Serialize, Deserialize)]
+#[serde(rename_all = "lowercase")]
+pub enum SwingModel {
+    /// `θ'' + (g/l) θ = −x''/l` (eq. 2).
+    #[default]
+    Linear,
+    /// `l θ'' + cos θ x'' + g sin θ = 0` (eq. 1).
+    Nonlinear,
+}
+
+/// PD gains of the trolley's force controller in closed-loop simulation.
+#[derive(Debug, Clone, Copy, PartialEq, Serialize, Deserialize)]
+#[serde(deny_unknown_fields)]
+pub struct ControllerGains {
+    /// Proportional gain on the position error (N/m), > 0.
+    pub kp: f64,
+    /// Derivative gain on the velocity error (N·s/m), > 0.
+    pub kd: f64,
+}
+
+/// A force on the trolley that the plan does not know about, for closed-loop simulation.
+#[derive(Debug, Clone, Copy, PartialEq, Serialize, Deserialize)]
+#[serde(deny_unknown_fields)]
+pub struct Disturbance {
+    /// `impulse` (a short pulse) or `step` (a constant force from `time` on, like wind).
+    pub kind: DisturbanceKind,
+    /// When it starts (s), ≥ 0.
+    pub time: f64,
+    /// Its force (N).
+    pub force: f64,
+    /// Length of an impulse's pulse (s), > 0; ignored for a step.
+    #[serde(default = "default_pulse")]
+    pub duration: f64,
+}
+
+fn default_pulse() -> f64 {
+    0.05
+}
+
+/// The shape of a [`Disturbance`].
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Serialize, Deserialize)]
+#[serde(rename_all = "lowercase")]
+pub enum DisturbanceKind {
+    /// `force` for `duration` seconds.
+    Impulse,
+    /// `force` from `time` on.
+    Step,
 }
 
 fn default_max_duration() -> f64 {
@@ -114,6 +212,12 @@ pub struct Problem {
     pub limits: Limits,
     /// Search settings.
     pub planner: Planner,
+    /// PD gains for closed-loop simulation (defaults derived from the masses).
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub controller: Option<ControllerGains>,
+    /// A disturbance force for closed-loop simulation.
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub disturbance: Option<Disturbance>,
 }
 
 impl Problem {
@@ -160,6 +264,32 @@ impl Problem {
     fn validate_values(&self) -> Result<(), Error> {
         positive("crane.rope_length", self.crane.rope_length, "m")?;
         positive("crane.gravity", self.crane.gravity, "m/s^2")?;
+        positive("crane.trolley_mass", self.crane.trolley_mass, "kg")?;
+        positive("crane.payload_mass", self.crane.payload_mass, "kg")?;
+        finite("crane.friction", self.crane.friction, "N s/m")?;
+        if self.crane.friction < 0.0 {
+            return Err(Error::invalid(
+                "crane.friction",
+                self.crane.friction,
+                "must be >= 0 (N s/m)",
+            ));
+        }
+        if let Some(c) = &self.controller {
+            positive("controller.kp", c.kp, "N/m")?;
+            positive("controller.kd", c.kd, "N s/m")?;
+        }
+        if let Some(d) = &self.disturbance {
+            finite("disturbance.time", d.time, "s")?;
+            if d.time < 0.0 {
+                return Err(Error::invalid(
+                    "disturbance.time",
+                    d.time,
+                    "must be >= 0 (s)",
+                ));
+            }
+            finite("disturbance.force", d.force, "N")?;
+            positive("disturbance.duration", d.duration, "s")?;
+        }
         let s = &self.start;
         finite("start.position", s.position, "m")?;
         finite("start.velocity", s.velocity, "m/s")?;
@@ -298,10 +428,7 @@ mod tests {
 
     pub(crate) fn paper_simulation() -> Problem {
         Problem {
-            crane: Crane {
-                rope_length: 1.2,
-                gravity: 9.8,
-            },
+            crane: Crane::new(1.2, 9.8),
             start: Start::default(),
             target: Target { position: 10.0 },
             limits: Limits {
@@ -314,7 +441,11 @@ mod tests {
                 sample_period: 0.02,
                 no_overshoot: false,
                 max_duration: 600.0,
+                between_samples: false,
+                model: SwingModel::Linear,
             },
+            controller: None,
+            disturbance: None,
         }
     }
 

@@ -15,6 +15,7 @@ use toml::de::{DeTable, DeValue};
 enum Kind {
     Number(&'static str),
     Bool,
+    Choice(&'static [&'static str]),
 }
 
 /// One key of the file format: name, whether it is required, and its kind.
@@ -28,6 +29,9 @@ const SCHEMA: &[(&str, bool, &[KeySpec])] = &[
         &[
             ("rope_length", true, Kind::Number("m")),
             ("gravity", false, Kind::Number("m/s^2")),
+            ("trolley_mass", false, Kind::Number("kg")),
+            ("payload_mass", false, Kind::Number("kg")),
+            ("friction", false, Kind::Number("N s/m")),
         ],
     ),
     (
@@ -59,6 +63,26 @@ const SCHEMA: &[(&str, bool, &[KeySpec])] = &[
             ("sample_period", true, Kind::Number("s")),
             ("no_overshoot", false, Kind::Bool),
             ("max_duration", false, Kind::Number("s")),
+            ("between_samples", false, Kind::Bool),
+            ("model", false, Kind::Choice(&["linear", "nonlinear"])),
+        ],
+    ),
+    (
+        "controller",
+        false,
+        &[
+            ("kp", true, Kind::Number("N/m")),
+            ("kd", true, Kind::Number("N s/m")),
+        ],
+    ),
+    (
+        "disturbance",
+        false,
+        &[
+            ("kind", true, Kind::Choice(&["impulse", "step"])),
+            ("time", true, Kind::Number("s")),
+            ("force", true, Kind::Number("N")),
+            ("duration", false, Kind::Number("s")),
         ],
     ),
 ];
@@ -155,6 +179,13 @@ fn check_kind(
     let shown = text.get(span.clone()).unwrap_or("?").trim();
     let rule = match (kind, value) {
         (Kind::Number(_), DeValue::Float(_)) | (Kind::Bool, DeValue::Boolean(_)) => return Ok(()),
+        (Kind::Choice(options), DeValue::String(v)) if options.contains(&v.as_ref()) => {
+            return Ok(())
+        }
+        (Kind::Choice(options), _) => {
+            let quoted: Vec<String> = options.iter().map(|o| format!("\"{o}\"")).collect();
+            format!("must be one of {}", quoted.join(", "))
+        }
         (Kind::Number(unit), DeValue::Integer(i)) => {
             let digits = i.as_str().replace('_', "");
             if i64::from_str_radix(&digits, i.radix()).is_ok() {
@@ -201,7 +232,7 @@ fn check_required(root: &DeTable) -> Result<(), String> {
             if *key_required && !present {
                 let unit = match kind {
                     Kind::Number(u) => format!(" ({u})"),
-                    Kind::Bool => String::new(),
+                    Kind::Bool | Kind::Choice(_) => String::new(),
                 };
                 return Err(format!("missing key {name}.{key}{unit} in [{name}]"));
             }
@@ -262,6 +293,9 @@ mod tests {
 [crane]
 rope_length = 1.2
 gravity = 9.8
+trolley_mass = 7.0
+payload_mass = 1.0
+friction = 5.0
 [start]
 position = 0.0
 velocity = 0.0
@@ -279,6 +313,16 @@ jerk = 2.0
 sample_period = 0.02
 no_overshoot = false
 max_duration = 600.0
+between_samples = false
+model = "linear"
+[controller]
+kp = 100.0
+kd = 20.0
+[disturbance]
+kind = "impulse"
+time = 2.0
+force = 5.0
+duration = 0.05
 "#;
 
     #[test]
@@ -302,9 +346,21 @@ max_duration = 600.0
     }
 
     #[test]
+    fn a_choice_names_its_options() {
+        let text = FULL.replace("model = \"linear\"", "model = \"quadratic\"");
+        let msg = parse(&text).unwrap_err();
+        assert!(
+            msg.ends_with(
+                "planner.model = \"quadratic\": must be one of \"linear\", \"nonlinear\""
+            ),
+            "{msg}"
+        );
+    }
+
+    #[test]
     fn a_range_error_names_its_line() {
         let text = FULL.replace("swing_angle = 0.1", "swing_angle = -0.1");
         let msg = parse(&text).unwrap_err();
-        assert_eq!(msg, "line 14: limits.swing_angle = -0.1: must be > 0 (rad)");
+        assert_eq!(msg, "line 17: limits.swing_angle = -0.1: must be > 0 (rad)");
     }
 }

@@ -8,12 +8,15 @@
 //!   within a relative tolerance [`LIMIT_TOLERANCE`];
 //! * no overshoot, when asked, `s (x_k − x_f) ≤ TERMINAL_TOLERANCE`;
 //! * arrival: `|x_N − x_f|`, `|v_N|`, `|θ_N|`, `|ω_N|`, `|a_N|` each at most
-//!   [`TERMINAL_TOLERANCE`] (in m, m/s, rad, rad/s, m/s²).
+//!   [`TERMINAL_TOLERANCE`] (in m, m/s, rad, rad/s, m/s²);
+//! * with `planner.between_samples`, C1 and C2 for all `t`: the exact maxima of `|θ(t)|` and
+//!   `|v(t)|` over each interval (the acceleration is held or linear, so C3 and C4 at the
+//!   samples already hold everywhere).
 //!
 //! The LP solver works to a relative accuracy of about 1e-8; the tolerances leave room for
 //! that and for rounding over a long horizon, and no more.
 
-use crate::closed_form::{advance, CraneState};
+use crate::closed_form::{self, advance, CraneState};
 use crate::model::ModelKind;
 use crate::problem::Problem;
 use crate::trajectory::Trajectory;
@@ -35,6 +38,11 @@ pub struct Verification {
     pub max_acceleration: f64,
     /// `max |j_k|` (m/s³), jerk model only.
     pub max_jerk: Option<f64>,
+    /// `max |θ(t)|` over continuous time (rad): exact, from the closed form of each interval.
+    pub max_swing_continuous: f64,
+    /// `max |v(t)|` over continuous time (m/s); differs from the sampled maximum only in the
+    /// jerk model, where `v` is quadratic between samples.
+    pub max_velocity_continuous: f64,
     /// Largest terminal deviation from rest at the target, over all components.
     pub terminal_error: f64,
 }
@@ -114,11 +122,29 @@ pub fn verify(problem: &Problem, inputs: Vec<f64>) -> Result<VerifiedPlan, Verif
         check_overshoot(problem, &tr)?;
     }
     let terminal_error = check_arrival(problem, &tr)?;
+    let (max_swing_continuous, max_velocity_continuous) = continuous_maxima(problem, &tr);
+    if problem.planner.between_samples {
+        let allowed = |limit: f64| limit * (1.0 + LIMIT_TOLERANCE);
+        if max_swing_continuous > allowed(lim.swing_angle) {
+            return Err(VerificationFailure(format!(
+                "between samples the swing reaches {max_swing_continuous} rad, over {} rad",
+                lim.swing_angle
+            )));
+        }
+        if max_velocity_continuous > allowed(lim.velocity) {
+            return Err(VerificationFailure(format!(
+                "between samples the velocity reaches {max_velocity_continuous} m/s, over {} m/s",
+                lim.velocity
+            )));
+        }
+    }
     let verification = Verification {
         max_swing: Trajectory::max_abs(&tr.theta),
         max_velocity: Trajectory::max_abs(&tr.v),
         max_acceleration: Trajectory::max_abs(&tr.a),
         max_jerk: tr.jerk.as_deref().map(Trajectory::max_abs),
+        max_swing_continuous,
+        max_velocity_continuous,
         terminal_error,
     };
     Ok(VerifiedPlan {
@@ -126,6 +152,34 @@ pub fn verify(problem: &Problem, inputs: Vec<f64>) -> Result<VerifiedPlan, Verif
         trajectory: tr,
         verification,
     })
+}
+
+/// Exact `max |θ(t)|` and `max |v(t)|` over every interval `[t_k, t_{k+1})`: the swing from
+/// [`closed_form::max_abs_swing`], the velocity `v_k + a_k τ + j_k τ²/2` at its ends or vertex.
+fn continuous_maxima(problem: &Problem, tr: &Trajectory) -> (f64, f64) {
+    let (l, g) = (problem.crane.rope_length, problem.crane.gravity);
+    let mut swing = Trajectory::max_abs(&tr.theta);
+    let mut speed = Trajectory::max_abs(&tr.v);
+    for k in 0..tr.samples() {
+        let dt = tr.t[k + 1] - tr.t[k];
+        let jerk = tr.jerk.as_ref().map_or(0.0, |j| j[k]);
+        let state = CraneState {
+            x: tr.x[k],
+            v: tr.v[k],
+            theta: tr.theta[k],
+            omega: tr.omega[k],
+            a: tr.a[k],
+        };
+        swing = swing.max(closed_form::max_abs_swing(state, jerk, dt, l, g));
+        if jerk != 0.0 {
+            let vertex = -tr.a[k] / jerk;
+            if vertex > 0.0 && vertex < dt {
+                let v = tr.v[k] + tr.a[k] * vertex + jerk * vertex * vertex / 2.0;
+                speed = speed.max(v.abs());
+            }
+        }
+    }
+    (swing, speed)
 }
 
 fn check_limit(

@@ -96,10 +96,7 @@ fn rest_to_rest() -> impl Strategy<Value = Problem> {
         .prop_map(|(l, d, (swing, v, a, jerk), t)| {
             let quarter = std::f64::consts::FRAC_PI_2 * (l / 9.81f64).sqrt();
             Problem {
-                crane: Crane {
-                    rope_length: l,
-                    gravity: 9.81,
-                },
+                crane: Crane::new(l, 9.81),
                 start: Start::default(),
                 target: Target { position: d },
                 limits: Limits {
@@ -112,7 +109,11 @@ fn rest_to_rest() -> impl Strategy<Value = Problem> {
                     sample_period: t.min(quarter),
                     no_overshoot: false,
                     max_duration: 300.0,
+                    between_samples: false,
+                    model: craneplan::problem::SwingModel::Linear,
                 },
+                controller: None,
+                disturbance: None,
             }
         })
 }

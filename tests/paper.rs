@@ -125,3 +125,34 @@ fn no_overshoot_and_negative_moves() {
         .all(|&x| x >= -1e-6));
     assert!(samples(&fenced_plan) >= samples(&back));
 }
+
+#[test]
+fn between_samples_keeps_every_limit_in_continuous_time_at_no_cost_in_samples() {
+    // Issue: max_swing_continuous <= theta_max on the paper's cases at T = 0.1 s and 0.02 s.
+    for name in ["paper-simulation", "paper-simulation-jerk"] {
+        for t in [0.1, 0.02] {
+            let sampled = optimal(&at_period(example(name), t));
+            let mut p = at_period(example(name), t);
+            p.planner.between_samples = true;
+            let held = optimal(&p);
+            let ver = held.verification.unwrap();
+            assert!(
+                ver.max_swing_continuous <= p.limits.swing_angle,
+                "{name} {t}: {ver:?}"
+            );
+            assert!(
+                ver.max_velocity_continuous <= p.limits.velocity,
+                "{name} {t}: {ver:?}"
+            );
+            assert_eq!(samples(&held), samples(&sampled), "{name} {t}");
+        }
+    }
+    // Without the option the jerk model at T = 0.1 s passes both limits between samples.
+    let ver = optimal(&at_period(example("paper-simulation-jerk"), 0.1))
+        .verification
+        .unwrap();
+    assert!(
+        ver.max_swing_continuous > 0.1 && ver.max_velocity_continuous > 2.0,
+        "{ver:?}"
+    );
+}

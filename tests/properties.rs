@@ -31,40 +31,43 @@ fn feasible_problem() -> impl Strategy<Value = Problem> {
             prop::option::of(0.5f64..5.0),
         ),
         (-0.5f64..0.5, -0.5f64..0.5, -0.3f64..0.3, -0.5f64..0.5),
-        (0.04f64..0.2, any::<bool>()),
+        (0.04f64..0.2, any::<bool>(), any::<bool>()),
     )
-        .prop_map(|((l, g), (x0, d, backwards), lim, st, (t, no_overshoot))| {
-            let (swing, v_max, a_max, jerk) = lim;
-            let w = (g / l).sqrt();
-            let quarter = std::f64::consts::FRAC_PI_2 / w;
-            Problem {
-                crane: Crane {
-                    rope_length: l,
-                    gravity: g,
-                },
-                start: Start {
-                    position: x0,
-                    velocity: st.0 * v_max,
-                    swing_angle: st.1 * swing,
-                    swing_rate: st.2 * swing * w,
-                    acceleration: if jerk.is_some() { st.3 * a_max } else { 0.0 },
-                },
-                target: Target {
-                    position: if backwards { x0 - d } else { x0 + d },
-                },
-                limits: Limits {
-                    swing_angle: swing,
-                    velocity: v_max,
-                    acceleration: a_max,
-                    jerk,
-                },
-                planner: Planner {
-                    sample_period: t.min(quarter),
-                    no_overshoot: no_overshoot && st.0 == 0.0,
-                    max_duration: 200.0,
-                },
-            }
-        })
+        .prop_map(
+            |((l, g), (x0, d, backwards), lim, st, (t, no_overshoot, between))| {
+                let (swing, v_max, a_max, jerk) = lim;
+                let w = (g / l).sqrt();
+                let quarter = std::f64::consts::FRAC_PI_2 / w;
+                Problem {
+                    crane: Crane::new(l, g),
+                    start: Start {
+                        position: x0,
+                        velocity: st.0 * v_max,
+                        swing_angle: st.1 * swing,
+                        swing_rate: st.2 * swing * w,
+                        acceleration: if jerk.is_some() { st.3 * a_max } else { 0.0 },
+                    },
+                    target: Target {
+                        position: if backwards { x0 - d } else { x0 + d },
+                    },
+                    limits: Limits {
+                        swing_angle: swing,
+                        velocity: v_max,
+                        acceleration: a_max,
+                        jerk,
+                    },
+                    planner: Planner {
+                        sample_period: t.min(quarter),
+                        no_overshoot: no_overshoot && st.0 == 0.0,
+                        max_duration: 200.0,
+                        between_samples: between,
+                        model: craneplan::problem::SwingModel::Linear,
+                    },
+                    controller: None,
+                    disturbance: None,
+                }
+            },
+        )
 }
 
 /// The continuous linearized crane `q' = A q + B u` written out here, apart from the library,
@@ -139,6 +142,13 @@ proptest! {
         prop_assert!(ok(&tr.a, p.limits.acceleration));
         if let (Some(j), Some(jl)) = (&tr.jerk, p.limits.jerk) {
             prop_assert!(ok(j, jl));
+        }
+        if p.planner.between_samples {
+            // Exact maxima over continuous time; a start already at the limit may touch it.
+            let ver = result.verification.unwrap();
+            let start_swing = p.start.swing_angle.abs();
+            prop_assert!(ver.max_swing_continuous <= p.limits.swing_angle.max(start_swing) * (1.0 + 1e-6), "{:?}", ver);
+            prop_assert!(ver.max_velocity_continuous <= p.limits.velocity * (1.0 + 1e-6), "{:?}", ver);
         }
         if p.planner.no_overshoot {
             let s = (p.target.position - p.start.position).signum();

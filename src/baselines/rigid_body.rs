@@ -101,10 +101,7 @@ mod tests {
     use crate::search::bounds::rest_to_rest_time;
 
     fn crane() -> Crane {
-        Crane {
-            rope_length: 1.2,
-            gravity: 9.8,
-        }
+        Crane::new(1.2, 9.8)
     }
 
     fn end(segments: &[Segment]) -> CraneState {

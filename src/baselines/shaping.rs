@@ -97,10 +97,7 @@ mod tests {
 
     fn problem(jerk: Option<f64>) -> Problem {
         Problem {
-            crane: Crane {
-                rope_length: 1.2,
-                gravity: 9.8,
-            },
+            crane: Crane::new(1.2, 9.8),
             start: Start::default(),
             target: Target { position: 10.0 },
             limits: Limits {
@@ -113,7 +110,11 @@ mod tests {
                 sample_period: 0.02,
                 no_overshoot: false,
                 max_duration: 600.0,
+                between_samples: false,
+                model: crate::problem::SwingModel::Linear,
             },
+            controller: None,
+            disturbance: None,
         }
     }
 

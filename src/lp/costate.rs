@@ -9,8 +9,10 @@
 //!   `(k−1, i)`, in the rows of step `k` (as `−G̃`) and in its bound rows, so its column of
 //!   `Aᵀy = 0` fixes `λ_{k−1,i} = −(Σ_{r∈step k} A_{r,c} λ_r + Σ_bounds ± μ)`: the costate
 //!   recursion `λ_{k−1} = G̃ᵀλ_k − ν_k`, run backward from `k = N−1`;
-//! * an input column `ζ_{u,k}` appears in the rows of step `k` (as `−h̃`) and its two bound rows,
-//!   so `μ⁺_k − μ⁻_k = −Σ_r A_{r,c} λ_r`, met with `μ⁺_k = max(−d, 0)`, `μ⁻_k = max(d, 0)`.
+//! * an input column `ζ_{u,k}` appears in the rows of step `k` (as `−h̃`), in rows that bound
+//!   the state between samples (kept as the solver gave them) and in its two bound rows, so
+//!   `μ⁺_k − μ⁻_k = −d` with `d` the rest of its column, met with `μ⁺_k = max(−d, 0)`,
+//!   `μ⁻_k = max(d, 0)`.
 //!
 //! Every column of `Aᵀy` is then zero up to rounding, and whether `bᵀy < 0` decides the proof.
 //! The check itself stays in [`super::certificate`], which sees only the LP and `y`.
@@ -46,10 +48,20 @@ impl HorizonLp {
                 lambda[pivot] = -(coupled + bounds);
             }
         }
+        let mut row_len = vec![0usize; le.len()];
+        for &r in &le.row {
+            row_len[r] += 1;
+        }
         for k in 0..horizon {
             let col = self.input_index(k);
-            let d: f64 = eq_by_col[col].iter().map(|(r, v)| v * lambda[*r]).sum();
-            for &(r, sign) in &le_by_col[col] {
+            let (boxes, coupled): (Vec<_>, Vec<_>) =
+                le_by_col[col].iter().partition(|(r, _)| row_len[*r] == 1);
+            let d: f64 = eq_by_col[col]
+                .iter()
+                .map(|(r, v)| v * lambda[*r])
+                .sum::<f64>()
+                + coupled.iter().map(|(r, v)| v * mu[*r]).sum::<f64>();
+            for &(r, sign) in &boxes {
                 // The bound row with coefficient `sign` takes the part of −d of its sign.
                 mu[r] = (-d * sign).max(0.0);
             }

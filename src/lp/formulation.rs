@@ -23,6 +23,7 @@
 //! which the interior-point method needs on fine sample periods (at `T = 0.005 s` the jerk
 //! enters `x` through `T³/6 ≈ 2e-8`).
 
+use super::intersample::Intersample;
 use super::FeasibilityLp;
 use crate::discretize::DiscreteModel;
 use crate::model::{ModelKind, ACC, OMEGA, THETA, V, X};
@@ -67,8 +68,20 @@ pub fn target_state(problem: &Problem) -> DVector<f64> {
 }
 
 impl HorizonLp {
-    /// Builds the LP deciding whether `problem` can arrive in `horizon ≥ 1` samples.
+    /// Builds the LP deciding whether `problem` can arrive in `horizon ≥ 1` samples, with the
+    /// limits at the samples only.
     pub fn build(problem: &Problem, model: &DiscreteModel, horizon: usize) -> Self {
+        Self::build_with(problem, model, horizon, None)
+    }
+
+    /// [`HorizonLp::build`], with the limits held between samples too when `intersample`
+    /// is given (see [`super::intersample`]).
+    pub fn build_with(
+        problem: &Problem,
+        model: &DiscreteModel,
+        horizon: usize,
+        intersample: Option<&Intersample>,
+    ) -> Self {
         assert!(horizon >= 1, "a horizon has at least one sample");
         let n = model.g.nrows();
         let mut this = HorizonLp {
@@ -84,9 +97,18 @@ impl HorizonLp {
             target: target_state(problem),
         };
         this.add_dynamics(problem, model);
-        this.add_bounds(problem);
+        this.add_bounds(problem, intersample);
+        if let Some(checks) = intersample {
+            this.add_intersample_rows(problem, checks);
+        }
         this.variable_bounds = this.a_priori_bounds(problem, model);
         this
+    }
+
+    /// Scaled deviation of the start state, `(q_0 − q_f) / s`.
+    pub fn start_deviation(&self, problem: &Problem) -> DVector<f64> {
+        let q0 = start_state(problem);
+        DVector::from_fn(self.state_dim, |i, _| self.encode_state(i, q0[i]))
     }
 
     /// Variable index of the input `u_k`, `k < N`.
@@ -136,9 +158,13 @@ impl HorizonLp {
         }
     }
 
-    fn add_bounds(&mut self, problem: &Problem) {
+    fn add_bounds(&mut self, problem: &Problem, intersample: Option<&Intersample>) {
         let limits = &problem.limits;
-        let mut bounded = vec![(V, limits.velocity), (THETA, limits.swing_angle)];
+        let (velocity, swing) = match intersample {
+            Some(checks) => (checks.velocity_bound, checks.swing_bound),
+            None => (limits.velocity, limits.swing_angle),
+        };
+        let mut bounded = vec![(V, velocity), (THETA, swing)];
         if problem.model_kind() == ModelKind::Jerk {
             bounded.push((ACC, limits.acceleration));
         }
@@ -219,7 +245,7 @@ fn state_scales(problem: &Problem, model: &DiscreteModel) -> Vec<f64> {
 }
 
 /// Adds `z_col ≤ bound` and `−z_col ≤ bound`, each relaxed by `t · bound` in the margin LP.
-fn add_box(lp: &mut FeasibilityLp, col: usize, bound: f64) {
+pub(super) fn add_box(lp: &mut FeasibilityLp, col: usize, bound: f64) {
     for sign in [1.0, -1.0] {
         let row = lp.inequalities.push_row(bound);
         lp.inequalities.add(row, col, sign);
@@ -236,10 +262,7 @@ mod tests {
 
     fn problem(jerk: Option<f64>) -> Problem {
         Problem {
-            crane: Crane {
-                rope_length: 1.2,
-                gravity: 9.8,
-            },
+            crane: Crane::new(1.2, 9.8),
             start: Start::default(),
             target: Target { position: 1.0 },
             limits: Limits {
@@ -252,7 +275,11 @@ mod tests {
                 sample_period: 0.1,
                 no_overshoot: true,
                 max_duration: 60.0,
+                between_samples: false,
+                model: crate::problem::SwingModel::Linear,
             },
+            controller: None,
+            disturbance: None,
         }
     }
 

@@ -17,6 +17,7 @@ pub mod certificate;
 pub mod clarabel_backend;
 mod costate;
 pub mod formulation;
+pub mod intersample;
 
 pub use clarabel_backend::ClarabelBackend;
 pub use formulation::HorizonLp;

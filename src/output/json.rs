@@ -1,7 +1,8 @@
 //! JSON report of a plan. Field names are an interface:
 //! `status`, `model`, `sample_period`, `samples`, `arrival_time`, `infeasible_samples`,
 //! `lp_solves`, `solve_time_ms`, `trajectory` (`t`, `x`, `v`, `theta`, `omega`, `a`, `jerk`),
-//! plus `limits`, `verification` (extremes as re-simulated), `certificate` (`limit_slack` at
+//! `max_swing_continuous` (the exact `max |θ(t)|` between samples too), plus `limits`,
+//! `verification` (extremes as re-simulated), `certificate` (`limit_slack` at
 //! `N*`; at `N* − 1` the `limit_shortfall` and the `farkas` check), and `message` when there
 //! is no plan.
 
@@ -26,6 +27,8 @@ struct PlanJson<'a> {
     lp_solves: usize,
     solve_time_ms: f64,
     limits: &'a Limits,
+    #[serde(skip_serializing_if = "Option::is_none")]
+    max_swing_continuous: Option<f64>,
     #[serde(skip_serializing_if = "Option::is_none")]
     verification: Option<&'a Verification>,
     #[serde(skip_serializing_if = "Option::is_none")]
@@ -65,6 +68,7 @@ pub fn plan_json(plan: &Plan, limits: &Limits) -> String {
         lp_solves: plan.lp_solves,
         solve_time_ms: plan.solve_time.as_secs_f64() * 1e3,
         limits,
+        max_swing_continuous: plan.verification.map(|v| v.max_swing_continuous),
         verification: plan.verification.as_ref(),
         certificate: cert.map(CertificateJson::from),
         message: plan.message.as_deref(),

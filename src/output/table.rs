@@ -42,6 +42,10 @@ pub fn plan_table(plan: &Plan, problem: &Problem) -> String {
             lim.swing_angle.to_degrees()
         ),
         format!(
+            "  between samples   {:.4} deg  (max |swing| over continuous time)",
+            ver.max_swing_continuous.to_degrees()
+        ),
+        format!(
             "  max |velocity|    {:.4} m/s  (limit {} m/s)",
             ver.max_velocity, lim.velocity
         ),

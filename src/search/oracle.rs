@@ -5,6 +5,7 @@ use super::Failure;
 use crate::discretize::{zero_order_hold, DiscreteModel};
 use crate::lp::certificate::{self, InfeasibilityCheck};
 use crate::lp::formulation::{start_state, target_state};
+use crate::lp::intersample::Intersample;
 use crate::lp::{FarkasCertificate, HorizonLp, LpAnswer, LpBackend};
 use crate::model::ContinuousModel;
 use crate::problem::Problem;
@@ -40,6 +41,7 @@ pub struct HorizonOracle<'a> {
     problem: &'a Problem,
     backend: &'a dyn LpBackend,
     model: DiscreteModel,
+    intersample: Option<Intersample>,
     /// Every LP solved: `(N, feasible)`.
     pub probes: Vec<(usize, bool)>,
 }
@@ -56,6 +58,10 @@ impl<'a> HorizonOracle<'a> {
             problem,
             backend,
             model: zero_order_hold(&continuous, problem.planner.sample_period),
+            intersample: problem
+                .planner
+                .between_samples
+                .then(|| Intersample::new(problem, &continuous)),
             probes: Vec::new(),
         }
     }
@@ -67,7 +73,8 @@ impl<'a> HorizonOracle<'a> {
 
     /// Decides horizon `samples ≥ 1`; a plan that fails verification is an error.
     pub fn probe(&mut self, samples: usize) -> Result<Probe, Failure> {
-        let lp = HorizonLp::build(self.problem, &self.model, samples);
+        let checks = self.intersample.as_ref();
+        let lp = HorizonLp::build_with(self.problem, &self.model, samples, checks);
         let probe = match self.backend.solve(&lp.lp) {
             LpAnswer::Margin { margin, z, .. } if margin <= 0.0 => {
                 let plan = verify(self.problem, lp.inputs(&z)).map_err(|e| {
