@@ -1,9 +1,12 @@
 //! The planner's front door: validate, search, and return a verified plan or a status.
 
+use crate::discretize::zero_order_hold;
 use crate::error::Error;
 use crate::lp::{ClarabelBackend, LpBackend};
+use crate::model::ContinuousModel;
 use crate::model::ModelKind;
-use crate::problem::Problem;
+use crate::problem::{Problem, SwingModel};
+use crate::refine::{refine, NonlinearReport};
 use crate::search::{minimum_horizon, Certificate, SearchOutcome};
 use crate::trajectory::Trajectory;
 use crate::verify::Verification;
@@ -54,6 +57,8 @@ pub struct Plan {
     pub solve_time: Duration,
     /// Why there is no plan (non-optimal plans only).
     pub message: Option<String>,
+    /// What refining on the nonlinear crane cost (`planner.model = "nonlinear"` only).
+    pub nonlinear: Option<NonlinearReport>,
 }
 
 impl Plan {
@@ -82,10 +87,39 @@ pub fn plan_with(problem: &Problem, backend: &dyn LpBackend) -> Result<Plan, Err
         trajectory: None,
         verification: None,
         lp_solves: result.probes.len(),
-        solve_time: started.elapsed(),
+        solve_time: Duration::ZERO,
         message: None,
+        nonlinear: None,
     };
     match result.outcome {
+        SearchOutcome::Found {
+            certificate,
+            plan: verified,
+        } if problem.planner.model == SwingModel::Nonlinear && certificate.samples > 0 => {
+            let continuous = ContinuousModel::crane(
+                problem.model_kind(),
+                problem.crane.rope_length,
+                problem.crane.gravity,
+            );
+            let model = zero_order_hold(&continuous, problem.planner.sample_period);
+            match refine(problem, &model, backend, &verified.inputs) {
+                Ok(refined) => {
+                    plan.certificate = Some(Certificate {
+                        samples: refined.samples,
+                        limit_slack: refined.slack,
+                        infeasible_samples: Some(refined.samples - 1),
+                        infeasibility: refined.below,
+                    });
+                    plan.trajectory = Some(refined.plan.trajectory);
+                    plan.verification = Some(refined.plan.verification);
+                    plan.nonlinear = Some(refined.report);
+                }
+                Err(why) => {
+                    plan.status = Status::SolverFailure;
+                    plan.message = Some(format!("nonlinear refinement: {why}"));
+                }
+            }
+        }
         SearchOutcome::Found {
             certificate,
             plan: verified,
@@ -120,5 +154,7 @@ pub fn plan_with(problem: &Problem, backend: &dyn LpBackend) -> Result<Plan, Err
             plan.message = Some(format!("solver failure at N = {samples}: {reason}"));
         }
     }
+    plan.lp_solves += plan.nonlinear.map_or(0, |r| r.iterations);
+    plan.solve_time = started.elapsed();
     Ok(plan)
 }

@@ -18,6 +18,7 @@
 
 use crate::closed_form::{self, advance, CraneState};
 use crate::model::ModelKind;
+use crate::nonlinear;
 use crate::problem::Problem;
 use crate::trajectory::Trajectory;
 use serde::Serialize;
@@ -145,6 +146,85 @@ pub fn verify(problem: &Problem, inputs: Vec<f64>) -> Result<VerifiedPlan, Verif
         max_jerk: tr.jerk.as_deref().map(Trajectory::max_abs),
         max_swing_continuous,
         max_velocity_continuous,
+        terminal_error,
+    };
+    Ok(VerifiedPlan {
+        inputs,
+        trajectory: tr,
+        verification,
+    })
+}
+
+/// Re-simulates `inputs` on the nonlinear crane (eq. 1) with RK4 at twice the planner's
+/// substeps ([`nonlinear::SUBSTEPS`]) and checks every limit at the samples and at every
+/// substep (the continuous maxima are taken over that fine grid), and the arrival at rest.
+pub fn verify_nonlinear(
+    problem: &Problem,
+    inputs: Vec<f64>,
+) -> Result<VerifiedPlan, VerificationFailure> {
+    let (l, g) = (problem.crane.rope_length, problem.crane.gravity);
+    let dt = problem.planner.sample_period;
+    let kind = problem.model_kind();
+    let substeps = 2 * nonlinear::SUBSTEPS;
+    let s = &problem.start;
+    let mut state = CraneState {
+        x: s.position,
+        v: s.velocity,
+        theta: s.swing_angle,
+        omega: s.swing_rate,
+        a: s.acceleration,
+    };
+    let mut tr = simulate(problem, &vec![0.0; inputs.len()]);
+    let (mut swing, mut speed) = (0.0f64, 0.0f64);
+    for k in 0..=inputs.len() {
+        let u = inputs.get(k).copied().unwrap_or(0.0);
+        let jerk = match kind {
+            ModelKind::Acceleration => {
+                state.a = u;
+                0.0
+            }
+            ModelKind::Jerk => u,
+        };
+        (tr.x[k], tr.v[k], tr.theta[k]) = (state.x, state.v, state.theta);
+        (tr.omega[k], tr.a[k]) = (state.omega, state.a);
+        if let Some(j) = tr.jerk.as_mut() {
+            j[k] = jerk;
+        }
+        if k == inputs.len() {
+            break;
+        }
+        for _ in 0..substeps {
+            state = nonlinear::flow(state, jerk, dt / substeps as f64, 1, l, g);
+            swing = swing.max(state.theta.abs());
+            speed = speed.max(state.v.abs());
+        }
+    }
+    let lim = &problem.limits;
+    check_limit("swing angle (C1)", &tr.t, &tr.theta, lim.swing_angle, "rad")?;
+    check_limit("velocity (C2)", &tr.t, &tr.v, lim.velocity, "m/s")?;
+    check_limit("acceleration (C3)", &tr.t, &tr.a, lim.acceleration, "m/s^2")?;
+    if let (Some(j), Some(j_max)) = (&tr.jerk, lim.jerk) {
+        check_limit("jerk (C4)", &tr.t, j, j_max, "m/s^3")?;
+    }
+    let swing = swing.max(Trajectory::max_abs(&tr.theta));
+    let speed = speed.max(Trajectory::max_abs(&tr.v));
+    if swing > lim.swing_angle * (1.0 + LIMIT_TOLERANCE) {
+        return Err(VerificationFailure(format!(
+            "on the nonlinear model the swing reaches {swing} rad between samples, over {} rad",
+            lim.swing_angle
+        )));
+    }
+    if problem.planner.no_overshoot {
+        check_overshoot(problem, &tr)?;
+    }
+    let terminal_error = check_arrival(problem, &tr)?;
+    let verification = Verification {
+        max_swing: Trajectory::max_abs(&tr.theta),
+        max_velocity: Trajectory::max_abs(&tr.v),
+        max_acceleration: Trajectory::max_abs(&tr.a),
+        max_jerk: tr.jerk.as_deref().map(Trajectory::max_abs),
+        max_swing_continuous: swing,
+        max_velocity_continuous: speed,
         terminal_error,
     };
     Ok(VerifiedPlan {

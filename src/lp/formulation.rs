@@ -28,7 +28,67 @@ use super::FeasibilityLp;
 use crate::discretize::DiscreteModel;
 use crate::model::{ModelKind, ACC, OMEGA, THETA, V, X};
 use crate::problem::Problem;
-use nalgebra::DVector;
+use nalgebra::{DMatrix, DVector};
+
+/// One affine step `q_{k+1} = G q_k + H u_k + c`: a linearization of the nonlinear crane
+/// about a trajectory (the linear model is `c = 0` with the same `G`, `H` at every step).
+#[derive(Debug, Clone, PartialEq)]
+pub struct AffineStep {
+    /// `∂q_{k+1}/∂q_k`.
+    pub g: DMatrix<f64>,
+    /// `∂q_{k+1}/∂u_k`.
+    pub h: DVector<f64>,
+    /// The constant term.
+    pub c: DVector<f64>,
+}
+
+/// The maps of the dynamics rows.
+#[derive(Debug, Clone, Copy)]
+pub enum Dynamics<'a> {
+    /// The linear crane's ZOH model at every step (eq. 10).
+    Invariant(&'a DiscreteModel),
+    /// One affine map per step (`steps.len() ≥ N`), with the sample period of `model`.
+    Varying {
+        /// Sample period and model kind.
+        model: &'a DiscreteModel,
+        /// The maps, step by step.
+        steps: &'a [AffineStep],
+    },
+}
+
+impl Dynamics<'_> {
+    fn model(&self) -> &DiscreteModel {
+        match self {
+            Dynamics::Invariant(m) | Dynamics::Varying { model: m, .. } => m,
+        }
+    }
+
+    fn g(&self, k: usize) -> &DMatrix<f64> {
+        match self {
+            Dynamics::Invariant(m) => &m.g,
+            Dynamics::Varying { steps, .. } => &steps[k].g,
+        }
+    }
+
+    fn h(&self, k: usize) -> &DVector<f64> {
+        match self {
+            Dynamics::Invariant(m) => &m.h,
+            Dynamics::Varying { steps, .. } => &steps[k].h,
+        }
+    }
+
+    /// The constant of step `k` in deviation coordinates, `c + G q_f − q_f` (0 for the linear
+    /// model, whose target is an equilibrium).
+    fn deviation_offset(&self, k: usize, target: &DVector<f64>) -> Option<DVector<f64>> {
+        match self {
+            Dynamics::Invariant(_) => None,
+            Dynamics::Varying { steps, .. } => {
+                let st = &steps[k];
+                Some(&st.c + &st.g * target - target)
+            }
+        }
+    }
+}
 
 /// The LP for one horizon, with the map from variables back to inputs and states.
 #[derive(Debug, Clone)]
@@ -71,17 +131,18 @@ impl HorizonLp {
     /// Builds the LP deciding whether `problem` can arrive in `horizon ≥ 1` samples, with the
     /// limits at the samples only.
     pub fn build(problem: &Problem, model: &DiscreteModel, horizon: usize) -> Self {
-        Self::build_with(problem, model, horizon, None)
+        Self::build_with(problem, Dynamics::Invariant(model), horizon, None)
     }
 
     /// [`HorizonLp::build`], with the limits held between samples too when `intersample`
     /// is given (see [`super::intersample`]).
     pub fn build_with(
         problem: &Problem,
-        model: &DiscreteModel,
+        dynamics: Dynamics,
         horizon: usize,
         intersample: Option<&Intersample>,
     ) -> Self {
+        let model = dynamics.model();
         assert!(horizon >= 1, "a horizon has at least one sample");
         let n = model.g.nrows();
         let mut this = HorizonLp {
@@ -96,13 +157,26 @@ impl HorizonLp {
             input_scale: problem.input_limit(),
             target: target_state(problem),
         };
-        this.add_dynamics(problem, model);
+        this.add_dynamics(problem, dynamics);
         this.add_bounds(problem, intersample);
         if let Some(checks) = intersample {
             this.add_intersample_rows(problem, checks);
         }
-        this.variable_bounds = this.a_priori_bounds(problem, model);
+        this.variable_bounds = this.a_priori_bounds(problem, dynamics);
         this
+    }
+
+    /// Adds `|u_k − center_k| ≤ radius` for every input (not relaxed by the margin).
+    pub fn add_trust_region(&mut self, center: &[f64], radius: f64) {
+        for (k, &c) in center.iter().enumerate().take(self.horizon) {
+            let col = self.input_index(k);
+            for sign in [1.0, -1.0] {
+                let rhs = (radius + sign * c) / self.input_scale;
+                let row = self.lp.inequalities.push_row(rhs);
+                self.lp.inequalities.add(row, col, sign);
+                self.lp.relaxation_weights.push(0.0);
+            }
+        }
     }
 
     /// Scaled deviation of the start state, `(q_0 − q_f) / s`.
@@ -133,27 +207,30 @@ impl HorizonLp {
         (q_i - self.target[i]) / self.state_scale[i]
     }
 
-    fn add_dynamics(&mut self, problem: &Problem, model: &DiscreteModel) {
+    fn add_dynamics(&mut self, problem: &Problem, dynamics: Dynamics) {
         let (n, horizon) = (self.state_dim, self.horizon);
         let s = self.state_scale.clone();
-        let deviation0 = &model.g * (start_state(problem) - &self.target);
+        let deviation0 = dynamics.g(0) * (start_state(problem) - &self.target);
         for k in 0..horizon {
+            let (g, h) = (dynamics.g(k), dynamics.h(k));
+            let offset = dynamics.deviation_offset(k, &self.target);
             for i in 0..n {
-                let rhs = if k == 0 { deviation0[i] / s[i] } else { 0.0 };
+                let mut rhs = if k == 0 { deviation0[i] / s[i] } else { 0.0 };
+                if let Some(d) = &offset {
+                    rhs += d[i] / s[i];
+                }
                 let row = self.lp.equalities.push_row(rhs);
                 if let Some(next) = self.state_index(k + 1, i) {
                     self.lp.equalities.add(row, next, 1.0);
                 }
                 for j in 0..n {
                     if let Some(col) = self.state_index(k, j) {
-                        self.lp
-                            .equalities
-                            .add(row, col, -model.g[(i, j)] * s[j] / s[i]);
+                        self.lp.equalities.add(row, col, -g[(i, j)] * s[j] / s[i]);
                     }
                 }
                 let u = self.input_index(k);
-                let h = -model.h[i] * self.input_scale / s[i];
-                self.lp.equalities.add(row, u, h);
+                let coef = -h[i] * self.input_scale / s[i];
+                self.lp.equalities.add(row, u, coef);
             }
         }
     }
@@ -193,23 +270,31 @@ impl HorizonLp {
     /// `|u| ≤ u_max`, `|v| ≤ v_max`, `|θ| ≤ θ_max`, `|a| ≤ a_max` directly;
     /// `|x_k − x_f| ≤ |x_0 − x_f| + k (T v_max + T² a_max/2 + T³ j_max/6)` from the position
     /// row of eq. (10);
-    /// `|ω_k| ≤ (θ_max (1 + |G_θθ|) + |G_θa| a_max + |H_θ| u_max) / G_θω` from its swing row
-    /// (`G_θω = sin(wT)/w > 0` because `T` is under half a period).
-    fn a_priori_bounds(&self, problem: &Problem, model: &DiscreteModel) -> Vec<f64> {
+    /// `|ω_k| ≤ (θ_max (1 + |G_θθ|) + |G_θa| a_max + |H_θ| u_max + |d_θ|) / G_θω` from the
+    /// swing row of step `k` (`d` its constant in deviation coordinates; `G_θω ≈ sin(wT)/w > 0`
+    /// because `T` is under half a period).
+    fn a_priori_bounds(&self, problem: &Problem, dynamics: Dynamics) -> Vec<f64> {
         let l = &problem.limits;
-        let t = model.sample_period;
+        let t = dynamics.model().sample_period;
         let u_max = problem.input_limit();
         let j_max = l.jerk.unwrap_or(0.0);
         let dx = t * l.velocity + t * t * l.acceleration / 2.0 + t * t * t * j_max / 6.0;
-        let g_theta_a = if model.kind == ModelKind::Jerk {
-            model.g[(THETA, ACC)].abs()
-        } else {
-            0.0
+        let omega_max = |k: usize| {
+            let (g, h) = (dynamics.g(k), dynamics.h(k));
+            let g_theta_a = if self.state_dim > ACC {
+                g[(THETA, ACC)].abs()
+            } else {
+                0.0
+            };
+            let d_theta = dynamics
+                .deviation_offset(k, &self.target)
+                .map_or(0.0, |d| d[THETA].abs());
+            (l.swing_angle * (1.0 + g[(THETA, THETA)].abs())
+                + g_theta_a * l.acceleration
+                + h[THETA].abs() * u_max
+                + d_theta)
+                / g[(THETA, OMEGA)]
         };
-        let omega_max = (l.swing_angle * (1.0 + model.g[(THETA, THETA)].abs())
-            + g_theta_a * l.acceleration
-            + model.h[THETA].abs() * u_max)
-            / model.g[(THETA, OMEGA)];
         let mut bounds = vec![u_max / self.input_scale; self.lp.num_vars];
         let x_offset = (problem.start.position - problem.target.position).abs();
         for k in 1..self.horizon {
@@ -217,7 +302,7 @@ impl HorizonLp {
                 x_offset + k as f64 * dx,
                 l.velocity,
                 l.swing_angle,
-                omega_max,
+                omega_max(k),
                 l.acceleration,
             ];
             for (i, &b) in per_state.iter().enumerate().take(self.state_dim) {

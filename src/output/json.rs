@@ -8,6 +8,7 @@
 
 use crate::plan::{Plan, Status};
 use crate::problem::Limits;
+use crate::refine::NonlinearReport;
 use crate::search::{Certificate, Infeasibility};
 use crate::trajectory::Trajectory;
 use crate::verify::Verification;
@@ -33,6 +34,8 @@ struct PlanJson<'a> {
     verification: Option<&'a Verification>,
     #[serde(skip_serializing_if = "Option::is_none")]
     certificate: Option<CertificateJson<'a>>,
+    #[serde(skip_serializing_if = "Option::is_none")]
+    nonlinear: Option<&'a NonlinearReport>,
     #[serde(skip_serializing_if = "Option::is_none")]
     message: Option<&'a str>,
     #[serde(skip_serializing_if = "Option::is_none")]
@@ -71,6 +74,7 @@ pub fn plan_json(plan: &Plan, limits: &Limits) -> String {
         max_swing_continuous: plan.verification.map(|v| v.max_swing_continuous),
         verification: plan.verification.as_ref(),
         certificate: cert.map(CertificateJson::from),
+        nonlinear: plan.nonlinear.as_ref(),
         message: plan.message.as_deref(),
         trajectory: plan.trajectory.as_ref(),
     };

@@ -4,6 +4,7 @@
 use super::Failure;
 use crate::discretize::{zero_order_hold, DiscreteModel};
 use crate::lp::certificate::{self, InfeasibilityCheck};
+use crate::lp::formulation::Dynamics;
 use crate::lp::formulation::{start_state, target_state};
 use crate::lp::intersample::Intersample;
 use crate::lp::{FarkasCertificate, HorizonLp, LpAnswer, LpBackend};
@@ -74,7 +75,12 @@ impl<'a> HorizonOracle<'a> {
     /// Decides horizon `samples ≥ 1`; a plan that fails verification is an error.
     pub fn probe(&mut self, samples: usize) -> Result<Probe, Failure> {
         let checks = self.intersample.as_ref();
-        let lp = HorizonLp::build_with(self.problem, &self.model, samples, checks);
+        let lp = HorizonLp::build_with(
+            self.problem,
+            Dynamics::Invariant(&self.model),
+            samples,
+            checks,
+        );
         let probe = match self.backend.solve(&lp.lp) {
             LpAnswer::Margin { margin, z, .. } if margin <= 0.0 => {
                 let plan = verify(self.problem, lp.inputs(&z)).map_err(|e| {
