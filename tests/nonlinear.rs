@@ -1,0 +1,85 @@
+//! Nonlinear plans: the plan holds on the nonlinear crane (eq. 1), checked here with an
+//! integrator of the test's own.
+
+use craneplan::problem::SwingModel;
+use craneplan::{plan, problem_file, Problem, Status, Trajectory};
+
+fn example(name: &str, t: f64) -> Problem {
+    let path = format!("{}/examples/{name}.toml", env!("CARGO_MANIFEST_DIR"));
+    let mut p = problem_file::load(path.as_ref()).unwrap();
+    p.planner.sample_period = t;
+    p
+}
+
+/// `l θ'' + cos θ a + g sin θ = 0` under the plan's held input (acceleration, or jerk on top of
+/// the sampled acceleration), RK4 with 100 steps per sample. Returns max |θ| and the final
+/// `(θ, ω)`.
+fn integrate(p: &Problem, tr: &Trajectory) -> (f64, f64, f64) {
+    let (l, g) = (p.crane.rope_length, p.crane.gravity);
+    let dt = p.planner.sample_period;
+    let steps = 100;
+    let h = dt / steps as f64;
+    let (mut th, mut om) = (p.start.swing_angle, p.start.swing_rate);
+    let mut max = th.abs();
+    for k in 0..tr.samples() {
+        let (a0, j) = (tr.a[k], tr.jerk.as_ref().map_or(0.0, |j| j[k]));
+        for i in 0..steps {
+            let acc = |tau: f64| a0 + j * (i as f64 * h + tau);
+            let f = |th: f64, om: f64, tau: f64| (om, -(g * th.sin() + th.cos() * acc(tau)) / l);
+            let (k1t, k1o) = f(th, om, 0.0);
+            let (k2t, k2o) = f(th + h / 2.0 * k1t, om + h / 2.0 * k1o, h / 2.0);
+            let (k3t, k3o) = f(th + h / 2.0 * k2t, om + h / 2.0 * k2o, h / 2.0);
+            let (k4t, k4o) = f(th + h * k3t, om + h * k3o, h);
+            th += h / 6.0 * (k1t + 2.0 * k2t + 2.0 * k3t + k4t);
+            om += h / 6.0 * (k1o + 2.0 * k2o + 2.0 * k3o + k4o);
+            max = max.max(th.abs());
+        }
+    }
+    (max, th, om)
+}
+
+#[test]
+fn the_nonlinear_plan_keeps_the_swing_limit_and_stops_the_swing() {
+    for (name, t) in [("paper-simulation", 0.02), ("paper-simulation-jerk", 0.1)] {
+        let linear = plan(&example(name, t)).unwrap();
+        let mut p = example(name, t);
+        p.planner.model = SwingModel::Nonlinear;
+        let result = plan(&p).unwrap();
+        assert_eq!(
+            result.status,
+            Status::Optimal,
+            "{name}: {:?}",
+            result.message
+        );
+        let (arrival, small_angle) = (
+            result.arrival_time().unwrap(),
+            linear.arrival_time().unwrap(),
+        );
+        assert!(
+            (arrival - small_angle).abs() <= 0.01 * small_angle,
+            "{name}: {arrival}"
+        );
+        let report = result.nonlinear.unwrap();
+        assert_eq!(report.linear_samples, linear.certificate.unwrap().samples);
+        let (max, th, om) = integrate(&p, result.trajectory.as_ref().unwrap());
+        assert!(
+            max <= p.limits.swing_angle * (1.0 + 1e-6),
+            "{name}: max |θ| = {max}"
+        );
+        let w = (p.crane.gravity / p.crane.rope_length).sqrt();
+        let residual = th.hypot(om / w);
+        assert!(residual < 1e-5, "{name}: residual swing {residual}");
+    }
+}
+
+#[test]
+fn the_small_angle_plan_breaks_the_limit_on_the_nonlinear_crane() {
+    // What the nonlinear plan fixes: the small-angle plan's own inputs swing past 0.1 rad.
+    let p = example("paper-simulation", 0.02);
+    let linear = plan(&p).unwrap();
+    let (max, th, om) = integrate(&p, linear.trajectory.as_ref().unwrap());
+    // 0.10024 rad here (the issue measured 0.1003 on another small-angle plan).
+    assert!(max > 0.1002 && max < 0.1004, "{max}");
+    let w = (p.crane.gravity / p.crane.rope_length).sqrt();
+    assert!(th.hypot(om / w) > 1e-4);
+}
