@@ -350,6 +350,14 @@ impl Problem {
     }
 
     fn validate_sampling(&self) -> Result<(), Error> {
+        if self.planner.between_samples && self.planner.model == SwingModel::Nonlinear {
+            return Err(Error::invalid(
+                "planner.between_samples",
+                true,
+                "is for the small-angle model: with planner.model = \"nonlinear\" the plan's \
+                 swing is checked between samples on the nonlinear crane instead (every T/40)",
+            ));
+        }
         let t = self.planner.sample_period;
         let period = 2.0 * std::f64::consts::PI / self.swing_frequency();
         let coarsest = MAX_SAMPLE_PERIOD_FRACTION * period;

@@ -81,5 +81,6 @@ fn the_small_angle_plan_breaks_the_limit_on_the_nonlinear_crane() {
     // 0.10024 rad here (the issue measured 0.1003 on another small-angle plan).
     assert!(max > 0.1002 && max < 0.1004, "{max}");
     let w = (p.crane.gravity / p.crane.rope_length).sqrt();
-    assert!(th.hypot(om / w) > 1e-4);
+    // 7.8e-4 rad here.
+    assert!(th.hypot(om / w) > 7e-4);
 }
