@@ -28,8 +28,8 @@ pub mod evaluate;
 pub mod lp;
 pub mod metrics;
 pub mod model;
-pub mod nonlinear;
 pub mod motion;
+pub mod nonlinear;
 pub mod output;
 pub mod plan;
 pub mod plot;
@@ -37,6 +37,7 @@ pub mod problem;
 pub mod problem_file;
 pub mod refine;
 pub mod search;
+pub mod simulate;
 pub mod trajectory;
 pub mod verify;
 

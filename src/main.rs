@@ -6,6 +6,7 @@ use craneplan::compare::compare;
 use craneplan::evaluate::{self, EvaluateOptions};
 use craneplan::output::{comparison, csv, json, table, write};
 use craneplan::plot::{self, Series};
+use craneplan::simulate::{self, ControllerKind, SimulationOptions};
 use craneplan::{problem_file, Error, Problem, Status};
 use std::path::{Path, PathBuf};
 use std::process::ExitCode;
@@ -66,6 +67,29 @@ enum Command {
         #[arg(long, value_name = "M/S", default_value_t = evaluate::DEFAULT_VELOCITY_TOLERANCE)]
         velocity_tolerance: f64,
     },
+    /// Plan, then simulate the plan on the nonlinear crane (eq. 1) with RK4: open loop, or a
+    /// force-driven trolley under PD control with feedforward.
+    Simulate {
+        /// The problem file.
+        file: PathBuf,
+        /// How the trolley follows the plan.
+        #[arg(long, value_enum, default_value_t = Controller::OpenLoop)]
+        controller: Controller,
+        /// Output format.
+        #[arg(long, value_enum, default_value_t = ReportFormat::Table)]
+        format: ReportFormat,
+        /// Draw the plan and the simulated run over time to this .svg or .png file.
+        #[arg(long, value_name = "PATH")]
+        plot: Option<PathBuf>,
+    },
+}
+
+#[derive(Clone, Copy, ValueEnum)]
+enum Controller {
+    /// The trolley moves exactly as planned; only the swing is simulated.
+    OpenLoop,
+    /// PD tracking of the planned position and velocity, with computed-torque feedforward.
+    Pd,
 }
 
 #[derive(Clone, Copy, ValueEnum)]
@@ -113,6 +137,12 @@ fn main() -> ExitCode {
             };
             run_evaluate(&file, &trajectory, format, &options)
         }
+        Command::Simulate {
+            file,
+            controller,
+            format,
+            plot,
+        } => run_simulate(&file, controller, format, plot.as_deref()),
     };
     match result {
         Ok(code) => code,
@@ -218,6 +248,52 @@ fn run_evaluate(
         ReportFormat::Json => evaluate::evaluation_json(&evaluation),
     };
     emit(&report, None)?;
+    Ok(ExitCode::SUCCESS)
+}
+
+fn run_simulate(
+    file: &Path,
+    controller: Controller,
+    format: ReportFormat,
+    plot_path: Option<&Path>,
+) -> Result<ExitCode, Failure> {
+    check_plot_path(plot_path)?;
+    let problem = load(file)?;
+    let options = SimulationOptions {
+        controller: match controller {
+            Controller::OpenLoop => ControllerKind::OpenLoop,
+            Controller::Pd => ControllerKind::Pd,
+        },
+        ..SimulationOptions::default()
+    };
+    let outcome = simulate::simulate(&problem, &options).map_err(|e| (e, 2))?;
+    let Some(sim) = &outcome.simulation else {
+        let msg = outcome.plan.message.as_deref().unwrap_or("no plan");
+        eprintln!("craneplan: {}: {msg}", file.display());
+        if let ReportFormat::Json = format {
+            emit(&simulate::no_plan_json(&outcome.plan), None)?;
+        }
+        return Ok(ExitCode::from(1));
+    };
+    if let Some(path) = plot_path {
+        let simulated = sim.simulated();
+        let series = [
+            Series {
+                name: "plan",
+                trajectory: &sim.planned,
+            },
+            Series {
+                name: "simulated",
+                trajectory: &simulated,
+            },
+        ];
+        plot::plot(path, &series, &problem.limits).map_err(|e| (e, 1))?;
+    }
+    let text = match format {
+        ReportFormat::Table => simulate::simulation_table(sim),
+        ReportFormat::Json => simulate::simulation_json(sim),
+    };
+    emit(&text, None)?;
     Ok(ExitCode::SUCCESS)
 }
 
