@@ -20,7 +20,7 @@
 //! all: it is rendered beside its target under a temporary name, then renamed.
 
 use crate::error::Error;
-use crate::output::write::write_atomic;
+use crate::output::write::{write_atomic, write_atomic_with};
 use crate::problem::Limits;
 use crate::trajectory::Trajectory;
 use plotters::coord::Shift;
@@ -288,49 +288,19 @@ fn register_font() -> Result<(), String> {
 }
 
 /// Renders a PNG into a temporary file beside `path` (named `*.png`, which selects the
-/// encoder), syncs it and renames it over `path`.
+/// encoder), then renames it over `path` ([`write_atomic_with`]).
 fn write_png(
     path: &Path,
     size: (u32, u32),
     series: &[Series],
     panels: &[Panel],
 ) -> Result<(), Error> {
-    let fail = |source| Error::Output {
-        path: path.to_path_buf(),
-        source,
-    };
-    let dir = match path.parent() {
-        Some(d) if !d.as_os_str().is_empty() => d,
-        _ => Path::new("."),
-    };
-    if !dir.is_dir() {
-        let missing = std::io::Error::new(
-            std::io::ErrorKind::NotFound,
-            format!("no directory {}", dir.display()),
-        );
-        return Err(fail(missing));
-    }
-    let mut builder = tempfile::Builder::new();
-    builder.prefix(".craneplan-").suffix(".png");
-    // A new file gets the usual permissions (0666 less the umask), as write_atomic does.
-    #[cfg(unix)]
-    {
-        use std::os::unix::fs::PermissionsExt;
-        builder.permissions(std::fs::Permissions::from_mode(0o666));
-    }
-    let tmp = builder
-        .tempfile_in(dir)
-        .map_err(|e| fail(std::io::Error::from(e.kind())))?;
-    {
-        let root = BitMapBackend::new(tmp.path(), size).into_drawing_area();
+    write_atomic_with(path, ".png", |tmp| {
+        let root = BitMapBackend::new(tmp, size).into_drawing_area();
         draw(&root, series, panels).map_err(|e| output_error(path, e))?;
         root.present()
-            .map_err(|e| output_error(path, e.to_string()))?;
-    }
-    // The encoder wrote through the path, into the same file (truncated, not replaced).
-    tmp.as_file().sync_all().map_err(fail)?;
-    tmp.persist(path).map_err(|e| fail(e.error))?;
-    Ok(())
+            .map_err(|e| output_error(path, e.to_string()))
+    })
 }
 
 /// Draws the legend band and the panels onto `root`.

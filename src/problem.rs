@@ -430,32 +430,34 @@ fn within(key: &str, value: f64, limit_key: &str, limit: f64, unit: &str) -> Res
     }
 }
 
+/// The paper's simulation case (sec. V-A, T = 0.02 s), for unit tests.
+#[cfg(test)]
+pub(crate) fn paper_simulation() -> Problem {
+    Problem {
+        crane: Crane::new(1.2, 9.8),
+        start: Start::default(),
+        target: Target { position: 10.0 },
+        limits: Limits {
+            swing_angle: 0.1,
+            velocity: 2.0,
+            acceleration: 1.0,
+            jerk: None,
+        },
+        planner: Planner {
+            sample_period: 0.02,
+            no_overshoot: false,
+            max_duration: 600.0,
+            between_samples: false,
+            model: SwingModel::Linear,
+        },
+        controller: None,
+        disturbance: None,
+    }
+}
+
 #[cfg(test)]
 mod tests {
     use super::*;
-
-    pub(crate) fn paper_simulation() -> Problem {
-        Problem {
-            crane: Crane::new(1.2, 9.8),
-            start: Start::default(),
-            target: Target { position: 10.0 },
-            limits: Limits {
-                swing_angle: 0.1,
-                velocity: 2.0,
-                acceleration: 1.0,
-                jerk: None,
-            },
-            planner: Planner {
-                sample_period: 0.02,
-                no_overshoot: false,
-                max_duration: 600.0,
-                between_samples: false,
-                model: SwingModel::Linear,
-            },
-            controller: None,
-            disturbance: None,
-        }
-    }
 
     #[test]
     fn the_paper_case_is_valid() {

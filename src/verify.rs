@@ -68,6 +68,19 @@ pub struct VerificationFailure(pub String);
 pub fn simulate(problem: &Problem, inputs: &[f64]) -> Trajectory {
     let (l, g) = (problem.crane.rope_length, problem.crane.gravity);
     let dt = problem.planner.sample_period;
+    run(problem, inputs, |state, jerk| {
+        advance(state, jerk, dt, l, g)
+    })
+}
+
+/// The samples of `inputs` from the problem's start, with `step(state, jerk)` advancing one
+/// sample period (the held input sets the acceleration, or the jerk of the jerk model).
+fn run(
+    problem: &Problem,
+    inputs: &[f64],
+    mut step: impl FnMut(CraneState, f64) -> CraneState,
+) -> Trajectory {
+    let dt = problem.planner.sample_period;
     let kind = problem.model_kind();
     let s = &problem.start;
     let mut state = CraneState {
@@ -77,16 +90,17 @@ pub fn simulate(problem: &Problem, inputs: &[f64]) -> Trajectory {
         omega: s.swing_rate,
         a: s.acceleration,
     };
+    let rows = inputs.len() + 1;
     let mut tr = Trajectory {
-        t: Vec::with_capacity(inputs.len() + 1),
-        x: Vec::with_capacity(inputs.len() + 1),
-        v: Vec::with_capacity(inputs.len() + 1),
-        theta: Vec::with_capacity(inputs.len() + 1),
-        omega: Vec::with_capacity(inputs.len() + 1),
-        a: Vec::with_capacity(inputs.len() + 1),
-        jerk: (kind == ModelKind::Jerk).then(|| Vec::with_capacity(inputs.len() + 1)),
+        t: Vec::with_capacity(rows),
+        x: Vec::with_capacity(rows),
+        v: Vec::with_capacity(rows),
+        theta: Vec::with_capacity(rows),
+        omega: Vec::with_capacity(rows),
+        a: Vec::with_capacity(rows),
+        jerk: (kind == ModelKind::Jerk).then(|| Vec::with_capacity(rows)),
     };
-    for k in 0..=inputs.len() {
+    for k in 0..rows {
         let u = inputs.get(k).copied().unwrap_or(0.0);
         let jerk = match kind {
             ModelKind::Acceleration => {
@@ -104,7 +118,9 @@ pub fn simulate(problem: &Problem, inputs: &[f64]) -> Trajectory {
         if let Some(j) = tr.jerk.as_mut() {
             j.push(jerk);
         }
-        state = advance(state, jerk, dt, l, g);
+        if k < inputs.len() {
+            state = step(state, jerk);
+        }
     }
     tr
 }
@@ -164,41 +180,16 @@ pub fn verify_nonlinear(
 ) -> Result<VerifiedPlan, VerificationFailure> {
     let (l, g) = (problem.crane.rope_length, problem.crane.gravity);
     let dt = problem.planner.sample_period;
-    let kind = problem.model_kind();
     let substeps = 2 * nonlinear::SUBSTEPS;
-    let s = &problem.start;
-    let mut state = CraneState {
-        x: s.position,
-        v: s.velocity,
-        theta: s.swing_angle,
-        omega: s.swing_rate,
-        a: s.acceleration,
-    };
-    let mut tr = simulate(problem, &vec![0.0; inputs.len()]);
     let (mut swing, mut speed) = (0.0f64, 0.0f64);
-    for k in 0..=inputs.len() {
-        let u = inputs.get(k).copied().unwrap_or(0.0);
-        let jerk = match kind {
-            ModelKind::Acceleration => {
-                state.a = u;
-                0.0
-            }
-            ModelKind::Jerk => u,
-        };
-        (tr.x[k], tr.v[k], tr.theta[k]) = (state.x, state.v, state.theta);
-        (tr.omega[k], tr.a[k]) = (state.omega, state.a);
-        if let Some(j) = tr.jerk.as_mut() {
-            j[k] = jerk;
-        }
-        if k == inputs.len() {
-            break;
-        }
+    let tr = run(problem, &inputs, |mut state, jerk| {
         for _ in 0..substeps {
             state = nonlinear::flow(state, jerk, dt / substeps as f64, 1, l, g);
             swing = swing.max(state.theta.abs());
             speed = speed.max(state.v.abs());
         }
-    }
+        state
+    });
     let lim = &problem.limits;
     check_limit("swing angle (C1)", &tr.t, &tr.theta, lim.swing_angle, "rad")?;
     check_limit("velocity (C2)", &tr.t, &tr.v, lim.velocity, "m/s")?;

@@ -93,29 +93,12 @@ pub fn convolve(motion: &Motion, impulses: &[(f64, f64)]) -> Motion {
 mod tests {
     use super::*;
     use crate::metrics::measure;
-    use crate::problem::{Crane, Limits, Planner, Start, Target};
+    use crate::problem::paper_simulation;
 
     fn problem(jerk: Option<f64>) -> Problem {
-        Problem {
-            crane: Crane::new(1.2, 9.8),
-            start: Start::default(),
-            target: Target { position: 10.0 },
-            limits: Limits {
-                swing_angle: 0.1,
-                velocity: 2.0,
-                acceleration: 1.0,
-                jerk,
-            },
-            planner: Planner {
-                sample_period: 0.02,
-                no_overshoot: false,
-                max_duration: 600.0,
-                between_samples: false,
-                model: crate::problem::SwingModel::Linear,
-            },
-            controller: None,
-            disturbance: None,
-        }
+        let mut p = paper_simulation();
+        p.limits.jerk = jerk;
+        p
     }
 
     #[test]

@@ -1,11 +1,25 @@
 //! Files appear whole or not at all: write to a temporary file beside the target, then rename.
 
 use crate::error::Error;
-use std::io::Write;
 use std::path::Path;
 
 /// Writes `contents` to `path` atomically (same-directory temporary file, then rename).
 pub fn write_atomic(path: &Path, contents: &str) -> Result<(), Error> {
+    write_atomic_with(path, "", |tmp| {
+        std::fs::write(tmp, contents).map_err(|source| Error::Output {
+            path: path.to_path_buf(),
+            source,
+        })
+    })
+}
+
+/// Lets `write` fill a temporary file beside `path` (its name ends in `suffix`, which some
+/// encoders read), then syncs it and renames it over `path`. Nothing is left behind on error.
+pub fn write_atomic_with(
+    path: &Path,
+    suffix: &str,
+    write: impl FnOnce(&Path) -> Result<(), Error>,
+) -> Result<(), Error> {
     let fail = |source| Error::Output {
         path: path.to_path_buf(),
         source,
@@ -22,7 +36,7 @@ pub fn write_atomic(path: &Path, contents: &str) -> Result<(), Error> {
         return Err(fail(missing));
     }
     let mut builder = tempfile::Builder::new();
-    builder.prefix(".craneplan-");
+    builder.prefix(".craneplan-").suffix(suffix);
     // A new file gets the usual permissions (0666 less the umask), not the private 0600 of
     // a temporary file.
     #[cfg(unix)]
@@ -30,11 +44,12 @@ pub fn write_atomic(path: &Path, contents: &str) -> Result<(), Error> {
         use std::os::unix::fs::PermissionsExt;
         builder.permissions(std::fs::Permissions::from_mode(0o666));
     }
-    let mut tmp = builder.tempfile_in(dir).map_err(|e| {
+    let tmp = builder.tempfile_in(dir).map_err(|e| {
         // tempfile names its random file in the error; name only the target.
         fail(std::io::Error::from(e.kind()))
     })?;
-    tmp.write_all(contents.as_bytes()).map_err(fail)?;
+    write(tmp.path())?;
+    // Writers that open the path write into the same file (truncated, not replaced).
     tmp.as_file().sync_all().map_err(fail)?;
     tmp.persist(path).map_err(|e| fail(e.error))?;
     Ok(())
