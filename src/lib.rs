@@ -10,7 +10,11 @@
 //!
 //! Rooms of their own, importing the core and never imported by it: [`motion`] (continuous
 //! trolley motions) and [`metrics`] (their exact extremes), [`baselines`] (bang-bang, ZV/ZVD
-//! input shaping) and [`compare`], [`evaluate`] (judging recorded motions), [`plot`].
+//! input shaping) and [`compare`], [`evaluate`] (judging recorded motions), [`plot`], and
+//! [`simulate`] (the nonlinear crane, open loop or under PD control).
+//!
+//! Beyond the paper: [`nonlinear`] (eq. 1 with [`rk4`]) and [`refine`] (plans that hold on the
+//! nonlinear crane, by successive linearization); [`lp::intersample`] (limits between samples).
 //!
 //! ```no_run
 //! let problem = craneplan::problem_file::load("examples/paper-simulation.toml".as_ref())?;
@@ -36,6 +40,7 @@ pub mod plot;
 pub mod problem;
 pub mod problem_file;
 pub mod refine;
+pub mod rk4;
 pub mod search;
 pub mod simulate;
 pub mod trajectory;

@@ -10,29 +10,22 @@ use crate::closed_form::CraneState;
 use crate::lp::formulation::AffineStep;
 use crate::model::ModelKind;
 use crate::problem::Problem;
+use crate::rk4;
 use nalgebra::{DMatrix, DVector};
 
 /// RK4 steps per sample interval in planning; verification uses twice as many.
 pub const SUBSTEPS: usize = 20;
 
-fn rhs(s: &CraneState, jerk: f64, l: f64, g: f64) -> CraneState {
-    CraneState {
-        x: s.v,
-        v: s.a,
-        theta: s.omega,
-        omega: -(g / l) * s.theta.sin() - s.theta.cos() / l * s.a,
-        a: jerk,
-    }
-}
-
-fn axpy(s: &CraneState, d: &CraneState, h: f64) -> CraneState {
-    CraneState {
-        x: s.x + h * d.x,
-        v: s.v + h * d.v,
-        theta: s.theta + h * d.theta,
-        omega: s.omega + h * d.omega,
-        a: s.a + h * d.a,
-    }
+/// `[x, v, θ, ω, a]' = [v, a, ω, −(g/l) sin θ − (cos θ / l) a, j]`.
+fn rhs(y: &[f64; 5], jerk: f64, l: f64, g: f64) -> [f64; 5] {
+    let [_, v, theta, omega, a] = *y;
+    [
+        v,
+        a,
+        omega,
+        -(g / l) * theta.sin() - theta.cos() / l * a,
+        jerk,
+    ]
 }
 
 /// Advances `state` by `duration` under constant `jerk` with `substeps` RK4 steps.
@@ -45,21 +38,18 @@ pub fn flow(
     g: f64,
 ) -> CraneState {
     let h = duration / substeps as f64;
-    let mut s = state;
-    for _ in 0..substeps {
-        let k1 = rhs(&s, jerk, l, g);
-        let k2 = rhs(&axpy(&s, &k1, h / 2.0), jerk, l, g);
-        let k3 = rhs(&axpy(&s, &k2, h / 2.0), jerk, l, g);
-        let k4 = rhs(&axpy(&s, &k3, h), jerk, l, g);
-        s = CraneState {
-            x: s.x + h / 6.0 * (k1.x + 2.0 * k2.x + 2.0 * k3.x + k4.x),
-            v: s.v + h / 6.0 * (k1.v + 2.0 * k2.v + 2.0 * k3.v + k4.v),
-            theta: s.theta + h / 6.0 * (k1.theta + 2.0 * k2.theta + 2.0 * k3.theta + k4.theta),
-            omega: s.omega + h / 6.0 * (k1.omega + 2.0 * k2.omega + 2.0 * k3.omega + k4.omega),
-            a: s.a + h / 6.0 * (k1.a + 2.0 * k2.a + 2.0 * k3.a + k4.a),
-        };
+    let mut y = [state.x, state.v, state.theta, state.omega, state.a];
+    for i in 0..substeps {
+        y = rk4::step(|_, y| rhs(y, jerk, l, g), i as f64 * h, &y, h);
     }
-    s
+    let [x, v, theta, omega, a] = y;
+    CraneState {
+        x,
+        v,
+        theta,
+        omega,
+        a,
+    }
 }
 
 /// The model's state vector as a crane state, with input `u` (the held acceleration in the

@@ -4,8 +4,9 @@
 
 use assert_cmd::Command;
 use craneplan::problem::{Disturbance, DisturbanceKind, SwingModel};
+use craneplan::rk4;
 use craneplan::simulate::{
-    self, dynamics, rk4, simulate, simulate_trajectory, ControllerKind, GainSource, Simulation,
+    self, dynamics, simulate, simulate_trajectory, ControllerKind, GainSource, Simulation,
     SimulationOptions,
 };
 use craneplan::{problem_file, Problem, Status};

@@ -29,7 +29,7 @@
 //!   computed-torque feedforward ([`controller`]), and `F_dist` the problem's
 //!   `[disturbance]`. Gains from `[controller]`, else [`controller::default_gains`].
 //!
-//! **Integration** ([`rk4`]): the step is `h = T / n` with `T` the plan's sample period and
+//! **Integration** ([`crate::rk4`]): the step is `h = T / n` with `T` the plan's sample period and
 //! `n` ([`steps_per_sample`]) the least whole number with `h ≤ MAX_STEP` (1 ms) and
 //! `h λ ≤ STEP_RATE` (0.1), `λ` the fastest rate of the system: the pendulum's `√(g/l)` and,
 //! under PD, the error loop's `kd/M + √(kp/M)`. The steps are aligned to the sample instants
@@ -56,7 +56,6 @@ pub mod dynamics;
 pub mod measure;
 pub mod reference;
 pub mod report;
-pub mod rk4;
 
 pub use controller::{ControllerKind, GainSource, Gains};
 pub use report::{no_plan_json, simulation_json, simulation_table};
@@ -341,7 +340,7 @@ fn integrate<const N: usize>(
             for piece in cuts.windows(2) {
                 let (a, b) = (piece[0], piece[1]);
                 let force = disturbance.at(t_k + 0.5 * (a + b));
-                y = rk4::step(|tau, y| rhs(k, tau, y, force), a, &y, b - a);
+                y = crate::rk4::step(|tau, y| rhs(k, tau, y, force), a, &y, b - a);
                 rec.step(t_k + b, b - a, &observe(k, b, &y, force));
             }
         }

@@ -11,10 +11,11 @@
 //! ```
 //!
 //! The local error is `O(h⁵)` and the global error `O(h⁴)` when `f` is smooth over the step.
-//! The caller makes sure it is: [`super`] aligns the steps to the sample instants, where the
-//! planned acceleration may jump, and to the instants a disturbance switches, and evaluates
-//! the input of each step on the closed interval `[τ, τ + h]` of its own piece (so `k4` reads
-//! the left limit at the step's end, never the next piece).
+//! The callers make sure it is: the nonlinear planner ([`crate::nonlinear`]) integrates within
+//! one sample interval of held input, and the simulator ([`crate::simulate`]) aligns its steps
+//! to the sample instants, where the planned acceleration may jump, and to the instants a
+//! disturbance switches, evaluating the input of each step on the closed interval `[τ, τ + h]`
+//! of its own piece (so `k4` reads the left limit at the step's end, never the next piece).
 
 /// One RK4 step of `y' = f(τ, y)` from `(tau, y)` over `h`.
 pub fn step<const N: usize>(
