@@ -29,5 +29,11 @@ fn paper_cases(c: &mut Criterion) {
     group.finish();
 }
 
-criterion_group!(benches, paper_cases);
+criterion_group! {
+    name = benches;
+    // No HTML plots: criterion draws them with plotters, whose text here is the embedded font
+    // that only craneplan's plot module registers.
+    config = Criterion::default().without_plots();
+    targets = paper_cases
+}
 criterion_main!(benches);
