@@ -7,6 +7,40 @@ use craneplan::search::bounds::lower_bound_samples;
 use craneplan::{plan, problem_file, Problem, Status, Trajectory};
 use proptest::prelude::*;
 
+/// A small valid problem for the evaluate property.
+const PROBLEM: &str = "[crane]\nrope_length = 1.2\n[target]\nposition = 1.0\n[limits]\nswing_angle = 0.1\nvelocity = 1.0\nacceleration = 1.0\n[planner]\nsample_period = 0.1\n";
+
+/// A header and rows of its width: mostly increasing times and plausible values, sometimes
+/// NaN, empty, non-numeric or huge cells, or a row out of time order.
+fn recording_text() -> impl Strategy<Value = (String, Vec<Vec<String>>)> {
+    let headers = vec![
+        "t,x",
+        "t,x,v",
+        "t,x,theta",
+        "t,x,v,a,theta,omega,jerk",
+        "x,t",
+        "t,x,x",
+    ];
+    prop::sample::select(headers).prop_flat_map(|header| {
+        let width = header.split(',').count();
+        let cell = prop_oneof![
+            60 => (-2.0f64..2.0).prop_map(|v| format!("{v}")),
+            1 => prop::sample::select(vec!["nan", "", "x", "1e400", "inf"]).prop_map(String::from),
+        ];
+        let row = prop::collection::vec(cell, width);
+        (Just(header.to_string()), prop::collection::vec(row, 0..30)).prop_map(|(h, mut rows)| {
+            // Times in order unless the row count is a multiple of 5.
+            let shuffled = rows.len() % 5 == 0;
+            for (k, row) in rows.iter_mut().enumerate() {
+                if !(shuffled && k % 7 == 3) {
+                    row[0] = format!("{}", k as f64 * 0.1);
+                }
+            }
+            (h, rows)
+        })
+    })
+}
+
 fn config() -> ProptestConfig {
     let cases = std::env::var("PROPTEST_CASES")
         .ok()
@@ -191,6 +225,19 @@ proptest! {
         prop_assert!(!check(&lp.lp, &lp.variable_bounds, &raw).proven);
         let rebuilt = lp.rebuild_certificate(&raw);
         prop_assert!(!check(&lp.lp, &lp.variable_bounds, &rebuilt).proven);
+    }
+
+    #[test]
+    fn no_recording_makes_evaluate_panic((header, rows) in recording_text()) {
+        let mut text = format!("{header}\n");
+        for row in &rows {
+            text.push_str(&row.join(","));
+            text.push('\n');
+        }
+        if let Ok(recording) = craneplan::evaluate::read_csv(&text) {
+            let p = problem_file::parse(PROBLEM).unwrap();
+            let _ = craneplan::evaluate::evaluate(&p, &recording, &Default::default());
+        }
     }
 
     #[test]
