@@ -79,34 +79,51 @@ fn to_vector(kind: ModelKind, s: &CraneState) -> DVector<f64> {
 
 /// One sample interval of the nonlinear flow as a map of the model's state and input.
 pub fn step(problem: &Problem, q: &DVector<f64>, u: f64, substeps: usize) -> DVector<f64> {
+    step_over(problem, q, u, problem.planner.sample_period, substeps)
+}
+
+/// The nonlinear flow over `duration` with the input held, as a map of state and input.
+fn step_over(
+    problem: &Problem,
+    q: &DVector<f64>,
+    u: f64,
+    duration: f64,
+    substeps: usize,
+) -> DVector<f64> {
     let kind = problem.model_kind();
     let (s, jerk) = with_input(kind, q, u);
     let (l, g) = (problem.crane.rope_length, problem.crane.gravity);
-    to_vector(
-        kind,
-        &flow(s, jerk, problem.planner.sample_period, substeps, l, g),
-    )
+    to_vector(kind, &flow(s, jerk, duration, substeps, l, g))
 }
 
 /// The affine map `q_{k+1} ≈ F(q̄, ū) + G (q − q̄) + H (u − ū)` of one interval about
 /// `(q̄, ū)`, with `G`, `H` from central differences of the RK4 flow (steps of `1e-7`).
 pub fn step_map(problem: &Problem, q_bar: &DVector<f64>, u_bar: f64) -> AffineStep {
+    step_map_over(problem, q_bar, u_bar, problem.planner.sample_period)
+}
+
+/// [`step_map`] over the first `duration` seconds of the interval (a check point inside it).
+pub fn step_map_over(
+    problem: &Problem,
+    q_bar: &DVector<f64>,
+    u_bar: f64,
+    duration: f64,
+) -> AffineStep {
     let n = q_bar.len();
-    let f0 = step(problem, q_bar, u_bar, SUBSTEPS);
+    let fraction = duration / problem.planner.sample_period;
+    let substeps = ((SUBSTEPS as f64 * fraction).ceil() as usize).max(1);
+    let flow = |q: &DVector<f64>, u: f64| step_over(problem, q, u, duration, substeps);
+    let f0 = flow(q_bar, u_bar);
     let delta = 1e-7;
     let mut g = DMatrix::zeros(n, n);
     for j in 0..n {
         let (mut plus, mut minus) = (q_bar.clone(), q_bar.clone());
         plus[j] += delta;
         minus[j] -= delta;
-        let column = (step(problem, &plus, u_bar, SUBSTEPS)
-            - step(problem, &minus, u_bar, SUBSTEPS))
-            / (2.0 * delta);
+        let column = (flow(&plus, u_bar) - flow(&minus, u_bar)) / (2.0 * delta);
         g.set_column(j, &column);
     }
-    let h = (step(problem, q_bar, u_bar + delta, SUBSTEPS)
-        - step(problem, q_bar, u_bar - delta, SUBSTEPS))
-        / (2.0 * delta);
+    let h = (flow(q_bar, u_bar + delta) - flow(q_bar, u_bar - delta)) / (2.0 * delta);
     let c = &f0 - &g * q_bar - &h * u_bar;
     AffineStep { g, h, c }
 }

@@ -135,7 +135,7 @@ pub struct Planner {
     /// Cap on the arrival time searched (s); beyond it the answer is "no plan".
     #[serde(default = "default_max_duration")]
     pub max_duration: f64,
-    /// Keep every limit for all `t`, not only at the samples.
+    /// Keep every limit for all `t`, not only at the samples (nonlinear plans always do).
     #[serde(default)]
     pub between_samples: bool,
     /// The pendulum the plan must hold on: the small-angle model or the nonlinear eq. (1).
@@ -350,14 +350,6 @@ impl Problem {
     }
 
     fn validate_sampling(&self) -> Result<(), Error> {
-        if self.planner.between_samples && self.planner.model == SwingModel::Nonlinear {
-            return Err(Error::invalid(
-                "planner.between_samples",
-                true,
-                "is for the small-angle model: with planner.model = \"nonlinear\" the plan's \
-                 swing is checked between samples on the nonlinear crane instead (every T/40)",
-            ));
-        }
         let t = self.planner.sample_period;
         let period = 2.0 * std::f64::consts::PI / self.swing_frequency();
         let coarsest = MAX_SAMPLE_PERIOD_FRACTION * period;

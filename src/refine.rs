@@ -3,7 +3,10 @@
 //!
 //! About a trajectory `(q̄_k, ū_k)` the nonlinear flow over one sample is, to first order,
 //! `q_{k+1} = F(q̄_k, ū_k) + G_k (q_k − q̄_k) + H_k (u_k − ū_k)` ([`nonlinear::step_map`]), a
-//! linear time-varying model; the horizon LP with these maps ([`Dynamics::Varying`]) gives new
+//! linear time-varying model. The limits are held between samples as in
+//! [`crate::lp::intersample`], with check points linearized the same way (the bound on `θ''`
+//! that sizes their margin holds for the nonlinear pendulum too: `|sin θ| ≤ |θ|`,
+//! `|cos θ| ≤ 1`). The horizon LP with these maps ([`Dynamics::Varying`]) gives new
 //! inputs, the nonlinear re-simulation of those inputs gives the next `q̄`, and so on until the
 //! inputs change by less than [`CONVERGED_CHANGE`] of the input limit. At the fixed point the
 //! LP's dynamics are the nonlinear flow itself, so its limits and its arrival hold on the
@@ -17,8 +20,10 @@
 use crate::discretize::DiscreteModel;
 use crate::lp::certificate;
 use crate::lp::formulation::{start_state, Dynamics};
+use crate::lp::intersample::Intersample;
 use crate::lp::{HorizonLp, LpAnswer, LpBackend};
-use crate::nonlinear::{self, step_map};
+use crate::model::ContinuousModel;
+use crate::nonlinear::{self, step_map, step_map_over};
 use crate::problem::Problem;
 use crate::search::Infeasibility;
 use crate::verify::{verify_nonlinear, VerifiedPlan};
@@ -74,7 +79,14 @@ pub fn refine(
 ) -> Result<Refined, String> {
     let linear_samples = linear_inputs.len();
     let mut iterations = 0;
-    let mut solve = |inputs: Vec<f64>| converge(problem, model, backend, inputs, &mut iterations);
+    let continuous = ContinuousModel::crane(
+        problem.model_kind(),
+        problem.crane.rope_length,
+        problem.crane.gravity,
+    );
+    let checks = Intersample::new(problem, &continuous);
+    let mut solve =
+        |inputs: Vec<f64>| converge(problem, model, &checks, backend, inputs, &mut iterations);
     let max_samples = problem.max_samples();
     let mut n = linear_samples;
     let mut inputs = linear_inputs.to_vec();
@@ -128,6 +140,7 @@ pub fn refine(
 fn converge(
     problem: &Problem,
     model: &DiscreteModel,
+    checks: &Intersample,
     backend: &dyn LpBackend,
     mut inputs: Vec<f64>,
     iterations: &mut usize,
@@ -144,15 +157,23 @@ fn converge(
         *iterations += 1;
         let mut q = start_state(problem);
         let mut steps = Vec::with_capacity(n);
+        let mut points = Vec::with_capacity(n);
+        let h = problem.planner.sample_period / checks.subintervals as f64;
         for &u in &inputs {
             steps.push(step_map(problem, &q, u));
+            points.push(
+                (1..checks.subintervals)
+                    .map(|i| step_map_over(problem, &q, u, i as f64 * h))
+                    .collect::<Vec<_>>(),
+            );
             q = nonlinear::step(problem, &q, u, nonlinear::SUBSTEPS);
         }
         let dynamics = Dynamics::Varying {
             model,
             steps: &steps,
         };
-        let mut lp = HorizonLp::build_with(problem, dynamics, n, None);
+        let mut lp = HorizonLp::build_with(problem, dynamics, n, Some(checks));
+        lp.add_varying_intersample_rows(problem, checks, &points);
         if let Some(r) = radius {
             lp.add_trust_region(&inputs, r);
         }

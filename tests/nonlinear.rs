@@ -1,8 +1,9 @@
 //! Nonlinear plans: the plan holds on the nonlinear crane (eq. 1), checked here with an
 //! integrator of the test's own.
 
-use craneplan::problem::SwingModel;
+use craneplan::problem::{Crane, Limits, Planner, Start, SwingModel, Target};
 use craneplan::{plan, problem_file, Problem, Status, Trajectory};
+use proptest::prelude::*;
 
 fn example(name: &str, t: f64) -> Problem {
     let path = format!("{}/examples/{name}.toml", env!("CARGO_MANIFEST_DIR"));
@@ -83,4 +84,53 @@ fn the_small_angle_plan_breaks_the_limit_on_the_nonlinear_crane() {
     let w = (p.crane.gravity / p.crane.rope_length).sqrt();
     // 7.8e-4 rad here.
     assert!(th.hypot(om / w) > 7e-4);
+}
+
+fn config() -> ProptestConfig {
+    // About a second a case: a sixth of PROPTEST_CASES, at least 4.
+    let cases = std::env::var("PROPTEST_CASES")
+        .ok()
+        .and_then(|c| c.parse::<u32>().ok())
+        .map_or(4, |c| (c / 6).max(4));
+    ProptestConfig {
+        cases,
+        ..ProptestConfig::default()
+    }
+}
+
+proptest! {
+    #![proptest_config(config())]
+
+    #[test]
+    fn random_nonlinear_plans_hold_on_the_nonlinear_crane(
+        l in 0.3f64..4.0,
+        d in 0.2f64..6.0,
+        (swing, v, a) in (0.02f64..0.2, 0.2f64..3.0, 0.1f64..2.0),
+        jerk in prop::option::of(0.5f64..5.0),
+        t in 0.04f64..0.15,
+    ) {
+        // Coarse samples on short ropes are where the swing between samples matters most.
+        let quarter = std::f64::consts::FRAC_PI_2 * (l / 9.81f64).sqrt();
+        let p = Problem {
+            crane: Crane::new(l, 9.81),
+            start: Start::default(),
+            target: Target { position: d },
+            limits: Limits { swing_angle: swing, velocity: v, acceleration: a, jerk },
+            planner: Planner {
+                sample_period: t.min(quarter),
+                no_overshoot: false,
+                max_duration: 300.0,
+                between_samples: false,
+                model: SwingModel::Nonlinear,
+            },
+            controller: None,
+            disturbance: None,
+        };
+        let result = plan(&p).unwrap();
+        prop_assert_eq!(result.status, Status::Optimal, "{:?}", result.message);
+        let (max, th, om) = integrate(&p, result.trajectory.as_ref().unwrap());
+        prop_assert!(max <= swing * (1.0 + 1e-6), "max |θ| = {} over {}", max, swing);
+        let w = (9.81 / l).sqrt();
+        prop_assert!(th.hypot(om / w) < 1e-5);
+    }
 }

@@ -17,10 +17,11 @@
 //! hold everywhere. `M` is the least number of sub-intervals for which each margin is at most
 //! [`MARGIN_FRACTION`] of its limit; the cost in arrival time is what that margin costs.
 
-use super::formulation::{add_box, HorizonLp};
+use super::formulation::{add_box, start_state, target_state, AffineStep, HorizonLp};
 use crate::discretize::{zero_order_hold, DiscreteModel};
 use crate::model::{ContinuousModel, ModelKind, THETA, V};
 use crate::problem::Problem;
+use nalgebra::{DMatrix, DVector};
 
 /// Largest margin, as a fraction of its limit, that the check points leave.
 pub const MARGIN_FRACTION: f64 = 1e-4;
@@ -28,6 +29,8 @@ pub const MARGIN_FRACTION: f64 = 1e-4;
 /// The check points of one interval and the bounds that hold there.
 #[derive(Debug, Clone, PartialEq)]
 pub struct Intersample {
+    /// Sub-intervals `M` per sample interval (the check points are `i T / M`, `0 < i < M`).
+    pub subintervals: usize,
     /// The interior check points `τ_i = i T / M`, `i = 1 … M−1`, as ZOH models of length `τ_i`.
     pub points: Vec<DiscreteModel>,
     /// Bound on `|θ|` at every check point (rad).
@@ -54,6 +57,7 @@ impl Intersample {
         let m = (t / h_max).ceil().max(1.0) as usize;
         let h = t / m as f64;
         Intersample {
+            subintervals: m,
             points: (1..m)
                 .map(|i| zero_order_hold(continuous, i as f64 * h))
                 .collect(),
@@ -67,30 +71,59 @@ impl HorizonLp {
     /// Rows `±c(τ_i) ≤ bound` for every interval and interior check point: the swing, and
     /// the velocity in the jerk model.
     pub(super) fn add_intersample_rows(&mut self, problem: &Problem, checks: &Intersample) {
+        for k in 0..self.horizon {
+            for point in &checks.points {
+                self.add_check_point(problem, checks, k, &point.g, &point.h, None);
+            }
+        }
+    }
+
+    /// [`HorizonLp::add_intersample_rows`] for a time-varying model: `points[k][i]` maps the
+    /// state and input of sample `k` to the state at its `i`-th interior check point.
+    pub fn add_varying_intersample_rows(
+        &mut self,
+        problem: &Problem,
+        checks: &Intersample,
+        points: &[Vec<AffineStep>],
+    ) {
+        for (k, interval) in points.iter().enumerate().take(self.horizon) {
+            for p in interval {
+                self.add_check_point(problem, checks, k, &p.g, &p.h, Some(&p.c));
+            }
+        }
+    }
+
+    /// `|e_cᵀ (G q_k + H u_k + c)| ≤ bound` for the bounded components, in the LP's scaled
+    /// deviation variables: `q_k = q_f + S ζ_k` (for `k ≥ 1`; `q_0` is the start).
+    fn add_check_point(
+        &mut self,
+        problem: &Problem,
+        checks: &Intersample,
+        k: usize,
+        g: &DMatrix<f64>,
+        h: &DVector<f64>,
+        offset: Option<&DVector<f64>>,
+    ) {
         let mut bounded = vec![(THETA, checks.swing_bound)];
         if problem.model_kind() == ModelKind::Jerk {
             bounded.push((V, checks.velocity_bound));
         }
-        let start = self.start_deviation(problem);
+        let base = if k == 0 {
+            start_state(problem)
+        } else {
+            target_state(problem)
+        };
         let s = self.state_scale.clone();
-        for k in 0..self.horizon {
-            for point in &checks.points {
-                for &(c, bound) in &bounded {
-                    // value / s_c = Σ_j G_cj s_j/s_c ζ_kj + H_c s_u/s_c ζ_u (ζ_0 constant).
-                    let mut constant = 0.0;
-                    let mut terms = Vec::with_capacity(self.state_dim + 1);
-                    for j in 0..self.state_dim {
-                        let coef = point.g[(c, j)] * s[j] / s[c];
-                        match self.state_index(k, j) {
-                            Some(col) => terms.push((col, coef)),
-                            None if k == 0 => constant += coef * start[j],
-                            None => {}
-                        }
-                    }
-                    terms.push((self.input_index(k), point.h[c] * self.input_scale / s[c]));
-                    self.add_two_sided(&terms, constant, bound / s[c]);
+        for (c, bound) in bounded {
+            let constant = (g.row(c) * &base)[0] + offset.map_or(0.0, |o| o[c]);
+            let mut terms = Vec::with_capacity(self.state_dim + 1);
+            for j in 0..self.state_dim {
+                if let Some(col) = self.state_index(k, j) {
+                    terms.push((col, g[(c, j)] * s[j] / s[c]));
                 }
             }
+            terms.push((self.input_index(k), h[c] * self.input_scale / s[c]));
+            self.add_two_sided(&terms, constant / s[c], bound / s[c]);
         }
     }
 
