@@ -78,7 +78,7 @@ impl HorizonLp {
         }
     }
 
-    /// [`HorizonLp::add_intersample_rows`] for a time-varying model: `points[k][i]` maps the
+    /// The check-point rows for a time-varying model: `points[k][i]` maps the
     /// state and input of sample `k` to the state at its `i`-th interior check point.
     pub fn add_varying_intersample_rows(
         &mut self,
