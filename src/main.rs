@@ -284,7 +284,7 @@ fn run_simulate(
             },
             Series {
                 name: "simulated",
-                trajectory: &simulated,
+                trajectory: simulated,
             },
         ];
         plot::plot(path, &series, &problem.limits).map_err(|e| (e, 1))?;

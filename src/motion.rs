@@ -128,15 +128,7 @@ impl Motion {
     pub fn sample(&self, dt: f64, until: f64, crane: &Crane, with_jerk: bool) -> Trajectory {
         let starts = self.segment_starts(crane);
         let count = (until / dt - 1e-9).ceil().max(0.0) as usize + 1;
-        let mut tr = Trajectory {
-            t: Vec::with_capacity(count),
-            x: Vec::with_capacity(count),
-            v: Vec::with_capacity(count),
-            theta: Vec::with_capacity(count),
-            omega: Vec::with_capacity(count),
-            a: Vec::with_capacity(count),
-            jerk: with_jerk.then(|| Vec::with_capacity(count)),
-        };
+        let mut tr = Trajectory::with_capacity(count, with_jerk);
         for k in 0..count {
             let t = k as f64 * dt;
             let (index, offset) = self.locate(t);
@@ -148,15 +140,7 @@ impl Motion {
                 crane.rope_length,
                 crane.gravity,
             );
-            tr.t.push(t);
-            tr.x.push(s.x);
-            tr.v.push(s.v);
-            tr.theta.push(s.theta);
-            tr.omega.push(s.omega);
-            tr.a.push(s.a);
-            if let Some(j) = tr.jerk.as_mut() {
-                j.push(jerk);
-            }
+            tr.push(t, &s, jerk);
         }
         tr
     }

@@ -23,7 +23,7 @@ use crate::lp::formulation::{start_state, Dynamics};
 use crate::lp::intersample::Intersample;
 use crate::lp::{HorizonLp, LpAnswer, LpBackend};
 use crate::model::ContinuousModel;
-use crate::nonlinear::{self, step_map, step_map_over};
+use crate::nonlinear::{step_map, step_map_over};
 use crate::problem::Problem;
 use crate::search::Infeasibility;
 use crate::verify::{verify_nonlinear, VerifiedPlan};
@@ -160,13 +160,15 @@ fn converge(
         let mut points = Vec::with_capacity(n);
         let h = problem.planner.sample_period / checks.subintervals as f64;
         for &u in &inputs {
-            steps.push(step_map(problem, &q, u));
+            let map = step_map(problem, &q, u);
             points.push(
                 (1..checks.subintervals)
                     .map(|i| step_map_over(problem, &q, u, i as f64 * h))
                     .collect::<Vec<_>>(),
             );
-            q = nonlinear::step(problem, &q, u, nonlinear::SUBSTEPS);
+            // At the linearization point the map is the flow itself (its constant makes it so).
+            q = map.apply(&q, u);
+            steps.push(map);
         }
         let dynamics = Dynamics::Varying {
             model,

@@ -1,5 +1,6 @@
 //! A planned motion sampled at `t_k = k T`, `k = 0 … N`.
 
+use crate::closed_form::CraneState;
 use serde::Serialize;
 
 /// States and inputs over the sample instants. All columns have `N + 1` entries. The model's
@@ -25,6 +26,32 @@ pub struct Trajectory {
 }
 
 impl Trajectory {
+    /// An empty trajectory with room for `rows` samples, with a jerk column when `with_jerk`.
+    pub fn with_capacity(rows: usize, with_jerk: bool) -> Self {
+        Trajectory {
+            t: Vec::with_capacity(rows),
+            x: Vec::with_capacity(rows),
+            v: Vec::with_capacity(rows),
+            theta: Vec::with_capacity(rows),
+            omega: Vec::with_capacity(rows),
+            a: Vec::with_capacity(rows),
+            jerk: with_jerk.then(|| Vec::with_capacity(rows)),
+        }
+    }
+
+    /// Appends the sample at time `t`: the state `s` and, when there is a jerk column, `jerk`.
+    pub fn push(&mut self, t: f64, s: &CraneState, jerk: f64) {
+        self.t.push(t);
+        self.x.push(s.x);
+        self.v.push(s.v);
+        self.theta.push(s.theta);
+        self.omega.push(s.omega);
+        self.a.push(s.a);
+        if let Some(j) = self.jerk.as_mut() {
+            j.push(jerk);
+        }
+    }
+
     /// Number of samples `N` (one less than the number of rows).
     pub fn samples(&self) -> usize {
         self.t.len().saturating_sub(1)

@@ -91,15 +91,7 @@ fn run(
         a: s.acceleration,
     };
     let rows = inputs.len() + 1;
-    let mut tr = Trajectory {
-        t: Vec::with_capacity(rows),
-        x: Vec::with_capacity(rows),
-        v: Vec::with_capacity(rows),
-        theta: Vec::with_capacity(rows),
-        omega: Vec::with_capacity(rows),
-        a: Vec::with_capacity(rows),
-        jerk: (kind == ModelKind::Jerk).then(|| Vec::with_capacity(rows)),
-    };
+    let mut tr = Trajectory::with_capacity(rows, kind == ModelKind::Jerk);
     for k in 0..rows {
         let u = inputs.get(k).copied().unwrap_or(0.0);
         let jerk = match kind {
@@ -109,15 +101,7 @@ fn run(
             }
             ModelKind::Jerk => u,
         };
-        tr.t.push(k as f64 * dt);
-        tr.x.push(state.x);
-        tr.v.push(state.v);
-        tr.theta.push(state.theta);
-        tr.omega.push(state.omega);
-        tr.a.push(state.a);
-        if let Some(j) = tr.jerk.as_mut() {
-            j.push(jerk);
-        }
+        tr.push(k as f64 * dt, &state, jerk);
         if k < inputs.len() {
             state = step(state, jerk);
         }

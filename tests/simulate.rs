@@ -140,9 +140,10 @@ fn halving_the_step_changes_the_paper_case_by_less_than_1e_9_rad() {
     assert!((coarse.step - 1e-3).abs() < 1e-15);
     let worst = coarse
         .trajectory
+        .run
         .theta
         .iter()
-        .zip(&fine.trajectory.theta)
+        .zip(&fine.trajectory.run.theta)
         .map(|(a, b)| (a - b).abs())
         .fold(0.0, f64::max);
     eprintln!(
@@ -188,7 +189,7 @@ fn open_loop_the_small_angle_plan_overswings_the_nonlinear_pendulum() {
     assert!((sim.settle_window - settle).abs() < 1e-12);
     assert!(sim.end_time >= 7.68 + settle && sim.end_time < 7.68 + settle + 0.02 + 1e-9);
     assert_eq!(
-        sim.trajectory.t.len(),
+        sim.trajectory.run.t.len(),
         (sim.end_time / 0.02).round() as usize + 1
     );
     assert!(sim.notes.is_empty(), "{:?}", sim.notes);
@@ -207,7 +208,7 @@ fn with_the_linear_pendulum_the_simulation_reproduces_the_plan_to_1e_8() {
     let worst = tr
         .theta
         .iter()
-        .zip(&sim.trajectory.theta)
+        .zip(&sim.trajectory.run.theta)
         .map(|(a, b)| (a - b).abs())
         .fold(0.0, f64::max);
     eprintln!("linear pendulum vs plan: theta {worst:e} rad");
@@ -215,7 +216,7 @@ fn with_the_linear_pendulum_the_simulation_reproduces_the_plan_to_1e_8() {
     let worst_omega = tr
         .omega
         .iter()
-        .zip(&sim.trajectory.omega)
+        .zip(&sim.trajectory.run.omega)
         .map(|(a, b)| (a - b).abs())
         .fold(0.0, f64::max);
     assert!(worst_omega < 1e-8, "{worst_omega:e}");

@@ -42,6 +42,13 @@ pub struct AffineStep {
     pub c: DVector<f64>,
 }
 
+impl AffineStep {
+    /// `G q + H u + c`.
+    pub fn apply(&self, q: &DVector<f64>, u: f64) -> DVector<f64> {
+        &self.g * q + &self.h * u + &self.c
+    }
+}
+
 /// The maps of the dynamics rows.
 #[derive(Debug, Clone, Copy)]
 pub enum Dynamics<'a> {

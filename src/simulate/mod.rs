@@ -60,6 +60,7 @@ pub mod report;
 pub use controller::{ControllerKind, GainSource, Gains};
 pub use report::{no_plan_json, simulation_json, simulation_table};
 
+use crate::closed_form::CraneState;
 use crate::error::Error;
 use crate::motion::Motion;
 use crate::plan::{Plan, Status};
@@ -110,18 +111,9 @@ impl Default for SimulationOptions {
 /// A simulated run, sampled at the plan's sample instants `t_k = k T` over the window.
 #[derive(Debug, Clone, PartialEq, Serialize)]
 pub struct SimulatedTrajectory {
-    /// Time (s).
-    pub t: Vec<f64>,
-    /// Trolley position (m).
-    pub x: Vec<f64>,
-    /// Trolley velocity (m/s).
-    pub v: Vec<f64>,
-    /// Swing angle (rad).
-    pub theta: Vec<f64>,
-    /// Swing rate (rad/s).
-    pub omega: Vec<f64>,
-    /// Trolley acceleration just after `t_k` (m/s²).
-    pub a: Vec<f64>,
+    /// The simulated trolley and payload (`t, x, v, theta, omega, a`; no jerk column).
+    #[serde(flatten)]
+    pub run: Trajectory,
     /// Planned trolley position `x_d(t_k)` (m).
     pub x_ref: Vec<f64>,
 }
@@ -181,17 +173,8 @@ pub struct Simulation {
 
 impl Simulation {
     /// The simulated run as a [`Trajectory`] (no jerk column), for plotting.
-    pub fn simulated(&self) -> Trajectory {
-        let s = &self.trajectory;
-        Trajectory {
-            t: s.t.clone(),
-            x: s.x.clone(),
-            v: s.v.clone(),
-            theta: s.theta.clone(),
-            omega: s.omega.clone(),
-            a: s.a.clone(),
-            jerk: None,
-        }
+    pub fn simulated(&self) -> &Trajectory {
+        &self.trajectory.run
     }
 }
 
@@ -254,20 +237,14 @@ struct Recorder {
 
 impl Recorder {
     fn new(target: f64, capacity: usize) -> Self {
-        let col = || Vec::with_capacity(capacity);
         Recorder {
             target,
             max_swing: 0.0,
             max_tracking_error: 0.0,
             arrival: Arrival::default(),
             samples: SimulatedTrajectory {
-                t: col(),
-                x: col(),
-                v: col(),
-                theta: col(),
-                omega: col(),
-                a: col(),
-                x_ref: col(),
+                run: Trajectory::with_capacity(capacity, false),
+                x_ref: Vec::with_capacity(capacity),
             },
             last: None,
         }
@@ -288,14 +265,15 @@ impl Recorder {
     }
 
     fn sample(&mut self, t: f64, o: &Observed) {
-        let s = &mut self.samples;
-        s.t.push(t);
-        s.x.push(o.x);
-        s.v.push(o.v);
-        s.theta.push(o.theta);
-        s.omega.push(o.omega);
-        s.a.push(o.a);
-        s.x_ref.push(o.x_ref);
+        let state = CraneState {
+            x: o.x,
+            v: o.v,
+            theta: o.theta,
+            omega: o.omega,
+            a: o.a,
+        };
+        self.samples.run.push(t, &state, 0.0);
+        self.samples.x_ref.push(o.x_ref);
     }
 }
 

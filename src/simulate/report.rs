@@ -130,7 +130,7 @@ pub fn simulation_table(sim: &Simulation) -> String {
 }
 
 fn rows(sim: &Simulation) -> Vec<String> {
-    let tr = &sim.trajectory;
+    let (tr, x_ref) = (&sim.trajectory.run, &sim.trajectory.x_ref);
     let header = format!(
         "{:>9} {:>10} {:>10} {:>9} {:>11} {:>13} {:>10}",
         "t [s]", "x [m]", "x_ref [m]", "v [m/s]", "theta [deg]", "omega [deg/s]", "a [m/s^2]"
@@ -146,7 +146,7 @@ fn rows(sim: &Simulation) -> Vec<String> {
             "{:>9.3} {:>10.4} {:>10.4} {:>9.4} {:>11.4} {:>13.4} {:>10.4}",
             tr.t[k],
             tr.x[k],
-            tr.x_ref[k],
+            x_ref[k],
             tr.v[k],
             tr.theta[k].to_degrees(),
             tr.omega[k].to_degrees(),
