@@ -2,7 +2,7 @@
 //! nonlinear crane (eq. 1) about the previous plan, each step a linear program.
 //!
 //! About a trajectory `(q̄_k, ū_k)` the nonlinear flow over one sample is, to first order,
-//! `q_{k+1} = F(q̄_k, ū_k) + G_k (q_k − q̄_k) + H_k (u_k − ū_k)` ([`nonlinear::step_map`]), a
+//! `q_{k+1} = F(q̄_k, ū_k) + G_k (q_k − q̄_k) + H_k (u_k − ū_k)` ([`crate::nonlinear::step_map`]), a
 //! linear time-varying model. The limits are held between samples as in
 //! [`crate::lp::intersample`], with check points linearized the same way (the bound on `θ''`
 //! that sizes their margin holds for the nonlinear pendulum too: `|sin θ| ≤ |θ|`,
