@@ -48,6 +48,6 @@ pub mod verify;
 
 pub use error::Error;
 pub use model::ModelKind;
-pub use plan::{plan, plan_with, Plan, Status};
+pub use plan::{plan, plan_by, plan_with, Method, Plan, Status};
 pub use problem::Problem;
 pub use trajectory::Trajectory;

@@ -2,12 +2,13 @@
 
 use crate::discretize::zero_order_hold;
 use crate::error::Error;
+use crate::lp::structured::WithFallback;
 use crate::lp::{ClarabelBackend, LpBackend};
 use crate::model::ContinuousModel;
 use crate::model::ModelKind;
 use crate::problem::{Problem, SwingModel};
 use crate::refine::{refine, NonlinearReport};
-use crate::search::{minimum_horizon, Certificate, SearchOutcome};
+use crate::search::{minimum_horizon, Certificate, SearchOutcome, Strategy};
 use crate::trajectory::Trajectory;
 use crate::verify::Verification;
 use serde::Serialize;
@@ -69,16 +70,57 @@ impl Plan {
     }
 }
 
-/// Plans `problem` with the trusted backend (Clarabel).
-pub fn plan(problem: &Problem) -> Result<Plan, Error> {
-    plan_with(problem, &ClarabelBackend)
+/// Which LP solver and which search plan a problem.
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Default)]
+pub enum Method {
+    /// The structured interior-point method ([`crate::lp::structured`], Clarabel on any LP it
+    /// fails) and the secant search ([`crate::search::secant`]).
+    #[default]
+    Fast,
+    /// Clarabel on every LP and plain bisection: the straightforward path, kept as the
+    /// reference the fast one is checked against.
+    Reference,
 }
 
-/// Plans `problem` with `backend`. Errors only for an invalid problem.
-pub fn plan_with(problem: &Problem, backend: &dyn LpBackend) -> Result<Plan, Error> {
+impl Method {
+    /// The name used on the command line and in reports: `fast`, `reference`.
+    pub fn name(self) -> &'static str {
+        match self {
+            Method::Fast => "fast",
+            Method::Reference => "reference",
+        }
+    }
+}
+
+/// Plans `problem` the fast way ([`Method::Fast`]).
+pub fn plan(problem: &Problem) -> Result<Plan, Error> {
+    plan_by(problem, Method::Fast)
+}
+
+/// Plans `problem` with `method`.
+pub fn plan_by(problem: &Problem, method: Method) -> Result<Plan, Error> {
+    match method {
+        Method::Fast => plan_with(
+            problem,
+            &WithFallback {
+                fallback: ClarabelBackend,
+            },
+            Strategy::Secant,
+        ),
+        Method::Reference => plan_with(problem, &ClarabelBackend, Strategy::Bisection),
+    }
+}
+
+/// Plans `problem` with `backend` and the search `strategy`. Errors only for an invalid
+/// problem.
+pub fn plan_with(
+    problem: &Problem,
+    backend: &dyn LpBackend,
+    strategy: Strategy,
+) -> Result<Plan, Error> {
     problem.validate()?;
     let started = Instant::now();
-    let result = minimum_horizon(problem, backend);
+    let result = minimum_horizon(problem, backend, strategy);
     let mut plan = Plan {
         status: Status::Optimal,
         model: problem.model_kind(),

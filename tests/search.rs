@@ -1,6 +1,7 @@
 //! The search does not take the solver's word: lying and failing backends.
 
 use craneplan::lp::{ClarabelBackend, FeasibilityLp, LpAnswer, LpBackend};
+use craneplan::search::Strategy;
 use craneplan::{plan_with, problem_file, Problem, Status};
 use std::cell::RefCell;
 
@@ -62,7 +63,7 @@ impl LpBackend for Quitter {
 
 #[test]
 fn a_false_feasible_claim_is_caught_by_verification() {
-    let result = plan_with(&paper_case_coarse(), &Optimist).unwrap();
+    let result = plan_with(&paper_case_coarse(), &Optimist, Strategy::Bisection).unwrap();
     assert_eq!(result.status, Status::SolverFailure);
     assert!(result.trajectory.is_none());
     let msg = result.message.unwrap();
@@ -72,7 +73,7 @@ fn a_false_feasible_claim_is_caught_by_verification() {
 
 #[test]
 fn a_solver_failure_is_a_status_with_the_horizon() {
-    let result = plan_with(&paper_case_coarse(), &Quitter).unwrap();
+    let result = plan_with(&paper_case_coarse(), &Quitter, Strategy::Bisection).unwrap();
     assert_eq!(result.status, Status::SolverFailure);
     assert!(result.message.unwrap().contains("gave up"));
 }
@@ -80,7 +81,7 @@ fn a_solver_failure_is_a_status_with_the_horizon() {
 #[test]
 fn the_search_solves_n_star_and_n_star_minus_one_and_nothing_below_the_bound() {
     let recorder = Recorder(RefCell::new(Vec::new()));
-    let result = plan_with(&paper_case_coarse(), &recorder).unwrap();
+    let result = plan_with(&paper_case_coarse(), &recorder, Strategy::Bisection).unwrap();
     let asked = recorder.0.into_inner();
     assert_eq!(result.lp_solves, asked.len());
     assert!(asked.contains(&77) && asked.contains(&76), "{asked:?}");
@@ -97,11 +98,11 @@ fn the_search_solves_n_star_and_n_star_minus_one_and_nothing_below_the_bound() {
 fn a_target_out_of_reach_within_the_cap_is_no_plan_not_an_error() {
     let mut p = paper_case_coarse();
     p.planner.max_duration = 7.5; // below 7.7 s, above the 7.0 s bound: decided by an LP
-    let result = plan_with(&p, &ClarabelBackend).unwrap();
+    let result = plan_with(&p, &ClarabelBackend, Strategy::Bisection).unwrap();
     assert_eq!(result.status, Status::Infeasible);
     assert!(result.lp_solves >= 1);
     p.planner.max_duration = 6.0; // below the bound: decided without any LP
-    let result = plan_with(&p, &ClarabelBackend).unwrap();
+    let result = plan_with(&p, &ClarabelBackend, Strategy::Bisection).unwrap();
     assert_eq!(result.status, Status::Infeasible);
     assert_eq!(result.lp_solves, 0);
 }
@@ -110,7 +111,7 @@ fn a_target_out_of_reach_within_the_cap_is_no_plan_not_an_error() {
 fn already_at_the_target_is_a_zero_sample_plan() {
     let mut p = paper_case_coarse();
     p.target.position = p.start.position;
-    let result = plan_with(&p, &ClarabelBackend).unwrap();
+    let result = plan_with(&p, &ClarabelBackend, Strategy::Bisection).unwrap();
     assert_eq!(result.status, Status::Optimal);
     let cert = result.certificate.unwrap();
     assert_eq!((cert.samples, cert.infeasible_samples), (0, None));

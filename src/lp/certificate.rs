@@ -88,6 +88,7 @@ mod tests {
             equalities: SparseRows::default(),
             inequalities: le,
             relaxation_weights: vec![1.0, 2.0],
+            stages: None,
         }
     }
 

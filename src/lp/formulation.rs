@@ -24,7 +24,7 @@
 //! enters `x` through `T³/6 ≈ 2e-8`).
 
 use super::intersample::Intersample;
-use super::FeasibilityLp;
+use super::{FeasibilityLp, StageLayout};
 use crate::discretize::DiscreteModel;
 use crate::model::{ModelKind, ACC, OMEGA, THETA, V, X};
 use crate::problem::Problem;
@@ -157,6 +157,10 @@ impl HorizonLp {
             state_dim: n,
             lp: FeasibilityLp {
                 num_vars: horizon * (n + 1) - n,
+                stages: Some(StageLayout {
+                    horizon,
+                    state_dim: n,
+                }),
                 ..Default::default()
             },
             variable_bounds: Vec::new(),

@@ -18,9 +18,11 @@ pub mod clarabel_backend;
 mod costate;
 pub mod formulation;
 pub mod intersample;
+pub mod structured;
 
 pub use clarabel_backend::ClarabelBackend;
 pub use formulation::HorizonLp;
+pub use structured::StructuredBackend;
 
 /// Sparse rows `A z (=|≤) b` in triplet form.
 #[derive(Debug, Clone, Default, PartialEq)]
@@ -98,6 +100,22 @@ pub struct FeasibilityLp {
     pub inequalities: SparseRows,
     /// Weight `w_r ≥ 0` of each inequality row in the margin LP (see the module docs).
     pub relaxation_weights: Vec<f64>,
+    /// The time structure of the variables and rows, when the LP has one (see
+    /// [`StageLayout`]); structured backends need it, Clarabel ignores it.
+    pub stages: Option<StageLayout>,
+}
+
+/// The optimal-control structure of a horizon LP ([`formulation`]): variables interleaved in
+/// time as `u_0, q_1, u_1, …, q_{N−1}, u_{N−1}` (`q_k ∈ ℝⁿ`), equality row `k n + i` the
+/// dynamics `q_{k+1,i} − (G_k q_k + H_k u_k)_i = c_{k,i}` (with coefficient 1 on
+/// `q_{k+1,i}`, absent for `k = N − 1` where `q_N` is the constant target), and every
+/// inequality row within one stage `(q_k, u_k)`.
+#[derive(Debug, Clone, Copy, PartialEq, Eq)]
+pub struct StageLayout {
+    /// Horizon `N` (samples).
+    pub horizon: usize,
+    /// State dimension `n`.
+    pub state_dim: usize,
 }
 
 /// A solver's answer to the margin LP of a feasibility LP.

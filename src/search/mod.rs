@@ -17,6 +17,7 @@
 
 pub mod bounds;
 mod oracle;
+pub mod secant;
 
 pub use oracle::{HorizonOracle, Infeasibility, Probe};
 
@@ -75,10 +76,23 @@ pub struct SearchResult {
     pub probes: Vec<(usize, bool)>,
 }
 
+/// How the search picks the next horizon to probe.
+#[derive(Debug, Clone, Copy, PartialEq, Eq)]
+pub enum Strategy {
+    /// Gallop from the bound, then bisect (steps 2 and 3 above): the straightforward path.
+    Bisection,
+    /// Interpolate the margin `t*(N)` ([`secant`]): usually three or four LPs in all.
+    Secant,
+}
+
 /// Finds the minimum horizon for a validated `problem` with `backend`.
-pub fn minimum_horizon(problem: &Problem, backend: &dyn LpBackend) -> SearchResult {
+pub fn minimum_horizon(
+    problem: &Problem,
+    backend: &dyn LpBackend,
+    strategy: Strategy,
+) -> SearchResult {
     let mut oracle = HorizonOracle::new(problem, backend);
-    let outcome = match search(problem, &mut oracle) {
+    let outcome = match search(problem, &mut oracle, strategy) {
         Ok(outcome) => outcome,
         Err((samples, reason)) => SearchOutcome::Failed { samples, reason },
     };
@@ -90,7 +104,11 @@ pub fn minimum_horizon(problem: &Problem, backend: &dyn LpBackend) -> SearchResu
 
 type Failure = (usize, String);
 
-fn search(problem: &Problem, oracle: &mut HorizonOracle) -> Result<SearchOutcome, Failure> {
+fn search(
+    problem: &Problem,
+    oracle: &mut HorizonOracle,
+    strategy: Strategy,
+) -> Result<SearchOutcome, Failure> {
     if oracle.start_is_target() {
         let certificate = Certificate {
             samples: 0,
@@ -117,32 +135,39 @@ fn search(problem: &Problem, oracle: &mut HorizonOracle) -> Result<SearchOutcome
         lo_evidence: None,
         hi: None,
     };
-    // Gallop: steps of max(1, lower/10), doubling, until a horizon is feasible.
-    let mut step = (lower / 10).max(1);
-    while bracket.hi.is_none() {
-        if bracket.lo >= max_samples {
+    let mut next = match strategy {
+        Strategy::Bisection => Next::Bisection(Gallop::new(lower)),
+        Strategy::Secant => Next::Secant(secant::Secant::new(problem)),
+    };
+    loop {
+        if bracket.hi_samples() == bracket.lo + 1 {
+            // Make sure N* − 1 has an LP's evidence, not only the bound's.
+            if bracket.lo == 0 || bracket.lo_evidence.is_some() {
+                break;
+            }
+            let lo = bracket.lo;
+            bracket.record(lo, oracle.probe(lo)?);
+            continue;
+        }
+        if bracket.hi.is_none() && bracket.lo >= max_samples {
             return Ok(SearchOutcome::NoPlan {
                 max_samples,
                 at_cap: bracket.lo_evidence,
             });
         }
-        let candidate = (bracket.lo + step).min(max_samples);
-        bracket.record(candidate, oracle.probe(candidate)?);
-        step *= 2;
-    }
-    // Bisect, then make sure N* - 1 has an LP's evidence, not only the bound's.
-    loop {
-        while bracket.hi_samples() - bracket.lo > 1 {
-            let mid = bracket.lo + (bracket.hi_samples() - bracket.lo) / 2;
-            bracket.record(mid, oracle.probe(mid)?);
+        let candidate = match &mut next {
+            Next::Bisection(gallop) => gallop.next(&bracket),
+            Next::Secant(secant) => secant.next(&bracket),
         }
-        if bracket.lo == 0 || bracket.lo_evidence.is_some() {
-            break;
+        .clamp(bracket.lo + 1, bracket.hi_samples().saturating_sub(1))
+        .min(max_samples);
+        let probe = oracle.probe(candidate)?;
+        if let Next::Secant(secant) = &mut next {
+            secant.record(candidate, &probe);
         }
-        let lo = bracket.lo;
-        bracket.record(lo, oracle.probe(lo)?);
+        bracket.record(candidate, probe);
     }
-    let hi = bracket.hi.expect("the gallop found a feasible horizon");
+    let hi = bracket.hi.expect("the loop ends with a feasible horizon");
     let certificate = Certificate {
         samples: hi.samples,
         limit_slack: hi.slack,
@@ -155,6 +180,37 @@ fn search(problem: &Problem, oracle: &mut HorizonOracle) -> Result<SearchOutcome
     })
 }
 
+/// The rule for the next horizon.
+enum Next {
+    Bisection(Gallop),
+    Secant(secant::Secant),
+}
+
+/// Gallop up in steps of `max(1, lower/10)`, doubling, until a horizon is feasible; then
+/// bisect.
+struct Gallop {
+    step: usize,
+}
+
+impl Gallop {
+    fn new(lower: usize) -> Self {
+        Gallop {
+            step: (lower / 10).max(1),
+        }
+    }
+
+    fn next(&mut self, bracket: &Bracket) -> usize {
+        match bracket.hi {
+            None => {
+                let candidate = bracket.lo.saturating_add(self.step);
+                self.step = self.step.saturating_mul(2);
+                candidate
+            }
+            Some(_) => bracket.lo + (bracket.hi_samples() - bracket.lo) / 2,
+        }
+    }
+}
+
 /// A feasible horizon with its verified plan.
 struct Feasible {
     samples: usize,
@@ -164,7 +220,7 @@ struct Feasible {
 
 /// The search state: `lo` is infeasible (by the bound, by `N = 0`, or by `lo_evidence`),
 /// `hi` is the least horizon found feasible.
-struct Bracket {
+pub(crate) struct Bracket {
     lo: usize,
     lo_evidence: Option<Infeasibility>,
     hi: Option<Feasible>,

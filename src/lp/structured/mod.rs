@@ -1,0 +1,530 @@
+//! The fast backend: a primal-dual interior-point method whose Newton step is a Riccati
+//! recursion, `O(N)` per iteration, for LPs with a [`StageLayout`].
+//!
+//! It solves the same margin LP as [`super::ClarabelBackend`] (see [`super`]), in the
+//! standard form `min C t  s.t.  E z = b_e,  A z − w t + s = b,  s ≥ 0`, with Mehrotra's
+//! predictor-corrector: with `σ = λ / s` per row, each Newton step solves
+//!
+//! ```text
+//! [Gᵀ diag(σ) G   Eᵀ] [Δx]   [−r_d − Gᵀ S⁻¹(Λ r_i − r_c)]
+//! [E              0 ] [Δν] = [−r_e                        ],   G = [A, −w],
+//! ```
+//!
+//! then `Δs = −r_i − G Δx`, `Δλ = S⁻¹(−r_c − Λ Δs)`, with the residuals
+//! `r_d = C e_t + Eᵀν + Gᵀλ`, `r_e = E z − b_e`, `r_i = G x + s − b` and `r_c = s ∘ λ`
+//! (predictor) or `s ∘ λ + Δs_a ∘ Δλ_a − σ_c μ` (corrector, `σ_c = (μ_a / μ)³`). The first
+//! block is an optimal-control problem in time ([`riccati`]). `C = Σ w_r` keeps the
+//! multipliers of order one; the reported ones are divided by `C`, as Clarabel's would be.
+//!
+//! It stops when the residuals are below [`TOLERANCE`] and the duality gap
+//! `(C t − dual objective) / C` is below [`TOLERANCE`] or [`MARGIN_ACCURACY`]` |t|`, or reports [`LpAnswer::Failed`], which [`WithFallback`] answers with
+//! Clarabel instead.
+
+mod riccati;
+mod stages;
+
+use super::{FarkasCertificate, FeasibilityLp, LpAnswer, LpBackend, StageLayout};
+use riccati::{Factor, Hessian, Step, StepRhs, Work};
+use stages::{Stage, StageLp, Vector};
+
+/// The stopping test (Clarabel's default tolerance): every equality and inequality residual
+/// (scaled units), every dual residual relative to the largest multiplier, and the duality gap
+/// relative to `max(1, |t|)` at most this.
+pub const TOLERANCE: f64 = 1e-8;
+/// The margin's relative accuracy: the solve also stops once `t*` is known to this fraction
+/// of itself, which decides its sign (`[t − gap, t]` excludes 0). Far from the boundary this
+/// saves iterations; near it, where `|t*|` is small, [`TOLERANCE`] is what stops it.
+pub const MARGIN_ACCURACY: f64 = 1e-3;
+/// When the Newton step breaks down numerically (weights `σ` spanning over 20 orders of
+/// magnitude near the optimum), the iterate is the answer if its error is at most this.
+pub const REDUCED_TOLERANCE: f64 = 1e-7;
+/// Iterations before giving up.
+const MAX_ITERATIONS: usize = 80;
+/// Fraction of the distance to the boundary of `s, λ ≥ 0` taken per step.
+const STEP_FRACTION: f64 = 0.99;
+
+/// Mehrotra's predictor-corrector on the Riccati step; needs [`FeasibilityLp::stages`].
+#[derive(Debug, Clone, Copy, Default)]
+pub struct StructuredBackend;
+
+impl LpBackend for StructuredBackend {
+    fn name(&self) -> &'static str {
+        "structured-ipm"
+    }
+
+    fn solve(&self, lp: &FeasibilityLp) -> LpAnswer {
+        let Some(layout) = lp.stages else {
+            return LpAnswer::Failed("the LP has no stage layout".into());
+        };
+        match layout.state_dim {
+            4 => solve_stages::<4>(lp, layout),
+            5 => solve_stages::<5>(lp, layout),
+            n => LpAnswer::Failed(format!("state dimension {n} is not 4 or 5")),
+        }
+    }
+}
+
+/// The structured backend, with `fallback` answering every LP it fails on.
+#[derive(Debug, Clone, Copy)]
+pub struct WithFallback<F> {
+    /// The backend of last resort.
+    pub fallback: F,
+}
+
+impl<F: LpBackend> LpBackend for WithFallback<F> {
+    fn name(&self) -> &'static str {
+        "structured-ipm"
+    }
+
+    fn solve(&self, lp: &FeasibilityLp) -> LpAnswer {
+        match StructuredBackend.solve(lp) {
+            LpAnswer::Failed(_) => self.fallback.solve(lp),
+            answer => answer,
+        }
+    }
+}
+
+fn solve_stages<const N: usize>(lp: &FeasibilityLp, layout: StageLayout) -> LpAnswer {
+    match StageLp::<N>::read(lp, layout) {
+        Ok(stages) => Ipm::new(&stages).run(),
+        Err(why) => LpAnswer::Failed(format!("not in stage form: {why}")),
+    }
+}
+
+/// The iterate and its workspace.
+struct Ipm<'a, const N: usize> {
+    lp: &'a StageLp<N>,
+    /// Objective coefficient `C` of `t`.
+    scale: f64,
+    y: Vec<Stage<N>>,
+    t: f64,
+    s: Vec<f64>,
+    lambda: Vec<f64>,
+    nu: Vec<Vector<N>>,
+    // Residuals.
+    r_e: Vec<Vector<N>>,
+    r_i: Vec<f64>,
+    r_d: Vec<Stage<N>>,
+    r_dt: f64,
+    // Newton step workspace.
+    hess: Hessian<N>,
+    factor: Factor<N>,
+    work: Work<N>,
+    g: Vec<Stage<N>>,
+    e: Vec<Vector<N>>,
+    rc: Vec<f64>,
+    inv_s: Vec<f64>,
+    sigma: Vec<f64>,
+}
+
+/// A full step: the Newton direction and the slack and multiplier changes.
+struct Direction<const N: usize> {
+    step: Step<N>,
+    ds: Vec<f64>,
+    dlambda: Vec<f64>,
+}
+
+impl<'a, const N: usize> Ipm<'a, N> {
+    /// The starting point `z = 0`, `t = 1`, `s = max(b + w − a·0, 1)`, `λ = 1`, `ν = 0`.
+    fn new(lp: &'a StageLp<N>) -> Self {
+        let (horizon, rows) = (lp.horizon, lp.rows());
+        let scale = lp.weight.iter().sum::<f64>().max(1.0);
+        let t = 1.0;
+        let s = (0..rows)
+            .map(|r| (lp.rhs[r] + lp.weight[r] * t).max(1.0))
+            .collect();
+        Ipm {
+            lp,
+            scale,
+            y: vec![Stage::zero(); horizon],
+            t,
+            s,
+            lambda: vec![1.0; rows],
+            nu: vec![Vector::zeros(); horizon],
+            r_e: vec![Vector::zeros(); horizon],
+            r_i: vec![0.0; rows],
+            r_d: vec![Stage::zero(); horizon],
+            r_dt: 0.0,
+            hess: Hessian::new(horizon),
+            factor: Factor::new(horizon),
+            work: Work::new(horizon),
+            g: vec![Stage::zero(); horizon],
+            e: vec![Vector::zeros(); horizon],
+            rc: vec![0.0; rows],
+            inv_s: vec![0.0; rows],
+            sigma: vec![0.0; rows],
+        }
+    }
+
+    fn run(mut self) -> LpAnswer {
+        let rows = self.lp.rows();
+        let mut affine = Direction::new(self.lp.horizon, rows);
+        let mut combined = Direction::new(self.lp.horizon, rows);
+        if !self.start(&mut affine) {
+            return LpAnswer::Failed("the target is not reachable in this horizon".into());
+        }
+        let verbose = std::env::var("CRANEPLAN_VERBOSE").is_ok();
+        for iteration in 0..MAX_ITERATIONS {
+            self.residuals();
+            let mu = self.complementarity();
+            if verbose {
+                eprintln!(
+                    "structured-ipm {iteration:3}  t {:+.10e}  mu {mu:.3e}",
+                    self.t
+                );
+            }
+            let error = self.error();
+            if error <= TOLERANCE {
+                return self.answer();
+            }
+            for r in 0..rows {
+                self.inv_s[r] = 1.0 / self.s[r];
+                self.sigma[r] = self.lambda[r] * self.inv_s[r];
+            }
+            self.hess.assemble(self.lp, &self.sigma);
+            if !self.factor.factor(self.lp, &self.hess) {
+                return self.give_up(error, "a Riccati pivot is not positive");
+            }
+            for r in 0..rows {
+                self.rc[r] = self.s[r] * self.lambda[r];
+            }
+            if !self.direction(&mut affine) {
+                return self.give_up(error, "singular terminal system");
+            }
+            let ap = self.max_step(&self.s, &affine.ds).min(1.0);
+            let ad = self.max_step(&self.lambda, &affine.dlambda).min(1.0);
+            let mu_affine = (0..rows)
+                .map(|r| {
+                    (self.s[r] + ap * affine.ds[r]) * (self.lambda[r] + ad * affine.dlambda[r])
+                })
+                .sum::<f64>()
+                / rows.max(1) as f64;
+            let centering = (mu_affine / mu).powi(3).min(1.0);
+            for r in 0..rows {
+                self.rc[r] =
+                    self.s[r] * self.lambda[r] + affine.ds[r] * affine.dlambda[r] - centering * mu;
+            }
+            if !self.direction(&mut combined) {
+                return self.give_up(error, "singular terminal system");
+            }
+            let ap = (STEP_FRACTION * self.max_step(&self.s, &combined.ds)).min(1.0);
+            let ad = (STEP_FRACTION * self.max_step(&self.lambda, &combined.dlambda)).min(1.0);
+            self.take(&combined, ap, ad);
+        }
+        LpAnswer::Failed(format!(
+            "no convergence in {MAX_ITERATIONS} interior-point iterations"
+        ))
+    }
+
+    /// Mehrotra's starting point: `x` minimizing `‖G x − b‖` subject to `E x = b_e`, the
+    /// multipliers of least norm with `C e_t + Eᵀν + Gᵀλ = 0`, both from one factorization
+    /// with `σ = 1`; then `s = b − G x` and `λ` shifted into the interior.
+    fn start(&mut self, dir: &mut Direction<N>) -> bool {
+        let lp = self.lp;
+        let rows = lp.rows();
+        self.hess.assemble(lp, &vec![1.0; rows]);
+        if !self.factor.factor(lp, &self.hess) {
+            return false;
+        }
+        // Primal: min ½‖G x‖² − (Gᵀb)ᵀx subject to the dynamics.
+        let mut g_t = 0.0;
+        for k in 0..lp.horizon {
+            let mut g = Stage::zero();
+            for r in lp.rows_of(k) {
+                lp.add_row(r, -lp.rhs[r], &mut g);
+                g_t -= lp.weight[r] * lp.rhs[r];
+            }
+            self.g[k] = g;
+            self.e[k] = lp.c[k];
+        }
+        let rhs = StepRhs {
+            g: &self.g,
+            g_t,
+            e: &self.e,
+        };
+        if !self
+            .factor
+            .solve(lp, &self.hess, &rhs, &mut self.work, &mut dir.step)
+        {
+            return false;
+        }
+        self.y.copy_from_slice(&dir.step.y);
+        self.t = dir.step.t;
+        for k in 0..lp.horizon {
+            for r in lp.rows_of(k) {
+                self.s[r] = lp.rhs[r] - lp.row_times(r, &self.y[k]) + lp.weight[r] * self.t;
+            }
+        }
+        // Dual: Gᵀ G w + Eᵀ ν' = C e_t, E w = 0; then λ = −G w, ν = −ν'.
+        for k in 0..lp.horizon {
+            self.g[k] = Stage::zero();
+            self.e[k] = Vector::zeros();
+        }
+        let rhs = StepRhs {
+            g: &self.g,
+            g_t: self.scale,
+            e: &self.e,
+        };
+        if !self
+            .factor
+            .solve(lp, &self.hess, &rhs, &mut self.work, &mut dir.step)
+        {
+            return false;
+        }
+        for k in 0..lp.horizon {
+            for r in lp.rows_of(k) {
+                let g_w = lp.row_times(r, &dir.step.y[k]) - lp.weight[r] * dir.step.t;
+                self.lambda[r] = -g_w;
+            }
+        }
+        for (nu, d) in self.nu.iter_mut().zip(&dir.step.nu) {
+            *nu = -d;
+        }
+        let lowest = |v: &[f64]| v.iter().fold(f64::INFINITY, |m, x| m.min(*x));
+        let shift_s = (-1.5 * lowest(&self.s)).max(0.0);
+        let shift_l = (-1.5 * lowest(&self.lambda)).max(0.0);
+        self.s.iter_mut().for_each(|s| *s += shift_s);
+        self.lambda.iter_mut().for_each(|l| *l += shift_l);
+        let sl: f64 = self.s.iter().zip(&self.lambda).map(|(s, l)| s * l).sum();
+        let (sum_s, sum_l): (f64, f64) = (self.s.iter().sum(), self.lambda.iter().sum());
+        let (shift_s, shift_l) = (0.5 * sl / sum_l, 0.5 * sl / sum_s);
+        self.s.iter_mut().for_each(|s| *s += shift_s);
+        self.lambda.iter_mut().for_each(|l| *l += shift_l);
+        self.s
+            .iter()
+            .chain(&self.lambda)
+            .all(|v| *v > 0.0 && v.is_finite())
+    }
+
+    /// `r_e`, `r_i`, `r_d` at the current iterate.
+    fn residuals(&mut self) {
+        let lp = self.lp;
+        let n = lp.horizon;
+        for k in 0..n {
+            let next = if k + 1 < n {
+                self.y[k + 1].x
+            } else {
+                Vector::zeros()
+            };
+            self.r_e[k] = next - lp.a[k] * self.y[k].x - lp.b[k] * self.y[k].u - lp.c[k];
+        }
+        for k in 0..n {
+            for r in lp.rows_of(k) {
+                let g_x = lp.row_times(r, &self.y[k]) - lp.weight[r] * self.t;
+                self.r_i[r] = g_x + self.s[r] - lp.rhs[r];
+            }
+        }
+        self.r_dt = self.scale;
+        for k in 0..n {
+            let mut d = Stage {
+                x: if k > 0 {
+                    self.nu[k - 1]
+                } else {
+                    Vector::zeros()
+                } - lp.a[k].transpose() * self.nu[k],
+                u: -lp.b[k].dot(&self.nu[k]),
+            };
+            for r in lp.rows_of(k) {
+                lp.add_row(r, self.lambda[r], &mut d);
+                self.r_dt -= lp.weight[r] * self.lambda[r];
+            }
+            if k == 0 {
+                d.x = Vector::zeros();
+            }
+            self.r_d[k] = d;
+        }
+    }
+
+    /// `μ = sᵀλ / m`.
+    fn complementarity(&self) -> f64 {
+        let rows = self.lp.rows().max(1);
+        self.s
+            .iter()
+            .zip(&self.lambda)
+            .map(|(s, l)| s * l)
+            .sum::<f64>()
+            / rows as f64
+    }
+
+    /// The largest of the primal residual, the dual residual (relative to the largest
+    /// multiplier) and the duality gap scaled so that the gap allowed maps to
+    /// [`TOLERANCE`], for the stopping tests.
+    fn error(&self) -> f64 {
+        let primal = self
+            .r_e
+            .iter()
+            .map(|r| r.amax())
+            .chain(self.r_i.iter().map(|r| r.abs()))
+            .fold(0.0, f64::max);
+        let lambda_max = self.lambda.iter().fold(1.0, |m: f64, l| m.max(*l));
+        let dual = self
+            .r_d
+            .iter()
+            .map(|d| d.x.amax().max(d.u.abs()))
+            .fold(self.r_dt.abs(), f64::max)
+            / lambda_max;
+        let dual_objective = -(0..self.lp.horizon)
+            .map(|k| self.lp.c[k].dot(&self.nu[k]))
+            .sum::<f64>()
+            - self
+                .lp
+                .rhs
+                .iter()
+                .zip(&self.lambda)
+                .map(|(b, l)| b * l)
+                .sum::<f64>();
+        let gap = (self.scale * self.t - dual_objective).abs() / self.scale;
+        let allowed_gap = (TOLERANCE * self.t.abs().max(1.0)).max(MARGIN_ACCURACY * self.t.abs());
+        primal.max(dual).max(gap * TOLERANCE / allowed_gap)
+    }
+
+    /// Solves the Newton system for the current `rc` into `dir`.
+    fn direction(&mut self, dir: &mut Direction<N>) -> bool {
+        let lp = self.lp;
+        let mut g_t = -self.r_dt;
+        for k in 0..lp.horizon {
+            let mut g = Stage {
+                x: self.r_d[k].x,
+                u: self.r_d[k].u,
+            };
+            for r in lp.rows_of(k) {
+                let rho = (self.lambda[r] * self.r_i[r] - self.rc[r]) * self.inv_s[r];
+                lp.add_row(r, rho, &mut g);
+                g_t += lp.weight[r] * rho;
+            }
+            // The step problem's gradient is −r_x = r_d + Gᵀ S⁻¹(Λ r_i − r_c).
+            self.g[k] = g;
+            self.e[k] = -self.r_e[k];
+        }
+        let rhs = StepRhs {
+            g: &self.g,
+            g_t,
+            e: &self.e,
+        };
+        if !self
+            .factor
+            .solve(lp, &self.hess, &rhs, &mut self.work, &mut dir.step)
+        {
+            return false;
+        }
+        for k in 0..lp.horizon {
+            for r in lp.rows_of(k) {
+                let g_dx = lp.row_times(r, &dir.step.y[k]) - lp.weight[r] * dir.step.t;
+                dir.ds[r] = -self.r_i[r] - g_dx;
+                dir.dlambda[r] = (-self.rc[r] - self.lambda[r] * dir.ds[r]) * self.inv_s[r];
+            }
+        }
+        true
+    }
+
+    /// Largest `α` with `v + α dv ≥ 0` (`∞` when no component decreases).
+    fn max_step(&self, v: &[f64], dv: &[f64]) -> f64 {
+        // Four running minima, so that the loop vectorizes.
+        let mut least = [f64::INFINITY; 4];
+        let (chunks, rest) = (v.chunks_exact(4), v.len() % 4);
+        for (vc, dc) in chunks.zip(dv.chunks_exact(4)) {
+            for i in 0..4 {
+                let ratio = if dc[i] < 0.0 { -vc[i] / dc[i] } else { f64::INFINITY };
+                least[i] = if ratio < least[i] { ratio } else { least[i] };
+            }
+        }
+        for (v, d) in v[v.len() - rest..].iter().zip(&dv[dv.len() - rest..]) {
+            if *d < 0.0 && -v / d < least[0] {
+                least[0] = -v / d;
+            }
+        }
+        least.into_iter().fold(f64::INFINITY, f64::min)
+    }
+
+    fn take(&mut self, dir: &Direction<N>, ap: f64, ad: f64) {
+        for k in 1..self.lp.horizon {
+            self.y[k].x += dir.step.y[k].x * ap;
+        }
+        for k in 0..self.lp.horizon {
+            self.y[k].u += dir.step.y[k].u * ap;
+            self.nu[k] += dir.step.nu[k] * ad;
+        }
+        self.t += dir.step.t * ap;
+        for r in 0..self.lp.rows() {
+            self.s[r] += dir.ds[r] * ap;
+            self.lambda[r] += dir.dlambda[r] * ad;
+        }
+    }
+
+    /// The answer when the step breaks down: the iterate if it is close enough.
+    fn give_up(&self, error: f64, why: &str) -> LpAnswer {
+        if error <= REDUCED_TOLERANCE {
+            self.answer()
+        } else {
+            LpAnswer::Failed(format!("{why} at error {error:.1e}"))
+        }
+    }
+
+    fn answer(&self) -> LpAnswer {
+        let c = self.scale;
+        LpAnswer::Margin {
+            margin: self.t,
+            z: self.lp.flatten(&self.y),
+            dual: FarkasCertificate {
+                y_eq: self
+                    .nu
+                    .iter()
+                    .flat_map(|v| v.iter().map(|x| x / c))
+                    .collect(),
+                y_le: self
+                    .lp
+                    .unorder(&self.lambda)
+                    .iter()
+                    .map(|l| l / c)
+                    .collect(),
+            },
+        }
+    }
+}
+
+impl<const N: usize> Direction<N> {
+    fn new(horizon: usize, rows: usize) -> Self {
+        Direction {
+            step: Step::new(horizon),
+            ds: vec![0.0; rows],
+            dlambda: vec![0.0; rows],
+        }
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use crate::discretize::zero_order_hold;
+    use crate::lp::{ClarabelBackend, HorizonLp};
+    use crate::model::ContinuousModel;
+    use crate::problem::{paper_simulation, Problem};
+
+    fn margins(p: &Problem, horizon: usize) -> (f64, f64) {
+        let c = ContinuousModel::crane(p.model_kind(), p.crane.rope_length, p.crane.gravity);
+        let model = zero_order_hold(&c, p.planner.sample_period);
+        let lp = HorizonLp::build(p, &model, horizon);
+        let get = |a: LpAnswer| match a {
+            LpAnswer::Margin { margin, .. } => margin,
+            other => panic!("{other:?}"),
+        };
+        (
+            get(StructuredBackend.solve(&lp.lp)),
+            get(ClarabelBackend.solve(&lp.lp)),
+        )
+    }
+
+    #[test]
+    fn agrees_with_clarabel_on_the_paper_case() {
+        let mut p = paper_simulation();
+        p.planner.sample_period = 0.1;
+        for n in [60, 76, 77, 90] {
+            let (fast, reference) = margins(&p, n);
+            let allowed = (MARGIN_ACCURACY * reference.abs()).max(1e-7);
+            assert!(
+                (fast - reference).abs() < allowed,
+                "N = {n}: {fast} vs {reference}"
+            );
+        }
+    }
+}

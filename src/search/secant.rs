@@ -1,0 +1,97 @@
+//! The next horizon by interpolating the margin, instead of blind bisection.
+//!
+//! Every probe returns the margin `t*(N)`: the relative relaxation of all limits at once that
+//! makes `N` samples just feasible. For a move from rest, scaling a motion by `1 + t` scales
+//! its swing, velocity, acceleration and jerk alike (the model is linear), so
+//! `φ(N) = 1 / (1 + t*(N))` is the fraction of the move the crane can make in `N` samples,
+//! and `N*` is the least `N` with `φ(N) ≥ 1`. `φ` grows by about `v_max T / L` per sample
+//! (one more sample at cruise speed), a little more near `N*` on the paper's cases. So:
+//!
+//! * after one probe, step by `(1 − φ) L / (v_max T)` samples;
+//! * after two, interpolate `φ` linearly through the bracket's ends when both are probed
+//!   (regula falsi), else through the last two probes;
+//! * round the root up (the first `N` predicted feasible); the search then probes `N* − 1`.
+//!
+//! It is a guess, never trusted: the bracket keeps only what probes showed, candidates are
+//! clamped inside it, and after [`MAX_GUESSES`] probes, or when a probe says nothing about the
+//! margin (the target out of reach whatever the limits), it bisects. With a moving start the
+//! start's own state can bind (`t*` flat in `N`), and bisection takes over.
+
+use super::{Bracket, Probe};
+use crate::problem::Problem;
+
+/// Interpolated probes before falling back to bisection.
+pub const MAX_GUESSES: usize = 5;
+
+/// The probes so far, as `(N, φ(N))`.
+pub struct Secant {
+    /// `φ` gained per sample at cruise speed, `v_max T / L`.
+    cruise_rate: f64,
+    points: Vec<(usize, f64)>,
+    blind: bool,
+    /// Gallop step once guessing is over and nothing is feasible yet.
+    step: usize,
+}
+
+impl Secant {
+    /// No probes yet.
+    pub fn new(problem: &Problem) -> Self {
+        let length = (problem.target.position - problem.start.position).abs();
+        let t = problem.planner.sample_period;
+        Secant {
+            cruise_rate: problem.limits.velocity * t / length,
+            points: Vec::new(),
+            blind: false,
+            step: 1,
+        }
+    }
+
+    /// Records what a probe at `samples` showed.
+    pub fn record(&mut self, samples: usize, probe: &Probe) {
+        let margin = match probe {
+            Probe::Feasible { slack, .. } => Some(-slack),
+            Probe::Infeasible(e) => e.limit_shortfall,
+        };
+        match margin {
+            Some(t) if t > -1.0 && t.is_finite() => self.points.push((samples, 1.0 / (1.0 + t))),
+            _ => self.blind = true,
+        }
+    }
+
+    /// The next horizon to probe (the caller clamps it into the bracket).
+    pub(crate) fn next(&mut self, bracket: &Bracket) -> usize {
+        let guess = (!self.blind && self.points.len() < MAX_GUESSES)
+            .then(|| self.root(bracket))
+            .flatten();
+        match (guess, &bracket.hi) {
+            (Some(root), _) => root,
+            (None, Some(_)) => bracket.lo + (bracket.hi_samples() - bracket.lo) / 2,
+            (None, None) => {
+                self.step = self.step.saturating_mul(2);
+                bracket.lo.saturating_add(self.step)
+            }
+        }
+    }
+
+    /// The least `N` predicted to have `φ(N) ≥ 1`, if the model gives one.
+    fn root(&self, bracket: &Bracket) -> Option<usize> {
+        let at = |n: usize| self.points.iter().rev().find(|p| p.0 == n).copied();
+        let ends = bracket
+            .hi
+            .as_ref()
+            .and_then(|hi| Some((at(bracket.lo)?, at(hi.samples)?)));
+        let last_two = match self.points.as_slice() {
+            [.., a, b] if a.0 != b.0 => Some((*a, *b)),
+            _ => None,
+        };
+        let root = match (ends.or(last_two), self.points.last()) {
+            (Some(((n0, f0), (n1, f1))), _) if f1 != f0 => {
+                n0 as f64 + (1.0 - f0) * (n1 as f64 - n0 as f64) / (f1 - f0)
+            }
+            (_, Some(&(n, f))) => n as f64 + (1.0 - f) / self.cruise_rate,
+            _ => bracket.lo as f64 + 1.0,
+        };
+        let root = root.ceil();
+        (root.is_finite() && root >= 0.0 && root < usize::MAX as f64).then_some(root as usize)
+    }
+}
