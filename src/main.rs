@@ -7,7 +7,7 @@ use craneplan::evaluate::{self, EvaluateOptions};
 use craneplan::output::{comparison, csv, json, table, write};
 use craneplan::plot::{self, Series};
 use craneplan::simulate::{self, ControllerKind, SimulationOptions};
-use craneplan::{problem_file, Error, Problem, Status};
+use craneplan::{problem_file, Error, Method, Problem, Status};
 use std::path::{Path, PathBuf};
 use std::process::ExitCode;
 
@@ -34,6 +34,10 @@ enum Command {
         /// Draw x, v, a, theta [deg] (and jerk) over time to this .svg or .png file.
         #[arg(long, value_name = "PATH")]
         plot: Option<PathBuf>,
+        /// How to solve: `fast` (structured interior point, secant search) or `reference`
+        /// (Clarabel on every LP, plain bisection; slower, the cross-check).
+        #[arg(long, value_enum, default_value_t = MethodArg::Fast)]
+        method: MethodArg,
     },
     /// Compare the minimum-time plan with bang-bang control and ZV/ZVD input shaping.
     Compare {
@@ -103,6 +107,14 @@ enum Format {
 }
 
 #[derive(Clone, Copy, ValueEnum)]
+enum MethodArg {
+    /// Structured interior-point method and secant search.
+    Fast,
+    /// Clarabel and plain bisection.
+    Reference,
+}
+
+#[derive(Clone, Copy, ValueEnum)]
 enum ReportFormat {
     /// For a person.
     Table,
@@ -117,7 +129,14 @@ fn main() -> ExitCode {
             format,
             output,
             plot,
-        } => run_plan(&file, format, output.as_deref(), plot.as_deref()),
+            method,
+        } => {
+            let method = match method {
+                MethodArg::Fast => Method::Fast,
+                MethodArg::Reference => Method::Reference,
+            };
+            run_plan(&file, format, output.as_deref(), plot.as_deref(), method)
+        }
         Command::Compare {
             file,
             format,
@@ -165,10 +184,11 @@ fn run_plan(
     format: Format,
     output: Option<&Path>,
     plot_path: Option<&Path>,
+    method: Method,
 ) -> Result<ExitCode, Failure> {
     let problem = load(file)?;
     check_plot_path(plot_path)?;
-    let plan = craneplan::plan(&problem).map_err(|e| (e, 2))?;
+    let plan = craneplan::plan_by(&problem, method).map_err(|e| (e, 2))?;
     if let (Some(path), Some(tr)) = (plot_path, &plan.trajectory) {
         let series = [Series {
             name: "mttp",

@@ -52,6 +52,10 @@ pub struct Plan {
     pub trajectory: Option<Trajectory>,
     /// The trajectory's extremes as verified (optimal plans only).
     pub verification: Option<Verification>,
+    /// The LP backend ([`LpBackend::name`]).
+    pub lp_backend: &'static str,
+    /// The search strategy.
+    pub search: Strategy,
     /// Number of LPs solved.
     pub lp_solves: usize,
     /// Wall time of the whole search, every LP and every verification included.
@@ -128,6 +132,8 @@ pub fn plan_with(
         certificate: None,
         trajectory: None,
         verification: None,
+        lp_backend: backend.name(),
+        search: strategy,
         lp_solves: result.probes.len(),
         solve_time: Duration::ZERO,
         message: None,

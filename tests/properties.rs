@@ -4,7 +4,7 @@ use craneplan::lp::certificate::check;
 use craneplan::lp::{FarkasCertificate, HorizonLp};
 use craneplan::problem::{Crane, Limits, Planner, Start, Target};
 use craneplan::search::bounds::lower_bound_samples;
-use craneplan::{plan, problem_file, Problem, Status, Trajectory};
+use craneplan::{plan, plan_by, problem_file, Method, Problem, Status, Trajectory};
 use proptest::prelude::*;
 
 /// A small valid problem for the evaluate property.
@@ -202,6 +202,19 @@ proptest! {
         let end = sim.last().unwrap();
         prop_assert!((end[0] - p.target.position).abs() < 1e-6);
         prop_assert!(end[1].abs() < 1e-6 && end[2].abs() < 1e-6 && end[3].abs() < 1e-6);
+    }
+
+    #[test]
+    fn the_fast_path_finds_the_reference_horizon(p in feasible_problem()) {
+        // The structured IPM with the secant search against Clarabel with bisection.
+        let fast = plan_by(&p, Method::Fast).expect("valid");
+        let reference = plan_by(&p, Method::Reference).expect("valid");
+        prop_assert_eq!(fast.status, reference.status, "{:?} / {:?}", fast.message, reference.message);
+        if let (Some(f), Some(r)) = (fast.certificate, reference.certificate) {
+            prop_assert_eq!(f.samples, r.samples);
+            let proven = |c: craneplan::search::Certificate| c.infeasibility.is_none_or(|i| i.farkas.proven);
+            prop_assert!(proven(f) && proven(r), "{:?} / {:?}", f, r);
+        }
     }
 
     #[test]

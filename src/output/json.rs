@@ -1,6 +1,7 @@
 //! JSON report of a plan. Field names are an interface:
 //! `status`, `model`, `sample_period`, `samples`, `arrival_time`, `infeasible_samples`,
-//! `lp_solves`, `solve_time_ms`, `trajectory` (`t`, `x`, `v`, `theta`, `omega`, `a`, `jerk`),
+//! `lp_solves`, `solve_time_ms` (the whole search: every LP, every verification),
+//! `lp_backend` (`structured-ipm` or `clarabel`), `search` (`secant` or `bisection`), `trajectory` (`t`, `x`, `v`, `theta`, `omega`, `a`, `jerk`),
 //! `max_swing_continuous` (the exact `max |θ(t)|` between samples too), plus `limits`,
 //! `verification` (extremes as re-simulated), `certificate` (`limit_slack` at
 //! `N*`; at `N* − 1` the `limit_shortfall` and the `farkas` check), and `message` when there
@@ -9,7 +10,7 @@
 use crate::plan::{Plan, Status};
 use crate::problem::Limits;
 use crate::refine::NonlinearReport;
-use crate::search::{Certificate, Infeasibility};
+use crate::search::{Certificate, Infeasibility, Strategy};
 use crate::trajectory::Trajectory;
 use crate::verify::Verification;
 use serde::Serialize;
@@ -25,6 +26,8 @@ struct PlanJson<'a> {
     arrival_time: Option<f64>,
     #[serde(skip_serializing_if = "Option::is_none")]
     infeasible_samples: Option<Option<usize>>,
+    lp_backend: &'static str,
+    search: Strategy,
     lp_solves: usize,
     solve_time_ms: f64,
     limits: &'a Limits,
@@ -68,6 +71,8 @@ pub fn plan_json(plan: &Plan, limits: &Limits) -> String {
         samples: cert.map(|c| c.samples),
         arrival_time: plan.arrival_time(),
         infeasible_samples: cert.map(|c| c.infeasible_samples),
+        lp_backend: plan.lp_backend,
+        search: plan.search,
         lp_solves: plan.lp_solves,
         solve_time_ms: plan.solve_time.as_secs_f64() * 1e3,
         limits,

@@ -32,9 +32,11 @@ pub fn plan_table(plan: &Plan, problem: &Problem) -> String {
             100.0 * cert.limit_slack
         ),
         format!(
-            "  LP solves         {} in {:.1} ms",
+            "  LP solves         {} in {:.1} ms  ({}, {} search)",
             plan.lp_solves,
-            plan.solve_time.as_secs_f64() * 1e3
+            plan.solve_time.as_secs_f64() * 1e3,
+            plan.lp_backend,
+            plan.search.name()
         ),
         format!(
             "  max |swing|       {:.4} deg  (limit {:.4} deg)",

@@ -77,12 +77,23 @@ pub struct SearchResult {
 }
 
 /// How the search picks the next horizon to probe.
-#[derive(Debug, Clone, Copy, PartialEq, Eq)]
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Serialize)]
+#[serde(rename_all = "snake_case")]
 pub enum Strategy {
     /// Gallop from the bound, then bisect (steps 2 and 3 above): the straightforward path.
     Bisection,
     /// Interpolate the margin `t*(N)` ([`secant`]): usually three or four LPs in all.
     Secant,
+}
+
+impl Strategy {
+    /// The name used in reports: `bisection`, `secant`.
+    pub fn name(self) -> &'static str {
+        match self {
+            Strategy::Bisection => "bisection",
+            Strategy::Secant => "secant",
+        }
+    }
 }
 
 /// Finds the minimum horizon for a validated `problem` with `backend`.

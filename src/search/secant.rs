@@ -15,13 +15,14 @@
 //! It is a guess, never trusted: the bracket keeps only what probes showed, candidates are
 //! clamped inside it, and after [`MAX_GUESSES`] probes, or when a probe says nothing about the
 //! margin (the target out of reach whatever the limits), it bisects. With a moving start the
-//! start's own state can bind (`t*` flat in `N`), and bisection takes over.
+//! start's own state can bind, and `t*` is flat in `N` once feasible: then only the
+//! infeasible probes are interpolated (bisecting until there are two).
 
 use super::{Bracket, Probe};
 use crate::problem::Problem;
 
 /// Interpolated probes before falling back to bisection.
-pub const MAX_GUESSES: usize = 5;
+pub const MAX_GUESSES: usize = 8;
 
 /// The probes so far, as `(N, φ(N))`.
 pub struct Secant {
@@ -75,17 +76,29 @@ impl Secant {
 
     /// The least `N` predicted to have `φ(N) ≥ 1`, if the model gives one.
     fn root(&self, bracket: &Bracket) -> Option<usize> {
+        let feasible: Vec<_> = self.points.iter().filter(|p| p.1 >= 1.0).collect();
+        let infeasible: Vec<_> = self.points.iter().filter(|p| p.1 < 1.0).collect();
+        // A flat feasible side (the start's own state binding) says nothing about where it
+        // begins: only the infeasible side can be extrapolated, and with one point, bisect.
+        let flat = feasible.windows(2).any(|w| {
+            let (a, b) = (w[0], w[1]);
+            (a.1 - b.1).abs() < 0.25 * self.cruise_rate * a.0.abs_diff(b.0) as f64
+        });
         let at = |n: usize| self.points.iter().rev().find(|p| p.0 == n).copied();
         let ends = bracket
             .hi
             .as_ref()
             .and_then(|hi| Some((at(bracket.lo)?, at(hi.samples)?)));
-        let last_two = match self.points.as_slice() {
-            [.., a, b] if a.0 != b.0 => Some((*a, *b)),
-            _ => None,
+        let line = match (flat, infeasible.as_slice()) {
+            (true, [.., a, b]) => Some((**a, **b)),
+            (true, _) => return None,
+            (false, _) => ends.or(match self.points.as_slice() {
+                [.., a, b] => Some((*a, *b)),
+                _ => None,
+            }),
         };
-        let root = match (ends.or(last_two), self.points.last()) {
-            (Some(((n0, f0), (n1, f1))), _) if f1 != f0 => {
+        let root = match (line, self.points.last()) {
+            (Some(((n0, f0), (n1, f1))), _) if n0 != n1 && f1 != f0 => {
                 n0 as f64 + (1.0 - f0) * (n1 as f64 - n0 as f64) / (f1 - f0)
             }
             (_, Some(&(n, f))) => n as f64 + (1.0 - f) / self.cruise_rate,

@@ -424,7 +424,11 @@ impl<'a, const N: usize> Ipm<'a, N> {
         let (chunks, rest) = (v.chunks_exact(4), v.len() % 4);
         for (vc, dc) in chunks.zip(dv.chunks_exact(4)) {
             for i in 0..4 {
-                let ratio = if dc[i] < 0.0 { -vc[i] / dc[i] } else { f64::INFINITY };
+                let ratio = if dc[i] < 0.0 {
+                    -vc[i] / dc[i]
+                } else {
+                    f64::INFINITY
+                };
                 least[i] = if ratio < least[i] { ratio } else { least[i] };
             }
         }

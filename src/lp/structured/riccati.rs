@@ -93,7 +93,9 @@ pub(super) struct Factor<const N: usize> {
     schur: DMatrix<f64>,
 }
 
-/// The right-hand side of one step problem: `g_k`, `g_t` and the offsets `e_k`.
+/// The right-hand side of one step problem: the linear terms `g_k` (of `y_k`) and `−g_t`
+/// (of `Δt`), and the offsets `e_k`. Its solution satisfies `H Δx + Eᵀν = (−g, g_t)` and
+/// `E Δx = e`.
 pub(super) struct StepRhs<'a, const N: usize> {
     pub g: &'a [Stage<N>],
     pub g_t: f64,
@@ -286,6 +288,148 @@ impl<const N: usize> Work<N> {
             kappa: vec![0.0; horizon],
             p: vec![Vector::zeros(); horizon],
             g: vec![Stage::zero(); horizon],
+        }
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use nalgebra::DMatrix;
+
+    /// Deterministic numbers in (−1, 1).
+    struct Numbers(u64);
+    impl Numbers {
+        fn next(&mut self) -> f64 {
+            self.0 = self
+                .0
+                .wrapping_mul(6364136223846793005)
+                .wrapping_add(1442695040888963407);
+            (self.0 >> 11) as f64 / (1u64 << 53) as f64 * 2.0 - 1.0
+        }
+    }
+
+    /// A small random step problem: stage Hessians `Σ σ a aᵀ` over random rows.
+    fn problem(
+        horizon: usize,
+        seed: u64,
+    ) -> (StageLp<3>, Hessian<3>, Vec<Stage<3>>, f64, Vec<Vector<3>>) {
+        let mut rnd = Numbers(seed);
+        let mut lp = StageLp::<3> {
+            horizon,
+            a: (0..horizon)
+                .map(|_| Matrix::<3>::from_fn(|_, _| rnd.next()))
+                .collect(),
+            b: (0..horizon)
+                .map(|_| Vector::<3>::from_fn(|_, _| rnd.next()))
+                .collect(),
+            c: vec![Vector::zeros(); horizon],
+            coef: Vec::new(),
+            single: Vec::new(),
+            rhs: Vec::new(),
+            weight: Vec::new(),
+            stage_start: vec![0],
+            order: Vec::new(),
+        };
+        for _ in 0..horizon {
+            for _ in 0..5 {
+                lp.coef.push(Stage {
+                    x: Vector::<3>::from_fn(|_, _| rnd.next()),
+                    u: rnd.next(),
+                });
+                lp.single.push(None);
+                lp.rhs.push(1.0);
+                lp.weight.push(rnd.next().abs());
+            }
+            lp.stage_start.push(lp.coef.len());
+        }
+        let sigma: Vec<f64> = (0..lp.coef.len())
+            .map(|_| 10f64.powf(3.0 * rnd.next()))
+            .collect();
+        let mut hess = Hessian::new(horizon);
+        hess.assemble(&lp, &sigma);
+        let g = (0..horizon)
+            .map(|_| Stage {
+                x: Vector::from_fn(|_, _| rnd.next()),
+                u: rnd.next(),
+            })
+            .collect();
+        let e = (0..horizon)
+            .map(|_| Vector::from_fn(|_, _| rnd.next()))
+            .collect();
+        (lp, hess, g, rnd.next(), e)
+    }
+
+    #[test]
+    fn the_riccati_step_solves_the_kkt_system() {
+        const N: usize = 3;
+        for (horizon, seed) in [(4, 1), (7, 2), (12, 3)] {
+            let (lp, hess, g, g_t, e) = problem(horizon, seed);
+            let mut factor = Factor::new(horizon);
+            assert!(factor.factor(&lp, &hess));
+            let mut step = Step::new(horizon);
+            let rhs = StepRhs { g: &g, g_t, e: &e };
+            assert!(factor.solve(&lp, &hess, &rhs, &mut Work::new(horizon), &mut step));
+            // The same system, dense: unknowns (μ_0, ζ_1, μ_1, …, μ_{N−1}, t, ν).
+            let nv = horizon * (N + 1) - N;
+            let dim = nv + 1 + horizon * N;
+            let var = |k: usize, j: usize| super::super::stages::variable(k, j, N);
+            let mut kkt = DMatrix::<f64>::zeros(dim, dim);
+            let mut rhs = DMatrix::<f64>::zeros(dim, 1);
+            for k in 0..horizon {
+                for i in 0..=N {
+                    let Some(gi) = var(k, i) else { continue };
+                    for j in 0..=N {
+                        let Some(gj) = var(k, j) else { continue };
+                        kkt[(gi, gj)] = match (i < N, j < N) {
+                            (true, true) => hess.q[k][(i, j)],
+                            (true, false) => hess.s[k][i],
+                            (false, true) => hess.s[k][j],
+                            (false, false) => hess.r[k],
+                        };
+                    }
+                    let h = if i < N { hess.h[k].x[i] } else { hess.h[k].u };
+                    kkt[(gi, nv)] = h;
+                    kkt[(nv, gi)] = h;
+                    rhs[gi] = -(if i < N { g[k].x[i] } else { g[k].u });
+                }
+                for (i, &offset) in e[k].iter().enumerate() {
+                    let row = nv + 1 + k * N + i;
+                    let mut put = |col: usize, v: f64| {
+                        kkt[(row, col)] = v;
+                        kkt[(col, row)] = v;
+                    };
+                    if let Some(next) = (k + 1 < horizon).then(|| var(k + 1, i)).flatten() {
+                        put(next, 1.0);
+                    }
+                    for j in 0..N {
+                        if let Some(col) = var(k, j) {
+                            put(col, -lp.a[k][(i, j)]);
+                        }
+                    }
+                    put(var(k, N).unwrap(), -lp.b[k][i]);
+                    rhs[row] = offset;
+                }
+            }
+            kkt[(nv, nv)] = hess.h_tt;
+            rhs[nv] = g_t;
+            let dense = kkt.lu().solve(&rhs).expect("nonsingular");
+            let mut worst: f64 = (dense[nv] - step.t).abs();
+            for k in 0..horizon {
+                for j in 0..=N {
+                    if let Some(gj) = var(k, j) {
+                        let got = if j < N { step.y[k].x[j] } else { step.y[k].u };
+                        worst = worst.max((dense[gj] - got).abs());
+                    }
+                }
+                for i in 0..N {
+                    worst = worst.max((dense[nv + 1 + k * N + i] - step.nu[k][i]).abs());
+                }
+            }
+            assert!(
+                worst < 1e-8,
+                "horizon {horizon}: largest difference {worst:e}"
+            );
         }
     }
 }

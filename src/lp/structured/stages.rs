@@ -160,14 +160,28 @@ impl<const N: usize> StageLp<N> {
     }
 
     /// `a_rᵀ y` for the values `y` of row `r`'s stage.
+    #[inline]
     pub fn row_times(&self, r: usize, y: &Stage<N>) -> f64 {
-        self.coef[r].x.dot(&y.x) + self.coef[r].u * y.u
+        let a = &self.coef[r];
+        match self.single[r] {
+            Some(j) if j < N => a.x[j] * y.x[j],
+            Some(_) => a.u * y.u,
+            None => a.x.dot(&y.x) + a.u * y.u,
+        }
     }
 
     /// Adds `α a_r` to the stage vector `out`.
+    #[inline]
     pub fn add_row(&self, r: usize, alpha: f64, out: &mut Stage<N>) {
-        out.x += self.coef[r].x * alpha;
-        out.u += self.coef[r].u * alpha;
+        let a = &self.coef[r];
+        match self.single[r] {
+            Some(j) if j < N => out.x[j] += a.x[j] * alpha,
+            Some(_) => out.u += a.u * alpha,
+            None => {
+                out.x += a.x * alpha;
+                out.u += a.u * alpha;
+            }
+        }
     }
 
     /// Values over the LP's rows from values over the stored rows.

@@ -1,0 +1,104 @@
+//! The structured interior-point backend against Clarabel on the same LPs.
+
+use craneplan::discretize::zero_order_hold;
+use craneplan::lp::certificate::check;
+use craneplan::lp::formulation::Dynamics;
+use craneplan::lp::intersample::Intersample;
+use craneplan::lp::structured::{WithFallback, MARGIN_ACCURACY};
+use craneplan::lp::{ClarabelBackend, HorizonLp, LpAnswer, LpBackend, StructuredBackend};
+use craneplan::model::ContinuousModel;
+use craneplan::{problem_file, Problem};
+
+fn example(name: &str, sample_period: f64) -> Problem {
+    let path = format!("{}/examples/{name}.toml", env!("CARGO_MANIFEST_DIR"));
+    let mut p = problem_file::load(path.as_ref()).expect("example loads");
+    p.planner.sample_period = sample_period;
+    p
+}
+
+fn lp(p: &Problem, horizon: usize) -> HorizonLp {
+    let c = ContinuousModel::crane(p.model_kind(), p.crane.rope_length, p.crane.gravity);
+    let model = zero_order_hold(&c, p.planner.sample_period);
+    let checks = p.planner.between_samples.then(|| Intersample::new(p, &c));
+    HorizonLp::build_with(p, Dynamics::Invariant(&model), horizon, checks.as_ref())
+}
+
+/// Both backends at `horizon`: the margins agree, the fast point satisfies the LP, and a
+/// positive margin comes with a certificate that the independent check proves.
+fn cross_check(p: &Problem, horizon: usize) {
+    let lp = lp(p, horizon);
+    let LpAnswer::Margin {
+        margin: reference, ..
+    } = ClarabelBackend.solve(&lp.lp)
+    else {
+        panic!("clarabel answers N = {horizon}");
+    };
+    let LpAnswer::Margin { margin, z, dual } = StructuredBackend.solve(&lp.lp) else {
+        panic!("structured answers N = {horizon}");
+    };
+    let allowed = (MARGIN_ACCURACY * reference.abs()).max(1e-7);
+    assert!(
+        (margin - reference).abs() <= allowed,
+        "N = {horizon}: {margin} vs clarabel {reference}"
+    );
+    assert!(lp.lp.equalities.max_violation(&z, true) < 1e-7);
+    // `z` meets every row relaxed by the margin it claims.
+    let mut relaxed = lp.lp.inequalities.clone();
+    for (rhs, w) in relaxed.rhs.iter_mut().zip(&lp.lp.relaxation_weights) {
+        *rhs += margin * w;
+    }
+    assert!(relaxed.max_violation(&z, false) < 1e-7, "N = {horizon}");
+    if margin > 0.0 {
+        let proof = check(&lp.lp, &lp.variable_bounds, &lp.rebuild_certificate(&dual));
+        assert!(proof.proven, "N = {horizon}: {proof:?}");
+    }
+}
+
+#[test]
+fn agrees_on_the_paper_cases_around_the_minimum() {
+    let cases = [
+        ("paper-simulation", 0.02, 384),
+        ("paper-simulation-jerk", 0.02, 410),
+        ("paper-experiment", 0.02, 346),
+        ("paper-experiment-jerk", 0.02, 352),
+        ("paper-moving-start", 0.02, 348),
+        ("paper-simulation", 0.005, 1536),
+    ];
+    for (name, t, minimum) in cases {
+        let p = example(name, t);
+        for horizon in [minimum - 30, minimum - 1, minimum, minimum + 10] {
+            cross_check(&p, horizon);
+        }
+    }
+}
+
+#[test]
+fn agrees_with_limits_between_samples_and_without_overshoot() {
+    let mut p = example("paper-simulation-jerk", 0.1);
+    p.planner.between_samples = true;
+    for horizon in [70, 81, 82] {
+        cross_check(&p, horizon);
+    }
+    let mut p = example("paper-simulation", 0.1);
+    p.planner.no_overshoot = true;
+    for horizon in [70, 76, 77] {
+        cross_check(&p, horizon);
+    }
+}
+
+#[test]
+fn short_horizons_fall_back_to_clarabel() {
+    // Fewer samples than states: the terminal state cannot be reached whatever the limits.
+    let p = example("paper-simulation", 0.1);
+    for horizon in 1..4 {
+        let lp = lp(&p, horizon);
+        assert!(
+            matches!(StructuredBackend.solve(&lp.lp), LpAnswer::Failed(_)),
+            "N = {horizon}"
+        );
+        let fallback = WithFallback {
+            fallback: ClarabelBackend,
+        };
+        assert_eq!(fallback.solve(&lp.lp), ClarabelBackend.solve(&lp.lp));
+    }
+}
