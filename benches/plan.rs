@@ -1,7 +1,8 @@
-//! Whole-plan time (search, every LP, verification) on the paper's cases.
+//! Whole-plan time (search, every LP, verification) on the paper's cases, the fast path
+//! against the straightforward one (Clarabel on every LP, plain bisection) in the same run.
 //! Run: `cargo bench --bench plan`.
 
-use craneplan::{plan, problem_file, Problem};
+use craneplan::{plan_by, problem_file, Method, Problem};
 use criterion::{criterion_group, criterion_main, Criterion};
 use std::time::Duration;
 
@@ -17,13 +18,14 @@ fn paper_cases(c: &mut Criterion) {
     group
         .sample_size(10)
         .warm_up_time(Duration::from_secs(1))
-        .measurement_time(Duration::from_secs(5));
+        .measurement_time(Duration::from_secs(3));
     for name in ["paper-simulation", "paper-simulation-jerk"] {
-        for t in [0.1, 0.02, 0.01] {
+        for t in [0.1, 0.02, 0.01, 0.005] {
             let problem = example(name, t);
-            group.bench_function(format!("{name}/T={t}"), |b| {
-                b.iter(|| plan(&problem).expect("valid"))
-            });
+            for method in [Method::Fast, Method::Reference] {
+                let id = format!("{name}/T={t}/{}", method.name());
+                group.bench_function(id, |b| b.iter(|| plan_by(&problem, method).expect("valid")));
+            }
         }
     }
     group.finish();

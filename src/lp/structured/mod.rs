@@ -117,6 +117,17 @@ struct Ipm<'a, const N: usize> {
     sigma: Vec<f64>,
 }
 
+/// The complementarity right-hand side `r_c` of a Newton step.
+enum Complementarity<'a, const N: usize> {
+    /// `s ∘ λ`: the affine-scaling (predictor) direction.
+    Affine,
+    /// `s ∘ λ + Δs_a ∘ Δλ_a − σ_c μ`: Mehrotra's corrector.
+    Corrector {
+        affine: &'a Direction<N>,
+        target: f64,
+    },
+}
+
 /// A full step: the Newton direction and the slack and multiplier changes.
 struct Direction<const N: usize> {
     step: Step<N>,
@@ -185,14 +196,10 @@ impl<'a, const N: usize> Ipm<'a, N> {
             if !self.factor.factor(self.lp, &self.hess) {
                 return self.give_up(error, "a Riccati pivot is not positive");
             }
-            for r in 0..rows {
-                self.rc[r] = self.s[r] * self.lambda[r];
-            }
-            if !self.direction(&mut affine) {
+            let Some((ap, ad)) = self.direction(&mut affine, Complementarity::Affine) else {
                 return self.give_up(error, "singular terminal system");
-            }
-            let ap = self.max_step(&self.s, &affine.ds).min(1.0);
-            let ad = self.max_step(&self.lambda, &affine.dlambda).min(1.0);
+            };
+            let (ap, ad) = (ap.min(1.0), ad.min(1.0));
             let mu_affine = (0..rows)
                 .map(|r| {
                     (self.s[r] + ap * affine.ds[r]) * (self.lambda[r] + ad * affine.dlambda[r])
@@ -200,15 +207,14 @@ impl<'a, const N: usize> Ipm<'a, N> {
                 .sum::<f64>()
                 / rows.max(1) as f64;
             let centering = (mu_affine / mu).powi(3).min(1.0);
-            for r in 0..rows {
-                self.rc[r] =
-                    self.s[r] * self.lambda[r] + affine.ds[r] * affine.dlambda[r] - centering * mu;
-            }
-            if !self.direction(&mut combined) {
+            let corrector = Complementarity::Corrector {
+                affine: &affine,
+                target: centering * mu,
+            };
+            let Some((ap, ad)) = self.direction(&mut combined, corrector) else {
                 return self.give_up(error, "singular terminal system");
-            }
-            let ap = (STEP_FRACTION * self.max_step(&self.s, &combined.ds)).min(1.0);
-            let ad = (STEP_FRACTION * self.max_step(&self.lambda, &combined.dlambda)).min(1.0);
+            };
+            let (ap, ad) = ((STEP_FRACTION * ap).min(1.0), (STEP_FRACTION * ad).min(1.0));
             self.take(&combined, ap, ad);
         }
         LpAnswer::Failed(format!(
@@ -378,16 +384,26 @@ impl<'a, const N: usize> Ipm<'a, N> {
         primal.max(dual).max(gap * TOLERANCE / allowed_gap)
     }
 
-    /// Solves the Newton system for the current `rc` into `dir`.
-    fn direction(&mut self, dir: &mut Direction<N>) -> bool {
+    /// Solves the Newton system into `dir` with the complementarity right-hand side `rc`
+    /// of `kind`; returns the largest steps keeping `s ≥ 0` and `λ ≥ 0` (`∞` when nothing
+    /// decreases), or `None` when the terminal system is singular.
+    fn direction(
+        &mut self,
+        dir: &mut Direction<N>,
+        kind: Complementarity<N>,
+    ) -> Option<(f64, f64)> {
         let lp = self.lp;
         let mut g_t = -self.r_dt;
         for k in 0..lp.horizon {
-            let mut g = Stage {
-                x: self.r_d[k].x,
-                u: self.r_d[k].u,
-            };
+            let mut g = self.r_d[k];
             for r in lp.rows_of(k) {
+                self.rc[r] = self.s[r] * self.lambda[r]
+                    + match &kind {
+                        Complementarity::Affine => 0.0,
+                        Complementarity::Corrector { affine, target } => {
+                            affine.ds[r] * affine.dlambda[r] - target
+                        }
+                    };
                 let rho = (self.lambda[r] * self.r_i[r] - self.rc[r]) * self.inv_s[r];
                 lp.add_row(r, rho, &mut g);
                 g_t += lp.weight[r] * rho;
@@ -405,39 +421,24 @@ impl<'a, const N: usize> Ipm<'a, N> {
             .factor
             .solve(lp, &self.hess, &rhs, &mut self.work, &mut dir.step)
         {
-            return false;
+            return None;
         }
+        let (mut primal, mut dual) = (f64::INFINITY, f64::INFINITY);
         for k in 0..lp.horizon {
             for r in lp.rows_of(k) {
                 let g_dx = lp.row_times(r, &dir.step.y[k]) - lp.weight[r] * dir.step.t;
-                dir.ds[r] = -self.r_i[r] - g_dx;
-                dir.dlambda[r] = (-self.rc[r] - self.lambda[r] * dir.ds[r]) * self.inv_s[r];
+                let ds = -self.r_i[r] - g_dx;
+                let dl = (-self.rc[r] - self.lambda[r] * ds) * self.inv_s[r];
+                (dir.ds[r], dir.dlambda[r]) = (ds, dl);
+                if ds < 0.0 && -self.s[r] > primal * ds {
+                    primal = -self.s[r] / ds;
+                }
+                if dl < 0.0 && -self.lambda[r] > dual * dl {
+                    dual = -self.lambda[r] / dl;
+                }
             }
         }
-        true
-    }
-
-    /// Largest `α` with `v + α dv ≥ 0` (`∞` when no component decreases).
-    fn max_step(&self, v: &[f64], dv: &[f64]) -> f64 {
-        // Four running minima, so that the loop vectorizes.
-        let mut least = [f64::INFINITY; 4];
-        let (chunks, rest) = (v.chunks_exact(4), v.len() % 4);
-        for (vc, dc) in chunks.zip(dv.chunks_exact(4)) {
-            for i in 0..4 {
-                let ratio = if dc[i] < 0.0 {
-                    -vc[i] / dc[i]
-                } else {
-                    f64::INFINITY
-                };
-                least[i] = if ratio < least[i] { ratio } else { least[i] };
-            }
-        }
-        for (v, d) in v[v.len() - rest..].iter().zip(&dv[dv.len() - rest..]) {
-            if *d < 0.0 && -v / d < least[0] {
-                least[0] = -v / d;
-            }
-        }
-        least.into_iter().fold(f64::INFINITY, f64::min)
+        Some((primal, dual))
     }
 
     fn take(&mut self, dir: &Direction<N>, ap: f64, ad: f64) {
