@@ -134,7 +134,7 @@ pub fn plan_with(
         verification: None,
         lp_backend: backend.name(),
         search: strategy,
-        lp_solves: result.probes.len(),
+        lp_solves: result.probes.len() + result.calibration_solves,
         solve_time: Duration::ZERO,
         message: None,
         nonlinear: None,

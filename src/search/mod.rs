@@ -74,6 +74,8 @@ pub struct SearchResult {
     pub outcome: SearchOutcome,
     /// Every LP solved, in order: `(N, feasible)`.
     pub probes: Vec<(usize, bool)>,
+    /// LPs solved on a coarser grid to calibrate the search ([`secant`]).
+    pub calibration_solves: usize,
 }
 
 /// How the search picks the next horizon to probe.
@@ -103,13 +105,15 @@ pub fn minimum_horizon(
     strategy: Strategy,
 ) -> SearchResult {
     let mut oracle = HorizonOracle::new(problem, backend);
-    let outcome = match search(problem, &mut oracle, strategy) {
+    let mut calibration_solves = 0;
+    let outcome = match search(problem, &mut oracle, strategy, &mut calibration_solves) {
         Ok(outcome) => outcome,
         Err((samples, reason)) => SearchOutcome::Failed { samples, reason },
     };
     SearchResult {
         outcome,
         probes: oracle.probes,
+        calibration_solves,
     }
 }
 
@@ -119,6 +123,7 @@ fn search(
     problem: &Problem,
     oracle: &mut HorizonOracle,
     strategy: Strategy,
+    calibration_solves: &mut usize,
 ) -> Result<SearchOutcome, Failure> {
     if oracle.start_is_target() {
         let certificate = Certificate {
@@ -148,7 +153,11 @@ fn search(
     };
     let mut next = match strategy {
         Strategy::Bisection => Next::Bisection(Gallop::new(lower)),
-        Strategy::Secant => Next::Secant(secant::Secant::new(problem)),
+        Strategy::Secant => {
+            let secant = secant::Secant::new(problem, oracle.backend());
+            *calibration_solves = secant.calibration_solves();
+            Next::Secant(secant)
+        }
     };
     loop {
         if bracket.hi_samples() == bracket.lo + 1 {

@@ -67,6 +67,11 @@ impl<'a> HorizonOracle<'a> {
         }
     }
 
+    /// The LP backend.
+    pub fn backend(&self) -> &'a dyn LpBackend {
+        self.backend
+    }
+
     /// Whether the start is already the target at rest (`N* = 0`).
     pub fn start_is_target(&self) -> bool {
         start_state(self.problem) == target_state(self.problem)

@@ -7,6 +7,7 @@
 //! and `N*` is the least `N` with `φ(N) ≥ 1`. `φ` grows by about `v_max T / L` per sample
 //! (one more sample at cruise speed), a little more near `N*` on the paper's cases. So:
 //!
+//! * the first probe is on a coarser grid ([`CALIBRATION_SAMPLES`]), at the rigid-body bound;
 //! * after one probe, step by `(1 − φ) L / (v_max T)` samples;
 //! * after two, interpolate `φ` linearly through the bracket's ends when both are probed
 //!   (regula falsi), else through the last two probes;
@@ -16,13 +17,23 @@
 //! clamped inside it, and after [`MAX_GUESSES`] probes, or when a probe says nothing about the
 //! margin (the target out of reach whatever the limits), it bisects. With a moving start the
 //! start's own state can bind, and `t*` is flat in `N` once feasible: then only the
-//! infeasible probes are interpolated (bisecting until there are two).
+//! infeasible probes are extrapolated, with bisection whenever that overshoots twice.
 
-use super::{Bracket, Probe};
+use super::{bounds, Bracket, Probe};
+use crate::discretize::zero_order_hold;
+use crate::lp::formulation::Dynamics;
+use crate::lp::intersample::Intersample;
+use crate::lp::{HorizonLp, LpAnswer, LpBackend};
+use crate::model::ContinuousModel;
 use crate::problem::Problem;
 
 /// Interpolated probes before falling back to bisection.
 pub const MAX_GUESSES: usize = 8;
+/// The first probe only calibrates `φ`, so it is solved on a grid `k` times coarser, with
+/// `k` the largest factor leaving this many samples at the rigid-body bound (none when that
+/// is `k < 2`). `φ` at the same time differs between grids by about the cost of the coarser
+/// staircase (0.0015 at 0.1 s against 0.02 s on the paper's case, under half a sample).
+pub const CALIBRATION_SAMPLES: usize = 64;
 
 /// The probes so far, as `(N, φ(N))`.
 pub struct Secant {
@@ -32,19 +43,63 @@ pub struct Secant {
     blind: bool,
     /// Gallop step once guessing is over and nothing is feasible yet.
     step: usize,
+    calibration_solves: usize,
+}
+
+/// The margin LP of `problem` at `samples` on the grid of period `factor · T`.
+fn coarse_lp(
+    problem: &Problem,
+    factor: usize,
+    samples: usize,
+    backend: &dyn LpBackend,
+) -> LpAnswer {
+    let mut coarse = problem.clone();
+    coarse.planner.sample_period *= factor as f64;
+    let (l, g) = (coarse.crane.rope_length, coarse.crane.gravity);
+    let continuous = ContinuousModel::crane(coarse.model_kind(), l, g);
+    let model = zero_order_hold(&continuous, coarse.planner.sample_period);
+    let checks = coarse
+        .planner
+        .between_samples
+        .then(|| Intersample::new(&coarse, &continuous));
+    let lp = HorizonLp::build_with(
+        &coarse,
+        Dynamics::Invariant(&model),
+        samples,
+        checks.as_ref(),
+    );
+    backend.solve(&lp.lp)
 }
 
 impl Secant {
-    /// No probes yet.
-    pub fn new(problem: &Problem) -> Self {
+    /// The model, calibrated by one LP on a coarse grid when the horizon is long.
+    pub fn new(problem: &Problem, backend: &dyn LpBackend) -> Self {
         let length = (problem.target.position - problem.start.position).abs();
         let t = problem.planner.sample_period;
-        Secant {
+        let mut this = Secant {
             cruise_rate: problem.limits.velocity * t / length,
             points: Vec::new(),
             blind: false,
             step: 1,
+            calibration_solves: 0,
+        };
+        let lower = bounds::lower_bound_samples(problem);
+        let factor = lower / CALIBRATION_SAMPLES;
+        if factor >= 2 {
+            let coarse = lower.div_ceil(factor);
+            this.calibration_solves = 1;
+            if let LpAnswer::Margin { margin, .. } = coarse_lp(problem, factor, coarse, backend) {
+                if margin > -1.0 && margin.is_finite() {
+                    this.points.push((coarse * factor, 1.0 / (1.0 + margin)));
+                }
+            }
         }
+        this
+    }
+
+    /// LPs solved on the coarse grid (not probes of the search).
+    pub fn calibration_solves(&self) -> usize {
+        self.calibration_solves
     }
 
     /// Records what a probe at `samples` showed.
@@ -77,9 +132,9 @@ impl Secant {
     /// The least `N` predicted to have `φ(N) ≥ 1`, if the model gives one.
     fn root(&self, bracket: &Bracket) -> Option<usize> {
         let feasible: Vec<_> = self.points.iter().filter(|p| p.1 >= 1.0).collect();
-        let infeasible: Vec<_> = self.points.iter().filter(|p| p.1 < 1.0).collect();
         // A flat feasible side (the start's own state binding) says nothing about where it
-        // begins: only the infeasible side can be extrapolated, and with one point, bisect.
+        // begins: extrapolate the infeasible side instead, and bisect when there is only one
+        // infeasible probe or the last two probes were both feasible.
         let flat = feasible.windows(2).any(|w| {
             let (a, b) = (w[0], w[1]);
             (a.1 - b.1).abs() < 0.25 * self.cruise_rate * a.0.abs_diff(b.0) as f64
@@ -89,7 +144,11 @@ impl Secant {
             .hi
             .as_ref()
             .and_then(|hi| Some((at(bracket.lo)?, at(hi.samples)?)));
+        let infeasible: Vec<_> = self.points.iter().filter(|p| p.1 < 1.0).collect();
+        let feasible_twice =
+            matches!(self.points.as_slice(), [.., a, b] if a.1 >= 1.0 && b.1 >= 1.0);
         let line = match (flat, infeasible.as_slice()) {
+            (true, _) if feasible_twice => return None,
             (true, [.., a, b]) => Some((**a, **b)),
             (true, _) => return None,
             (false, _) => ends.or(match self.points.as_slice() {
