@@ -99,6 +99,20 @@ pub struct Start {
     pub acceleration: f64,
 }
 
+impl Start {
+    /// Whether the crane starts at rest: no velocity, swing, swing rate or acceleration.
+    pub fn is_at_rest(&self) -> bool {
+        [
+            self.velocity,
+            self.swing_angle,
+            self.swing_rate,
+            self.acceleration,
+        ]
+        .iter()
+        .all(|v| *v == 0.0)
+    }
+}
+
 /// The target: the crane ends at `position` at rest, with no swing.
 #[derive(Debug, Clone, Copy, PartialEq, Serialize, Deserialize)]
 #[serde(deny_unknown_fields)]

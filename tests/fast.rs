@@ -54,6 +54,59 @@ fn cross_check(p: &Problem, horizon: usize) {
     }
 }
 
+/// `solve_for_sign` at `horizon`: the sign of Clarabel's `t*`, with its evidence: a point
+/// meeting every row relaxed by a margin `≥ t*`, or a proven certificate and a lower bound.
+fn sign_check(p: &Problem, horizon: usize) {
+    let lp = lp(p, horizon);
+    let LpAnswer::Margin {
+        margin: reference, ..
+    } = ClarabelBackend.solve(&lp.lp)
+    else {
+        panic!("clarabel answers N = {horizon}");
+    };
+    let LpAnswer::Margin { margin, z, dual } = StructuredBackend.solve_for_sign(&lp.lp) else {
+        panic!("structured answers N = {horizon}");
+    };
+    assert_eq!(
+        margin > 0.0,
+        reference > 0.0,
+        "N = {horizon}: {margin} vs {reference}"
+    );
+    if margin <= 0.0 {
+        assert!(
+            margin >= reference - 1e-7,
+            "N = {horizon}: attained {margin} < t* {reference}"
+        );
+        let mut relaxed = lp.lp.inequalities.clone();
+        for (rhs, w) in relaxed.rhs.iter_mut().zip(&lp.lp.relaxation_weights) {
+            *rhs += margin * w;
+        }
+        assert!(relaxed.max_violation(&z, false) < 1e-7, "N = {horizon}");
+        assert!(lp.lp.equalities.max_violation(&z, true) < 1e-7);
+    } else {
+        assert!(
+            margin <= reference + 1e-7,
+            "N = {horizon}: bound {margin} > t* {reference}"
+        );
+        let proof = check(&lp.lp, &lp.variable_bounds, &lp.rebuild_certificate(&dual));
+        assert!(proof.proven, "N = {horizon}: {proof:?}");
+    }
+}
+
+#[test]
+fn solving_for_the_sign_decides_it_with_evidence() {
+    for (name, t, minimum) in [
+        ("paper-simulation", 0.02, 384),
+        ("paper-simulation-jerk", 0.02, 410),
+        ("paper-experiment", 0.005, 1384),
+    ] {
+        let p = example(name, t);
+        for horizon in [minimum - 10, minimum - 1, minimum, minimum + 5] {
+            sign_check(&p, horizon);
+        }
+    }
+}
+
 #[test]
 fn agrees_on_the_paper_cases_around_the_minimum() {
     let cases = [

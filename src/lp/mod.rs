@@ -153,4 +153,10 @@ pub trait LpBackend {
     fn name(&self) -> &'static str;
     /// Solves the margin LP of `lp`.
     fn solve(&self, lp: &FeasibilityLp) -> LpAnswer;
+    /// Like [`LpBackend::solve`], but may stop once the sign of `t*` is decided: the margin
+    /// is then the one `z` attains when `≤ 0` (an upper bound on `t*`), or the bound the dual
+    /// multipliers give when `> 0` (a lower bound). The default solves to optimality.
+    fn solve_for_sign(&self, lp: &FeasibilityLp) -> LpAnswer {
+        self.solve(lp)
+    }
 }

@@ -19,7 +19,7 @@ pub mod bounds;
 mod oracle;
 pub mod secant;
 
-pub use oracle::{HorizonOracle, Infeasibility, Probe};
+pub use oracle::{HorizonOracle, Infeasibility, Precision, Probe};
 
 use crate::lp::LpBackend;
 use crate::problem::Problem;
@@ -166,7 +166,11 @@ fn search(
                 break;
             }
             let lo = bracket.lo;
-            bracket.record(lo, oracle.probe(lo)?);
+            let precision = match next {
+                Next::Secant(_) => Precision::Sign,
+                Next::Bisection(_) => Precision::Margin,
+            };
+            bracket.record(lo, oracle.probe(lo, precision)?);
             continue;
         }
         if bracket.hi.is_none() && bracket.lo >= max_samples {
@@ -175,15 +179,24 @@ fn search(
                 at_cap: bracket.lo_evidence,
             });
         }
-        let candidate = match &mut next {
-            Next::Bisection(gallop) => gallop.next(&bracket),
+        let (guess, near) = match &mut next {
+            Next::Bisection(gallop) => (gallop.next(&bracket), false),
             Next::Secant(secant) => secant.next(&bracket),
-        }
-        .clamp(bracket.lo + 1, bracket.hi_samples().saturating_sub(1))
-        .min(max_samples);
-        let probe = oracle.probe(candidate)?;
+        };
+        let candidate = guess
+            .clamp(bracket.lo + 1, bracket.hi_samples().saturating_sub(1))
+            .min(max_samples);
+        // Next to an end of the bracket that a probe set, either answer ends the search or
+        // moves the end by one: only the sign matters there too.
+        let above_lo = candidate == bracket.lo + 1 && bracket.lo_evidence.is_some();
+        let adjacent = above_lo || candidate + 1 == bracket.hi_samples();
+        let precision = match &next {
+            Next::Secant(s) if s.may_decide_sign_only() && (near || adjacent) => Precision::Sign,
+            _ => Precision::Margin,
+        };
+        let probe = oracle.probe(candidate, precision)?;
         if let Next::Secant(secant) = &mut next {
-            secant.record(candidate, &probe);
+            secant.record(candidate, &probe, precision, candidate >= guess);
         }
         bracket.record(candidate, probe);
     }

@@ -13,6 +13,16 @@ use crate::problem::Problem;
 use crate::verify::{verify, VerifiedPlan};
 use serde::Serialize;
 
+/// How precisely a probe's margin is needed.
+#[derive(Debug, Clone, Copy, PartialEq, Eq)]
+pub enum Precision {
+    /// `t*` itself ([`LpBackend::solve`]).
+    Margin,
+    /// Its sign, with the evidence ([`LpBackend::solve_for_sign`]): the margin reported is
+    /// then the slack of the plan returned, or a lower bound on the shortfall.
+    Sign,
+}
+
 /// A checked answer.
 #[derive(Debug, Clone, PartialEq)]
 pub enum Probe {
@@ -78,7 +88,7 @@ impl<'a> HorizonOracle<'a> {
     }
 
     /// Decides horizon `samples ≥ 1`; a plan that fails verification is an error.
-    pub fn probe(&mut self, samples: usize) -> Result<Probe, Failure> {
+    pub fn probe(&mut self, samples: usize, precision: Precision) -> Result<Probe, Failure> {
         let checks = self.intersample.as_ref();
         let lp = HorizonLp::build_with(
             self.problem,
@@ -86,7 +96,11 @@ impl<'a> HorizonOracle<'a> {
             samples,
             checks,
         );
-        let probe = match self.backend.solve(&lp.lp) {
+        let answer = match precision {
+            Precision::Margin => self.backend.solve(&lp.lp),
+            Precision::Sign => self.backend.solve_for_sign(&lp.lp),
+        };
+        let probe = match answer {
             LpAnswer::Margin { margin, z, .. } if margin <= 0.0 => {
                 let plan = verify(self.problem, lp.inputs(&z)).map_err(|e| {
                     let reason = format!(

@@ -19,7 +19,7 @@
 //! start's own state can bind, and `t*` is flat in `N` once feasible: then only the
 //! infeasible probes are extrapolated, with bisection whenever that overshoots twice.
 
-use super::{bounds, Bracket, Probe};
+use super::{bounds, Bracket, Precision, Probe};
 use crate::discretize::zero_order_hold;
 use crate::lp::formulation::Dynamics;
 use crate::lp::intersample::Intersample;
@@ -29,17 +29,32 @@ use crate::problem::Problem;
 
 /// Interpolated probes before falling back to bisection.
 pub const MAX_GUESSES: usize = 8;
+/// A guess interpolated within this many samples of a probe, or within `N /`
+/// [`NEAR_FRACTION`], is taken as a certification probe, solved only for the sign of its
+/// margin ([`LpBackend::solve_for_sign`]). On the paper's cases the interpolation from the
+/// first probe on the problem's grid lands within one sample of `N*` from 4 to 14 samples
+/// away (T = 0.02 to 0.005 s).
+pub const NEAR: usize = 8;
+/// See [`NEAR`].
+pub const NEAR_FRACTION: usize = 50;
 /// The first probe only calibrates `φ`, so it is solved on a grid `k` times coarser, with
-/// `k` the largest factor leaving this many samples at the rigid-body bound (none when that
-/// is `k < 2`). `φ` at the same time differs between grids by about the cost of the coarser
-/// staircase (0.0015 at 0.1 s against 0.02 s on the paper's case, under half a sample).
-pub const CALIBRATION_SAMPLES: usize = 64;
+/// `k` the largest factor leaving at least this many samples at the rigid-body bound (none
+/// when that is `k < 2`). `φ` at the same time differs between grids by the cost of the
+/// coarser staircase, a fraction of a sample (on the paper's case 0.0015 at 0.1 s against
+/// 0.02 s, where one sample is 0.0047).
+pub const CALIBRATION_SAMPLES: usize = 32;
 
 /// The probes so far, as `(N, φ(N))`.
 pub struct Secant {
     /// `φ` gained per sample at cruise speed, `v_max T / L`.
     cruise_rate: f64,
     points: Vec<(usize, f64)>,
+    /// The horizons probed (on the problem's own grid).
+    probed: Vec<usize>,
+    /// The last probe was solved for its sign only and came out unexpected.
+    missed: bool,
+    /// The start is at rest: `φ` scales (see the module docs), guesses are sharp.
+    from_rest: bool,
     blind: bool,
     /// Gallop step once guessing is over and nothing is feasible yet.
     step: usize,
@@ -79,6 +94,9 @@ impl Secant {
         let mut this = Secant {
             cruise_rate: problem.limits.velocity * t / length,
             points: Vec::new(),
+            probed: Vec::new(),
+            missed: false,
+            from_rest: problem.start.is_at_rest(),
             blind: false,
             step: 1,
             calibration_solves: 0,
@@ -102,8 +120,23 @@ impl Secant {
         self.calibration_solves
     }
 
-    /// Records what a probe at `samples` showed.
-    pub fn record(&mut self, samples: usize, probe: &Probe) {
+    /// Whether the next probe may be solved for its sign only: from rest (elsewhere `t*`
+    /// can be flat in `N` and every value counts), and not right after such a probe came out
+    /// on the side the model did not expect (the guess was off; a bound would mislead it).
+    pub fn may_decide_sign_only(&self) -> bool {
+        self.from_rest && !self.missed
+    }
+
+    /// Records what a probe at `samples` showed, solved to `precision`, when the model
+    /// expected it `feasible` or not. A margin solved for its sign only is a bound, kept out
+    /// of the interpolation.
+    pub fn record(&mut self, samples: usize, probe: &Probe, precision: Precision, expected: bool) {
+        self.probed.push(samples);
+        let feasible = matches!(probe, Probe::Feasible { .. });
+        self.missed = precision == Precision::Sign && feasible != expected;
+        if precision == Precision::Sign {
+            return;
+        }
         let margin = match probe {
             Probe::Feasible { slack, .. } => Some(-slack),
             Probe::Infeasible(e) => e.limit_shortfall,
@@ -114,23 +147,30 @@ impl Secant {
         }
     }
 
-    /// The next horizon to probe (the caller clamps it into the bracket).
-    pub(crate) fn next(&mut self, bracket: &Bracket) -> usize {
+    /// The next horizon to probe (the caller clamps it into the bracket), and whether it
+    /// was interpolated near a probe ([`NEAR`]): then it is most likely `N*` or `N* − 1`,
+    /// and the sign of its margin is all the search needs.
+    pub(crate) fn next(&mut self, bracket: &Bracket) -> (usize, bool) {
         let guess = (!self.blind && self.points.len() < MAX_GUESSES)
             .then(|| self.root(bracket))
             .flatten();
         match (guess, &bracket.hi) {
-            (Some(root), _) => root,
-            (None, Some(_)) => bracket.lo + (bracket.hi_samples() - bracket.lo) / 2,
+            (Some((root, interpolated)), _) => {
+                let reach = NEAR.max(root / NEAR_FRACTION);
+                let near = self.probed.iter().any(|&n| n.abs_diff(root) <= reach);
+                (root, interpolated && near)
+            }
+            (None, Some(_)) => (bracket.lo + (bracket.hi_samples() - bracket.lo) / 2, false),
             (None, None) => {
                 self.step = self.step.saturating_mul(2);
-                bracket.lo.saturating_add(self.step)
+                (bracket.lo.saturating_add(self.step), false)
             }
         }
     }
 
-    /// The least `N` predicted to have `φ(N) ≥ 1`, if the model gives one.
-    fn root(&self, bracket: &Bracket) -> Option<usize> {
+    /// The least `N` predicted to have `φ(N) ≥ 1`, if the model gives one, and whether it
+    /// was interpolated through two points (not stepped from one at the cruise rate).
+    fn root(&self, bracket: &Bracket) -> Option<(usize, bool)> {
         let feasible: Vec<_> = self.points.iter().filter(|p| p.1 >= 1.0).collect();
         // A flat feasible side (the start's own state binding) says nothing about where it
         // begins: extrapolate the infeasible side instead, and bisect when there is only one
@@ -156,14 +196,16 @@ impl Secant {
                 _ => None,
             }),
         };
-        let root = match (line, self.points.last()) {
+        let (root, interpolated) = match (line, self.points.last()) {
             (Some(((n0, f0), (n1, f1))), _) if n0 != n1 && f1 != f0 => {
-                n0 as f64 + (1.0 - f0) * (n1 as f64 - n0 as f64) / (f1 - f0)
+                let root = n0 as f64 + (1.0 - f0) * (n1 as f64 - n0 as f64) / (f1 - f0);
+                (root, true)
             }
-            (_, Some(&(n, f))) => n as f64 + (1.0 - f) / self.cruise_rate,
-            _ => bracket.lo as f64 + 1.0,
+            (_, Some(&(n, f))) => (n as f64 + (1.0 - f) / self.cruise_rate, false),
+            _ => (bracket.lo as f64 + 1.0, false),
         };
         let root = root.ceil();
-        (root.is_finite() && root >= 0.0 && root < usize::MAX as f64).then_some(root as usize)
+        (root.is_finite() && root >= 0.0 && root < usize::MAX as f64)
+            .then_some((root as usize, interpolated))
     }
 }

@@ -53,14 +53,32 @@ impl LpBackend for StructuredBackend {
     }
 
     fn solve(&self, lp: &FeasibilityLp) -> LpAnswer {
-        let Some(layout) = lp.stages else {
-            return LpAnswer::Failed("the LP has no stage layout".into());
-        };
-        match layout.state_dim {
-            4 => solve_stages::<4>(lp, layout),
-            5 => solve_stages::<5>(lp, layout),
-            n => LpAnswer::Failed(format!("state dimension {n} is not 4 or 5")),
-        }
+        solve(lp, Goal::Margin)
+    }
+
+    fn solve_for_sign(&self, lp: &FeasibilityLp) -> LpAnswer {
+        solve(lp, Goal::Sign)
+    }
+}
+
+/// When the interior-point method may stop.
+#[derive(Debug, Clone, Copy, PartialEq, Eq)]
+enum Goal {
+    /// At `t*` (to [`MARGIN_ACCURACY`]).
+    Margin,
+    /// As soon as the sign of `t*` is decided by a primal point with `t < 0` or dual
+    /// multipliers with a positive objective.
+    Sign,
+}
+
+fn solve(lp: &FeasibilityLp, goal: Goal) -> LpAnswer {
+    let Some(layout) = lp.stages else {
+        return LpAnswer::Failed("the LP has no stage layout".into());
+    };
+    match layout.state_dim {
+        4 => solve_stages::<4>(lp, layout, goal),
+        5 => solve_stages::<5>(lp, layout, goal),
+        n => LpAnswer::Failed(format!("state dimension {n} is not 4 or 5")),
     }
 }
 
@@ -82,11 +100,18 @@ impl<F: LpBackend> LpBackend for WithFallback<F> {
             answer => answer,
         }
     }
+
+    fn solve_for_sign(&self, lp: &FeasibilityLp) -> LpAnswer {
+        match StructuredBackend.solve_for_sign(lp) {
+            LpAnswer::Failed(_) => self.fallback.solve_for_sign(lp),
+            answer => answer,
+        }
+    }
 }
 
-fn solve_stages<const N: usize>(lp: &FeasibilityLp, layout: StageLayout) -> LpAnswer {
+fn solve_stages<const N: usize>(lp: &FeasibilityLp, layout: StageLayout, goal: Goal) -> LpAnswer {
     match StageLp::<N>::read(lp, layout) {
-        Ok(stages) => Ipm::new(&stages).run(),
+        Ok(stages) => Ipm::new(&stages).run(goal),
         Err(why) => LpAnswer::Failed(format!("not in stage form: {why}")),
     }
 }
@@ -167,7 +192,7 @@ impl<'a, const N: usize> Ipm<'a, N> {
         }
     }
 
-    fn run(mut self) -> LpAnswer {
+    fn run(mut self, goal: Goal) -> LpAnswer {
         let rows = self.lp.rows();
         let mut affine = Direction::new(self.lp.horizon, rows);
         let mut combined = Direction::new(self.lp.horizon, rows);
@@ -184,9 +209,12 @@ impl<'a, const N: usize> Ipm<'a, N> {
                     self.t
                 );
             }
-            let error = self.error();
+            let (error, decided) = self.error();
             if error <= TOLERANCE {
-                return self.answer();
+                return self.answer(self.t);
+            }
+            if let (Goal::Sign, Some(margin)) = (goal, decided) {
+                return self.answer(margin);
             }
             for r in 0..rows {
                 self.inv_s[r] = 1.0 / self.s[r];
@@ -255,7 +283,15 @@ impl<'a, const N: usize> Ipm<'a, N> {
             return false;
         }
         self.y.copy_from_slice(&dir.step.y);
-        self.t = dir.step.t;
+        // The least margin making every weighted row hold, plus one: then s ≥ w and the
+        // start is primal feasible (the dynamics hold: Newton steps keep them).
+        let mut t = f64::NEG_INFINITY;
+        for k in 0..lp.horizon {
+            for r in lp.rows_of(k).filter(|&r| lp.weight[r] > 0.0) {
+                t = t.max((lp.row_times(r, &self.y[k]) - lp.rhs[r]) / lp.weight[r]);
+            }
+        }
+        self.t = if t.is_finite() { t + 0.1 } else { dir.step.t };
         for k in 0..lp.horizon {
             for r in lp.rows_of(k) {
                 self.s[r] = lp.rhs[r] - lp.row_times(r, &self.y[k]) + lp.weight[r] * self.t;
@@ -286,16 +322,17 @@ impl<'a, const N: usize> Ipm<'a, N> {
         for (nu, d) in self.nu.iter_mut().zip(&dir.step.nu) {
             *nu = -d;
         }
-        let lowest = |v: &[f64]| v.iter().fold(f64::INFINITY, |m, x| m.min(*x));
-        let shift_s = (-1.5 * lowest(&self.s)).max(0.0);
-        let shift_l = (-1.5 * lowest(&self.lambda)).max(0.0);
-        self.s.iter_mut().for_each(|s| *s += shift_s);
-        self.lambda.iter_mut().for_each(|l| *l += shift_l);
+        // Rows without weight may start violated: their slack starts at 1.
+        for s in self.s.iter_mut().filter(|s| **s <= 0.0) {
+            *s = 1.0;
+        }
+        let lowest = self.lambda.iter().fold(f64::INFINITY, |m, x| m.min(*x));
+        let shift = (-1.5 * lowest).max(0.0);
+        self.lambda.iter_mut().for_each(|l| *l += shift);
         let sl: f64 = self.s.iter().zip(&self.lambda).map(|(s, l)| s * l).sum();
-        let (sum_s, sum_l): (f64, f64) = (self.s.iter().sum(), self.lambda.iter().sum());
-        let (shift_s, shift_l) = (0.5 * sl / sum_l, 0.5 * sl / sum_s);
-        self.s.iter_mut().for_each(|s| *s += shift_s);
-        self.lambda.iter_mut().for_each(|l| *l += shift_l);
+        let sum_s: f64 = self.s.iter().sum();
+        let shift = 0.5 * sl / sum_s;
+        self.lambda.iter_mut().for_each(|l| *l += shift);
         self.s
             .iter()
             .chain(&self.lambda)
@@ -355,7 +392,10 @@ impl<'a, const N: usize> Ipm<'a, N> {
     /// The largest of the primal residual, the dual residual (relative to the largest
     /// multiplier) and the duality gap scaled so that the gap allowed maps to
     /// [`TOLERANCE`], for the stopping tests.
-    fn error(&self) -> f64 {
+    ///
+    /// Also the margin's sign when it is decided: `t` once `t < 0` at a primal feasible
+    /// point, or the dual bound once it is positive at dual feasible multipliers.
+    fn error(&self) -> (f64, Option<f64>) {
         let primal = self
             .r_e
             .iter()
@@ -381,7 +421,15 @@ impl<'a, const N: usize> Ipm<'a, N> {
                 .sum::<f64>();
         let gap = (self.scale * self.t - dual_objective).abs() / self.scale;
         let allowed_gap = (TOLERANCE * self.t.abs().max(1.0)).max(MARGIN_ACCURACY * self.t.abs());
-        primal.max(dual).max(gap * TOLERANCE / allowed_gap)
+        let lower = dual_objective / self.scale;
+        let decided = if primal <= TOLERANCE && self.t < -TOLERANCE {
+            Some(self.t)
+        } else if dual <= TOLERANCE && lower > TOLERANCE {
+            Some(lower)
+        } else {
+            None
+        };
+        (primal.max(dual).max(gap * TOLERANCE / allowed_gap), decided)
     }
 
     /// Solves the Newton system into `dir` with the complementarity right-hand side `rc`
@@ -459,16 +507,17 @@ impl<'a, const N: usize> Ipm<'a, N> {
     /// The answer when the step breaks down: the iterate if it is close enough.
     fn give_up(&self, error: f64, why: &str) -> LpAnswer {
         if error <= REDUCED_TOLERANCE {
-            self.answer()
+            self.answer(self.t)
         } else {
             LpAnswer::Failed(format!("{why} at error {error:.1e}"))
         }
     }
 
-    fn answer(&self) -> LpAnswer {
+    /// The iterate as the answer, with `margin` (`t`, or the dual bound).
+    fn answer(&self, margin: f64) -> LpAnswer {
         let c = self.scale;
         LpAnswer::Margin {
-            margin: self.t,
+            margin,
             z: self.lp.flatten(&self.y),
             dual: FarkasCertificate {
                 y_eq: self
