@@ -123,8 +123,10 @@ pub struct StageLayout {
 pub enum LpAnswer {
     /// The optimal margin `t*`, its point `z` (feasible for the original LP when `t* ≤ 0`)
     /// and the dual multipliers `y` (a Farkas certificate for the original LP when `t* > 0`).
+    /// From [`LpBackend::solve_for_sign`], `margin` may be a bound on `t*` of the same sign
+    /// instead: the margin `z` attains when `≤ 0`, the dual's lower bound when `> 0`.
     Margin {
-        /// Optimal relative relaxation `t*` of every limit.
+        /// Optimal relative relaxation `t*` of every limit (or the bound, see above).
         margin: f64,
         /// The point at the optimum.
         z: Vec<f64>,

@@ -1,11 +1,15 @@
 //! JSON report of a plan. Field names are an interface:
 //! `status`, `model`, `sample_period`, `samples`, `arrival_time`, `infeasible_samples`,
-//! `lp_solves`, `solve_time_ms` (the whole search: every LP, every verification),
-//! `lp_backend` (`structured-ipm` or `clarabel`), `search` (`secant` or `bisection`), `trajectory` (`t`, `x`, `v`, `theta`, `omega`, `a`, `jerk`),
-//! `max_swing_continuous` (the exact `max |θ(t)|` between samples too), plus `limits`,
-//! `verification` (extremes as re-simulated), `certificate` (`limit_slack` at
-//! `N*`; at `N* − 1` the `limit_shortfall` and the `farkas` check), and `message` when there
-//! is no plan.
+//! `lp_solves` (the coarse calibration LP of the fast path included), `solve_time_ms` (the
+//! whole search: every LP, every verification), `lp_backend` (`structured-ipm` or
+//! `clarabel`), `search` (`secant` or `bisection`), `trajectory` (`t`, `x`, `v`, `theta`,
+//! `omega`, `a`, `jerk`), `max_swing_continuous` (the exact `max |θ(t)|` between samples
+//! too), plus `limits`, `verification` (extremes as re-simulated), `certificate`
+//! (`limit_slack` of the plan at `N*`; at `N* − 1` the `limit_shortfall` and the `farkas`
+//! check), and `message` when there is no plan. With `--method reference` the slack and the
+//! shortfall are the LP optima `−t*` and `t*`; the fast path solves the last probes for the
+//! sign only, so its slack is the returned plan's own and its shortfall a lower bound on
+//! `t*`, proven by the same certificate.
 
 use crate::plan::{Plan, Status};
 use crate::problem::Limits;

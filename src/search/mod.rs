@@ -14,6 +14,10 @@
 //!
 //! Every "feasible" answer is re-simulated and checked ([`crate::verify`]) before the search
 //! uses it.
+//!
+//! [`Strategy::Bisection`] is exactly that. [`Strategy::Secant`] keeps the bracket and the
+//! checks but picks each horizon from the margins seen so far ([`secant`]), and solves the
+//! probes that are likely `N*` or `N* − 1` for the sign of their margin only.
 
 pub mod bounds;
 mod oracle;
@@ -31,7 +35,8 @@ use serde::Serialize;
 pub struct Certificate {
     /// `N*`: the LP at this horizon is feasible and its plan verifies.
     pub samples: usize,
-    /// Relative slack of every limit in the plan at `N*` (`−t*` of its margin LP, ≥ 0).
+    /// Relative slack of every limit in the plan at `N*` (`≥ 0`): `−t*` of its margin LP, or
+    /// less when that LP was solved for its sign only ([`Precision::Sign`]).
     pub limit_slack: f64,
     /// `N* − 1`, shown infeasible; `None` when `N* = 0`.
     pub infeasible_samples: Option<usize>,

@@ -40,8 +40,9 @@ pub enum Probe {
 /// The evidence that a horizon is infeasible.
 #[derive(Debug, Clone, Copy, PartialEq, Serialize)]
 pub struct Infeasibility {
-    /// `t* > 0`: the relative relaxation of every limit that would make the horizon feasible;
-    /// `None` when the start cannot reach the target in so few samples whatever the limits.
+    /// `t* > 0`: the relative relaxation of every limit that would make the horizon feasible
+    /// (a lower bound on it when solved for the sign only, [`Precision::Sign`]); `None` when
+    /// the start cannot reach the target in so few samples whatever the limits.
     pub limit_shortfall: Option<f64>,
     /// The independent check of the Farkas certificate.
     pub farkas: InfeasibilityCheck,

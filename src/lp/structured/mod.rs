@@ -13,12 +13,22 @@
 //! then `Δs = −r_i − G Δx`, `Δλ = S⁻¹(−r_c − Λ Δs)`, with the residuals
 //! `r_d = C e_t + Eᵀν + Gᵀλ`, `r_e = E z − b_e`, `r_i = G x + s − b` and `r_c = s ∘ λ`
 //! (predictor) or `s ∘ λ + Δs_a ∘ Δλ_a − σ_c μ` (corrector, `σ_c = (μ_a / μ)³`). The first
-//! block is an optimal-control problem in time ([`riccati`]). `C = Σ w_r` keeps the
+//! block is an optimal-control problem in time, solved by a Riccati recursion (see
+//! `src/lp/structured/riccati.rs`). `C = Σ w_r` keeps the
 //! multipliers of order one; the reported ones are divided by `C`, as Clarabel's would be.
 //!
-//! It stops when the residuals are below [`TOLERANCE`] and the duality gap
-//! `(C t − dual objective) / C` is below [`TOLERANCE`] or [`MARGIN_ACCURACY`]` |t|`, or reports [`LpAnswer::Failed`], which [`WithFallback`] answers with
-//! Clarabel instead.
+//! The start is primal feasible: `z` of least `‖G x − b‖` subject to the dynamics (one
+//! Riccati solve with `σ = 1`), `t` a little above the worst row, so `r_e = r_i = 0` up to
+//! rounding from the first iterate on; the multipliers are the least-norm dual solution,
+//! shifted positive (Mehrotra's heuristic).
+//!
+//! [`LpBackend::solve`] stops when the residuals are below [`TOLERANCE`] and the duality gap
+//! `(C t − dual objective) / C` is below [`TOLERANCE`] or [`MARGIN_ACCURACY`]` |t|`.
+//! [`LpBackend::solve_for_sign`] stops as soon as the sign of `t*` is decided: at a primal
+//! feasible iterate with `t < 0` (answering that `t`, the margin of the point returned) or at
+//! dual feasible multipliers with a positive dual objective (answering that lower bound).
+//! Either reports [`LpAnswer::Failed`] when the iteration breaks down, which [`WithFallback`]
+//! answers with Clarabel instead.
 
 mod riccati;
 mod stages;
