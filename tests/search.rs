@@ -3,7 +3,7 @@
 use craneplan::lp::{ClarabelBackend, FeasibilityLp, LpAnswer, LpBackend};
 use craneplan::search::Strategy;
 use craneplan::{plan_with, problem_file, Problem, Status};
-use std::cell::RefCell;
+use std::sync::Mutex;
 
 fn paper_case_coarse() -> Problem {
     let path = format!(
@@ -37,14 +37,14 @@ impl LpBackend for Optimist {
 }
 
 /// Delegates to clarabel and records the horizons asked (4 dynamics rows per sample).
-struct Recorder(RefCell<Vec<usize>>);
+struct Recorder(Mutex<Vec<usize>>);
 
 impl LpBackend for Recorder {
     fn name(&self) -> &'static str {
         "recorder"
     }
     fn solve(&self, lp: &FeasibilityLp) -> LpAnswer {
-        self.0.borrow_mut().push(lp.equalities.len() / 4);
+        self.0.lock().unwrap().push(lp.equalities.len() / 4);
         ClarabelBackend.solve(lp)
     }
 }
@@ -80,9 +80,9 @@ fn a_solver_failure_is_a_status_with_the_horizon() {
 
 #[test]
 fn the_search_solves_n_star_and_n_star_minus_one_and_nothing_below_the_bound() {
-    let recorder = Recorder(RefCell::new(Vec::new()));
+    let recorder = Recorder(Mutex::new(Vec::new()));
     let result = plan_with(&paper_case_coarse(), &recorder, Strategy::Bisection).unwrap();
-    let asked = recorder.0.into_inner();
+    let asked = recorder.0.into_inner().unwrap();
     assert_eq!(result.lp_solves, asked.len());
     assert!(asked.contains(&77) && asked.contains(&76), "{asked:?}");
     // The rigid-body bound is 7.0 s = 70 samples: nothing below it is ever asked.

@@ -149,8 +149,9 @@ pub struct FarkasCertificate {
     pub y_le: Vec<f64>,
 }
 
-/// A linear-programming backend. Implementations must be deterministic for a given LP.
-pub trait LpBackend {
+/// A linear-programming backend. Implementations must be deterministic for a given LP, and
+/// shareable between threads (the search may solve two LPs at once).
+pub trait LpBackend: Sync {
     /// A short name for reports, e.g. `"clarabel"`.
     fn name(&self) -> &'static str;
     /// Solves the margin LP of `lp`.

@@ -199,9 +199,23 @@ fn search(
             Next::Secant(s) if s.may_decide_sign_only() && (near || adjacent) => Precision::Sign,
             _ => Precision::Margin,
         };
+        // A sharp guess with room below it: N* and N* − 1 at once, on two threads.
+        let pair = precision == Precision::Sign && near && candidate == guess;
+        let below = candidate - 1;
+        if pair && below > bracket.lo {
+            let [at, under] = oracle.probe_pair((candidate, below), precision);
+            let (at, under) = (at?, under?);
+            if let Next::Secant(secant) = &mut next {
+                secant.record(below, &under, precision, false, false);
+                secant.record(candidate, &at, precision, true, true);
+            }
+            bracket.record(below, under);
+            bracket.record(candidate, at);
+            continue;
+        }
         let probe = oracle.probe(candidate, precision)?;
         if let Next::Secant(secant) = &mut next {
-            secant.record(candidate, &probe, precision, candidate >= guess);
+            secant.record(candidate, &probe, precision, candidate >= guess, false);
         }
         bracket.record(candidate, probe);
     }
@@ -269,9 +283,11 @@ impl Bracket {
         self.hi.as_ref().map_or(usize::MAX, |h| h.samples)
     }
 
+    /// Narrows the bracket with what a probe at `samples` showed; a probe outside it
+    /// changes nothing, except a feasible one at or below `lo` (see below).
     fn record(&mut self, samples: usize, probe: Probe) {
         match probe {
-            Probe::Feasible { plan, slack } => {
+            Probe::Feasible { plan, slack } if samples < self.hi_samples() => {
                 self.hi = Some(Feasible {
                     samples,
                     plan,
@@ -283,7 +299,11 @@ impl Bracket {
                     (self.lo, self.lo_evidence) = (0, None);
                 }
             }
-            Probe::Infeasible(evidence) => (self.lo, self.lo_evidence) = (samples, Some(evidence)),
+            // Above `hi` an infeasible claim contradicts a verified plan: the plan stands.
+            Probe::Infeasible(evidence) if samples >= self.lo && samples < self.hi_samples() => {
+                (self.lo, self.lo_evidence) = (samples, Some(evidence))
+            }
+            _ => {}
         }
     }
 }

@@ -90,6 +90,28 @@ impl<'a> HorizonOracle<'a> {
 
     /// Decides horizon `samples ≥ 1`; a plan that fails verification is an error.
     pub fn probe(&mut self, samples: usize, precision: Precision) -> Result<Probe, Failure> {
+        let (lp, answer) = self.solve(samples, precision);
+        self.check(samples, &lp, answer)
+    }
+
+    /// Decides two horizons at once, the second on another thread (the LPs are
+    /// independent); the results in the same order.
+    pub fn probe_pair(
+        &mut self,
+        (first, second): (usize, usize),
+        precision: Precision,
+    ) -> [Result<Probe, Failure>; 2] {
+        let this = &*self;
+        let (a, b) = std::thread::scope(|scope| {
+            let other = scope.spawn(move || this.solve(second, precision));
+            let here = this.solve(first, precision);
+            (here, other.join().expect("an LP solve does not panic"))
+        });
+        [self.check(first, &a.0, a.1), self.check(second, &b.0, b.1)]
+    }
+
+    /// Builds and solves the LP of horizon `samples`.
+    fn solve(&self, samples: usize, precision: Precision) -> (HorizonLp, LpAnswer) {
         let checks = self.intersample.as_ref();
         let lp = HorizonLp::build_with(
             self.problem,
@@ -101,6 +123,16 @@ impl<'a> HorizonOracle<'a> {
             Precision::Margin => self.backend.solve(&lp.lp),
             Precision::Sign => self.backend.solve_for_sign(&lp.lp),
         };
+        (lp, answer)
+    }
+
+    /// Checks `answer` for `lp` and records the probe.
+    fn check(
+        &mut self,
+        samples: usize,
+        lp: &HorizonLp,
+        answer: LpAnswer,
+    ) -> Result<Probe, Failure> {
         let probe = match answer {
             LpAnswer::Margin { margin, z, .. } if margin <= 0.0 => {
                 let plan = verify(self.problem, lp.inputs(&z)).map_err(|e| {
@@ -117,11 +149,11 @@ impl<'a> HorizonOracle<'a> {
             }
             LpAnswer::Margin { margin, dual, .. } => Probe::Infeasible(Infeasibility {
                 limit_shortfall: Some(margin),
-                farkas: best_check(&lp, &dual),
+                farkas: best_check(lp, &dual),
             }),
             LpAnswer::Infeasible(cert) => Probe::Infeasible(Infeasibility {
                 limit_shortfall: None,
-                farkas: best_check(&lp, &cert),
+                farkas: best_check(lp, &cert),
             }),
             LpAnswer::Failed(reason) => return Err((samples, reason)),
         };

@@ -128,12 +128,22 @@ impl Secant {
     }
 
     /// Records what a probe at `samples` showed, solved to `precision`, when the model
-    /// expected it `feasible` or not. A margin solved for its sign only is a bound, kept out
-    /// of the interpolation.
-    pub fn record(&mut self, samples: usize, probe: &Probe, precision: Precision, expected: bool) {
+    /// expected it feasible or not (`expected`); `pair_second` when it was solved together
+    /// with the probe recorded just before. A margin solved for its sign only is a bound,
+    /// kept out of the interpolation.
+    pub fn record(
+        &mut self,
+        samples: usize,
+        probe: &Probe,
+        precision: Precision,
+        expected: bool,
+        pair_second: bool,
+    ) {
         self.probed.push(samples);
         let feasible = matches!(probe, Probe::Feasible { .. });
-        self.missed = precision == Precision::Sign && feasible != expected;
+        let missed = precision == Precision::Sign && feasible != expected;
+        // The second of a pair solved together keeps a miss of the first.
+        self.missed = missed || (pair_second && self.missed);
         if precision == Precision::Sign {
             return;
         }
