@@ -1,4 +1,5 @@
-//! The `compare` and `evaluate` commands end to end, and `--plot` on `plan` and `compare`.
+//! The `compare` and `evaluate` commands end to end, `--plot` on `plan` and `compare`, and
+//! `plan --method`.
 
 use assert_cmd::Command;
 use serde_json::Value;
@@ -167,4 +168,32 @@ fn evaluate_names_the_csv_and_the_line_of_a_bad_cell() {
         stderr.contains("run.csv: line 3: column x = \"abc\": not a number"),
         "{stderr}"
     );
+}
+
+#[test]
+fn plan_reports_its_method_and_both_methods_agree() {
+    let file = example("paper-simulation");
+    let plan = |method: &str| {
+        let args = ["plan", file.to_str().unwrap(), "--format", "json", "--method", method];
+        let (code, stdout, stderr) = run(&args);
+        assert_eq!(code, 0, "{stderr}");
+        serde_json::from_str::<Value>(&stdout).unwrap()
+    };
+    let (fast, reference) = (plan("fast"), plan("reference"));
+    assert_eq!(fast["lp_backend"], "structured-ipm");
+    assert_eq!(fast["search"], "secant");
+    assert_eq!(reference["lp_backend"], "clarabel");
+    assert_eq!(reference["search"], "bisection");
+    assert_eq!(fast["samples"], 384);
+    assert_eq!(fast["samples"], reference["samples"]);
+    for doc in [&fast, &reference] {
+        assert!(doc["solve_time_ms"].as_f64().unwrap() > 0.0);
+        assert!(doc["lp_solves"].as_u64().unwrap() >= 2);
+        assert_eq!(doc["certificate"]["farkas"]["proven"], true);
+    }
+    // The straightforward path bisects: more LPs than the secant search.
+    assert!(reference["lp_solves"].as_u64() > fast["lp_solves"].as_u64());
+    let (code, _, stderr) = run(&["plan", file.to_str().unwrap(), "--method", "fastest"]);
+    assert_eq!(code, 2, "{stderr}");
+    assert!(stderr.contains("fastest"), "{stderr}");
 }

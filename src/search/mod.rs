@@ -17,7 +17,8 @@
 //!
 //! [`Strategy::Bisection`] is exactly that. [`Strategy::Secant`] keeps the bracket and the
 //! checks but picks each horizon from the margins seen so far ([`secant`]), and solves the
-//! probes that are likely `N*` or `N* − 1` for the sign of their margin only.
+//! probes that are likely `N*` or `N* − 1` for the sign of their margin only, both at once on
+//! two threads when the guess is sharp.
 
 pub mod bounds;
 mod oracle;
