@@ -174,7 +174,14 @@ fn evaluate_names_the_csv_and_the_line_of_a_bad_cell() {
 fn plan_reports_its_method_and_both_methods_agree() {
     let file = example("paper-simulation");
     let plan = |method: &str| {
-        let args = ["plan", file.to_str().unwrap(), "--format", "json", "--method", method];
+        let args = [
+            "plan",
+            file.to_str().unwrap(),
+            "--format",
+            "json",
+            "--method",
+            method,
+        ];
         let (code, stdout, stderr) = run(&args);
         assert_eq!(code, 0, "{stderr}");
         serde_json::from_str::<Value>(&stdout).unwrap()

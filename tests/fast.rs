@@ -5,7 +5,9 @@ use craneplan::lp::certificate::check;
 use craneplan::lp::formulation::Dynamics;
 use craneplan::lp::intersample::Intersample;
 use craneplan::lp::structured::{WithFallback, MARGIN_ACCURACY};
-use craneplan::lp::{ClarabelBackend, HorizonLp, LpAnswer, LpBackend, StructuredBackend};
+use craneplan::lp::{
+    ClarabelBackend, FarkasCertificate, HorizonLp, LpAnswer, LpBackend, StructuredBackend,
+};
 use craneplan::model::ContinuousModel;
 use craneplan::{problem_file, Problem};
 
@@ -23,70 +25,74 @@ fn lp(p: &Problem, horizon: usize) -> HorizonLp {
     HorizonLp::build_with(p, Dynamics::Invariant(&model), horizon, checks.as_ref())
 }
 
-/// Both backends at `horizon`: the margins agree, the fast point satisfies the LP, and a
-/// positive margin comes with a certificate that the independent check proves.
-fn cross_check(p: &Problem, horizon: usize) {
-    let lp = lp(p, horizon);
-    let LpAnswer::Margin {
-        margin: reference, ..
-    } = ClarabelBackend.solve(&lp.lp)
-    else {
+/// Clarabel's `t*` at `horizon`, and the structured backend's answer (solved for the sign
+/// only when `sign`).
+fn answers(lp: &HorizonLp, sign: bool) -> (f64, f64, Vec<f64>, FarkasCertificate) {
+    let horizon = lp.horizon;
+    let LpAnswer::Margin { margin: t_star, .. } = ClarabelBackend.solve(&lp.lp) else {
         panic!("clarabel answers N = {horizon}");
     };
-    let LpAnswer::Margin { margin, z, dual } = StructuredBackend.solve(&lp.lp) else {
+    let fast = match sign {
+        true => StructuredBackend.solve_for_sign(&lp.lp),
+        false => StructuredBackend.solve(&lp.lp),
+    };
+    let LpAnswer::Margin { margin, z, dual } = fast else {
         panic!("structured answers N = {horizon}");
     };
-    let allowed = (MARGIN_ACCURACY * reference.abs()).max(1e-7);
+    (t_star, margin, z, dual)
+}
+
+/// `z` meets the dynamics and every row relaxed by `margin`; when `margin > 0`, `dual` is a
+/// certificate the independent check proves.
+fn assert_evidence(lp: &HorizonLp, margin: f64, z: &[f64], dual: &FarkasCertificate) {
+    let horizon = lp.horizon;
     assert!(
-        (margin - reference).abs() <= allowed,
-        "N = {horizon}: {margin} vs clarabel {reference}"
+        lp.lp.equalities.max_violation(z, true) < 1e-7,
+        "N = {horizon}"
     );
-    assert!(lp.lp.equalities.max_violation(&z, true) < 1e-7);
-    // `z` meets every row relaxed by the margin it claims.
     let mut relaxed = lp.lp.inequalities.clone();
     for (rhs, w) in relaxed.rhs.iter_mut().zip(&lp.lp.relaxation_weights) {
         *rhs += margin * w;
     }
-    assert!(relaxed.max_violation(&z, false) < 1e-7, "N = {horizon}");
+    assert!(relaxed.max_violation(z, false) < 1e-7, "N = {horizon}");
     if margin > 0.0 {
-        let proof = check(&lp.lp, &lp.variable_bounds, &lp.rebuild_certificate(&dual));
+        let proof = check(&lp.lp, &lp.variable_bounds, &lp.rebuild_certificate(dual));
         assert!(proof.proven, "N = {horizon}: {proof:?}");
     }
 }
 
-/// `solve_for_sign` at `horizon`: the sign of Clarabel's `t*`, with its evidence: a point
-/// meeting every row relaxed by a margin `≥ t*`, or a proven certificate and a lower bound.
+/// Both backends at `horizon`: the margins agree, and the fast answer has its evidence.
+fn cross_check(p: &Problem, horizon: usize) {
+    let lp = lp(p, horizon);
+    let (t_star, margin, z, dual) = answers(&lp, false);
+    let allowed = (MARGIN_ACCURACY * t_star.abs()).max(1e-7);
+    assert!(
+        (margin - t_star).abs() <= allowed,
+        "N = {horizon}: {margin} vs clarabel {t_star}"
+    );
+    assert_evidence(&lp, margin, &z, &dual);
+}
+
+/// `solve_for_sign` at `horizon`: the sign of Clarabel's `t*`, a bound on the right side of
+/// it (the margin its point attains, or the dual's lower bound), and the evidence.
 fn sign_check(p: &Problem, horizon: usize) {
     let lp = lp(p, horizon);
-    let LpAnswer::Margin {
-        margin: reference, ..
-    } = ClarabelBackend.solve(&lp.lp)
-    else {
-        panic!("clarabel answers N = {horizon}");
-    };
-    let LpAnswer::Margin { margin, z, dual } = StructuredBackend.solve_for_sign(&lp.lp) else {
-        panic!("structured answers N = {horizon}");
-    };
+    let (t_star, margin, z, dual) = answers(&lp, true);
     assert_eq!(
         margin > 0.0,
-        reference > 0.0,
-        "N = {horizon}: {margin} vs {reference}"
+        t_star > 0.0,
+        "N = {horizon}: {margin} vs {t_star}"
     );
     if margin <= 0.0 {
         assert!(
-            margin >= reference - 1e-7,
-            "N = {horizon}: attained {margin} < t* {reference}"
+            margin >= t_star - 1e-7,
+            "N = {horizon}: attained {margin} < t* {t_star}"
         );
-        let mut relaxed = lp.lp.inequalities.clone();
-        for (rhs, w) in relaxed.rhs.iter_mut().zip(&lp.lp.relaxation_weights) {
-            *rhs += margin * w;
-        }
-        assert!(relaxed.max_violation(&z, false) < 1e-7, "N = {horizon}");
-        assert!(lp.lp.equalities.max_violation(&z, true) < 1e-7);
+        assert_evidence(&lp, margin, &z, &dual);
     } else {
         assert!(
-            margin <= reference + 1e-7,
-            "N = {horizon}: bound {margin} > t* {reference}"
+            margin <= t_star + 1e-7,
+            "N = {horizon}: bound {margin} > t* {t_star}"
         );
         let proof = check(&lp.lp, &lp.variable_bounds, &lp.rebuild_certificate(&dual));
         assert!(proof.proven, "N = {horizon}: {proof:?}");

@@ -281,20 +281,12 @@ impl<'a, const N: usize> Ipm<'a, N> {
             self.g[k] = g;
             self.e[k] = lp.c[k];
         }
-        let rhs = StepRhs {
-            g: &self.g,
-            g_t,
-            e: &self.e,
-        };
-        if !self
-            .factor
-            .solve(lp, &self.hess, &rhs, &mut self.work, &mut dir.step)
-        {
+        if !self.solve_step(g_t, &mut dir.step) {
             return false;
         }
         self.y.copy_from_slice(&dir.step.y);
-        // The least margin making every weighted row hold, plus one: then s ≥ w and the
-        // start is primal feasible (the dynamics hold: Newton steps keep them).
+        // The least margin making every weighted row hold, plus 0.1: then s ≥ 0.1 w and the
+        // start is primal feasible (the dynamics hold too, and Newton steps keep them).
         let mut t = f64::NEG_INFINITY;
         for k in 0..lp.horizon {
             for r in lp.rows_of(k).filter(|&r| lp.weight[r] > 0.0) {
@@ -312,15 +304,7 @@ impl<'a, const N: usize> Ipm<'a, N> {
             self.g[k] = Stage::zero();
             self.e[k] = Vector::zeros();
         }
-        let rhs = StepRhs {
-            g: &self.g,
-            g_t: self.scale,
-            e: &self.e,
-        };
-        if !self
-            .factor
-            .solve(lp, &self.hess, &rhs, &mut self.work, &mut dir.step)
-        {
+        if !self.solve_step(self.scale, &mut dir.step) {
             return false;
         }
         for k in 0..lp.horizon {
@@ -347,6 +331,17 @@ impl<'a, const N: usize> Ipm<'a, N> {
             .iter()
             .chain(&self.lambda)
             .all(|v| *v > 0.0 && v.is_finite())
+    }
+
+    /// Solves the step problem with the gradients `self.g`, offsets `self.e` and `g_t`.
+    fn solve_step(&mut self, g_t: f64, step: &mut Step<N>) -> bool {
+        let rhs = StepRhs {
+            g: &self.g,
+            g_t,
+            e: &self.e,
+        };
+        self.factor
+            .solve(self.lp, &self.hess, &rhs, &mut self.work, step)
     }
 
     /// `r_e`, `r_i`, `r_d` at the current iterate.
@@ -470,15 +465,7 @@ impl<'a, const N: usize> Ipm<'a, N> {
             self.g[k] = g;
             self.e[k] = -self.r_e[k];
         }
-        let rhs = StepRhs {
-            g: &self.g,
-            g_t,
-            e: &self.e,
-        };
-        if !self
-            .factor
-            .solve(lp, &self.hess, &rhs, &mut self.work, &mut dir.step)
-        {
+        if !self.solve_step(g_t, &mut dir.step) {
             return None;
         }
         let (mut primal, mut dual) = (f64::INFINITY, f64::INFINITY);
