@@ -11,7 +11,9 @@
 //! * after one probe, step by `(1 − φ) L / (v_max T)` samples;
 //! * after two, interpolate `φ` linearly through the bracket's ends when both are probed
 //!   (regula falsi), else through the last two probes;
-//! * round the root up (the first `N` predicted feasible); the search then probes `N* − 1`.
+//! * round the root up (the first `N` predicted feasible); the search then probes `N* − 1`;
+//! * a guess interpolated near a probe ([`NEAR`]) is most likely `N*` or `N* − 1`: the search
+//!   solves it for the sign of its margin only, together with its neighbour below.
 //!
 //! It is a guess, never trusted: the bracket keeps only what probes showed, candidates are
 //! clamped inside it, and after [`MAX_GUESSES`] probes, or when a probe says nothing about the
@@ -31,17 +33,18 @@ use crate::problem::Problem;
 pub const MAX_GUESSES: usize = 8;
 /// A guess interpolated within this many samples of a probe, or within `N /`
 /// [`NEAR_FRACTION`], is taken as a certification probe, solved only for the sign of its
-/// margin ([`LpBackend::solve_for_sign`]). On the paper's cases the interpolation from the
-/// first probe on the problem's grid lands within one sample of `N*` from 4 to 14 samples
-/// away (T = 0.02 to 0.005 s).
+/// margin ([`LpBackend::solve_for_sign`]). On the paper's simulation cases the
+/// interpolation from the first probe on the problem's grid, 4 to 14 samples away, gives
+/// `N*` itself (T = 0.02 to 0.005 s); on the experiment cases and the jerk case at the finest
+/// periods it falls 1 to 5 samples short (`φ` is convex there).
 pub const NEAR: usize = 8;
 /// See [`NEAR`].
 pub const NEAR_FRACTION: usize = 50;
 /// The first probe only calibrates `φ`, so it is solved on a grid `k` times coarser, with
 /// `k` the largest factor leaving at least this many samples at the rigid-body bound (none
 /// when that is `k < 2`). `φ` at the same time differs between grids by the cost of the
-/// coarser staircase, a fraction of a sample (on the paper's case 0.0015 at 0.1 s against
-/// 0.02 s, where one sample is 0.0047).
+/// coarser staircase, a fraction of a sample (on the paper's case, measured at 0.1 s
+/// against 0.02 s: 0.0015, where one sample is 0.0047).
 pub const CALIBRATION_SAMPLES: usize = 32;
 
 /// The probes so far, as `(N, φ(N))`.

@@ -171,20 +171,16 @@ struct Direction<const N: usize> {
 }
 
 impl<'a, const N: usize> Ipm<'a, N> {
-    /// The starting point `z = 0`, `t = 1`, `s = max(b + w − a·0, 1)`, `λ = 1`, `ν = 0`.
+    /// The workspace for `lp`; [`Ipm::start`] sets the first iterate.
     fn new(lp: &'a StageLp<N>) -> Self {
         let (horizon, rows) = (lp.horizon, lp.rows());
         let scale = lp.weight.iter().sum::<f64>().max(1.0);
-        let t = 1.0;
-        let s = (0..rows)
-            .map(|r| (lp.rhs[r] + lp.weight[r] * t).max(1.0))
-            .collect();
         Ipm {
             lp,
             scale,
             y: vec![Stage::zero(); horizon],
-            t,
-            s,
+            t: 0.0,
+            s: vec![1.0; rows],
             lambda: vec![1.0; rows],
             nu: vec![Vector::zeros(); horizon],
             r_e: vec![Vector::zeros(); horizon],
@@ -260,9 +256,10 @@ impl<'a, const N: usize> Ipm<'a, N> {
         ))
     }
 
-    /// Mehrotra's starting point: `x` minimizing `‖G x − b‖` subject to `E x = b_e`, the
-    /// multipliers of least norm with `C e_t + Eᵀν + Gᵀλ = 0`, both from one factorization
-    /// with `σ = 1`; then `s = b − G x` and `λ` shifted into the interior.
+    /// The starting point, after Mehrotra's: `z` minimizing `‖G x − b‖` subject to
+    /// `E z = b_e`, and the multipliers of least norm with `C e_t + Eᵀν + Gᵀλ = 0`, both from
+    /// one factorization with `σ = 1`. Then `t` just above the worst row, so that
+    /// `s = b + w t − A z > 0` and the start is primal feasible, and `λ` shifted positive.
     fn start(&mut self, dir: &mut Direction<N>) -> bool {
         let lp = self.lp;
         let rows = lp.rows();
