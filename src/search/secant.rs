@@ -41,8 +41,8 @@ pub const NEAR: usize = 8;
 /// See [`NEAR`].
 pub const NEAR_FRACTION: usize = 50;
 /// The first probe only calibrates `φ`, so it is solved on a grid `k` times coarser, with
-/// `k` the largest factor leaving at least this many samples at the rigid-body bound (none
-/// when that is `k < 2`). `φ` at the same time differs between grids by the cost of the
+/// `k` the largest factor leaving at least this many samples at the rigid-body bound and the
+/// period within a quarter of the pendulum's (none when that is `k < 2`). `φ` at the same time differs between grids by the cost of the
 /// coarser staircase, a fraction of a sample (on the paper's case, measured at 0.1 s
 /// against 0.02 s: 0.0015, where one sample is 0.0047).
 pub const CALIBRATION_SAMPLES: usize = 32;
@@ -105,7 +105,9 @@ impl Secant {
             calibration_solves: 0,
         };
         let lower = bounds::lower_bound_samples(problem);
-        let factor = lower / CALIBRATION_SAMPLES;
+        // The coarse period stays within a quarter of the pendulum period, like any other.
+        let quarter = std::f64::consts::FRAC_PI_2 / problem.swing_frequency();
+        let factor = (lower / CALIBRATION_SAMPLES).min((quarter / t).floor() as usize);
         if factor >= 2 {
             let coarse = lower.div_ceil(factor);
             this.calibration_solves = 1;
