@@ -17,7 +17,7 @@
 //! Every column of `Aᵀy` is then zero up to rounding, and whether `bᵀy < 0` decides the proof.
 //! The check itself stays in [`super::certificate`], which sees only the LP and `y`.
 
-use super::{FarkasCertificate, HorizonLp};
+use super::{FarkasCertificate, HorizonLp, SparseRows};
 
 impl HorizonLp {
     /// The solver's certificate with the costates and input multipliers recomputed exactly.
@@ -25,26 +25,21 @@ impl HorizonLp {
         let (n, horizon) = (self.state_dim, self.horizon);
         let eq = &self.lp.equalities;
         let le = &self.lp.inequalities;
-        let mut eq_by_col: Vec<Vec<(usize, f64)>> = vec![Vec::new(); self.lp.num_vars];
-        for ((&r, &c), &v) in eq.row.iter().zip(&eq.col).zip(&eq.val) {
-            eq_by_col[c].push((r, v));
-        }
-        let mut le_by_col: Vec<Vec<(usize, f64)>> = vec![Vec::new(); self.lp.num_vars];
-        for ((&r, &c), &v) in le.row.iter().zip(&le.col).zip(&le.val) {
-            le_by_col[c].push((r, v));
-        }
+        let eq_by_col = Columns::of(eq, self.lp.num_vars);
+        let le_by_col = Columns::of(le, self.lp.num_vars);
         let mut mu: Vec<f64> = cert.y_le.iter().map(|m| m.max(0.0)).collect();
         let mut lambda = cert.y_eq.clone();
         for k in (1..horizon).rev() {
             for i in 0..n {
                 let col = self.state_index(k, i).expect("k in 1..N");
                 let pivot = (k - 1) * n + i;
-                let coupled: f64 = eq_by_col[col]
+                let coupled: f64 = eq_by_col
+                    .get(col)
                     .iter()
                     .filter(|(r, _)| *r != pivot)
                     .map(|(r, v)| v * lambda[*r])
                     .sum();
-                let bounds: f64 = le_by_col[col].iter().map(|(r, v)| v * mu[*r]).sum();
+                let bounds: f64 = le_by_col.get(col).iter().map(|(r, v)| v * mu[*r]).sum();
                 lambda[pivot] = -(coupled + bounds);
             }
         }
@@ -54,9 +49,12 @@ impl HorizonLp {
         }
         for k in 0..horizon {
             let col = self.input_index(k);
-            let (boxes, coupled): (Vec<_>, Vec<_>) =
-                le_by_col[col].iter().partition(|(r, _)| row_len[*r] == 1);
-            let d: f64 = eq_by_col[col]
+            let (boxes, coupled): (Vec<_>, Vec<_>) = le_by_col
+                .get(col)
+                .iter()
+                .partition(|(r, _)| row_len[*r] == 1);
+            let d: f64 = eq_by_col
+                .get(col)
                 .iter()
                 .map(|(r, v)| v * lambda[*r])
                 .sum::<f64>()
@@ -70,5 +68,34 @@ impl HorizonLp {
             y_eq: lambda,
             y_le: mu,
         }
+    }
+}
+
+/// The entries `(row, value)` of sparse rows grouped by column (compressed columns).
+struct Columns {
+    start: Vec<usize>,
+    entries: Vec<(usize, f64)>,
+}
+
+impl Columns {
+    fn of(rows: &SparseRows, columns: usize) -> Self {
+        let mut start = vec![0usize; columns + 1];
+        for &c in &rows.col {
+            start[c + 1] += 1;
+        }
+        for c in 0..columns {
+            start[c + 1] += start[c];
+        }
+        let mut next = start.clone();
+        let mut entries = vec![(0, 0.0); rows.col.len()];
+        for ((&r, &c), &v) in rows.row.iter().zip(&rows.col).zip(&rows.val) {
+            entries[next[c]] = (r, v);
+            next[c] += 1;
+        }
+        Columns { start, entries }
+    }
+
+    fn get(&self, column: usize) -> &[(usize, f64)] {
+        &self.entries[self.start[column]..self.start[column + 1]]
     }
 }

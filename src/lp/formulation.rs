@@ -24,7 +24,7 @@
 //! enters `x` through `T³/6 ≈ 2e-8`).
 
 use super::intersample::Intersample;
-use super::{FeasibilityLp, StageLayout};
+use super::{FeasibilityLp, SparseRows, StageLayout};
 use crate::discretize::DiscreteModel;
 use crate::model::{ModelKind, ACC, OMEGA, THETA, V, X};
 use crate::problem::Problem;
@@ -152,16 +152,20 @@ impl HorizonLp {
         let model = dynamics.model();
         assert!(horizon >= 1, "a horizon has at least one sample");
         let n = model.g.nrows();
+        // Room for the rows of the limits at the samples; check points may add more.
+        let limit_rows = horizon * (2 * n + 1);
         let mut this = HorizonLp {
             horizon,
             state_dim: n,
             lp: FeasibilityLp {
                 num_vars: horizon * (n + 1) - n,
+                equalities: SparseRows::with_capacity(horizon * n, horizon * n * (n + 2)),
+                inequalities: SparseRows::with_capacity(limit_rows, limit_rows),
+                relaxation_weights: Vec::with_capacity(limit_rows),
                 stages: Some(StageLayout {
                     horizon,
                     state_dim: n,
                 }),
-                ..Default::default()
             },
             variable_bounds: Vec::new(),
             state_scale: state_scales(problem, model),

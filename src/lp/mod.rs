@@ -38,6 +38,16 @@ pub struct SparseRows {
 }
 
 impl SparseRows {
+    /// Empty, with room for `rows` rows and `entries` nonzeros.
+    pub fn with_capacity(rows: usize, entries: usize) -> Self {
+        SparseRows {
+            row: Vec::with_capacity(entries),
+            col: Vec::with_capacity(entries),
+            val: Vec::with_capacity(entries),
+            rhs: Vec::with_capacity(rows),
+        }
+    }
+
     /// Number of rows.
     pub fn len(&self) -> usize {
         self.rhs.len()
