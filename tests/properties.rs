@@ -209,6 +209,10 @@ proptest! {
         // The structured IPM with the secant search against Clarabel with bisection.
         let fast = plan_by(&p, Method::Fast).expect("valid");
         let reference = plan_by(&p, Method::Reference).expect("valid");
+        prop_assert_ne!(fast.status, Status::SolverFailure, "{:?}", fast.message);
+        // Clarabel's plan can miss the target by just over the 1e-6 m the verification allows
+        // (seen once: 1.3e-6 m, jerk model between samples); then there is nothing to compare.
+        prop_assume!(reference.status != Status::SolverFailure, "{:?}", reference.message);
         prop_assert_eq!(fast.status, reference.status, "{:?} / {:?}", fast.message, reference.message);
         if let (Some(f), Some(r)) = (fast.certificate, reference.certificate) {
             prop_assert_eq!(f.samples, r.samples);

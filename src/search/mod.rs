@@ -197,7 +197,9 @@ fn search(
         let above_lo = candidate == bracket.lo + 1 && bracket.lo_evidence.is_some();
         let adjacent = above_lo || candidate + 1 == bracket.hi_samples();
         let precision = match &next {
-            Next::Secant(s) if s.may_decide_sign_only() && (near || adjacent) => Precision::Sign,
+            Next::Secant(s) if s.may_decide_sign_only(adjacent) && (near || adjacent) => {
+                Precision::Sign
+            }
             _ => Precision::Margin,
         };
         // A sharp guess with room below it: N* and N* − 1 at once, on two threads.

@@ -54,8 +54,10 @@ pub struct Secant {
     points: Vec<(usize, f64)>,
     /// The horizons probed (on the problem's own grid).
     probed: Vec<usize>,
-    /// The last probe was solved for its sign only and came out unexpected.
-    missed: bool,
+    /// Probes in a row solved for their sign only that came out unexpected.
+    misses: usize,
+    /// The misses before the last probe, and whether it (or the first of its pair) missed.
+    before: (usize, bool),
     /// The start is at rest: `φ` scales (see the module docs), guesses are sharp.
     from_rest: bool,
     blind: bool,
@@ -98,7 +100,8 @@ impl Secant {
             cruise_rate: problem.limits.velocity * t / length,
             points: Vec::new(),
             probed: Vec::new(),
-            missed: false,
+            misses: 0,
+            before: (0, false),
             from_rest: problem.start.is_at_rest(),
             blind: false,
             step: 1,
@@ -127,9 +130,11 @@ impl Secant {
 
     /// Whether the next probe may be solved for its sign only: from rest (elsewhere `t*`
     /// can be flat in `N` and every value counts), and not right after such a probe came out
-    /// on the side the model did not expect (the guess was off; a bound would mislead it).
-    pub fn may_decide_sign_only(&self) -> bool {
-        self.from_rest && !self.missed
+    /// on the side the model did not expect (the guess was off; a bound would mislead it),
+    /// unless the probe is `adjacent` to an end of the bracket and only one miss came
+    /// before: there a feasible answer ends the search whatever its margin.
+    pub fn may_decide_sign_only(&self, adjacent: bool) -> bool {
+        self.from_rest && (self.misses == 0 || (adjacent && self.misses == 1))
     }
 
     /// Records what a probe at `samples` showed, solved to `precision`, when the model
@@ -147,8 +152,13 @@ impl Secant {
         self.probed.push(samples);
         let feasible = matches!(probe, Probe::Feasible { .. });
         let missed = precision == Precision::Sign && feasible != expected;
-        // The second of a pair solved together keeps a miss of the first.
-        self.missed = missed || (pair_second && self.missed);
+        // A pair solved together counts as one probe: a miss of either is one miss.
+        if !pair_second {
+            self.before = (self.misses, false);
+        }
+        let missed = missed || self.before.1;
+        self.before.1 = missed;
+        self.misses = if missed { self.before.0 + 1 } else { 0 };
         if precision == Precision::Sign {
             return;
         }
