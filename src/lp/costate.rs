@@ -49,17 +49,19 @@ impl HorizonLp {
         }
         for k in 0..horizon {
             let col = self.input_index(k);
-            let (boxes, coupled): (Vec<_>, Vec<_>) = le_by_col
-                .get(col)
-                .iter()
-                .partition(|(r, _)| row_len[*r] == 1);
+            let entries = le_by_col.get(col);
+            let is_box = |r: usize| row_len[r] == 1;
             let d: f64 = eq_by_col
                 .get(col)
                 .iter()
                 .map(|(r, v)| v * lambda[*r])
                 .sum::<f64>()
-                + coupled.iter().map(|(r, v)| v * mu[*r]).sum::<f64>();
-            for &(r, sign) in &boxes {
+                + entries
+                    .iter()
+                    .filter(|(r, _)| !is_box(*r))
+                    .map(|(r, v)| v * mu[*r])
+                    .sum::<f64>();
+            for &(r, sign) in entries.iter().filter(|(r, _)| is_box(*r)) {
                 // The bound row with coefficient `sign` takes the part of −d of its sign.
                 mu[r] = (-d * sign).max(0.0);
             }

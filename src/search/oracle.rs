@@ -111,7 +111,7 @@ impl<'a> HorizonOracle<'a> {
     }
 
     /// Builds and solves the LP of horizon `samples`.
-    fn solve(&self, samples: usize, precision: Precision) -> (HorizonLp, LpAnswer) {
+    pub(super) fn solve(&self, samples: usize, precision: Precision) -> (HorizonLp, LpAnswer) {
         let checks = self.intersample.as_ref();
         let lp = HorizonLp::build_with(
             self.problem,

@@ -21,12 +21,8 @@
 //! start's own state can bind, and `t*` is flat in `N` once feasible: then only the
 //! infeasible probes are extrapolated, with bisection whenever that overshoots twice.
 
-use super::{bounds, Bracket, Precision, Probe};
-use crate::discretize::zero_order_hold;
-use crate::lp::formulation::Dynamics;
-use crate::lp::intersample::Intersample;
-use crate::lp::{HorizonLp, LpAnswer, LpBackend};
-use crate::model::ContinuousModel;
+use super::{bounds, Bracket, HorizonOracle, Precision, Probe};
+use crate::lp::{LpAnswer, LpBackend};
 use crate::problem::Problem;
 
 /// Interpolated probes before falling back to bisection.
@@ -75,20 +71,9 @@ fn coarse_lp(
 ) -> LpAnswer {
     let mut coarse = problem.clone();
     coarse.planner.sample_period *= factor as f64;
-    let (l, g) = (coarse.crane.rope_length, coarse.crane.gravity);
-    let continuous = ContinuousModel::crane(coarse.model_kind(), l, g);
-    let model = zero_order_hold(&continuous, coarse.planner.sample_period);
-    let checks = coarse
-        .planner
-        .between_samples
-        .then(|| Intersample::new(&coarse, &continuous));
-    let lp = HorizonLp::build_with(
-        &coarse,
-        Dynamics::Invariant(&model),
-        samples,
-        checks.as_ref(),
-    );
-    backend.solve(&lp.lp)
+    HorizonOracle::new(&coarse, backend)
+        .solve(samples, Precision::Margin)
+        .1
 }
 
 impl Secant {

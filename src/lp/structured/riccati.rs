@@ -32,7 +32,8 @@
 //! `hᵀ ∂y/∂ρ = (∂ζ_N/∂Δt)ᵀ` by symmetry of the KKT matrix.
 
 use super::stages::{Matrix, Stage, StageLp, Vector};
-use nalgebra::{DMatrix, DVector};
+use nalgebra::linalg::LU;
+use nalgebra::{DMatrix, DVector, Dyn};
 
 /// The quadratic part of the step problem: per stage `Q_k`, `s_k`, `r_k` and the coupling
 /// `h_k` with `Δt`, and `h_tt`.
@@ -91,6 +92,8 @@ pub(super) struct Factor<const N: usize> {
     h_ux: Vec<Vector<N>>,
     h_uu: Vec<f64>,
     schur: DMatrix<f64>,
+    /// Its LU factors, once per factorization.
+    schur_lu: Option<LU<f64, Dyn, Dyn>>,
 }
 
 /// The right-hand side of one step problem: the linear terms `g_k` (of `y_k`) and `−g_t`
@@ -127,6 +130,7 @@ impl<const N: usize> Factor<N> {
             h_ux: vec![Vector::zeros(); horizon],
             h_uu: vec![0.0; horizon],
             schur: DMatrix::zeros(N + 1, N + 1),
+            schur_lu: None,
         }
     }
 
@@ -174,6 +178,7 @@ impl<const N: usize> Factor<N> {
                 schur[(i + 1, j + 1)] = m_rho[(i, j)];
             }
         }
+        self.schur_lu = Some(self.schur.clone().lu());
         true
     }
 
@@ -254,7 +259,7 @@ impl<const N: usize> Factor<N> {
         for i in 0..N {
             b[i + 1] = -zn[i];
         }
-        let Some(sol) = self.schur.clone().lu().solve(&b) else {
+        let Some(sol) = self.schur_lu.as_ref().and_then(|lu| lu.solve(&b)) else {
             return false;
         };
         if !sol.iter().all(|v| v.is_finite()) {
