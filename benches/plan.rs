@@ -2,7 +2,8 @@
 //! against the straightforward one (Clarabel on every LP, plain bisection) in the same run.
 //! Run: `cargo bench --bench plan`.
 
-use craneplan::{plan_by, problem_file, Method, Problem};
+use craneplan::io::problem_file;
+use craneplan::{plan_by, Method, Problem};
 use criterion::{criterion_group, criterion_main, Criterion};
 use std::time::Duration;
 

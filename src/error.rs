@@ -1,5 +1,5 @@
 //! The library's error type: bad input and I/O. "No plan" is not an error; it is a
-//! [`crate::plan::Status`].
+//! [`crate::planner::plan::Status`].
 
 use std::path::PathBuf;
 

@@ -2,12 +2,15 @@
 //! input.
 
 use clap::{Parser, Subcommand, ValueEnum};
-use craneplan::compare::compare;
-use craneplan::evaluate::{self, EvaluateOptions};
-use craneplan::output::{comparison, csv, json, table, write};
-use craneplan::plot::{self, Series};
-use craneplan::simulate::{self, ControllerKind, SimulationOptions};
-use craneplan::{problem_file, Error, Method, Problem, Status};
+use craneplan::analysis::compare::compare;
+use craneplan::analysis::evaluate::{self, EvaluateOptions};
+use craneplan::analysis::simulate::{self, ControllerKind, SimulationOptions};
+use craneplan::io::plot::{self, Series};
+use craneplan::io::report::{
+    comparison, csv, evaluation, plan_json as json, plan_table as table, simulation,
+};
+use craneplan::io::write;
+use craneplan::{io::problem_file, Error, Method, Problem, Status};
 use std::path::{Path, PathBuf};
 use std::process::ExitCode;
 
@@ -264,8 +267,8 @@ fn run_evaluate(
     let recording = evaluate::read_csv(&text).map_err(in_run)?;
     let evaluation = evaluate::evaluate(&problem, &recording, options).map_err(|e| (e, 2))?;
     let report = match format {
-        ReportFormat::Table => evaluate::evaluation_table(&evaluation),
-        ReportFormat::Json => evaluate::evaluation_json(&evaluation),
+        ReportFormat::Table => evaluation::evaluation_table(&evaluation),
+        ReportFormat::Json => evaluation::evaluation_json(&evaluation),
     };
     emit(&report, None)?;
     Ok(ExitCode::SUCCESS)
@@ -291,7 +294,7 @@ fn run_simulate(
         let msg = outcome.plan.message.as_deref().unwrap_or("no plan");
         eprintln!("craneplan: {}: {msg}", file.display());
         if let ReportFormat::Json = format {
-            emit(&simulate::no_plan_json(&outcome.plan), None)?;
+            emit(&simulation::no_plan_json(&outcome.plan), None)?;
         }
         return Ok(ExitCode::from(1));
     };
@@ -310,8 +313,8 @@ fn run_simulate(
         plot::plot(path, &series, &problem.limits).map_err(|e| (e, 1))?;
     }
     let text = match format {
-        ReportFormat::Table => simulate::simulation_table(sim),
-        ReportFormat::Json => simulate::simulation_json(sim),
+        ReportFormat::Table => simulation::simulation_table(sim),
+        ReportFormat::Json => simulation::simulation_json(sim),
     };
     emit(&text, None)?;
     Ok(ExitCode::SUCCESS)

@@ -4,8 +4,8 @@
 //! radians. [`Problem::validate`] enforces every rule the planner relies on and names the key,
 //! the value and the rule when one is broken.
 
+use crate::crane::model::ModelKind;
 use crate::error::Error;
-use crate::model::ModelKind;
 use serde::{Deserialize, Serialize};
 
 /// Largest magnitude accepted for any value, in its SI unit (m, m/s, rad, s, ...). Cranes

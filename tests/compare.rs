@@ -1,9 +1,10 @@
 //! The comparison against today's methods: the paper's Tables I and II, and properties over
 //! random problems.
 
-use craneplan::compare::{compare, Comparison, MethodRun};
+use craneplan::analysis::compare::{compare, Comparison, MethodRun};
+use craneplan::io::problem_file;
 use craneplan::problem::{Crane, Limits, Planner, Start, Target};
-use craneplan::{problem_file, Problem};
+use craneplan::Problem;
 use proptest::prelude::*;
 
 fn example(name: &str) -> Problem {

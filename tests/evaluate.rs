@@ -1,15 +1,17 @@
-//! `craneplan::evaluate`: judging a recorded motion against a problem's limits and against
+//! `craneplan::analysis::evaluate`: judging a recorded motion against a problem's limits and against
 //! the minimum time. The problems are the paper's simulation case at a coarse T = 0.1 s,
 //! which plans in a few tens of milliseconds.
 
-use craneplan::closed_form::CraneState;
-use craneplan::evaluate::{
-    evaluate, evaluate_with_plan, evaluation_json, evaluation_table, read_csv, EvaluateOptions,
-    Evaluation, Limit, Recording, DEFAULT_POSITION_TOLERANCE, DEFAULT_VELOCITY_TOLERANCE,
+use craneplan::analysis::evaluate::{
+    evaluate, evaluate_with_plan, read_csv, EvaluateOptions, Evaluation, Limit, Recording,
+    DEFAULT_POSITION_TOLERANCE, DEFAULT_VELOCITY_TOLERANCE,
 };
-use craneplan::motion::{Motion, Segment};
-use craneplan::output::csv::trajectory_csv;
-use craneplan::{plan, problem_file, Plan, Problem, Status, Trajectory};
+use craneplan::analysis::motion::{Motion, Segment};
+use craneplan::crane::closed_form::CraneState;
+use craneplan::io::problem_file;
+use craneplan::io::report::csv::trajectory_csv;
+use craneplan::io::report::evaluation::{evaluation_json, evaluation_table};
+use craneplan::{plan, Plan, Problem, Status, Trajectory};
 use serde_json::Value;
 
 fn example(name: &str) -> Problem {

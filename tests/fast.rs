@@ -1,15 +1,16 @@
 //! The structured interior-point backend against Clarabel on the same LPs.
 
-use craneplan::discretize::zero_order_hold;
-use craneplan::lp::certificate::check;
-use craneplan::lp::formulation::Dynamics;
-use craneplan::lp::intersample::Intersample;
-use craneplan::lp::structured::{WithFallback, MARGIN_ACCURACY};
-use craneplan::lp::{
+use craneplan::crane::discretize::zero_order_hold;
+use craneplan::crane::model::ContinuousModel;
+use craneplan::io::problem_file;
+use craneplan::planner::lp::certificate::check;
+use craneplan::planner::lp::formulation::Dynamics;
+use craneplan::planner::lp::intersample::Intersample;
+use craneplan::planner::lp::structured::{WithFallback, MARGIN_ACCURACY};
+use craneplan::planner::lp::{
     ClarabelBackend, FarkasCertificate, HorizonLp, LpAnswer, LpBackend, StructuredBackend,
 };
-use craneplan::model::ContinuousModel;
-use craneplan::{problem_file, Problem};
+use craneplan::Problem;
 
 fn example(name: &str, sample_period: f64) -> Problem {
     let path = format!("{}/examples/{name}.toml", env!("CARGO_MANIFEST_DIR"));

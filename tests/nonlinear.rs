@@ -1,8 +1,9 @@
 //! Nonlinear plans: the plan holds on the nonlinear crane (eq. 1), checked here with an
 //! integrator of the test's own.
 
+use craneplan::io::problem_file;
 use craneplan::problem::{Crane, Limits, Planner, Start, SwingModel, Target};
-use craneplan::{plan, problem_file, Problem, Status, Trajectory};
+use craneplan::{plan, Problem, Status, Trajectory};
 use proptest::prelude::*;
 
 fn example(name: &str, t: f64) -> Problem {

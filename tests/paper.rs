@@ -1,8 +1,9 @@
 //! The paper's published numbers (Zhang, Fang, Sun, IEEE TIE 2014, Tables I-IV, Fig. 5),
 //! planned from the problem files in `examples/`.
 
-use craneplan::search::bounds::rigid_body_time;
-use craneplan::{plan, problem_file, ModelKind, Plan, Problem, Status};
+use craneplan::io::problem_file;
+use craneplan::planner::search::bounds::rigid_body_time;
+use craneplan::{plan, ModelKind, Plan, Problem, Status};
 
 fn example(name: &str) -> Problem {
     let path = format!("{}/examples/{name}.toml", env!("CARGO_MANIFEST_DIR"));

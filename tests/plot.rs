@@ -1,7 +1,9 @@
 //! Figures: SVG and PNG, with and without the jerk panel, one and three series; the format
 //! by extension, and files that appear whole or not at all.
 
-use craneplan::plot::{image_size, plot, Series, AXIS_HEIGHT, HEADER_HEIGHT, PANEL_HEIGHT, WIDTH};
+use craneplan::io::plot::{
+    image_size, plot, Series, AXIS_HEIGHT, HEADER_HEIGHT, PANEL_HEIGHT, WIDTH,
+};
 use craneplan::problem::Limits;
 use craneplan::{Error, Problem, Trajectory};
 use std::path::Path;
@@ -11,7 +13,7 @@ const PANEL_LABELS: [&str; 5] = ["x [m]", "v [m/s]", "a [m/s^2]", "theta [deg]",
 
 /// A paper example planned with a coarse sample period (fast).
 fn planned(file: &str) -> (Problem, Trajectory) {
-    let mut problem = craneplan::problem_file::load(Path::new(file)).unwrap();
+    let mut problem = craneplan::io::problem_file::load(Path::new(file)).unwrap();
     problem.planner.sample_period = 0.1;
     let plan = craneplan::plan(&problem).unwrap();
     let trajectory = plan.trajectory.expect("the paper case has a plan");

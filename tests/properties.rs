@@ -1,10 +1,11 @@
 //! Property tests over random problems. Case count: `PROPTEST_CASES` (default 24 per test).
 
-use craneplan::lp::certificate::check;
-use craneplan::lp::{FarkasCertificate, HorizonLp};
+use craneplan::io::problem_file;
+use craneplan::planner::lp::certificate::check;
+use craneplan::planner::lp::{FarkasCertificate, HorizonLp};
+use craneplan::planner::search::bounds::lower_bound_samples;
 use craneplan::problem::{Crane, Limits, Planner, Start, Target};
-use craneplan::search::bounds::lower_bound_samples;
-use craneplan::{plan, plan_by, problem_file, Method, Problem, Status, Trajectory};
+use craneplan::{plan, plan_by, Method, Problem, Status, Trajectory};
 use proptest::prelude::*;
 
 /// A small valid problem for the evaluate property.
@@ -216,7 +217,7 @@ proptest! {
         prop_assert_eq!(fast.status, reference.status, "{:?} / {:?}", fast.message, reference.message);
         if let (Some(f), Some(r)) = (fast.certificate, reference.certificate) {
             prop_assert_eq!(f.samples, r.samples);
-            let proven = |c: craneplan::search::Certificate| c.infeasibility.is_none_or(|i| i.farkas.proven);
+            let proven = |c: craneplan::planner::search::Certificate| c.infeasibility.is_none_or(|i| i.farkas.proven);
             prop_assert!(proven(f) && proven(r), "{:?} / {:?}", f, r);
         }
     }
@@ -231,8 +232,8 @@ proptest! {
         prop_assume!(result.status == Status::Optimal);
         let n = result.certificate.unwrap().samples;
         prop_assume!(n >= 1);
-        let continuous = craneplan::model::ContinuousModel::crane(p.model_kind(), p.crane.rope_length, p.crane.gravity);
-        let model = craneplan::discretize::zero_order_hold(&continuous, p.planner.sample_period);
+        let continuous = craneplan::crane::model::ContinuousModel::crane(p.model_kind(), p.crane.rope_length, p.crane.gravity);
+        let model = craneplan::crane::discretize::zero_order_hold(&continuous, p.planner.sample_period);
         let lp = HorizonLp::build(&p, &model, n);
         let pick = |i: usize| seed[i % seed.len()] * 10f64.powi((i % 7) as i32 - 3);
         let raw = FarkasCertificate {
@@ -251,9 +252,9 @@ proptest! {
             text.push_str(&row.join(","));
             text.push('\n');
         }
-        if let Ok(recording) = craneplan::evaluate::read_csv(&text) {
+        if let Ok(recording) = craneplan::analysis::evaluate::read_csv(&text) {
             let p = problem_file::parse(PROBLEM).unwrap();
-            let _ = craneplan::evaluate::evaluate(&p, &recording, &Default::default());
+            let _ = craneplan::analysis::evaluate::evaluate(&p, &recording, &Default::default());
         }
     }
 

@@ -1,8 +1,9 @@
 //! The search does not take the solver's word: lying and failing backends.
 
-use craneplan::lp::{ClarabelBackend, FeasibilityLp, LpAnswer, LpBackend};
-use craneplan::search::Strategy;
-use craneplan::{plan_with, problem_file, Problem, Status};
+use craneplan::io::problem_file;
+use craneplan::planner::lp::{ClarabelBackend, FeasibilityLp, LpAnswer, LpBackend};
+use craneplan::planner::search::Strategy;
+use craneplan::{plan_with, Problem, Status};
 use std::sync::Mutex;
 
 fn paper_case_coarse() -> Problem {

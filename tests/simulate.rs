@@ -1,15 +1,16 @@
-//! The nonlinear simulation (`craneplan::simulate`, `craneplan simulate`) against independent
+//! The nonlinear simulation (`craneplan::analysis::simulate`, `craneplan simulate`) against independent
 //! truth: the free pendulum's period and energy, RK4's convergence, the planner's own exact
 //! solution on the linear pendulum, closed-form PD error dynamics, and the paper's numbers.
 
 use assert_cmd::Command;
-use craneplan::problem::{Disturbance, DisturbanceKind, SwingModel};
-use craneplan::rk4;
-use craneplan::simulate::{
+use craneplan::analysis::simulate::{
     self, dynamics, simulate, simulate_trajectory, ControllerKind, GainSource, Simulation,
     SimulationOptions,
 };
-use craneplan::{problem_file, Problem, Status};
+use craneplan::crane::rk4;
+use craneplan::io::problem_file;
+use craneplan::problem::{Disturbance, DisturbanceKind, SwingModel};
+use craneplan::{Problem, Status};
 use serde_json::Value;
 use std::f64::consts::PI;
 use std::path::{Path, PathBuf};

@@ -1,0 +1,49 @@
+//! Bang-bang optimal control (BBOC, paper ref. \[29\]): the minimum-time move under
+//! `|a| ≤ a_max` alone, ending at rest with no residual swing on the linear model; the swing
+//! and velocity limits are ignored during the motion.
+//!
+//! It is the planner itself on a relaxed problem: the acceleration-driven model, no jerk
+//! limit, no overshoot rule, and swing and velocity limits so loose that they never bind
+//! (checked on the result, loosened further if they do). On the sample grid this is the
+//! discrete-time bang-bang control.
+
+use crate::analysis::motion::Motion;
+use crate::planner::plan::{plan, Status};
+use crate::problem::Problem;
+
+/// The relaxed limits must stay below π/2 rad for the swing (small-angle model).
+const MAX_RELAXED_SWING: f64 = 1.5;
+
+/// The BBOC motion for `problem`.
+pub fn bang_bang_motion(problem: &Problem) -> Result<Motion, String> {
+    let mut relaxed = problem.clone();
+    let (l, s) = (&mut relaxed.limits, &mut relaxed.start);
+    l.jerk = None;
+    s.acceleration = 0.0;
+    relaxed.planner.no_overshoot = false;
+    let distance = (problem.target.position - s.position).abs();
+    let mut velocity = 4.0 * (s.velocity.abs() + (l.acceleration * distance).sqrt());
+    let mut swing =
+        (s.swing_angle.abs() + 4.0 * l.acceleration / problem.crane.gravity).min(MAX_RELAXED_SWING);
+    for _ in 0..4 {
+        relaxed.limits.velocity = velocity;
+        relaxed.limits.swing_angle = swing;
+        let result = plan(&relaxed).map_err(|e| e.to_string())?;
+        if result.status != Status::Optimal {
+            return Err(result.message.unwrap_or_else(|| "no plan".into()));
+        }
+        let ver = result.verification.expect("optimal plans are verified");
+        let binds = |value: f64, limit: f64| value > 0.99 * limit;
+        if !binds(ver.max_velocity, velocity) && !binds(ver.max_swing, swing) {
+            return Ok(Motion::from_trajectory(
+                &result.trajectory.expect("optimal"),
+            ));
+        }
+        if swing >= MAX_RELAXED_SWING && binds(ver.max_swing, swing) {
+            break;
+        }
+        velocity *= 2.0;
+        swing = (2.0 * swing).min(MAX_RELAXED_SWING);
+    }
+    Err("the bang-bang move swings beyond the small-angle model".into())
+}

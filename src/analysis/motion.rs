@@ -1,0 +1,203 @@
+//! A trolley motion in continuous time, for any method: the acceleration is piecewise linear
+//! (constant jerk on each segment) and may jump between segments.
+//!
+//! This covers every profile craneplan compares: zero-order-hold plans (constant `a` per
+//! sample, or constant jerk per sample), bang-bang control, and input-shaped trapezoids and
+//! S-curves (a convolution with impulses keeps the acceleration piecewise linear). After the
+//! last segment the acceleration is zero: a motion that ends at rest stays there while the
+//! payload swings freely.
+//!
+//! The state along the motion comes from the exact interval solution
+//! ([`crate::crane::closed_form::advance`]), so sampling and measuring need no numerical integration.
+
+use crate::crane::closed_form::{advance, CraneState};
+use crate::crane::trajectory::Trajectory;
+use crate::problem::Crane;
+
+/// Times closer than this (s) to a segment boundary count as on it.
+pub const BOUNDARY_TOLERANCE: f64 = 1e-9;
+
+/// One piece of a motion: `a(τ) = acceleration + jerk τ` for `0 ≤ τ < duration`.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct Segment {
+    /// Length (s), > 0.
+    pub duration: f64,
+    /// Trolley acceleration at the start of the segment (m/s²).
+    pub acceleration: f64,
+    /// Constant jerk over the segment (m/s³).
+    pub jerk: f64,
+}
+
+/// A trolley motion from a start state: a sequence of segments, then rest.
+#[derive(Debug, Clone, PartialEq)]
+pub struct Motion {
+    /// State at `t = 0`; its `a` is the acceleration just before `t = 0`, from which the
+    /// first segment may jump.
+    pub start: CraneState,
+    /// The segments, in time order.
+    pub segments: Vec<Segment>,
+}
+
+impl Motion {
+    /// The motion a planned trajectory describes: over `[t_k, t_{k+1})` the held input of its
+    /// model (acceleration, or jerk from the sampled acceleration). In the acceleration model
+    /// the trolley's acceleration before `t = 0` is 0; in the jerk model it is `a_0`.
+    pub fn from_trajectory(tr: &Trajectory) -> Self {
+        let start = CraneState {
+            x: tr.x[0],
+            v: tr.v[0],
+            theta: tr.theta[0],
+            omega: tr.omega[0],
+            a: if tr.jerk.is_some() { tr.a[0] } else { 0.0 },
+        };
+        let segments = (0..tr.samples())
+            .map(|k| Segment {
+                duration: tr.t[k + 1] - tr.t[k],
+                acceleration: tr.a[k],
+                jerk: tr.jerk.as_ref().map_or(0.0, |j| j[k]),
+            })
+            .collect();
+        Motion { start, segments }
+    }
+
+    /// Total length of the segments (s): when the trolley comes to rest.
+    pub fn duration(&self) -> f64 {
+        self.segments.iter().map(|s| s.duration).sum()
+    }
+
+    /// The state at the start of each segment, and after the last one (`segments.len() + 1`
+    /// entries).
+    pub fn segment_starts(&self, crane: &Crane) -> Vec<CraneState> {
+        let mut states = Vec::with_capacity(self.segments.len() + 1);
+        let mut s = self.start;
+        for seg in &self.segments {
+            s.a = seg.acceleration;
+            states.push(s);
+            s = advance(s, seg.jerk, seg.duration, crane.rope_length, crane.gravity);
+        }
+        s.a = 0.0;
+        states.push(s);
+        states
+    }
+
+    /// The state at time `t ≥ 0` (after the motion: at rest, swinging freely).
+    pub fn state_at(&self, t: f64, crane: &Crane) -> CraneState {
+        let starts = self.segment_starts(crane);
+        let (index, offset) = self.locate(t);
+        let jerk = self.segments.get(index).map_or(0.0, |s| s.jerk);
+        advance(
+            starts[index],
+            jerk,
+            offset,
+            crane.rope_length,
+            crane.gravity,
+        )
+    }
+
+    /// Acceleration and jerk just after time `t` (both 0 before the start and after the end).
+    pub fn acceleration_at(&self, t: f64) -> (f64, f64) {
+        if t < 0.0 {
+            return (0.0, 0.0);
+        }
+        match self.locate(t) {
+            (i, offset) if i < self.segments.len() => {
+                let seg = &self.segments[i];
+                (seg.acceleration + seg.jerk * offset, seg.jerk)
+            }
+            _ => (0.0, 0.0),
+        }
+    }
+
+    /// The segment holding time `t` and the time into it; past the end, the rest phase.
+    /// A time within [`BOUNDARY_TOLERANCE`] of a segment's end belongs to the next segment, so
+    /// that samples on a boundary (the usual case for plans) read the new acceleration
+    /// whatever the rounding in the sum of durations.
+    fn locate(&self, t: f64) -> (usize, f64) {
+        let mut begin = 0.0;
+        for (i, seg) in self.segments.iter().enumerate() {
+            if t < begin + seg.duration - BOUNDARY_TOLERANCE {
+                return (i, (t - begin).max(0.0));
+            }
+            begin += seg.duration;
+        }
+        (self.segments.len(), t - begin)
+    }
+
+    /// Samples the motion at `t_k = k dt`, `k = 0 … ⌈until/dt⌉`. The `a` column is the
+    /// acceleration just after `t_k`; the `jerk` column is present when `with_jerk`.
+    pub fn sample(&self, dt: f64, until: f64, crane: &Crane, with_jerk: bool) -> Trajectory {
+        let starts = self.segment_starts(crane);
+        let count = (until / dt - 1e-9).ceil().max(0.0) as usize + 1;
+        let mut tr = Trajectory::with_capacity(count, with_jerk);
+        for k in 0..count {
+            let t = k as f64 * dt;
+            let (index, offset) = self.locate(t);
+            let jerk = self.segments.get(index).map_or(0.0, |s| s.jerk);
+            let s = advance(
+                starts[index],
+                jerk,
+                offset,
+                crane.rope_length,
+                crane.gravity,
+            );
+            tr.push(t, &s, jerk);
+        }
+        tr
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    fn crane() -> Crane {
+        Crane::new(1.2, 9.8)
+    }
+
+    #[test]
+    fn a_trajectory_round_trips_through_its_motion() {
+        // Sampling the motion of a sampled trajectory on its own grid gives it back.
+        let motion = Motion {
+            start: CraneState::default(),
+            segments: vec![
+                Segment {
+                    duration: 0.3,
+                    acceleration: 1.0,
+                    jerk: 0.0,
+                },
+                Segment {
+                    duration: 0.3,
+                    acceleration: -1.0,
+                    jerk: 0.0,
+                },
+            ],
+        };
+        let tr = motion.sample(0.1, 0.6, &crane(), false);
+        assert_eq!(tr.samples(), 6);
+        let again = Motion::from_trajectory(&tr).sample(0.1, 0.6, &crane(), false);
+        for (p, q) in tr.theta.iter().zip(&again.theta) {
+            assert!((p - q).abs() < 1e-15);
+        }
+        // A triangle of 0.3 s at 1 m/s²: 0.09 m, at rest.
+        let end = motion.state_at(0.6, &crane());
+        assert!((end.x - 0.09).abs() < 1e-12 && end.v.abs() < 1e-12);
+    }
+
+    #[test]
+    fn after_the_motion_the_trolley_rests_and_the_payload_swings_freely() {
+        let motion = Motion {
+            start: CraneState::default(),
+            segments: vec![Segment {
+                duration: 0.5,
+                acceleration: 1.0,
+                jerk: 0.0,
+            }],
+        };
+        let c = crane();
+        let w = (c.gravity / c.rope_length).sqrt();
+        let end = motion.state_at(0.5, &c);
+        let later = motion.state_at(0.5 + 2.0 * std::f64::consts::PI / w, &c);
+        assert!((later.x - end.x - 2.0 * std::f64::consts::PI / w * end.v).abs() < 1e-12);
+        assert!((later.theta - end.theta).abs() < 1e-12);
+    }
+}

@@ -1,0 +1,492 @@
+//! Simulation of a planned motion on the **nonlinear** crane (paper eq. 1), open loop or under
+//! a PD force controller (the paper's Fig. 2), by fixed-step classical RK4.
+//!
+//! The planner works on the small-angle pendulum `θ'' + (g/l) θ = −x''/l` (eq. 2). This module
+//! asks what the plan does to the real pendulum `l θ'' + cos θ x'' + g sin θ = 0`: how far it
+//! swings, how much swing is left at the end, and, under feedback, when the trolley arrives.
+//!
+//! ```no_run
+//! use craneplan::analysis::simulate::{simulate, ControllerKind, SimulationOptions};
+//! let problem = craneplan::io::problem_file::load("examples/paper-simulation.toml".as_ref())?;
+//! let options = SimulationOptions { controller: ControllerKind::Pd, ..Default::default() };
+//! let outcome = simulate(&problem, &options)?;
+//! if let Some(sim) = &outcome.simulation {
+//!     println!("max |θ| = {} rad, residual {} rad", sim.max_swing, sim.residual_swing);
+//! }
+//! # Ok::<(), craneplan::Error>(())
+//! ```
+//!
+//! **The models** ([`dynamics`]), from the problem's start state `(x0, v0, θ0, ω0)`:
+//!
+//! * **open loop** ([`ControllerKind::OpenLoop`]): the trolley moves exactly as planned,
+//!   `x = x_d(t)`, `x'' = a_d(t)` (the plan's piecewise-linear acceleration,
+//!   [`crate::analysis::motion::Motion`]); only the pendulum `θ'' = −(g sin θ + cos θ a_d(t))/l` is
+//!   integrated;
+//! * **pd** ([`ControllerKind::Pd`]): a trolley of mass `M` (`crane.trolley_mass`) with a
+//!   payload `m` (`crane.payload_mass`) and viscous friction `f` (`crane.friction`),
+//!   `(M + m) x'' + m l (θ'' cos θ − θ'² sin θ) + f x' = F + F_dist` together with eq. (1),
+//!   the force `F` from PD tracking of the planned position and velocity plus a
+//!   computed-torque feedforward ([`controller`]), and `F_dist` the problem's
+//!   `[disturbance]`. Gains from `[controller]`, else [`controller::default_gains`].
+//!
+//! **Integration** ([`crate::crane::rk4`]): the step is `h = T / n` with `T` the plan's sample period and
+//! `n` ([`steps_per_sample`]) the least whole number with `h ≤ MAX_STEP` (1 ms) and
+//! `h λ ≤ STEP_RATE` (0.1), `λ` the fastest rate of the system: the pendulum's `√(g/l)` and,
+//! under PD, the error loop's `kd/M + √(kp/M)`. The steps are aligned to the sample instants
+//! (where the planned acceleration may jump) and split at the instants a disturbance switches,
+//! so the input is smooth within every step and RK4 keeps its fourth order.
+//!
+//! **Window**: from `t = 0` to the planned arrival `N* T` (or the disturbance's last switch,
+//! if later) plus a settle window of [`SETTLE_PERIODS`] pendulum periods `2π √(l/g)`, rounded
+//! up to a whole number of sample periods. After the planned arrival the setpoint rests at
+//! the end of the plan.
+//!
+//! **Report** ([`Simulation`], measured at every integration step, see [`measure`]):
+//! `max_swing` `max |θ(t)|`; `max_tracking_error` `max |x − x_d|` (0 open loop);
+//! `arrival_time`, the first time from which on to the end of the window
+//! `|x − x_f| ≤` [`POSITION_TOLERANCE`] and `|v| ≤` [`VELOCITY_TOLERANCE`];
+//! `residual_swing`, the amplitude of the free swing at the end of the window from the
+//! pendulum's energy about the hanging position, `θ_amp = acos(1 − E/(g l))`,
+//! `E = ½ l² ω² + g l (1 − cos θ)` per unit payload mass ([`dynamics::swing_amplitude`]). The
+//! trolley is at rest there (a note says so when it is not), so the swing is free and `E` is
+//! constant: the figure does not depend on when it is taken.
+
+pub mod controller;
+pub mod dynamics;
+pub mod measure;
+pub mod reference;
+
+pub use controller::{ControllerKind, GainSource, Gains};
+
+use crate::analysis::motion::Motion;
+use crate::crane::closed_form::CraneState;
+use crate::crane::trajectory::Trajectory;
+use crate::error::Error;
+use crate::planner::plan::{Plan, Status};
+use crate::problem::{Disturbance, Limits, Problem, SwingModel};
+use controller::{DisturbanceForce, Pd};
+use dynamics::Plant;
+use measure::{hermite_peak, Arrival};
+use reference::Reference;
+use serde::Serialize;
+
+/// Largest integration step (s).
+pub const MAX_STEP: f64 = 1e-3;
+/// Largest product of the step and the system's fastest rate (dimensionless). At 0.1 the
+/// RK4 error per step on that mode is about `0.1⁵/120 ≈ 1e-7` of it.
+pub const STEP_RATE: f64 = 0.1;
+/// The settle window after the planned arrival, in pendulum periods `2π √(l/g)`.
+pub const SETTLE_PERIODS: f64 = 3.0;
+/// Arrival tolerance on the position (m): 1 mm, as `craneplan evaluate`.
+pub const POSITION_TOLERANCE: f64 = crate::analysis::evaluate::DEFAULT_POSITION_TOLERANCE;
+/// Arrival tolerance on the velocity (m/s): 1 mm/s, as `craneplan evaluate`.
+pub const VELOCITY_TOLERANCE: f64 = crate::analysis::evaluate::DEFAULT_VELOCITY_TOLERANCE;
+/// Most integration steps one simulation may take.
+pub const MAX_STEPS: usize = 50_000_000;
+
+/// How to simulate. The default: open loop, nonlinear pendulum, [`steps_per_sample`]'s step.
+#[derive(Debug, Clone, Copy, PartialEq, Eq)]
+pub struct SimulationOptions {
+    /// Open loop or PD.
+    pub controller: ControllerKind,
+    /// The pendulum integrated: [`SwingModel::Nonlinear`] (eq. 1, the default), or the
+    /// planner's own [`SwingModel::Linear`] (eq. 2), to check the integrator.
+    pub pendulum: SwingModel,
+    /// Integration steps per sample period, instead of [`steps_per_sample`]'s choice.
+    pub steps_per_sample: Option<usize>,
+}
+
+impl Default for SimulationOptions {
+    fn default() -> Self {
+        SimulationOptions {
+            controller: ControllerKind::OpenLoop,
+            pendulum: SwingModel::Nonlinear,
+            steps_per_sample: None,
+        }
+    }
+}
+
+/// A simulated run, sampled at the plan's sample instants `t_k = k T` over the window.
+#[derive(Debug, Clone, PartialEq, Serialize)]
+pub struct SimulatedTrajectory {
+    /// The simulated trolley and payload (`t, x, v, theta, omega, a`; no jerk column).
+    #[serde(flatten)]
+    pub run: Trajectory,
+    /// Planned trolley position `x_d(t_k)` (m).
+    pub x_ref: Vec<f64>,
+}
+
+/// The result of a simulation. Field names are the JSON interface; SI units, radians.
+#[derive(Debug, Clone, PartialEq, Serialize)]
+pub struct Simulation {
+    /// `open-loop` or `pd`.
+    pub controller: ControllerKind,
+    /// `nonlinear` or `linear`.
+    pub pendulum: SwingModel,
+    /// `N* T` of the plan (s).
+    pub planned_arrival_time: f64,
+    /// When the trolley arrived and stayed (s); `None` (JSON `null`) when it is not within the
+    /// tolerances at the end of the window.
+    pub arrival_time: Option<f64>,
+    /// `max |θ(t)|` (rad).
+    pub max_swing: f64,
+    /// Free-swing amplitude at the end of the window, from the swing's energy (rad).
+    pub residual_swing: f64,
+    /// `max |x − x_d|` (m); 0 open loop.
+    pub max_tracking_error: f64,
+    /// `x − x_f` at the end of the window (m).
+    pub final_position_error: f64,
+    /// `v` at the end of the window (m/s).
+    pub final_velocity: f64,
+    /// The PD gains used (`None` open loop).
+    pub gains: Option<Gains>,
+    /// The disturbance applied (`None` open loop, or when the problem has none).
+    pub disturbance: Option<Disturbance>,
+    /// The plan's sample period `T` (s).
+    pub sample_period: f64,
+    /// The integration step `h = T / steps_per_sample` (s).
+    pub step: f64,
+    /// Integration steps per sample period.
+    pub steps_per_sample: usize,
+    /// The settle window after the planned arrival or the disturbance (s).
+    pub settle_window: f64,
+    /// End of the simulation (s).
+    pub end_time: f64,
+    /// Arrival tolerance on the position (m).
+    pub position_tolerance: f64,
+    /// Arrival tolerance on the velocity (m/s).
+    pub velocity_tolerance: f64,
+    /// The problem's target `x_f` (m).
+    pub target: f64,
+    /// The problem's limits (the plan keeps them on the linear model).
+    pub limits: Limits,
+    /// Remarks on the run.
+    pub notes: Vec<String>,
+    /// The run at the sample instants.
+    pub trajectory: SimulatedTrajectory,
+    /// The plan over the same instants (after its arrival: at rest), for plotting.
+    #[serde(skip)]
+    pub planned: Trajectory,
+}
+
+impl Simulation {
+    /// The simulated run as a [`Trajectory`] (no jerk column), for plotting.
+    pub fn simulated(&self) -> &Trajectory {
+        &self.trajectory.run
+    }
+}
+
+/// A plan and, when it is optimal, its simulation.
+#[derive(Debug, Clone, PartialEq)]
+pub struct Outcome {
+    /// The plan ([`crate::plan()`]).
+    pub plan: Plan,
+    /// Its simulation; `None` when the plan's status is not [`Status::Optimal`].
+    pub simulation: Option<Simulation>,
+}
+
+/// Plans `problem`, then simulates the plan. Errors only for an invalid problem or options.
+pub fn simulate(problem: &Problem, options: &SimulationOptions) -> Result<Outcome, Error> {
+    let plan = crate::plan(problem)?;
+    let simulation = match (&plan.status, &plan.trajectory) {
+        (Status::Optimal, Some(tr)) => Some(simulate_trajectory(problem, tr, options)?),
+        _ => None,
+    };
+    Ok(Outcome { plan, simulation })
+}
+
+/// Integration steps per sample period `T`: the least `n ≥ 1` with `T/n ≤` [`MAX_STEP`] and
+/// `(T/n) · fastest_rate ≤` [`STEP_RATE`].
+pub fn steps_per_sample(sample_period: f64, fastest_rate: f64) -> usize {
+    let shrink = 1.0 - 1e-12;
+    let by_step = (sample_period / MAX_STEP * shrink).ceil();
+    let by_rate = (sample_period * fastest_rate / STEP_RATE * shrink).ceil();
+    by_step.max(by_rate).max(1.0) as usize
+}
+
+/// The full state and input of the crane at one instant, as the run observes it.
+#[derive(Debug, Clone, Copy, PartialEq)]
+struct Observed {
+    x: f64,
+    v: f64,
+    theta: f64,
+    omega: f64,
+    a: f64,
+    x_ref: f64,
+}
+
+/// The time grid: `K` sample periods of `T`, `n` steps each.
+#[derive(Debug, Clone, Copy)]
+struct Grid {
+    period: f64,
+    samples: usize,
+    steps: usize,
+}
+
+/// What the run measures as it goes.
+struct Recorder {
+    target: f64,
+    max_swing: f64,
+    max_tracking_error: f64,
+    arrival: Arrival,
+    samples: SimulatedTrajectory,
+    last: Option<Observed>,
+}
+
+impl Recorder {
+    fn new(target: f64, capacity: usize) -> Self {
+        Recorder {
+            target,
+            max_swing: 0.0,
+            max_tracking_error: 0.0,
+            arrival: Arrival::default(),
+            samples: SimulatedTrajectory {
+                run: Trajectory::with_capacity(capacity, false),
+                x_ref: Vec::with_capacity(capacity),
+            },
+            last: None,
+        }
+    }
+
+    /// The state at the end of a step of length `h` ending at `t` (or the start, `h = 0`).
+    fn step(&mut self, t: f64, h: f64, o: &Observed) {
+        let peak = match &self.last {
+            Some(p) => hermite_peak(p.theta, p.omega, o.theta, o.omega, h),
+            None => o.theta.abs(),
+        };
+        self.max_swing = self.max_swing.max(peak);
+        self.max_tracking_error = self.max_tracking_error.max((o.x - o.x_ref).abs());
+        let arrived =
+            (o.x - self.target).abs() <= POSITION_TOLERANCE && o.v.abs() <= VELOCITY_TOLERANCE;
+        self.arrival.record(t, arrived);
+        self.last = Some(*o);
+    }
+
+    fn sample(&mut self, t: f64, o: &Observed) {
+        let state = CraneState {
+            x: o.x,
+            v: o.v,
+            theta: o.theta,
+            omega: o.omega,
+            a: o.a,
+        };
+        self.samples.run.push(t, &state, 0.0);
+        self.samples.x_ref.push(o.x_ref);
+    }
+}
+
+/// Integrates `y' = rhs(k, τ, y, F_dist)` over the grid, `τ` the time into sample interval `k`,
+/// with steps split at the disturbance's switches, recording `observe(k, τ, y, F_dist)` at the
+/// end of every step and at every sample instant.
+fn integrate<const N: usize>(
+    y0: [f64; N],
+    grid: Grid,
+    disturbance: &DisturbanceForce,
+    rhs: impl Fn(usize, f64, &[f64; N], f64) -> [f64; N],
+    observe: impl Fn(usize, f64, &[f64; N], f64) -> Observed,
+    rec: &mut Recorder,
+) -> Observed {
+    let (period, n) = (grid.period, grid.steps);
+    let h = period / n as f64;
+    let switches = disturbance.switches();
+    let mut y = y0;
+    let first = observe(0, 0.0, &y, disturbance.at(0.0));
+    rec.step(0.0, 0.0, &first);
+    rec.sample(0.0, &first);
+    let mut cuts = Vec::with_capacity(2 + switches.len());
+    for k in 0..grid.samples {
+        let t_k = k as f64 * period;
+        for i in 0..n {
+            let tau0 = i as f64 * h;
+            let tau1 = if i + 1 == n {
+                period
+            } else {
+                (i + 1) as f64 * h
+            };
+            let margin = 1e-9 * h;
+            cuts.clear();
+            cuts.push(tau0);
+            cuts.extend(
+                switches
+                    .iter()
+                    .map(|s| s - t_k)
+                    .filter(|&tau| tau > tau0 + margin && tau < tau1 - margin),
+            );
+            cuts.push(tau1);
+            for piece in cuts.windows(2) {
+                let (a, b) = (piece[0], piece[1]);
+                let force = disturbance.at(t_k + 0.5 * (a + b));
+                y = crate::crane::rk4::step(|tau, y| rhs(k, tau, y, force), a, &y, b - a);
+                rec.step(t_k + b, b - a, &observe(k, b, &y, force));
+            }
+        }
+        let t = (k + 1) as f64 * period;
+        rec.sample(t, &observe(k + 1, 0.0, &y, disturbance.at(t)));
+    }
+    rec.last.unwrap_or(first)
+}
+
+/// Simulates a planned trajectory of `problem` (sampled at `planner.sample_period`, from the
+/// problem's start state, as [`crate::plan()`] returns it).
+pub fn simulate_trajectory(
+    problem: &Problem,
+    trajectory: &Trajectory,
+    options: &SimulationOptions,
+) -> Result<Simulation, Error> {
+    problem.validate()?;
+    let crane = &problem.crane;
+    let (l, g) = (crane.rope_length, crane.gravity);
+    let period = problem.planner.sample_period;
+    let model = options.pendulum;
+    let reference = Reference::new(trajectory, period, crane);
+    let planned_arrival_time = reference.samples() as f64 * period;
+    let plant = Plant::of(crane, model);
+    let mut notes = Vec::new();
+
+    let (gains, disturbance) = match options.controller {
+        ControllerKind::OpenLoop => {
+            if problem.disturbance.is_some() {
+                notes.push(
+                    "the disturbance is ignored open loop: the trolley follows the plan exactly"
+                        .to_string(),
+                );
+            }
+            (None, DisturbanceForce(None))
+        }
+        ControllerKind::Pd => (
+            Some(controller::gains(crane, problem.controller)),
+            DisturbanceForce(problem.disturbance),
+        ),
+    };
+    let swing_rate = (g / l).sqrt();
+    let fastest = match &gains {
+        Some(gains) => swing_rate.max(controller::loop_rate(&plant, gains)),
+        None => swing_rate,
+    };
+    let steps = match options.steps_per_sample {
+        Some(0) => return Err(Error::invalid("steps_per_sample", 0, "must be at least 1")),
+        Some(n) => n,
+        None => steps_per_sample(period, fastest),
+    };
+    let pendulum_period = 2.0 * std::f64::consts::PI / swing_rate;
+    let settle_window = SETTLE_PERIODS * pendulum_period;
+    let until = planned_arrival_time.max(disturbance.last_switch()) + settle_window;
+    let samples = (until / period - 1e-9).ceil().max(1.0) as usize;
+    let total = samples.saturating_mul(steps);
+    if total > MAX_STEPS {
+        return Err(Error::invalid(
+            "simulation",
+            format!("{total} integration steps"),
+            format!(
+                "must be at most {MAX_STEPS}: {samples} sample periods of {steps} steps (the \
+                 step is at most {MAX_STEP} s and {STEP_RATE} / {fastest:.4e} s for the \
+                 fastest rate of the crane and its controller); lower the gains or shorten the \
+                 move"
+            ),
+        ));
+    }
+    let grid = Grid {
+        period,
+        samples,
+        steps,
+    };
+    let end_time = samples as f64 * period;
+    let target = problem.target.position;
+    let mut rec = Recorder::new(target, samples + 1);
+    let s0 = (trajectory.x[0], trajectory.v[0]);
+    let (th0, om0) = (trajectory.theta[0], trajectory.omega[0]);
+
+    let last = match &gains {
+        None => {
+            let rhs = |k: usize, tau: f64, y: &[f64; 2], _: f64| {
+                let a = reference.at(k, tau).a;
+                [y[1], dynamics::swing_acceleration(model, l, g, y[0], a)]
+            };
+            let observe = |k: usize, tau: f64, y: &[f64; 2], _: f64| {
+                let sp = reference.at(k, tau);
+                Observed {
+                    x: sp.x,
+                    v: sp.v,
+                    theta: y[0],
+                    omega: y[1],
+                    a: sp.a,
+                    x_ref: sp.x,
+                }
+            };
+            integrate([th0, om0], grid, &disturbance, rhs, observe, &mut rec)
+        }
+        Some(gains) => {
+            let pd = Pd {
+                plant,
+                gains: *gains,
+            };
+            let accelerations = |k: usize, tau: f64, y: &[f64; 4], f_dist: f64| {
+                let sp = reference.at(k, tau);
+                let force = pd.force(&sp, y[0], y[1], y[2], y[3]) + f_dist;
+                (sp, plant.accelerations(y[1], y[2], y[3], force))
+            };
+            let rhs = |k: usize, tau: f64, y: &[f64; 4], f_dist: f64| {
+                let (_, (xa, tha)) = accelerations(k, tau, y, f_dist);
+                [y[1], xa, y[3], tha]
+            };
+            let observe = |k: usize, tau: f64, y: &[f64; 4], f_dist: f64| {
+                let (sp, (xa, _)) = accelerations(k, tau, y, f_dist);
+                Observed {
+                    x: y[0],
+                    v: y[1],
+                    theta: y[2],
+                    omega: y[3],
+                    a: xa,
+                    x_ref: sp.x,
+                }
+            };
+            integrate(
+                [s0.0, s0.1, th0, om0],
+                grid,
+                &disturbance,
+                rhs,
+                observe,
+                &mut rec,
+            )
+        }
+    };
+
+    if last.v.abs() > VELOCITY_TOLERANCE || last.a.abs() > 1e-6 {
+        notes.push(format!(
+            "the trolley is still moving at the end (v = {:.3e} m/s, a = {:.3e} m/s^2): the \
+             residual swing is not that of a free swing",
+            last.v, last.a
+        ));
+    }
+    let planned = Motion::from_trajectory(trajectory).sample(
+        period,
+        end_time,
+        crane,
+        trajectory.jerk.is_some(),
+    );
+    Ok(Simulation {
+        controller: options.controller,
+        pendulum: model,
+        planned_arrival_time,
+        arrival_time: rec.arrival.time(),
+        max_swing: rec.max_swing,
+        residual_swing: dynamics::swing_amplitude(model, l, g, last.theta, last.omega),
+        max_tracking_error: rec.max_tracking_error,
+        final_position_error: last.x - target,
+        final_velocity: last.v,
+        gains,
+        disturbance: disturbance.0,
+        sample_period: period,
+        step: period / steps as f64,
+        steps_per_sample: steps,
+        settle_window,
+        end_time,
+        position_tolerance: POSITION_TOLERANCE,
+        velocity_tolerance: VELOCITY_TOLERANCE,
+        target,
+        limits: problem.limits,
+        notes,
+        trajectory: rec.samples,
+        planned,
+    })
+}

@@ -1,0 +1,12 @@
+//! The physics: the linearized crane and its exact discretization, the closed-form solution of
+//! one interval, the nonlinear crane of eq. (1) with its integrator, and the sampled motion
+//! every stage above hands around.
+//!
+//! Nothing here knows about linear programs, searches or reports.
+
+pub mod closed_form;
+pub mod discretize;
+pub mod model;
+pub mod nonlinear;
+pub mod rk4;
+pub mod trajectory;

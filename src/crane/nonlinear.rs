@@ -1,0 +1,157 @@
+//! The nonlinear crane, paper eq. (1): `l θ'' + cos θ x'' + g sin θ = 0`, driven by the
+//! trolley's acceleration, integrated with classical fixed-step RK4.
+//!
+//! The state is `[x, v, θ, ω, a]` with `x' = v`, `v' = a`, `θ' = ω`,
+//! `ω' = −(g/l) sin θ − (cos θ / l) a`, and `a' = j` (constant `j` over a step; in the
+//! acceleration model `a` is the held input and `j = 0`). [`step_map`] linearizes one sample
+//! interval of this flow for the successive-linearization planner ([`crate::planner::refine`]).
+
+use crate::crane::closed_form::CraneState;
+use crate::crane::model::ModelKind;
+use crate::crane::rk4;
+use crate::planner::lp::formulation::AffineStep;
+use crate::problem::Problem;
+use nalgebra::{DMatrix, DVector};
+
+/// RK4 steps per sample interval in planning; verification uses twice as many.
+pub const SUBSTEPS: usize = 20;
+
+/// `[x, v, θ, ω, a]' = [v, a, ω, −(g/l) sin θ − (cos θ / l) a, j]`.
+fn rhs(y: &[f64; 5], jerk: f64, l: f64, g: f64) -> [f64; 5] {
+    let [_, v, theta, omega, a] = *y;
+    [
+        v,
+        a,
+        omega,
+        -(g / l) * theta.sin() - theta.cos() / l * a,
+        jerk,
+    ]
+}
+
+/// Advances `state` by `duration` under constant `jerk` with `substeps` RK4 steps.
+pub fn flow(
+    state: CraneState,
+    jerk: f64,
+    duration: f64,
+    substeps: usize,
+    l: f64,
+    g: f64,
+) -> CraneState {
+    let h = duration / substeps as f64;
+    let mut y = [state.x, state.v, state.theta, state.omega, state.a];
+    for i in 0..substeps {
+        y = rk4::step(|_, y| rhs(y, jerk, l, g), i as f64 * h, &y, h);
+    }
+    let [x, v, theta, omega, a] = y;
+    CraneState {
+        x,
+        v,
+        theta,
+        omega,
+        a,
+    }
+}
+
+/// The model's state vector as a crane state, with input `u` (the held acceleration in the
+/// acceleration model); returns the state and the jerk to hold.
+fn with_input(kind: ModelKind, q: &DVector<f64>, u: f64) -> (CraneState, f64) {
+    let (a, jerk) = match kind {
+        ModelKind::Acceleration => (u, 0.0),
+        ModelKind::Jerk => (q[4], u),
+    };
+    let s = CraneState {
+        x: q[0],
+        v: q[1],
+        theta: q[2],
+        omega: q[3],
+        a,
+    };
+    (s, jerk)
+}
+
+fn to_vector(kind: ModelKind, s: &CraneState) -> DVector<f64> {
+    let q = DVector::from_vec(vec![s.x, s.v, s.theta, s.omega]);
+    match kind {
+        ModelKind::Acceleration => q,
+        ModelKind::Jerk => q.push(s.a),
+    }
+}
+
+/// One sample interval of the nonlinear flow as a map of the model's state and input.
+pub fn step(problem: &Problem, q: &DVector<f64>, u: f64, substeps: usize) -> DVector<f64> {
+    step_over(problem, q, u, problem.planner.sample_period, substeps)
+}
+
+/// The nonlinear flow over `duration` with the input held, as a map of state and input.
+fn step_over(
+    problem: &Problem,
+    q: &DVector<f64>,
+    u: f64,
+    duration: f64,
+    substeps: usize,
+) -> DVector<f64> {
+    let kind = problem.model_kind();
+    let (s, jerk) = with_input(kind, q, u);
+    let (l, g) = (problem.crane.rope_length, problem.crane.gravity);
+    to_vector(kind, &flow(s, jerk, duration, substeps, l, g))
+}
+
+/// The affine map `q_{k+1} ≈ F(q̄, ū) + G (q − q̄) + H (u − ū)` of one interval about
+/// `(q̄, ū)`, with `G`, `H` from central differences of the RK4 flow (steps of `1e-7`).
+pub fn step_map(problem: &Problem, q_bar: &DVector<f64>, u_bar: f64) -> AffineStep {
+    step_map_over(problem, q_bar, u_bar, problem.planner.sample_period)
+}
+
+/// [`step_map`] over the first `duration` seconds of the interval (a check point inside it).
+pub fn step_map_over(
+    problem: &Problem,
+    q_bar: &DVector<f64>,
+    u_bar: f64,
+    duration: f64,
+) -> AffineStep {
+    let n = q_bar.len();
+    let fraction = duration / problem.planner.sample_period;
+    let substeps = ((SUBSTEPS as f64 * fraction).ceil() as usize).max(1);
+    let flow = |q: &DVector<f64>, u: f64| step_over(problem, q, u, duration, substeps);
+    let f0 = flow(q_bar, u_bar);
+    let delta = 1e-7;
+    let mut g = DMatrix::zeros(n, n);
+    for j in 0..n {
+        let (mut plus, mut minus) = (q_bar.clone(), q_bar.clone());
+        plus[j] += delta;
+        minus[j] -= delta;
+        let column = (flow(&plus, u_bar) - flow(&minus, u_bar)) / (2.0 * delta);
+        g.set_column(j, &column);
+    }
+    let h = (flow(q_bar, u_bar + delta) - flow(q_bar, u_bar - delta)) / (2.0 * delta);
+    let c = &f0 - &g * q_bar - &h * u_bar;
+    AffineStep { g, h, c }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use crate::crane::closed_form::advance;
+
+    #[test]
+    fn small_swings_follow_the_linear_closed_form() {
+        // At 1e-4 rad the nonlinearity is 1e-8 relative: RK4 agrees with the exact linear
+        // solution to that order.
+        let s = CraneState {
+            theta: 1e-4,
+            omega: -2e-4,
+            a: 1e-3,
+            ..Default::default()
+        };
+        let (l, g) = (1.2, 9.8);
+        let nl = flow(s, 0.0, 0.5, 200, l, g);
+        let lin = advance(s, 0.0, 0.5, l, g);
+        assert!(
+            (nl.theta - lin.theta).abs() < 1e-11,
+            "{} vs {}",
+            nl.theta,
+            lin.theta
+        );
+        assert!((nl.x - lin.x).abs() < 1e-14);
+    }
+}

@@ -1,0 +1,83 @@
+//! A planned motion sampled at `t_k = k T`, `k = 0 … N`.
+
+use crate::crane::closed_form::CraneState;
+use serde::Serialize;
+
+/// States and inputs over the sample instants. All columns have `N + 1` entries. The model's
+/// input (`a` in the acceleration model, `jerk` in the jerk model) at index `k` is held on
+/// `[t_k, t_{k+1})`; its last entry is 0.
+#[derive(Debug, Clone, PartialEq, Serialize)]
+pub struct Trajectory {
+    /// Time (s).
+    pub t: Vec<f64>,
+    /// Trolley position (m).
+    pub x: Vec<f64>,
+    /// Trolley velocity (m/s).
+    pub v: Vec<f64>,
+    /// Swing angle (rad).
+    pub theta: Vec<f64>,
+    /// Swing rate (rad/s).
+    pub omega: Vec<f64>,
+    /// Trolley acceleration (m/s²): the held input, or the state of the jerk model.
+    pub a: Vec<f64>,
+    /// Jerk (m/s³), held input of the jerk model; absent in the acceleration model.
+    #[serde(skip_serializing_if = "Option::is_none")]
+    pub jerk: Option<Vec<f64>>,
+}
+
+impl Trajectory {
+    /// An empty trajectory with room for `rows` samples, with a jerk column when `with_jerk`.
+    pub fn with_capacity(rows: usize, with_jerk: bool) -> Self {
+        Trajectory {
+            t: Vec::with_capacity(rows),
+            x: Vec::with_capacity(rows),
+            v: Vec::with_capacity(rows),
+            theta: Vec::with_capacity(rows),
+            omega: Vec::with_capacity(rows),
+            a: Vec::with_capacity(rows),
+            jerk: with_jerk.then(|| Vec::with_capacity(rows)),
+        }
+    }
+
+    /// Appends the sample at time `t`: the state `s` and, when there is a jerk column, `jerk`.
+    pub fn push(&mut self, t: f64, s: &CraneState, jerk: f64) {
+        self.t.push(t);
+        self.x.push(s.x);
+        self.v.push(s.v);
+        self.theta.push(s.theta);
+        self.omega.push(s.omega);
+        self.a.push(s.a);
+        if let Some(j) = self.jerk.as_mut() {
+            j.push(jerk);
+        }
+    }
+
+    /// Number of samples `N` (one less than the number of rows).
+    pub fn samples(&self) -> usize {
+        self.t.len().saturating_sub(1)
+    }
+
+    /// Column names in output order: `t, x, v, theta, omega, a` and `jerk` when present.
+    pub fn column_names(&self) -> Vec<&'static str> {
+        let mut names = vec!["t", "x", "v", "theta", "omega", "a"];
+        if self.jerk.is_some() {
+            names.push("jerk");
+        }
+        names
+    }
+
+    /// Columns in the order of [`Trajectory::column_names`].
+    pub fn columns(&self) -> Vec<&[f64]> {
+        let mut cols: Vec<&[f64]> =
+            vec![&self.t, &self.x, &self.v, &self.theta, &self.omega, &self.a];
+        if let Some(j) = &self.jerk {
+            cols.push(j);
+        }
+        cols
+    }
+
+    /// Largest `|value|` in a column.
+    pub fn max_abs(column: &[f64]) -> f64 {
+        column.iter().fold(0.0, |m, v| m.max(v.abs()))
+    }
+}

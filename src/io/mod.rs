@@ -1,0 +1,9 @@
+//! What talks to people and files: problem files ([`problem_file`]), reports for people and
+//! programs ([`report`]), plots ([`plot`]) and whole-or-nothing writes ([`mod@write`]).
+//!
+//! It is the top layer of the library: it imports everything below and nothing imports it.
+
+pub mod plot;
+pub mod problem_file;
+pub mod report;
+pub mod write;

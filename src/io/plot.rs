@@ -1,0 +1,507 @@
+//! Figures of planned motions, like Fig. 3 and 4 of the paper: stacked panels over a shared
+//! time axis `time [s]`, one panel each for the trolley position `x [m]`, velocity `v [m/s]`,
+//! acceleration `a [m/s^2]`, swing angle `theta [deg]` and, when any trajectory has a jerk
+//! column or the limits bound the jerk, the jerk `jerk [m/s^3]`.
+//!
+//! Several trajectories (one per method, say) are overlaid in distinct colours and named in a
+//! legend above the panels. The limits of the problem, `±v_max`, `±a_max`, `±θ_max` (shown in
+//! degrees, like the swing angle itself) and `±j_max`, are drawn as dashed grey lines, so a
+//! reader sees at once which bound is active when.
+//!
+//! Each curve is drawn as the model defines it between samples: the held input (`a` of the
+//! acceleration-driven model, `jerk` of the jerk-driven one) as a staircase over
+//! `[t_k, t_{k+1})`, the states as straight lines between samples. A trajectory without a jerk
+//! column is left out of the jerk panel (it is still in the legend).
+//!
+//! The format follows the file's extension: `.svg` (text stays text, `<text>` elements) or
+//! `.png` ([`WIDTH`] pixels wide, see [`image_size`]). Neither needs a system font or library:
+//! text in a PNG is rasterized from Noto Sans Regular (Apache-2.0), embedded in the binary by
+//! the `ttf-noto-sans` crate. Like every output of craneplan, the file appears whole or not at
+//! all: it is rendered beside its target under a temporary name, then renamed.
+
+use crate::crane::trajectory::Trajectory;
+use crate::error::Error;
+use crate::io::write::{write_atomic, write_atomic_with};
+use crate::problem::Limits;
+use plotters::coord::Shift;
+use plotters::element::DashedPathElement;
+use plotters::prelude::*;
+use plotters::style::text_anchor::{HPos, Pos, VPos};
+use std::path::Path;
+use std::sync::OnceLock;
+
+/// One curve set to draw: a method's name (legend) and its trajectory.
+#[derive(Debug, Clone, Copy)]
+pub struct Series<'a> {
+    /// Name shown in the legend.
+    pub name: &'a str,
+    /// The trajectory drawn.
+    pub trajectory: &'a Trajectory,
+}
+
+/// Width of the figure (pixels; SVG user units).
+pub const WIDTH: u32 = 960;
+/// Height of the legend band above the panels.
+pub const HEADER_HEIGHT: u32 = 44;
+/// Height of one panel.
+pub const PANEL_HEIGHT: u32 = 180;
+/// Extra height below the last panel for the time axis labels.
+pub const AXIS_HEIGHT: u32 = 46;
+
+/// Font family under which the embedded font is registered. SVG files name it as written, a
+/// CSS font list: Noto Sans where the viewer has it (the metrics the layout was made with),
+/// any sans-serif font otherwise.
+const FONT: &str = "Noto Sans, sans-serif";
+const LABEL_SIZE: f64 = 17.0;
+const DESC_SIZE: f64 = 19.0;
+const LEGEND_SIZE: f64 = 19.0;
+const Y_LABEL_AREA: u32 = 78;
+const RIGHT_MARGIN: u32 = 18;
+const PANEL_GAP: u32 = 8;
+const LINE_WIDTH: u32 = 2;
+const DASH: i32 = 9;
+const DASH_GAP: i32 = 6;
+
+/// Distinct colours, one per series (Tableau 10), cycled beyond ten.
+const PALETTE: [RGBColor; 10] = [
+    RGBColor(31, 119, 180),
+    RGBColor(214, 39, 40),
+    RGBColor(44, 160, 44),
+    RGBColor(255, 127, 14),
+    RGBColor(148, 103, 189),
+    RGBColor(140, 86, 75),
+    RGBColor(227, 119, 194),
+    RGBColor(23, 190, 207),
+    RGBColor(188, 189, 34),
+    RGBColor(127, 127, 127),
+];
+const LIMIT_COLOR: RGBColor = RGBColor(90, 90, 90);
+const GRID_COLOR: RGBColor = RGBColor(225, 225, 225);
+
+/// Draws stacked panels over time: `x [m]`, `v [m/s]`, `a [m/s^2]`, `theta [deg]`, and
+/// `jerk [m/s^3]` when any series has a jerk column or `limits.jerk` is set. Methods are
+/// overlaid with a legend; the limits (`±v_max`, `±a_max`, `±theta_max` in degrees, `±j_max`)
+/// are dashed horizontal lines.
+///
+/// The format follows the extension of `path`: `.svg` or `.png` (case-insensitive); anything
+/// else is `Error::InvalidParameter { key: "--plot", value: path, rule: "must end in .svg or
+/// .png" }`. The file appears whole or not at all (rendered to a buffer or a temporary file in
+/// the same directory, then renamed); a missing directory or a failed write is
+/// [`Error::Output`].
+pub fn plot(path: &Path, series: &[Series], limits: &Limits) -> Result<(), Error> {
+    let format = Format::of(path)?;
+    register_font().map_err(|e| output_error(path, e))?;
+    let panels = panels(series, limits);
+    let size = size_of(panels.len());
+    match format {
+        Format::Svg => {
+            let mut svg = String::new();
+            {
+                let root = SVGBackend::with_string(&mut svg, size).into_drawing_area();
+                draw(&root, series, &panels).map_err(|e| output_error(path, e))?;
+                root.present()
+                    .map_err(|e| output_error(path, e.to_string()))?;
+            }
+            write_atomic(path, &svg)
+        }
+        Format::Png => write_png(path, size, series, &panels),
+    }
+}
+
+/// Size in pixels (width, height) of the figure [`plot`] draws for these series and limits:
+/// [`WIDTH`] by `HEADER_HEIGHT + panels * PANEL_HEIGHT + AXIS_HEIGHT`, with 4 panels, or 5
+/// with the jerk panel.
+pub fn image_size(series: &[Series], limits: &Limits) -> (u32, u32) {
+    size_of(panels(series, limits).len())
+}
+
+fn size_of(panels: usize) -> (u32, u32) {
+    let height = HEADER_HEIGHT + panels as u32 * PANEL_HEIGHT + AXIS_HEIGHT;
+    (WIDTH, height)
+}
+
+/// Checks that `path` names a format [`plot`] can write (`.svg` or `.png`), so that a
+/// caller can refuse a bad path before any work.
+pub fn check_path(path: &Path) -> Result<(), Error> {
+    Format::of(path).map(|_| ())
+}
+
+#[derive(Debug, Clone, Copy, PartialEq, Eq)]
+enum Format {
+    Svg,
+    Png,
+}
+
+impl Format {
+    fn of(path: &Path) -> Result<Self, Error> {
+        let ext = path
+            .extension()
+            .and_then(|e| e.to_str())
+            .map(str::to_ascii_lowercase);
+        match ext.as_deref() {
+            Some("svg") => Ok(Format::Svg),
+            Some("png") => Ok(Format::Png),
+            _ => Err(Error::invalid(
+                "--plot",
+                path.display(),
+                "must end in .svg or .png",
+            )),
+        }
+    }
+}
+
+/// The quantity a panel shows.
+#[derive(Debug, Clone, Copy, PartialEq, Eq)]
+enum Quantity {
+    Position,
+    Velocity,
+    Acceleration,
+    Swing,
+    Jerk,
+}
+
+/// One panel: what it shows and the limit drawn as `±limit` (in the panel's unit).
+#[derive(Debug, Clone, Copy)]
+struct Panel {
+    quantity: Quantity,
+    limit: Option<f64>,
+}
+
+impl Quantity {
+    fn label(self) -> &'static str {
+        match self {
+            Quantity::Position => "x [m]",
+            Quantity::Velocity => "v [m/s]",
+            Quantity::Acceleration => "a [m/s^2]",
+            Quantity::Swing => "theta [deg]",
+            Quantity::Jerk => "jerk [m/s^3]",
+        }
+    }
+
+    /// The curve of one trajectory in this panel's unit, as the model has it between samples.
+    fn curve(self, tr: &Trajectory) -> Vec<(f64, f64)> {
+        let held_jerk = tr.jerk.is_some();
+        match self {
+            Quantity::Position => lines(&tr.t, tr.x.iter().copied()),
+            Quantity::Velocity => lines(&tr.t, tr.v.iter().copied()),
+            Quantity::Swing => lines(&tr.t, tr.theta.iter().map(|th| th.to_degrees())),
+            Quantity::Acceleration if held_jerk => lines(&tr.t, tr.a.iter().copied()),
+            Quantity::Acceleration => staircase(&tr.t, &tr.a),
+            Quantity::Jerk => match &tr.jerk {
+                Some(j) => staircase(&tr.t, j),
+                None => Vec::new(),
+            },
+        }
+    }
+}
+
+fn panels(series: &[Series], limits: &Limits) -> Vec<Panel> {
+    let mut panels = vec![
+        Panel {
+            quantity: Quantity::Position,
+            limit: None,
+        },
+        Panel {
+            quantity: Quantity::Velocity,
+            limit: Some(limits.velocity),
+        },
+        Panel {
+            quantity: Quantity::Acceleration,
+            limit: Some(limits.acceleration),
+        },
+        Panel {
+            quantity: Quantity::Swing,
+            limit: Some(limits.swing_angle.to_degrees()),
+        },
+    ];
+    if limits.jerk.is_some() || series.iter().any(|s| s.trajectory.jerk.is_some()) {
+        panels.push(Panel {
+            quantity: Quantity::Jerk,
+            limit: limits.jerk,
+        });
+    }
+    panels
+}
+
+/// Samples joined by straight lines.
+fn lines(t: &[f64], y: impl Iterator<Item = f64>) -> Vec<(f64, f64)> {
+    t.iter().copied().zip(y).collect()
+}
+
+/// A held input: `u[k]` on `[t[k], t[k+1])`, then the last sample.
+fn staircase(t: &[f64], u: &[f64]) -> Vec<(f64, f64)> {
+    let n = t.len().min(u.len());
+    let mut points = Vec::with_capacity(2 * n);
+    for k in 0..n {
+        points.push((t[k], u[k]));
+        if k + 1 < n {
+            points.push((t[k + 1], u[k]));
+        }
+    }
+    points
+}
+
+/// Smallest and largest finite value, or `None` when there is none.
+fn extent(values: impl Iterator<Item = f64>) -> Option<(f64, f64)> {
+    values
+        .filter(|v| v.is_finite())
+        .fold(None, |acc, v| match acc {
+            None => Some((v, v)),
+            Some((lo, hi)) => Some((lo.min(v), hi.max(v))),
+        })
+}
+
+/// A range around `[lo, hi]` with a margin, never empty.
+fn padded((lo, hi): (f64, f64), margin: f64) -> (f64, f64) {
+    let span = hi - lo;
+    if span > 0.0 {
+        (lo - margin * span, hi + margin * span)
+    } else {
+        let half = if lo != 0.0 { 0.5 * lo.abs() } else { 1.0 };
+        (lo - half, hi + half)
+    }
+}
+
+fn colour(index: usize) -> RGBColor {
+    PALETTE[index % PALETTE.len()]
+}
+
+fn output_error(path: &Path, message: impl ToString) -> Error {
+    Error::Output {
+        path: path.to_path_buf(),
+        source: std::io::Error::other(message.to_string()),
+    }
+}
+
+/// Registers the embedded font once per process, for text layout (SVG and PNG) and
+/// rasterization (PNG).
+fn register_font() -> Result<(), String> {
+    static REGISTERED: OnceLock<bool> = OnceLock::new();
+    let ok = *REGISTERED.get_or_init(|| {
+        plotters::style::register_font(FONT, FontStyle::Normal, ttf_noto_sans::REGULAR).is_ok()
+    });
+    if ok {
+        Ok(())
+    } else {
+        Err("the embedded font (Noto Sans) cannot be read".to_string())
+    }
+}
+
+/// Renders a PNG into a temporary file beside `path` (named `*.png`, which selects the
+/// encoder), then renames it over `path` ([`write_atomic_with`]).
+fn write_png(
+    path: &Path,
+    size: (u32, u32),
+    series: &[Series],
+    panels: &[Panel],
+) -> Result<(), Error> {
+    write_atomic_with(path, ".png", |tmp| {
+        let root = BitMapBackend::new(tmp, size).into_drawing_area();
+        draw(&root, series, panels).map_err(|e| output_error(path, e))?;
+        root.present()
+            .map_err(|e| output_error(path, e.to_string()))
+    })
+}
+
+/// Draws the legend band and the panels onto `root`.
+fn draw<DB: DrawingBackend>(
+    root: &DrawingArea<DB, Shift>,
+    series: &[Series],
+    panels: &[Panel],
+) -> Result<(), String> {
+    root.fill(&WHITE).map_err(|e| e.to_string())?;
+    let (header, body) = root.split_vertically(HEADER_HEIGHT);
+    draw_legend(&header, series).map_err(|e| e.to_string())?;
+
+    let times = extent(series.iter().flat_map(|s| s.trajectory.t.iter().copied()));
+    let (t0, t1) = match times {
+        Some((lo, hi)) if hi > lo => (lo, hi),
+        Some((lo, _)) => (lo, lo + 1.0),
+        None => (0.0, 1.0),
+    };
+    let curves: Vec<Vec<Vec<(f64, f64)>>> = panels
+        .iter()
+        .map(|p| {
+            series
+                .iter()
+                .map(|s| p.quantity.curve(s.trajectory))
+                .collect()
+        })
+        .collect();
+
+    let mut rest = body;
+    for (index, (panel, curves)) in panels.iter().zip(&curves).enumerate() {
+        let last = index + 1 == panels.len();
+        let (area, below) = if last {
+            (rest.clone(), rest.clone())
+        } else {
+            rest.split_vertically(PANEL_HEIGHT)
+        };
+        rest = below;
+        draw_panel(&area, panel, curves, (t0, t1), last).map_err(|e| e.to_string())?;
+    }
+    Ok(())
+}
+
+type DrawResult<DB> = Result<(), DrawingAreaErrorKind<<DB as DrawingBackend>::ErrorType>>;
+
+fn draw_legend<DB: DrawingBackend>(
+    area: &DrawingArea<DB, Shift>,
+    series: &[Series],
+) -> DrawResult<DB> {
+    let font = (FONT, LEGEND_SIZE).into_font();
+    let style = TextStyle::from(font.clone()).pos(Pos::new(HPos::Left, VPos::Center));
+    let y = HEADER_HEIGHT as i32 / 2 + 2;
+    let swatch = 34;
+    let mut x = Y_LABEL_AREA as i32 + 4;
+    let entry = |x: &mut i32, name: &str, dashed: Option<RGBColor>, colour: RGBColor| {
+        let from = (*x, y);
+        let to = (*x + swatch, y);
+        match dashed {
+            Some(c) => area.draw(&DashedPathElement::new(
+                vec![from, to],
+                DASH,
+                DASH_GAP,
+                c.stroke_width(LINE_WIDTH),
+            ))?,
+            None => area.draw(&PathElement::new(
+                vec![from, to],
+                colour.stroke_width(LINE_WIDTH + 1),
+            ))?,
+        }
+        area.draw(&Text::new(name.to_string(), (*x + swatch + 6, y), &style))?;
+        // Room for a wider substitute font in SVG viewers without Noto Sans.
+        let (w, _) = area.estimate_text_size(name, &style)?;
+        *x += swatch + 6 + (1.15 * w as f64) as i32 + 28;
+        Ok(())
+    };
+    for (index, s) in series.iter().enumerate() {
+        entry(&mut x, s.name, None, colour(index))?;
+    }
+    entry(&mut x, "limits", Some(LIMIT_COLOR), LIMIT_COLOR)
+}
+
+fn draw_panel<DB: DrawingBackend>(
+    area: &DrawingArea<DB, Shift>,
+    panel: &Panel,
+    curves: &[Vec<(f64, f64)>],
+    (t0, t1): (f64, f64),
+    last: bool,
+) -> DrawResult<DB> {
+    let data = extent(curves.iter().flatten().map(|&(_, y)| y));
+    let bounds = panel.limit.filter(|l| l.is_finite() && *l > 0.0);
+    let with_limits = match (data, bounds) {
+        (Some((lo, hi)), Some(l)) => Some((lo.min(-l), hi.max(l))),
+        (None, Some(l)) => Some((-l, l)),
+        (d, None) => d,
+    };
+    let (y0, y1) = padded(with_limits.unwrap_or((-1.0, 1.0)), 0.08);
+
+    let label_font = (FONT, LABEL_SIZE).into_font();
+    let desc_font = (FONT, DESC_SIZE).into_font();
+    let mut chart = ChartBuilder::on(area)
+        .margin_top(PANEL_GAP / 2)
+        .margin_bottom(PANEL_GAP / 2)
+        .margin_right(RIGHT_MARGIN)
+        .x_label_area_size(if last { AXIS_HEIGHT } else { 0 })
+        .y_label_area_size(Y_LABEL_AREA)
+        .build_cartesian_2d(t0..t1, y0..y1)?;
+
+    let mut mesh = chart.configure_mesh();
+    mesh.light_line_style(TRANSPARENT)
+        .bold_line_style(GRID_COLOR)
+        .axis_style(BLACK.mix(0.8))
+        .label_style(label_font)
+        .axis_desc_style(desc_font)
+        .x_labels(12)
+        .y_labels(5)
+        .y_desc(panel.quantity.label());
+    if last {
+        mesh.x_desc("time [s]");
+    }
+    mesh.draw()?;
+
+    if let Some(l) = bounds {
+        for level in [l, -l] {
+            chart.draw_series(DashedLineSeries::new(
+                vec![(t0, level), (t1, level)],
+                DASH,
+                DASH_GAP,
+                LIMIT_COLOR.stroke_width(LINE_WIDTH),
+            ))?;
+        }
+    }
+    for (index, curve) in curves.iter().enumerate() {
+        if curve.is_empty() {
+            continue;
+        }
+        let style = colour(index).stroke_width(LINE_WIDTH);
+        chart.draw_series(LineSeries::new(curve.iter().copied(), style))?;
+    }
+    Ok(())
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn the_extension_picks_the_format_case_insensitively() {
+        assert_eq!(Format::of(Path::new("a/b.SVG")).unwrap(), Format::Svg);
+        assert_eq!(Format::of(Path::new("b.Png")).unwrap(), Format::Png);
+        for bad in ["b.pdf", "b", "svg", "b.svg.txt"] {
+            let msg = Format::of(Path::new(bad)).unwrap_err().to_string();
+            assert_eq!(msg, format!("--plot = {bad}: must end in .svg or .png"));
+        }
+    }
+
+    #[test]
+    fn the_swing_angle_and_its_limit_are_in_degrees() {
+        let tr = Trajectory {
+            t: vec![0.0, 1.0],
+            x: vec![0.0, 1.0],
+            v: vec![0.0, 0.0],
+            theta: vec![0.1, -std::f64::consts::FRAC_PI_4],
+            omega: vec![0.0, 0.0],
+            a: vec![1.0, 0.0],
+            jerk: None,
+        };
+        let swing = Quantity::Swing.curve(&tr);
+        assert!((swing[0].1 - 5.729_577_951).abs() < 1e-8);
+        assert!((swing[1].1 + 45.0).abs() < 1e-12);
+        let limits = Limits {
+            swing_angle: 0.1,
+            velocity: 2.0,
+            acceleration: 1.0,
+            jerk: None,
+        };
+        let series = [Series {
+            name: "m",
+            trajectory: &tr,
+        }];
+        let panels = panels(&series, &limits);
+        let labels: Vec<_> = panels.iter().map(|p| p.quantity.label()).collect();
+        assert_eq!(labels, ["x [m]", "v [m/s]", "a [m/s^2]", "theta [deg]"]);
+        let limit = panels[3].limit.unwrap();
+        assert!((limit - 5.729_577_951).abs() < 1e-8);
+        // The acceleration-driven model holds `a`: a staircase.
+        assert_eq!(Quantity::Acceleration.curve(&tr).len(), 3);
+    }
+
+    #[test]
+    fn a_held_input_is_a_staircase() {
+        let points = staircase(&[0.0, 1.0, 2.0], &[1.0, -1.0, 0.0]);
+        assert_eq!(
+            points,
+            vec![(0.0, 1.0), (1.0, 1.0), (1.0, -1.0), (2.0, -1.0), (2.0, 0.0)]
+        );
+    }
+
+    #[test]
+    fn a_flat_range_is_widened() {
+        assert_eq!(padded((0.0, 0.0), 0.1), (-1.0, 1.0));
+        assert_eq!(padded((2.0, 2.0), 0.1), (1.0, 3.0));
+        let (lo, hi) = padded((0.0, 10.0), 0.1);
+        assert!((lo + 1.0).abs() < 1e-12 && (hi - 11.0).abs() < 1e-12);
+    }
+}

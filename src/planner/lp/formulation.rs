@@ -1,0 +1,434 @@
+//! The sparse feasibility LP for a horizon of `N` samples (paper eq. 33-39, Remark 2).
+//!
+//! Variables are the inputs `u_0 … u_{N-1}` and the free states `q_1 … q_{N-1}`, interleaved
+//! in time (`u_0, q_1, u_1, q_2, …, u_{N-1}`), so the constraint matrix is banded; `q_0` is the
+//! start and `q_N` the target at rest, both constants. Rows:
+//!
+//! * dynamics, eq. (10): `q_{k+1} − G q_k − H u_k = 0` for `k = 0 … N−1`;
+//! * C1, C2 (and C3 on the acceleration state of the jerk model): `|θ_k| ≤ θ_max`,
+//!   `|v_k| ≤ v_max` (`|a_k| ≤ a_max`) for `k = 1 … N−1`;
+//! * the input bound, C3 or C4: `|u_k| ≤ u_max` for `k = 0 … N−1`;
+//! * optionally no overshoot: `s x_k ≤ s x_f` with `s` the direction of the move.
+//!
+//! Each inequality row carries its weight in the margin LP (see [`super`]): the bound itself
+//! for the limits, the move length for no overshoot.
+//!
+//! Writing the states as variables (instead of substituting eq. 12) keeps the matrix sparse:
+//! `O(N)` nonzeros instead of `O(N²)`.
+//!
+//! The variables are scaled deviations from the target, `ζ_{k,i} = (q_{k,i} − q_{f,i}) / s_i`
+//! and `ζ_{u,k} = u_k / s_u`, with `s` the natural size of each quantity (its limit; the move
+//! length for `x`; `θ_max w` for `ω`), and each dynamics row is divided by `s_i`. Since
+//! `G q_f = q_f`, the deviations obey the same eq. (10). Every variable is then of order one,
+//! which the interior-point method needs on fine sample periods (at `T = 0.005 s` the jerk
+//! enters `x` through `T³/6 ≈ 2e-8`).
+
+use super::intersample::Intersample;
+use super::{FeasibilityLp, SparseRows, StageLayout};
+use crate::crane::discretize::DiscreteModel;
+use crate::crane::model::{ModelKind, ACC, OMEGA, THETA, V, X};
+use crate::problem::Problem;
+use nalgebra::{DMatrix, DVector};
+
+/// One affine step `q_{k+1} = G q_k + H u_k + c`: a linearization of the nonlinear crane
+/// about a trajectory (the linear model is `c = 0` with the same `G`, `H` at every step).
+#[derive(Debug, Clone, PartialEq)]
+pub struct AffineStep {
+    /// `∂q_{k+1}/∂q_k`.
+    pub g: DMatrix<f64>,
+    /// `∂q_{k+1}/∂u_k`.
+    pub h: DVector<f64>,
+    /// The constant term.
+    pub c: DVector<f64>,
+}
+
+impl AffineStep {
+    /// `G q + H u + c`.
+    pub fn apply(&self, q: &DVector<f64>, u: f64) -> DVector<f64> {
+        &self.g * q + &self.h * u + &self.c
+    }
+}
+
+/// The maps of the dynamics rows.
+#[derive(Debug, Clone, Copy)]
+pub enum Dynamics<'a> {
+    /// The linear crane's ZOH model at every step (eq. 10).
+    Invariant(&'a DiscreteModel),
+    /// One affine map per step (`steps.len() ≥ N`), with the sample period of `model`.
+    Varying {
+        /// Sample period and model kind.
+        model: &'a DiscreteModel,
+        /// The maps, step by step.
+        steps: &'a [AffineStep],
+    },
+}
+
+impl Dynamics<'_> {
+    fn model(&self) -> &DiscreteModel {
+        match self {
+            Dynamics::Invariant(m) | Dynamics::Varying { model: m, .. } => m,
+        }
+    }
+
+    fn g(&self, k: usize) -> &DMatrix<f64> {
+        match self {
+            Dynamics::Invariant(m) => &m.g,
+            Dynamics::Varying { steps, .. } => &steps[k].g,
+        }
+    }
+
+    fn h(&self, k: usize) -> &DVector<f64> {
+        match self {
+            Dynamics::Invariant(m) => &m.h,
+            Dynamics::Varying { steps, .. } => &steps[k].h,
+        }
+    }
+
+    /// The constant of step `k` in deviation coordinates, `c + G q_f − q_f` (0 for the linear
+    /// model, whose target is an equilibrium).
+    fn deviation_offset(&self, k: usize, target: &DVector<f64>) -> Option<DVector<f64>> {
+        match self {
+            Dynamics::Invariant(_) => None,
+            Dynamics::Varying { steps, .. } => {
+                let st = &steps[k];
+                Some(&st.c + &st.g * target - target)
+            }
+        }
+    }
+}
+
+/// The LP for one horizon, with the map from variables back to inputs and states.
+#[derive(Debug, Clone)]
+pub struct HorizonLp {
+    /// Horizon `N` (samples).
+    pub horizon: usize,
+    /// State dimension `n` (4 or 5).
+    pub state_dim: usize,
+    /// The LP itself.
+    pub lp: FeasibilityLp,
+    /// A priori bound on `|z_i|` for every feasible `z`, implied by the rows (used to turn an
+    /// approximate Farkas certificate into a proof, see [`super::certificate`]).
+    pub variable_bounds: Vec<f64>,
+    /// Scale `s_i` of each state component.
+    pub state_scale: Vec<f64>,
+    /// Scale `s_u` of the input.
+    pub input_scale: f64,
+    /// The target state `q_f`.
+    target: DVector<f64>,
+}
+
+/// The initial state `q0` of `problem` as a vector of the model's dimension.
+pub fn start_state(problem: &Problem) -> DVector<f64> {
+    let s = &problem.start;
+    let q = DVector::from_vec(vec![s.position, s.velocity, s.swing_angle, s.swing_rate]);
+    match problem.model_kind() {
+        ModelKind::Acceleration => q,
+        ModelKind::Jerk => q.push(s.acceleration),
+    }
+}
+
+/// The target state `q_f`: at `x_f`, at rest, no swing.
+pub fn target_state(problem: &Problem) -> DVector<f64> {
+    let mut q = DVector::zeros(problem.model_kind().state_dim());
+    q[X] = problem.target.position;
+    q
+}
+
+impl HorizonLp {
+    /// Builds the LP deciding whether `problem` can arrive in `horizon ≥ 1` samples, with the
+    /// limits at the samples only.
+    pub fn build(problem: &Problem, model: &DiscreteModel, horizon: usize) -> Self {
+        Self::build_with(problem, Dynamics::Invariant(model), horizon, None)
+    }
+
+    /// [`HorizonLp::build`], with the limits held between samples too when `intersample`
+    /// is given (see [`super::intersample`]).
+    pub fn build_with(
+        problem: &Problem,
+        dynamics: Dynamics,
+        horizon: usize,
+        intersample: Option<&Intersample>,
+    ) -> Self {
+        let model = dynamics.model();
+        assert!(horizon >= 1, "a horizon has at least one sample");
+        let n = model.g.nrows();
+        // Room for the rows of the limits at the samples; check points may add more.
+        let limit_rows = horizon * (2 * n + 1);
+        let mut this = HorizonLp {
+            horizon,
+            state_dim: n,
+            lp: FeasibilityLp {
+                num_vars: horizon * (n + 1) - n,
+                equalities: SparseRows::with_capacity(horizon * n, horizon * n * (n + 2)),
+                inequalities: SparseRows::with_capacity(limit_rows, limit_rows),
+                relaxation_weights: Vec::with_capacity(limit_rows),
+                stages: Some(StageLayout {
+                    horizon,
+                    state_dim: n,
+                }),
+            },
+            variable_bounds: Vec::new(),
+            state_scale: state_scales(problem, model),
+            input_scale: problem.input_limit(),
+            target: target_state(problem),
+        };
+        this.add_dynamics(problem, dynamics);
+        this.add_bounds(problem, intersample);
+        if let Some(checks) = intersample {
+            this.add_intersample_rows(problem, checks);
+        }
+        this.variable_bounds = this.a_priori_bounds(problem, dynamics);
+        this
+    }
+
+    /// Adds `|u_k − center_k| ≤ radius` for every input (not relaxed by the margin).
+    pub fn add_trust_region(&mut self, center: &[f64], radius: f64) {
+        for (k, &c) in center.iter().enumerate().take(self.horizon) {
+            let col = self.input_index(k);
+            for sign in [1.0, -1.0] {
+                let rhs = (radius + sign * c) / self.input_scale;
+                let row = self.lp.inequalities.push_row(rhs);
+                self.lp.inequalities.add(row, col, sign);
+                self.lp.relaxation_weights.push(0.0);
+            }
+        }
+    }
+
+    /// Scaled deviation of the start state, `(q_0 − q_f) / s`.
+    pub fn start_deviation(&self, problem: &Problem) -> DVector<f64> {
+        let q0 = start_state(problem);
+        DVector::from_fn(self.state_dim, |i, _| self.encode_state(i, q0[i]))
+    }
+
+    /// Variable index of the input `u_k`, `k < N`.
+    pub fn input_index(&self, k: usize) -> usize {
+        k * (self.state_dim + 1)
+    }
+
+    /// Variable index of state component `i` at sample `k`, for `1 ≤ k ≤ N−1`.
+    pub fn state_index(&self, k: usize, i: usize) -> Option<usize> {
+        (k >= 1 && k < self.horizon).then(|| (k - 1) * (self.state_dim + 1) + 1 + i)
+    }
+
+    /// The input sequence `u_0 … u_{N-1}` read from a solution `z`.
+    pub fn inputs(&self, z: &[f64]) -> Vec<f64> {
+        (0..self.horizon)
+            .map(|k| self.input_scale * z[self.input_index(k)])
+            .collect()
+    }
+
+    /// The variable value `ζ_{k,i}` that encodes state value `q_i` (inverse of the scaling).
+    pub fn encode_state(&self, i: usize, q_i: f64) -> f64 {
+        (q_i - self.target[i]) / self.state_scale[i]
+    }
+
+    fn add_dynamics(&mut self, problem: &Problem, dynamics: Dynamics) {
+        let (n, horizon) = (self.state_dim, self.horizon);
+        let s = self.state_scale.clone();
+        let deviation0 = dynamics.g(0) * (start_state(problem) - &self.target);
+        for k in 0..horizon {
+            let (g, h) = (dynamics.g(k), dynamics.h(k));
+            let offset = dynamics.deviation_offset(k, &self.target);
+            for i in 0..n {
+                let mut rhs = if k == 0 { deviation0[i] / s[i] } else { 0.0 };
+                if let Some(d) = &offset {
+                    rhs += d[i] / s[i];
+                }
+                let row = self.lp.equalities.push_row(rhs);
+                if let Some(next) = self.state_index(k + 1, i) {
+                    self.lp.equalities.add(row, next, 1.0);
+                }
+                for j in 0..n {
+                    if let Some(col) = self.state_index(k, j) {
+                        self.lp.equalities.add(row, col, -g[(i, j)] * s[j] / s[i]);
+                    }
+                }
+                let u = self.input_index(k);
+                let coef = -h[i] * self.input_scale / s[i];
+                self.lp.equalities.add(row, u, coef);
+            }
+        }
+    }
+
+    fn add_bounds(&mut self, problem: &Problem, intersample: Option<&Intersample>) {
+        let limits = &problem.limits;
+        let (velocity, swing) = match intersample {
+            Some(checks) => (checks.velocity_bound, checks.swing_bound),
+            None => (limits.velocity, limits.swing_angle),
+        };
+        let mut bounded = vec![(V, velocity), (THETA, swing)];
+        if problem.model_kind() == ModelKind::Jerk {
+            bounded.push((ACC, limits.acceleration));
+        }
+        for k in 1..self.horizon {
+            for &(i, bound) in &bounded {
+                let col = self.state_index(k, i).expect("k in 1..N");
+                add_box(&mut self.lp, col, bound / self.state_scale[i]);
+            }
+            if problem.planner.no_overshoot {
+                // s (x_k − x_f) ≤ 0, in deviation variables.
+                let col = self.state_index(k, X).expect("k in 1..N");
+                // Relaxed by t times the move length in the margin LP.
+                let row = self.lp.inequalities.push_row(0.0);
+                self.lp.inequalities.add(row, col, problem.direction());
+                self.lp.relaxation_weights.push(1.0);
+            }
+        }
+        for k in 0..self.horizon {
+            let col = self.input_index(k);
+            let bound = problem.input_limit() / self.input_scale;
+            add_box(&mut self.lp, col, bound);
+        }
+    }
+
+    /// Bounds on every variable that any feasible point obeys:
+    /// `|u| ≤ u_max`, `|v| ≤ v_max`, `|θ| ≤ θ_max`, `|a| ≤ a_max` directly;
+    /// `|x_k − x_f| ≤ |x_0 − x_f| + k (T v_max + T² a_max/2 + T³ j_max/6)` from the position
+    /// row of eq. (10);
+    /// `|ω_k| ≤ (θ_max (1 + |G_θθ|) + |G_θa| a_max + |H_θ| u_max + |d_θ|) / G_θω` from the
+    /// swing row of step `k` (`d` its constant in deviation coordinates; `G_θω ≈ sin(wT)/w > 0`
+    /// because `T` is under half a period).
+    fn a_priori_bounds(&self, problem: &Problem, dynamics: Dynamics) -> Vec<f64> {
+        let l = &problem.limits;
+        let t = dynamics.model().sample_period;
+        let u_max = problem.input_limit();
+        let j_max = l.jerk.unwrap_or(0.0);
+        let dx = t * l.velocity + t * t * l.acceleration / 2.0 + t * t * t * j_max / 6.0;
+        let omega_max = |k: usize| {
+            let (g, h) = (dynamics.g(k), dynamics.h(k));
+            let g_theta_a = if self.state_dim > ACC {
+                g[(THETA, ACC)].abs()
+            } else {
+                0.0
+            };
+            let d_theta = dynamics
+                .deviation_offset(k, &self.target)
+                .map_or(0.0, |d| d[THETA].abs());
+            (l.swing_angle * (1.0 + g[(THETA, THETA)].abs())
+                + g_theta_a * l.acceleration
+                + h[THETA].abs() * u_max
+                + d_theta)
+                / g[(THETA, OMEGA)]
+        };
+        let mut bounds = vec![u_max / self.input_scale; self.lp.num_vars];
+        let x_offset = (problem.start.position - problem.target.position).abs();
+        for k in 1..self.horizon {
+            let per_state = [
+                x_offset + k as f64 * dx,
+                l.velocity,
+                l.swing_angle,
+                omega_max(k),
+                l.acceleration,
+            ];
+            for (i, &b) in per_state.iter().enumerate().take(self.state_dim) {
+                bounds[self.state_index(k, i).expect("k in 1..N")] = b / self.state_scale[i];
+            }
+        }
+        bounds
+    }
+}
+
+/// The natural size of each state component: the move length (at least one sample at full
+/// speed) for `x`, the limits for `v`, `θ`, `a`, and `θ_max w` for `ω`.
+fn state_scales(problem: &Problem, model: &DiscreteModel) -> Vec<f64> {
+    let l = &problem.limits;
+    let move_length = (problem.target.position - problem.start.position).abs();
+    let x_scale = move_length.max(l.velocity * model.sample_period);
+    let all = [
+        x_scale,
+        l.velocity,
+        l.swing_angle,
+        l.swing_angle * problem.swing_frequency(),
+        l.acceleration,
+    ];
+    all[..model.g.nrows()].to_vec()
+}
+
+/// Adds `z_col ≤ bound` and `−z_col ≤ bound`, each relaxed by `t · bound` in the margin LP.
+pub(super) fn add_box(lp: &mut FeasibilityLp, col: usize, bound: f64) {
+    for sign in [1.0, -1.0] {
+        let row = lp.inequalities.push_row(bound);
+        lp.inequalities.add(row, col, sign);
+        lp.relaxation_weights.push(bound);
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use crate::crane::discretize::zero_order_hold;
+    use crate::crane::model::ContinuousModel;
+    use crate::problem::{Crane, Limits, Planner, Start, Target};
+
+    fn problem(jerk: Option<f64>) -> Problem {
+        Problem {
+            crane: Crane::new(1.2, 9.8),
+            start: Start::default(),
+            target: Target { position: 1.0 },
+            limits: Limits {
+                swing_angle: 0.1,
+                velocity: 2.0,
+                acceleration: 1.0,
+                jerk,
+            },
+            planner: Planner {
+                sample_period: 0.1,
+                no_overshoot: true,
+                max_duration: 60.0,
+                between_samples: false,
+                model: crate::problem::SwingModel::Linear,
+            },
+            controller: None,
+            disturbance: None,
+        }
+    }
+
+    #[test]
+    fn a_simulated_trajectory_satisfies_the_dynamics_rows() {
+        // Any input sequence, simulated with eq. (10) and ending exactly at the target
+        // by construction of the right-hand side, must satisfy the equality rows.
+        for jerk in [None, Some(2.0)] {
+            let p = problem(jerk);
+            let kind = p.model_kind();
+            let model = zero_order_hold(
+                &ContinuousModel::crane(kind, p.crane.rope_length, p.crane.gravity),
+                p.planner.sample_period,
+            );
+            let horizon = 7;
+            let inputs: Vec<f64> = (0..horizon).map(|k| (k as f64 * 0.7).sin()).collect();
+            let mut q = start_state(&p);
+            let lp = HorizonLp::build(&p, &model, horizon);
+            let mut z = vec![0.0; lp.lp.num_vars];
+            for (k, &u) in inputs.iter().enumerate() {
+                z[lp.input_index(k)] = u / lp.input_scale;
+                q = model.step(&q, u);
+                for i in 0..lp.state_dim {
+                    if let Some(col) = lp.state_index(k + 1, i) {
+                        z[col] = lp.encode_state(i, q[i]);
+                    }
+                }
+            }
+            for (got, want) in lp.inputs(&z).iter().zip(&inputs) {
+                assert!((got - want).abs() < 1e-15);
+            }
+            // The last step lands at q, not at the target: the violation of the scaled rows
+            // is exactly the largest scaled miss |q_i - q_f,i| / s_i.
+            let miss = (0..lp.state_dim)
+                .map(|i| lp.encode_state(i, q[i]).abs())
+                .fold(0.0, f64::max);
+            let violation = lp.lp.equalities.max_violation(&z, true);
+            assert!((violation - miss).abs() < 1e-12, "{violation} vs {miss}");
+            assert_eq!(lp.lp.equalities.len(), horizon * lp.state_dim);
+        }
+    }
+
+    #[test]
+    fn rows_count_every_bound() {
+        let p = problem(Some(2.0));
+        let model = zero_order_hold(&ContinuousModel::crane(ModelKind::Jerk, 1.2, 9.8), 0.1);
+        let lp = HorizonLp::build(&p, &model, 5);
+        // 4 free samples × (3 boxes × 2 + 1 no-overshoot) + 5 inputs × 2.
+        assert_eq!(lp.lp.inequalities.len(), 4 * 7 + 10);
+        assert_eq!(lp.lp.num_vars, 5 * 6 - 5);
+    }
+}

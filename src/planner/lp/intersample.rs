@@ -1,0 +1,145 @@
+//! Limits between samples (`planner.between_samples`): check points inside each interval and
+//! a margin that covers the stretch between them.
+//!
+//! Inside an interval the state is `q(t_k + τ) = G(τ) q_k + H(τ) u_k` (eq. 11 with `T`
+//! replaced by `τ`), linear in the LP's variables, so a bound at `τ` is one more LP row. With
+//! check points every `h = T/M` (the samples included), a bound `c` at every check point and
+//! `|f''| ≤ F` everywhere, `|f| ≤ c + F h²/8` everywhere (Taylor about the peak, from the
+//! nearer check point, at most `h/2` away). So:
+//!
+//! * swing: `θ'' = −w² θ − a/l`. With `c = θ_max − (w² θ_max + a_max/l) h²/8` at the check
+//!   points, a peak `M` obeys `M ≤ c + (w² M + a_max/l) h²/8`, i.e.
+//!   `(M − θ_max)(1 − w²h²/8) ≤ 0`, and `M ≤ θ_max` because `w h ≤ wT ≤ π/2`;
+//! * velocity (jerk model only; elsewhere `v` is linear between samples): `|v''| = |j| ≤ j_max`,
+//!   `c = v_max − j_max h²/8`.
+//!
+//! The acceleration is held or linear between samples, so C3 and C4 at the samples already
+//! hold everywhere. `M` is the least number of sub-intervals for which each margin is at most
+//! [`MARGIN_FRACTION`] of its limit; the cost in arrival time is what that margin costs.
+
+use super::formulation::{add_box, start_state, target_state, AffineStep, HorizonLp};
+use crate::crane::discretize::{zero_order_hold, DiscreteModel};
+use crate::crane::model::{ContinuousModel, ModelKind, THETA, V};
+use crate::problem::Problem;
+use nalgebra::{DMatrix, DVector};
+
+/// Largest margin, as a fraction of its limit, that the check points leave.
+pub const MARGIN_FRACTION: f64 = 1e-4;
+
+/// The check points of one interval and the bounds that hold there.
+#[derive(Debug, Clone, PartialEq)]
+pub struct Intersample {
+    /// Sub-intervals `M` per sample interval (the check points are `i T / M`, `0 < i < M`).
+    pub subintervals: usize,
+    /// The interior check points `τ_i = i T / M`, `i = 1 … M−1`, as ZOH models of length `τ_i`.
+    pub points: Vec<DiscreteModel>,
+    /// Bound on `|θ|` at every check point (rad).
+    pub swing_bound: f64,
+    /// Bound on `|v|` at every check point (m/s).
+    pub velocity_bound: f64,
+}
+
+impl Intersample {
+    /// The check points and bounds for `problem` on its `continuous` model.
+    pub fn new(problem: &Problem, continuous: &ContinuousModel) -> Self {
+        let t = problem.planner.sample_period;
+        let lim = &problem.limits;
+        let w2 = problem.crane.gravity / problem.crane.rope_length;
+        let swing_curvature = w2 * lim.swing_angle + lim.acceleration / problem.crane.rope_length;
+        let mut h_max = (8.0 * MARGIN_FRACTION * lim.swing_angle / swing_curvature).sqrt();
+        let jerk = match continuous.kind {
+            ModelKind::Jerk => lim.jerk.unwrap_or(0.0),
+            ModelKind::Acceleration => 0.0,
+        };
+        if jerk > 0.0 {
+            h_max = h_max.min((8.0 * MARGIN_FRACTION * lim.velocity / jerk).sqrt());
+        }
+        let m = (t / h_max).ceil().max(1.0) as usize;
+        let h = t / m as f64;
+        Intersample {
+            subintervals: m,
+            points: (1..m)
+                .map(|i| zero_order_hold(continuous, i as f64 * h))
+                .collect(),
+            swing_bound: lim.swing_angle - swing_curvature * h * h / 8.0,
+            velocity_bound: lim.velocity - jerk * h * h / 8.0,
+        }
+    }
+}
+
+impl HorizonLp {
+    /// Rows `±c(τ_i) ≤ bound` for every interval and interior check point: the swing, and
+    /// the velocity in the jerk model.
+    pub(super) fn add_intersample_rows(&mut self, problem: &Problem, checks: &Intersample) {
+        for k in 0..self.horizon {
+            for point in &checks.points {
+                self.add_check_point(problem, checks, k, &point.g, &point.h, None);
+            }
+        }
+    }
+
+    /// The check-point rows for a time-varying model: `points[k][i]` maps the
+    /// state and input of sample `k` to the state at its `i`-th interior check point.
+    pub fn add_varying_intersample_rows(
+        &mut self,
+        problem: &Problem,
+        checks: &Intersample,
+        points: &[Vec<AffineStep>],
+    ) {
+        for (k, interval) in points.iter().enumerate().take(self.horizon) {
+            for p in interval {
+                self.add_check_point(problem, checks, k, &p.g, &p.h, Some(&p.c));
+            }
+        }
+    }
+
+    /// `|e_cᵀ (G q_k + H u_k + c)| ≤ bound` for the bounded components, in the LP's scaled
+    /// deviation variables: `q_k = q_f + S ζ_k` (for `k ≥ 1`; `q_0` is the start).
+    fn add_check_point(
+        &mut self,
+        problem: &Problem,
+        checks: &Intersample,
+        k: usize,
+        g: &DMatrix<f64>,
+        h: &DVector<f64>,
+        offset: Option<&DVector<f64>>,
+    ) {
+        let mut bounded = vec![(THETA, checks.swing_bound)];
+        if problem.model_kind() == ModelKind::Jerk {
+            bounded.push((V, checks.velocity_bound));
+        }
+        let base = if k == 0 {
+            start_state(problem)
+        } else {
+            target_state(problem)
+        };
+        let s = self.state_scale.clone();
+        for (c, bound) in bounded {
+            let constant = (g.row(c) * &base)[0] + offset.map_or(0.0, |o| o[c]);
+            let mut terms = Vec::with_capacity(self.state_dim + 1);
+            for j in 0..self.state_dim {
+                if let Some(col) = self.state_index(k, j) {
+                    terms.push((col, g[(c, j)] * s[j] / s[c]));
+                }
+            }
+            terms.push((self.input_index(k), h[c] * self.input_scale / s[c]));
+            self.add_two_sided(&terms, constant / s[c], bound / s[c]);
+        }
+    }
+
+    /// `|Σ terms + constant| ≤ bound`, as two rows relaxed by `t · bound`.
+    fn add_two_sided(&mut self, terms: &[(usize, f64)], constant: f64, bound: f64) {
+        if let [(col, coef)] = terms {
+            if constant == 0.0 && *coef == 1.0 {
+                return add_box(&mut self.lp, *col, bound);
+            }
+        }
+        for sign in [1.0, -1.0] {
+            let row = self.lp.inequalities.push_row(bound - sign * constant);
+            for &(col, coef) in terms {
+                self.lp.inequalities.add(row, col, sign * coef);
+            }
+            self.lp.relaxation_weights.push(bound);
+        }
+    }
+}

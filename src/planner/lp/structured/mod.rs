@@ -1,0 +1,578 @@
+//! The fast backend: a primal-dual interior-point method whose Newton step is a Riccati
+//! recursion, `O(N)` per iteration, for LPs with a [`StageLayout`].
+//!
+//! It solves the same margin LP as [`super::ClarabelBackend`] (see [`super`]), in the
+//! standard form `min C t  s.t.  E z = b_e,  A z − w t + s = b,  s ≥ 0`, with Mehrotra's
+//! predictor-corrector: with `σ = λ / s` per row, each Newton step solves
+//!
+//! ```text
+//! [Gᵀ diag(σ) G   Eᵀ] [Δx]   [−r_d − Gᵀ S⁻¹(Λ r_i − r_c)]
+//! [E              0 ] [Δν] = [−r_e                        ],   G = [A, −w],
+//! ```
+//!
+//! then `Δs = −r_i − G Δx`, `Δλ = S⁻¹(−r_c − Λ Δs)`, with the residuals
+//! `r_d = C e_t + Eᵀν + Gᵀλ`, `r_e = E z − b_e`, `r_i = G x + s − b` and `r_c = s ∘ λ`
+//! (predictor) or `s ∘ λ + Δs_a ∘ Δλ_a − σ_c μ` (corrector, `σ_c = (μ_a / μ)³`). The first
+//! block is an optimal-control problem in time, solved by a Riccati recursion (see
+//! `src/lp/structured/riccati.rs`). `C = Σ w_r` keeps the
+//! multipliers of order one; the reported ones are divided by `C`, as Clarabel's would be.
+//!
+//! The start is primal feasible: `z` of least `‖G x − b‖` subject to the dynamics (one
+//! Riccati solve with `σ = 1`), `t` a little above the worst row, so `r_e = r_i = 0` up to
+//! rounding from the first iterate on; the multipliers are the least-norm dual solution,
+//! shifted positive (Mehrotra's heuristic).
+//!
+//! [`LpBackend::solve`] stops when the residuals are below [`TOLERANCE`] and the duality gap
+//! `(C t − dual objective) / C` is below [`TOLERANCE`] or [`MARGIN_ACCURACY`]` |t|`.
+//! [`LpBackend::solve_for_sign`] stops as soon as the sign of `t*` is decided: at a primal
+//! feasible iterate with `t < 0` (answering that `t`, the margin of the point returned) or at
+//! dual feasible multipliers with a positive dual objective (answering that lower bound).
+//! Either reports [`LpAnswer::Failed`] when the iteration breaks down, which [`WithFallback`]
+//! answers with Clarabel instead.
+
+mod riccati;
+mod stages;
+
+use super::{FarkasCertificate, FeasibilityLp, LpAnswer, LpBackend, StageLayout};
+use riccati::{Factor, Hessian, Step, StepRhs, Work};
+use stages::{Stage, StageLp, Vector};
+
+/// The stopping test (Clarabel's default tolerance): every equality and inequality residual
+/// (scaled units), every dual residual relative to the largest multiplier, and the duality gap
+/// relative to `max(1, |t|)` at most this.
+pub const TOLERANCE: f64 = 1e-8;
+/// The margin's relative accuracy: the solve also stops once `t*` is known to this fraction
+/// of itself, which decides its sign (`[t − gap, t]` excludes 0). Far from the boundary this
+/// saves iterations; near it, where `|t*|` is small, [`TOLERANCE`] is what stops it.
+pub const MARGIN_ACCURACY: f64 = 1e-3;
+/// When the Newton step breaks down numerically (weights `σ` spanning over 20 orders of
+/// magnitude near the optimum), the iterate is the answer if its error is at most this.
+pub const REDUCED_TOLERANCE: f64 = 1e-7;
+/// Iterations before giving up.
+const MAX_ITERATIONS: usize = 80;
+/// Fraction of the distance to the boundary of `s, λ ≥ 0` taken per step.
+const STEP_FRACTION: f64 = 0.99;
+
+/// Mehrotra's predictor-corrector on the Riccati step; needs [`FeasibilityLp::stages`].
+#[derive(Debug, Clone, Copy, Default)]
+pub struct StructuredBackend;
+
+impl LpBackend for StructuredBackend {
+    fn name(&self) -> &'static str {
+        "structured-ipm"
+    }
+
+    fn solve(&self, lp: &FeasibilityLp) -> LpAnswer {
+        solve(lp, Goal::Margin)
+    }
+
+    fn solve_for_sign(&self, lp: &FeasibilityLp) -> LpAnswer {
+        solve(lp, Goal::Sign)
+    }
+}
+
+/// When the interior-point method may stop.
+#[derive(Debug, Clone, Copy, PartialEq, Eq)]
+enum Goal {
+    /// At `t*` (to [`MARGIN_ACCURACY`]).
+    Margin,
+    /// As soon as the sign of `t*` is decided by a primal point with `t < 0` or dual
+    /// multipliers with a positive objective.
+    Sign,
+}
+
+fn solve(lp: &FeasibilityLp, goal: Goal) -> LpAnswer {
+    let Some(layout) = lp.stages else {
+        return LpAnswer::Failed("the LP has no stage layout".into());
+    };
+    match layout.state_dim {
+        4 => solve_stages::<4>(lp, layout, goal),
+        5 => solve_stages::<5>(lp, layout, goal),
+        n => LpAnswer::Failed(format!("state dimension {n} is not 4 or 5")),
+    }
+}
+
+/// The structured backend, with `fallback` answering every LP it fails on.
+#[derive(Debug, Clone, Copy)]
+pub struct WithFallback<F> {
+    /// The backend of last resort.
+    pub fallback: F,
+}
+
+impl<F: LpBackend> LpBackend for WithFallback<F> {
+    fn name(&self) -> &'static str {
+        "structured-ipm"
+    }
+
+    fn solve(&self, lp: &FeasibilityLp) -> LpAnswer {
+        match StructuredBackend.solve(lp) {
+            LpAnswer::Failed(_) => self.fallback.solve(lp),
+            answer => answer,
+        }
+    }
+
+    fn solve_for_sign(&self, lp: &FeasibilityLp) -> LpAnswer {
+        match StructuredBackend.solve_for_sign(lp) {
+            LpAnswer::Failed(_) => self.fallback.solve_for_sign(lp),
+            answer => answer,
+        }
+    }
+}
+
+fn solve_stages<const N: usize>(lp: &FeasibilityLp, layout: StageLayout, goal: Goal) -> LpAnswer {
+    match StageLp::<N>::read(lp, layout) {
+        Ok(stages) => Ipm::new(&stages).run(goal),
+        Err(why) => LpAnswer::Failed(format!("not in stage form: {why}")),
+    }
+}
+
+/// The iterate and its workspace.
+struct Ipm<'a, const N: usize> {
+    lp: &'a StageLp<N>,
+    /// Objective coefficient `C` of `t`.
+    scale: f64,
+    y: Vec<Stage<N>>,
+    t: f64,
+    s: Vec<f64>,
+    lambda: Vec<f64>,
+    nu: Vec<Vector<N>>,
+    // Residuals.
+    r_e: Vec<Vector<N>>,
+    r_i: Vec<f64>,
+    r_d: Vec<Stage<N>>,
+    r_dt: f64,
+    // Newton step workspace.
+    hess: Hessian<N>,
+    factor: Factor<N>,
+    work: Work<N>,
+    g: Vec<Stage<N>>,
+    e: Vec<Vector<N>>,
+    rc: Vec<f64>,
+    inv_s: Vec<f64>,
+    sigma: Vec<f64>,
+}
+
+/// The complementarity right-hand side `r_c` of a Newton step.
+enum Complementarity<'a, const N: usize> {
+    /// `s ∘ λ`: the affine-scaling (predictor) direction.
+    Affine,
+    /// `s ∘ λ + Δs_a ∘ Δλ_a − σ_c μ`: Mehrotra's corrector.
+    Corrector {
+        affine: &'a Direction<N>,
+        target: f64,
+    },
+}
+
+/// A full step: the Newton direction and the slack and multiplier changes.
+struct Direction<const N: usize> {
+    step: Step<N>,
+    ds: Vec<f64>,
+    dlambda: Vec<f64>,
+}
+
+impl<'a, const N: usize> Ipm<'a, N> {
+    /// The workspace for `lp`; [`Ipm::start`] sets the first iterate.
+    fn new(lp: &'a StageLp<N>) -> Self {
+        let (horizon, rows) = (lp.horizon, lp.rows());
+        let scale = lp.weight.iter().sum::<f64>().max(1.0);
+        Ipm {
+            lp,
+            scale,
+            y: vec![Stage::zero(); horizon],
+            t: 0.0,
+            s: vec![1.0; rows],
+            lambda: vec![1.0; rows],
+            nu: vec![Vector::zeros(); horizon],
+            r_e: vec![Vector::zeros(); horizon],
+            r_i: vec![0.0; rows],
+            r_d: vec![Stage::zero(); horizon],
+            r_dt: 0.0,
+            hess: Hessian::new(horizon),
+            factor: Factor::new(horizon),
+            work: Work::new(horizon),
+            g: vec![Stage::zero(); horizon],
+            e: vec![Vector::zeros(); horizon],
+            rc: vec![0.0; rows],
+            inv_s: vec![0.0; rows],
+            sigma: vec![0.0; rows],
+        }
+    }
+
+    fn run(mut self, goal: Goal) -> LpAnswer {
+        let rows = self.lp.rows();
+        let mut affine = Direction::new(self.lp.horizon, rows);
+        let mut combined = Direction::new(self.lp.horizon, rows);
+        if !self.start(&mut affine) {
+            return LpAnswer::Failed("the target is not reachable in this horizon".into());
+        }
+        let verbose = std::env::var("CRANEPLAN_VERBOSE").is_ok();
+        for iteration in 0..MAX_ITERATIONS {
+            self.residuals();
+            let mu = self.complementarity();
+            if verbose {
+                eprintln!(
+                    "structured-ipm {iteration:3}  t {:+.10e}  mu {mu:.3e}",
+                    self.t
+                );
+            }
+            let (error, decided) = self.error();
+            if error <= TOLERANCE {
+                return self.answer(self.t);
+            }
+            if let (Goal::Sign, Some(margin)) = (goal, decided) {
+                return self.answer(margin);
+            }
+            for r in 0..rows {
+                self.inv_s[r] = 1.0 / self.s[r];
+                self.sigma[r] = self.lambda[r] * self.inv_s[r];
+            }
+            self.hess.assemble(self.lp, &self.sigma);
+            if !self.factor.factor(self.lp, &self.hess) {
+                return self.give_up(error, "a Riccati pivot is not positive");
+            }
+            let Some((ap, ad)) = self.direction(&mut affine, Complementarity::Affine) else {
+                return self.give_up(error, "singular terminal system");
+            };
+            let (ap, ad) = (ap.min(1.0), ad.min(1.0));
+            let mu_affine = (0..rows)
+                .map(|r| {
+                    (self.s[r] + ap * affine.ds[r]) * (self.lambda[r] + ad * affine.dlambda[r])
+                })
+                .sum::<f64>()
+                / rows.max(1) as f64;
+            let centering = (mu_affine / mu).powi(3).min(1.0);
+            let corrector = Complementarity::Corrector {
+                affine: &affine,
+                target: centering * mu,
+            };
+            let Some((ap, ad)) = self.direction(&mut combined, corrector) else {
+                return self.give_up(error, "singular terminal system");
+            };
+            let (ap, ad) = ((STEP_FRACTION * ap).min(1.0), (STEP_FRACTION * ad).min(1.0));
+            self.take(&combined, ap, ad);
+        }
+        LpAnswer::Failed(format!(
+            "no convergence in {MAX_ITERATIONS} interior-point iterations"
+        ))
+    }
+
+    /// The starting point, after Mehrotra's: `z` minimizing `‖G x − b‖` subject to
+    /// `E z = b_e`, and the multipliers of least norm with `C e_t + Eᵀν + Gᵀλ = 0`, both from
+    /// one factorization with `σ = 1`. Then `t` just above the worst row, so that
+    /// `s = b + w t − A z > 0` and the start is primal feasible, and `λ` shifted positive.
+    fn start(&mut self, dir: &mut Direction<N>) -> bool {
+        let lp = self.lp;
+        let rows = lp.rows();
+        self.hess.assemble(lp, &vec![1.0; rows]);
+        if !self.factor.factor(lp, &self.hess) {
+            return false;
+        }
+        // Primal: min ½‖G x‖² − (Gᵀb)ᵀx subject to the dynamics.
+        let mut g_t = 0.0;
+        for k in 0..lp.horizon {
+            let mut g = Stage::zero();
+            for r in lp.rows_of(k) {
+                lp.add_row(r, -lp.rhs[r], &mut g);
+                g_t -= lp.weight[r] * lp.rhs[r];
+            }
+            self.g[k] = g;
+            self.e[k] = lp.c[k];
+        }
+        if !self.solve_step(g_t, &mut dir.step) {
+            return false;
+        }
+        self.y.copy_from_slice(&dir.step.y);
+        // The least margin making every weighted row hold, plus 0.1: then s ≥ 0.1 w and the
+        // start is primal feasible (the dynamics hold too, and Newton steps keep them).
+        let mut t = f64::NEG_INFINITY;
+        for k in 0..lp.horizon {
+            for r in lp.rows_of(k).filter(|&r| lp.weight[r] > 0.0) {
+                t = t.max((lp.row_times(r, &self.y[k]) - lp.rhs[r]) / lp.weight[r]);
+            }
+        }
+        self.t = if t.is_finite() { t + 0.1 } else { dir.step.t };
+        for k in 0..lp.horizon {
+            for r in lp.rows_of(k) {
+                self.s[r] = lp.rhs[r] - lp.row_times(r, &self.y[k]) + lp.weight[r] * self.t;
+            }
+        }
+        // Dual: Gᵀ G w + Eᵀ ν' = C e_t, E w = 0; then λ = −G w, ν = −ν'.
+        for k in 0..lp.horizon {
+            self.g[k] = Stage::zero();
+            self.e[k] = Vector::zeros();
+        }
+        if !self.solve_step(self.scale, &mut dir.step) {
+            return false;
+        }
+        for k in 0..lp.horizon {
+            for r in lp.rows_of(k) {
+                let g_w = lp.row_times(r, &dir.step.y[k]) - lp.weight[r] * dir.step.t;
+                self.lambda[r] = -g_w;
+            }
+        }
+        for (nu, d) in self.nu.iter_mut().zip(&dir.step.nu) {
+            *nu = -d;
+        }
+        // Rows without weight may start violated: their slack starts at 1.
+        for s in self.s.iter_mut().filter(|s| **s <= 0.0) {
+            *s = 1.0;
+        }
+        let lowest = self.lambda.iter().fold(f64::INFINITY, |m, x| m.min(*x));
+        let shift = (-1.5 * lowest).max(0.0);
+        self.lambda.iter_mut().for_each(|l| *l += shift);
+        let sl: f64 = self.s.iter().zip(&self.lambda).map(|(s, l)| s * l).sum();
+        let sum_s: f64 = self.s.iter().sum();
+        let shift = 0.5 * sl / sum_s;
+        self.lambda.iter_mut().for_each(|l| *l += shift);
+        self.s
+            .iter()
+            .chain(&self.lambda)
+            .all(|v| *v > 0.0 && v.is_finite())
+    }
+
+    /// Solves the step problem with the gradients `self.g`, offsets `self.e` and `g_t`.
+    fn solve_step(&mut self, g_t: f64, step: &mut Step<N>) -> bool {
+        let rhs = StepRhs {
+            g: &self.g,
+            g_t,
+            e: &self.e,
+        };
+        self.factor
+            .solve(self.lp, &self.hess, &rhs, &mut self.work, step)
+    }
+
+    /// `r_e`, `r_i`, `r_d` at the current iterate.
+    fn residuals(&mut self) {
+        let lp = self.lp;
+        let n = lp.horizon;
+        for k in 0..n {
+            let next = if k + 1 < n {
+                self.y[k + 1].x
+            } else {
+                Vector::zeros()
+            };
+            self.r_e[k] = next - lp.a[k] * self.y[k].x - lp.b[k] * self.y[k].u - lp.c[k];
+        }
+        for k in 0..n {
+            for r in lp.rows_of(k) {
+                let g_x = lp.row_times(r, &self.y[k]) - lp.weight[r] * self.t;
+                self.r_i[r] = g_x + self.s[r] - lp.rhs[r];
+            }
+        }
+        self.r_dt = self.scale;
+        for k in 0..n {
+            let mut d = Stage {
+                x: if k > 0 {
+                    self.nu[k - 1]
+                } else {
+                    Vector::zeros()
+                } - lp.a[k].transpose() * self.nu[k],
+                u: -lp.b[k].dot(&self.nu[k]),
+            };
+            for r in lp.rows_of(k) {
+                lp.add_row(r, self.lambda[r], &mut d);
+                self.r_dt -= lp.weight[r] * self.lambda[r];
+            }
+            if k == 0 {
+                d.x = Vector::zeros();
+            }
+            self.r_d[k] = d;
+        }
+    }
+
+    /// `μ = sᵀλ / m`.
+    fn complementarity(&self) -> f64 {
+        let rows = self.lp.rows().max(1);
+        self.s
+            .iter()
+            .zip(&self.lambda)
+            .map(|(s, l)| s * l)
+            .sum::<f64>()
+            / rows as f64
+    }
+
+    /// The largest of the primal residual, the dual residual (relative to the largest
+    /// multiplier) and the duality gap scaled so that the gap allowed maps to
+    /// [`TOLERANCE`], for the stopping tests.
+    ///
+    /// Also the margin's sign when it is decided: `t` once `t < 0` at a primal feasible
+    /// point, or the dual bound once it is positive at dual feasible multipliers.
+    fn error(&self) -> (f64, Option<f64>) {
+        let primal = self
+            .r_e
+            .iter()
+            .map(|r| r.amax())
+            .chain(self.r_i.iter().map(|r| r.abs()))
+            .fold(0.0, f64::max);
+        let lambda_max = self.lambda.iter().fold(1.0, |m: f64, l| m.max(*l));
+        let dual = self
+            .r_d
+            .iter()
+            .map(|d| d.x.amax().max(d.u.abs()))
+            .fold(self.r_dt.abs(), f64::max)
+            / lambda_max;
+        let dual_objective = -(0..self.lp.horizon)
+            .map(|k| self.lp.c[k].dot(&self.nu[k]))
+            .sum::<f64>()
+            - self
+                .lp
+                .rhs
+                .iter()
+                .zip(&self.lambda)
+                .map(|(b, l)| b * l)
+                .sum::<f64>();
+        let gap = (self.scale * self.t - dual_objective).abs() / self.scale;
+        let allowed_gap = (TOLERANCE * self.t.abs().max(1.0)).max(MARGIN_ACCURACY * self.t.abs());
+        let lower = dual_objective / self.scale;
+        let decided = if primal <= TOLERANCE && self.t < -TOLERANCE {
+            Some(self.t)
+        } else if dual <= TOLERANCE && lower > TOLERANCE {
+            Some(lower)
+        } else {
+            None
+        };
+        (primal.max(dual).max(gap * TOLERANCE / allowed_gap), decided)
+    }
+
+    /// Solves the Newton system into `dir` with the complementarity right-hand side `rc`
+    /// of `kind`; returns the largest steps keeping `s ≥ 0` and `λ ≥ 0` (`∞` when nothing
+    /// decreases), or `None` when the terminal system is singular.
+    fn direction(
+        &mut self,
+        dir: &mut Direction<N>,
+        kind: Complementarity<N>,
+    ) -> Option<(f64, f64)> {
+        let lp = self.lp;
+        let mut g_t = -self.r_dt;
+        for k in 0..lp.horizon {
+            let mut g = self.r_d[k];
+            for r in lp.rows_of(k) {
+                self.rc[r] = self.s[r] * self.lambda[r]
+                    + match &kind {
+                        Complementarity::Affine => 0.0,
+                        Complementarity::Corrector { affine, target } => {
+                            affine.ds[r] * affine.dlambda[r] - target
+                        }
+                    };
+                let rho = (self.lambda[r] * self.r_i[r] - self.rc[r]) * self.inv_s[r];
+                lp.add_row(r, rho, &mut g);
+                g_t += lp.weight[r] * rho;
+            }
+            // The step problem's gradient is −r_x = r_d + Gᵀ S⁻¹(Λ r_i − r_c).
+            self.g[k] = g;
+            self.e[k] = -self.r_e[k];
+        }
+        if !self.solve_step(g_t, &mut dir.step) {
+            return None;
+        }
+        let (mut primal, mut dual) = (f64::INFINITY, f64::INFINITY);
+        for k in 0..lp.horizon {
+            for r in lp.rows_of(k) {
+                let g_dx = lp.row_times(r, &dir.step.y[k]) - lp.weight[r] * dir.step.t;
+                let ds = -self.r_i[r] - g_dx;
+                let dl = (-self.rc[r] - self.lambda[r] * ds) * self.inv_s[r];
+                (dir.ds[r], dir.dlambda[r]) = (ds, dl);
+                if ds < 0.0 && -self.s[r] > primal * ds {
+                    primal = -self.s[r] / ds;
+                }
+                if dl < 0.0 && -self.lambda[r] > dual * dl {
+                    dual = -self.lambda[r] / dl;
+                }
+            }
+        }
+        Some((primal, dual))
+    }
+
+    fn take(&mut self, dir: &Direction<N>, ap: f64, ad: f64) {
+        for k in 1..self.lp.horizon {
+            self.y[k].x += dir.step.y[k].x * ap;
+        }
+        for k in 0..self.lp.horizon {
+            self.y[k].u += dir.step.y[k].u * ap;
+            self.nu[k] += dir.step.nu[k] * ad;
+        }
+        self.t += dir.step.t * ap;
+        for r in 0..self.lp.rows() {
+            self.s[r] += dir.ds[r] * ap;
+            self.lambda[r] += dir.dlambda[r] * ad;
+        }
+    }
+
+    /// The answer when the step breaks down: the iterate if it is close enough.
+    fn give_up(&self, error: f64, why: &str) -> LpAnswer {
+        if error <= REDUCED_TOLERANCE {
+            self.answer(self.t)
+        } else {
+            LpAnswer::Failed(format!("{why} at error {error:.1e}"))
+        }
+    }
+
+    /// The iterate as the answer, with `margin` (`t`, or the dual bound).
+    fn answer(&self, margin: f64) -> LpAnswer {
+        let c = self.scale;
+        LpAnswer::Margin {
+            margin,
+            z: self.lp.flatten(&self.y),
+            dual: FarkasCertificate {
+                y_eq: self
+                    .nu
+                    .iter()
+                    .flat_map(|v| v.iter().map(|x| x / c))
+                    .collect(),
+                y_le: self
+                    .lp
+                    .unorder(&self.lambda)
+                    .iter()
+                    .map(|l| l / c)
+                    .collect(),
+            },
+        }
+    }
+}
+
+impl<const N: usize> Direction<N> {
+    fn new(horizon: usize, rows: usize) -> Self {
+        Direction {
+            step: Step::new(horizon),
+            ds: vec![0.0; rows],
+            dlambda: vec![0.0; rows],
+        }
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use crate::crane::discretize::zero_order_hold;
+    use crate::crane::model::ContinuousModel;
+    use crate::planner::lp::{ClarabelBackend, HorizonLp};
+    use crate::problem::{paper_simulation, Problem};
+
+    fn margins(p: &Problem, horizon: usize) -> (f64, f64) {
+        let c = ContinuousModel::crane(p.model_kind(), p.crane.rope_length, p.crane.gravity);
+        let model = zero_order_hold(&c, p.planner.sample_period);
+        let lp = HorizonLp::build(p, &model, horizon);
+        let get = |a: LpAnswer| match a {
+            LpAnswer::Margin { margin, .. } => margin,
+            other => panic!("{other:?}"),
+        };
+        (
+            get(StructuredBackend.solve(&lp.lp)),
+            get(ClarabelBackend.solve(&lp.lp)),
+        )
+    }
+
+    #[test]
+    fn agrees_with_clarabel_on_the_paper_case() {
+        let mut p = paper_simulation();
+        p.planner.sample_period = 0.1;
+        for n in [60, 76, 77, 90] {
+            let (fast, reference) = margins(&p, n);
+            let allowed = (MARGIN_ACCURACY * reference.abs()).max(1e-7);
+            assert!(
+                (fast - reference).abs() < allowed,
+                "N = {n}: {fast} vs {reference}"
+            );
+        }
+    }
+}

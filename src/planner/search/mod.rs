@@ -1,0 +1,312 @@
+//! Search over the horizon: the least `N` whose feasibility LP has a solution (Algorithm 1).
+//!
+//! Feasibility is monotone in `N`: a plan that arrives in `N` samples arrives in `N + 1` by
+//! holding the target at rest one more sample (`G q_f = q_f`, zero input). So the least
+//! feasible `N*` is found by bracketing and bisection:
+//!
+//! 1. `lo = N_rb − 1` is infeasible, with `N_rb` the rigid-body bound ([`bounds`]);
+//! 2. gallop up from `lo` in steps growing ×2 until an LP is feasible (`hi`), or the cap
+//!    `max_duration / T` is infeasible (no plan);
+//! 3. bisect `(lo, hi]` until `hi = lo + 1`;
+//! 4. the result carries the certificate: `N* = hi` feasible (verified by re-simulation) and
+//!    `N* − 1` infeasible by an LP whose Farkas certificate is checked ([`crate::planner::lp::certificate`]).
+//!    If `N* − 1` was only known infeasible from the bound, its LP is solved now.
+//!
+//! Every "feasible" answer is re-simulated and checked ([`crate::planner::verify`]) before the search
+//! uses it.
+//!
+//! [`Strategy::Bisection`] is exactly that. [`Strategy::Secant`] keeps the bracket and the
+//! checks but picks each horizon from the margins seen so far ([`secant`]), and solves the
+//! probes that are likely `N*` or `N* − 1` for the sign of their margin only, both at once on
+//! two threads when the guess is sharp.
+
+pub mod bounds;
+mod oracle;
+pub mod secant;
+
+pub use oracle::{HorizonOracle, Infeasibility, Precision, Probe};
+
+use crate::planner::lp::LpBackend;
+use crate::planner::verify::{verify, VerifiedPlan};
+use crate::problem::Problem;
+use serde::Serialize;
+
+/// The evidence that `samples` is the minimum.
+#[derive(Debug, Clone, Copy, PartialEq, Serialize)]
+pub struct Certificate {
+    /// `N*`: the LP at this horizon is feasible and its plan verifies.
+    pub samples: usize,
+    /// Relative slack of every limit in the plan at `N*` (`≥ 0`): `−t*` of its margin LP, or
+    /// less when that LP was solved for its sign only ([`Precision::Sign`]).
+    pub limit_slack: f64,
+    /// `N* − 1`, shown infeasible; `None` when `N* = 0`.
+    pub infeasible_samples: Option<usize>,
+    /// The evidence at `N* − 1`; `None` when `N* − 1 = 0` (zero samples cannot reach a
+    /// target different from the start).
+    pub infeasibility: Option<Infeasibility>,
+}
+
+/// How the search ended.
+#[derive(Debug, Clone, PartialEq)]
+pub enum SearchOutcome {
+    /// The minimum horizon and its inputs.
+    Found {
+        /// The evidence.
+        certificate: Certificate,
+        /// The verified plan at `N*`.
+        plan: Box<VerifiedPlan>,
+    },
+    /// Nothing arrives within `max_samples`.
+    NoPlan {
+        /// The cap searched (samples).
+        max_samples: usize,
+        /// The LP's evidence at the cap; `None` when the rigid-body bound alone exceeds the
+        /// cap (no LP needed).
+        at_cap: Option<Infeasibility>,
+    },
+    /// A solver gave no answer, or a plan it returned failed verification.
+    Failed {
+        /// The horizon at which it happened.
+        samples: usize,
+        /// What went wrong.
+        reason: String,
+    },
+}
+
+/// The outcome with the LP work it took.
+#[derive(Debug, Clone, PartialEq)]
+pub struct SearchResult {
+    /// How the search ended.
+    pub outcome: SearchOutcome,
+    /// Every LP solved, in order: `(N, feasible)`.
+    pub probes: Vec<(usize, bool)>,
+    /// LPs solved on a coarser grid to calibrate the search ([`secant`]).
+    pub calibration_solves: usize,
+}
+
+/// How the search picks the next horizon to probe.
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Serialize)]
+#[serde(rename_all = "snake_case")]
+pub enum Strategy {
+    /// Gallop from the bound, then bisect (steps 2 and 3 above): the straightforward path.
+    Bisection,
+    /// Interpolate the margin `t*(N)` ([`secant`]): usually three or four LPs in all.
+    Secant,
+}
+
+impl Strategy {
+    /// The name used in reports: `bisection`, `secant`.
+    pub fn name(self) -> &'static str {
+        match self {
+            Strategy::Bisection => "bisection",
+            Strategy::Secant => "secant",
+        }
+    }
+}
+
+/// Finds the minimum horizon for a validated `problem` with `backend`.
+pub fn minimum_horizon(
+    problem: &Problem,
+    backend: &dyn LpBackend,
+    strategy: Strategy,
+) -> SearchResult {
+    let mut oracle = HorizonOracle::new(problem, backend);
+    let mut calibration_solves = 0;
+    let outcome = match search(problem, &mut oracle, strategy, &mut calibration_solves) {
+        Ok(outcome) => outcome,
+        Err((samples, reason)) => SearchOutcome::Failed { samples, reason },
+    };
+    SearchResult {
+        outcome,
+        probes: oracle.probes,
+        calibration_solves,
+    }
+}
+
+type Failure = (usize, String);
+
+fn search(
+    problem: &Problem,
+    oracle: &mut HorizonOracle,
+    strategy: Strategy,
+    calibration_solves: &mut usize,
+) -> Result<SearchOutcome, Failure> {
+    if oracle.start_is_target() {
+        let certificate = Certificate {
+            samples: 0,
+            limit_slack: 0.0,
+            infeasible_samples: None,
+            infeasibility: None,
+        };
+        let plan = verify(problem, Vec::new()).map_err(|e| (0, e.to_string()))?;
+        return Ok(SearchOutcome::Found {
+            certificate,
+            plan: Box::new(plan),
+        });
+    }
+    let max_samples = problem.max_samples();
+    let lower = bounds::lower_bound_samples(problem);
+    if lower > max_samples {
+        return Ok(SearchOutcome::NoPlan {
+            max_samples,
+            at_cap: None,
+        });
+    }
+    let mut bracket = Bracket {
+        lo: lower - 1,
+        lo_evidence: None,
+        hi: None,
+    };
+    let mut next = match strategy {
+        Strategy::Bisection => Next::Bisection(Gallop::new(lower)),
+        Strategy::Secant => {
+            let secant = secant::Secant::new(problem, oracle.backend());
+            *calibration_solves = secant.calibration_solves();
+            Next::Secant(secant)
+        }
+    };
+    loop {
+        if bracket.hi_samples() == bracket.lo + 1 {
+            // Make sure N* − 1 has an LP's evidence, not only the bound's.
+            if bracket.lo == 0 || bracket.lo_evidence.is_some() {
+                break;
+            }
+            let lo = bracket.lo;
+            let precision = match next {
+                Next::Secant(_) => Precision::Sign,
+                Next::Bisection(_) => Precision::Margin,
+            };
+            bracket.record(lo, oracle.probe(lo, precision)?);
+            continue;
+        }
+        if bracket.hi.is_none() && bracket.lo >= max_samples {
+            return Ok(SearchOutcome::NoPlan {
+                max_samples,
+                at_cap: bracket.lo_evidence,
+            });
+        }
+        let (guess, near) = match &mut next {
+            Next::Bisection(gallop) => (gallop.next(&bracket), false),
+            Next::Secant(secant) => secant.next(&bracket),
+        };
+        let candidate = guess
+            .clamp(bracket.lo + 1, bracket.hi_samples().saturating_sub(1))
+            .min(max_samples);
+        // Next to an end of the bracket that a probe set, either answer ends the search or
+        // moves the end by one: only the sign matters there too.
+        let above_lo = candidate == bracket.lo + 1 && bracket.lo_evidence.is_some();
+        let adjacent = above_lo || candidate + 1 == bracket.hi_samples();
+        let precision = match &next {
+            Next::Secant(s) if s.may_decide_sign_only(adjacent) && (near || adjacent) => {
+                Precision::Sign
+            }
+            _ => Precision::Margin,
+        };
+        // A sharp guess with room below it: N* and N* − 1 at once, on two threads.
+        let pair = precision == Precision::Sign && near && candidate == guess;
+        let below = candidate - 1;
+        if pair && below > bracket.lo {
+            let [at, under] = oracle.probe_pair((candidate, below), precision);
+            let (at, under) = (at?, under?);
+            if let Next::Secant(secant) = &mut next {
+                secant.record(below, &under, precision, false, false);
+                secant.record(candidate, &at, precision, true, true);
+            }
+            bracket.record(below, under);
+            bracket.record(candidate, at);
+            continue;
+        }
+        let probe = oracle.probe(candidate, precision)?;
+        if let Next::Secant(secant) = &mut next {
+            secant.record(candidate, &probe, precision, candidate >= guess, false);
+        }
+        bracket.record(candidate, probe);
+    }
+    let hi = bracket.hi.expect("the loop ends with a feasible horizon");
+    let certificate = Certificate {
+        samples: hi.samples,
+        limit_slack: hi.slack,
+        infeasible_samples: Some(bracket.lo),
+        infeasibility: bracket.lo_evidence,
+    };
+    Ok(SearchOutcome::Found {
+        certificate,
+        plan: hi.plan,
+    })
+}
+
+/// The rule for the next horizon.
+enum Next {
+    Bisection(Gallop),
+    Secant(secant::Secant),
+}
+
+/// Gallop up in steps of `max(1, lower/10)`, doubling, until a horizon is feasible; then
+/// bisect.
+struct Gallop {
+    step: usize,
+}
+
+impl Gallop {
+    fn new(lower: usize) -> Self {
+        Gallop {
+            step: (lower / 10).max(1),
+        }
+    }
+
+    fn next(&mut self, bracket: &Bracket) -> usize {
+        match bracket.hi {
+            None => {
+                let candidate = bracket.lo.saturating_add(self.step);
+                self.step = self.step.saturating_mul(2);
+                candidate
+            }
+            Some(_) => bracket.lo + (bracket.hi_samples() - bracket.lo) / 2,
+        }
+    }
+}
+
+/// A feasible horizon with its verified plan.
+struct Feasible {
+    samples: usize,
+    plan: Box<VerifiedPlan>,
+    slack: f64,
+}
+
+/// The search state: `lo` is infeasible (by the bound, by `N = 0`, or by `lo_evidence`),
+/// `hi` is the least horizon found feasible.
+pub(crate) struct Bracket {
+    lo: usize,
+    lo_evidence: Option<Infeasibility>,
+    hi: Option<Feasible>,
+}
+
+impl Bracket {
+    fn hi_samples(&self) -> usize {
+        self.hi.as_ref().map_or(usize::MAX, |h| h.samples)
+    }
+
+    /// Narrows the bracket with what a probe at `samples` showed; a probe outside it
+    /// changes nothing, except a feasible one at or below `lo` (see below).
+    fn record(&mut self, samples: usize, probe: Probe) {
+        match probe {
+            Probe::Feasible { plan, slack } if samples < self.hi_samples() => {
+                self.hi = Some(Feasible {
+                    samples,
+                    plan,
+                    slack,
+                });
+                if samples <= self.lo {
+                    // The bound said infeasible and the LP disagrees: trust neither and
+                    // search down to N = 0, the one horizon surely infeasible.
+                    (self.lo, self.lo_evidence) = (0, None);
+                }
+            }
+            // Above `hi` an infeasible claim contradicts a verified plan: the plan stands.
+            Probe::Infeasible(evidence) if samples >= self.lo && samples < self.hi_samples() => {
+                (self.lo, self.lo_evidence) = (samples, Some(evidence))
+            }
+            _ => {}
+        }
+    }
+}
