@@ -2,17 +2,12 @@
 //! against the straightforward one (Clarabel on every LP, plain bisection) in the same run.
 //! Run: `cargo bench --bench plan`.
 
-use craneplan::io::problem_file;
-use craneplan::{plan_by, Method, Problem};
+#[path = "../tests/common/mod.rs"]
+mod common;
+
+use craneplan::{plan_by, Method};
 use criterion::{criterion_group, criterion_main, Criterion};
 use std::time::Duration;
-
-fn example(name: &str, sample_period: f64) -> Problem {
-    let path = format!("{}/examples/{name}.toml", env!("CARGO_MANIFEST_DIR"));
-    let mut p = problem_file::load(path.as_ref()).expect("example loads");
-    p.planner.sample_period = sample_period;
-    p
-}
 
 fn paper_cases(c: &mut Criterion) {
     let mut group = c.benchmark_group("plan");
@@ -22,7 +17,7 @@ fn paper_cases(c: &mut Criterion) {
         .measurement_time(Duration::from_secs(3));
     for name in ["paper-simulation", "paper-simulation-jerk"] {
         for t in [0.1, 0.02, 0.01, 0.005] {
-            let problem = example(name, t);
+            let problem = common::example_at(name, t);
             for method in [Method::Fast, Method::Reference] {
                 let id = format!("{name}/T={t}/{}", method.name());
                 group.bench_function(id, |b| b.iter(|| plan_by(&problem, method).expect("valid")));

@@ -17,7 +17,8 @@
 //!   recorded motions, and simulating a plan on the nonlinear crane.
 //! * [`io`]: problem files, reports (table, JSON, CSV), plots and whole-or-nothing writes.
 //!
-//! [`problem`] (the planning problem) and [`error`] are used by every layer.
+//! [`problem`] (the planning problem), [`schema`] (the problem-file format, defined once),
+//! [`numbers`] (how numbers print) and [`error`] are used by every layer.
 //!
 //! ```no_run
 //! let problem = craneplan::io::problem_file::load("examples/paper-simulation.toml".as_ref())?;
@@ -26,15 +27,23 @@
 //! # Ok::<(), craneplan::Error>(())
 //! ```
 
+#![warn(missing_docs)]
+
 pub mod analysis;
 pub mod crane;
 pub mod error;
 pub mod io;
+pub mod numbers;
 pub mod planner;
 pub mod problem;
+pub mod schema;
 
 pub use crane::model::ModelKind;
 pub use crane::trajectory::Trajectory;
 pub use error::Error;
-pub use planner::plan::{plan, plan_by, plan_with, Method, Plan, Status};
+pub use planner::plan::{plan, plan_by, plan_with, Optimal, Outcome, Plan, Stats, Status};
+pub use planner::settings::{Method, PlanSettings};
 pub use problem::Problem;
+
+/// The crate's version, as reports carry it (`craneplan_version`).
+pub const VERSION: &str = env!("CARGO_PKG_VERSION");

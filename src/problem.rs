@@ -1,91 +1,91 @@
 //! The planning problem: crane, start state, target, limits and planner settings.
 //!
-//! Field names match the keys of the problem file (see the README). Units are SI, angles in
-//! radians. [`Problem::validate`] enforces every rule the planner relies on and names the key,
-//! the value and the rule when one is broken.
+//! Field names match the keys of the problem file ([`crate::schema`]). Units are SI, angles
+//! in radians. [`Problem::validate`] enforces every rule the planner relies on and names the
+//! key, the value and the rule when one is broken: the range of every value
+//! ([`crate::schema`]), the start within the limits, the sample period within a quarter of
+//! the pendulum period, and the horizon cap. What only closed-loop simulation reads (masses,
+//! friction, gains, a disturbance) is not here: see [`crate::analysis::simulate::Setup`].
+//!
+//! ```
+//! use craneplan::problem::{Crane, Limits, Problem};
+//! let mut problem = Problem::new(Crane::new(1.2, 9.8), 10.0, Limits::new(0.1, 2.0, 1.0), 0.02);
+//! problem.limits.jerk = Some(2.0);
+//! assert!(problem.validate().is_ok());
+//! ```
 
-use crate::crane::model::ModelKind;
 use crate::error::Error;
+use crate::numbers::{approx, significant};
+use crate::schema::{self, DEFAULT_GRAVITY, DEFAULT_MAX_DURATION};
 use serde::{Deserialize, Serialize};
 
-/// Largest magnitude accepted for any value, in its SI unit (m, m/s, rad, s, ...). Cranes
-/// live far inside it; beyond it the LP's scaling would lose accuracy.
-pub const MAX_MAGNITUDE: f64 = 1e6;
-/// Smallest rope length, gravity, limit, sample period and cap accepted, in SI units.
-pub const MIN_POSITIVE: f64 = 1e-6;
-/// Default gravity (m/s²) when `crane.gravity` is absent.
-pub const DEFAULT_GRAVITY: f64 = 9.81;
-/// Default cap on the arrival time searched, `planner.max_duration` (s).
-pub const DEFAULT_MAX_DURATION: f64 = 600.0;
 /// Largest horizon (samples) the planner may be asked to consider:
-/// `max_duration / sample_period` must not exceed it. At this size one LP has about a million
-/// variables and takes seconds; beyond it, raise the sample period or lower the cap.
-pub const MAX_HORIZON_SAMPLES: usize = 200_000;
+/// `max_duration / sample_period` must not exceed it. Every problem within it plans in
+/// bounded time and memory (the README states the figures measured at the cap); beyond it,
+/// raise the sample period or lower the cap. The default `planner.max_duration` shrinks to
+/// fit it.
+pub const MAX_HORIZON_SAMPLES: usize = 50_000;
 /// The sample period may be at most this fraction of the pendulum's period `2π √(l/g)`.
 /// Coarser sampling loses the swing between samples (and at half a period the swing becomes
 /// uncontrollable from the sampled input).
 pub const MAX_SAMPLE_PERIOD_FRACTION: f64 = 0.25;
 
-/// Default trolley mass `M` (kg), used only by closed-loop simulation.
-pub const DEFAULT_TROLLEY_MASS: f64 = 7.0;
-/// Default payload mass `m` (kg), used only by closed-loop simulation.
-pub const DEFAULT_PAYLOAD_MASS: f64 = 1.0;
-/// Default viscous friction of the trolley on its rail (N·s/m), closed-loop simulation only.
-pub const DEFAULT_FRICTION: f64 = 5.0;
+/// Which input drives the model.
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Serialize)]
+#[serde(rename_all = "lowercase")]
+pub enum ModelKind {
+    /// Input `a` (m/s²), state `[x, v, θ, ω]` (eq. 7-9).
+    Acceleration,
+    /// Input `j` (m/s³), state `[x, v, θ, ω, a]` (eq. 41-43).
+    Jerk,
+}
 
-/// Crane geometry and, for closed-loop simulation, its masses and friction. The mass defaults
-/// model a laboratory testbed of the paper's size (sec. V-B); planning never uses them.
+impl ModelKind {
+    /// Number of states: 4 for the acceleration-driven model, 5 for the jerk-driven one.
+    pub fn state_dim(self) -> usize {
+        match self {
+            ModelKind::Acceleration => 4,
+            ModelKind::Jerk => 5,
+        }
+    }
+
+    /// The name used in files and reports: `"acceleration"` or `"jerk"`.
+    pub fn name(self) -> &'static str {
+        match self {
+            ModelKind::Acceleration => "acceleration",
+            ModelKind::Jerk => "jerk",
+        }
+    }
+}
+
+/// The crane's geometry as the planner sees it.
 #[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
-#[serde(deny_unknown_fields)]
+#[non_exhaustive]
 pub struct Crane {
     /// Rope length `l` (m), > 0.
     pub rope_length: f64,
     /// Gravity `g` (m/s²), > 0.
     #[serde(default = "default_gravity")]
     pub gravity: f64,
-    /// Trolley mass `M` (kg), > 0.
-    #[serde(default = "default_trolley_mass")]
-    pub trolley_mass: f64,
-    /// Payload mass `m` (kg), > 0.
-    #[serde(default = "default_payload_mass")]
-    pub payload_mass: f64,
-    /// Viscous friction coefficient of the trolley (N·s/m), ≥ 0.
-    #[serde(default = "default_friction")]
-    pub friction: f64,
 }
 
 fn default_gravity() -> f64 {
     DEFAULT_GRAVITY
 }
 
-fn default_trolley_mass() -> f64 {
-    DEFAULT_TROLLEY_MASS
-}
-
-fn default_payload_mass() -> f64 {
-    DEFAULT_PAYLOAD_MASS
-}
-
-fn default_friction() -> f64 {
-    DEFAULT_FRICTION
-}
-
 impl Crane {
-    /// A crane with rope length `l` and gravity `g`, and the default masses and friction.
+    /// A crane with rope length `l` (m) and gravity `g` (m/s²).
     pub fn new(rope_length: f64, gravity: f64) -> Self {
         Crane {
             rope_length,
             gravity,
-            trolley_mass: DEFAULT_TROLLEY_MASS,
-            payload_mass: DEFAULT_PAYLOAD_MASS,
-            friction: DEFAULT_FRICTION,
         }
     }
 }
 
 /// The initial state `q0`. Every field defaults to 0.
 #[derive(Debug, Clone, Copy, PartialEq, Default, Serialize, Deserialize)]
-#[serde(deny_unknown_fields, default)]
+#[serde(default)]
 pub struct Start {
     /// Trolley position `x0` (m).
     pub position: f64,
@@ -115,7 +115,6 @@ impl Start {
 
 /// The target: the crane ends at `position` at rest, with no swing.
 #[derive(Debug, Clone, Copy, PartialEq, Serialize, Deserialize)]
-#[serde(deny_unknown_fields)]
 pub struct Target {
     /// Target trolley position `x_f` (m).
     pub position: f64,
@@ -123,9 +122,9 @@ pub struct Target {
 
 /// Bounds C1-C4 of the paper, eq. (16)-(18) and (44).
 #[derive(Debug, Clone, Copy, PartialEq, Serialize, Deserialize)]
-#[serde(deny_unknown_fields)]
+#[non_exhaustive]
 pub struct Limits {
-    /// C1: `|θ| ≤ θ_max` (rad), > 0.
+    /// C1: `|θ| ≤ θ_max` (rad), > 0 and < π/2.
     pub swing_angle: f64,
     /// C2: `|v| ≤ v_max` (m/s), > 0.
     pub velocity: f64,
@@ -136,9 +135,81 @@ pub struct Limits {
     pub jerk: Option<f64>,
 }
 
+impl Limits {
+    /// Swing (rad), velocity (m/s) and acceleration (m/s²) limits, no jerk limit.
+    pub fn new(swing_angle: f64, velocity: f64, acceleration: f64) -> Self {
+        Limits {
+            swing_angle,
+            velocity,
+            acceleration,
+            jerk: None,
+        }
+    }
+
+    /// The same limits with `|j| ≤ jerk` (m/s³): the jerk-driven model.
+    pub fn with_jerk(self, jerk: f64) -> Self {
+        Limits {
+            jerk: Some(jerk),
+            ..self
+        }
+    }
+}
+
+/// One limit a motion can break: C1-C4, or the no-overshoot rule. Serialized as its
+/// [`Limit::name`].
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Serialize)]
+#[serde(rename_all = "snake_case")]
+pub enum Limit {
+    /// C1, `|θ| ≤ limits.swing_angle` (rad).
+    Swing,
+    /// C2, `|v| ≤ limits.velocity` (m/s).
+    Velocity,
+    /// C3, `|a| ≤ limits.acceleration` (m/s²).
+    Acceleration,
+    /// C4, `|jerk| ≤ limits.jerk` (m/s³).
+    Jerk,
+    /// `planner.no_overshoot`: never pass the target (m).
+    Overshoot,
+}
+
+impl Limit {
+    /// `swing`, `velocity`, `acceleration`, `jerk` or `overshoot`.
+    pub fn name(self) -> &'static str {
+        match self {
+            Limit::Swing => "swing",
+            Limit::Velocity => "velocity",
+            Limit::Acceleration => "acceleration",
+            Limit::Jerk => "jerk",
+            Limit::Overshoot => "overshoot",
+        }
+    }
+
+    /// The paper's name with the quantity: `swing angle (C1)`, ..., `overshoot`.
+    pub fn label(self) -> &'static str {
+        match self {
+            Limit::Swing => "swing angle (C1)",
+            Limit::Velocity => "velocity (C2)",
+            Limit::Acceleration => "acceleration (C3)",
+            Limit::Jerk => "jerk (C4)",
+            Limit::Overshoot => "overshoot",
+        }
+    }
+
+    /// The SI unit of the limited quantity.
+    pub fn unit(self) -> &'static str {
+        match self {
+            Limit::Swing => "rad",
+            Limit::Velocity => "m/s",
+            Limit::Acceleration => "m/s^2",
+            Limit::Jerk => "m/s^3",
+            Limit::Overshoot => "m",
+        }
+    }
+}
+
 /// Settings of the search.
 #[derive(Debug, Clone, Copy, PartialEq, Serialize, Deserialize)]
-#[serde(deny_unknown_fields)]
+#[non_exhaustive]
 pub struct Planner {
     /// Sample period `T` (s), > 0 and at most a quarter of the pendulum period.
     pub sample_period: f64,
@@ -146,15 +217,30 @@ pub struct Planner {
     /// `x(k) ≥ x_f` otherwise).
     #[serde(default)]
     pub no_overshoot: bool,
-    /// Cap on the arrival time searched (s); beyond it the answer is "no plan".
-    #[serde(default = "default_max_duration")]
-    pub max_duration: f64,
+    /// Cap on the arrival time searched (s); beyond it the answer is "no plan". `None`: the
+    /// default, [`DEFAULT_MAX_DURATION`] or less when [`MAX_HORIZON_SAMPLES`] demands
+    /// ([`Problem::max_duration`]).
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub max_duration: Option<f64>,
     /// Keep every limit for all `t`, not only at the samples (nonlinear plans always do).
     #[serde(default)]
     pub between_samples: bool,
     /// The pendulum the plan must hold on: the small-angle model or the nonlinear eq. (1).
     #[serde(default)]
     pub model: SwingModel,
+}
+
+impl Planner {
+    /// Sample period `T` (s), and the defaults for everything else.
+    pub fn new(sample_period: f64) -> Self {
+        Planner {
+            sample_period,
+            no_overshoot: false,
+            max_duration: None,
+            between_samples: false,
+            model: SwingModel::Linear,
+        }
+    }
 }
 
 /// Which pendulum a plan is made for.
@@ -168,52 +254,19 @@ pub enum SwingModel {
     Nonlinear,
 }
 
-/// PD gains of the trolley's force controller in closed-loop simulation.
-#[derive(Debug, Clone, Copy, PartialEq, Serialize, Deserialize)]
-#[serde(deny_unknown_fields)]
-pub struct ControllerGains {
-    /// Proportional gain on the position error (N/m), > 0.
-    pub kp: f64,
-    /// Derivative gain on the velocity error (N·s/m), > 0.
-    pub kd: f64,
-}
-
-/// A force on the trolley that the plan does not know about, for closed-loop simulation.
-#[derive(Debug, Clone, Copy, PartialEq, Serialize, Deserialize)]
-#[serde(deny_unknown_fields)]
-pub struct Disturbance {
-    /// `impulse` (a short pulse) or `step` (a constant force from `time` on, like wind).
-    pub kind: DisturbanceKind,
-    /// When it starts (s), ≥ 0.
-    pub time: f64,
-    /// Its force (N).
-    pub force: f64,
-    /// Length of an impulse's pulse (s), > 0; ignored for a step.
-    #[serde(default = "default_pulse")]
-    pub duration: f64,
-}
-
-fn default_pulse() -> f64 {
-    0.05
-}
-
-/// The shape of a [`Disturbance`].
-#[derive(Debug, Clone, Copy, PartialEq, Eq, Serialize, Deserialize)]
-#[serde(rename_all = "lowercase")]
-pub enum DisturbanceKind {
-    /// `force` for `duration` seconds.
-    Impulse,
-    /// `force` from `time` on.
-    Step,
-}
-
-fn default_max_duration() -> f64 {
-    DEFAULT_MAX_DURATION
+impl SwingModel {
+    /// `linear` or `nonlinear`, as in files and reports.
+    pub fn name(self) -> &'static str {
+        match self {
+            SwingModel::Linear => "linear",
+            SwingModel::Nonlinear => "nonlinear",
+        }
+    }
 }
 
 /// A complete planning problem.
 #[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
-#[serde(deny_unknown_fields)]
+#[non_exhaustive]
 pub struct Problem {
     /// Crane geometry.
     pub crane: Crane,
@@ -226,15 +279,22 @@ pub struct Problem {
     pub limits: Limits,
     /// Search settings.
     pub planner: Planner,
-    /// PD gains for closed-loop simulation (defaults derived from the masses).
-    #[serde(default, skip_serializing_if = "Option::is_none")]
-    pub controller: Option<ControllerGains>,
-    /// A disturbance force for closed-loop simulation.
-    #[serde(default, skip_serializing_if = "Option::is_none")]
-    pub disturbance: Option<Disturbance>,
 }
 
 impl Problem {
+    /// A move from rest at 0 to `target` (m) on `crane` within `limits`, sampled every
+    /// `sample_period` (s), with the default planner settings. Not validated: see
+    /// [`Problem::validate`].
+    pub fn new(crane: Crane, target: f64, limits: Limits, sample_period: f64) -> Self {
+        Problem {
+            crane,
+            start: Start::default(),
+            target: Target { position: target },
+            limits,
+            planner: Planner::new(sample_period),
+        }
+    }
+
     /// The model the limits call for: jerk-driven when `limits.jerk` is set.
     pub fn model_kind(&self) -> ModelKind {
         match self.limits.jerk {
@@ -253,9 +313,18 @@ impl Problem {
         (self.crane.gravity / self.crane.rope_length).sqrt()
     }
 
+    /// The cap on the arrival time searched (s): `planner.max_duration`, or by default
+    /// [`DEFAULT_MAX_DURATION`] or [`MAX_HORIZON_SAMPLES`] sample periods, whichever is less.
+    pub fn max_duration(&self) -> f64 {
+        let t = self.planner.sample_period;
+        self.planner
+            .max_duration
+            .unwrap_or_else(|| DEFAULT_MAX_DURATION.min(MAX_HORIZON_SAMPLES as f64 * t))
+    }
+
     /// Largest horizon searched: `floor(max_duration / T)` samples (saturating).
     pub fn max_samples(&self) -> usize {
-        let samples = (self.planner.max_duration / self.planner.sample_period) * (1.0 + 1e-12);
+        let samples = (self.max_duration() / self.planner.sample_period) * (1.0 + 1e-12);
         samples.floor().min(usize::MAX as f64) as usize
     }
 
@@ -270,63 +339,9 @@ impl Problem {
 
     /// Checks every rule on values, ranges and the start state.
     pub fn validate(&self) -> Result<(), Error> {
-        self.validate_values()?;
+        schema::check_serialized(self)?;
         self.validate_start()?;
         self.validate_sampling()
-    }
-
-    fn validate_values(&self) -> Result<(), Error> {
-        positive("crane.rope_length", self.crane.rope_length, "m")?;
-        positive("crane.gravity", self.crane.gravity, "m/s^2")?;
-        positive("crane.trolley_mass", self.crane.trolley_mass, "kg")?;
-        positive("crane.payload_mass", self.crane.payload_mass, "kg")?;
-        finite("crane.friction", self.crane.friction, "N s/m")?;
-        if self.crane.friction < 0.0 {
-            return Err(Error::invalid(
-                "crane.friction",
-                self.crane.friction,
-                "must be >= 0 (N s/m)",
-            ));
-        }
-        if let Some(c) = &self.controller {
-            positive("controller.kp", c.kp, "N/m")?;
-            positive("controller.kd", c.kd, "N s/m")?;
-        }
-        if let Some(d) = &self.disturbance {
-            finite("disturbance.time", d.time, "s")?;
-            if d.time < 0.0 {
-                return Err(Error::invalid(
-                    "disturbance.time",
-                    d.time,
-                    "must be >= 0 (s)",
-                ));
-            }
-            finite("disturbance.force", d.force, "N")?;
-            positive("disturbance.duration", d.duration, "s")?;
-        }
-        let s = &self.start;
-        finite("start.position", s.position, "m")?;
-        finite("start.velocity", s.velocity, "m/s")?;
-        finite("start.swing_angle", s.swing_angle, "rad")?;
-        finite("start.swing_rate", s.swing_rate, "rad/s")?;
-        finite("start.acceleration", s.acceleration, "m/s^2")?;
-        finite("target.position", self.target.position, "m")?;
-        positive("limits.swing_angle", self.limits.swing_angle, "rad")?;
-        positive("limits.velocity", self.limits.velocity, "m/s")?;
-        positive("limits.acceleration", self.limits.acceleration, "m/s^2")?;
-        if let Some(j) = self.limits.jerk {
-            positive("limits.jerk", j, "m/s^3")?;
-        }
-        positive("planner.sample_period", self.planner.sample_period, "s")?;
-        positive("planner.max_duration", self.planner.max_duration, "s")?;
-        if self.limits.swing_angle >= std::f64::consts::FRAC_PI_2 {
-            return Err(Error::invalid(
-                "limits.swing_angle",
-                self.limits.swing_angle,
-                "must be < pi/2 rad (the model is a small-angle linearization)",
-            ));
-        }
-        Ok(())
     }
 
     fn validate_start(&self) -> Result<(), Error> {
@@ -355,7 +370,7 @@ impl Problem {
             ),
             ModelKind::Acceleration if s.acceleration != 0.0 => Err(Error::invalid(
                 "start.acceleration",
-                s.acceleration,
+                approx(s.acceleration),
                 "must be 0 unless limits.jerk is set: the acceleration-driven model has no \
                  acceleration state (m/s^2)",
             )),
@@ -368,59 +383,48 @@ impl Problem {
         let period = 2.0 * std::f64::consts::PI / self.swing_frequency();
         let coarsest = MAX_SAMPLE_PERIOD_FRACTION * period;
         if t > coarsest {
-            // Shown rounded down, so that the value printed is itself allowed.
-            let shown = (coarsest * 1e4).floor() / 1e4;
+            // Shown rounded down to 4 significant digits, so that the value printed is itself
+            // allowed.
+            let digits = 3 - coarsest.log10().floor() as i32;
+            let scale = 10f64.powi(digits);
+            let shown = approx((coarsest * scale).floor() / scale);
             return Err(Error::invalid(
                 "planner.sample_period",
-                t,
+                approx(t),
                 format!(
-                    "must be at most a quarter of the pendulum period 2 pi sqrt(l/g) = {period:.4} s, \
-                     i.e. <= {shown} s"
+                    "must be at most a quarter of the pendulum period 2 pi sqrt(l/g) = {} s of \
+                     crane.rope_length = {} m and crane.gravity = {} m/s^2, i.e. <= {shown} s",
+                    significant(period, 4),
+                    approx(self.crane.rope_length),
+                    approx(self.crane.gravity),
                 ),
             ));
         }
         let samples = self.max_samples();
         if samples > MAX_HORIZON_SAMPLES {
             return Err(Error::invalid(
-                "planner.sample_period",
-                t,
+                "planner.max_duration",
+                approx(self.max_duration()),
                 format!(
-                    "with planner.max_duration = {} s the horizon reaches {samples} samples, \
-                     more than the {MAX_HORIZON_SAMPLES} allowed: raise planner.sample_period or \
-                     lower planner.max_duration",
-                    self.planner.max_duration
+                    "with planner.sample_period = {} s the horizon reaches {samples} samples, \
+                     more than the {MAX_HORIZON_SAMPLES} allowed: lower planner.max_duration to \
+                     at most {} s or raise planner.sample_period",
+                    approx(t),
+                    approx(MAX_HORIZON_SAMPLES as f64 * t),
                 ),
             ));
         }
-        if self.max_samples() == 0 {
+        if samples == 0 {
             return Err(Error::invalid(
                 "planner.max_duration",
-                self.planner.max_duration,
-                format!("must be at least one sample period ({t} s)"),
+                approx(self.max_duration()),
+                format!(
+                    "must be at least one sample period (planner.sample_period = {} s)",
+                    approx(t)
+                ),
             ));
         }
         Ok(())
-    }
-}
-
-fn finite(key: &str, value: f64, unit: &str) -> Result<(), Error> {
-    if value.is_finite() {
-        Ok(())
-    } else {
-        Err(Error::invalid(
-            key,
-            value,
-            format!("must be a finite number ({unit})"),
-        ))
-    }
-}
-
-fn positive(key: &str, value: f64, unit: &str) -> Result<(), Error> {
-    finite(key, value, unit)?;
-    if value > 0.0 {
-        Ok(())
-    } else {
-        Err(Error::invalid(key, value, format!("must be > 0 ({unit})")))
     }
 }
 
@@ -428,10 +432,13 @@ fn within(key: &str, value: f64, limit_key: &str, limit: f64, unit: &str) -> Res
     if value.abs() <= limit {
         Ok(())
     } else {
+        let limit = approx(limit);
         Err(Error::invalid(
             key,
-            value,
-            format!("the start already breaks {limit_key} = {limit}: |{key}| must be <= {limit} ({unit})"),
+            approx(value),
+            format!(
+                "the start already breaks {limit_key} = {limit}: |{key}| must be <= {limit} ({unit})"
+            ),
         ))
     }
 }
@@ -439,26 +446,7 @@ fn within(key: &str, value: f64, limit_key: &str, limit: f64, unit: &str) -> Res
 /// The paper's simulation case (sec. V-A, T = 0.02 s), for unit tests.
 #[cfg(test)]
 pub(crate) fn paper_simulation() -> Problem {
-    Problem {
-        crane: Crane::new(1.2, 9.8),
-        start: Start::default(),
-        target: Target { position: 10.0 },
-        limits: Limits {
-            swing_angle: 0.1,
-            velocity: 2.0,
-            acceleration: 1.0,
-            jerk: None,
-        },
-        planner: Planner {
-            sample_period: 0.02,
-            no_overshoot: false,
-            max_duration: 600.0,
-            between_samples: false,
-            model: SwingModel::Linear,
-        },
-        controller: None,
-        disturbance: None,
-    }
+    Problem::new(Crane::new(1.2, 9.8), 10.0, Limits::new(0.1, 2.0, 1.0), 0.02)
 }
 
 #[cfg(test)]
@@ -485,13 +473,59 @@ mod tests {
         p.planner.sample_period = 0.6; // quarter period is 0.5494 s
         let msg = p.validate().unwrap_err().to_string();
         assert!(msg.contains("quarter of the pendulum period"), "{msg}");
+        assert!(msg.ends_with("= 2.199 s of crane.rope_length = 1.2 m and crane.gravity = 9.8 m/s^2, i.e. <= 0.5496 s"), "{msg}");
+    }
+
+    #[test]
+    fn a_tiny_rope_names_the_rope_and_a_bound_that_is_not_zero() {
+        let mut p = paper_simulation();
+        p.crane.rope_length = 1e-6;
+        let msg = p.validate().unwrap_err().to_string();
+        assert!(msg.contains("crane.rope_length = 1e-6 m"), "{msg}");
+        assert!(msg.ends_with("= 0.002007 s of crane.rope_length = 1e-6 m and crane.gravity = 9.8 m/s^2, i.e. <= 0.0005017 s"), "{msg}");
+        p.crane.rope_length = 1e-7;
+        let msg = p.validate().unwrap_err().to_string();
+        assert!(
+            msg.starts_with("crane.rope_length = 1e-7: must be at least 1e-6 (m)"),
+            "{msg}"
+        );
+    }
+
+    #[test]
+    fn every_value_out_of_range_is_refused_by_its_key() {
+        let mut p = paper_simulation();
+        p.target.position = 5e6;
+        let msg = p.validate().unwrap_err().to_string();
+        assert_eq!(
+            msg,
+            "target.position = 5000000: must be at most 1e6 in magnitude (m)"
+        );
+        let mut p = paper_simulation();
+        p.limits.velocity = 1e300;
+        let msg = p.validate().unwrap_err().to_string();
+        assert!(
+            msg.starts_with("limits.velocity = 1e300: must be at most"),
+            "{msg}"
+        );
+        let mut p = paper_simulation();
+        p.start.swing_rate = f64::NAN;
+        let msg = p.validate().unwrap_err().to_string();
+        assert!(
+            msg.starts_with("start.swing_rate = NaN: must be a finite number"),
+            "{msg}"
+        );
     }
 
     #[test]
     fn a_horizon_too_long_is_refused() {
         let mut p = paper_simulation();
         p.planner.sample_period = 0.001;
+        p.planner.max_duration = Some(600.0);
         let msg = p.validate().unwrap_err().to_string();
         assert!(msg.contains("600000 samples"), "{msg}");
+        // The default cap shrinks to fit.
+        p.planner.max_duration = None;
+        assert!(p.validate().is_ok());
+        assert_eq!(p.max_samples(), MAX_HORIZON_SAMPLES);
     }
 }

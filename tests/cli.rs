@@ -5,7 +5,9 @@
 //! Every test writes its problem file into its own temporary directory, built from [`BASE`]
 //! with one change.
 
-use assert_cmd::Command;
+mod common;
+
+use common::{craneplan, example_path, json, Run};
 use serde_json::Value;
 use std::path::{Path, PathBuf};
 use tempfile::TempDir;
@@ -28,37 +30,6 @@ acceleration = 1.0
 [planner]
 sample_period = 0.1
 ";
-
-/// The result of one run of the binary.
-struct Run {
-    code: Option<i32>,
-    stdout: String,
-    stderr: String,
-}
-
-fn craneplan<I, S>(args: I) -> Run
-where
-    I: IntoIterator<Item = S>,
-    S: AsRef<std::ffi::OsStr>,
-{
-    let out = Command::cargo_bin("craneplan")
-        .expect("the craneplan binary is built")
-        .args(args)
-        .timeout(std::time::Duration::from_secs(120))
-        .output()
-        .expect("craneplan runs");
-    let run = Run {
-        code: out.status.code(),
-        stdout: String::from_utf8_lossy(&out.stdout).into_owned(),
-        stderr: String::from_utf8_lossy(&out.stderr).into_owned(),
-    };
-    assert!(
-        !run.stderr.contains("panicked"),
-        "craneplan panicked:\n{}",
-        run.stderr
-    );
-    run
-}
 
 /// `text` with `from` replaced by `to`; `from` must occur exactly once.
 fn edit(text: &str, from: &str, to: &str) -> String {
@@ -101,11 +72,27 @@ fn plan_text(text: &str, extra: &[&str]) -> (TempDir, PathBuf, Run) {
 /// Asserts that `text` is refused as invalid input (exit 2) with a message that starts with
 /// the file name and contains every fragment; returns the message.
 fn assert_invalid(text: &str, fragments: &[&str]) -> String {
-    let (_dir, path, run) = plan_text(text, &[]);
+    refused("plan", text, &[], fragments)
+}
+
+/// Asserts that `craneplan <command> FILE <extra>` refuses `text` as invalid input (exit 2)
+/// with one line on standard error that starts with the file name and contains every
+/// fragment, and nothing on standard output; returns the message. With `--verbose` among
+/// `extra`, the one line also shows that nothing was planned (planning prints its steps).
+fn refused(command: &str, text: &str, extra: &[&str], fragments: &[&str]) -> String {
+    let (_dir, path) = problem_file(text);
+    let mut args = vec![command.as_ref(), path.as_os_str()];
+    args.extend(extra.iter().map(std::ffi::OsStr::new));
+    let run = craneplan(args);
+    let shown = if text.len() > 2000 {
+        format!("({} bytes)", text.len())
+    } else {
+        text.to_string()
+    };
     assert_eq!(
         run.code,
         Some(2),
-        "expected exit 2 for invalid input\n--- file\n{text}--- stderr\n{}",
+        "expected exit 2 for invalid input\n--- file\n{shown}--- stderr\n{}",
         run.stderr
     );
     assert!(run.stdout.is_empty(), "no output on stdout: {}", run.stdout);
@@ -124,16 +111,6 @@ fn assert_invalid(text: &str, fragments: &[&str]) -> String {
     }
     assert_eq!(run.stderr.lines().count(), 1, "one line: {}", run.stderr);
     run.stderr
-}
-
-fn example(name: &str) -> PathBuf {
-    Path::new(env!("CARGO_MANIFEST_DIR"))
-        .join("examples")
-        .join(name)
-}
-
-fn json(text: &str) -> Value {
-    serde_json::from_str(text).unwrap_or_else(|e| panic!("invalid JSON ({e}):\n{text}"))
 }
 
 fn names_in(dir: &Path) -> Vec<String> {
@@ -498,29 +475,22 @@ fn non_finite_values_are_refused() {
     ];
     for (line, key, value, unit) in cases {
         let short = key.split('.').nth(1).unwrap();
-        let msg = assert_invalid(
+        // The value is shown as the file writes it (`+inf`, not Rust's `inf`).
+        assert_invalid(
             &base_with(line, &format!("{short} = {value}")),
-            &["must be a finite number", unit],
-        );
-        // NaN and +inf may be shown in Rust's spelling; the key and value must be there.
-        let shown = value.trim_start_matches('+');
-        assert!(
-            msg.to_lowercase().contains(&format!("{key} = {shown}")),
-            "message must name {key} = {value}: {msg}"
+            &[&format!("{key} = {value}: must be a finite number {unit}")],
         );
     }
     for (line, key) in [
         ("swing_rate = inf", "start.swing_rate"),
         ("position = nan", "start.position"),
     ] {
-        let msg = assert_invalid(
+        let value = line.split(" = ").nth(1).unwrap();
+        assert_invalid(
             &base_with_start(line),
-            &["line 6: ", key, "must be a finite number"],
-        );
-        assert!(
-            msg.to_lowercase()
-                .contains(line.split(" = ").nth(1).unwrap()),
-            "{msg}"
+            &[&format!(
+                "line 6: {key} = {value}: must be a finite number ("
+            )],
         );
     }
     assert_invalid(
@@ -623,7 +593,8 @@ fn out_of_range_values_are_refused_with_key_value_and_rule() {
         (
             "sample_period = 0.1",
             "sample_period = 0.1\nmax_duration = 0.05",
-            "line 15: planner.max_duration = 0.05: must be at least one sample period (0.1 s)",
+            "line 15: planner.max_duration = 0.05: must be at least one sample period \
+             (planner.sample_period = 0.1 s)",
         ),
     ];
     for (from, to, message) in cases {
@@ -708,7 +679,8 @@ fn a_sample_period_above_a_quarter_of_the_pendulum_period_is_refused() {
         &base_with("sample_period = 0.1", "sample_period = 0.6"),
         &[
             "line 14: planner.sample_period = 0.6: ",
-            "quarter of the pendulum period 2 pi sqrt(l/g) = 2.1987 s",
+            "quarter of the pendulum period 2 pi sqrt(l/g) = 2.199 s",
+            "of crane.rope_length = 1.2 m and crane.gravity = 9.8 m/s^2, i.e. <= 0.5496 s",
         ],
     );
     // Just inside the rule it plans.
@@ -740,31 +712,36 @@ fn the_coarsest_sample_period_shown_is_itself_accepted() {
 
 #[test]
 fn a_horizon_beyond_the_maximum_is_refused() {
-    // MAX_HORIZON_SAMPLES = 200000: 600 s (the default cap) at 1 ms is 600000 samples.
+    // MAX_HORIZON_SAMPLES = 50000: 600 s at 1 ms is 600000 samples. The refusal names the
+    // key that sets the horizon, planner.max_duration, on its line.
     assert_invalid(
-        &base_with("sample_period = 0.1", "sample_period = 0.001"),
+        &base_with(
+            "sample_period = 0.1",
+            "sample_period = 0.001\nmax_duration = 600",
+        ),
         &[
-            "line 14: planner.sample_period = 0.001: ",
-            "planner.max_duration = 600 s",
-            "600000 samples, more than the 200000 allowed",
+            "line 15: planner.max_duration = 600: ",
+            "with planner.sample_period = 0.001 s",
+            "600000 samples, more than the 50000 allowed",
+            "lower planner.max_duration to at most 50 s",
         ],
     );
     assert_invalid(
         &base_with(
             "sample_period = 0.1",
-            "sample_period = 0.01\nmax_duration = 2001",
+            "sample_period = 0.01\nmax_duration = 501",
         ),
         &[
-            "planner.sample_period = 0.01: ",
-            "planner.max_duration = 2001 s",
-            "200100 samples, more than the 200000 allowed",
+            "line 15: planner.max_duration = 501: ",
+            "with planner.sample_period = 0.01 s",
+            "50100 samples, more than the 50000 allowed",
         ],
     );
     // Exactly at the maximum it plans.
     let (_dir, _path, run) = plan_text(
         &base_with(
             "sample_period = 0.1",
-            "sample_period = 0.01\nmax_duration = 2000",
+            "sample_period = 0.01\nmax_duration = 500",
         ),
         &[],
     );
@@ -772,21 +749,36 @@ fn a_horizon_beyond_the_maximum_is_refused() {
 }
 
 #[test]
+fn the_default_max_duration_shrinks_to_the_horizon_cap() {
+    // Without planner.max_duration, 1 ms sampling searches min(600 s, 50000 T) = 50 s: not
+    // refused, and the paper's 7.68 s plan is found (7680 samples).
+    let (_dir, _path, run) = plan_text(
+        &base_with("sample_period = 0.1", "sample_period = 0.001"),
+        &["--format", "json"],
+    );
+    assert_eq!(run.code, Some(0), "{}", run.stderr);
+    let doc = json(&run.stdout);
+    assert_eq!(doc["status"], "optimal");
+    assert_eq!(doc["samples"], 7680);
+    assert_eq!(doc["arrival_time"], 7.68);
+}
+
+#[test]
 fn a_horizon_refusal_reports_a_count_above_the_maximum() {
-    // 2000.004 s at 0.01 s: max_duration / T = 200000.4, and the horizon searched is
-    // floor(...) = 200000. Either it is accepted, or the count given exceeds the maximum.
+    // 500.004 s at 0.01 s: max_duration / T = 50000.4, and the horizon searched is
+    // floor(...) = 50000. Either it is accepted, or the count given exceeds the maximum.
     let (_dir, _path, run) = plan_text(
         &base_with(
             "sample_period = 0.1",
-            "sample_period = 0.01\nmax_duration = 2000.004",
+            "sample_period = 0.01\nmax_duration = 500.004",
         ),
         &[],
     );
     if run.code == Some(2) {
         let count = number_after(&run.stderr, "the horizon reaches ");
         assert!(
-            count > 200000.0,
-            "refused for a horizon of {count} samples, which is not more than the 200000 \
+            count > 50000.0,
+            "refused for a horizon of {count} samples, which is not more than the 50000 \
              allowed:\n{}",
             run.stderr
         );
@@ -884,6 +876,7 @@ fn no_plan_in_json_is_an_infeasible_document() {
         assert_eq!(run.code, Some(1), "{}", run.stderr);
         assert!(run.stderr.contains("max_duration"), "{}", run.stderr);
         let doc = json(&run.stdout);
+        assert_eq!(doc["craneplan_version"], env!("CARGO_PKG_VERSION"));
         assert_eq!(doc["status"], "infeasible", "{doc}");
         assert_eq!(doc["model"], "acceleration");
         assert_eq!(doc["sample_period"], 0.1);
@@ -896,6 +889,14 @@ fn no_plan_in_json_is_an_infeasible_document() {
         );
         assert!(doc.get("trajectory").is_none(), "{doc}");
         assert!(doc.get("arrival_time").is_none(), "{doc}");
+        let cap: f64 = cap.parse().unwrap();
+        assert_eq!(doc["no_plan"]["max_duration"], cap, "{doc}");
+        assert_eq!(
+            doc["no_plan"]["max_samples"],
+            (cap * 10.0).round() as u64,
+            "{doc}"
+        );
+        assert!(doc["no_plan"]["evidence"].is_object(), "{doc}");
     }
 }
 
@@ -1049,7 +1050,7 @@ fn output_file_permissions_follow_the_umask() {
 fn plan_example_json(name: &str) -> Value {
     let run = craneplan([
         "plan".as_ref(),
-        example(name).as_os_str(),
+        example_path(name).as_os_str(),
         "--format".as_ref(),
         "json".as_ref(),
     ]);
@@ -1058,16 +1059,35 @@ fn plan_example_json(name: &str) -> Value {
     json(&run.stdout)
 }
 
+/// `k / per_second` (s), the double nearest to the decimal (sample `k` of a grid of
+/// `1 / per_second` s).
+fn grid(k: u64, per_second: u64) -> f64 {
+    k as f64 / per_second as f64
+}
+
 /// Checks the interface fields and the trajectory columns of an optimal plan.
 fn check_optimal(doc: &Value, model: &str, samples: u64, columns: &[&str]) {
+    assert_eq!(doc["craneplan_version"], env!("CARGO_PKG_VERSION"));
     assert_eq!(doc["status"], "optimal");
     assert_eq!(doc["model"], model);
+    assert_eq!(doc["swing_model"], "linear");
+    assert_eq!(doc["method"], "fast");
     assert_eq!(doc["sample_period"], 0.02);
     assert_eq!(doc["samples"], samples, "N* (documented in the example)");
     let arrival = doc["arrival_time"].as_f64().expect("arrival_time");
-    assert!((arrival - samples as f64 * 0.02).abs() < 1e-9, "{arrival}");
+    // Grid times are the decimals people write: N* T is 7.68, not 7.680000000000001.
+    assert_eq!(arrival, grid(samples, 50), "{arrival}");
     assert_eq!(doc["infeasible_samples"], samples - 1);
-    assert!(doc["lp_solves"].as_u64().expect("lp_solves") >= 1);
+    let lp_solves = doc["lp_solves"].as_u64().expect("lp_solves");
+    assert!(lp_solves >= 1);
+    assert!(doc["fallback_solves"].as_u64().expect("fallback_solves") <= lp_solves);
+    let solves = doc["solves"].as_array().expect("solves");
+    assert_eq!(solves.len() as u64, lp_solves, "one entry per LP solved");
+    for s in solves {
+        assert!(s["samples"].is_u64(), "{s}");
+        assert!(s["backend"].is_string(), "{s}");
+        assert!(s["feasible"].is_boolean() || s["feasible"].is_null(), "{s}");
+    }
     assert!(doc["solve_time_ms"].as_f64().expect("solve_time_ms") >= 0.0);
     assert!(doc.get("message").is_none(), "{}", doc["message"]);
     let tr = doc["trajectory"].as_object().expect("trajectory");
@@ -1082,8 +1102,10 @@ fn check_optimal(doc: &Value, model: &str, samples: u64, columns: &[&str]) {
         assert!(col.iter().all(Value::is_f64), "column {c} holds numbers");
     }
     let t = tr["t"].as_array().unwrap();
-    assert_eq!(t[0], 0.0);
-    assert!((t.last().unwrap().as_f64().unwrap() - arrival).abs() < 1e-9);
+    for (k, tk) in t.iter().enumerate() {
+        assert_eq!(tk.as_f64().unwrap(), grid(k as u64, 50), "t[{k}]");
+    }
+    assert_eq!(t.last().unwrap().as_f64().unwrap(), arrival);
     // The held input's last entry is 0.
     let input = if model == "jerk" { "jerk" } else { "a" };
     assert_eq!(tr[input].as_array().unwrap().last().unwrap(), 0.0);
@@ -1100,7 +1122,7 @@ fn check_optimal(doc: &Value, model: &str, samples: u64, columns: &[&str]) {
 
 #[test]
 fn the_paper_example_plans_in_json() {
-    let doc = plan_example_json("paper-simulation.toml");
+    let doc = plan_example_json("paper-simulation");
     check_optimal(
         &doc,
         "acceleration",
@@ -1111,7 +1133,7 @@ fn the_paper_example_plans_in_json() {
 
 #[test]
 fn the_paper_jerk_example_plans_in_json() {
-    let doc = plan_example_json("paper-simulation-jerk.toml");
+    let doc = plan_example_json("paper-simulation-jerk");
     check_optimal(
         &doc,
         "jerk",
@@ -1127,7 +1149,7 @@ fn the_paper_jerk_example_plans_in_json() {
 fn the_paper_example_plans_in_csv() {
     let run = craneplan([
         "plan".as_ref(),
-        example("paper-simulation.toml").as_os_str(),
+        example_path("paper-simulation").as_os_str(),
         "--format".as_ref(),
         "csv".as_ref(),
     ]);
@@ -1140,7 +1162,7 @@ fn the_paper_example_plans_in_csv() {
     assert_eq!(rows.len(), 384 + 1, "N* + 1 data rows");
     assert!(rows.iter().all(|r| r.len() == 6));
     assert_eq!(rows[0][0], 0.0);
-    assert!((rows[384][0] - 7.68).abs() < 1e-9);
+    assert_eq!(rows[384][0], 7.68);
     assert_eq!(rows[384][5], 0.0);
     assert!(run.stdout.ends_with('\n'));
 }
@@ -1149,7 +1171,7 @@ fn the_paper_example_plans_in_csv() {
 fn the_paper_jerk_example_plans_in_csv() {
     let run = craneplan([
         "plan".as_ref(),
-        example("paper-simulation-jerk.toml").as_os_str(),
+        example_path("paper-simulation-jerk").as_os_str(),
         "--format".as_ref(),
         "csv".as_ref(),
     ]);
@@ -1165,13 +1187,13 @@ fn the_paper_jerk_example_plans_in_csv() {
 fn the_paper_example_plans_as_a_table() {
     let run = craneplan([
         "plan".as_ref(),
-        example("paper-simulation.toml").as_os_str(),
+        example_path("paper-simulation").as_os_str(),
     ]);
     assert_eq!(run.code, Some(0), "{}", run.stderr);
     assert!(run.stderr.is_empty(), "{}", run.stderr);
     assert!(
         run.stdout
-            .contains("minimum-time plan (acceleration model)"),
+            .contains("minimum-time plan (acceleration model, linear pendulum)"),
         "{}",
         run.stdout
     );
@@ -1187,4 +1209,986 @@ fn the_paper_example_plans_as_a_table() {
         "{}",
         run.stdout
     );
+    assert!(
+        run.stdout
+            .contains("(structured-ipm, secant search, fast method)"),
+        "{}",
+        run.stdout
+    );
+}
+
+// ---------------------------------------------------------------------------------------------
+// The range rule: every number finite and at most 1e6 in magnitude, positive ones at least
+// 1e-6, checked against the file before anything is planned.
+
+/// `path` as text (temporary paths are UTF-8).
+fn text_of(path: &Path) -> &str {
+    path.to_str().expect("a UTF-8 path")
+}
+
+/// [`BASE`] with `lines` as an extra table at its end.
+fn base_with_table(lines: &str) -> String {
+    format!("{BASE}\n{lines}\n")
+}
+
+#[test]
+fn every_value_out_of_the_documented_range_is_refused_before_planning() {
+    // (the file, the message fragment naming line, key, value as written, rule and unit).
+    let cases = [
+        (
+            base_with("position = 10.0", "position = 5e6"),
+            "line 6: target.position = 5e6: must be at most 1e6 in magnitude (m)",
+        ),
+        (
+            base_with("rope_length = 1.2", "rope_length = 1e7"),
+            "line 2: crane.rope_length = 1e7: must be at most 1e6 in magnitude (m)",
+        ),
+        (
+            base_with("velocity = 2.0", "velocity = 1e300"),
+            "line 10: limits.velocity = 1e300: must be at most 1e6 in magnitude (m/s)",
+        ),
+        (
+            base_with("acceleration = 1.0", "acceleration = 1.0\njerk = 1e-7"),
+            "line 12: limits.jerk = 1e-7: must be at least 1e-6 (m/s^3)",
+        ),
+        (
+            base_with("swing_angle = 0.1", "swing_angle = 5e-7"),
+            "line 9: limits.swing_angle = 5e-7: must be at least 1e-6 (rad)",
+        ),
+        (
+            base_with("sample_period = 0.1", "sample_period = 1e-7"),
+            "line 14: planner.sample_period = 1e-7: must be at least 1e-6 (s)",
+        ),
+        (
+            base_with_start("position = -2e6"),
+            "line 6: start.position = -2e6: must be at most 1e6 in magnitude (m)",
+        ),
+        (
+            base_with("gravity = 9.8", "gravity = 9.8\ntrolley_mass = 2e6"),
+            "line 4: crane.trolley_mass = 2e6: must be at most 1e6 in magnitude (kg)",
+        ),
+        (
+            base_with_table("[controller]\nkp = 1e-7\nkd = 289.0"),
+            "line 17: controller.kp = 1e-7: must be at least 1e-6 (N/m)",
+        ),
+        (
+            base_with_table("[disturbance]\nkind = \"impulse\"\ntime = 2.0\nforce = 1e7"),
+            "line 19: disturbance.force = 1e7: must be at most 1e6 in magnitude (N)",
+        ),
+    ];
+    for (text, message) in &cases {
+        // --verbose prints every planning step: the one line of the refusal shows that
+        // nothing was planned.
+        let msg = refused("plan", text, &["--verbose"], &[message]);
+        assert!(!msg.contains("N = "), "planned before refusing: {msg}");
+    }
+    // simulate, which reads the controller and the disturbance, refuses them the same way.
+    for (text, message) in &cases[8..] {
+        refused(
+            "simulate",
+            text,
+            &["--controller", "pd", "--verbose"],
+            &[message],
+        );
+    }
+}
+
+#[test]
+fn values_at_the_edges_of_the_range_are_accepted() {
+    // 1e6 m in magnitude is allowed: the file is valid, there is just no plan within the
+    // default 600 s (exit 1, not 2).
+    let (_dir, _path, run) = plan_text(&base_with("position = 10.0", "position = -1e6"), &[]);
+    assert_eq!(run.code, Some(1), "{}", run.stderr);
+    assert!(
+        run.stderr
+            .contains("no plan arrives within planner.max_duration"),
+        "{}",
+        run.stderr
+    );
+    // 1e-6 is the least positive value allowed.
+    let (_dir, _path, run) = plan_text(
+        &base_with("acceleration = 1.0", "acceleration = 1.0\njerk = 1e-6"),
+        &[],
+    );
+    assert_eq!(run.code, Some(1), "{}", run.stderr);
+    assert!(!run.stderr.contains("limits.jerk = "), "{}", run.stderr);
+}
+
+#[test]
+fn a_float_that_overflows_is_refused_naming_its_key() {
+    for (from, to, message) in [
+        (
+            "position = 10.0",
+            "position = 1e309",
+            "line 6: target.position = 1e309: the number overflows",
+        ),
+        (
+            "position = 10.0",
+            "position = -1e309",
+            "line 6: target.position = -1e309: the number overflows",
+        ),
+        (
+            "gravity = 9.8",
+            "gravity = 1e400",
+            "line 3: crane.gravity = 1e400: the number overflows",
+        ),
+    ] {
+        refused(
+            "plan",
+            &base_with(from, to),
+            &["--verbose"],
+            &[message, "at most 1e6 in magnitude ("],
+        );
+    }
+}
+
+#[test]
+fn an_over_long_value_gives_a_short_message_that_says_how_long_it_was() {
+    const LENGTH: usize = 10 * 1024 * 1024;
+    // A string of 10 MiB, quotes included, where a number belongs ...
+    let string = format!("\"{}\"", "a".repeat(LENGTH - 2));
+    // ... and a float of 10 MiB of digits, which overflows.
+    let float = format!("1{}.0", "0".repeat(LENGTH - 3));
+    for (value, rule) in [
+        (string, "must be a number (m), not a string"),
+        (float, "the number overflows"),
+    ] {
+        assert_eq!(value.len(), LENGTH);
+        let msg = refused(
+            "plan",
+            &base_with("position = 10.0", &format!("position = {value}")),
+            &[],
+            &[
+                "line 6",
+                "target.position = ",
+                &format!("({LENGTH} characters)"),
+                rule,
+            ],
+        );
+        assert!(msg.len() < 500, "{} bytes: {msg}", msg.len());
+    }
+}
+
+#[test]
+fn a_rope_length_below_the_minimum_is_refused_naming_it() {
+    assert_invalid(
+        &base_with("rope_length = 1.2", "rope_length = 1e-7"),
+        &["line 2: crane.rope_length = 1e-7: must be at least 1e-6 (m)"],
+    );
+}
+
+#[test]
+fn a_tiny_rope_names_the_sample_period_and_the_rope_with_a_bound_that_is_not_zero() {
+    let tiny = base_with("rope_length = 1.2", "rope_length = 1e-6");
+    let msg = assert_invalid(
+        &tiny,
+        &[
+            "line 14: planner.sample_period = 0.1: ",
+            "2 pi sqrt(l/g) = 0.002007 s",
+            "crane.rope_length = 1e-6 m",
+            "crane.gravity = 9.8 m/s^2",
+        ],
+    );
+    let bound = number_after(&msg, "i.e. <= ");
+    assert!(bound > 0.0 && bound < 0.1, "bound {bound}: {msg}");
+    // The bound shown is itself accepted (a 1 mm move plans at it).
+    let at_bound = edit(
+        &edit(&tiny, "position = 10.0", "position = 0.001"),
+        "sample_period = 0.1",
+        &format!("sample_period = {bound}"),
+    );
+    let (_dir, _path, run) = plan_text(&at_bound, &[]);
+    assert_eq!(run.code, Some(0), "{}", run.stderr);
+}
+
+#[test]
+fn a_move_that_starts_at_the_target_plans_no_samples() {
+    // Starting at rest at the target (5 m), the plan is empty: N* = 0.
+    let text = base_with_start("position = 5.0");
+    let (_dir, _path, run) = plan_text(
+        &edit(&text, "position = 10.0", "position = 5.0"),
+        &["--format", "json"],
+    );
+    assert_eq!(run.code, Some(0), "{}", run.stderr);
+    let doc = json(&run.stdout);
+    assert_eq!(doc["samples"], 0, "{doc}");
+    assert_eq!(doc["arrival_time"], 0.0, "{doc}");
+}
+
+#[test]
+fn a_move_of_zero_length_at_the_origin_plans_no_samples() {
+    let (_dir, _path, run) = plan_text(
+        &base_with("position = 10.0", "position = 0.0"),
+        &["--format", "json"],
+    );
+    assert_eq!(run.code, Some(0), "{}", run.stderr);
+    let doc = json(&run.stdout);
+    assert_eq!(doc["samples"], 0, "{doc}");
+}
+
+// ---------------------------------------------------------------------------------------------
+// Where --output goes.
+
+#[test]
+fn output_dash_writes_the_report_to_standard_output() {
+    let (_dir, path) = problem_file(BASE);
+    let file = text_of(&path);
+    let printed = craneplan(["plan", file, "--format", "csv"]);
+    assert_eq!(printed.code, Some(0), "{}", printed.stderr);
+    let run = craneplan(["plan", file, "--format", "csv", "--output", "-"]);
+    assert_eq!(run.code, Some(0), "{}", run.stderr);
+    assert!(run.stderr.is_empty(), "{}", run.stderr);
+    assert_eq!(run.stdout, printed.stdout);
+    // The same for a command with another report.
+    let run = craneplan(["compare", file, "--format", "json", "--output", "-"]);
+    assert_eq!(run.code, Some(0), "{}", run.stderr);
+    assert_eq!(json(&run.stdout)["methods"][0]["name"], "mttp");
+    // No file named `-` was made where the tests run.
+    assert!(!Path::new("-").exists());
+}
+
+/// Runs `craneplan args` with its standard output on `stdout`; returns the exit code and
+/// standard error.
+fn craneplan_onto(stdout: std::fs::File, args: &[&str]) -> (Option<i32>, String) {
+    let out = std::process::Command::new(env!("CARGO_BIN_EXE_craneplan"))
+        .args(args)
+        .stdin(std::process::Stdio::null())
+        .stdout(stdout)
+        .output()
+        .expect("craneplan runs");
+    let stderr = String::from_utf8_lossy(&out.stderr).into_owned();
+    assert!(
+        !stderr.contains("panicked"),
+        "craneplan panicked:\n{stderr}"
+    );
+    (out.status.code(), stderr)
+}
+
+#[cfg(unix)]
+fn assert_char_device(path: &str) {
+    use std::os::unix::fs::FileTypeExt;
+    let kind = std::fs::symlink_metadata(path).unwrap().file_type();
+    assert!(!kind.is_file(), "{path} became a regular file");
+    assert!(
+        kind.is_char_device(),
+        "{path} is no longer a character device"
+    );
+}
+
+#[cfg(unix)]
+#[test]
+fn output_to_dev_stdout_is_written_through_and_stays_a_character_device() {
+    // The process's standard output is /dev/null, a character device: /dev/stdout leads
+    // there, and writing must go through it, not replace it.
+    let (_dir, path) = problem_file(BASE);
+    for command in ["plan", "compare", "simulate"] {
+        let null = std::fs::OpenOptions::new()
+            .write(true)
+            .open("/dev/null")
+            .unwrap();
+        let (code, stderr) =
+            craneplan_onto(null, &[command, text_of(&path), "--output", "/dev/stdout"]);
+        assert_eq!(code, Some(0), "{command}: {stderr}");
+        assert!(stderr.is_empty(), "{command}: {stderr}");
+        assert_char_device("/dev/null");
+    }
+}
+
+#[cfg(unix)]
+#[test]
+fn output_to_a_special_file_writes_through_and_leaves_it_special() {
+    let (dir, path) = problem_file(BASE);
+    for command in ["plan", "compare", "simulate"] {
+        let run = craneplan([command, text_of(&path), "--output", "/dev/null"]);
+        assert_eq!(run.code, Some(0), "{command}: {}", run.stderr);
+        assert!(run.stdout.is_empty(), "{command}: {}", run.stdout);
+        assert!(run.stderr.is_empty(), "{command}: {}", run.stderr);
+        assert_char_device("/dev/null");
+    }
+    assert_eq!(names_in(dir.path()), ["problem.toml"]);
+}
+
+#[cfg(unix)]
+#[test]
+fn output_to_dev_stdout_reaches_a_pipe() {
+    let (_dir, path) = problem_file(BASE);
+    let file = text_of(&path);
+    let printed = craneplan(["plan", file, "--format", "csv"]);
+    // The runner's standard output is a pipe.
+    let run = craneplan(["plan", file, "--format", "csv", "--output", "/dev/stdout"]);
+    assert_eq!(run.code, Some(0), "{}", run.stderr);
+    assert!(run.stderr.is_empty(), "{}", run.stderr);
+    assert_eq!(run.stdout, printed.stdout);
+}
+
+#[cfg(unix)]
+#[test]
+fn output_to_dev_stdout_appends_to_a_file_opened_for_appending() {
+    let (dir, path) = problem_file(BASE);
+    let file = text_of(&path);
+    let printed = craneplan(["plan", file, "--format", "csv"]);
+    let log = dir.path().join("log.txt");
+    std::fs::write(&log, "earlier output\n").unwrap();
+    let appending = std::fs::OpenOptions::new().append(true).open(&log).unwrap();
+    let (code, stderr) = craneplan_onto(
+        appending,
+        &["plan", file, "--format", "csv", "--output", "/dev/stdout"],
+    );
+    assert_eq!(code, Some(0), "{stderr}");
+    let text = std::fs::read_to_string(&log).unwrap();
+    assert!(
+        text.starts_with("earlier output\n"),
+        "what was in the file is gone; it starts {:?}",
+        text.lines().next()
+    );
+    assert_eq!(text, format!("earlier output\n{}", printed.stdout));
+}
+
+#[cfg(unix)]
+#[test]
+fn output_through_a_symlink_writes_its_target_and_keeps_the_link() {
+    let (dir, path) = problem_file(BASE);
+    let file = text_of(&path);
+    let printed = craneplan(["plan", file, "--format", "csv"]);
+    let real = dir.path().join("real");
+    std::fs::create_dir(&real).unwrap();
+    std::fs::write(real.join("plan.csv"), "old\n").unwrap();
+    let link = dir.path().join("plan.csv");
+    // A relative link, resolved from the link's directory.
+    std::os::unix::fs::symlink("real/plan.csv", &link).unwrap();
+    let run = craneplan(["plan", file, "--format", "csv", "--output", text_of(&link)]);
+    assert_eq!(run.code, Some(0), "{}", run.stderr);
+    assert!(run.stdout.is_empty(), "{}", run.stdout);
+    let kind = std::fs::symlink_metadata(&link).unwrap().file_type();
+    assert!(kind.is_symlink(), "the link was replaced");
+    assert_eq!(
+        std::fs::read_link(&link).unwrap(),
+        Path::new("real/plan.csv")
+    );
+    assert_eq!(
+        std::fs::read_to_string(real.join("plan.csv")).unwrap(),
+        printed.stdout
+    );
+    assert_eq!(names_in(&real), ["plan.csv"]);
+    assert_no_temporary(dir.path());
+    // A link to a file not there yet creates the file.
+    let dangling = dir.path().join("new.csv");
+    std::os::unix::fs::symlink("real/new.csv", &dangling).unwrap();
+    let run = craneplan([
+        "plan",
+        file,
+        "--format",
+        "csv",
+        "--output",
+        text_of(&dangling),
+    ]);
+    assert_eq!(run.code, Some(0), "{}", run.stderr);
+    assert!(std::fs::symlink_metadata(&dangling)
+        .unwrap()
+        .file_type()
+        .is_symlink());
+    assert_eq!(
+        std::fs::read_to_string(real.join("new.csv")).unwrap(),
+        printed.stdout
+    );
+}
+
+#[cfg(unix)]
+#[test]
+fn replacing_an_output_file_keeps_its_permissions() {
+    use std::os::unix::fs::PermissionsExt;
+    let (dir, path) = problem_file(BASE);
+    let file = text_of(&path);
+    let printed = craneplan(["plan", file, "--format", "csv"]);
+    for mode in [0o640, 0o604] {
+        let out = dir.path().join(format!("plan-{mode:o}.csv"));
+        std::fs::write(&out, "old contents\n").unwrap();
+        std::fs::set_permissions(&out, std::fs::Permissions::from_mode(mode)).unwrap();
+        let run = craneplan(["plan", file, "--format", "csv", "--output", text_of(&out)]);
+        assert_eq!(run.code, Some(0), "{}", run.stderr);
+        assert_eq!(std::fs::read_to_string(&out).unwrap(), printed.stdout);
+        let now = std::fs::metadata(&out).unwrap().permissions().mode() & 0o777;
+        assert_eq!(format!("{now:o}"), format!("{mode:o}"));
+    }
+    assert_no_temporary(dir.path());
+}
+
+#[test]
+fn the_same_path_for_plot_and_output_is_refused_naming_both() {
+    let (dir, path) = problem_file(BASE);
+    let file = text_of(&path);
+    let svg = dir.path().join("x.svg");
+    let same_file = dir.path().join(".").join("x.svg");
+    for (command, plot) in [("plan", &svg), ("compare", &svg), ("plan", &same_file)] {
+        let run = craneplan([
+            command,
+            file,
+            "--plot",
+            text_of(plot),
+            "--output",
+            text_of(&svg),
+            "--verbose",
+        ]);
+        assert_eq!(run.code, Some(2), "{command}: {}", run.stderr);
+        assert!(run.stdout.is_empty(), "{}", run.stdout);
+        for fragment in ["--plot", "--output", "x.svg", "names the same file"] {
+            assert!(
+                run.stderr.contains(fragment),
+                "{fragment:?} not in {}",
+                run.stderr
+            );
+        }
+        assert_eq!(run.stderr.lines().count(), 1, "planned: {}", run.stderr);
+        assert_eq!(names_in(dir.path()), ["problem.toml"]);
+    }
+}
+
+// ---------------------------------------------------------------------------------------------
+// compare, evaluate and simulate.
+
+#[test]
+fn compare_trajectories_creates_a_missing_directory_and_writes_every_method() {
+    let (dir, path) = problem_file(BASE);
+    let set = dir.path().join("new").join("sub").join("runs");
+    let run = craneplan(["compare", text_of(&path), "--trajectories", text_of(&set)]);
+    assert_eq!(run.code, Some(0), "{}", run.stderr);
+    assert_eq!(
+        names_in(&set),
+        ["bang-bang.csv", "mttp.csv", "zv.csv", "zvd.csv"]
+    );
+    let rows: Vec<usize> = names_in(&set)
+        .iter()
+        .map(|name| {
+            let text = std::fs::read_to_string(set.join(name)).unwrap();
+            assert!(text.starts_with("t,x,v,theta,omega,a\n"), "{name}");
+            text.lines().count()
+        })
+        .collect();
+    // On the plan's time grid, all to the same end.
+    assert!(rows.iter().all(|r| *r == rows[0] && *r > 2), "{rows:?}");
+}
+
+/// Writes the plan of `problem` as CSV next to it (`plan --format csv --output`).
+fn plan_csv_beside(problem: &Path) -> PathBuf {
+    let csv = problem.with_file_name("own.csv");
+    let run = craneplan([
+        "plan",
+        text_of(problem),
+        "--format",
+        "csv",
+        "--output",
+        text_of(&csv),
+    ]);
+    assert_eq!(run.code, Some(0), "{}", run.stderr);
+    csv
+}
+
+#[test]
+fn evaluate_passes_the_plans_own_csv_and_exits_0() {
+    let (_dir, path) = problem_file(BASE);
+    let csv = plan_csv_beside(&path);
+    let args = ["evaluate", text_of(&path), "--trajectory", text_of(&csv)];
+    let run = craneplan(args);
+    assert_eq!(run.code, Some(0), "{}", run.stderr);
+    assert!(
+        run.stdout
+            .contains("verdict           passed: arrives and keeps every limit"),
+        "{}",
+        run.stdout
+    );
+    assert!(
+        run.stdout.contains("violations        none"),
+        "{}",
+        run.stdout
+    );
+    let run = craneplan([&args[..], &["--format", "json"]].concat());
+    assert_eq!(run.code, Some(0), "{}", run.stderr);
+    let doc = json(&run.stdout);
+    assert_eq!(doc["passed"], true, "{doc}");
+    assert_eq!(doc["violations"], Value::Array(vec![]), "{doc}");
+    assert_eq!(doc["arrival_time"], 7.7, "{doc}");
+    assert_eq!(doc["minimum_time"], 7.7, "{doc}");
+}
+
+#[test]
+fn evaluate_fails_a_recording_that_breaks_a_limit_and_exits_1() {
+    let (dir, path) = problem_file(BASE);
+    let run = craneplan([
+        "compare",
+        text_of(&path),
+        "--trajectories",
+        text_of(dir.path()),
+    ]);
+    assert_eq!(run.code, Some(0), "{}", run.stderr);
+    let bang_bang = dir.path().join("bang-bang.csv");
+    let args = [
+        "evaluate",
+        text_of(&path),
+        "--trajectory",
+        text_of(&bang_bang),
+    ];
+    let run = craneplan(args);
+    assert_eq!(run.code, Some(1), "{}", run.stderr);
+    for fragment in [
+        "verdict           failed",
+        "violation         swing ",
+        "(limit 5.7296 deg, ",
+        "violation         velocity ",
+        "(limit 2.0000 m/s, ",
+    ] {
+        assert!(
+            run.stdout.contains(fragment),
+            "{fragment:?} not in {}",
+            run.stdout
+        );
+    }
+    let run = craneplan([&args[..], &["--format", "json"]].concat());
+    assert_eq!(run.code, Some(1), "{}", run.stderr);
+    let doc = json(&run.stdout);
+    assert_eq!(doc["passed"], false, "{doc}");
+    let broken: Vec<&str> = doc["violations"]
+        .as_array()
+        .unwrap()
+        .iter()
+        .map(|v| v["limit"].as_str().unwrap())
+        .collect();
+    assert_eq!(broken, ["swing", "velocity"], "{doc}");
+    assert!(doc["max_swing"].as_f64().unwrap() > 0.1, "{doc}");
+}
+
+#[test]
+fn simulate_open_loop_on_the_paper_case_swings_past_the_limit_and_exits_1() {
+    // The plan keeps 0.1 rad on the linear model; on the nonlinear crane it swings to
+    // 0.10024 rad.
+    let file = example_path("paper-simulation");
+    let run = craneplan(["simulate".as_ref(), file.as_os_str()]);
+    assert_eq!(run.code, Some(1), "{}", run.stderr);
+    for fragment in [
+        "simulation of the plan (nonlinear pendulum, eq. 1)",
+        "verdict           failed: breaks the swing limit",
+        "= 0.100240 rad  (limit 5.7296 deg)",
+    ] {
+        assert!(
+            run.stdout.contains(fragment),
+            "{fragment:?} not in {}",
+            run.stdout
+        );
+    }
+    let run = craneplan([
+        "simulate".as_ref(),
+        file.as_os_str(),
+        "--format".as_ref(),
+        "json".as_ref(),
+    ]);
+    assert_eq!(run.code, Some(1), "{}", run.stderr);
+    let doc = json(&run.stdout);
+    assert_eq!(doc["passed"], false);
+    assert_eq!(doc["controller"], "open-loop");
+    assert_eq!(doc["limits_kept"]["swing"], false);
+    assert_eq!(doc["limits_kept"]["velocity"], true);
+    let swing = doc["max_swing"].as_f64().unwrap();
+    assert!((swing - 0.10024).abs() < 5e-6, "{swing}");
+}
+
+#[test]
+fn simulate_with_pd_control_on_the_experiment_keeps_every_limit_and_exits_0() {
+    let file = example_path("paper-experiment");
+    let args = [
+        "simulate".as_ref(),
+        file.as_os_str(),
+        "--controller".as_ref(),
+        "pd".as_ref(),
+    ];
+    let run = craneplan(args);
+    assert_eq!(run.code, Some(0), "{}", run.stderr);
+    assert!(
+        run.stdout
+            .contains("verdict           passed: keeps every limit and arrives"),
+        "{}",
+        run.stdout
+    );
+    let run = craneplan([&args[..], &["--format".as_ref(), "json".as_ref()]].concat());
+    assert_eq!(run.code, Some(0), "{}", run.stderr);
+    let doc = json(&run.stdout);
+    assert_eq!(doc["passed"], true, "{}", run.stdout);
+    assert_eq!(doc["controller"], "pd");
+    for limit in ["swing", "velocity", "acceleration"] {
+        assert_eq!(doc["limits_kept"][limit], true, "{limit}");
+    }
+    assert!(doc["arrival_time"].is_f64());
+}
+
+#[test]
+fn compare_and_simulate_write_csv() {
+    let (_dir, path) = problem_file(BASE);
+    let file = text_of(&path);
+    let run = craneplan(["compare", file, "--format", "csv"]);
+    assert_eq!(run.code, Some(0), "{}", run.stderr);
+    let mut lines = run.stdout.lines();
+    let header = lines.next().unwrap();
+    assert!(header.starts_with("name,arrival_time,"), "{header}");
+    let columns = header.split(',').count();
+    let rows: Vec<Vec<&str>> = lines.map(|l| l.split(',').collect()).collect();
+    let names: Vec<&str> = rows.iter().map(|r| r[0]).collect();
+    assert_eq!(names, ["mttp", "bang-bang", "zv", "zvd"]);
+    assert!(rows.iter().all(|r| r.len() == columns));
+    assert_eq!(rows[0][1], "7.7");
+
+    let run = craneplan(["simulate", file, "--format", "csv"]);
+    assert_eq!(run.code, Some(0), "{}", run.stderr);
+    let mut lines = run.stdout.lines();
+    assert_eq!(lines.next(), Some("t,x,v,theta,omega,a,x_ref"));
+    let rows: Vec<Vec<f64>> = lines
+        .map(|l| l.split(',').map(|c| c.parse().unwrap()).collect())
+        .collect();
+    assert!(
+        rows.len() > 77,
+        "the run and its settling: {} rows",
+        rows.len()
+    );
+    assert!(rows.iter().all(|r| r.len() == 7));
+    assert_eq!(rows[0][0], 0.0);
+    let last = rows.last().unwrap();
+    assert!(
+        (last[1] - 10.0).abs() < 1e-3 && (last[6] - 10.0).abs() < 1e-9,
+        "{last:?}"
+    );
+}
+
+#[test]
+fn every_command_accepts_the_reference_method() {
+    let (_dir, path) = problem_file(BASE);
+    let file = text_of(&path);
+    let csv = plan_csv_beside(&path);
+    let evaluate = ["evaluate", file, "--trajectory", text_of(&csv)];
+    let commands: [&[&str]; 4] = [
+        &["plan", file],
+        &["compare", file],
+        &evaluate,
+        &["simulate", file],
+    ];
+    for command in commands {
+        let run = craneplan([command, &["--method", "reference", "--format", "json"]].concat());
+        assert_eq!(run.code, Some(0), "{command:?}: {}", run.stderr);
+        let doc = json(&run.stdout);
+        if command[0] == "plan" {
+            assert_eq!(doc["method"], "reference");
+            assert_eq!(doc["lp_backend"], "clarabel");
+            assert_eq!(doc["search"], "bisection");
+        }
+        let run = craneplan([command, &["--method", "fastest"]].concat());
+        assert_eq!(run.code, Some(2), "{command:?}: {}", run.stderr);
+        assert!(run.stderr.contains("'fastest'"), "{}", run.stderr);
+    }
+    // The reference path finds the same minimum time.
+    let run = craneplan(["compare", file, "--method", "reference", "--format", "json"]);
+    assert_eq!(json(&run.stdout)["methods"][0]["arrival_time"], 7.7);
+    let run = craneplan([
+        "evaluate",
+        file,
+        "--trajectory",
+        text_of(&csv),
+        "--method",
+        "reference",
+        "--format",
+        "json",
+    ]);
+    assert_eq!(json(&run.stdout)["minimum_time"], 7.7);
+}
+
+// ---------------------------------------------------------------------------------------------
+// What the command line shows.
+
+#[test]
+fn plan_help_ends_with_the_problem_file_reference() {
+    let run = craneplan(["plan", "--help"]);
+    assert_eq!(run.code, Some(0), "{}", run.stderr);
+    let help = &run.stdout;
+    let reference = help
+        .find("The problem file (TOML")
+        .unwrap_or_else(|| panic!("no problem-file reference in:\n{help}"));
+    assert!(
+        reference > help.find("--output").unwrap(),
+        "after the options"
+    );
+    for fragment in [
+        "[crane]\nrope_length = 1.2 ",
+        "[start]",
+        "[limits]",
+        "jerk = 2.0 ",
+        "sample_period = 0.02 ",
+        "[controller]",
+        "[disturbance]",
+        "kind = \"impulse\"",
+    ] {
+        assert!(
+            help[reference..].contains(fragment),
+            "{fragment:?} not in:\n{help}"
+        );
+    }
+    assert!(
+        help.trim_end().ends_with(
+            "Every number must be finite and at most 1e6 in magnitude; positive quantities at \
+             least 1e-6."
+        ),
+        "{help}"
+    );
+    // The short help points there.
+    let run = craneplan(["plan", "-h"]);
+    assert_eq!(run.code, Some(0), "{}", run.stderr);
+    assert!(
+        run.stdout.contains("craneplan plan --help"),
+        "{}",
+        run.stdout
+    );
+}
+
+#[test]
+fn every_json_report_names_the_crate_version() {
+    let (_dir, path) = problem_file(BASE);
+    let file = text_of(&path);
+    let csv = plan_csv_beside(&path);
+    let evaluate = ["evaluate", file, "--trajectory", text_of(&csv)];
+    let commands: [&[&str]; 4] = [
+        &["plan", file],
+        &["compare", file],
+        &evaluate,
+        &["simulate", file],
+    ];
+    for command in commands {
+        let run = craneplan([command, &["--format", "json"]].concat());
+        assert_eq!(run.code, Some(0), "{command:?}: {}", run.stderr);
+        assert_eq!(
+            json(&run.stdout)["craneplan_version"],
+            env!("CARGO_PKG_VERSION"),
+            "{command:?}"
+        );
+    }
+}
+
+#[test]
+fn verbose_prints_every_step_with_its_horizon_on_stderr() {
+    let (_dir, _path, run) = plan_text(BASE, &["--verbose"]);
+    assert_eq!(run.code, Some(0), "{}", run.stderr);
+    assert!(run.stdout.contains("minimum-time plan"), "{}", run.stdout);
+    let lines: Vec<&str> = run.stderr.lines().collect();
+    assert!(
+        lines.iter().filter(|l| l.starts_with("N = ")).count() >= 2,
+        "{}",
+        run.stderr
+    );
+    assert!(
+        lines.iter().any(|l| l.starts_with("N = 77: ")),
+        "the horizon of the plan, N* = 77:\n{}",
+        run.stderr
+    );
+    for line in &lines {
+        assert!(
+            line.contains("N = ") || line.contains("N >= "),
+            "a line without its horizon: {line:?}"
+        );
+    }
+    // Without --verbose (and not on a terminal) nothing is shown.
+    let (_dir, _path, quiet) = plan_text(BASE, &[]);
+    assert!(quiet.stderr.is_empty(), "{}", quiet.stderr);
+}
+
+#[test]
+fn without_a_plan_plot_writes_nothing_and_says_so() {
+    // The rigid-body bound alone is 7 s.
+    let (dir, path) = problem_file(&base_with_planner("max_duration = 5"));
+    let svg = dir.path().join("motion.svg");
+    for command in ["plan", "simulate"] {
+        for format in ["table", "json"] {
+            let run = craneplan([
+                command,
+                text_of(&path),
+                "--format",
+                format,
+                "--plot",
+                text_of(&svg),
+            ]);
+            assert_eq!(run.code, Some(1), "{command} {format}: {}", run.stderr);
+            let said = format!(
+                "craneplan: --plot {}: nothing written (there is no plan to draw)",
+                svg.display()
+            );
+            assert!(run.stderr.contains(&said), "{}", run.stderr);
+            assert!(run.stderr.contains("max_duration = 5 s"), "{}", run.stderr);
+            assert!(!svg.exists(), "{command} {format} drew {}", svg.display());
+        }
+    }
+    assert_eq!(names_in(dir.path()), ["problem.toml"]);
+}
+
+#[test]
+fn compare_without_a_minimum_time_plan_exits_1() {
+    let (_dir, path) = problem_file(&base_with_planner("max_duration = 5"));
+    let run = craneplan(["compare", text_of(&path), "--format", "json"]);
+    assert_eq!(run.code, Some(1), "{}", run.stderr);
+    assert!(
+        run.stderr.contains("no minimum-time plan"),
+        "{}",
+        run.stderr
+    );
+    let doc = json(&run.stdout);
+    let names: Vec<&str> = doc["methods"]
+        .as_array()
+        .unwrap()
+        .iter()
+        .map(|m| m["name"].as_str().unwrap())
+        .collect();
+    assert!(!names.contains(&"mttp"), "{names:?}");
+}
+
+#[test]
+fn an_invalid_time_limit_is_a_usage_error() {
+    let (_dir, path) = problem_file(BASE);
+    for value in ["0", "-1", "inf"] {
+        let option = format!("--time-limit={value}");
+        let run = craneplan(["plan", text_of(&path), &option]);
+        assert_eq!(run.code, Some(2), "{value}: {}", run.stderr);
+        assert!(run.stdout.is_empty(), "{}", run.stdout);
+        assert!(
+            run.stderr.contains("--time-limit = ")
+                && run
+                    .stderr
+                    .contains("must be a finite number of seconds > 0"),
+            "{}",
+            run.stderr
+        );
+    }
+}
+
+/// The five paper examples.
+const EXAMPLES: [&str; 5] = [
+    "paper-simulation",
+    "paper-simulation-jerk",
+    "paper-moving-start",
+    "paper-experiment",
+    "paper-experiment-jerk",
+];
+
+/// Every report of `example` as `format` with its exit code: plan, compare, simulate open loop
+/// and under PD control, and evaluate on the plan's own CSV when `format` is not csv.
+fn reports(example: &str, format: &str) -> Vec<(String, Run)> {
+    let file = example_path(example);
+    let file = file.to_str().unwrap();
+    let dir = tempfile::tempdir().unwrap();
+    let own = dir.path().join("own.csv");
+    let mut commands: Vec<Vec<&str>> = vec![
+        vec!["plan", file],
+        vec!["compare", file],
+        vec!["simulate", file],
+        vec!["simulate", file, "--controller", "pd"],
+    ];
+    if format != "csv" {
+        let run = craneplan(["plan", file, "--format", "csv", "--output", text_of(&own)]);
+        assert_eq!(run.code, Some(0), "{example}: {}", run.stderr);
+        commands.push(vec!["evaluate", file, "--trajectory", text_of(&own)]);
+    }
+    commands
+        .into_iter()
+        .map(|args| {
+            let run = craneplan([&args[..], &["--format", format]].concat());
+            let shown = format!("{example}: {}", args.join(" "));
+            assert!(
+                matches!(run.code, Some(0 | 1)) && !run.stdout.is_empty(),
+                "{shown}: {:?}\n{}",
+                run.code,
+                run.stderr
+            );
+            (shown, run)
+        })
+        .collect()
+}
+
+#[test]
+fn tables_of_the_paper_examples_print_no_negative_zero() {
+    for example in EXAMPLES {
+        for (shown, run) in reports(example, "table") {
+            assert!(!run.stdout.contains("-0.0000"), "{shown}:\n{}", run.stdout);
+            // Nor a negative zero at any other precision (`-0.00`, `-0`, `-0e0`).
+            for word in run.stdout.split_whitespace() {
+                let number = word.trim_end_matches([',', ')', '%']);
+                if let Ok(v) = number.parse::<f64>() {
+                    assert!(
+                        !(v == 0.0 && number.starts_with('-')),
+                        "{shown}: {word:?} in\n{}",
+                        run.stdout
+                    );
+                }
+            }
+        }
+    }
+}
+
+#[test]
+fn csv_cells_are_short_and_tiny_numbers_print_in_exponent_form() {
+    let mut exponents = 0;
+    let mut check = |shown: &str, text: &str| {
+        for (i, line) in text.lines().enumerate().skip(1) {
+            for cell in line.split(',') {
+                assert!(
+                    cell.len() <= 25,
+                    "{shown}, line {}: a cell of {} characters: {cell}",
+                    i + 1,
+                    cell.len()
+                );
+                if let Ok(v) = cell.parse::<f64>() {
+                    assert!(
+                        cell != "-0" && !(v == 0.0 && cell.starts_with('-')),
+                        "{cell}"
+                    );
+                    if v != 0.0 && v.abs() < 1e-5 {
+                        assert!(
+                            cell.contains('e'),
+                            "{shown}: {cell} is not in exponent form"
+                        );
+                        exponents += 1;
+                    }
+                }
+            }
+        }
+    };
+    for example in EXAMPLES {
+        for (shown, run) in reports(example, "csv") {
+            check(&shown, &run.stdout);
+        }
+        let dir = tempfile::tempdir().unwrap();
+        let file = example_path(example);
+        let run = craneplan([
+            "compare",
+            file.to_str().unwrap(),
+            "--trajectories",
+            text_of(dir.path()),
+        ]);
+        assert_eq!(run.code, Some(0), "{}", run.stderr);
+        for name in names_in(dir.path()) {
+            let text = std::fs::read_to_string(dir.path().join(&name)).unwrap();
+            check(&format!("{example}: compare --trajectories {name}"), &text);
+        }
+    }
+    assert!(exponents > 0, "no tiny number seen");
+}
+
+#[test]
+fn the_comparison_table_names_the_methods_by_their_labels() {
+    let file = example_path("paper-simulation");
+    let run = craneplan(["compare".as_ref(), file.as_os_str()]);
+    assert_eq!(run.code, Some(0), "{}", run.stderr);
+    let methods: Vec<&str> = run
+        .stdout
+        .lines()
+        .skip(1)
+        .take(4)
+        .map(|l| l.split("  ").next().unwrap())
+        .collect();
+    assert_eq!(
+        methods,
+        ["minimum-time plan", "bang-bang", "ZV shaper", "ZVD shaper"],
+        "{}",
+        run.stdout
+    );
+    assert!(run.stdout.starts_with("method "), "{}", run.stdout);
 }

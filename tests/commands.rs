@@ -1,28 +1,14 @@
 //! The `compare` and `evaluate` commands end to end, `--plot` on `plan` and `compare`, and
 //! `plan --method`.
 
-use assert_cmd::Command;
-use serde_json::Value;
-use std::path::{Path, PathBuf};
+mod common;
 
-fn example(name: &str) -> PathBuf {
-    Path::new(env!("CARGO_MANIFEST_DIR"))
-        .join("examples")
-        .join(format!("{name}.toml"))
-}
+use common::{example_path as example, json};
 
+/// Runs `craneplan args`: its exit code, standard output and standard error.
 fn run(args: &[&str]) -> (i32, String, String) {
-    let out = Command::cargo_bin("craneplan")
-        .unwrap()
-        .args(args)
-        .output()
-        .unwrap();
-    let text = |b: Vec<u8>| String::from_utf8(b).unwrap();
-    (
-        out.status.code().unwrap(),
-        text(out.stdout),
-        text(out.stderr),
-    )
+    let run = common::craneplan(args);
+    (run.code.expect("an exit code"), run.stdout, run.stderr)
 }
 
 #[test]
@@ -30,13 +16,23 @@ fn compare_json_has_the_interface_fields_and_the_paper_verdicts() {
     let file = example("paper-simulation");
     let (code, stdout, stderr) = run(&["compare", file.to_str().unwrap(), "--format", "json"]);
     assert_eq!(code, 0, "{stderr}");
-    let doc: Value = serde_json::from_str(&stdout).unwrap();
+    let doc = json(&stdout);
+    assert_eq!(doc["craneplan_version"], env!("CARGO_PKG_VERSION"));
     let methods = doc["methods"].as_array().unwrap();
     let names: Vec<&str> = methods
         .iter()
         .map(|m| m["name"].as_str().unwrap())
         .collect();
     assert_eq!(names, ["mttp", "bang-bang", "zv", "zvd"]);
+    let labels: Vec<&str> = methods
+        .iter()
+        .map(|m| m["label"].as_str().unwrap())
+        .collect();
+    assert_eq!(
+        labels,
+        ["minimum-time plan", "bang-bang", "ZV shaper", "ZVD shaper"]
+    );
+    assert!(doc["notes"].is_array(), "{doc}");
     for m in methods {
         for key in [
             "arrival_time",
@@ -79,7 +75,7 @@ fn evaluate_on_the_zv_trajectory_compare_writes_gives_its_own_arrival_time() {
         dir_arg,
     ]);
     assert_eq!(code, 0, "{stderr}");
-    let doc: Value = serde_json::from_str(&stdout).unwrap();
+    let doc = json(&stdout);
     for (i, name) in ["mttp", "bang-bang", "zv", "zvd"].iter().enumerate() {
         let own = doc["methods"][i]["arrival_time"].as_f64().unwrap();
         let csv = dir.path().join(format!("{name}.csv"));
@@ -91,8 +87,21 @@ fn evaluate_on_the_zv_trajectory_compare_writes_gives_its_own_arrival_time() {
             "--format",
             "json",
         ]);
-        assert_eq!(code, 0, "{stderr}");
-        let ev: Value = serde_json::from_str(&stdout).unwrap();
+        let ev = json(&stdout);
+        // Exit 0 when the recording arrives and keeps every limit, 1 otherwise.
+        let passed = ev["passed"].as_bool().expect("passed");
+        assert_eq!(code, if passed { 0 } else { 1 }, "{name}: {stderr}");
+        assert_eq!(
+            passed,
+            ev["violations"].as_array().unwrap().is_empty() && ev["arrival_time"].is_f64(),
+            "{name}: {ev}"
+        );
+        match *name {
+            // The plan keeps every limit at the samples; bang-bang breaks C1 and C2.
+            "mttp" => assert!(passed, "{ev}"),
+            "bang-bang" => assert!(!passed, "{ev}"),
+            _ => {}
+        }
         let arrival = ev["arrival_time"].as_f64().unwrap();
         // The recording is sampled every 0.02 s: a motion that ends between samples is seen
         // arriving at the next one.
@@ -184,7 +193,7 @@ fn plan_reports_its_method_and_both_methods_agree() {
         ];
         let (code, stdout, stderr) = run(&args);
         assert_eq!(code, 0, "{stderr}");
-        serde_json::from_str::<Value>(&stdout).unwrap()
+        json(&stdout)
     };
     let (fast, reference) = (plan("fast"), plan("reference"));
     assert_eq!(fast["lp_backend"], "structured-ipm");

@@ -1,15 +1,19 @@
 //! The comparison against today's methods: the paper's Tables I and II, and properties over
 //! random problems.
 
-use craneplan::analysis::compare::{compare, Comparison, MethodRun};
-use craneplan::io::problem_file;
-use craneplan::problem::{Crane, Limits, Planner, Start, Target};
-use craneplan::Problem;
-use proptest::prelude::*;
+mod common;
 
-fn example(name: &str) -> Problem {
-    let path = format!("{}/examples/{name}.toml", env!("CARGO_MANIFEST_DIR"));
-    problem_file::load(path.as_ref()).expect("example loads")
+use common::example;
+use craneplan::analysis::compare::{compare, label, Comparison, MethodRun};
+use craneplan::io::report::comparison::{comparison_csv, comparison_json, comparison_table};
+use craneplan::problem::{Crane, Limits, SwingModel};
+use craneplan::{PlanSettings, Problem};
+use proptest::prelude::*;
+use std::time::{Duration, Instant};
+
+/// The comparison with the default settings.
+fn compared(p: &Problem) -> Comparison {
+    compare(p, &PlanSettings::default()).expect("a valid problem")
 }
 
 fn method<'a>(c: &'a Comparison, name: &str) -> &'a MethodRun {
@@ -21,7 +25,7 @@ fn method<'a>(c: &'a Comparison, name: &str) -> &'a MethodRun {
 
 #[test]
 fn table_1_mttp_keeps_every_limit_and_bang_bang_breaks_c1_and_c2() {
-    let c = compare(&example("paper-simulation")).unwrap();
+    let c = compared(&example("paper-simulation"));
     let mttp = method(&c, "mttp");
     assert!((mttp.metrics.arrival_time - 7.68).abs() < 1e-9);
     // Measured between samples too: the plan's slack covers the inter-sample swing.
@@ -49,7 +53,7 @@ fn table_1_mttp_keeps_every_limit_and_bang_bang_breaks_c1_and_c2() {
 
 #[test]
 fn table_2_mttp_with_jerk_keeps_c1_to_c4() {
-    let c = compare(&example("paper-simulation-jerk")).unwrap();
+    let c = compared(&example("paper-simulation-jerk"));
     let mttp = method(&c, "mttp");
     assert!((mttp.metrics.arrival_time - 8.20).abs() < 1e-9);
     assert!(mttp.satisfies.all(), "{:?}", mttp.metrics);
@@ -63,7 +67,7 @@ fn table_2_mttp_with_jerk_keeps_c1_to_c4() {
 
 #[test]
 fn a_moving_start_leaves_out_the_shapers_with_a_note() {
-    let c = compare(&example("paper-moving-start")).unwrap();
+    let c = compared(&example("paper-moving-start"));
     assert_eq!(c.methods.len(), 2);
     assert!(c
         .notes
@@ -71,13 +75,137 @@ fn a_moving_start_leaves_out_the_shapers_with_a_note() {
         .any(|n| n.starts_with("zv left out: needs a start at rest")));
 }
 
+#[test]
+fn each_method_has_its_name_and_label_and_the_table_shows_the_labels() {
+    let c = compared(&example("paper-simulation"));
+    let pairs: Vec<(&str, &str)> = c.methods.iter().map(|m| (m.name, m.label)).collect();
+    assert_eq!(
+        pairs,
+        vec![
+            ("mttp", "minimum-time plan"),
+            ("bang-bang", "bang-bang"),
+            ("zv", "ZV shaper"),
+            ("zvd", "ZVD shaper"),
+        ]
+    );
+    for m in &c.methods {
+        assert_eq!(label(m.name), m.label);
+    }
+    let table = comparison_table(&c);
+    let rows: Vec<&str> = table.lines().skip(1).collect();
+    for (row, m) in rows.iter().zip(&c.methods) {
+        assert!(
+            row.starts_with(m.label),
+            "{row:?} should start with {}",
+            m.label
+        );
+    }
+    // The acceleration model's plan holds its acceleration per sample: unbounded jerk.
+    assert!(rows[0].contains("unbounded"), "{table}");
+    // JSON: the name for programs, the label beside it; max_jerk null when unbounded.
+    let json = common::json(&comparison_json(&c));
+    assert_eq!(json["craneplan_version"], craneplan::VERSION);
+    let methods = json["methods"].as_array().unwrap();
+    assert_eq!(methods.len(), 4);
+    for (doc, m) in methods.iter().zip(&c.methods) {
+        assert_eq!(doc["name"], m.name);
+        assert_eq!(doc["label"], m.label);
+    }
+    assert!(methods[0]["max_jerk"].is_null(), "{}", methods[0]);
+    // CSV: names (they are file names too), an empty cell for an unbounded jerk.
+    let csv = comparison_csv(&c);
+    let mttp_row = csv.lines().nth(1).unwrap();
+    assert!(mttp_row.starts_with("mttp,"), "{csv}");
+    assert_eq!(mttp_row.split(',').nth(5), Some(""), "{csv}");
+}
+
+#[test]
+fn a_nonlinear_problem_compares_in_bounded_time_with_bang_bang_on_the_linear_model() {
+    // The paper's case at T = 0.1 s, planned for eq. (1).
+    let mut p = common::example_at("paper-simulation", 0.1);
+    p.planner.model = SwingModel::Nonlinear;
+    let started = Instant::now();
+    let c = compared(&p);
+    let took = started.elapsed();
+    eprintln!("nonlinear comparison at T = 0.1 s: {took:?}");
+    assert!(took < Duration::from_secs(60), "took {took:?}");
+    let names: Vec<&str> = c.methods.iter().map(|m| m.name).collect();
+    assert_eq!(names, ["mttp", "bang-bang", "zv", "zvd"], "{:?}", c.notes);
+    assert!(
+        c.notes
+            .iter()
+            .any(|n| n.contains("bang-bang is planned on eq. (2)")),
+        "{:?}",
+        c.notes
+    );
+
+    // Bang-bang ignores the pendulum model: the same motion as for the small-angle problem,
+    // whose minimum-time plan differs.
+    let mut linear = p.clone();
+    linear.planner.model = SwingModel::Linear;
+    let l = compared(&linear);
+    assert_eq!(
+        method(&c, "bang-bang").motion,
+        method(&l, "bang-bang").motion
+    );
+    assert_eq!(
+        method(&c, "bang-bang").metrics,
+        method(&l, "bang-bang").metrics
+    );
+    assert!(
+        !l.notes.iter().any(|n| n.contains("eq. (2)")),
+        "{:?}",
+        l.notes
+    );
+    let (_, nonlinear_plan) = common::optimal(&p);
+    assert_eq!(
+        method(&c, "mttp").motion,
+        craneplan::analysis::motion::Motion::from_trajectory(&nonlinear_plan.trajectory)
+    );
+    // And without between_samples: asking for it changes the plan, not bang-bang.
+    let mut between = linear.clone();
+    between.planner.between_samples = true;
+    let b = compared(&between);
+    assert_eq!(
+        method(&b, "bang-bang").motion,
+        method(&l, "bang-bang").motion
+    );
+}
+
+#[test]
+fn cli_compare_of_a_nonlinear_problem_finishes_and_shows_the_labels() {
+    let dir = tempfile::tempdir().unwrap();
+    let text = std::fs::read_to_string(common::example_path("paper-simulation")).unwrap();
+    let text =
+        text.replace("sample_period = 0.02", "sample_period = 0.1") + "model = \"nonlinear\"\n";
+    let file = dir.path().join("nonlinear.toml");
+    std::fs::write(&file, text).unwrap();
+    let run = common::craneplan(["compare".as_ref(), file.as_os_str()]);
+    assert_eq!(run.code, Some(0), "{}", run.stderr);
+    for label in ["minimum-time plan", "bang-bang", "ZV shaper", "ZVD shaper"] {
+        assert!(run.stdout.contains(label), "{label}: {}", run.stdout);
+    }
+    assert!(
+        run.stdout
+            .contains("note: every method is measured on the small-angle model"),
+        "{}",
+        run.stdout
+    );
+}
+
 fn config() -> ProptestConfig {
     let cases = std::env::var("PROPTEST_CASES")
         .ok()
         .and_then(|c| c.parse().ok())
         .unwrap_or(12);
+    // The same cases on every run (CI is reproducible); PROPTEST_RNG_SEED=<n> explores others.
+    let rng_seed = match std::env::var("PROPTEST_RNG_SEED") {
+        Ok(_) => ProptestConfig::default().rng_seed,
+        Err(_) => proptest::test_runner::RngSeed::Fixed(20_261_217),
+    };
     ProptestConfig {
         cases,
+        rng_seed,
         ..ProptestConfig::default()
     }
 }
@@ -96,26 +224,11 @@ fn rest_to_rest() -> impl Strategy<Value = Problem> {
     )
         .prop_map(|(l, d, (swing, v, a, jerk), t)| {
             let quarter = std::f64::consts::FRAC_PI_2 * (l / 9.81f64).sqrt();
-            Problem {
-                crane: Crane::new(l, 9.81),
-                start: Start::default(),
-                target: Target { position: d },
-                limits: Limits {
-                    swing_angle: swing,
-                    velocity: v,
-                    acceleration: a,
-                    jerk,
-                },
-                planner: Planner {
-                    sample_period: t.min(quarter),
-                    no_overshoot: false,
-                    max_duration: 300.0,
-                    between_samples: false,
-                    model: craneplan::problem::SwingModel::Linear,
-                },
-                controller: None,
-                disturbance: None,
-            }
+            let mut limits = Limits::new(swing, v, a);
+            limits.jerk = jerk;
+            let mut p = Problem::new(Crane::new(l, 9.81), d, limits, t.min(quarter));
+            p.planner.max_duration = Some(300.0);
+            p
         })
 }
 
@@ -124,7 +237,7 @@ proptest! {
 
     #[test]
     fn mttp_is_never_slower_than_a_baseline_that_keeps_every_limit(p in rest_to_rest()) {
-        let c = compare(&p).unwrap();
+        let c = compared(&p);
         prop_assert!(c.notes.is_empty(), "{:?}", c.notes);
         let mttp = method(&c, "mttp");
         // The plan keeps its limits at the samples. Between samples the acceleration is held

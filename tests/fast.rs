@@ -1,22 +1,26 @@
 //! The structured interior-point backend against Clarabel on the same LPs.
 
+mod common;
+
+use common::example_at as example;
 use craneplan::crane::discretize::zero_order_hold;
 use craneplan::crane::model::ContinuousModel;
-use craneplan::io::problem_file;
 use craneplan::planner::lp::certificate::check;
 use craneplan::planner::lp::formulation::Dynamics;
 use craneplan::planner::lp::intersample::Intersample;
-use craneplan::planner::lp::structured::{WithFallback, MARGIN_ACCURACY};
+use craneplan::planner::lp::structured::MARGIN_ACCURACY;
 use craneplan::planner::lp::{
-    ClarabelBackend, FarkasCertificate, HorizonLp, LpAnswer, LpBackend, StructuredBackend,
+    ClarabelBackend, FarkasCertificate, HorizonLp, LpAnswer, LpBackend, SolveContext,
+    StructuredBackend,
 };
+use craneplan::planner::plan::plan_with_backends;
+use craneplan::planner::search::Strategy;
+use craneplan::planner::settings::PlanSettings;
 use craneplan::Problem;
 
-fn example(name: &str, sample_period: f64) -> Problem {
-    let path = format!("{}/examples/{name}.toml", env!("CARGO_MANIFEST_DIR"));
-    let mut p = problem_file::load(path.as_ref()).expect("example loads");
-    p.planner.sample_period = sample_period;
-    p
+/// Clarabel's answer to `lp`, with no observer and no deadline.
+fn clarabel(lp: &HorizonLp) -> LpAnswer {
+    ClarabelBackend::default().solve(&lp.lp, &SolveContext::default())
 }
 
 fn lp(p: &Problem, horizon: usize) -> HorizonLp {
@@ -30,12 +34,13 @@ fn lp(p: &Problem, horizon: usize) -> HorizonLp {
 /// only when `sign`).
 fn answers(lp: &HorizonLp, sign: bool) -> (f64, f64, Vec<f64>, FarkasCertificate) {
     let horizon = lp.horizon;
-    let LpAnswer::Margin { margin: t_star, .. } = ClarabelBackend.solve(&lp.lp) else {
+    let LpAnswer::Margin { margin: t_star, .. } = clarabel(lp) else {
         panic!("clarabel answers N = {horizon}");
     };
+    let context = SolveContext::default();
     let fast = match sign {
-        true => StructuredBackend.solve_for_sign(&lp.lp),
-        false => StructuredBackend.solve(&lp.lp),
+        true => StructuredBackend.solve_for_sign(&lp.lp, &context),
+        false => StructuredBackend.solve(&lp.lp, &context),
     };
     let LpAnswer::Margin { margin, z, dual } = fast else {
         panic!("structured answers N = {horizon}");
@@ -147,18 +152,55 @@ fn agrees_with_limits_between_samples_and_without_overshoot() {
 }
 
 #[test]
-fn short_horizons_fall_back_to_clarabel() {
+fn short_horizons_are_decided_by_the_dynamics_alone() {
     // Fewer samples than states: the terminal state cannot be reached whatever the limits.
     let p = example("paper-simulation", 0.1);
     for horizon in 1..4 {
         let lp = lp(&p, horizon);
         assert!(
-            matches!(StructuredBackend.solve(&lp.lp), LpAnswer::Failed(_)),
+            matches!(
+                StructuredBackend.solve(&lp.lp, &SolveContext::default()),
+                LpAnswer::Failed(_)
+            ),
             "N = {horizon}"
         );
-        let fallback = WithFallback {
-            fallback: ClarabelBackend,
-        };
-        assert_eq!(fallback.solve(&lp.lp), ClarabelBackend.solve(&lp.lp));
+    }
+    // A nanometre move needs 4 samples; bisection from N = 1 asks N = 1 and 3 on the way.
+    // No LP backend is asked there: the dynamics alone are decided exactly, with a checked
+    // certificate, whatever the backends.
+    let mut p = p;
+    p.target.position = 1e-9;
+    let settings = PlanSettings::default();
+    let clarabel = ClarabelBackend::default();
+    let both = plan_with_backends(
+        &p,
+        &[&StructuredBackend, &clarabel],
+        Strategy::Bisection,
+        &settings,
+    )
+    .unwrap();
+    let alone = plan_with_backends(&p, &[&clarabel], Strategy::Bisection, &settings).unwrap();
+    let (with_both, reference) = (both.optimal(), alone.optimal());
+    let (with_both, reference) = (with_both.expect("optimal"), reference.expect("optimal"));
+    assert_eq!(with_both.certificate.samples, 4);
+    assert_eq!(
+        with_both.certificate.infeasibility,
+        reference.certificate.infeasibility
+    );
+    let below = with_both
+        .certificate
+        .infeasibility
+        .expect("N = 3 has evidence");
+    assert!(below.farkas.proven, "{below:?}");
+    assert_eq!(below.limit_shortfall, None);
+    let solves = &both.stats.solves;
+    let short: Vec<_> = solves.iter().filter(|s| s.samples < 4).collect();
+    assert!(!short.is_empty(), "{solves:?}");
+    for solve in short {
+        assert_eq!(
+            (solve.backend, solve.feasible),
+            ("dynamics-only", Some(false)),
+            "{solves:?}"
+        );
     }
 }

@@ -1,17 +1,12 @@
 //! Nonlinear plans: the plan holds on the nonlinear crane (eq. 1), checked here with an
 //! integrator of the test's own.
 
-use craneplan::io::problem_file;
-use craneplan::problem::{Crane, Limits, Planner, Start, SwingModel, Target};
+mod common;
+
+use common::example_at as example;
+use craneplan::problem::{Crane, Limits, SwingModel};
 use craneplan::{plan, Problem, Status, Trajectory};
 use proptest::prelude::*;
-
-fn example(name: &str, t: f64) -> Problem {
-    let path = format!("{}/examples/{name}.toml", env!("CARGO_MANIFEST_DIR"));
-    let mut p = problem_file::load(path.as_ref()).unwrap();
-    p.planner.sample_period = t;
-    p
-}
 
 /// `l θ'' + cos θ a + g sin θ = 0` under the plan's held input (acceleration, or jerk on top of
 /// the sampled acceleration), RK4 with 100 steps per sample. Returns max |θ| and the final
@@ -48,10 +43,10 @@ fn the_nonlinear_plan_keeps_the_swing_limit_and_stops_the_swing() {
         p.planner.model = SwingModel::Nonlinear;
         let result = plan(&p).unwrap();
         assert_eq!(
-            result.status,
+            result.status(),
             Status::Optimal,
             "{name}: {:?}",
-            result.message
+            result.message()
         );
         let (arrival, small_angle) = (
             result.arrival_time().unwrap(),
@@ -61,9 +56,12 @@ fn the_nonlinear_plan_keeps_the_swing_limit_and_stops_the_swing() {
             (arrival - small_angle).abs() <= 0.01 * small_angle,
             "{name}: {arrival}"
         );
-        let report = result.nonlinear.unwrap();
-        assert_eq!(report.linear_samples, linear.certificate.unwrap().samples);
-        let (max, th, om) = integrate(&p, result.trajectory.as_ref().unwrap());
+        let report = result.optimal().unwrap().nonlinear.unwrap();
+        assert_eq!(
+            report.linear_samples,
+            linear.optimal().unwrap().certificate.samples
+        );
+        let (max, th, om) = integrate(&p, result.trajectory().unwrap());
         assert!(
             max <= p.limits.swing_angle * (1.0 + 1e-6),
             "{name}: max |θ| = {max}"
@@ -79,7 +77,7 @@ fn the_small_angle_plan_breaks_the_limit_on_the_nonlinear_crane() {
     // What the nonlinear plan fixes: the small-angle plan's own inputs swing past 0.1 rad.
     let p = example("paper-simulation", 0.02);
     let linear = plan(&p).unwrap();
-    let (max, th, om) = integrate(&p, linear.trajectory.as_ref().unwrap());
+    let (max, th, om) = integrate(&p, linear.trajectory().unwrap());
     // 0.10024 rad here (the issue measured 0.1003 on another small-angle plan).
     assert!(max > 0.1002 && max < 0.1004, "{max}");
     let w = (p.crane.gravity / p.crane.rope_length).sqrt();
@@ -112,24 +110,14 @@ proptest! {
     ) {
         // Coarse samples on short ropes are where the swing between samples matters most.
         let quarter = std::f64::consts::FRAC_PI_2 * (l / 9.81f64).sqrt();
-        let p = Problem {
-            crane: Crane::new(l, 9.81),
-            start: Start::default(),
-            target: Target { position: d },
-            limits: Limits { swing_angle: swing, velocity: v, acceleration: a, jerk },
-            planner: Planner {
-                sample_period: t.min(quarter),
-                no_overshoot: false,
-                max_duration: 300.0,
-                between_samples: false,
-                model: SwingModel::Nonlinear,
-            },
-            controller: None,
-            disturbance: None,
-        };
+        let mut limits = Limits::new(swing, v, a);
+        limits.jerk = jerk;
+        let mut p = Problem::new(Crane::new(l, 9.81), d, limits, t.min(quarter));
+        p.planner.max_duration = Some(300.0);
+        p.planner.model = SwingModel::Nonlinear;
         let result = plan(&p).unwrap();
-        prop_assert_eq!(result.status, Status::Optimal, "{:?}", result.message);
-        let (max, th, om) = integrate(&p, result.trajectory.as_ref().unwrap());
+        prop_assert_eq!(result.status(), Status::Optimal, "{:?}", result.message());
+        let (max, th, om) = integrate(&p, result.trajectory().unwrap());
         prop_assert!(max <= swing * (1.0 + 1e-6), "max |θ| = {} over {}", max, swing);
         let w = (9.81 / l).sqrt();
         prop_assert!(th.hypot(om / w) < 1e-5);

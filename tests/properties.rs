@@ -1,11 +1,11 @@
 //! Property tests over random problems. Case count: `PROPTEST_CASES` (default 24 per test).
 
-use craneplan::io::problem_file;
+use craneplan::io::{problem_file, recording_file};
 use craneplan::planner::lp::certificate::check;
 use craneplan::planner::lp::{FarkasCertificate, HorizonLp};
 use craneplan::planner::search::bounds::lower_bound_samples;
-use craneplan::problem::{Crane, Limits, Planner, Start, Target};
-use craneplan::{plan, plan_by, Method, Problem, Status, Trajectory};
+use craneplan::problem::{Crane, Limits, Start};
+use craneplan::{plan, plan_by, Method, PlanSettings, Problem, Status, Trajectory};
 use proptest::prelude::*;
 
 /// A small valid problem for the evaluate property.
@@ -47,8 +47,14 @@ fn config() -> ProptestConfig {
         .ok()
         .and_then(|c| c.parse().ok())
         .unwrap_or(24);
+    // The same cases on every run (CI is reproducible); PROPTEST_RNG_SEED=<n> explores others.
+    let rng_seed = match std::env::var("PROPTEST_RNG_SEED") {
+        Ok(_) => ProptestConfig::default().rng_seed,
+        Err(_) => proptest::test_runner::RngSeed::Fixed(20_261_217),
+    };
     ProptestConfig {
         cases,
+        rng_seed,
         ..ProptestConfig::default()
     }
 }
@@ -73,36 +79,63 @@ fn feasible_problem() -> impl Strategy<Value = Problem> {
                 let (swing, v_max, a_max, jerk) = lim;
                 let w = (g / l).sqrt();
                 let quarter = std::f64::consts::FRAC_PI_2 / w;
-                Problem {
-                    crane: Crane::new(l, g),
-                    start: Start {
-                        position: x0,
-                        velocity: st.0 * v_max,
-                        swing_angle: st.1 * swing,
-                        swing_rate: st.2 * swing * w,
-                        acceleration: if jerk.is_some() { st.3 * a_max } else { 0.0 },
-                    },
-                    target: Target {
-                        position: if backwards { x0 - d } else { x0 + d },
-                    },
-                    limits: Limits {
-                        swing_angle: swing,
-                        velocity: v_max,
-                        acceleration: a_max,
-                        jerk,
-                    },
-                    planner: Planner {
-                        sample_period: t.min(quarter),
-                        no_overshoot: no_overshoot && st.0 == 0.0,
-                        max_duration: 200.0,
-                        between_samples: between,
-                        model: craneplan::problem::SwingModel::Linear,
-                    },
-                    controller: None,
-                    disturbance: None,
-                }
+                let mut limits = Limits::new(swing, v_max, a_max);
+                limits.jerk = jerk;
+                let target = if backwards { x0 - d } else { x0 + d };
+                let mut p = Problem::new(Crane::new(l, g), target, limits, t.min(quarter));
+                p.start = Start {
+                    position: x0,
+                    velocity: st.0 * v_max,
+                    swing_angle: st.1 * swing,
+                    swing_rate: st.2 * swing * w,
+                    acceleration: if jerk.is_some() { st.3 * a_max } else { 0.0 },
+                };
+                p.planner.no_overshoot = no_overshoot && st.0 == 0.0;
+                p.planner.max_duration = Some(200.0);
+                p.planner.between_samples = between;
+                p
             },
         )
+}
+
+/// Random moves far smaller than the limits, from rest: 1e-9 to 1e-3 m (log-uniform), with
+/// the limits, the rope, the sampling and the options of [`feasible_problem`].
+fn tiny_move_problem() -> impl Strategy<Value = Problem> {
+    (
+        feasible_problem(),
+        -9.0f64..-3.0,
+        any::<bool>(),
+        any::<bool>(),
+    )
+        .prop_map(|(mut p, exponent, backwards, no_overshoot)| {
+            let d = 10f64.powf(exponent);
+            p.start = Start {
+                position: p.start.position,
+                ..Start::default()
+            };
+            p.target.position = if backwards {
+                p.start.position - d
+            } else {
+                p.start.position + d
+            };
+            p.planner.no_overshoot = no_overshoot;
+            p
+        })
+}
+
+/// The random problems of the planning properties: mostly moderate moves, one in four tiny.
+fn any_problem() -> impl Strategy<Value = Problem> {
+    prop_oneof![3 => feasible_problem(), 1 => tiny_move_problem()]
+}
+
+/// The length of the move `|x_f − x_0|` (m).
+fn move_length(p: &Problem) -> f64 {
+    (p.target.position - p.start.position).abs()
+}
+
+/// Whether `p` is a move far smaller than its limits, from rest ([`tiny_move_problem`]).
+fn is_tiny(p: &Problem) -> bool {
+    move_length(p) <= 1e-3 && p.start.is_at_rest()
 }
 
 /// The continuous linearized crane `q' = A q + B u` written out here, apart from the library,
@@ -150,19 +183,123 @@ fn rk4_resimulate(p: &Problem, tr: &Trajectory) -> Vec<[f64; 5]> {
     out
 }
 
+/// A move of `d` m from rest at 0 on a rope of `l` m under gravity `g`, within `swing` rad,
+/// `v` m/s, `a` m/s² and, when given, `jerk` m/s³, sampled every `t` s.
+fn tiny_move(
+    (l, g): (f64, f64),
+    (swing, v, a, jerk): (f64, f64, f64, Option<f64>),
+    t: f64,
+    d: f64,
+    between_samples: bool,
+    no_overshoot: bool,
+) -> Problem {
+    let mut limits = Limits::new(swing, v, a);
+    limits.jerk = jerk;
+    let mut p = Problem::new(Crane::new(l, g), d, limits, t);
+    p.planner.max_duration = Some(200.0);
+    p.planner.between_samples = between_samples;
+    p.planner.no_overshoot = no_overshoot;
+    p
+}
+
+/// `p` plans in `samples` on both methods, with `N* − 1` proven infeasible and an arrival
+/// error within 1e-6 of the move.
+fn assert_plans_on_both_methods(p: &Problem, samples: usize) {
+    let d = move_length(p);
+    for method in [Method::Fast, Method::Reference] {
+        let result = plan_by(p, method).expect("a valid problem");
+        let optimal = result
+            .optimal()
+            .unwrap_or_else(|| panic!("{method:?}: {:?}", result.message()));
+        let cert = optimal.certificate;
+        assert_eq!(cert.samples, samples, "{method:?}");
+        let below = cert.infeasibility.expect("an LP at N* - 1");
+        assert!(below.farkas.proven, "{method:?}: {below:?}");
+        let tr = &optimal.trajectory;
+        let miss = (tr.x[tr.samples()] - p.target.position).abs();
+        assert!(
+            miss <= 1e-6 * d,
+            "{method:?}: missed a {d} m move by {miss} m"
+        );
+    }
+}
+
+// Tiny moves the properties below found. Each plans on the same problem with the move 3 to
+// 1000 times longer (the limits are far away: the LP is the same up to scale), in the N*
+// given.
+
+#[test]
+fn a_nanometre_move_on_a_short_rope_plans_in_the_4_samples_of_its_states() {
+    // Found: both methods end in a solver failure at N = 1 (Clarabel: InsufficientProgress;
+    // at 10x the move Clarabel claims a plan at N = 1 that misses the target).
+    let p = tiny_move(
+        (0.7653725464689715, 9.719559731441056),
+        (
+            0.191106956901451,
+            0.9871598920376341,
+            0.2540873277318926,
+            None,
+        ),
+        0.14798670690426433,
+        1.1830869157559474e-9,
+        false,
+        false,
+    );
+    assert_plans_on_both_methods(&p, 4);
+}
+
+#[test]
+fn a_nanometre_jerk_move_held_between_samples_plans_in_the_5_samples_of_its_states() {
+    // Found: both methods end in a solver failure at N = 7 (Clarabel: NumericalError).
+    let p = tiny_move(
+        (3.168421062075528, 9.787341570717599),
+        (0.02, 2.772101892480994, 0.1, Some(0.7706435426038354)),
+        0.16144300243782053,
+        1.380311632951143e-9,
+        true,
+        false,
+    );
+    assert_plans_on_both_methods(&p, 5);
+}
+
+#[test]
+#[ignore = "known failure class: moves below about 1e-7 m in the jerk model with limits between \
+            samples; both backends stall on the LP at N = 15 (about 1 % of such moves, see the \
+            README's soak section)"]
+fn a_nanometre_jerk_move_without_overshoot_held_between_samples_plans_in_9_samples() {
+    // Found: both methods end in a solver failure at N = 1 (Clarabel claims a plan that
+    // misses the target; verification refuses it).
+    let p = tiny_move(
+        (3.567427840730093, 9.87092919732875),
+        (
+            0.040389831013969556,
+            2.341068113455308,
+            1.5234631859079761,
+            Some(3.5064341039667974),
+        ),
+        0.1793810301903854,
+        1.0094451471608493e-9,
+        true,
+        true,
+    );
+    assert_plans_on_both_methods(&p, 9);
+}
+
 proptest! {
     #![proptest_config(config())]
 
     #[test]
-    fn every_plan_verifies_and_one_sample_less_is_infeasible(p in feasible_problem()) {
+    fn every_plan_verifies_and_one_sample_less_is_infeasible(p in any_problem()) {
         let result = plan(&p).expect("valid by construction");
-        prop_assert_ne!(result.status, Status::SolverFailure, "{:?}", result.message);
-        if result.status == Status::Infeasible {
+        prop_assert_ne!(result.status(), Status::SolverFailure, "{:?}", result.message());
+        if result.status() == Status::Infeasible {
             // Possible with a swinging start; nothing more to check.
+            prop_assert!(!is_tiny(&p), "a tiny move from rest has a plan: {:?}", result.message());
             return Ok(());
         }
-        let cert = result.certificate.unwrap();
-        let tr = result.trajectory.as_ref().unwrap();
+        let optimal = result.optimal().unwrap();
+        let cert = optimal.certificate;
+        let tr = &optimal.trajectory;
         // N* is at least the rigid-body bound and N* - 1 is shown infeasible.
         prop_assert!(cert.samples >= lower_bound_samples(&p));
         prop_assert_eq!(cert.infeasible_samples, Some(cert.samples - 1));
@@ -180,7 +317,7 @@ proptest! {
         }
         if p.planner.between_samples {
             // Exact maxima over continuous time; a start already at the limit may touch it.
-            let ver = result.verification.unwrap();
+            let ver = optimal.verification;
             let start_swing = p.start.swing_angle.abs();
             prop_assert!(ver.max_swing_continuous <= p.limits.swing_angle.max(start_swing) * (1.0 + 1e-6), "{:?}", ver);
             prop_assert!(ver.max_velocity_continuous <= p.limits.velocity * (1.0 + 1e-6), "{:?}", ver);
@@ -203,19 +340,32 @@ proptest! {
         let end = sim.last().unwrap();
         prop_assert!((end[0] - p.target.position).abs() < 1e-6);
         prop_assert!(end[1].abs() < 1e-6 && end[2].abs() < 1e-6 && end[3].abs() < 1e-6);
+        if is_tiny(&p) {
+            // The arrival is exact relative to the move, not only to the 1e-6 m above: the
+            // returned plan and the independent integration both end within 1e-6 of the move
+            // (plus the rounding of positions of the size of x_0 and x_f, 1e-12 of them).
+            let d = move_length(&p);
+            let allowed = 1e-6 * d + 1e-12 * (p.start.position.abs() + p.target.position.abs());
+            let last = tr.samples();
+            let miss = (tr.x[last] - p.target.position).abs();
+            prop_assert!(miss <= allowed, "plan misses a {} m move by {} m", d, miss);
+            let miss = (end[0] - p.target.position).abs();
+            prop_assert!(miss <= allowed, "RK4 misses a {} m move by {} m", d, miss);
+        }
     }
 
     #[test]
-    fn the_fast_path_finds_the_reference_horizon(p in feasible_problem()) {
+    fn the_fast_path_finds_the_reference_horizon(p in any_problem()) {
         // The structured IPM with the secant search against Clarabel with bisection.
         let fast = plan_by(&p, Method::Fast).expect("valid");
         let reference = plan_by(&p, Method::Reference).expect("valid");
-        prop_assert_ne!(fast.status, Status::SolverFailure, "{:?}", fast.message);
+        prop_assert_ne!(fast.status(), Status::SolverFailure, "{:?}", fast.message());
         // Clarabel's plan can miss the target by just over the 1e-6 m the verification allows
         // (seen once: 1.3e-6 m, jerk model between samples); then there is nothing to compare.
-        prop_assume!(reference.status != Status::SolverFailure, "{:?}", reference.message);
-        prop_assert_eq!(fast.status, reference.status, "{:?} / {:?}", fast.message, reference.message);
-        if let (Some(f), Some(r)) = (fast.certificate, reference.certificate) {
+        prop_assume!(reference.status() != Status::SolverFailure, "{:?}", reference.message());
+        prop_assert_eq!(fast.status(), reference.status(), "{:?} / {:?}", fast.message(), reference.message());
+        if let (Some(f), Some(r)) = (fast.optimal(), reference.optimal()) {
+            let (f, r) = (f.certificate, r.certificate);
             prop_assert_eq!(f.samples, r.samples);
             let proven = |c: craneplan::planner::search::Certificate| c.infeasibility.is_none_or(|i| i.farkas.proven);
             prop_assert!(proven(f) && proven(r), "{:?} / {:?}", f, r);
@@ -229,8 +379,8 @@ proptest! {
     ) {
         // Soundness of the certificate check: at a horizon with a plan, any y must fail.
         let result = plan(&p).expect("valid");
-        prop_assume!(result.status == Status::Optimal);
-        let n = result.certificate.unwrap().samples;
+        prop_assume!(result.status() == Status::Optimal);
+        let n = result.optimal().unwrap().certificate.samples;
         prop_assume!(n >= 1);
         let continuous = craneplan::crane::model::ContinuousModel::crane(p.model_kind(), p.crane.rope_length, p.crane.gravity);
         let model = craneplan::crane::discretize::zero_order_hold(&continuous, p.planner.sample_period);
@@ -252,9 +402,14 @@ proptest! {
             text.push_str(&row.join(","));
             text.push('\n');
         }
-        if let Ok(recording) = craneplan::analysis::evaluate::read_csv(&text) {
-            let p = problem_file::parse(PROBLEM).unwrap();
-            let _ = craneplan::analysis::evaluate::evaluate(&p, &recording, &Default::default());
+        if let Ok(recording) = recording_file::read_csv(&text) {
+            let p = problem_file::parse(PROBLEM).unwrap().problem;
+            let _ = craneplan::analysis::evaluate::evaluate(
+                &p,
+                &recording,
+                &Default::default(),
+                &PlanSettings::default(),
+            );
         }
     }
 
@@ -291,9 +446,10 @@ proptest! {
             }
             text.push_str(&format!("{k} = {v}\n"));
         }
-        if let Ok(mut problem) = problem_file::parse(&text) {
+        if let Ok(file) = problem_file::parse(&text) {
+            let mut problem = file.problem;
             // Keep the run short: a capped horizon still exercises every path.
-            problem.planner.max_duration = problem.planner.max_duration.min(20.0);
+            problem.planner.max_duration = Some(problem.max_duration().min(20.0));
             problem.planner.sample_period = problem.planner.sample_period.max(0.05);
             let _ = plan(&problem);
         }

@@ -1,30 +1,47 @@
-//! The search does not take the solver's word: lying and failing backends.
+//! The search does not take the solver's word: lying and failing backends, alone and followed
+//! by Clarabel; the work limits; the progress events.
 
-use craneplan::io::problem_file;
-use craneplan::planner::lp::{ClarabelBackend, FeasibilityLp, LpAnswer, LpBackend};
-use craneplan::planner::search::Strategy;
-use craneplan::{plan_with, Problem, Status};
-use std::sync::Mutex;
+mod common;
+
+use common::{example, example_at};
+use craneplan::planner::lp::{
+    ClarabelBackend, FeasibilityLp, LpAnswer, LpBackend, LpFailure, SolveContext,
+};
+use craneplan::planner::plan::plan_with_backends;
+use craneplan::planner::search::{Attempt, AttemptProblem, FailureCause, Purpose, Strategy};
+use craneplan::planner::settings::{Event, PlanSettings};
+use craneplan::planner::verify::VerificationFailure;
+use craneplan::problem::Limit;
+use craneplan::{plan_with, Outcome, Plan, Problem, Status};
+use std::sync::{Arc, Mutex};
+use std::time::Duration;
 
 fn paper_case_coarse() -> Problem {
-    let path = format!(
-        "{}/examples/paper-simulation.toml",
-        env!("CARGO_MANIFEST_DIR")
-    );
-    let mut p = problem_file::load(path.as_ref()).unwrap();
-    p.planner.sample_period = 0.1;
-    p
+    example_at("paper-simulation", 0.1)
 }
 
-/// Claims every LP feasible with the point z = 0 (which never reaches the target).
+/// Plans `p` with `backends` in order, bisection and the default settings.
+fn plan_on(p: &Problem, backends: &[&dyn LpBackend]) -> Plan {
+    plan_with_backends(p, backends, Strategy::Bisection, &PlanSettings::default())
+        .expect("a valid problem")
+}
+
+/// The horizon of a horizon LP.
+fn horizon(lp: &FeasibilityLp) -> usize {
+    lp.stages
+        .expect("a horizon LP has its stage layout")
+        .horizon
+}
+
+/// Claims every LP feasible with the point z = 0: inputs that never reach the target.
 struct Optimist;
 
 impl LpBackend for Optimist {
     fn name(&self) -> &'static str {
         "optimist"
     }
-    fn solve(&self, lp: &FeasibilityLp) -> LpAnswer {
-        let clarabel = ClarabelBackend.solve(lp);
+    fn solve(&self, lp: &FeasibilityLp, ctx: &SolveContext) -> LpAnswer {
+        let clarabel = ClarabelBackend::default().solve(lp, ctx);
         let dual = match clarabel {
             LpAnswer::Margin { dual, .. } => dual,
             other => panic!("clarabel: {other:?}"),
@@ -37,16 +54,16 @@ impl LpBackend for Optimist {
     }
 }
 
-/// Delegates to clarabel and records the horizons asked (4 dynamics rows per sample).
+/// Delegates to clarabel and records the horizons asked.
 struct Recorder(Mutex<Vec<usize>>);
 
 impl LpBackend for Recorder {
     fn name(&self) -> &'static str {
         "recorder"
     }
-    fn solve(&self, lp: &FeasibilityLp) -> LpAnswer {
-        self.0.lock().unwrap().push(lp.equalities.len() / 4);
-        ClarabelBackend.solve(lp)
+    fn solve(&self, lp: &FeasibilityLp, ctx: &SolveContext) -> LpAnswer {
+        self.0.lock().unwrap().push(horizon(lp));
+        ClarabelBackend::default().solve(lp, ctx)
     }
 }
 
@@ -57,34 +74,154 @@ impl LpBackend for Quitter {
     fn name(&self) -> &'static str {
         "quitter"
     }
-    fn solve(&self, _: &FeasibilityLp) -> LpAnswer {
-        LpAnswer::Failed("gave up".into())
+    fn solve(&self, _: &FeasibilityLp, _: &SolveContext) -> LpAnswer {
+        LpAnswer::Failed(LpFailure::NoConvergence(80))
     }
+}
+
+/// `N*` of an optimal plan, with its certificate at `N* − 1` proven.
+fn proven_samples(plan: &Plan) -> usize {
+    let optimal = plan
+        .optimal()
+        .unwrap_or_else(|| panic!("not optimal: {:?}", plan.message()));
+    let cert = &optimal.certificate;
+    assert_eq!(cert.infeasible_samples, Some(cert.samples - 1));
+    let below = cert.infeasibility.expect("an LP at N* - 1");
+    assert!(below.farkas.proven, "{below:?}");
+    cert.samples
 }
 
 #[test]
 fn a_false_feasible_claim_is_caught_by_verification() {
-    let result = plan_with(&paper_case_coarse(), &Optimist, Strategy::Bisection).unwrap();
-    assert_eq!(result.status, Status::SolverFailure);
-    assert!(result.trajectory.is_none());
-    let msg = result.message.unwrap();
-    assert!(msg.contains("optimist reported N = "), "{msg}");
-    assert!(msg.contains("does not arrive at rest"), "{msg}");
+    let result = plan_on(&paper_case_coarse(), &[&Optimist]);
+    assert_eq!(result.status(), Status::SolverFailure);
+    assert!(result.trajectory().is_none());
+    let Outcome::SolverFailure(failure) = &result.outcome else {
+        unreachable!()
+    };
+    let FailureCause::Unanswered(attempts) = &failure.cause else {
+        panic!("{failure:?}")
+    };
+    assert_eq!(attempts.len(), 1, "{attempts:?}");
+    assert_eq!(attempts[0].backend, "optimist");
+    // The oracle lands the claimed inputs (all zero) exactly on the target before it checks
+    // them: what gives the lie away is then the swing that this costs, not the arrival.
+    assert!(
+        matches!(
+            attempts[0].problem,
+            AttemptProblem::Unverified(VerificationFailure::Limit {
+                limit: Limit::Swing,
+                ..
+            })
+        ),
+        "{attempts:?}"
+    );
+    let msg = result.message().unwrap();
+    assert!(
+        msg.contains(&format!(
+            "solver failure at N = {}: optimist reported a plan, but re-simulation breaks the \
+             swing angle (C1) limit",
+            failure.samples
+        )),
+        "{msg}"
+    );
 }
 
 #[test]
 fn a_solver_failure_is_a_status_with_the_horizon() {
-    let result = plan_with(&paper_case_coarse(), &Quitter, Strategy::Bisection).unwrap();
-    assert_eq!(result.status, Status::SolverFailure);
-    assert!(result.message.unwrap().contains("gave up"));
+    let result = plan_on(&paper_case_coarse(), &[&Quitter]);
+    assert_eq!(result.status(), Status::SolverFailure);
+    let msg = result.message().unwrap();
+    // Bisection first asks the last horizon the bound rules out plus a tenth of the bound:
+    // 69 + 7 = 76 samples.
+    assert!(
+        msg.contains("solver failure at N = 76: quitter: no convergence in 80"),
+        "{msg}"
+    );
+}
+
+#[test]
+fn a_single_failing_backend_is_a_solver_failure_whose_cause_lists_the_attempt() {
+    let result = plan_on(&paper_case_coarse(), &[&Quitter]);
+    let Outcome::SolverFailure(failure) = &result.outcome else {
+        panic!("{:?}", result.outcome)
+    };
+    assert_eq!(
+        failure.cause,
+        FailureCause::Unanswered(vec![Attempt {
+            backend: "quitter",
+            problem: AttemptProblem::Failed(LpFailure::NoConvergence(80)),
+        }])
+    );
+    assert_eq!(result.stats.lp_solves, 1);
+    assert_eq!(result.stats.fallback_solves, 0);
+    assert_eq!(result.stats.solves.len(), 1);
+    let solve = result.stats.solves[0];
+    assert_eq!(
+        (solve.samples, solve.backend, solve.feasible),
+        (failure.samples, "quitter", None)
+    );
+}
+
+#[test]
+fn a_backend_that_fails_every_lp_followed_by_clarabel_still_gives_the_optimal_plan() {
+    let p = paper_case_coarse();
+    let clarabel = ClarabelBackend::default();
+    let result = plan_on(&p, &[&Quitter, &clarabel]);
+    assert_eq!(proven_samples(&result), 77);
+    let alone = plan_on(&p, &[&clarabel]);
+    assert_eq!(
+        result.optimal().unwrap().certificate,
+        alone.optimal().unwrap().certificate
+    );
+    let stats = &result.stats;
+    assert_eq!(stats.lp_backend, "quitter");
+    assert!(stats.fallback_solves > 0, "{stats:?}");
+    // Every LP asked twice: the quitter fails, clarabel answers.
+    assert_eq!(stats.lp_solves, 2 * alone.stats.lp_solves);
+    assert_eq!(stats.fallback_solves, alone.stats.lp_solves);
+    for solve in &stats.solves {
+        match solve.feasible {
+            Some(_) => assert_eq!(solve.backend, "clarabel", "{solve:?}"),
+            None => assert_eq!(solve.backend, "quitter", "{solve:?}"),
+        }
+    }
+    let answered = stats.solves.iter().filter(|s| s.feasible.is_some());
+    assert_eq!(answered.count(), stats.fallback_solves);
+}
+
+#[test]
+fn a_lying_backend_followed_by_clarabel_gives_the_verified_optimum() {
+    let p = paper_case_coarse();
+    let clarabel = ClarabelBackend::default();
+    let result = plan_on(&p, &[&Optimist, &clarabel]);
+    assert_eq!(proven_samples(&result), 77);
+    let alone = plan_on(&p, &[&clarabel]);
+    assert_eq!(result.optimal().unwrap().certificate.samples, 77);
+    assert_eq!(
+        result.optimal().unwrap().trajectory,
+        alone.optimal().unwrap().trajectory
+    );
+    // The lie is passed on, never accepted: every optimist answer is unusable, and clarabel
+    // answers each LP after it.
+    let solves = &result.stats.solves;
+    assert!(!solves.is_empty());
+    assert_eq!(solves.len() % 2, 0, "{solves:?}");
+    for pair in solves.chunks(2) {
+        assert_eq!((pair[0].backend, pair[0].feasible), ("optimist", None));
+        assert_eq!(pair[1].backend, "clarabel");
+        assert!(pair[1].feasible.is_some(), "{pair:?}");
+        assert_eq!(pair[0].samples, pair[1].samples);
+    }
+    assert_eq!(result.stats.fallback_solves, solves.len() / 2);
 }
 
 #[test]
 fn the_search_solves_n_star_and_n_star_minus_one_and_nothing_below_the_bound() {
     let recorder = Recorder(Mutex::new(Vec::new()));
-    let result = plan_with(&paper_case_coarse(), &recorder, Strategy::Bisection).unwrap();
+    let result = plan_on(&paper_case_coarse(), &[&recorder]);
     let asked = recorder.0.into_inner().unwrap();
-    assert_eq!(result.lp_solves, asked.len());
+    assert_eq!(result.stats.lp_solves, asked.len());
     assert!(asked.contains(&77) && asked.contains(&76), "{asked:?}");
     // The rigid-body bound is 7.0 s = 70 samples: nothing below it is ever asked.
     assert!(asked.iter().all(|&n| n >= 70), "{asked:?}");
@@ -98,23 +235,141 @@ fn the_search_solves_n_star_and_n_star_minus_one_and_nothing_below_the_bound() {
 #[test]
 fn a_target_out_of_reach_within_the_cap_is_no_plan_not_an_error() {
     let mut p = paper_case_coarse();
-    p.planner.max_duration = 7.5; // below 7.7 s, above the 7.0 s bound: decided by an LP
-    let result = plan_with(&p, &ClarabelBackend, Strategy::Bisection).unwrap();
-    assert_eq!(result.status, Status::Infeasible);
-    assert!(result.lp_solves >= 1);
-    p.planner.max_duration = 6.0; // below the bound: decided without any LP
-    let result = plan_with(&p, &ClarabelBackend, Strategy::Bisection).unwrap();
-    assert_eq!(result.status, Status::Infeasible);
-    assert_eq!(result.lp_solves, 0);
+    let clarabel = ClarabelBackend::default();
+    p.planner.max_duration = Some(7.5); // below 7.7 s, above the 7.0 s bound: decided by an LP
+    let result = plan_on(&p, &[&clarabel]);
+    assert_eq!(result.status(), Status::Infeasible);
+    assert!(result.stats.lp_solves >= 1);
+    p.planner.max_duration = Some(6.0); // below the bound: decided without any LP
+    let result = plan_on(&p, &[&clarabel]);
+    assert_eq!(result.status(), Status::Infeasible);
+    assert_eq!(result.stats.lp_solves, 0);
 }
 
 #[test]
 fn already_at_the_target_is_a_zero_sample_plan() {
     let mut p = paper_case_coarse();
     p.target.position = p.start.position;
-    let result = plan_with(&p, &ClarabelBackend, Strategy::Bisection).unwrap();
-    assert_eq!(result.status, Status::Optimal);
-    let cert = result.certificate.unwrap();
+    let result = plan_on(&p, &[&ClarabelBackend::default()]);
+    assert_eq!(result.status(), Status::Optimal, "{:?}", result.message());
+    let optimal = result.optimal().unwrap();
+    let cert = &optimal.certificate;
     assert_eq!((cert.samples, cert.infeasible_samples), (0, None));
-    assert_eq!(result.trajectory.unwrap().t, vec![0.0]);
+    assert_eq!(optimal.trajectory.t, vec![0.0]);
+}
+
+#[test]
+fn already_at_the_target_away_from_the_origin_is_a_zero_sample_plan() {
+    let mut p = paper_case_coarse();
+    p.start.position = 5.0;
+    p.target.position = 5.0;
+    let result = plan_on(&p, &[&ClarabelBackend::default()]);
+    assert_eq!(result.status(), Status::Optimal, "{:?}", result.message());
+    let optimal = result.optimal().unwrap();
+    assert_eq!(optimal.certificate.samples, 0);
+    assert_eq!(optimal.trajectory.x, vec![5.0]);
+    assert_eq!(result.stats.lp_solves, 0);
+}
+
+#[test]
+fn two_lp_solves_are_not_enough_for_the_paper_case_and_the_plan_says_so() {
+    // PlanSettings is #[non_exhaustive]: set fields on the defaults.
+    let mut settings = PlanSettings::default();
+    settings.max_lp_solves = 2;
+    let result = plan_with(&example("paper-simulation"), &settings).unwrap();
+    assert_eq!(result.status(), Status::SolverFailure);
+    let Outcome::SolverFailure(failure) = &result.outcome else {
+        unreachable!()
+    };
+    assert_eq!(failure.cause, FailureCause::LpLimit(2));
+    assert!(result.stats.lp_solves <= 2, "{:?}", result.stats);
+    let msg = result.message().unwrap();
+    assert!(msg.contains("limit of 2 LP solves"), "{msg}");
+}
+
+#[test]
+fn a_time_limit_of_one_nanosecond_ends_as_a_time_limit_failure() {
+    let limit = Duration::from_nanos(1);
+    let mut settings = PlanSettings::default();
+    settings.time_limit = Some(limit);
+    let result = plan_with(&example("paper-simulation"), &settings).unwrap();
+    let Outcome::SolverFailure(failure) = &result.outcome else {
+        panic!("{:?}", result.outcome)
+    };
+    assert_eq!(failure.cause, FailureCause::TimeLimit(limit));
+}
+
+#[test]
+fn the_observer_hears_every_lp_and_the_iterations_of_each_at_its_horizon() {
+    let events = Arc::new(Mutex::new(Vec::<Event>::new()));
+    let heard = Arc::clone(&events);
+    let mut settings = PlanSettings::default();
+    settings.observer = Some(Arc::new(move |e: &Event| {
+        heard.lock().unwrap().push(e.clone())
+    }));
+    let result = plan_with(&example("paper-simulation"), &settings).unwrap();
+    assert_eq!(result.status(), Status::Optimal, "{:?}", result.message());
+    let events = events.lock().unwrap();
+    let lps: Vec<(usize, &str)> = events
+        .iter()
+        .filter_map(|e| match e {
+            Event::Lp {
+                samples, backend, ..
+            } => Some((*samples, *backend)),
+            _ => None,
+        })
+        .collect();
+    assert_eq!(lps.len(), result.stats.lp_solves);
+    let recorded: Vec<(usize, &str)> = result
+        .stats
+        .solves
+        .iter()
+        .map(|s| (s.samples, s.backend))
+        .collect();
+    let (mut heard_lps, mut solved) = (lps.clone(), recorded);
+    heard_lps.sort();
+    solved.sort();
+    assert_eq!(heard_lps, solved);
+    let iterations: Vec<usize> = events
+        .iter()
+        .filter_map(|e| match e {
+            Event::Iteration { samples, .. } => Some(*samples),
+            _ => None,
+        })
+        .collect();
+    assert!(!iterations.is_empty());
+    // Every iteration belongs to an LP of its horizon solved by the structured backend, and
+    // every LP that backend solved reported its iterations.
+    let structured: Vec<usize> = lps
+        .iter()
+        .filter(|(_, backend)| *backend == "structured-ipm")
+        .map(|(n, _)| *n)
+        .collect();
+    assert!(!structured.is_empty(), "{lps:?}");
+    assert!(
+        iterations.iter().all(|n| structured.contains(n)),
+        "{iterations:?} vs {lps:?}"
+    );
+    assert!(
+        structured.iter().all(|n| iterations.contains(n)),
+        "{iterations:?} vs {lps:?}"
+    );
+    // The first iteration of each LP is numbered 0.
+    let firsts = events
+        .iter()
+        .filter(|e| matches!(e, Event::Iteration { iteration: 0, .. }))
+        .count();
+    assert_eq!(firsts, structured.len());
+    // The secant search calibrates once on a coarse grid.
+    let calibrations = result
+        .stats
+        .solves
+        .iter()
+        .filter(|s| s.purpose == Purpose::Calibration)
+        .count();
+    let coarse = events
+        .iter()
+        .filter(|e| matches!(e, Event::Lp { coarse: true, .. }))
+        .count();
+    assert_eq!(coarse, calibrations);
 }

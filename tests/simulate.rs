@@ -2,32 +2,28 @@
 //! truth: the free pendulum's period and energy, RK4's convergence, the planner's own exact
 //! solution on the linear pendulum, closed-form PD error dynamics, and the paper's numbers.
 
-use assert_cmd::Command;
+mod common;
+
 use craneplan::analysis::simulate::{
-    self, dynamics, simulate, simulate_trajectory, ControllerKind, GainSource, Simulation,
-    SimulationOptions,
+    self, dynamics, simulate, simulate_trajectory, ControllerKind, Disturbance, DisturbanceKind,
+    GainSource, Setup, Simulation, SimulationOptions,
 };
 use craneplan::crane::rk4;
 use craneplan::io::problem_file;
-use craneplan::problem::{Disturbance, DisturbanceKind, SwingModel};
-use craneplan::{Problem, Status};
-use serde_json::Value;
+use craneplan::problem::SwingModel;
+use craneplan::{Error, PlanSettings, Problem, Status};
 use std::f64::consts::PI;
 use std::path::{Path, PathBuf};
 
-fn example(name: &str) -> PathBuf {
-    Path::new(env!("CARGO_MANIFEST_DIR"))
-        .join("examples")
-        .join(format!("{name}.toml"))
+/// The problem of an example and its simulation setup.
+fn load(name: &str) -> (Problem, Setup) {
+    let file = problem_file::load_with_setup(&common::example_path(name)).unwrap();
+    (file.problem, file.setup)
 }
 
-fn load(name: &str) -> Problem {
-    problem_file::load(&example(name)).unwrap()
-}
-
-fn run(problem: &Problem, options: SimulationOptions) -> Simulation {
-    let outcome = simulate(problem, &options).unwrap();
-    assert_eq!(outcome.plan.status, Status::Optimal);
+fn run(problem: &Problem, setup: &Setup, options: SimulationOptions) -> Simulation {
+    let outcome = simulate(problem, setup, &options, &PlanSettings::default()).unwrap();
+    assert_eq!(outcome.plan.status(), Status::Optimal);
     outcome.simulation.unwrap()
 }
 
@@ -61,7 +57,7 @@ fn free_swing(l: f64, g: f64, theta0: f64, h: f64, steps: usize) -> Vec<[f64; 2]
 
 /// The step the simulation takes on the paper's case (1 ms).
 fn paper_step() -> f64 {
-    let p = load("paper-simulation");
+    let (p, _) = load("paper-simulation");
     let w = (p.crane.gravity / p.crane.rope_length).sqrt();
     let n = simulate::steps_per_sample(p.planner.sample_period, w);
     p.planner.sample_period / n as f64
@@ -127,15 +123,15 @@ fn the_free_pendulums_energy_is_conserved_over_50_periods_to_1e_9() {
 
 #[test]
 fn halving_the_step_changes_the_paper_case_by_less_than_1e_9_rad() {
-    let problem = load("paper-simulation");
-    let plan = craneplan::plan(&problem).unwrap();
-    let tr = plan.trajectory.as_ref().unwrap();
+    let (problem, setup) = load("paper-simulation");
+    let (_, optimal) = common::optimal(&problem);
+    let tr = &optimal.trajectory;
     let at = |n: usize| {
         let options = SimulationOptions {
             steps_per_sample: Some(n),
             ..SimulationOptions::default()
         };
-        simulate_trajectory(&problem, tr, &options).unwrap()
+        simulate_trajectory(&problem, &setup, tr, &options).unwrap()
     };
     let (coarse, fine) = (at(20), at(40));
     assert!((coarse.step - 1e-3).abs() < 1e-15);
@@ -162,8 +158,8 @@ fn open_loop_the_small_angle_plan_overswings_the_nonlinear_pendulum() {
     // Measured: max |θ| = 0.100240 rad (0.24 % over the 0.1 rad limit the plan keeps on the
     // linear model), residual swing 7.76e-4 rad. An independent pure-Python RK4 (100 steps per
     // sample, no interpolation) on the plan's JSON gives 0.1002403 and 7.7644e-4.
-    let problem = load("paper-simulation");
-    let sim = run(&problem, open_loop());
+    let (problem, setup) = load("paper-simulation");
+    let sim = run(&problem, &setup, open_loop());
     eprintln!(
         "open loop, paper case: max swing {} rad, residual {} rad, arrival {:?} s",
         sim.max_swing, sim.residual_swing, sim.arrival_time
@@ -176,6 +172,16 @@ fn open_loop_the_small_angle_plan_overswings_the_nonlinear_pendulum() {
         sim.max_swing
     );
     assert!((sim.max_swing - 0.100240).abs() < 2e-5, "{}", sim.max_swing);
+    // So the run fails on the swing alone: the trolley follows the plan, which keeps the
+    // velocity and acceleration limits, and arrives.
+    assert!(!sim.limits_kept.swing, "{:?}", sim.limits_kept);
+    assert!(sim.limits_kept.velocity && sim.limits_kept.acceleration);
+    assert!(!sim.limits_kept.all());
+    assert!(!sim.passed);
+    let (_, optimal) = common::optimal(&problem);
+    let ver = optimal.verification;
+    assert!((sim.max_velocity - ver.max_velocity_continuous).abs() < 1e-9);
+    assert!((sim.max_acceleration - ver.max_acceleration).abs() < 1e-12);
     assert!(
         (sim.residual_swing - 7.76e-4).abs() < 5e-5,
         "{}",
@@ -198,14 +204,14 @@ fn open_loop_the_small_angle_plan_overswings_the_nonlinear_pendulum() {
 
 #[test]
 fn with_the_linear_pendulum_the_simulation_reproduces_the_plan_to_1e_8() {
-    let problem = load("paper-simulation");
-    let plan = craneplan::plan(&problem).unwrap();
-    let tr = plan.trajectory.as_ref().unwrap();
+    let (problem, setup) = load("paper-simulation");
+    let (_, optimal) = common::optimal(&problem);
+    let tr = &optimal.trajectory;
     let options = SimulationOptions {
         pendulum: SwingModel::Linear,
         ..SimulationOptions::default()
     };
-    let sim = simulate_trajectory(&problem, tr, &options).unwrap();
+    let sim = simulate_trajectory(&problem, &setup, tr, &options).unwrap();
     let worst = tr
         .theta
         .iter()
@@ -224,6 +230,9 @@ fn with_the_linear_pendulum_the_simulation_reproduces_the_plan_to_1e_8() {
     // The plan ends at rest with no swing, and keeps the limit.
     assert!(sim.residual_swing < 1e-8, "{}", sim.residual_swing);
     assert!(sim.max_swing <= problem.limits.swing_angle * (1.0 + 1e-6));
+    // On the model it was planned for, the plan passes.
+    assert!(sim.limits_kept.all(), "{:?}", sim.limits_kept);
+    assert!(sim.passed);
 }
 
 #[test]
@@ -231,8 +240,8 @@ fn pd_tracking_on_the_experimental_crane_arrives_near_the_computed_time() {
     // The paper measured 6.935 s on its testbed against 6.900 s computed; craneplan computes
     // 6.92 s (see the README), and the simulated PD loop arrives at 6.915 s (within 1 mm and
     // 1 mm/s from then on).
-    let problem = load("paper-experiment");
-    let sim = run(&problem, pd());
+    let (problem, setup) = load("paper-experiment");
+    let sim = run(&problem, &setup, pd());
     let arrival = sim.arrival_time.unwrap();
     eprintln!(
         "pd, experiment: arrival {arrival} s (planned {} s), tracking {:e} m, swing {} rad, residual {:e} rad",
@@ -252,20 +261,25 @@ fn pd_tracking_on_the_experimental_crane_arrives_near_the_computed_time() {
     // The feedforward knows the model: the tracking error is rounding, and the swing is the
     // open-loop swing.
     assert!(sim.max_tracking_error < 1e-9, "{}", sim.max_tracking_error);
-    let open = run(&problem, open_loop());
+    let open = run(&problem, &setup, open_loop());
     assert!((sim.max_swing - open.max_swing).abs() < 1e-9);
     assert!(sim.max_swing < problem.limits.swing_angle);
     assert!(sim.disturbance.is_none());
+    // It keeps every limit and arrives: passed.
+    assert!(sim.limits_kept.all(), "{:?}", sim.limits_kept);
+    assert!(sim.passed);
+    assert!(sim.max_velocity <= problem.limits.velocity * (1.0 + 1e-6));
+    assert!(sim.max_acceleration <= problem.limits.acceleration * (1.0 + 1e-6));
 }
 
 #[test]
 fn a_plan_made_for_the_nonlinear_pendulum_keeps_the_limit_on_it() {
     // planner.model = "nonlinear" refines the plan on eq. (1) with its own RK4 check; this
     // integrator agrees: within 0.1 rad (0.099615 measured at T = 0.1 s) and no residual swing.
-    let mut problem = load("paper-simulation");
+    let (mut problem, setup) = load("paper-simulation");
     problem.planner.sample_period = 0.1;
     problem.planner.model = SwingModel::Nonlinear;
-    let sim = run(&problem, open_loop());
+    let sim = run(&problem, &setup, open_loop());
     eprintln!(
         "nonlinear plan, T = 0.1: max swing {} rad, residual {:e} rad",
         sim.max_swing, sim.residual_swing
@@ -276,9 +290,10 @@ fn a_plan_made_for_the_nonlinear_pendulum_keeps_the_limit_on_it() {
         sim.max_swing
     );
     assert!(sim.residual_swing < 1e-6, "{}", sim.residual_swing);
+    assert!(sim.passed, "{:?}", sim.limits_kept);
     // The small-angle plan at the same T does not come to rest on eq. (1).
     problem.planner.model = SwingModel::Linear;
-    let small_angle = run(&problem, open_loop());
+    let small_angle = run(&problem, &setup, open_loop());
     assert!(
         small_angle.residual_swing > 5e-4,
         "{}",
@@ -286,15 +301,20 @@ fn a_plan_made_for_the_nonlinear_pendulum_keeps_the_limit_on_it() {
     );
 }
 
-fn with_disturbance(kind: DisturbanceKind, time: f64, force: f64, duration: f64) -> Problem {
-    let mut problem = load("paper-experiment");
-    problem.disturbance = Some(Disturbance {
+fn with_disturbance(
+    kind: DisturbanceKind,
+    time: f64,
+    force: f64,
+    duration: f64,
+) -> (Problem, Setup) {
+    let (problem, mut setup) = load("paper-experiment");
+    setup.disturbance = Some(Disturbance {
         kind,
         time,
         force,
         duration,
     });
-    problem
+    (problem, setup)
 }
 
 #[test]
@@ -303,11 +323,11 @@ fn an_impulse_is_rejected_as_the_closed_form_error_dynamics_say() {
     // M_eff = M + m sin²θ (within 1.5e-4 of M here); measured and closed-form peaks agree to 3e-6. For a pulse of F for d seconds the
     // overdamped solution is a difference of two step responses.
     let (force, time, duration) = (20.0, 2.0, 0.05);
-    let problem = with_disturbance(DisturbanceKind::Impulse, time, force, duration);
-    let sim = run(&problem, pd());
-    let quiet = run(&load("paper-experiment"), pd());
+    let (problem, setup) = with_disturbance(DisturbanceKind::Impulse, time, force, duration);
+    let sim = run(&problem, &setup, pd());
+    let quiet = run(&problem, &load("paper-experiment").1, pd());
     let g = sim.gains.unwrap();
-    let mass = problem.crane.trolley_mass;
+    let mass = setup.masses.trolley_mass;
     let (b, c) = (g.kd / mass, g.kp / mass);
     let disc = (b * b - 4.0 * c).sqrt();
     let (r1, r2) = (0.5 * (-b + disc), 0.5 * (-b - disc));
@@ -351,10 +371,11 @@ fn a_step_force_leaves_the_steady_error_force_over_kp() {
     // No integral action: a constant F_dist holds the trolley at x − x_f = F_dist / kp. A
     // small force stays within the 1 mm arrival tolerance and the crane arrives; a larger one
     // does not, and the report says so instead of pretending.
-    let quiet = run(&load("paper-experiment"), pd());
+    let (problem, quiet_setup) = load("paper-experiment");
+    let quiet = run(&problem, &quiet_setup, pd());
     for (force, arrives) in [(2.0, true), (10.0, false), (-10.0, false)] {
-        let problem = with_disturbance(DisturbanceKind::Step, 3.0, force, 0.05);
-        let sim = run(&problem, pd());
+        let (problem, setup) = with_disturbance(DisturbanceKind::Step, 3.0, force, 0.05);
+        let sim = run(&problem, &setup, pd());
         let kp = sim.gains.unwrap().kp;
         let expected = force / kp;
         let rel = (sim.final_position_error / expected - 1.0).abs();
@@ -370,6 +391,10 @@ fn a_step_force_leaves_the_steady_error_force_over_kp() {
         assert!(sim.final_velocity.abs() < 1e-9);
         assert!(sim.max_tracking_error >= expected.abs() * (1.0 - 1e-6));
         assert_eq!(sim.arrival_time.is_some(), arrives, "{force} N");
+        // A run that does not arrive fails, whatever limits it keeps.
+        if !arrives {
+            assert!(!sim.passed, "{force} N");
+        }
         assert!(
             (sim.residual_swing - quiet.residual_swing).abs() > 1e-4,
             "the step jolts the payload"
@@ -380,12 +405,12 @@ fn a_step_force_leaves_the_steady_error_force_over_kp() {
         }
     }
     // A step after the plan's end extends the window so the settling is seen.
-    let late = with_disturbance(DisturbanceKind::Step, 9.0, 2.0, 0.05);
-    let sim = run(&late, pd());
+    let (late, late_setup) = with_disturbance(DisturbanceKind::Step, 9.0, 2.0, 0.05);
+    let sim = run(&late, &late_setup, pd());
     assert!(sim.end_time >= 9.0 + sim.settle_window);
     assert!((sim.final_position_error * sim.gains.unwrap().kp / 2.0 - 1.0).abs() < 1e-6);
     // Open loop, the trolley follows the plan whatever pushes it; a note says so.
-    let open = run(&late, open_loop());
+    let open = run(&late, &late_setup, open_loop());
     assert!(
         open.disturbance.is_none() && open.notes.len() == 1,
         "{:?}",
@@ -393,21 +418,31 @@ fn a_step_force_leaves_the_steady_error_force_over_kp() {
     );
 }
 
-// The command line.
-
-fn cli(args: &[&str]) -> (i32, String, String) {
-    let out = Command::cargo_bin("craneplan")
-        .unwrap()
-        .args(args)
-        .output()
-        .unwrap();
-    let text = |b: Vec<u8>| String::from_utf8(b).unwrap();
-    (
-        out.status.code().unwrap(),
-        text(out.stdout),
-        text(out.stderr),
-    )
+#[test]
+fn a_bad_setup_or_option_is_an_error() {
+    let (problem, mut setup) = load("paper-experiment");
+    let zero = SimulationOptions {
+        steps_per_sample: Some(0),
+        ..SimulationOptions::default()
+    };
+    match simulate(&problem, &setup, &zero, &PlanSettings::default()) {
+        Err(Error::InvalidOption { option, .. }) => {
+            assert_eq!(option, "SimulationOptions::steps_per_sample")
+        }
+        other => panic!("expected InvalidOption, got {other:?}"),
+    }
+    setup.masses.trolley_mass = -1.0;
+    match simulate(&problem, &setup, &pd(), &PlanSettings::default()) {
+        Err(Error::InvalidParameter { key, value, .. }) => {
+            assert_eq!((key.as_str(), value.as_str()), ("crane.trolley_mass", "-1"))
+        }
+        other => panic!("expected InvalidParameter, got {other:?}"),
+    }
+    let (_, optimal) = common::optimal(&problem);
+    assert!(simulate_trajectory(&problem, &setup, &optimal.trajectory, &pd()).is_err());
 }
+
+// The command line.
 
 fn write_problem(dir: &Path, text: &str) -> PathBuf {
     let path = dir.join("problem.toml");
@@ -415,24 +450,24 @@ fn write_problem(dir: &Path, text: &str) -> PathBuf {
     path
 }
 
+/// An example's path as an argument.
+fn example(name: &str) -> String {
+    common::example_path(name).to_str().unwrap().to_string()
+}
+
 #[test]
 fn cli_json_has_the_interface_fields() {
     let file = example("paper-experiment");
-    let (code, stdout, stderr) = cli(&[
-        "simulate",
-        file.to_str().unwrap(),
-        "--controller",
-        "pd",
-        "--format",
-        "json",
-    ]);
-    assert_eq!(code, 0, "{stderr}");
-    let doc: Value = serde_json::from_str(&stdout).unwrap();
+    let run = common::craneplan(["simulate", &file, "--controller", "pd", "--format", "json"]);
+    assert_eq!(run.code, Some(0), "{}", run.stderr);
+    let doc = common::json(&run.stdout);
     for key in [
         "max_swing",
         "residual_swing",
         "arrival_time",
         "max_tracking_error",
+        "max_velocity",
+        "max_acceleration",
         "planned_arrival_time",
         "step",
         "sample_period",
@@ -441,7 +476,12 @@ fn cli_json_has_the_interface_fields() {
     ] {
         assert!(doc[key].is_f64(), "{key}: {}", doc[key]);
     }
+    assert_eq!(doc["craneplan_version"], craneplan::VERSION);
     assert_eq!(doc["status"], "optimal");
+    assert_eq!(doc["passed"], true);
+    for limit in ["swing", "velocity", "acceleration"] {
+        assert_eq!(doc["limits_kept"][limit], true, "{limit}");
+    }
     assert_eq!(doc["controller"], "pd");
     assert_eq!(doc["pendulum"], "nonlinear");
     assert!(doc["gains"]["kp"].is_f64() && doc["gains"]["kd"].is_f64());
@@ -456,22 +496,58 @@ fn cli_json_has_the_interface_fields() {
     assert!((doc["planned_arrival_time"].as_f64().unwrap() - 6.92).abs() < 1e-9);
 
     // Open loop is the default; its gains are null.
-    let (code, stdout, _) = cli(&["simulate", file.to_str().unwrap(), "--format", "json"]);
-    assert_eq!(code, 0);
-    let doc: Value = serde_json::from_str(&stdout).unwrap();
+    let run = common::craneplan(["simulate", &file, "--format", "json"]);
+    assert_eq!(run.code, Some(0), "{}", run.stderr);
+    let doc = common::json(&run.stdout);
     assert_eq!(doc["controller"], "open-loop");
     assert!(doc["gains"].is_null());
     assert_eq!(doc["max_tracking_error"], 0.0);
+    assert_eq!(doc["passed"], true);
+}
+
+#[test]
+fn cli_open_loop_on_the_paper_case_fails_on_the_swing() {
+    // 0.10024 rad on eq. (1) > 0.1 rad: exit 1, and the report says which limit.
+    let file = example("paper-simulation");
+    let run = common::craneplan(["simulate", &file, "--format", "json"]);
+    assert_eq!(run.code, Some(1), "{}", run.stderr);
+    let doc = common::json(&run.stdout);
+    assert_eq!(doc["status"], "optimal");
+    assert_eq!(doc["passed"], false);
+    assert_eq!(doc["limits_kept"]["swing"], false);
+    assert_eq!(doc["limits_kept"]["velocity"], true);
+    assert_eq!(doc["limits_kept"]["acceleration"], true);
+    assert!(doc["arrival_time"].is_f64());
+    let max_swing = doc["max_swing"].as_f64().unwrap();
+    assert!((max_swing - 0.100240).abs() < 2e-5, "{max_swing}");
+    let run = common::craneplan(["simulate", &file]);
+    assert_eq!(run.code, Some(1));
+    assert!(
+        run.stdout.contains("failed: breaks the swing limit"),
+        "{}",
+        run.stdout
+    );
 }
 
 #[test]
 fn cli_gains_from_the_problem_and_a_readable_table() {
     let dir = tempfile::tempdir().unwrap();
-    let text = std::fs::read_to_string(example("paper-experiment")).unwrap()
+    let text = std::fs::read_to_string(common::example_path("paper-experiment")).unwrap()
         + "\n[controller]\nkp = 500.0\nkd = 120.0\n";
     let file = write_problem(dir.path(), &text);
-    let (code, stdout, stderr) = cli(&["simulate", file.to_str().unwrap(), "--controller", "pd"]);
-    assert_eq!(code, 0, "{stderr}");
+    // The gains are in the setup, not in the problem.
+    let loaded = problem_file::load_with_setup(&file).unwrap();
+    let gains = loaded.setup.controller.unwrap();
+    assert_eq!((gains.kp, gains.kd), (500.0, 120.0));
+    assert_eq!(loaded.problem, problem_file::load(&file).unwrap());
+    let run = common::craneplan([
+        "simulate".as_ref(),
+        file.as_os_str(),
+        "--controller".as_ref(),
+        "pd".as_ref(),
+    ]);
+    assert_eq!(run.code, Some(0), "{}", run.stderr);
+    let stdout = &run.stdout;
     assert!(
         stdout.contains("kp = 500.0000 N/m, kd = 120.0000 N s/m (from the problem)"),
         "{stdout}"
@@ -483,6 +559,7 @@ fn cli_gains_from_the_problem_and_a_readable_table() {
         "residual swing",
         "theta [deg]",
         "x_ref [m]",
+        "passed: keeps every limit and arrives",
     ] {
         assert!(stdout.contains(label), "{label}: {stdout}");
     }
@@ -492,44 +569,51 @@ fn cli_gains_from_the_problem_and_a_readable_table() {
 fn cli_exit_codes_no_plan_bad_input_and_bad_plot_extension() {
     let dir = tempfile::tempdir().unwrap();
     // No plan within 3 s for a 10 m move: exit 1 with the planner's message.
-    let text =
-        std::fs::read_to_string(example("paper-simulation")).unwrap() + "max_duration = 3.0\n";
+    let text = std::fs::read_to_string(common::example_path("paper-simulation")).unwrap()
+        + "max_duration = 3.0\n";
     let file = write_problem(dir.path(), &text);
-    let (code, stdout, stderr) = cli(&["simulate", file.to_str().unwrap()]);
-    assert_eq!(code, 1, "{stdout}{stderr}");
-    assert!(stderr.contains("no plan arrives within"), "{stderr}");
-    let (code, stdout, _) = cli(&["simulate", file.to_str().unwrap(), "--format", "json"]);
-    assert_eq!(code, 1);
-    let doc: Value = serde_json::from_str(&stdout).unwrap();
+    let file = file.to_str().unwrap();
+    let run = common::craneplan(["simulate", file]);
+    assert_eq!(run.code, Some(1), "{}{}", run.stdout, run.stderr);
+    assert!(
+        run.stderr.contains("no plan arrives within"),
+        "{}",
+        run.stderr
+    );
+    let run = common::craneplan(["simulate", file, "--format", "json"]);
+    assert_eq!(run.code, Some(1));
+    let doc = common::json(&run.stdout);
     assert_eq!(doc["status"], "infeasible");
     assert!(doc["message"].is_string());
+    assert_eq!(doc["craneplan_version"], craneplan::VERSION);
 
     // Bad input: exit 2.
     let bad = dir.path().join("bad.toml");
     std::fs::write(&bad, "[crane]\nrope_lenght = 1.2\n").unwrap();
-    let (code, _, stderr) = cli(&["simulate", bad.to_str().unwrap()]);
-    assert_eq!(code, 2);
+    let run = common::craneplan(["simulate", bad.to_str().unwrap()]);
+    assert_eq!(run.code, Some(2));
     assert!(
-        stderr.contains("did you mean crane.rope_length"),
-        "{stderr}"
+        run.stderr.contains("did you mean crane.rope_length"),
+        "{}",
+        run.stderr
     );
-    let (code, _, _) = cli(&["simulate", "no/such/file.toml"]);
-    assert_eq!(code, 2);
+    assert!(run.stderr.starts_with("craneplan: "), "{}", run.stderr);
+    let run = common::craneplan(["simulate", "no/such/file.toml"]);
+    assert_eq!(run.code, Some(2));
     let good = example("paper-experiment");
-    let (code, _, _) = cli(&["simulate", good.to_str().unwrap(), "--controller", "lqr"]);
-    assert_eq!(code, 2);
+    let run = common::craneplan(["simulate", &good, "--controller", "lqr"]);
+    assert_eq!(run.code, Some(2));
 
-    // A bad plot extension is refused before any work (even before reading the problem).
+    // A bad plot extension is refused before any work.
     let pdf = dir.path().join("run.pdf");
-    let (code, stdout, stderr) = cli(&[
-        "simulate",
-        good.to_str().unwrap(),
-        "--plot",
-        pdf.to_str().unwrap(),
-    ]);
-    assert_eq!(code, 2);
-    assert!(stdout.is_empty());
-    assert!(stderr.contains("must end in .svg or .png"), "{stderr}");
+    let run = common::craneplan(["simulate", &good, "--plot", pdf.to_str().unwrap()]);
+    assert_eq!(run.code, Some(2));
+    assert!(run.stdout.is_empty());
+    assert!(
+        run.stderr.contains("must end in .svg or .png"),
+        "{}",
+        run.stderr
+    );
     assert!(!pdf.exists());
 }
 
@@ -538,18 +622,24 @@ fn cli_plot_draws_the_plan_and_the_simulated_run() {
     let dir = tempfile::tempdir().unwrap();
     let svg = dir.path().join("run.svg");
     let file = example("paper-experiment");
-    let (code, _, stderr) = cli(&[
+    let run = common::craneplan([
         "simulate",
-        file.to_str().unwrap(),
+        &file,
         "--controller",
         "pd",
         "--plot",
         svg.to_str().unwrap(),
     ]);
-    assert_eq!(code, 0, "{stderr}");
+    assert_eq!(run.code, Some(0), "{}", run.stderr);
     let text = std::fs::read_to_string(&svg).unwrap();
     assert!(text.starts_with("<svg"), "{}", &text[..80.min(text.len())]);
     for name in [">\nplan\n</text>", ">\nsimulated\n</text>", "theta [deg]"] {
         assert!(text.contains(name), "{name}");
     }
+    // The plan (first colour) is solid: one line per panel and its legend swatch; the
+    // simulated run (second colour) is dashed over it, each dash a line of its own.
+    let lines = |colour: &str| text.matches(&format!("stroke=\"{colour}\"")).count();
+    let (plan, simulated) = (lines("#1F77B4"), lines("#D62728"));
+    assert_eq!(plan, 5, "plan lines");
+    assert!(simulated > 20 * plan, "{simulated} simulated dashes");
 }

@@ -4,18 +4,22 @@
 
 use crate::analysis::baselines::bang_bang::bang_bang_motion;
 use crate::analysis::baselines::shaping::{shaped_motion, Shaper};
+use crate::analysis::baselines::Unavailable;
 use crate::analysis::metrics::{measure, Metrics, Satisfies};
 use crate::analysis::motion::Motion;
 use crate::crane::trajectory::Trajectory;
 use crate::error::Error;
-use crate::planner::plan::{plan, Status};
-use crate::problem::Problem;
+use crate::planner::plan::plan_with;
+use crate::planner::settings::PlanSettings;
+use crate::problem::{Problem, SwingModel};
 
 /// One method's motion and what it does.
 #[derive(Debug, Clone, PartialEq)]
 pub struct MethodRun {
-    /// `mttp`, `bang-bang`, `zv` or `zvd`.
+    /// `mttp`, `bang-bang`, `zv` or `zvd`: the name in files (JSON, CSV file names).
     pub name: &'static str,
+    /// The method as people know it, for tables and plots: `minimum-time plan`, ...
+    pub label: &'static str,
     /// The trolley motion.
     pub motion: Motion,
     /// Its measured figures.
@@ -29,27 +33,38 @@ pub struct MethodRun {
 pub struct Comparison {
     /// In order: `mttp`, `bang-bang`, `zv`, `zvd` (those that apply).
     pub methods: Vec<MethodRun>,
-    /// One line per method left out, with the reason.
+    /// One line per method left out, with the reason, and remarks on the measurement.
     pub notes: Vec<String>,
 }
 
-/// Runs every method on `problem` (validated first).
-pub fn compare(problem: &Problem) -> Result<Comparison, Error> {
+/// The label of the method named `name` (see [`MethodRun::label`]).
+pub fn label(name: &str) -> &'static str {
+    match name {
+        "mttp" => "minimum-time plan",
+        "bang-bang" => "bang-bang",
+        "zv" => "ZV shaper",
+        "zvd" => "ZVD shaper",
+        _ => "method",
+    }
+}
+
+/// Runs every method on `problem` (validated first), planning with `settings`.
+pub fn compare(problem: &Problem, settings: &PlanSettings) -> Result<Comparison, Error> {
     problem.validate()?;
     let mut comparison = Comparison {
         methods: Vec::new(),
         notes: Vec::new(),
     };
-    let mttp = plan(problem)?;
-    let candidates: [(&'static str, Result<Motion, String>); 4] = [
-        (
-            "mttp",
-            match (mttp.status, mttp.trajectory) {
-                (Status::Optimal, Some(tr)) => Ok(Motion::from_trajectory(&tr)),
-                _ => Err(mttp.message.unwrap_or_else(|| "no plan".into())),
-            },
-        ),
-        ("bang-bang", bang_bang_motion(problem)),
+    let mttp = plan_with(problem, settings)?;
+    let mttp_motion = match mttp.optimal() {
+        Some(optimal) => Ok(Motion::from_trajectory(&optimal.trajectory)),
+        None => Err(Unavailable::NoPlan(
+            mttp.message().unwrap_or_else(|| "no plan".into()),
+        )),
+    };
+    let candidates: [(&'static str, Result<Motion, Unavailable>); 4] = [
+        ("mttp", mttp_motion),
+        ("bang-bang", bang_bang_motion(problem, settings)),
         (Shaper::Zv.name(), shaped_motion(problem, Shaper::Zv)),
         (Shaper::Zvd.name(), shaped_motion(problem, Shaper::Zvd)),
     ];
@@ -60,6 +75,7 @@ pub fn compare(problem: &Problem) -> Result<Comparison, Error> {
                 let satisfies = metrics.satisfies(&problem.limits);
                 comparison.methods.push(MethodRun {
                     name,
+                    label: label(name),
                     motion,
                     metrics,
                     satisfies,
@@ -67,6 +83,13 @@ pub fn compare(problem: &Problem) -> Result<Comparison, Error> {
             }
             Err(why) => comparison.notes.push(format!("{name} left out: {why}")),
         }
+    }
+    if problem.planner.model == SwingModel::Nonlinear {
+        comparison.notes.push(
+            "every method is measured on the small-angle model (eq. 2); the minimum-time plan \
+             is the one refined for eq. (1), bang-bang is planned on eq. (2)"
+                .to_string(),
+        );
     }
     Ok(comparison)
 }

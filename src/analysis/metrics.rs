@@ -13,8 +13,15 @@ use crate::planner::verify::LIMIT_TOLERANCE;
 use crate::problem::{Crane, Limits};
 use serde::Serialize;
 
-/// Acceleration jumps smaller than this (m/s²) count as continuous.
+/// Acceleration jumps smaller than this, relative to `max(1 m/s², |a|)`, count as continuous.
 pub const JUMP_TOLERANCE: f64 = 1e-9;
+
+/// Whether the acceleration jumps from `before` to `after` (m/s²): by more than
+/// [`JUMP_TOLERANCE`] of `max(1, |before|, |after|)`.
+pub fn jumps(before: f64, after: f64) -> bool {
+    let size = 1f64.max(before.abs()).max(after.abs());
+    (after - before).abs() > JUMP_TOLERANCE * size
+}
 
 /// What a motion does, measured.
 #[derive(Debug, Clone, Copy, PartialEq, Serialize)]
@@ -85,7 +92,7 @@ pub fn measure(motion: &Motion, crane: &Crane) -> Metrics {
     let mut previous_a = motion.start.a;
     for (seg, &s) in motion.segments.iter().zip(&starts) {
         let end = advance(s, seg.jerk, seg.duration, l, g);
-        if (seg.acceleration - previous_a).abs() > JUMP_TOLERANCE {
+        if jumps(previous_a, seg.acceleration) {
             m.max_jerk = None;
         }
         previous_a = end.a;
@@ -97,7 +104,7 @@ pub fn measure(motion: &Motion, crane: &Crane) -> Metrics {
         let swing = closed_form::max_abs_swing(s, seg.jerk, seg.duration, l, g);
         m.max_swing = m.max_swing.max(swing);
     }
-    if previous_a.abs() > JUMP_TOLERANCE {
+    if jumps(previous_a, 0.0) {
         m.max_jerk = None;
     }
     let last = starts.last().expect("segment_starts has the final state");

@@ -11,3 +11,8 @@ pub mod evaluate;
 pub mod metrics;
 pub mod motion;
 pub mod simulate;
+
+/// Arrival tolerance on the position (m) of `evaluate` (its default) and `simulate`: 1 mm.
+pub const ARRIVAL_POSITION_TOLERANCE: f64 = 1e-3;
+/// Arrival tolerance on the velocity (m/s) of `evaluate` (its default) and `simulate`: 1 mm/s.
+pub const ARRIVAL_VELOCITY_TOLERANCE: f64 = 1e-3;

@@ -130,7 +130,7 @@ impl Motion {
         let count = (until / dt - 1e-9).ceil().max(0.0) as usize + 1;
         let mut tr = Trajectory::with_capacity(count, with_jerk);
         for k in 0..count {
-            let t = k as f64 * dt;
+            let t = crate::numbers::grid_time(k, dt);
             let (index, offset) = self.locate(t);
             let jerk = self.segments.get(index).map_or(0.0, |s| s.jerk);
             let s = advance(

@@ -42,6 +42,25 @@ impl DiscreteModel {
     }
 }
 
+/// One affine step `q_{k+1} = G q_k + H u_k + c`: a linearization of the nonlinear crane
+/// about a trajectory (the linear model is `c = 0` with the same `G`, `H` at every step).
+#[derive(Debug, Clone, PartialEq)]
+pub struct AffineStep {
+    /// `∂q_{k+1}/∂q_k`.
+    pub g: DMatrix<f64>,
+    /// `∂q_{k+1}/∂u_k`.
+    pub h: DVector<f64>,
+    /// The constant term.
+    pub c: DVector<f64>,
+}
+
+impl AffineStep {
+    /// `G q + H u + c`.
+    pub fn apply(&self, q: &DVector<f64>, u: f64) -> DVector<f64> {
+        &self.g * q + &self.h * u + &self.c
+    }
+}
+
 #[cfg(test)]
 mod tests {
     use super::*;

@@ -13,7 +13,6 @@
 //! overhead crane systems with state and control constraints", IEEE TIE, 2014, sec. II-IV.
 
 use nalgebra::{DMatrix, DVector};
-use serde::Serialize;
 
 /// Index of the trolley position `x` (m) in the state vector.
 pub const X: usize = 0;
@@ -26,33 +25,7 @@ pub const OMEGA: usize = 3;
 /// Index of the trolley acceleration `a` (m/s²); present in the jerk-driven model only.
 pub const ACC: usize = 4;
 
-/// Which input drives the model.
-#[derive(Debug, Clone, Copy, PartialEq, Eq, Serialize)]
-#[serde(rename_all = "lowercase")]
-pub enum ModelKind {
-    /// Input `a` (m/s²), state `[x, v, θ, ω]` (eq. 7-9).
-    Acceleration,
-    /// Input `j` (m/s³), state `[x, v, θ, ω, a]` (eq. 41-43).
-    Jerk,
-}
-
-impl ModelKind {
-    /// Number of states: 4 for the acceleration-driven model, 5 for the jerk-driven one.
-    pub fn state_dim(self) -> usize {
-        match self {
-            ModelKind::Acceleration => 4,
-            ModelKind::Jerk => 5,
-        }
-    }
-
-    /// The name used in files and reports: `"acceleration"` or `"jerk"`.
-    pub fn name(self) -> &'static str {
-        match self {
-            ModelKind::Acceleration => "acceleration",
-            ModelKind::Jerk => "jerk",
-        }
-    }
-}
+pub use crate::problem::ModelKind;
 
 /// A continuous-time linear model `q' = A q + B u` with a scalar input.
 #[derive(Debug, Clone, PartialEq)]

@@ -7,14 +7,24 @@
 //! interval of this flow for the successive-linearization planner ([`crate::planner::refine`]).
 
 use crate::crane::closed_form::CraneState;
+use crate::crane::discretize::AffineStep;
 use crate::crane::model::ModelKind;
 use crate::crane::rk4;
-use crate::planner::lp::formulation::AffineStep;
 use crate::problem::Problem;
 use nalgebra::{DMatrix, DVector};
 
-/// RK4 steps per sample interval in planning; verification uses twice as many.
+/// Fewest RK4 steps per sample interval in planning.
 pub const SUBSTEPS: usize = 20;
+/// Largest `w h` of a planning step (`w = √(g/l)`): at 0.02 the RK4 error per step is
+/// about `0.02⁵/120 ≈ 3e-11` of the swing.
+pub const STEP_RATE: f64 = 0.02;
+
+/// RK4 steps per sample interval of `problem`: [`SUBSTEPS`], or more when the sample period
+/// is long against the pendulum ([`STEP_RATE`]).
+pub fn substeps(problem: &Problem) -> usize {
+    let rate = problem.swing_frequency() * problem.planner.sample_period / STEP_RATE;
+    SUBSTEPS.max(rate.ceil() as usize)
+}
 
 /// `[x, v, θ, ω, a]' = [v, a, ω, −(g/l) sin θ − (cos θ / l) a, j]`.
 fn rhs(y: &[f64; 5], jerk: f64, l: f64, g: f64) -> [f64; 5] {
@@ -111,7 +121,7 @@ pub fn step_map_over(
 ) -> AffineStep {
     let n = q_bar.len();
     let fraction = duration / problem.planner.sample_period;
-    let substeps = ((SUBSTEPS as f64 * fraction).ceil() as usize).max(1);
+    let substeps = ((substeps(problem) as f64 * fraction).ceil() as usize).max(1);
     let flow = |q: &DVector<f64>, u: f64| step_over(problem, q, u, duration, substeps);
     let f0 = flow(q_bar, u_bar);
     let delta = 1e-7;

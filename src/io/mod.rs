@@ -5,5 +5,6 @@
 
 pub mod plot;
 pub mod problem_file;
+pub mod recording_file;
 pub mod report;
 pub mod write;

@@ -3,10 +3,13 @@
 //! acceleration `a [m/s^2]`, swing angle `theta [deg]` and, when any trajectory has a jerk
 //! column or the limits bound the jerk, the jerk `jerk [m/s^3]`.
 //!
-//! Several trajectories (one per method, say) are overlaid in distinct colours and named in a
-//! legend above the panels. The limits of the problem, `±v_max`, `±a_max`, `±θ_max` (shown in
-//! degrees, like the swing angle itself) and `±j_max`, are drawn as dashed grey lines, so a
-//! reader sees at once which bound is active when.
+//! A title names what is drawn (the problem file, the arrival time). Several trajectories (one
+//! per method, say) are overlaid in distinct colours and named in a legend below the title;
+//! a series may be drawn dashed ([`Stroke::Dashed`]), so that a simulated run drawn over its
+//! plan shows where the two differ. The limits of the problem, `±v_max`, `±a_max`, `±θ_max`
+//! (shown in degrees, like the swing angle itself) and `±j_max`, are drawn as dashed grey
+//! lines, so a reader sees at once which bound is active when; the target position is a
+//! dotted line on the `x` panel. Tick labels are plain decimals without a negative zero.
 //!
 //! Each curve is drawn as the model defines it between samples: the held input (`a` of the
 //! acceleration-driven model, `jerk` of the jerk-driven one) as a staircase over
@@ -30,19 +33,56 @@ use plotters::style::text_anchor::{HPos, Pos, VPos};
 use std::path::Path;
 use std::sync::OnceLock;
 
-/// One curve set to draw: a method's name (legend) and its trajectory.
+/// One curve set to draw: a method's name (legend), its trajectory and its stroke.
 #[derive(Debug, Clone, Copy)]
 pub struct Series<'a> {
     /// Name shown in the legend.
     pub name: &'a str,
     /// The trajectory drawn.
     pub trajectory: &'a Trajectory,
+    /// Solid or dashed.
+    pub stroke: Stroke,
+}
+
+impl<'a> Series<'a> {
+    /// A solid series.
+    pub fn solid(name: &'a str, trajectory: &'a Trajectory) -> Self {
+        Series {
+            name,
+            trajectory,
+            stroke: Stroke::Solid,
+        }
+    }
+}
+
+/// How a series' lines are drawn.
+#[derive(Debug, Clone, Copy, PartialEq, Eq)]
+pub enum Stroke {
+    /// A solid line.
+    Solid,
+    /// A dashed line: drawn over a solid one, both stay visible where they differ.
+    Dashed,
+}
+
+/// What a figure shows.
+#[derive(Debug, Clone, Copy)]
+pub struct Figure<'a> {
+    /// The title line: what is drawn, e.g. `examples/paper-simulation.toml: arrives at 7.68 s`.
+    pub title: &'a str,
+    /// The series, in legend order.
+    pub series: &'a [Series<'a>],
+    /// The problem's limits, drawn dashed.
+    pub limits: &'a Limits,
+    /// The target position (m), drawn dotted on the `x` panel.
+    pub target: Option<f64>,
 }
 
 /// Width of the figure (pixels; SVG user units).
 pub const WIDTH: u32 = 960;
-/// Height of the legend band above the panels.
-pub const HEADER_HEIGHT: u32 = 44;
+/// Height of the title and legend band above the panels.
+pub const HEADER_HEIGHT: u32 = 76;
+/// Height of the title line inside the band.
+const TITLE_HEIGHT: u32 = 32;
 /// Height of one panel.
 pub const PANEL_HEIGHT: u32 = 180;
 /// Extra height below the last panel for the time axis labels.
@@ -55,6 +95,8 @@ const FONT: &str = "Noto Sans, sans-serif";
 const LABEL_SIZE: f64 = 17.0;
 const DESC_SIZE: f64 = 19.0;
 const LEGEND_SIZE: f64 = 19.0;
+const TITLE_SIZE: f64 = 21.0;
+const DOT: i32 = 3;
 const Y_LABEL_AREA: u32 = 78;
 const RIGHT_MARGIN: u32 = 18;
 const PANEL_GAP: u32 = 8;
@@ -84,27 +126,27 @@ const GRID_COLOR: RGBColor = RGBColor(225, 225, 225);
 /// are dashed horizontal lines.
 ///
 /// The format follows the extension of `path`: `.svg` or `.png` (case-insensitive); anything
-/// else is `Error::InvalidParameter { key: "--plot", value: path, rule: "must end in .svg or
+/// else is `Error::InvalidOption { option: "--plot", value: path, rule: "must end in .svg or
 /// .png" }`. The file appears whole or not at all (rendered to a buffer or a temporary file in
 /// the same directory, then renamed); a missing directory or a failed write is
 /// [`Error::Output`].
-pub fn plot(path: &Path, series: &[Series], limits: &Limits) -> Result<(), Error> {
+pub fn plot(path: &Path, figure: &Figure) -> Result<(), Error> {
     let format = Format::of(path)?;
     register_font().map_err(|e| output_error(path, e))?;
-    let panels = panels(series, limits);
+    let panels = panels(figure.series, figure.limits, figure.target);
     let size = size_of(panels.len());
     match format {
         Format::Svg => {
             let mut svg = String::new();
             {
                 let root = SVGBackend::with_string(&mut svg, size).into_drawing_area();
-                draw(&root, series, &panels).map_err(|e| output_error(path, e))?;
+                draw(&root, figure, &panels).map_err(|e| output_error(path, e))?;
                 root.present()
                     .map_err(|e| output_error(path, e.to_string()))?;
             }
             write_atomic(path, &svg)
         }
-        Format::Png => write_png(path, size, series, &panels),
+        Format::Png => write_png(path, size, figure, &panels),
     }
 }
 
@@ -112,7 +154,7 @@ pub fn plot(path: &Path, series: &[Series], limits: &Limits) -> Result<(), Error
 /// [`WIDTH`] by `HEADER_HEIGHT + panels * PANEL_HEIGHT + AXIS_HEIGHT`, with 4 panels, or 5
 /// with the jerk panel.
 pub fn image_size(series: &[Series], limits: &Limits) -> (u32, u32) {
-    size_of(panels(series, limits).len())
+    size_of(panels(series, limits, None).len())
 }
 
 fn size_of(panels: usize) -> (u32, u32) {
@@ -141,7 +183,7 @@ impl Format {
         match ext.as_deref() {
             Some("svg") => Ok(Format::Svg),
             Some("png") => Ok(Format::Png),
-            _ => Err(Error::invalid(
+            _ => Err(Error::invalid_option(
                 "--plot",
                 path.display(),
                 "must end in .svg or .png",
@@ -160,11 +202,13 @@ enum Quantity {
     Jerk,
 }
 
-/// One panel: what it shows and the limit drawn as `±limit` (in the panel's unit).
+/// One panel: what it shows, the limit drawn as `±limit` and a level drawn dotted (in the
+/// panel's unit).
 #[derive(Debug, Clone, Copy)]
 struct Panel {
     quantity: Quantity,
     limit: Option<f64>,
+    level: Option<f64>,
 }
 
 impl Quantity {
@@ -195,32 +239,36 @@ impl Quantity {
     }
 }
 
-fn panels(series: &[Series], limits: &Limits) -> Vec<Panel> {
+fn panels(series: &[Series], limits: &Limits, target: Option<f64>) -> Vec<Panel> {
+    let panel = |quantity, limit| Panel {
+        quantity,
+        limit,
+        level: None,
+    };
     let mut panels = vec![
         Panel {
             quantity: Quantity::Position,
             limit: None,
+            level: target,
         },
-        Panel {
-            quantity: Quantity::Velocity,
-            limit: Some(limits.velocity),
-        },
-        Panel {
-            quantity: Quantity::Acceleration,
-            limit: Some(limits.acceleration),
-        },
-        Panel {
-            quantity: Quantity::Swing,
-            limit: Some(limits.swing_angle.to_degrees()),
-        },
+        panel(Quantity::Velocity, Some(limits.velocity)),
+        panel(Quantity::Acceleration, Some(limits.acceleration)),
+        panel(Quantity::Swing, Some(limits.swing_angle.to_degrees())),
     ];
     if limits.jerk.is_some() || series.iter().any(|s| s.trajectory.jerk.is_some()) {
-        panels.push(Panel {
-            quantity: Quantity::Jerk,
-            limit: limits.jerk,
-        });
+        panels.push(panel(Quantity::Jerk, limits.jerk));
     }
     panels
+}
+
+/// A tick label: the shortest decimal of `value` at six decimals, without a negative zero.
+fn tick(value: &f64) -> String {
+    let text = format!("{value:.6}");
+    let text = text.trim_end_matches('0').trim_end_matches('.');
+    match text {
+        "-0" | "" => "0".to_string(),
+        t => t.to_string(),
+    }
 }
 
 /// Samples joined by straight lines.
@@ -292,26 +340,37 @@ fn register_font() -> Result<(), String> {
 fn write_png(
     path: &Path,
     size: (u32, u32),
-    series: &[Series],
+    figure: &Figure,
     panels: &[Panel],
 ) -> Result<(), Error> {
     write_atomic_with(path, ".png", |tmp| {
         let root = BitMapBackend::new(tmp, size).into_drawing_area();
-        draw(&root, series, panels).map_err(|e| output_error(path, e))?;
+        draw(&root, figure, panels).map_err(|e| output_error(path, e))?;
         root.present()
             .map_err(|e| output_error(path, e.to_string()))
     })
 }
 
-/// Draws the legend band and the panels onto `root`.
+/// Draws the title, the legend band and the panels onto `root`.
 fn draw<DB: DrawingBackend>(
     root: &DrawingArea<DB, Shift>,
-    series: &[Series],
+    figure: &Figure,
     panels: &[Panel],
 ) -> Result<(), String> {
+    let series = figure.series;
     root.fill(&WHITE).map_err(|e| e.to_string())?;
     let (header, body) = root.split_vertically(HEADER_HEIGHT);
-    draw_legend(&header, series).map_err(|e| e.to_string())?;
+    let (title, legend) = header.split_vertically(TITLE_HEIGHT);
+    let style =
+        TextStyle::from((FONT, TITLE_SIZE).into_font()).pos(Pos::new(HPos::Left, VPos::Center));
+    title
+        .draw(&Text::new(
+            figure.title.to_string(),
+            (Y_LABEL_AREA as i32 + 4, TITLE_HEIGHT as i32 / 2 + 4),
+            &style,
+        ))
+        .map_err(|e| e.to_string())?;
+    draw_legend(&legend, series).map_err(|e| e.to_string())?;
 
     let times = extent(series.iter().flat_map(|s| s.trajectory.t.iter().copied()));
     let (t0, t1) = match times {
@@ -338,7 +397,8 @@ fn draw<DB: DrawingBackend>(
             rest.split_vertically(PANEL_HEIGHT)
         };
         rest = below;
-        draw_panel(&area, panel, curves, (t0, t1), last).map_err(|e| e.to_string())?;
+        let strokes: Vec<Stroke> = series.iter().map(|s| s.stroke).collect();
+        draw_panel(&area, panel, curves, &strokes, (t0, t1), last).map_err(|e| e.to_string())?;
     }
     Ok(())
 }
@@ -351,20 +411,20 @@ fn draw_legend<DB: DrawingBackend>(
 ) -> DrawResult<DB> {
     let font = (FONT, LEGEND_SIZE).into_font();
     let style = TextStyle::from(font.clone()).pos(Pos::new(HPos::Left, VPos::Center));
-    let y = HEADER_HEIGHT as i32 / 2 + 2;
+    let y = (HEADER_HEIGHT - TITLE_HEIGHT) as i32 / 2;
     let swatch = 34;
     let mut x = Y_LABEL_AREA as i32 + 4;
-    let entry = |x: &mut i32, name: &str, dashed: Option<RGBColor>, colour: RGBColor| {
+    let entry = |x: &mut i32, name: &str, stroke: Stroke, colour: RGBColor| {
         let from = (*x, y);
         let to = (*x + swatch, y);
-        match dashed {
-            Some(c) => area.draw(&DashedPathElement::new(
+        match stroke {
+            Stroke::Dashed => area.draw(&DashedPathElement::new(
                 vec![from, to],
                 DASH,
                 DASH_GAP,
-                c.stroke_width(LINE_WIDTH),
+                colour.stroke_width(LINE_WIDTH + 1),
             ))?,
-            None => area.draw(&PathElement::new(
+            Stroke::Solid => area.draw(&PathElement::new(
                 vec![from, to],
                 colour.stroke_width(LINE_WIDTH + 1),
             ))?,
@@ -376,15 +436,16 @@ fn draw_legend<DB: DrawingBackend>(
         Ok(())
     };
     for (index, s) in series.iter().enumerate() {
-        entry(&mut x, s.name, None, colour(index))?;
+        entry(&mut x, s.name, s.stroke, colour(index))?;
     }
-    entry(&mut x, "limits", Some(LIMIT_COLOR), LIMIT_COLOR)
+    entry(&mut x, "limits", Stroke::Dashed, LIMIT_COLOR)
 }
 
 fn draw_panel<DB: DrawingBackend>(
     area: &DrawingArea<DB, Shift>,
     panel: &Panel,
     curves: &[Vec<(f64, f64)>],
+    strokes: &[Stroke],
     (t0, t1): (f64, f64),
     last: bool,
 ) -> DrawResult<DB> {
@@ -394,6 +455,11 @@ fn draw_panel<DB: DrawingBackend>(
         (Some((lo, hi)), Some(l)) => Some((lo.min(-l), hi.max(l))),
         (None, Some(l)) => Some((-l, l)),
         (d, None) => d,
+    };
+    let with_limits = match (with_limits, panel.level.filter(|l| l.is_finite())) {
+        (Some((lo, hi)), Some(level)) => Some((lo.min(level), hi.max(level))),
+        (None, Some(level)) => Some((level, level)),
+        (range, None) => range,
     };
     let (y0, y1) = padded(with_limits.unwrap_or((-1.0, 1.0)), 0.08);
 
@@ -415,6 +481,8 @@ fn draw_panel<DB: DrawingBackend>(
         .axis_desc_style(desc_font)
         .x_labels(12)
         .y_labels(5)
+        .x_label_formatter(&tick)
+        .y_label_formatter(&tick)
         .y_desc(panel.quantity.label());
     if last {
         mesh.x_desc("time [s]");
@@ -431,12 +499,33 @@ fn draw_panel<DB: DrawingBackend>(
             ))?;
         }
     }
+    if let Some(level) = panel.level.filter(|l| l.is_finite()) {
+        chart.draw_series(DashedLineSeries::new(
+            vec![(t0, level), (t1, level)],
+            DOT,
+            DOT,
+            LIMIT_COLOR.stroke_width(LINE_WIDTH),
+        ))?;
+    }
     for (index, curve) in curves.iter().enumerate() {
         if curve.is_empty() {
             continue;
         }
         let style = colour(index).stroke_width(LINE_WIDTH);
-        chart.draw_series(LineSeries::new(curve.iter().copied(), style))?;
+        match strokes.get(index).copied().unwrap_or(Stroke::Solid) {
+            Stroke::Solid => {
+                chart.draw_series(LineSeries::new(curve.iter().copied(), style))?;
+            }
+            Stroke::Dashed => {
+                let style = colour(index).stroke_width(LINE_WIDTH + 1);
+                chart.draw_series(DashedLineSeries::new(
+                    curve.iter().copied(),
+                    DASH,
+                    DASH_GAP,
+                    style,
+                ))?;
+            }
+        }
     }
     Ok(())
 }
@@ -475,11 +564,8 @@ mod tests {
             acceleration: 1.0,
             jerk: None,
         };
-        let series = [Series {
-            name: "m",
-            trajectory: &tr,
-        }];
-        let panels = panels(&series, &limits);
+        let series = [Series::solid("m", &tr)];
+        let panels = panels(&series, &limits, Some(1.0));
         let labels: Vec<_> = panels.iter().map(|p| p.quantity.label()).collect();
         assert_eq!(labels, ["x [m]", "v [m/s]", "a [m/s^2]", "theta [deg]"]);
         let limit = panels[3].limit.unwrap();
@@ -495,6 +581,15 @@ mod tests {
             points,
             vec![(0.0, 1.0), (1.0, 1.0), (1.0, -1.0), (2.0, -1.0), (2.0, 0.0)]
         );
+    }
+
+    #[test]
+    fn tick_labels_have_no_negative_zero() {
+        assert_eq!(tick(&-0.0), "0");
+        assert_eq!(tick(&-1e-12), "0");
+        assert_eq!(tick(&2.5), "2.5");
+        assert_eq!(tick(&-0.25), "-0.25");
+        assert_eq!(tick(&10.0), "10");
     }
 
     #[test]

@@ -1,199 +1,202 @@
 //! Reading a problem from a TOML file, with errors that name the file, line, key and rule.
 //!
-//! Reading goes in four passes: TOML syntax; the schema (every table and key known, suggesting
-//! the nearest one for a typo; required keys present; numbers where numbers belong); serde
-//! into [`Problem`]; and [`Problem::validate`] for ranges and the start state.
+//! Reading goes in four passes: TOML syntax; the schema ([`crate::schema`]: every table and key
+//! known, suggesting the nearest one for a typo; required keys present; numbers where numbers
+//! belong); serde into [`Problem`] and the simulation [`Setup`]; and their validation, which
+//! applies the range rule to every value and the rules that relate values. An error of the
+//! last pass names the line of its key and the value as the file writes it. Long text in a
+//! message (a value, a line) is shortened to [`SHOWN_CHARACTERS`] characters.
 
-use crate::error::Error;
+use crate::analysis::simulate::Setup;
+use crate::error::{shortened, Error, Location, ProblemFileError};
 use crate::problem::Problem;
+use crate::schema::{self, Kind, SCHEMA};
 use std::collections::HashMap;
 use std::path::Path;
 use toml::de::{DeTable, DeValue};
 
-/// The kind of value a key takes, with its unit for messages.
-#[derive(Debug, Clone, Copy)]
-enum Kind {
-    Number(&'static str),
-    Bool,
-    Choice(&'static [&'static str]),
+/// Longest text of the file a message quotes, in characters.
+pub const SHOWN_CHARACTERS: usize = 80;
+
+/// A problem file's content: the planning problem and what only simulation reads.
+#[derive(Debug, Clone, PartialEq)]
+pub struct ProblemFile {
+    /// The planning problem.
+    pub problem: Problem,
+    /// Masses, friction, gains and disturbance (defaults where the file has none).
+    pub setup: Setup,
 }
-
-/// One key of the file format: name, whether it is required, and its kind.
-type KeySpec = (&'static str, bool, Kind);
-
-/// The file format: each table with its keys. Keep in step with [`crate::problem`].
-const SCHEMA: &[(&str, bool, &[KeySpec])] = &[
-    (
-        "crane",
-        true,
-        &[
-            ("rope_length", true, Kind::Number("m")),
-            ("gravity", false, Kind::Number("m/s^2")),
-            ("trolley_mass", false, Kind::Number("kg")),
-            ("payload_mass", false, Kind::Number("kg")),
-            ("friction", false, Kind::Number("N s/m")),
-        ],
-    ),
-    (
-        "start",
-        false,
-        &[
-            ("position", false, Kind::Number("m")),
-            ("velocity", false, Kind::Number("m/s")),
-            ("swing_angle", false, Kind::Number("rad")),
-            ("swing_rate", false, Kind::Number("rad/s")),
-            ("acceleration", false, Kind::Number("m/s^2")),
-        ],
-    ),
-    ("target", true, &[("position", true, Kind::Number("m"))]),
-    (
-        "limits",
-        true,
-        &[
-            ("swing_angle", true, Kind::Number("rad")),
-            ("velocity", true, Kind::Number("m/s")),
-            ("acceleration", true, Kind::Number("m/s^2")),
-            ("jerk", false, Kind::Number("m/s^3")),
-        ],
-    ),
-    (
-        "planner",
-        true,
-        &[
-            ("sample_period", true, Kind::Number("s")),
-            ("no_overshoot", false, Kind::Bool),
-            ("max_duration", false, Kind::Number("s")),
-            ("between_samples", false, Kind::Bool),
-            ("model", false, Kind::Choice(&["linear", "nonlinear"])),
-        ],
-    ),
-    (
-        "controller",
-        false,
-        &[
-            ("kp", true, Kind::Number("N/m")),
-            ("kd", true, Kind::Number("N s/m")),
-        ],
-    ),
-    (
-        "disturbance",
-        false,
-        &[
-            ("kind", true, Kind::Choice(&["impulse", "step"])),
-            ("time", true, Kind::Number("s")),
-            ("force", true, Kind::Number("N")),
-            ("duration", false, Kind::Number("s")),
-        ],
-    ),
-];
 
 /// Reads and validates the problem in `path`.
 pub fn load(path: &Path) -> Result<Problem, Error> {
-    let text = std::fs::read_to_string(path).map_err(|e| Error::ProblemFile {
-        path: path.to_path_buf(),
-        message: format!("cannot read the problem file: {e}"),
-    })?;
-    parse(&text).map_err(|message| Error::ProblemFile {
-        path: path.to_path_buf(),
-        message,
-    })
+    load_with_setup(path).map(|file| file.problem)
 }
 
-/// Parses and validates problem-file text; the error is a message without the file name.
-pub fn parse(text: &str) -> Result<Problem, String> {
+/// Reads and validates the problem in `path` and its simulation setup.
+pub fn load_with_setup(path: &Path) -> Result<ProblemFile, Error> {
+    let in_file = |error| Error::ProblemFile {
+        path: path.to_path_buf(),
+        error: Box::new(error),
+    };
+    let text = std::fs::read_to_string(path).map_err(|e| in_file(ProblemFileError::Read(e)))?;
+    parse(&text).map_err(in_file)
+}
+
+/// Parses and validates problem-file text.
+pub fn parse(text: &str) -> Result<ProblemFile, ProblemFileError> {
     let root = DeTable::parse(text).map_err(|e| syntax_error(text, &e))?;
-    let lines = check_schema(text, root.get_ref())?;
-    let problem: Problem =
-        toml::from_str(text).map_err(|e| located(text, e.span(), e.message().trim()))?;
-    problem.validate().map_err(|e| match &e {
-        Error::InvalidParameter { key, .. } => match lines.get(key.as_str()) {
-            Some(line) => format!("line {line}: {e}"),
-            None => e.to_string(),
+    let written = check_schema(text, root.get_ref())?;
+    let located = |e: toml::de::Error| ProblemFileError::Schema {
+        location: e.span().map(|s| location(text, s.start)),
+        message: e.message().trim().to_string(),
+    };
+    let problem: Problem = toml::from_str(text).map_err(located)?;
+    let setup: Setup = toml::from_str(text).map_err(located)?;
+    let in_place = |e: Error| match e {
+        Error::InvalidParameter { key, value, rule } => {
+            let (location, value) = match written.get(key.as_str()) {
+                Some((at, as_written)) => (Some(*at), as_written.clone()),
+                None => (None, value),
+            };
+            ProblemFileError::Value {
+                location,
+                key,
+                value,
+                rule,
+            }
+        }
+        other => ProblemFileError::Schema {
+            location: None,
+            message: other.to_string(),
         },
-        _ => e.to_string(),
-    })?;
-    Ok(problem)
+    };
+    problem.validate().map_err(in_place)?;
+    setup.validate().map_err(in_place)?;
+    Ok(ProblemFile { problem, setup })
 }
 
-/// A TOML syntax error with its place and the offending line quoted.
-fn syntax_error(text: &str, e: &toml::de::Error) -> String {
-    let quoted = e
-        .span()
-        .map(|span| line_col(text, span.start).0)
-        .and_then(|line| text.lines().nth(line - 1))
-        .map(|line| format!(": `{}`", line.trim()))
-        .unwrap_or_default();
-    let msg = format!("TOML syntax: {}{quoted}", e.message().trim());
-    located(text, e.span(), &msg)
+/// A TOML syntax error with its place and the offending line quoted (shortened).
+fn syntax_error(text: &str, e: &toml::de::Error) -> ProblemFileError {
+    let at = e.span().map(|span| location(text, span.start));
+    let line_text = at.and_then(|l| text.lines().nth(l.line - 1));
+    ProblemFileError::Syntax {
+        location: at,
+        message: e.message().trim().to_string(),
+        excerpt: line_text.map(|l| shortened(l.trim(), SHOWN_CHARACTERS)),
+    }
 }
 
-/// Checks tables, keys and kinds; returns the line of every key present (`table.key` → line).
-fn check_schema(text: &str, root: &DeTable) -> Result<HashMap<String, usize>, String> {
-    let mut lines = HashMap::new();
+/// Whether a TOML float written as `text` is too large for an `f64` (`1e309`); `inf` and
+/// `nan` are written as such and are not overflows (the range rule refuses them).
+fn overflows(text: &str) -> bool {
+    let digits = text.replace('_', "");
+    let lowered = digits.to_ascii_lowercase();
+    !lowered.contains("inf")
+        && !lowered.contains("nan")
+        && digits.parse::<f64>().is_ok_and(f64::is_infinite)
+}
+
+fn overflow_rule(unit: &str) -> String {
+    format!(
+        "the number overflows: must be a finite number of at most {:e} in magnitude ({unit})",
+        schema::MAX_MAGNITUDE
+    )
+}
+
+/// Checks tables, keys and kinds; returns, for every key present (`table.key`), where its
+/// value is written and its text (shortened).
+fn check_schema(
+    text: &str,
+    root: &DeTable,
+) -> Result<HashMap<String, (Location, String)>, ProblemFileError> {
+    let schema_error =
+        |span: Option<std::ops::Range<usize>>, message: String| ProblemFileError::Schema {
+            location: span.map(|s| location(text, s.start)),
+            message,
+        };
+    let mut written = HashMap::new();
     for (name_spanned, value) in root {
         let name = name_spanned.get_ref().as_ref();
-        let at_name = Some(name_spanned.span());
         let Some(table) = value.get_ref().as_table() else {
             let msg = match tables_with(name).as_str() {
-                "" if SCHEMA.iter().any(|(t, _, _)| *t == name) => {
+                "" if schema::table(name).is_some() => {
                     format!("{name} must be a table ([{name}])")
                 }
                 "" => format!("unknown top-level key {name}: every key belongs in a table"),
                 tables => format!("{name} must be inside a table: it is a key of {tables}"),
             };
-            return Err(located(text, at_name, &msg));
+            return Err(schema_error(Some(name_spanned.span()), msg));
         };
-        let Some((_, _, keys)) = SCHEMA.iter().find(|(t, _, _)| *t == name) else {
-            let known: Vec<&str> = SCHEMA.iter().map(|(t, _, _)| *t).collect();
+        let Some(spec) = schema::table(name) else {
+            let known: Vec<&str> = SCHEMA.iter().map(|t| t.name).collect();
             let msg = format!("unknown table [{name}]{}", suggestion(name, &known, ""));
-            return Err(located(text, Some(value.span()), &msg));
+            return Err(schema_error(Some(value.span()), msg));
         };
         for (key_spanned, value) in table {
             let key = key_spanned.get_ref().as_ref();
             let dotted = format!("{name}.{key}");
-            let Some((_, _, kind)) = keys.iter().find(|(k, _, _)| *k == key) else {
-                let known: Vec<&str> = keys.iter().map(|(k, _, _)| *k).collect();
+            let Some(key_spec) = spec.keys.iter().find(|k| k.name == key) else {
+                let known: Vec<&str> = spec.keys.iter().map(|k| k.name).collect();
                 let mut hint = suggestion(key, &known, &format!("{name}."));
                 let elsewhere = tables_with(key);
                 if !elsewhere.is_empty() {
                     hint += &format!("; {key} is a key of {elsewhere}");
                 }
                 let msg = format!("unknown key {dotted}{hint}");
-                return Err(located(text, Some(key_spanned.span()), &msg));
+                return Err(schema_error(Some(key_spanned.span()), msg));
             };
-            check_kind(text, &dotted, value.get_ref(), *kind, value.span())?;
-            lines.insert(dotted, line_col(text, value.span().start).0);
+            let span = value.span();
+            let as_written = text.get(span.clone()).unwrap_or("?").trim();
+            let shown = shortened(as_written, SHOWN_CHARACTERS);
+            if let Some(rule) = kind_error(value.get_ref(), key_spec.kind) {
+                return Err(schema_error(
+                    Some(span),
+                    format!("{dotted} = {shown}: {rule}"),
+                ));
+            }
+            let at = Location {
+                line: location(text, span.start).line,
+                column: None,
+            };
+            if let (DeValue::Float(_), Kind::Number { unit, .. }) = (value.get_ref(), key_spec.kind)
+            {
+                if overflows(as_written) {
+                    return Err(ProblemFileError::Value {
+                        location: Some(at),
+                        key: dotted,
+                        value: shown,
+                        rule: overflow_rule(unit),
+                    });
+                }
+            }
+            written.insert(dotted, (at, shown));
         }
     }
     check_required(root)?;
-    Ok(lines)
+    Ok(written)
 }
 
-fn check_kind(
-    text: &str,
-    dotted: &str,
-    value: &DeValue,
-    kind: Kind,
-    span: std::ops::Range<usize>,
-) -> Result<(), String> {
-    let shown = text.get(span.clone()).unwrap_or("?").trim();
+/// The rule `value` breaks for a key of `kind`, if any.
+fn kind_error(value: &DeValue, kind: Kind) -> Option<String> {
     let rule = match (kind, value) {
-        (Kind::Number(_), DeValue::Float(_)) | (Kind::Bool, DeValue::Boolean(_)) => return Ok(()),
+        (Kind::Number { .. }, DeValue::Float(_)) | (Kind::Bool, DeValue::Boolean(_)) => {
+            return None
+        }
         (Kind::Choice(options), DeValue::String(v)) if options.contains(&v.as_ref()) => {
-            return Ok(())
+            return None
         }
         (Kind::Choice(options), _) => {
             let quoted: Vec<String> = options.iter().map(|o| format!("\"{o}\"")).collect();
             format!("must be one of {}", quoted.join(", "))
         }
-        (Kind::Number(unit), DeValue::Integer(i)) => {
+        (Kind::Number { unit, .. }, DeValue::Integer(i)) => {
             let digits = i.as_str().replace('_', "");
             if i64::from_str_radix(&digits, i.radix()).is_ok() {
-                return Ok(());
+                return None;
             }
             format!("must be a number ({unit}); an integer this large does not fit in 64 bits, write it as a float")
         }
-        (Kind::Number(unit), _) => format!(
+        (Kind::Number { unit, .. }, _) => format!(
             "must be a number ({unit}), not {}",
             with_article(value.type_str())
         ),
@@ -202,11 +205,7 @@ fn check_kind(
             with_article(value.type_str())
         ),
     };
-    Err(located(
-        text,
-        Some(span),
-        &format!("{dotted} = {shown}: {rule}"),
-    ))
+    Some(rule)
 }
 
 /// `"a string"`, `"an integer"`.
@@ -215,26 +214,34 @@ fn with_article(noun: &str) -> String {
     format!("{} {noun}", if vowel { "an" } else { "a" })
 }
 
-fn check_required(root: &DeTable) -> Result<(), String> {
-    for (name, required, keys) in SCHEMA {
+fn check_required(root: &DeTable) -> Result<(), ProblemFileError> {
+    let missing = |message: String| ProblemFileError::Schema {
+        location: None,
+        message,
+    };
+    for spec in SCHEMA {
+        let name = spec.name;
         let table = root
             .iter()
-            .find(|(k, _)| k.get_ref().as_ref() == *name)
+            .find(|(k, _)| k.get_ref().as_ref() == name)
             .and_then(|(_, v)| v.get_ref().as_table());
         let Some(table) = table else {
-            if *required {
-                return Err(format!("missing table [{name}]"));
+            if spec.required {
+                return Err(missing(format!("missing table [{name}]")));
             }
             continue;
         };
-        for (key, key_required, kind) in keys.iter() {
-            let present = table.iter().any(|(k, _)| k.get_ref().as_ref() == *key);
-            if *key_required && !present {
-                let unit = match kind {
-                    Kind::Number(u) => format!(" ({u})"),
+        for key in spec.keys.iter().filter(|k| k.required) {
+            let present = table.iter().any(|(k, _)| k.get_ref().as_ref() == key.name);
+            if !present {
+                let unit = match key.kind {
+                    Kind::Number { unit, .. } => format!(" ({unit})"),
                     Kind::Bool | Kind::Choice(_) => String::new(),
                 };
-                return Err(format!("missing key {name}.{key}{unit} in [{name}]"));
+                return Err(missing(format!(
+                    "missing key {name}.{}{unit} in [{name}]",
+                    key.name
+                )));
             }
         }
     }
@@ -260,29 +267,21 @@ fn suggestion(name: &str, known: &[&str], prefix: &str) -> String {
 fn tables_with(key: &str) -> String {
     let tables: Vec<String> = SCHEMA
         .iter()
-        .filter(|(_, _, keys)| keys.iter().any(|(k, _, _)| *k == key))
-        .map(|(t, _, _)| format!("[{t}]"))
+        .filter(|t| t.keys.iter().any(|k| k.name == key))
+        .map(|t| format!("[{}]", t.name))
         .collect();
     tables.join(" and ")
 }
 
-/// Prefixes `msg` with `line L, column C` of the span's start, when known.
-fn located(text: &str, span: Option<std::ops::Range<usize>>, msg: &str) -> String {
-    match span {
-        Some(span) => {
-            let (line, col) = line_col(text, span.start);
-            format!("line {line}, column {col}: {msg}")
-        }
-        None => msg.to_string(),
-    }
-}
-
 /// 1-based line and column (in characters) of byte offset `at`.
-fn line_col(text: &str, at: usize) -> (usize, usize) {
+fn location(text: &str, at: usize) -> Location {
     let before = &text[..at.min(text.len())];
     let line = before.matches('\n').count() + 1;
-    let col = before.rsplit('\n').next().unwrap_or("").chars().count() + 1;
-    (line, col)
+    let column = before.rsplit('\n').next().unwrap_or("").chars().count() + 1;
+    Location {
+        line,
+        column: Some(column),
+    }
 }
 
 #[cfg(test)]
@@ -328,17 +327,18 @@ duration = 0.05
     #[test]
     fn every_schema_key_is_accepted() {
         // Guards the schema against drifting from the serde structs.
-        let p = parse(FULL).unwrap();
-        assert_eq!(p.limits.jerk, Some(2.0));
-        assert_eq!(p.target.position, 10.0);
-        let keys: usize = SCHEMA.iter().map(|(_, _, k)| k.len()).sum();
+        let file = parse(FULL).unwrap();
+        assert_eq!(file.problem.limits.jerk, Some(2.0));
+        assert_eq!(file.problem.target.position, 10.0);
+        assert_eq!(file.setup.controller.map(|c| c.kp), Some(100.0));
+        let keys: usize = SCHEMA.iter().map(|t| t.keys.len()).sum();
         assert_eq!(FULL.matches(" = ").count(), keys);
     }
 
     #[test]
     fn a_typo_gets_the_nearest_key_and_its_line() {
         let text = FULL.replace("rope_length", "rope_lenght");
-        let msg = parse(&text).unwrap_err();
+        let msg = parse(&text).unwrap_err().to_string();
         assert_eq!(
             msg,
             "line 3, column 1: unknown key crane.rope_lenght, did you mean crane.rope_length?"
@@ -348,7 +348,7 @@ duration = 0.05
     #[test]
     fn a_choice_names_its_options() {
         let text = FULL.replace("model = \"linear\"", "model = \"quadratic\"");
-        let msg = parse(&text).unwrap_err();
+        let msg = parse(&text).unwrap_err().to_string();
         assert!(
             msg.ends_with(
                 "planner.model = \"quadratic\": must be one of \"linear\", \"nonlinear\""
@@ -360,7 +360,49 @@ duration = 0.05
     #[test]
     fn a_range_error_names_its_line() {
         let text = FULL.replace("swing_angle = 0.1", "swing_angle = -0.1");
-        let msg = parse(&text).unwrap_err();
+        let msg = parse(&text).unwrap_err().to_string();
         assert_eq!(msg, "line 17: limits.swing_angle = -0.1: must be > 0 (rad)");
+    }
+}
+
+#[cfg(test)]
+mod range_tests {
+    use super::*;
+
+    fn base() -> String {
+        std::fs::read_to_string(concat!(
+            env!("CARGO_MANIFEST_DIR"),
+            "/examples/paper-simulation.toml"
+        ))
+        .unwrap()
+    }
+
+    #[test]
+    fn a_value_out_of_range_is_shown_as_written() {
+        let text = base().replace("position = 10.0 ", "position = 5e6 ");
+        let msg = parse(&text).unwrap_err().to_string();
+        assert_eq!(
+            msg,
+            "line 9: target.position = 5e6: must be at most 1e6 in magnitude (m)"
+        );
+    }
+
+    #[test]
+    fn an_overflowing_number_names_its_key() {
+        let text = base().replace("position = 10.0 ", "position = 1e309 ");
+        let msg = parse(&text).unwrap_err().to_string();
+        assert!(
+            msg.starts_with("line 9: target.position = 1e309: the number overflows"),
+            "{msg}"
+        );
+    }
+
+    #[test]
+    fn a_long_value_is_shortened() {
+        let long = format!("\"{}\"", "a".repeat(10_000));
+        let text = base().replace("position = 10.0 ", &format!("position = {long} "));
+        let msg = parse(&text).unwrap_err().to_string();
+        assert!(msg.len() < 300, "{msg}");
+        assert!(msg.contains("(10002 characters)"), "{msg}");
     }
 }

@@ -1,20 +1,43 @@
-//! The planner's front door: validate, search, and return a verified plan or a status.
+//! The planner's front door: validate, search, refine when asked, and return a verified plan
+//! or the reason there is none.
+//!
+//! A [`Plan`] is an [`Outcome`] and the [`Stats`] every outcome has. The outcome cannot be
+//! read wrong: an optimal plan always carries its trajectory, its certificate and its
+//! verification; "no plan within the cap" carries its evidence; a solver failure its cause.
+//! None of them is an error: [`crate::Error`] is for bad input.
+//!
+//! ```
+//! use craneplan::problem::{Crane, Limits, Problem};
+//! use craneplan::Outcome;
+//! let problem = Problem::new(Crane::new(1.2, 9.8), 10.0, Limits::new(0.1, 2.0, 1.0), 0.1);
+//! let plan = craneplan::plan(&problem)?;
+//! match &plan.outcome {
+//!     Outcome::Optimal(optimal) => {
+//!         assert_eq!(optimal.certificate.samples, 77);
+//!         assert!(optimal.verification.max_swing <= 0.1 * (1.0 + 1e-6));
+//!     }
+//!     other => panic!("{other:?}"),
+//! }
+//! # Ok::<(), craneplan::Error>(())
+//! ```
 
 use crate::crane::discretize::zero_order_hold;
-use crate::crane::model::ContinuousModel;
-use crate::crane::model::ModelKind;
+use crate::crane::model::{ContinuousModel, ModelKind};
 use crate::crane::trajectory::Trajectory;
 use crate::error::Error;
-use crate::planner::lp::structured::WithFallback;
-use crate::planner::lp::{ClarabelBackend, LpBackend};
+use crate::planner::lp::{ClarabelBackend, LpBackend, StructuredBackend};
 use crate::planner::refine::{refine, NonlinearReport};
-use crate::planner::search::{minimum_horizon, Certificate, SearchOutcome, Strategy};
+use crate::planner::search::{
+    minimum_horizon, Certificate, HorizonOracle, NoPlanEvidence, SearchFailure, SearchOutcome,
+    Solve, Strategy, Work,
+};
+use crate::planner::settings::{Method, PlanSettings};
 use crate::planner::verify::Verification;
 use crate::problem::{Problem, SwingModel};
 use serde::Serialize;
-use std::time::{Duration, Instant};
+use std::time::Duration;
 
-/// How planning ended. "No plan" is an answer, not an error.
+/// How planning ended, in one word. "No plan" is an answer, not an error.
 #[derive(Debug, Clone, Copy, PartialEq, Eq, Serialize)]
 #[serde(rename_all = "snake_case")]
 pub enum Status {
@@ -22,7 +45,7 @@ pub enum Status {
     Optimal,
     /// Nothing arrives within `planner.max_duration`.
     Infeasible,
-    /// The LP solver gave no answer, or a plan it returned failed verification.
+    /// No backend gave a usable answer, or the work budget ran out.
     SolverFailure,
 }
 
@@ -39,170 +62,277 @@ impl Status {
 
 /// The result of planning one problem.
 #[derive(Debug, Clone, PartialEq)]
+#[non_exhaustive]
 pub struct Plan {
-    /// How planning ended.
-    pub status: Status,
-    /// Which model was planned on.
-    pub model: ModelKind,
-    /// Sample period `T` (s).
-    pub sample_period: f64,
-    /// `N*` and the evidence for it (optimal plans only).
-    pub certificate: Option<Certificate>,
-    /// The verified trajectory (optimal plans only).
-    pub trajectory: Option<Trajectory>,
-    /// The trajectory's extremes as verified (optimal plans only).
-    pub verification: Option<Verification>,
-    /// The LP backend ([`LpBackend::name`]).
-    pub lp_backend: &'static str,
-    /// The search strategy.
-    pub search: Strategy,
-    /// Number of LPs solved.
-    pub lp_solves: usize,
-    /// Wall time of the whole search, every LP and every verification included.
-    pub solve_time: Duration,
-    /// Why there is no plan (non-optimal plans only).
-    pub message: Option<String>,
+    /// How planning ended, with what each ending carries.
+    pub outcome: Outcome,
+    /// What it took.
+    pub stats: Stats,
+}
+
+/// How planning ended.
+#[derive(Debug, Clone, PartialEq)]
+#[non_exhaustive]
+pub enum Outcome {
+    /// A minimum-time plan.
+    Optimal(Box<Optimal>),
+    /// Nothing arrives within the cap.
+    Infeasible(NoPlan),
+    /// No usable answer.
+    SolverFailure(SearchFailure),
+}
+
+/// A minimum-time plan: verified, with the evidence that it is the minimum.
+#[derive(Debug, Clone, PartialEq)]
+#[non_exhaustive]
+pub struct Optimal {
+    /// `N*` and the evidence for it.
+    pub certificate: Certificate,
+    /// The re-simulated trajectory, `N* + 1` samples.
+    pub trajectory: Trajectory,
+    /// Its extremes as verified.
+    pub verification: Verification,
+    /// The model's input at samples `0 … N*−1`.
+    pub inputs: Vec<f64>,
     /// What refining on the nonlinear crane cost (`planner.model = "nonlinear"` only).
     pub nonlinear: Option<NonlinearReport>,
 }
 
+/// Nothing arrives within the cap.
+#[derive(Debug, Clone, Copy, PartialEq)]
+#[non_exhaustive]
+pub struct NoPlan {
+    /// The cap searched (samples).
+    pub max_samples: usize,
+    /// The cap (s).
+    pub max_duration: f64,
+    /// Why.
+    pub evidence: NoPlanEvidence,
+}
+
+/// What every plan has: the model, the method and the work it took.
+#[derive(Debug, Clone, PartialEq)]
+#[non_exhaustive]
+pub struct Stats {
+    /// Which model was planned on.
+    pub model: ModelKind,
+    /// Which pendulum the plan holds on.
+    pub swing_model: SwingModel,
+    /// Sample period `T` (s).
+    pub sample_period: f64,
+    /// The method.
+    pub method: Method,
+    /// The first LP backend asked ([`LpBackend::name`]).
+    pub lp_backend: &'static str,
+    /// The search strategy.
+    pub search: Strategy,
+    /// Number of LPs solved (the coarse calibration and every backend asked included).
+    pub lp_solves: usize,
+    /// LPs answered by a backend after the first (a failure or an answer that did not
+    /// check passed them on).
+    pub fallback_solves: usize,
+    /// Every LP solved, in order.
+    pub solves: Vec<Solve>,
+    /// Wall time of the whole plan, every LP and every verification included.
+    pub solve_time: Duration,
+}
+
 impl Plan {
+    /// The outcome in one word.
+    pub fn status(&self) -> Status {
+        match self.outcome {
+            Outcome::Optimal(_) => Status::Optimal,
+            Outcome::Infeasible(_) => Status::Infeasible,
+            Outcome::SolverFailure(_) => Status::SolverFailure,
+        }
+    }
+
+    /// The optimal plan, if there is one.
+    pub fn optimal(&self) -> Option<&Optimal> {
+        match &self.outcome {
+            Outcome::Optimal(o) => Some(o),
+            _ => None,
+        }
+    }
+
+    /// The verified trajectory of an optimal plan.
+    pub fn trajectory(&self) -> Option<&Trajectory> {
+        self.optimal().map(|o| &o.trajectory)
+    }
+
     /// Arrival time `N* T` (s), for an optimal plan.
     pub fn arrival_time(&self) -> Option<f64> {
-        self.certificate
-            .map(|c| c.samples as f64 * self.sample_period)
+        self.optimal()
+            .map(|o| crate::numbers::grid_time(o.certificate.samples, self.stats.sample_period))
     }
-}
 
-/// Which LP solver and which search plan a problem.
-#[derive(Debug, Clone, Copy, PartialEq, Eq, Default)]
-pub enum Method {
-    /// The structured interior-point method ([`crate::planner::lp::structured`], Clarabel on any LP it
-    /// fails) and the secant search ([`crate::planner::search::secant`]).
-    #[default]
-    Fast,
-    /// Clarabel on every LP and plain bisection: the straightforward path, kept as the
-    /// reference the fast one is checked against.
-    Reference,
-}
-
-impl Method {
-    /// The name used on the command line and in reports: `fast`, `reference`.
-    pub fn name(self) -> &'static str {
-        match self {
-            Method::Fast => "fast",
-            Method::Reference => "reference",
+    /// Why there is no plan; `None` for an optimal plan.
+    pub fn message(&self) -> Option<String> {
+        match &self.outcome {
+            Outcome::Optimal(_) => None,
+            Outcome::Infeasible(no) => Some(no.to_string()),
+            Outcome::SolverFailure(f) => Some(f.to_string()),
         }
     }
 }
 
-/// Plans `problem` the fast way ([`Method::Fast`]).
-pub fn plan(problem: &Problem) -> Result<Plan, Error> {
-    plan_by(problem, Method::Fast)
-}
-
-/// Plans `problem` with `method`.
-pub fn plan_by(problem: &Problem, method: Method) -> Result<Plan, Error> {
-    match method {
-        Method::Fast => plan_with(
-            problem,
-            &WithFallback {
-                fallback: ClarabelBackend,
+impl std::fmt::Display for NoPlan {
+    fn fmt(&self, f: &mut std::fmt::Formatter<'_>) -> std::fmt::Result {
+        use crate::planner::search::bounds::BoundKind;
+        let why = match &self.evidence {
+            NoPlanEvidence::LowerBound(b) => match b.kind {
+                BoundKind::RigidBody => format!(
+                    "even the rigid-body time-optimal move (no swing limit) takes {} samples",
+                    b.samples
+                ),
+                BoundKind::Payload => format!(
+                    "even the payload alone, whose acceleration the swing limit bounds by g \
+                     theta_max, takes {} samples",
+                    b.samples
+                ),
             },
-            Strategy::Secant,
-        ),
-        Method::Reference => plan_with(problem, &ClarabelBackend, Strategy::Bisection),
+            NoPlanEvidence::AtCap(e) => match e.limit_shortfall {
+                None => "the target cannot be reached in that many samples".to_string(),
+                Some(s) => format!(
+                    "at the cap every limit would have to be at least {} % looser",
+                    crate::numbers::approx(100.0 * s)
+                ),
+            },
+        };
+        write!(
+            f,
+            "no plan arrives within planner.max_duration = {} s ({} samples): {why}",
+            crate::numbers::approx(self.max_duration),
+            self.max_samples
+        )
     }
 }
 
-/// Plans `problem` with `backend` and the search `strategy`. Errors only for an invalid
-/// problem.
-pub fn plan_with(
+/// The largest LP (nonzeros) Clarabel answers as the fast method's fallback: about 4 s and
+/// 350 MiB there.
+pub const FALLBACK_SIZE: usize = 900_000;
+/// The largest LP its tighter second try answers (about 1 s).
+pub const TIGHT_FALLBACK_SIZE: usize = 250_000;
+
+/// Plans `problem` with the default settings ([`Method::Fast`]).
+pub fn plan(problem: &Problem) -> Result<Plan, Error> {
+    plan_with(problem, &PlanSettings::default())
+}
+
+/// Plans `problem` with `method` and otherwise the default settings.
+pub fn plan_by(problem: &Problem, method: Method) -> Result<Plan, Error> {
+    plan_with(problem, &PlanSettings::with_method(method))
+}
+
+/// Plans `problem` with `settings`. Errors only for an invalid problem or settings.
+pub fn plan_with(problem: &Problem, settings: &PlanSettings) -> Result<Plan, Error> {
+    let structured = StructuredBackend;
+    let clarabel = ClarabelBackend::default();
+    let tight = ClarabelBackend::tight();
+    match settings.method {
+        Method::Fast => plan_with_backends(
+            problem,
+            &[
+                &structured,
+                &clarabel.up_to(FALLBACK_SIZE),
+                &tight.up_to(TIGHT_FALLBACK_SIZE),
+            ],
+            Strategy::Secant,
+            settings,
+        ),
+        Method::Reference => {
+            plan_with_backends(problem, &[&clarabel, &tight], Strategy::Bisection, settings)
+        }
+    }
+}
+
+/// Plans `problem` asking `backends` in order for every LP (the next one answers what the one
+/// before fails, or answers in a way that does not check), with the search `strategy`. This
+/// is the seam tests drive with backends that lie or fail. Errors only for an invalid problem
+/// or settings, or no backend.
+pub fn plan_with_backends(
     problem: &Problem,
-    backend: &dyn LpBackend,
+    backends: &[&dyn LpBackend],
     strategy: Strategy,
+    settings: &PlanSettings,
 ) -> Result<Plan, Error> {
     problem.validate()?;
-    let started = Instant::now();
-    let result = minimum_horizon(problem, backend, strategy);
-    let mut plan = Plan {
-        status: Status::Optimal,
-        model: problem.model_kind(),
-        sample_period: problem.planner.sample_period,
-        certificate: None,
-        trajectory: None,
-        verification: None,
-        lp_backend: backend.name(),
-        search: strategy,
-        lp_solves: result.probes.len() + result.calibration_solves,
-        solve_time: Duration::ZERO,
-        message: None,
-        nonlinear: None,
+    settings.validate()?;
+    let Some(first) = backends.first() else {
+        return Err(Error::invalid_option(
+            "backends",
+            "[]",
+            "must name at least one LP backend",
+        ));
     };
-    match result.outcome {
-        SearchOutcome::Found {
-            certificate,
-            plan: verified,
-        } if problem.planner.model == SwingModel::Nonlinear && certificate.samples > 0 => {
+    let work = Work::new(settings);
+    let oracle = HorizonOracle::new(problem, backends, &work);
+    let outcome = match minimum_horizon(problem, &oracle, strategy) {
+        SearchOutcome::Found { certificate, plan }
+            if problem.planner.model == SwingModel::Nonlinear && certificate.samples > 0 =>
+        {
             let continuous = ContinuousModel::crane(
                 problem.model_kind(),
                 problem.crane.rope_length,
                 problem.crane.gravity,
             );
             let model = zero_order_hold(&continuous, problem.planner.sample_period);
-            match refine(problem, &model, backend, &verified.inputs) {
-                Ok(refined) => {
-                    plan.certificate = Some(Certificate {
+            match refine(problem, &model, backends, &work, &plan.inputs) {
+                Ok(refined) => Outcome::Optimal(Box::new(Optimal {
+                    certificate: Certificate {
                         samples: refined.samples,
                         limit_slack: refined.slack,
                         infeasible_samples: Some(refined.samples - 1),
                         infeasibility: refined.below,
-                    });
-                    plan.trajectory = Some(refined.plan.trajectory);
-                    plan.verification = Some(refined.plan.verification);
-                    plan.nonlinear = Some(refined.report);
-                }
-                Err(why) => {
-                    plan.status = Status::SolverFailure;
-                    plan.message = Some(format!("nonlinear refinement: {why}"));
-                }
+                    },
+                    trajectory: refined.plan.trajectory,
+                    verification: refined.plan.verification,
+                    inputs: refined.plan.inputs,
+                    nonlinear: Some(refined.report),
+                })),
+                Err(failure) => Outcome::SolverFailure(failure),
             }
         }
-        SearchOutcome::Found {
-            certificate,
-            plan: verified,
-        } => {
-            plan.certificate = Some(certificate);
-            plan.trajectory = Some(verified.trajectory);
-            plan.verification = Some(verified.verification);
+        SearchOutcome::Found { certificate, plan } => {
+            let plan = *plan;
+            Outcome::Optimal(Box::new(Optimal {
+                certificate,
+                trajectory: plan.trajectory,
+                verification: plan.verification,
+                inputs: plan.inputs,
+                nonlinear: None,
+            }))
         }
         SearchOutcome::NoPlan {
             max_samples,
-            at_cap,
-        } => {
-            plan.status = Status::Infeasible;
-            let why = match at_cap.and_then(|e| e.limit_shortfall) {
-                None if at_cap.is_none() => {
-                    "even the rigid-body time-optimal move (no swing limit) takes longer"
-                        .to_string()
-                }
-                None => "the target cannot be reached in that many samples".to_string(),
-                Some(s) => format!(
-                    "at the cap every limit would have to be {:.3} % looser",
-                    100.0 * s
-                ),
-            };
-            plan.message = Some(format!(
-                "no plan arrives within planner.max_duration = {} s ({max_samples} samples): {why}",
-                problem.planner.max_duration
-            ));
-        }
-        SearchOutcome::Failed { samples, reason } => {
-            plan.status = Status::SolverFailure;
-            plan.message = Some(format!("solver failure at N = {samples}: {reason}"));
-        }
-    }
-    plan.lp_solves += plan.nonlinear.map_or(0, |r| r.iterations);
-    plan.solve_time = started.elapsed();
-    Ok(plan)
+            evidence,
+        } => Outcome::Infeasible(NoPlan {
+            max_samples,
+            max_duration: problem.max_duration(),
+            evidence,
+        }),
+        SearchOutcome::Failed(failure) => Outcome::SolverFailure(failure),
+    };
+    let solve_time = work.elapsed();
+    let lp_solves = work.solves();
+    let solves = work.into_record();
+    let fallback_solves = solves
+        .iter()
+        .filter(|s| s.backend != first.name() && s.feasible.is_some())
+        .count();
+    Ok(Plan {
+        outcome,
+        stats: Stats {
+            model: problem.model_kind(),
+            swing_model: problem.planner.model,
+            sample_period: problem.planner.sample_period,
+            method: settings.method,
+            lp_backend: first.name(),
+            search: strategy,
+            lp_solves,
+            fallback_solves,
+            solves,
+            solve_time,
+        },
+    })
 }

@@ -12,10 +12,16 @@
 //! LP's dynamics are the nonlinear flow itself, so its limits and its arrival hold on the
 //! nonlinear model; [`crate::planner::verify::verify_nonlinear`] checks that independently.
 //!
-//! The horizon starts at the small-angle minimum `N*` and moves one sample at a time: up while
-//! the converged LP is infeasible, down while it is feasible. The evidence for `N − 1` is the
+//! The horizon starts at the small-angle minimum `N*`: up while the converged LP is
+//! infeasible, down one sample at a time while it is feasible. The evidence for `N − 1` is the
 //! converged linearization's LP: a Farkas certificate about that linearization, not a proof
 //! for the nonlinear problem.
+//!
+//! The work is bounded: every linearization counts against the plan's LP budget
+//! ([`crate::planner::settings::PlanSettings::max_lp_solves`]), a horizon gets at most
+//! [`MAX_ITERATIONS`], and a linearization whose margin exceeds [`DIVERGED_MARGIN`] ends the
+//! refinement ([`RefineFailure::Diverged`]): its plan has left the range where the
+//! linearization describes the crane.
 
 use crate::crane::discretize::DiscreteModel;
 use crate::crane::model::ContinuousModel;
@@ -24,10 +30,15 @@ use crate::planner::lp::certificate;
 use crate::planner::lp::formulation::{start_state, Dynamics};
 use crate::planner::lp::intersample::Intersample;
 use crate::planner::lp::{HorizonLp, LpAnswer, LpBackend};
-use crate::planner::search::Infeasibility;
+use crate::planner::search::{
+    Attempt, AttemptProblem, FailureCause, Infeasibility, Purpose, RefineFailure, SearchFailure,
+    Solve, Work,
+};
+use crate::planner::settings::Event;
 use crate::planner::verify::{verify_nonlinear, VerifiedPlan};
 use crate::problem::Problem;
 use serde::Serialize;
+use std::time::Instant;
 
 /// Convergence: the largest change of an input between iterations, relative to its limit
 /// (feasible horizons), or of the margin between iterations, relative to itself (infeasible).
@@ -38,6 +49,14 @@ pub const MAX_ITERATIONS: usize = 40;
 pub const SHORTFALL_SPREAD: f64 = 1e-2;
 /// First trust-region radius, relative to the input limit.
 pub const TRUST_REGION: f64 = 0.1;
+/// Linearizations one refinement may solve, over every horizon.
+pub const MAX_LINEARIZATIONS: usize = 200;
+/// The smallest trust-region radius, relative to the input limit, before a horizon is
+/// given up as not settling.
+pub const MIN_TRUST_REGION: f64 = 1e-6;
+/// A linearization whose margin exceeds this has left the range where it means anything:
+/// every limit would have to be ten times looser. The refinement gives up there.
+pub const DIVERGED_MARGIN: f64 = 9.0;
 
 /// What refining cost.
 #[derive(Debug, Clone, Copy, PartialEq, Serialize)]
@@ -70,34 +89,54 @@ enum AtHorizon {
     Infeasible(Infeasibility),
 }
 
+/// The linearizations of one refinement: the problem, its check points, the backends and the
+/// budget.
+struct Linearizer<'a> {
+    problem: &'a Problem,
+    model: &'a DiscreteModel,
+    checks: Intersample,
+    backends: &'a [&'a dyn LpBackend],
+    work: &'a Work<'a>,
+    iterations: usize,
+}
+
 /// Refines the small-angle plan (`linear_inputs`, `N*` samples) on the nonlinear crane.
+///
+/// The horizon moves from `N*`: up while the converged linearization is infeasible (by
+/// `max(1, ⌈N t*/4⌉)` samples, a quarter of what scaling the motion's time by `1 + t*` would
+/// take), then down one sample at a time while it is feasible.
 pub fn refine(
     problem: &Problem,
     model: &DiscreteModel,
-    backend: &dyn LpBackend,
+    backends: &[&dyn LpBackend],
+    work: &Work,
     linear_inputs: &[f64],
-) -> Result<Refined, String> {
+) -> Result<Refined, SearchFailure> {
     let linear_samples = linear_inputs.len();
-    let mut iterations = 0;
     let continuous = ContinuousModel::crane(
         problem.model_kind(),
         problem.crane.rope_length,
         problem.crane.gravity,
     );
-    let checks = Intersample::new(problem, &continuous);
-    let mut solve =
-        |inputs: Vec<f64>| converge(problem, model, &checks, backend, inputs, &mut iterations);
+    let mut lin = Linearizer {
+        problem,
+        model,
+        checks: Intersample::new(problem, &continuous),
+        backends,
+        work,
+        iterations: 0,
+    };
     let max_samples = problem.max_samples();
     let mut n = linear_samples;
     let mut inputs = linear_inputs.to_vec();
     let mut below = None;
     let (inputs, slack) = loop {
-        match solve(inputs.clone())? {
+        match lin.converge(inputs.clone())? {
             AtHorizon::Feasible { inputs: u, slack } => {
                 if below.is_some() || n == 1 {
                     break (u, slack);
                 }
-                match solve(u[..n - 1].to_vec())? {
+                match lin.converge(u[..n - 1].to_vec())? {
                     AtHorizon::Feasible {
                         inputs: shorter, ..
                     } => {
@@ -111,17 +150,24 @@ pub fn refine(
             }
             AtHorizon::Infeasible(evidence) => {
                 if n >= max_samples {
-                    return Err(format!(
-                        "no nonlinear plan within planner.max_duration ({max_samples} samples)"
-                    ));
+                    return Err(SearchFailure {
+                        samples: n,
+                        cause: FailureCause::Refinement(RefineFailure::Cap { max_samples }),
+                    });
                 }
-                below = Some(evidence);
-                n += 1;
-                inputs.push(0.0);
+                let shortfall = evidence.limit_shortfall.unwrap_or(0.0).max(0.0);
+                let step = ((n as f64 * shortfall / 4.0).ceil() as usize).max(1);
+                let next = (n + step).min(max_samples);
+                below = (next == n + 1).then_some(evidence);
+                inputs.resize(next, 0.0);
+                n = next;
             }
         }
     };
-    let plan = verify_nonlinear(problem, inputs).map_err(|e| e.to_string())?;
+    let plan = verify_nonlinear(problem, inputs).map_err(|e| SearchFailure {
+        samples: n,
+        cause: FailureCause::Refinement(RefineFailure::Unverified(e)),
+    })?;
     let t = problem.planner.sample_period;
     Ok(Refined {
         samples: n,
@@ -131,35 +177,21 @@ pub fn refine(
         report: NonlinearReport {
             linear_samples,
             extra_time: (n as f64 - linear_samples as f64) * t,
-            iterations,
+            iterations: lin.iterations,
         },
     })
 }
 
-/// Iterates the linearization at the horizon `inputs.len()` until the inputs settle.
-fn converge(
-    problem: &Problem,
-    model: &DiscreteModel,
-    checks: &Intersample,
-    backend: &dyn LpBackend,
-    mut inputs: Vec<f64>,
-    iterations: &mut usize,
-) -> Result<AtHorizon, String> {
-    let n = inputs.len();
-    let u_max = problem.input_limit();
-    let mut previous_margin = f64::NAN;
-    let mut positive_in_a_row = 0;
-    // Once a linearization is feasible, a feasible optimum need not be unique in the inputs,
-    // and the iterates may jump between optima: a trust region `|u − ū| ≤ radius`, halved at
-    // every iteration, then makes them settle.
-    let mut radius: Option<f64> = None;
-    for _ in 0..MAX_ITERATIONS {
-        *iterations += 1;
+impl Linearizer<'_> {
+    /// The LP of the linearization about `inputs` (simulated on eq. 1 from the start).
+    fn linearized_lp(&self, inputs: &[f64]) -> HorizonLp {
+        let (problem, checks) = (self.problem, &self.checks);
+        let n = inputs.len();
         let mut q = start_state(problem);
         let mut steps = Vec::with_capacity(n);
         let mut points = Vec::with_capacity(n);
         let h = problem.planner.sample_period / checks.subintervals as f64;
-        for &u in &inputs {
+        for &u in inputs {
             let map = step_map(problem, &q, u);
             points.push(
                 (1..checks.subintervals)
@@ -171,65 +203,189 @@ fn converge(
             steps.push(map);
         }
         let dynamics = Dynamics::Varying {
-            model,
+            model: self.model,
             steps: &steps,
         };
         let mut lp = HorizonLp::build_with(problem, dynamics, n, Some(checks));
         lp.add_varying_intersample_rows(problem, checks, &points);
-        if let Some(r) = radius {
-            lp.add_trust_region(&inputs, r);
+        lp
+    }
+
+    /// Solves `lp` with the backends in order until one answers.
+    fn solve(&mut self, lp: &HorizonLp) -> Result<LpAnswer, SearchFailure> {
+        let samples = lp.horizon;
+        let mut attempts = Vec::new();
+        let size = lp.lp.equalities.val.len() + lp.lp.inequalities.val.len();
+        for (position, &backend) in self.backends.iter().enumerate() {
+            if let Err(why) = self.work.may_ask(position, backend, size) {
+                attempts.push(Attempt {
+                    backend: backend.name(),
+                    problem: AttemptProblem::Failed(why),
+                });
+                continue;
+            }
+            self.work
+                .spend()
+                .map_err(|cause| SearchFailure { samples, cause })?;
+            let started = Instant::now();
+            let answer = backend.solve(&lp.lp, &self.work.context());
+            let (feasible, margin, problem) = match &answer {
+                LpAnswer::Margin { margin, .. } => (Some(*margin <= 0.0), Some(*margin), None),
+                LpAnswer::Infeasible(_) => (Some(false), None, None),
+                LpAnswer::Failed(why) => (None, None, Some(why.to_string())),
+            };
+            let solve = Solve {
+                samples,
+                purpose: Purpose::Refinement,
+                backend: backend.name(),
+                feasible,
+                sign_only: false,
+            };
+            self.work.record(solve, margin, problem, started.elapsed());
+            match answer {
+                LpAnswer::Failed(why) => attempts.push(Attempt {
+                    backend: backend.name(),
+                    problem: AttemptProblem::Failed(why),
+                }),
+                answer => return Ok(answer),
+            }
         }
-        let (margin, z, dual) = match backend.solve(&lp.lp) {
-            LpAnswer::Margin { margin, z, dual } => (margin, z, dual),
-            LpAnswer::Infeasible(cert) => {
-                let check = certificate::check(&lp.lp, &lp.variable_bounds, &cert);
+        Err(SearchFailure {
+            samples,
+            cause: FailureCause::Unanswered(attempts),
+        })
+    }
+
+    /// Iterates the linearization at the horizon `inputs.len()` until the inputs settle.
+    fn converge(&mut self, mut inputs: Vec<f64>) -> Result<AtHorizon, SearchFailure> {
+        let n = inputs.len();
+        let u_max = self.problem.input_limit();
+        let mut previous_margin = f64::NAN;
+        let mut positive_in_a_row = 0;
+        // Once a linearization is feasible, a feasible optimum need not be unique in the
+        // inputs, and the iterates may jump between optima: a trust region
+        // `|u − ū| ≤ radius`, halved at every iteration, then makes them settle.
+        let mut radius: Option<f64> = None;
+        // The linearization point of the last feasible LP: a trust-region LP that comes out
+        // infeasible rejects the step that led away from it.
+        let mut anchor: Option<Vec<f64>> = None;
+        for _ in 0..MAX_ITERATIONS {
+            self.iterations += 1;
+            if self.iterations > MAX_LINEARIZATIONS {
+                return Err(SearchFailure {
+                    samples: n,
+                    cause: FailureCause::Refinement(RefineFailure::Budget {
+                        linearizations: MAX_LINEARIZATIONS,
+                    }),
+                });
+            }
+            let mut lp = self.linearized_lp(&inputs);
+            if let Some(r) = radius {
+                lp.add_trust_region(&inputs, r);
+            }
+            let answer = self.solve(&lp)?;
+            let refuted = match &answer {
+                LpAnswer::Infeasible(_) => true,
+                LpAnswer::Margin { margin, .. } => *margin > 0.0,
+                LpAnswer::Failed(_) => false,
+            };
+            if let (true, Some(r), Some(a)) = (refuted, radius, &anchor) {
+                // Within the trust region about the new point the target is out of reach:
+                // the step there was too long. Take a shorter one from the anchor instead.
+                if r / 4.0 < MIN_TRUST_REGION * u_max {
+                    return Err(SearchFailure {
+                        samples: n,
+                        cause: FailureCause::Refinement(RefineFailure::NotSettled {
+                            samples: n,
+                            iterations: self.iterations,
+                        }),
+                    });
+                }
+                inputs = a.clone();
+                radius = Some(r / 4.0);
+                continue;
+            }
+            let (margin, z, dual) = match answer {
+                LpAnswer::Margin { margin, z, dual } => (margin, z, dual),
+                LpAnswer::Infeasible(cert) => {
+                    let check = certificate::check(&lp.lp, &lp.variable_bounds, &cert);
+                    return Ok(AtHorizon::Infeasible(Infeasibility {
+                        limit_shortfall: None,
+                        farkas: check,
+                        sign_only: false,
+                    }));
+                }
+                LpAnswer::Failed(why) => {
+                    // `solve` passes failures to the next backend; none is left.
+                    return Err(SearchFailure {
+                        samples: n,
+                        cause: FailureCause::Unanswered(vec![Attempt {
+                            backend: "none",
+                            problem: AttemptProblem::Failed(why),
+                        }]),
+                    });
+                }
+            };
+            let sensible = margin <= DIVERGED_MARGIN;
+            if !sensible {
+                return Err(SearchFailure {
+                    samples: n,
+                    cause: FailureCause::Refinement(RefineFailure::Diverged { samples: n, margin }),
+                });
+            }
+            let next = lp.inputs(&z);
+            let lp_point = inputs.clone();
+            let change = next
+                .iter()
+                .zip(&inputs)
+                .map(|(a, b)| (a - b).abs() / u_max)
+                .fold(0.0, f64::max);
+            self.work.settings().notify(&Event::Linearization {
+                samples: n,
+                margin,
+                change,
+            });
+            inputs = next;
+            // An infeasible horizon's optimum is not unique in the inputs (any that reach the
+            // least shortfall will do), so there the margin settling is what counts.
+            // The linearization points may alternate between optima, and the shortfall with
+            // them, by a little: three positive shortfalls in a row within
+            // [`SHORTFALL_SPREAD`] of each other settle it.
+            let margin_settled = margin > 0.0
+                && previous_margin > 0.0
+                && (margin - previous_margin).abs() <= SHORTFALL_SPREAD * margin;
+            positive_in_a_row = if margin_settled {
+                positive_in_a_row + 1
+            } else {
+                0
+            };
+            previous_margin = margin;
+            if change < CONVERGED_CHANGE && margin <= 0.0 {
+                return Ok(AtHorizon::Feasible {
+                    inputs,
+                    slack: -margin,
+                });
+            }
+            if margin <= 0.0 {
+                radius = Some(radius.map_or(TRUST_REGION * u_max, |r| r / 2.0));
+                anchor = Some(lp_point);
+            }
+            if margin > 0.0 && (change < CONVERGED_CHANGE || positive_in_a_row >= 2) {
+                let rebuilt = lp.rebuild_certificate(&dual);
+                let farkas = certificate::check(&lp.lp, &lp.variable_bounds, &rebuilt);
                 return Ok(AtHorizon::Infeasible(Infeasibility {
-                    limit_shortfall: None,
-                    farkas: check,
+                    limit_shortfall: Some(margin),
+                    farkas,
+                    sign_only: false,
                 }));
             }
-            LpAnswer::Failed(reason) => return Err(format!("N = {n}: {reason}")),
-        };
-        let next = lp.inputs(&z);
-        let change = next
-            .iter()
-            .zip(&inputs)
-            .map(|(a, b)| (a - b).abs() / u_max)
-            .fold(0.0, f64::max);
-        inputs = next;
-        // An infeasible horizon's optimum is not unique in the inputs (any that reach the
-        // least shortfall will do), so there the margin settling is what counts.
-        // The linearization points may alternate between optima, and the shortfall with
-        // them, by a little: three positive shortfalls in a row within [`SHORTFALL_SPREAD`]
-        // of each other settle it.
-        let margin_settled = margin > 0.0
-            && previous_margin > 0.0
-            && (margin - previous_margin).abs() <= SHORTFALL_SPREAD * margin;
-        positive_in_a_row = if margin_settled {
-            positive_in_a_row + 1
-        } else {
-            0
-        };
-        previous_margin = margin;
-        if change < CONVERGED_CHANGE && margin <= 0.0 {
-            return Ok(AtHorizon::Feasible {
-                inputs,
-                slack: -margin,
-            });
         }
-        if margin <= 0.0 {
-            radius = Some(radius.map_or(TRUST_REGION * u_max, |r| r / 2.0));
-        }
-        if margin > 0.0 && (change < CONVERGED_CHANGE || positive_in_a_row >= 2) {
-            let rebuilt = lp.rebuild_certificate(&dual);
-            let farkas = certificate::check(&lp.lp, &lp.variable_bounds, &rebuilt);
-            return Ok(AtHorizon::Infeasible(Infeasibility {
-                limit_shortfall: Some(margin),
-                farkas,
-            }));
-        }
+        Err(SearchFailure {
+            samples: n,
+            cause: FailureCause::Refinement(RefineFailure::NotSettled {
+                samples: n,
+                iterations: MAX_ITERATIONS,
+            }),
+        })
     }
-    Err(format!(
-        "the linearization at N = {n} did not settle in {MAX_ITERATIONS} iterations"
-    ))
 }

@@ -9,3 +9,18 @@
 pub mod bang_bang;
 pub mod rigid_body;
 pub mod shaping;
+
+/// Why a baseline does not apply to a problem.
+#[derive(Debug, Clone, PartialEq, thiserror::Error)]
+#[non_exhaustive]
+pub enum Unavailable {
+    /// The method is defined for a start at rest only.
+    #[error("needs a start at rest with no swing")]
+    NeedsStartAtRest,
+    /// Bang-bang control swings past the small-angle model even with the swing limit lifted.
+    #[error("the bang-bang move swings beyond the small-angle model")]
+    SwingsBeyondModel,
+    /// The planner gave no plan for the method's relaxed problem.
+    #[error("{0}")]
+    NoPlan(String),
+}

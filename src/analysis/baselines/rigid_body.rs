@@ -8,15 +8,16 @@
 //!   cruises at `v_p = v_max` if `v_max t_acc(v_max) ≤ d`, otherwise `v_p` solves
 //!   `v_p t_acc(v_p) = d` (increasing in `v_p`, found by bisection).
 
+use super::Unavailable;
 use crate::analysis::motion::{Motion, Segment};
 use crate::crane::closed_form::CraneState;
 use crate::problem::Problem;
 
 /// The rigid-body profile for `problem`, from its start at rest.
-pub fn rigid_body_motion(problem: &Problem) -> Result<Motion, String> {
+pub fn rigid_body_motion(problem: &Problem) -> Result<Motion, Unavailable> {
     let s = &problem.start;
-    if s.velocity != 0.0 || s.swing_angle != 0.0 || s.swing_rate != 0.0 || s.acceleration != 0.0 {
-        return Err("needs a start at rest with no swing".into());
+    if !s.is_at_rest() {
+        return Err(Unavailable::NeedsStartAtRest);
     }
     let d = problem.target.position - s.position;
     let sign = d.signum();

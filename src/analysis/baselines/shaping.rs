@@ -14,6 +14,7 @@
 //! vibration", ASME J. Dyn. Sys. Meas. Control 112 (1990).
 
 use super::rigid_body::rigid_body_motion;
+use super::Unavailable;
 use crate::analysis::motion::{Motion, Segment};
 use crate::problem::Problem;
 
@@ -46,7 +47,7 @@ impl Shaper {
 }
 
 /// The rigid-body move of `problem` shaped by `shaper`.
-pub fn shaped_motion(problem: &Problem, shaper: Shaper) -> Result<Motion, String> {
+pub fn shaped_motion(problem: &Problem, shaper: Shaper) -> Result<Motion, Unavailable> {
     let rigid = rigid_body_motion(problem)?;
     Ok(convolve(
         &rigid,
@@ -60,7 +61,8 @@ pub fn shaped_motion(problem: &Problem, shaper: Shaper) -> Result<Motion, String
 pub fn convolve(motion: &Motion, impulses: &[(f64, f64)]) -> Motion {
     let mut edges = vec![0.0];
     for seg in &motion.segments {
-        edges.push(edges.last().unwrap() + seg.duration);
+        let end = edges.last().copied().unwrap_or(0.0);
+        edges.push(end + seg.duration);
     }
     let mut breaks: Vec<f64> = impulses
         .iter()

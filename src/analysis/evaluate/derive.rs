@@ -15,8 +15,7 @@
 //!   held per sample, `v_k` is the mean velocity over `[t_(k−1), t_(k+1)]`; the acceleration
 //!   derived from it is `(a_(k−1) + 2 a_k + a_(k+1)) / 4`, the held acceleration smoothed
 //!   over a sample either side, and never beyond its extremes.
-//! * **acceleration from velocity**, and jerk from acceleration: forward differences over each
-//!   interval, `a_k = (v_(k+1) − v_k) / (t_(k+1) − t_k)` for `k < n−1`, and `a_(n−1) = 0`. This
+//! * **acceleration from velocity**: forward differences over each interval, `a_k = (v_(k+1) − v_k) / (t_(k+1) − t_k)` for `k < n−1`, and `a_(n−1) = 0`. This
 //!   is the acceleration held on `[t_k, t_(k+1))`, as in craneplan's zero-order-hold plans,
 //!   whose input's last entry is 0.
 //! * **swing angle and rate** (when `theta` is not recorded): the linearized pendulum
@@ -26,6 +25,10 @@
 //!   `[t_k, t_(k+1))`, or `a_k + jerk_k τ` when both `a` and `jerk` were recorded (as in
 //!   craneplan's jerk-model output). For a craneplan plan this reproduces its `theta` and
 //!   `omega` columns to rounding.
+//!
+//! The jerk is never derived: without a `jerk` column the acceleration is held over each
+//! row, so its jerk is 0 inside the rows and unbounded where it jumps between them
+//! ([`super::recording`]).
 
 use super::recording::Recording;
 use crate::crane::closed_form::{advance, CraneState};
@@ -77,7 +80,6 @@ pub fn forward_difference(t: &[f64], y: &[f64]) -> Vec<f64> {
 /// `problem`'s start swing, on its crane (module docs).
 pub fn simulate_swing(recording: &Recording, problem: &Problem) -> (Vec<f64>, Vec<f64>) {
     let (l, g) = (problem.crane.rope_length, problem.crane.gravity);
-    let linear = recording.piecewise_linear_acceleration();
     let r = recording;
     let n = r.len();
     let mut theta = Vec::with_capacity(n);
@@ -94,7 +96,7 @@ pub fn simulate_swing(recording: &Recording, problem: &Problem) -> (Vec<f64>, Ve
                 omega: om,
                 a: r.a[k],
             };
-            let jerk = if linear { r.jerk[k] } else { 0.0 };
+            let jerk = r.jerk_at(k);
             let next = advance(state, jerk, r.t[k + 1] - r.t[k], l, g);
             (th, om) = (next.theta, next.omega);
         }

@@ -2,18 +2,19 @@
 //! against a problem's limits and against the minimum time craneplan plans for it.
 //!
 //! ```no_run
-//! use craneplan::analysis::evaluate::{evaluate, read_csv, EvaluateOptions};
-//! use craneplan::io::report::evaluation::evaluation_table;
-//! let problem = craneplan::io::problem_file::load("examples/paper-simulation.toml".as_ref())?;
-//! let text = std::fs::read_to_string("run.csv").expect("readable");
-//! let recording = read_csv(&text).map_err(|m| format!("run.csv: {m}")).expect("valid CSV");
-//! let evaluation = evaluate(&problem, &recording, &EvaluateOptions::default())?;
-//! print!("{}", evaluation_table(&evaluation));
+//! use craneplan::analysis::evaluate::{evaluate, EvaluateOptions};
+//! use craneplan::io::{problem_file, recording_file};
+//! use craneplan::PlanSettings;
+//! let problem = problem_file::load("examples/paper-simulation.toml".as_ref())?;
+//! let recording = recording_file::load("run.csv".as_ref())?;
+//! let evaluation = evaluate(&problem, &recording, &EvaluateOptions::default(), &PlanSettings::default())?;
+//! println!("passed: {}", evaluation.passed);
 //! # Ok::<(), craneplan::Error>(())
 //! ```
 //!
-//! The rules, over the rows `k = 0 … n−1` of the recording (its CSV form and the derivation of
-//! missing columns are in [`recording`] and [`mod@derive`]):
+//! The rules, over the rows `k = 0 … n−1` of the recording (its CSV form is in
+//! [`crate::io::recording_file`], the derivation of missing columns in [`mod@derive`], how the
+//! acceleration is read between rows in [`recording`]):
 //!
 //! * **Arrival**: the first row `k` such that at every row from `k` on
 //!   `|x − x_f| ≤ position_tolerance` and `|v| ≤ velocity_tolerance`; `arrival_time` is
@@ -21,7 +22,7 @@
 //!   the tolerances. Nothing is known after the last row: a log that ends the instant the
 //!   trolley stops arrives at its last row. The swing is not part of arrival; it is reported as
 //!   `residual_swing`.
-//! * **Minimum time**: `N* T` of [`crate::plan()`] for the same problem, None when that plan is
+//! * **Minimum time**: `N* T` of craneplan's plan for the same problem, None when that plan is
 //!   not optimal (a note says why). It is the least number of whole sample periods
 //!   `T = planner.sample_period` in which the crane comes to rest exactly; a recording
 //!   sampled more finely, or counted as arrived within the tolerances, may beat it by up to
@@ -31,36 +32,47 @@
 //! * **Limits**, checked at every row as craneplan's own verification does (between rows the
 //!   swing of a recording may peak higher): swing (C1, `|θ| ≤ limits.swing_angle`), velocity
 //!   (C2), acceleration (C3), jerk (C4, only when `limits.jerk` is set), each broken when
-//!   `|value| > limit (1 + LIMIT_TOLERANCE)` ([`crate::planner::verify::LIMIT_TOLERANCE`]); and
-//!   overshoot when `planner.no_overshoot`, broken when `s (x − x_f) > position_tolerance`
+//!   `|value| > limit (1 + LIMIT_TOLERANCE)` ([`crate::planner::verify::LIMIT_TOLERANCE`]);
+//!   and overshoot when `planner.no_overshoot`, broken when `s (x − x_f) > position_tolerance`
 //!   with `s` the direction of the move. One [`Violation`] per broken limit, at the row of the
 //!   worst breach (the first such row on a tie), with the signed value there: `θ`, `v`, `a`,
 //!   `jerk`, or `x − x_f` for overshoot.
+//! * **Jerk**, measured as `compare` measures it ([`crate::analysis::metrics`]): the recorded
+//!   jerk where the acceleration is piecewise linear, 0 where it is held, and unbounded where
+//!   it jumps between rows (by more than [`crate::analysis::metrics::JUMP_TOLERANCE`] relative to its size). An
+//!   unbounded jerk is `max_jerk: null`, and with a jerk limit a violation whose `value` is
+//!   `null`, at the largest jump. A finite-difference "jerk" of a held acceleration would only
+//!   measure the sample period.
 //! * **Maxima**: `max |θ|`, `max |v|`, `max |a|`, `max |jerk|` over the rows, whether or not a
 //!   limit applies.
 //! * **Residual swing**: the free-swing amplitude at the last row,
 //!   `√(θ² + (ω/w)²)`, `w = √(g/l)` (rad).
+//! * **Verdict**: `passed` is true when the recording arrives and breaks no limit; the
+//!   command's exit code is 0 then and 1 otherwise.
 
 pub mod derive;
 pub mod recording;
 
-pub use recording::{read_csv, Derived, Recording};
+pub use recording::{Columns, Derived, Recording};
 
+use crate::analysis::metrics::jumps;
 use crate::error::Error;
-use crate::planner::plan::{Plan, Status};
+use crate::numbers::approx;
+use crate::planner::plan::{plan_with, Plan};
+use crate::planner::settings::PlanSettings;
 use crate::planner::verify::LIMIT_TOLERANCE;
-use crate::problem::{Limits, Problem};
+use crate::problem::{Limit, Limits, Problem};
 use serde::Serialize;
 use std::borrow::Cow;
 
 /// Default arrival tolerance on position (m): 1 mm, the positioning accuracy of a well-tuned
 /// automated crane, and far below what a load's placement needs.
-pub const DEFAULT_POSITION_TOLERANCE: f64 = 1e-3;
+pub const DEFAULT_POSITION_TOLERANCE: f64 = crate::analysis::ARRIVAL_POSITION_TOLERANCE;
 /// Default arrival tolerance on velocity (m/s): 1 mm/s, at which the trolley drifts less
 /// than the position tolerance in a second. A velocity derived from a noisy position trace
 /// carries noise of about `resolution / (2 Δt)` (5 mm/s for 0.1 mm steps logged every 10 ms):
 /// raise the tolerance for such traces.
-pub const DEFAULT_VELOCITY_TOLERANCE: f64 = 1e-3;
+pub const DEFAULT_VELOCITY_TOLERANCE: f64 = crate::analysis::ARRIVAL_VELOCITY_TOLERANCE;
 
 /// Settings of an evaluation.
 #[derive(Debug, Clone, Copy, PartialEq)]
@@ -81,50 +93,21 @@ impl Default for EvaluateOptions {
 }
 
 impl EvaluateOptions {
-    /// Checks that both tolerances are finite and ≥ 0.
+    /// Checks that both tolerances are finite and ≥ 0; the error names the command-line flag.
     pub fn validate(&self) -> Result<(), Error> {
-        for (key, value, unit) in [
-            ("position_tolerance", self.position_tolerance, "m"),
-            ("velocity_tolerance", self.velocity_tolerance, "m/s"),
+        for (option, value, unit) in [
+            ("--position-tolerance", self.position_tolerance, "m"),
+            ("--velocity-tolerance", self.velocity_tolerance, "m/s"),
         ] {
             if !(value.is_finite() && value >= 0.0) {
-                return Err(Error::invalid(
-                    key,
-                    value,
+                return Err(Error::invalid_option(
+                    option,
+                    approx(value),
                     format!("must be a finite number >= 0 ({unit})"),
                 ));
             }
         }
         Ok(())
-    }
-}
-
-/// A limit a motion can break. Serialized as its [`Limit::name`].
-#[derive(Debug, Clone, Copy, PartialEq, Eq, Serialize)]
-#[serde(rename_all = "snake_case")]
-pub enum Limit {
-    /// C1, `|θ| ≤ limits.swing_angle` (rad).
-    Swing,
-    /// C2, `|v| ≤ limits.velocity` (m/s).
-    Velocity,
-    /// C3, `|a| ≤ limits.acceleration` (m/s²).
-    Acceleration,
-    /// C4, `|jerk| ≤ limits.jerk` (m/s³).
-    Jerk,
-    /// `planner.no_overshoot`: never pass the target (m).
-    Overshoot,
-}
-
-impl Limit {
-    /// `swing`, `velocity`, `acceleration`, `jerk` or `overshoot`.
-    pub fn name(self) -> &'static str {
-        match self {
-            Limit::Swing => "swing",
-            Limit::Velocity => "velocity",
-            Limit::Acceleration => "acceleration",
-            Limit::Jerk => "jerk",
-            Limit::Overshoot => "overshoot",
-        }
     }
 }
 
@@ -135,8 +118,9 @@ pub struct Violation {
     pub limit: Limit,
     /// Time of the worst breach (s), on the recording's clock (its `t` column).
     pub time: f64,
-    /// The signed value there (rad, m/s, m/s², m/s³; for overshoot `x − x_f` in m).
-    pub value: f64,
+    /// The signed value there (rad, m/s, m/s², m/s³; for overshoot `x − x_f` in m); `None`
+    /// (JSON `null`) for an unbounded jerk.
+    pub value: Option<f64>,
     /// The limit's bound (for overshoot, the position tolerance). Not in the JSON.
     #[serde(skip)]
     pub bound: f64,
@@ -157,9 +141,12 @@ pub struct Context {
     pub span: (f64, f64),
 }
 
-/// The verdict on a recording. The JSON field names are an interface (see [`crate::io::report::evaluation::evaluation_json`]).
+/// The verdict on a recording. The JSON field names are an interface (see
+/// [`crate::io::report::evaluation::evaluation_json`]).
 #[derive(Debug, Clone, PartialEq, Serialize)]
 pub struct Evaluation {
+    /// Arrives and breaks no limit (the command exits 0 then, 1 otherwise).
+    pub passed: bool,
     /// When it stays at the target, from its first row (s); None if it never does.
     pub arrival_time: Option<f64>,
     /// craneplan's minimum time for the problem (s); None when there is no optimal plan.
@@ -174,15 +161,15 @@ pub struct Evaluation {
     pub max_velocity: f64,
     /// `max |a|` (m/s²).
     pub max_acceleration: f64,
-    /// `max |jerk|` (m/s³).
-    pub max_jerk: f64,
+    /// `max |jerk|` (m/s³); None (JSON `null`) when the acceleration jumps between rows.
+    pub max_jerk: Option<f64>,
     /// Free-swing amplitude at the last row (rad).
     pub residual_swing: f64,
     /// Arrival tolerance used on position (m).
     pub position_tolerance: f64,
     /// Arrival tolerance used on velocity (m/s).
     pub velocity_tolerance: f64,
-    /// The columns derived rather than recorded, among `v, theta, omega, a, jerk`.
+    /// The columns derived rather than recorded, among `v, theta, omega, a`.
     pub derived_columns: Vec<&'static str>,
     /// Remarks: why there is no minimum time, a start that differs from the problem's, ...
     pub notes: Vec<String>,
@@ -191,17 +178,18 @@ pub struct Evaluation {
     pub context: Context,
 }
 
-/// Evaluates `recording` for `problem`: plans the minimum time with [`crate::plan()`], then
+/// Evaluates `recording` for `problem`: plans the minimum time with `settings`, then
 /// [`evaluate_with_plan`]. Errors for an invalid problem, options or recording.
 pub fn evaluate(
     problem: &Problem,
     recording: &Recording,
     options: &EvaluateOptions,
+    settings: &PlanSettings,
 ) -> Result<Evaluation, Error> {
     problem.validate()?;
     options.validate()?;
-    check_recording(recording)?;
-    let plan = crate::plan(problem)?;
+    recording.check()?;
+    let plan = plan_with(problem, settings)?;
     evaluate_with_plan(problem, recording, options, &plan)
 }
 
@@ -215,8 +203,8 @@ pub fn evaluate_with_plan(
 ) -> Result<Evaluation, Error> {
     problem.validate()?;
     options.validate()?;
-    check_recording(recording)?;
-    let r: Cow<Recording> = if recording.derived.theta {
+    recording.check()?;
+    let r: Cow<Recording> = if recording.derived.theta && recording.theta.is_empty() {
         let mut completed = recording.clone();
         completed.simulate_swing(problem);
         Cow::Owned(completed)
@@ -237,23 +225,23 @@ pub fn evaluate_with_plan(
     let arrival_time = arrived.map(|k| r.t[k] - r.t[0]);
     if arrived.is_none() {
         notes.push(format!(
-            "no arrival: at the last row (t = {} s) x - x_f = {:e} m and v = {:e} m/s, \
+            "no arrival: at the last row (t = {} s) x - x_f = {} m and v = {} m/s, \
              tolerances {} m and {} m/s",
-            r.t[n - 1],
-            r.x[n - 1] - xf,
-            r.v[n - 1],
-            options.position_tolerance,
-            options.velocity_tolerance
+            approx(r.t[n - 1]),
+            approx(r.x[n - 1] - xf),
+            approx(r.v[n - 1]),
+            approx(options.position_tolerance),
+            approx(options.velocity_tolerance)
         ));
     }
 
-    let minimum_time = match plan.status {
-        Status::Optimal => plan.arrival_time(),
-        status => {
+    let minimum_time = match plan.arrival_time() {
+        Some(t) => Some(t),
+        None => {
             notes.push(format!(
                 "no minimum time: craneplan's plan for this problem is {}: {}",
-                status.name(),
-                plan.message.as_deref().unwrap_or("no plan")
+                plan.status().name(),
+                plan.message().unwrap_or_else(|| "no plan".into())
             ));
             None
         }
@@ -272,7 +260,7 @@ pub fn evaluate_with_plan(
             violations.push(Violation {
                 limit,
                 time: r.t[k],
-                value: values[k],
+                value: Some(values[k]),
                 bound,
             });
         }
@@ -281,7 +269,27 @@ pub fn evaluate_with_plan(
     let max_swing = check(Limit::Swing, &r.theta, lim.swing_angle);
     let max_velocity = check(Limit::Velocity, &r.v, lim.velocity);
     let max_acceleration = check(Limit::Acceleration, &r.a, lim.acceleration);
-    let max_jerk = check(Limit::Jerk, &r.jerk, lim.jerk.unwrap_or(f64::INFINITY));
+    let max_jerk = match largest_jump(&r) {
+        Some(k) => {
+            if let Some(bound) = lim.jerk {
+                violations.push(Violation {
+                    limit: Limit::Jerk,
+                    time: r.t[k + 1],
+                    value: None,
+                    bound,
+                });
+            }
+            None
+        }
+        None => {
+            let jerks: Vec<f64> = (0..n).map(|k| r.jerk_at(k)).collect();
+            Some(check(
+                Limit::Jerk,
+                &jerks,
+                lim.jerk.unwrap_or(f64::INFINITY),
+            ))
+        }
+    };
     if problem.planner.no_overshoot {
         let s = problem.direction();
         let past: Vec<f64> = r.x.iter().map(|x| s * (x - xf)).collect();
@@ -290,7 +298,7 @@ pub fn evaluate_with_plan(
             violations.push(Violation {
                 limit: Limit::Overshoot,
                 time: r.t[k],
-                value: r.x[k] - xf,
+                value: Some(r.x[k] - xf),
                 bound: options.position_tolerance,
             });
         }
@@ -300,12 +308,20 @@ pub fn evaluate_with_plan(
     let residual_swing = r.theta[n - 1].hypot(r.omega[n - 1] / w);
 
     start_notes(problem, &r, options, &mut notes);
+    if lim.jerk.is_some() && max_jerk.is_none() && !r.piecewise_linear_acceleration() {
+        notes.push(
+            "the recording has no jerk column, so its acceleration is held over each row and \
+             every change of it is a jump: record a and jerk to check C4 on a continuous \
+             acceleration"
+                .to_string(),
+        );
+    }
     if efficiency.is_some_and(|e| e > 1.0) {
         notes.push(if violations.is_empty() {
             format!(
                 "efficiency > 1: the recording counts as arrived within the tolerances, \
                  while the minimum is for exact rest in whole sample periods of {} s",
-                problem.planner.sample_period
+                approx(problem.planner.sample_period)
             )
         } else {
             "efficiency > 1: the recording arrives before the minimum time, and it breaks limits"
@@ -314,6 +330,7 @@ pub fn evaluate_with_plan(
     }
 
     Ok(Evaluation {
+        passed: arrival_time.is_some() && violations.is_empty(),
         arrival_time,
         minimum_time,
         efficiency,
@@ -335,6 +352,21 @@ pub fn evaluate_with_plan(
             span: (r.t[0], r.t[n - 1]),
         },
     })
+}
+
+/// The row `k` after whose interval the acceleration jumps the most, if it jumps at all:
+/// `a_(k+1)` differs from `a_k + jerk_k (t_(k+1) − t_k)` ([`jumps`]).
+fn largest_jump(r: &Recording) -> Option<usize> {
+    let end = |k: usize| r.a[k] + r.jerk_at(k) * (r.t[k + 1] - r.t[k]);
+    let size = |k: usize| (r.a[k + 1] - end(k)).abs();
+    let mut largest: Option<usize> = None;
+    for k in (0..r.len() - 1).filter(|&k| jumps(end(k), r.a[k + 1])) {
+        // The first of equal jumps, as every other worst breach.
+        if largest.is_none_or(|best| size(k) > size(best)) {
+            largest = Some(k);
+        }
+    }
+    largest
 }
 
 /// Index of the largest `|value|`, the first one on a tie.
@@ -359,7 +391,7 @@ fn start_notes(
         notes.push(format!(
             "the recording starts at t = {} s: arrival_time counts from there, violation \
              times are on the recording's clock",
-            r.t[0]
+            approx(r.t[0])
         ));
     }
     let s = &problem.start;
@@ -367,7 +399,8 @@ fn start_notes(
         notes.push(format!(
             "the recording starts at x = {} m, the problem at start.position = {} m: \
              minimum_time is for the problem's move",
-            r.x[0], s.position
+            approx(r.x[0]),
+            approx(s.position)
         ));
     }
     // A derived v_0 is a difference, not a measurement: only a recorded one is compared.
@@ -375,59 +408,8 @@ fn start_notes(
         notes.push(format!(
             "the recording starts at v = {} m/s, the problem at start.velocity = {} m/s: \
              minimum_time is for the problem's move",
-            r.v[0], s.velocity
+            approx(r.v[0]),
+            approx(s.velocity)
         ));
     }
-}
-
-/// Checks the shape of a recording built by hand: at least 2 rows, one entry per row in every
-/// column (`theta`, `omega` may be empty when `derived.theta`), finite values, `t` strictly
-/// increasing.
-fn check_recording(r: &Recording) -> Result<(), Error> {
-    let n = r.len();
-    if n < recording::MIN_ROWS {
-        return Err(Error::invalid(
-            "recording.t",
-            format!("{n} rows"),
-            format!("a recording needs at least {} rows", recording::MIN_ROWS),
-        ));
-    }
-    let swing_pending = r.derived.theta;
-    let columns: [(&str, &[f64], bool); 7] = [
-        ("t", &r.t, false),
-        ("x", &r.x, false),
-        ("v", &r.v, false),
-        ("theta", &r.theta, swing_pending),
-        ("omega", &r.omega, swing_pending),
-        ("a", &r.a, false),
-        ("jerk", &r.jerk, false),
-    ];
-    for (name, values, may_be_empty) in columns {
-        let key = format!("recording.{name}");
-        if values.len() != n && !(may_be_empty && values.is_empty()) {
-            return Err(Error::invalid(
-                &key,
-                format!("{} entries", values.len()),
-                format!("must have one entry per row of recording.t ({n})"),
-            ));
-        }
-        if let Some(k) = values.iter().position(|v| !v.is_finite()) {
-            return Err(Error::invalid(
-                &format!("{key}[{k}]"),
-                values[k],
-                "must be a finite number",
-            ));
-        }
-    }
-    if let Some(k) = r.t.windows(2).position(|w| w[1] <= w[0]) {
-        return Err(Error::invalid(
-            &format!("recording.t[{}]", k + 1),
-            r.t[k + 1],
-            format!(
-                "must be after recording.t[{k}] = {} (rows in time order)",
-                r.t[k]
-            ),
-        ));
-    }
-    Ok(())
 }

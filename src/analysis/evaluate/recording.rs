@@ -1,49 +1,44 @@
-//! A recorded motion and its CSV form.
+//! A recorded motion: its columns as recorded, and the ones derived from them.
 //!
-//! # The file
+//! A recording comes from a CSV file ([`crate::io::recording_file`]) or from code
+//! ([`Recording::new`]). Missing trolley columns are derived from the ones present
+//! ([`super::derive`]); the swing needs the crane and the start swing, so it is simulated for
+//! a problem ([`Recording::simulate_swing`]).
 //!
-//! Comma-separated text: a header row naming the columns, then one row per sample. Cells may
-//! have surrounding whitespace; there is no quoting. Blank lines are skipped (line numbers in
-//! messages still count them). Column names are matched without regard to ASCII case:
-//!
-//! | column | quantity | unit | when absent |
-//! | --- | --- | --- | --- |
-//! | `t` | time | s | required |
-//! | `x` | trolley position | m | required |
-//! | `v` | trolley velocity | m/s | central differences of `x` |
-//! | `theta` | swing angle | rad | simulated from the trolley motion (with `omega`) |
-//! | `omega` | swing rate | rad/s | central differences of `theta`, or simulated |
-//! | `a` | trolley acceleration | m/s² | forward differences of `v` |
-//! | `jerk` | trolley jerk | m/s³ | forward differences of `a` |
-//!
-//! craneplan's own CSV output (`t,x,v,theta,omega,a[,jerk]`) is such a file. The derivation
-//! rules are in [`super::derive`].
-//!
-//! # What is refused
-//!
-//! Each with the 1-based line number of the file (the header is where column errors are):
-//!
-//! * an unknown column (with the nearest known name), a repeated or unnamed column, no `t` or
-//!   no `x` column, `omega` without `theta`, and a first row of numbers instead of names;
-//! * a row with more or fewer cells than the header has columns;
-//! * an empty cell, a cell that is not a number, NaN, and an infinite value;
-//! * a row whose `t` is not after the previous row's (rows must be in time order);
-//! * a time step more than [`MAX_STEP_RATIO`] times the median step (a gap in the log);
-//! * fewer than [`MIN_ROWS`] data rows.
+//! **How the acceleration is read between rows.** When both `a` and `jerk` are recorded (as in
+//! craneplan's jerk-model output) the acceleration on `[t_k, t_(k+1))` is `a_k + jerk_k τ`;
+//! otherwise `a_k` is held there, as in craneplan's acceleration-model output. Between rows
+//! the acceleration may jump, and a jump is an unbounded jerk ([`super::Evaluation::max_jerk`]
+//! is then `None`), exactly as [`crate::analysis::metrics`] counts it for `compare`.
 
 use super::derive;
+use crate::error::{Error, RecordingError, RecordingErrorKind};
 use crate::problem::Problem;
 
 /// The columns a recording may have, in craneplan's output order.
 pub const KNOWN_COLUMNS: [&str; 7] = ["t", "x", "v", "theta", "omega", "a", "jerk"];
 
-/// A step between rows larger than this multiple of the median step is a gap, and an error:
-/// differences across it would not be derivatives, nor would the swing simulation hold the
-/// acceleration constant over it.
-pub const MAX_STEP_RATIO: f64 = 2.0;
-
-/// Fewest data rows a recording may have: the derivations need one interval.
+/// Fewest rows a recording may have: the derivations need one interval.
 pub const MIN_ROWS: usize = 2;
+
+/// The columns of a recording as recorded (SI units, radians), before anything is derived.
+#[derive(Debug, Clone, PartialEq, Default)]
+pub struct Columns {
+    /// Time (s), strictly increasing.
+    pub t: Vec<f64>,
+    /// Trolley position (m).
+    pub x: Vec<f64>,
+    /// Trolley velocity (m/s).
+    pub v: Option<Vec<f64>>,
+    /// Swing angle (rad).
+    pub theta: Option<Vec<f64>>,
+    /// Swing rate (rad/s); only with `theta`.
+    pub omega: Option<Vec<f64>>,
+    /// Trolley acceleration (m/s²), entry `k` on `[t_k, t_(k+1))`.
+    pub a: Option<Vec<f64>>,
+    /// Trolley jerk (m/s³), entry `k` on `[t_k, t_(k+1))`.
+    pub jerk: Option<Vec<f64>>,
+}
 
 /// Which columns of a [`Recording`] were derived rather than recorded.
 #[derive(Debug, Clone, Copy, PartialEq, Eq, Default)]
@@ -56,8 +51,6 @@ pub struct Derived {
     pub omega: bool,
     /// `a` from `v`.
     pub a: bool,
-    /// `jerk` from `a`.
-    pub jerk: bool,
 }
 
 impl Derived {
@@ -68,7 +61,6 @@ impl Derived {
             ("theta", self.theta),
             ("omega", self.omega),
             ("a", self.a),
-            ("jerk", self.jerk),
         ]
         .into_iter()
         .filter_map(|(name, derived)| derived.then_some(name))
@@ -79,10 +71,9 @@ impl Derived {
 /// A recorded motion: one entry per row in every column, SI units and radians, `t` strictly
 /// increasing.
 ///
-/// The swing needs the crane (rope length, gravity) and the start swing, which the CSV does
-/// not have. So when `theta` was not recorded, [`read_csv`] leaves `theta` and `omega` empty
-/// and sets `derived.theta`; [`Recording::simulate_swing`] fills them for a problem, and
-/// [`super::evaluate`] does so itself. Every other column is filled by [`read_csv`].
+/// When `theta` was not recorded, `theta` and `omega` are empty and `derived.theta` is set
+/// until [`Recording::simulate_swing`] fills them for a problem ([`super::evaluate`] does so
+/// itself).
 #[derive(Debug, Clone, PartialEq, Default)]
 pub struct Recording {
     /// Time (s).
@@ -91,19 +82,65 @@ pub struct Recording {
     pub x: Vec<f64>,
     /// Trolley velocity (m/s).
     pub v: Vec<f64>,
-    /// Trolley acceleration (m/s²). Entry `k` is the acceleration on `[t_k, t_(k+1))`.
+    /// Trolley acceleration (m/s²). Entry `k` is the acceleration at the start of
+    /// `[t_k, t_(k+1))` (module docs).
     pub a: Vec<f64>,
     /// Swing angle (rad).
     pub theta: Vec<f64>,
     /// Swing rate (rad/s).
     pub omega: Vec<f64>,
-    /// Trolley jerk (m/s³). Entry `k` is the jerk on `[t_k, t_(k+1))`.
-    pub jerk: Vec<f64>,
+    /// Trolley jerk (m/s³) on `[t_k, t_(k+1))`, when recorded.
+    pub jerk: Option<Vec<f64>>,
     /// Which columns were derived.
     pub derived: Derived,
 }
 
 impl Recording {
+    /// The recording of `columns`, with the missing trolley columns derived
+    /// ([`super::derive`]). Checked: at least [`MIN_ROWS`] rows, one entry per row in every
+    /// column, finite values, `t` strictly increasing.
+    pub fn new(columns: Columns) -> Result<Self, Error> {
+        check(&columns).map_err(in_code)?;
+        Ok(Recording::from_columns(columns))
+    }
+
+    /// [`Recording::new`] for columns already checked (a parsed file).
+    pub(crate) fn from_columns(c: Columns) -> Self {
+        let mut derived = Derived::default();
+        let v = c.v.unwrap_or_else(|| {
+            derived.v = true;
+            derive::central_difference(&c.t, &c.x)
+        });
+        let a = c.a.unwrap_or_else(|| {
+            derived.a = true;
+            derive::forward_difference(&c.t, &v)
+        });
+        let (theta, omega) = match c.theta {
+            Some(theta) => {
+                let omega = c.omega.unwrap_or_else(|| {
+                    derived.omega = true;
+                    derive::central_difference(&c.t, &theta)
+                });
+                (theta, omega)
+            }
+            None => {
+                derived.theta = true;
+                derived.omega = true;
+                (Vec::new(), Vec::new())
+            }
+        };
+        Recording {
+            t: c.t,
+            x: c.x,
+            v,
+            a,
+            theta,
+            omega,
+            jerk: c.jerk,
+            derived,
+        }
+    }
+
     /// Number of rows.
     pub fn len(&self) -> usize {
         self.t.len()
@@ -114,278 +151,97 @@ impl Recording {
         self.t.is_empty()
     }
 
+    /// The jerk on row `k`'s interval: the recorded one when the acceleration is piecewise
+    /// linear (both `a` and `jerk` recorded), else 0 (the acceleration is held).
+    pub fn jerk_at(&self, k: usize) -> f64 {
+        match &self.jerk {
+            Some(j) if self.piecewise_linear_acceleration() => j[k],
+            _ => 0.0,
+        }
+    }
+
     /// Whether the acceleration is piecewise linear (`a_k + jerk_k τ` on each interval): when
-    /// both `a` and `jerk` were recorded, as in craneplan's jerk-model output. Otherwise `a_k`
-    /// is held on each interval (zero-order hold).
+    /// both `a` and `jerk` were recorded. Otherwise `a_k` is held on each interval.
     pub fn piecewise_linear_acceleration(&self) -> bool {
-        !self.derived.a && !self.derived.jerk
+        self.jerk.is_some() && !self.derived.a
     }
 
     /// When `theta` was not recorded (`derived.theta`), simulates `theta` and `omega` for
     /// `problem` (see [`super::derive::simulate_swing`]); otherwise does nothing.
     pub fn simulate_swing(&mut self, problem: &Problem) {
-        if self.derived.theta {
+        if self.derived.theta && self.theta.is_empty() {
             let (theta, omega) = derive::simulate_swing(self, problem);
             self.theta = theta;
             self.omega = omega;
         }
     }
-}
 
-/// Reads a recording from CSV text (see the module docs); derives the missing trolley
-/// columns. The error is a message without the file name (the caller prefixes the path), for
-/// example `line 7: column v = "abc": not a number`.
-pub fn read_csv(text: &str) -> Result<Recording, String> {
-    let table = parse(text)?;
-    check_steps(&table)?;
-    Ok(complete(table))
-}
-
-/// The cells of a CSV file, by column, with the line of each row.
-struct Table {
-    /// For each of [`KNOWN_COLUMNS`], its values when the file has it.
-    columns: [Option<Vec<f64>>; 7],
-    /// The `t` cells as written, for messages.
-    t_text: Vec<String>,
-    /// The 1-based line of each row.
-    lines: Vec<usize>,
-}
-
-impl Table {
-    fn column(&mut self, name: &str) -> Option<Vec<f64>> {
-        let index = column_index(name).expect("a known column");
-        self.columns[index].take()
-    }
-}
-
-fn column_index(name: &str) -> Option<usize> {
-    KNOWN_COLUMNS.iter().position(|c| *c == name)
-}
-
-/// Header, cells and time order.
-fn parse(text: &str) -> Result<Table, String> {
-    let text = text.strip_prefix('\u{feff}').unwrap_or(text);
-    let mut rows = text
-        .lines()
-        .enumerate()
-        .map(|(i, line)| (i + 1, line))
-        .filter(|(_, line)| !line.trim().is_empty());
-    let Some((header_line, header)) = rows.next() else {
-        return Err(
-            "the file is empty: expected a header row naming the columns, at least t,x".to_string(),
-        );
-    };
-    let names = parse_header(header_line, header)?;
-    let mut table = Table {
-        columns: Default::default(),
-        t_text: Vec::new(),
-        lines: Vec::new(),
-    };
-    for &index in &names {
-        table.columns[index] = Some(Vec::new());
-    }
-    let t_cell = names.iter().position(|&i| i == 0).expect("t is present");
-    for (line, row) in rows {
-        let cells: Vec<&str> = row.split(',').map(str::trim).collect();
-        if cells.len() != names.len() {
-            return Err(format!(
-                "line {line}: {} cells, but the header names {} columns ({})",
-                cells.len(),
-                names.len(),
-                names
-                    .iter()
-                    .map(|&i| KNOWN_COLUMNS[i])
-                    .collect::<Vec<_>>()
-                    .join(",")
-            ));
-        }
-        for (&index, cell) in names.iter().zip(&cells) {
-            let value = parse_cell(line, KNOWN_COLUMNS[index], cell)?;
-            table.columns[index]
-                .as_mut()
-                .expect("a column of the header")
-                .push(value);
-        }
-        let t = table.columns[0].as_ref().expect("t is present");
-        if let [.., before, now] = t.as_slice() {
-            if now <= before {
-                return Err(format!(
-                    "line {line}: t = {} is not after the previous row's t = {} \
-                     (rows must be in time order)",
-                    cells[t_cell],
-                    table.t_text.last().expect("a previous row"),
-                ));
-            }
-        }
-        table.t_text.push(cells[t_cell].to_string());
-        table.lines.push(line);
-    }
-    match table.lines.len() {
-        0 => Err(format!(
-            "no data rows after the header: a recording needs at least {MIN_ROWS}"
-        )),
-        n if n < MIN_ROWS => Err(format!(
-            "{n} data row{}: a recording needs at least {MIN_ROWS}",
-            if n == 1 { "" } else { "s" }
-        )),
-        _ => Ok(table),
-    }
-}
-
-/// The header's columns as indices into [`KNOWN_COLUMNS`], in file order.
-fn parse_header(line: usize, header: &str) -> Result<Vec<usize>, String> {
-    let mut names = Vec::new();
-    for (position, cell) in header.split(',').map(str::trim).enumerate() {
-        if cell.is_empty() {
-            return Err(format!(
-                "line {line}: column {} of the header has no name",
-                position + 1
-            ));
-        }
-        let name = cell.to_ascii_lowercase();
-        let Some(index) = column_index(&name) else {
-            if cell.parse::<f64>().is_ok() {
-                return Err(format!(
-                    "line {line}: the first row must be a header naming the columns \
-                     (e.g. t,x,v), not data"
-                ));
-            }
-            return Err(format!(
-                "line {line}: unknown column {cell}{}",
-                suggestion(&name)
-            ));
+    /// Checks a recording built or changed in code (see [`Recording::new`]).
+    pub fn check(&self) -> Result<(), Error> {
+        let columns = Columns {
+            t: self.t.clone(),
+            x: self.x.clone(),
+            v: Some(self.v.clone()),
+            theta: (!self.theta.is_empty() || !self.derived.theta).then(|| self.theta.clone()),
+            omega: (!self.omega.is_empty() || !self.derived.theta).then(|| self.omega.clone()),
+            a: Some(self.a.clone()),
+            jerk: self.jerk.clone(),
         };
-        if names.contains(&index) {
-            return Err(format!(
-                "line {line}: column {name} appears twice in the header"
-            ));
-        }
-        names.push(index);
-    }
-    for required in ["t", "x"] {
-        if !names.contains(&column_index(required).expect("known")) {
-            return Err(format!(
-                "line {line}: no column {required}: a recording needs at least the columns t and x"
-            ));
-        }
-    }
-    let has = |name: &str| names.contains(&column_index(name).expect("known"));
-    if has("omega") && !has("theta") {
-        return Err(format!(
-            "line {line}: column omega without column theta: give theta too, or leave out \
-             omega to have both simulated from the trolley motion"
-        ));
-    }
-    Ok(names)
-}
-
-/// `", did you mean theta?"` when one known column is nearest and close; otherwise the list.
-fn suggestion(name: &str) -> String {
-    let mut by_distance: Vec<(usize, &str)> = KNOWN_COLUMNS
-        .iter()
-        .map(|k| (strsim::damerau_levenshtein(name, k), *k))
-        .collect();
-    by_distance.sort();
-    let close = (name.chars().count() / 3).max(2);
-    match by_distance.as_slice() {
-        [(d, best), (next, _), ..] if *d <= close && d < next => {
-            format!(", did you mean {best}?")
-        }
-        _ => format!(" (known columns: {})", KNOWN_COLUMNS.join(", ")),
+        check(&columns).map_err(in_code)
     }
 }
 
-fn parse_cell(line: usize, column: &str, cell: &str) -> Result<f64, String> {
-    if cell.is_empty() {
-        return Err(format!("line {line}: column {column} is empty"));
-    }
-    match cell.parse::<f64>() {
-        Err(_) => Err(format!(
-            "line {line}: column {column} = \"{cell}\": not a number"
-        )),
-        Ok(v) if v.is_nan() => Err(format!("line {line}: NaN in column {column}")),
-        Ok(v) if v.is_infinite() => Err(format!(
-            "line {line}: column {column} = {cell}: not a finite number"
-        )),
-        Ok(v) => Ok(v),
+/// The error of a recording built in code (no file, no line).
+fn in_code(kind: RecordingErrorKind) -> Error {
+    Error::Recording {
+        path: None,
+        error: Box::new(RecordingError { line: None, kind }),
     }
 }
 
-/// Refuses a step more than [`MAX_STEP_RATIO`] times the median step.
-fn check_steps(table: &Table) -> Result<(), String> {
-    let t = table.columns[0].as_ref().expect("t is present");
-    let steps: Vec<f64> = t.windows(2).map(|w| w[1] - w[0]).collect();
-    let median = median(&steps);
-    match steps.iter().position(|&s| s > MAX_STEP_RATIO * median) {
-        None => Ok(()),
-        Some(k) => Err(format!(
-            "line {}: time gap: {} s after t = {} s, more than {}x the median step {} s",
-            table.lines[k + 1],
-            shown(steps[k]),
-            table.t_text[k],
-            MAX_STEP_RATIO,
-            shown(median)
-        )),
+/// The shape rules of [`Recording::new`].
+fn check(c: &Columns) -> Result<(), RecordingErrorKind> {
+    let rows = c.t.len();
+    if rows < MIN_ROWS {
+        return Err(RecordingErrorKind::TooFewRows {
+            rows,
+            needed: MIN_ROWS,
+        });
     }
-}
-
-fn median(values: &[f64]) -> f64 {
-    let mut sorted = values.to_vec();
-    sorted.sort_by(f64::total_cmp);
-    let n = sorted.len();
-    if n % 2 == 1 {
-        sorted[n / 2]
-    } else {
-        (sorted[n / 2 - 1] + sorted[n / 2]) / 2.0
+    let named: [(&'static str, Option<&Vec<f64>>); 7] = [
+        ("t", Some(&c.t)),
+        ("x", Some(&c.x)),
+        ("v", c.v.as_ref()),
+        ("theta", c.theta.as_ref()),
+        ("omega", c.omega.as_ref()),
+        ("a", c.a.as_ref()),
+        ("jerk", c.jerk.as_ref()),
+    ];
+    if c.omega.is_some() && c.theta.is_none() {
+        return Err(RecordingErrorKind::OmegaWithoutTheta);
     }
-}
-
-/// A computed value for a message: 12 significant digits, shortest form (`0.02`, not
-/// `0.019999999999999997`).
-fn shown(value: f64) -> String {
-    let rounded: f64 = format!("{value:.11e}").parse().unwrap_or(value);
-    rounded.to_string()
-}
-
-/// The recording with every trolley column filled (see [`super::derive`]).
-fn complete(mut table: Table) -> Recording {
-    let t = table.column("t").expect("t is present");
-    let x = table.column("x").expect("x is present");
-    let mut derived = Derived::default();
-    let v = table.column("v").unwrap_or_else(|| {
-        derived.v = true;
-        derive::central_difference(&t, &x)
-    });
-    let a = table.column("a").unwrap_or_else(|| {
-        derived.a = true;
-        derive::forward_difference(&t, &v)
-    });
-    let jerk = table.column("jerk").unwrap_or_else(|| {
-        derived.jerk = true;
-        derive::forward_difference(&t, &a)
-    });
-    let (theta, omega) = match table.column("theta") {
-        Some(theta) => {
-            let omega = table.column("omega").unwrap_or_else(|| {
-                derived.omega = true;
-                derive::central_difference(&t, &theta)
+    for (column, values) in named {
+        let Some(values) = values else { continue };
+        if values.len() != rows {
+            return Err(RecordingErrorKind::ColumnLength {
+                column,
+                len: values.len(),
+                rows,
             });
-            (theta, omega)
         }
-        None => {
-            derived.theta = true;
-            derived.omega = true;
-            (Vec::new(), Vec::new())
+        if let Some(row) = values.iter().position(|v| !v.is_finite()) {
+            return Err(RecordingErrorKind::NotFinite {
+                column,
+                row,
+                value: values[row],
+            });
         }
-    };
-    Recording {
-        t,
-        x,
-        v,
-        a,
-        theta,
-        omega,
-        jerk,
-        derived,
     }
+    if let Some(k) = c.t.windows(2).position(|w| w[1] <= w[0]) {
+        return Err(RecordingErrorKind::NotIncreasing {
+            row: k + 1,
+            value: c.t[k + 1],
+        });
+    }
+    Ok(())
 }

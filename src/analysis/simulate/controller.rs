@@ -26,7 +26,7 @@
 
 use super::dynamics::Plant;
 use super::reference::Setpoint;
-use crate::problem::{ControllerGains, Crane, Disturbance, DisturbanceKind};
+use super::setup::{ControllerGains, Disturbance, DisturbanceKind};
 use serde::Serialize;
 
 /// Default closed-loop bandwidth as a multiple of the pendulum frequency `√(g/l)`.
@@ -75,17 +75,17 @@ pub struct Gains {
 }
 
 /// `kp = (M + m) ωc²`, `kd = 2 (M + m) ωc` with `ωc = DEFAULT_BANDWIDTH_RATIO √(g/l)`.
-pub fn default_gains(crane: &Crane) -> ControllerGains {
-    let mass = crane.trolley_mass + crane.payload_mass;
-    let wc = DEFAULT_BANDWIDTH_RATIO * (crane.gravity / crane.rope_length).sqrt();
+pub fn default_gains(plant: &Plant) -> ControllerGains {
+    let mass = plant.trolley_mass + plant.payload_mass;
+    let wc = DEFAULT_BANDWIDTH_RATIO * (plant.gravity / plant.rope_length).sqrt();
     ControllerGains {
         kp: mass * wc * wc,
         kd: 2.0 * mass * wc,
     }
 }
 
-/// The problem's gains, or the defaults.
-pub fn gains(crane: &Crane, given: Option<ControllerGains>) -> Gains {
+/// The given gains, or the defaults for `plant`.
+pub fn gains(plant: &Plant, given: Option<ControllerGains>) -> Gains {
     match given {
         Some(g) => Gains {
             kp: g.kp,
@@ -93,7 +93,7 @@ pub fn gains(crane: &Crane, given: Option<ControllerGains>) -> Gains {
             source: GainSource::Problem,
         },
         None => {
-            let g = default_gains(crane);
+            let g = default_gains(plant);
             Gains {
                 kp: g.kp,
                 kd: g.kd,
@@ -163,13 +163,18 @@ impl DisturbanceForce {
 #[cfg(test)]
 mod tests {
     use super::*;
-    use crate::problem::SwingModel;
+    use crate::analysis::simulate::setup::Masses;
+    use crate::problem::{Crane, SwingModel};
+
+    fn plant(l: f64, g: f64) -> Plant {
+        Plant::of(&Crane::new(l, g), &Masses::default(), SwingModel::Nonlinear)
+    }
 
     #[test]
     fn default_gains_are_critically_damped_for_the_total_mass() {
-        let crane = Crane::new(0.75, 9.8);
-        let g = default_gains(&crane);
-        let mass = crane.trolley_mass + crane.payload_mass;
+        let plant = plant(0.75, 9.8);
+        let g = default_gains(&plant);
+        let mass = plant.trolley_mass + plant.payload_mass;
         let wc = (g.kp / mass).sqrt();
         assert!((wc - 5.0 * (9.8f64 / 0.75).sqrt()).abs() < 1e-12);
         let zeta = g.kd / (2.0 * (g.kp * mass).sqrt());
@@ -178,10 +183,10 @@ mod tests {
 
     #[test]
     fn with_no_error_the_force_is_the_feedforward() {
-        let crane = Crane::new(1.2, 9.8);
+        let plant = plant(1.2, 9.8);
         let pd = Pd {
-            plant: Plant::of(&crane, SwingModel::Nonlinear),
-            gains: gains(&crane, None),
+            plant,
+            gains: gains(&plant, None),
         };
         let sp = Setpoint {
             x: 1.0,

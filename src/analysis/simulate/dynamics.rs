@@ -31,6 +31,7 @@
 //! `sin θ → θ`, `cos θ → 1`, and the second-order term `θ'² sin θ → 0`. It exists to check the
 //! integrator against the planner's exact solution.
 
+use super::setup::Masses;
 use crate::problem::{Crane, SwingModel};
 
 /// The pendulum's trigonometric terms under a model: `(sin θ, cos θ, θ'² sin θ)`, or
@@ -120,12 +121,12 @@ pub struct Plant {
 }
 
 impl Plant {
-    /// The plant of a problem's crane.
-    pub fn of(crane: &Crane, model: SwingModel) -> Self {
+    /// The plant of a problem's crane with the simulation's masses and friction.
+    pub fn of(crane: &Crane, masses: &Masses, model: SwingModel) -> Self {
         Plant {
-            trolley_mass: crane.trolley_mass,
-            payload_mass: crane.payload_mass,
-            friction: crane.friction,
+            trolley_mass: masses.trolley_mass,
+            payload_mass: masses.payload_mass,
+            friction: masses.friction,
             rope_length: crane.rope_length,
             gravity: crane.gravity,
             model,

@@ -7,9 +7,10 @@
 //!
 //! ```no_run
 //! use craneplan::analysis::simulate::{simulate, ControllerKind, SimulationOptions};
-//! let problem = craneplan::io::problem_file::load("examples/paper-simulation.toml".as_ref())?;
+//! use craneplan::PlanSettings;
+//! let file = craneplan::io::problem_file::load_with_setup("examples/paper-simulation.toml".as_ref())?;
 //! let options = SimulationOptions { controller: ControllerKind::Pd, ..Default::default() };
-//! let outcome = simulate(&problem, &options)?;
+//! let outcome = simulate(&file.problem, &file.setup, &options, &PlanSettings::default())?;
 //! if let Some(sim) = &outcome.simulation {
 //!     println!("max |θ| = {} rad, residual {} rad", sim.max_swing, sim.residual_swing);
 //! }
@@ -23,7 +24,8 @@
 //!   [`crate::analysis::motion::Motion`]); only the pendulum `θ'' = −(g sin θ + cos θ a_d(t))/l` is
 //!   integrated;
 //! * **pd** ([`ControllerKind::Pd`]): a trolley of mass `M` (`crane.trolley_mass`) with a
-//!   payload `m` (`crane.payload_mass`) and viscous friction `f` (`crane.friction`),
+//!   payload `m` (`crane.payload_mass`) and viscous friction `f` (`crane.friction`), all from
+//!   the simulation [`Setup`],
 //!   `(M + m) x'' + m l (θ'' cos θ − θ'² sin θ) + f x' = F + F_dist` together with eq. (1),
 //!   the force `F` from PD tracking of the planned position and velocity plus a
 //!   computed-torque feedforward ([`controller`]), and `F_dist` the problem's
@@ -50,20 +52,31 @@
 //! `E = ½ l² ω² + g l (1 − cos θ)` per unit payload mass ([`dynamics::swing_amplitude`]). The
 //! trolley is at rest there (a note says so when it is not), so the swing is free and `E` is
 //! constant: the figure does not depend on when it is taken.
+//!
+//! **Verdict**: the run keeps a limit when its maximum over the run (`max_swing`, and the
+//! trolley's `max_velocity` and `max_acceleration` at every step) is within the limit
+//! `(1 + LIMIT_TOLERANCE)` ([`crate::planner::verify::LIMIT_TOLERANCE`]); `passed` is true
+//! when it keeps them all and arrives. The command exits 0 then and 1 otherwise. The jerk is
+//! not judged: under PD the trolley's acceleration follows from the force, and open loop it
+//! is the plan's.
 
 pub mod controller;
 pub mod dynamics;
 pub mod measure;
 pub mod reference;
+pub mod setup;
 
 pub use controller::{ControllerKind, GainSource, Gains};
+pub use setup::{ControllerGains, Disturbance, DisturbanceKind, Masses, Setup};
 
 use crate::analysis::motion::Motion;
 use crate::crane::closed_form::CraneState;
 use crate::crane::trajectory::Trajectory;
 use crate::error::Error;
-use crate::planner::plan::{Plan, Status};
-use crate::problem::{Disturbance, Limits, Problem, SwingModel};
+use crate::planner::plan::{plan_with, Plan};
+use crate::planner::settings::PlanSettings;
+use crate::planner::verify::LIMIT_TOLERANCE;
+use crate::problem::{Limits, Problem, SwingModel};
 use controller::{DisturbanceForce, Pd};
 use dynamics::Plant;
 use measure::{hermite_peak, Arrival};
@@ -78,9 +91,9 @@ pub const STEP_RATE: f64 = 0.1;
 /// The settle window after the planned arrival, in pendulum periods `2π √(l/g)`.
 pub const SETTLE_PERIODS: f64 = 3.0;
 /// Arrival tolerance on the position (m): 1 mm, as `craneplan evaluate`.
-pub const POSITION_TOLERANCE: f64 = crate::analysis::evaluate::DEFAULT_POSITION_TOLERANCE;
+pub const POSITION_TOLERANCE: f64 = crate::analysis::ARRIVAL_POSITION_TOLERANCE;
 /// Arrival tolerance on the velocity (m/s): 1 mm/s, as `craneplan evaluate`.
-pub const VELOCITY_TOLERANCE: f64 = crate::analysis::evaluate::DEFAULT_VELOCITY_TOLERANCE;
+pub const VELOCITY_TOLERANCE: f64 = crate::analysis::ARRIVAL_VELOCITY_TOLERANCE;
 /// Most integration steps one simulation may take.
 pub const MAX_STEPS: usize = 50_000_000;
 
@@ -134,6 +147,14 @@ pub struct Simulation {
     pub residual_swing: f64,
     /// `max |x − x_d|` (m); 0 open loop.
     pub max_tracking_error: f64,
+    /// `max |v(t)|` of the trolley (m/s).
+    pub max_velocity: f64,
+    /// `max |a(t)|` of the trolley (m/s²).
+    pub max_acceleration: f64,
+    /// Which limits the run keeps (module docs).
+    pub limits_kept: LimitsKept,
+    /// It keeps every limit and arrives.
+    pub passed: bool,
     /// `x − x_f` at the end of the window (m).
     pub final_position_error: f64,
     /// `v` at the end of the window (m/s).
@@ -169,6 +190,24 @@ pub struct Simulation {
     pub planned: Trajectory,
 }
 
+/// Which limits a simulated run keeps.
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Serialize)]
+pub struct LimitsKept {
+    /// C1.
+    pub swing: bool,
+    /// C2.
+    pub velocity: bool,
+    /// C3.
+    pub acceleration: bool,
+}
+
+impl LimitsKept {
+    /// All three hold.
+    pub fn all(&self) -> bool {
+        self.swing && self.velocity && self.acceleration
+    }
+}
+
 impl Simulation {
     /// The simulated run as a [`Trajectory`] (no jerk column), for plotting.
     pub fn simulated(&self) -> &Trajectory {
@@ -179,20 +218,42 @@ impl Simulation {
 /// A plan and, when it is optimal, its simulation.
 #[derive(Debug, Clone, PartialEq)]
 pub struct Outcome {
-    /// The plan ([`crate::plan()`]).
+    /// The plan.
     pub plan: Plan,
-    /// Its simulation; `None` when the plan's status is not [`Status::Optimal`].
+    /// Its simulation; `None` when the plan is not optimal.
     pub simulation: Option<Simulation>,
 }
 
-/// Plans `problem`, then simulates the plan. Errors only for an invalid problem or options.
-pub fn simulate(problem: &Problem, options: &SimulationOptions) -> Result<Outcome, Error> {
-    let plan = crate::plan(problem)?;
-    let simulation = match (&plan.status, &plan.trajectory) {
-        (Status::Optimal, Some(tr)) => Some(simulate_trajectory(problem, tr, options)?),
-        _ => None,
+/// Plans `problem` with `settings`, then simulates the plan with `setup`. Errors only for an
+/// invalid problem, setup or options.
+pub fn simulate(
+    problem: &Problem,
+    setup: &Setup,
+    options: &SimulationOptions,
+    settings: &PlanSettings,
+) -> Result<Outcome, Error> {
+    setup.validate()?;
+    options.validate()?;
+    let plan = plan_with(problem, settings)?;
+    let simulation = match plan.trajectory() {
+        Some(tr) => Some(simulate_trajectory(problem, setup, tr, options)?),
+        None => None,
     };
     Ok(Outcome { plan, simulation })
+}
+
+impl SimulationOptions {
+    /// Checks that a given number of steps per sample is at least 1.
+    pub fn validate(&self) -> Result<(), Error> {
+        match self.steps_per_sample {
+            Some(0) => Err(Error::invalid_option(
+                "SimulationOptions::steps_per_sample",
+                0,
+                "must be at least 1",
+            )),
+            _ => Ok(()),
+        }
+    }
 }
 
 /// Integration steps per sample period `T`: the least `n ≥ 1` with `T/n ≤` [`MAX_STEP`] and
@@ -228,6 +289,8 @@ struct Recorder {
     target: f64,
     max_swing: f64,
     max_tracking_error: f64,
+    max_velocity: f64,
+    max_acceleration: f64,
     arrival: Arrival,
     samples: SimulatedTrajectory,
     last: Option<Observed>,
@@ -239,6 +302,8 @@ impl Recorder {
             target,
             max_swing: 0.0,
             max_tracking_error: 0.0,
+            max_velocity: 0.0,
+            max_acceleration: 0.0,
             arrival: Arrival::default(),
             samples: SimulatedTrajectory {
                 run: Trajectory::with_capacity(capacity, false),
@@ -256,6 +321,8 @@ impl Recorder {
         };
         self.max_swing = self.max_swing.max(peak);
         self.max_tracking_error = self.max_tracking_error.max((o.x - o.x_ref).abs());
+        self.max_velocity = self.max_velocity.max(o.v.abs());
+        self.max_acceleration = self.max_acceleration.max(o.a.abs());
         let arrived =
             (o.x - self.target).abs() <= POSITION_TOLERANCE && o.v.abs() <= VELOCITY_TOLERANCE;
         self.arrival.record(t, arrived);
@@ -320,32 +387,35 @@ fn integrate<const N: usize>(
                 rec.step(t_k + b, b - a, &observe(k, b, &y, force));
             }
         }
-        let t = (k + 1) as f64 * period;
+        let t = crate::numbers::grid_time(k + 1, period);
         rec.sample(t, &observe(k + 1, 0.0, &y, disturbance.at(t)));
     }
     rec.last.unwrap_or(first)
 }
 
 /// Simulates a planned trajectory of `problem` (sampled at `planner.sample_period`, from the
-/// problem's start state, as [`crate::plan()`] returns it).
+/// problem's start state, as [`crate::plan()`] returns it) with `setup`.
 pub fn simulate_trajectory(
     problem: &Problem,
+    setup: &Setup,
     trajectory: &Trajectory,
     options: &SimulationOptions,
 ) -> Result<Simulation, Error> {
     problem.validate()?;
+    setup.validate()?;
+    options.validate()?;
     let crane = &problem.crane;
     let (l, g) = (crane.rope_length, crane.gravity);
     let period = problem.planner.sample_period;
     let model = options.pendulum;
     let reference = Reference::new(trajectory, period, crane);
-    let planned_arrival_time = reference.samples() as f64 * period;
-    let plant = Plant::of(crane, model);
+    let planned_arrival_time = crate::numbers::grid_time(reference.samples(), period);
+    let plant = Plant::of(crane, &setup.masses, model);
     let mut notes = Vec::new();
 
     let (gains, disturbance) = match options.controller {
         ControllerKind::OpenLoop => {
-            if problem.disturbance.is_some() {
+            if setup.disturbance.is_some() {
                 notes.push(
                     "the disturbance is ignored open loop: the trolley follows the plan exactly"
                         .to_string(),
@@ -354,8 +424,8 @@ pub fn simulate_trajectory(
             (None, DisturbanceForce(None))
         }
         ControllerKind::Pd => (
-            Some(controller::gains(crane, problem.controller)),
-            DisturbanceForce(problem.disturbance),
+            Some(controller::gains(&plant, setup.controller)),
+            DisturbanceForce(setup.disturbance),
         ),
     };
     let swing_rate = (g / l).sqrt();
@@ -363,34 +433,37 @@ pub fn simulate_trajectory(
         Some(gains) => swing_rate.max(controller::loop_rate(&plant, gains)),
         None => swing_rate,
     };
-    let steps = match options.steps_per_sample {
-        Some(0) => return Err(Error::invalid("steps_per_sample", 0, "must be at least 1")),
-        Some(n) => n,
-        None => steps_per_sample(period, fastest),
-    };
+    let steps = options
+        .steps_per_sample
+        .unwrap_or_else(|| steps_per_sample(period, fastest));
     let pendulum_period = 2.0 * std::f64::consts::PI / swing_rate;
     let settle_window = SETTLE_PERIODS * pendulum_period;
     let until = planned_arrival_time.max(disturbance.last_switch()) + settle_window;
     let samples = (until / period - 1e-9).ceil().max(1.0) as usize;
     let total = samples.saturating_mul(steps);
     if total > MAX_STEPS {
-        return Err(Error::invalid(
-            "simulation",
-            format!("{total} integration steps"),
-            format!(
-                "must be at most {MAX_STEPS}: {samples} sample periods of {steps} steps (the \
-                 step is at most {MAX_STEP} s and {STEP_RATE} / {fastest:.4e} s for the \
-                 fastest rate of the crane and its controller); lower the gains or shorten the \
-                 move"
-            ),
-        ));
+        let rule = format!(
+            "the simulation would take {total} integration steps, more than {MAX_STEPS}: \
+             {samples} sample periods of {steps} steps (a step is at most {MAX_STEP} s and \
+             {STEP_RATE} / {} s for the fastest rate of the crane and its controller)",
+            crate::numbers::sci(fastest, 4)
+        );
+        let approx = crate::numbers::approx;
+        return Err(match (options.steps_per_sample, &gains) {
+            (Some(n), _) => Error::invalid_option("SimulationOptions::steps_per_sample", n, rule),
+            (None, Some(g)) if fastest > swing_rate => match setup.controller {
+                Some(_) => Error::invalid("controller.kp", approx(g.kp), rule),
+                None => Error::invalid("crane.trolley_mass", approx(plant.trolley_mass), rule),
+            },
+            _ => Error::invalid("crane.rope_length", approx(l), rule),
+        });
     }
     let grid = Grid {
         period,
         samples,
         steps,
     };
-    let end_time = samples as f64 * period;
+    let end_time = crate::numbers::grid_time(samples, period);
     let target = problem.target.position;
     let mut rec = Recorder::new(target, samples + 1);
     let s0 = (trajectory.x[0], trajectory.v[0]);
@@ -458,6 +531,13 @@ pub fn simulate_trajectory(
             last.v, last.a
         ));
     }
+    let within = |value: f64, bound: f64| value <= bound * (1.0 + LIMIT_TOLERANCE);
+    let lim = &problem.limits;
+    let limits_kept = LimitsKept {
+        swing: within(rec.max_swing, lim.swing_angle),
+        velocity: within(rec.max_velocity, lim.velocity),
+        acceleration: within(rec.max_acceleration, lim.acceleration),
+    };
     let planned = Motion::from_trajectory(trajectory).sample(
         period,
         end_time,
@@ -472,6 +552,10 @@ pub fn simulate_trajectory(
         max_swing: rec.max_swing,
         residual_swing: dynamics::swing_amplitude(model, l, g, last.theta, last.omega),
         max_tracking_error: rec.max_tracking_error,
+        max_velocity: rec.max_velocity,
+        max_acceleration: rec.max_acceleration,
+        limits_kept,
+        passed: limits_kept.all() && rec.arrival.time().is_some(),
         final_position_error: last.x - target,
         final_velocity: last.v,
         gains,

@@ -1,13 +1,16 @@
-//! The comparison as JSON (`{"methods": [...], "notes": [...]}`, field names an interface)
+//! The comparison as JSON (`{"craneplan_version", "methods": [...], "notes": [...]}`, field
+//! names an interface), as CSV (one row per method, the same fields, SI units and radians),
 //! and as a table like the paper's Tables I and II (angles in degrees).
 
 use crate::analysis::compare::Comparison;
 use crate::analysis::metrics::Satisfies;
+use crate::numbers::{exact, fixed, sci};
 use serde::Serialize;
 
 #[derive(Serialize)]
 struct MethodJson {
     name: &'static str,
+    label: &'static str,
     arrival_time: f64,
     max_swing: f64,
     max_velocity: f64,
@@ -20,36 +23,71 @@ struct MethodJson {
 
 #[derive(Serialize)]
 struct ComparisonJson {
+    craneplan_version: &'static str,
     methods: Vec<MethodJson>,
     notes: Vec<String>,
+}
+
+fn methods(c: &Comparison) -> Vec<MethodJson> {
+    c.methods
+        .iter()
+        .map(|m| MethodJson {
+            name: m.name,
+            label: m.label,
+            arrival_time: m.metrics.arrival_time,
+            max_swing: m.metrics.max_swing,
+            max_velocity: m.metrics.max_velocity,
+            max_acceleration: m.metrics.max_acceleration,
+            max_jerk: m.metrics.max_jerk,
+            residual_swing: m.metrics.residual_swing,
+            satisfies: m.satisfies,
+        })
+        .collect()
 }
 
 /// Pretty-printed JSON with a trailing newline.
 pub fn comparison_json(c: &Comparison) -> String {
     let doc = ComparisonJson {
-        methods: c
-            .methods
-            .iter()
-            .map(|m| MethodJson {
-                name: m.name,
-                arrival_time: m.metrics.arrival_time,
-                max_swing: m.metrics.max_swing,
-                max_velocity: m.metrics.max_velocity,
-                max_acceleration: m.metrics.max_acceleration,
-                max_jerk: m.metrics.max_jerk,
-                residual_swing: m.metrics.residual_swing,
-                satisfies: m.satisfies,
-            })
-            .collect(),
+        craneplan_version: crate::VERSION,
+        methods: methods(c),
         notes: c.notes.clone(),
     };
-    serde_json::to_string_pretty(&doc).expect("comparison serializes") + "\n"
+    serde_json::to_string_pretty(&doc).expect("the comparison serializes") + "\n"
+}
+
+/// One row per method: `name,arrival_time,max_swing,max_velocity,max_acceleration,max_jerk,
+/// residual_swing,swing_ok,velocity_ok,acceleration_ok,jerk_ok`; an unbounded jerk is an empty
+/// cell. The notes are left out (they are in the JSON and the table).
+pub fn comparison_csv(c: &Comparison) -> String {
+    let mut out = String::from(
+        "name,arrival_time,max_swing,max_velocity,max_acceleration,max_jerk,residual_swing,\
+         swing_ok,velocity_ok,acceleration_ok,jerk_ok\n",
+    );
+    for m in methods(c) {
+        let s = m.satisfies;
+        let cells = [
+            m.name.to_string(),
+            exact(m.arrival_time),
+            exact(m.max_swing),
+            exact(m.max_velocity),
+            exact(m.max_acceleration),
+            m.max_jerk.map(exact).unwrap_or_default(),
+            exact(m.residual_swing),
+            s.swing.to_string(),
+            s.velocity.to_string(),
+            s.acceleration.to_string(),
+            s.jerk.to_string(),
+        ];
+        out += &cells.join(",");
+        out.push('\n');
+    }
+    out
 }
 
 /// One row per method: arrival, extremes, residual swing, and C1-C4.
 pub fn comparison_table(c: &Comparison) -> String {
     let mut out = format!(
-        "{:<10} {:>11} {:>13} {:>11} {:>13} {:>13} {:>14}  C1  C2  C3  C4\n",
+        "{:<18} {:>11} {:>13} {:>12} {:>13} {:>13} {:>14}  C1  C2  C3  C4\n",
         "method",
         "arrival [s]",
         "max|θ| [deg]",
@@ -61,19 +99,17 @@ pub fn comparison_table(c: &Comparison) -> String {
     let mark = |ok: bool| if ok { "yes" } else { "no" };
     for m in &c.methods {
         let x = &m.metrics;
-        let jerk = x
-            .max_jerk
-            .map_or("unbounded".to_string(), |j| format!("{j:.4}"));
+        let jerk = x.max_jerk.map_or("unbounded".to_string(), |j| fixed(j, 4));
         let s = &m.satisfies;
         out += &format!(
-            "{:<10} {:>11.4} {:>13.4} {:>11.4} {:>13.4} {:>13} {:>14.2e} {:>3} {:>3} {:>3} {:>3}\n",
-            m.name,
-            x.arrival_time,
-            x.max_swing.to_degrees(),
-            x.max_velocity,
-            x.max_acceleration,
+            "{:<18} {:>11} {:>13} {:>12} {:>13} {:>13} {:>14} {:>3} {:>3} {:>3} {:>3}\n",
+            m.label,
+            fixed(x.arrival_time, 4),
+            fixed(x.max_swing.to_degrees(), 4),
+            fixed(x.max_velocity, 4),
+            fixed(x.max_acceleration, 4),
             jerk,
-            x.residual_swing.to_degrees(),
+            sci(x.residual_swing.to_degrees(), 3),
             mark(s.swing),
             mark(s.velocity),
             mark(s.acceleration),

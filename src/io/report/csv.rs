@@ -1,8 +1,9 @@
 //! CSV: the trajectory columns with a header row (`t,x,v,theta,omega,a[,jerk]`), SI units,
-//! radians, shortest round-trip decimal numbers.
+//! radians, every number the shortest text that reads back as the same value
+//! ([`crate::numbers::exact`]: plain decimals, exponents below 1e-5).
 
 use crate::crane::trajectory::Trajectory;
-use std::fmt::Write;
+use crate::numbers::exact;
 
 /// The trajectory as CSV text.
 pub fn trajectory_csv(tr: &Trajectory) -> String {
@@ -10,8 +11,9 @@ pub fn trajectory_csv(tr: &Trajectory) -> String {
     let mut out = tr.column_names().join(",");
     out.push('\n');
     for k in 0..tr.t.len() {
-        let row: Vec<String> = cols.iter().map(|c| c[k].to_string()).collect();
-        writeln!(out, "{}", row.join(",")).expect("writing to a String");
+        let row: Vec<String> = cols.iter().map(|c| exact(c[k])).collect();
+        out += &row.join(",");
+        out.push('\n');
     }
     out
 }

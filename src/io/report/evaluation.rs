@@ -1,22 +1,38 @@
 //! An [`Evaluation`] for programs (JSON) and for people (a table, angles in degrees).
 //!
-//! The JSON field names are an interface: `arrival_time`, `minimum_time`, `efficiency` (each
-//! `null` when unknown), `violations` (a list of `{"limit", "time", "value"}`, `limit` one of
-//! `swing`, `velocity`, `acceleration`, `jerk`, `overshoot`), `max_swing`, `max_velocity`,
-//! `max_acceleration`, `max_jerk`, `residual_swing`, `position_tolerance`,
-//! `velocity_tolerance`, `derived_columns` and `notes`. SI units, radians.
+//! The JSON field names are an interface: `craneplan_version`, `passed` (arrives and breaks
+//! no limit), `arrival_time`, `minimum_time`, `efficiency` (each `null` when unknown),
+//! `violations` (a list of `{"limit", "time", "value"}`, `limit` one of `swing`, `velocity`,
+//! `acceleration`, `jerk`, `overshoot`; `value` is `null` for an unbounded jerk),
+//! `max_swing`, `max_velocity`, `max_acceleration`, `max_jerk` (`null` when unbounded),
+//! `residual_swing`, `position_tolerance`, `velocity_tolerance`, `derived_columns` and
+//! `notes`. SI units, radians.
 
-use crate::analysis::evaluate::{Evaluation, Limit, Violation};
+use crate::analysis::evaluate::{Evaluation, Violation};
+use crate::numbers::{approx, fixed};
+use crate::problem::Limit;
+use serde::Serialize;
+
+#[derive(Serialize)]
+struct Document<'a> {
+    craneplan_version: &'static str,
+    #[serde(flatten)]
+    evaluation: &'a Evaluation,
+}
 
 /// The evaluation as pretty-printed JSON with a trailing newline.
 pub fn evaluation_json(evaluation: &Evaluation) -> String {
-    let mut text = serde_json::to_string_pretty(evaluation).expect("evaluation JSON serializes");
+    let doc = Document {
+        craneplan_version: crate::VERSION,
+        evaluation,
+    };
+    let mut text = serde_json::to_string_pretty(&doc).expect("the evaluation serializes");
     text.push('\n');
     text
 }
 
-/// The evaluation as a text report for a person: the times, the extremes against the
-/// limits, a line per violation, then the notes. Angles in degrees, labelled.
+/// The evaluation as a text report for a person: the verdict, the times, the extremes
+/// against the limits, a line per violation, then the notes. Angles in degrees, labelled.
 pub fn evaluation_table(ev: &Evaluation) -> String {
     let cx = &ev.context;
     let lim = &cx.limits;
@@ -26,48 +42,68 @@ pub fn evaluation_table(ev: &Evaluation) -> String {
     };
     let tolerances = format!(
         "{} m of the target and {} m/s of rest",
-        ev.position_tolerance, ev.velocity_tolerance
+        approx(ev.position_tolerance),
+        approx(ev.velocity_tolerance)
     );
     let mut lines = vec![
         format!(
             "craneplan: evaluation of a recorded motion ({} rows, t = {} to {} s; derived: {derived})",
-            cx.rows, cx.span.0, cx.span.1
+            cx.rows,
+            approx(cx.span.0),
+            approx(cx.span.1)
+        ),
+        format!(
+            "  verdict           {}",
+            if ev.passed {
+                "passed: arrives and keeps every limit"
+            } else {
+                "failed: see the violations and the arrival"
+            }
         ),
         match ev.arrival_time {
-            Some(t) => format!("  arrival time      {t:.4} s  (stays within {tolerances})"),
+            Some(t) => format!("  arrival time      {} s  (stays within {tolerances})", fixed(t, 4)),
             None => format!("  arrival time      never  (not within {tolerances} at the end)"),
         },
         match ev.minimum_time {
             Some(t) => format!(
-                "  minimum time      {t:.4} s  (craneplan's plan, sample period {} s)",
-                cx.sample_period
+                "  minimum time      {} s  (craneplan's plan, sample period {} s)",
+                fixed(t, 4),
+                approx(cx.sample_period)
             ),
             None => "  minimum time      unknown  (see the notes)".to_string(),
         },
         match ev.efficiency {
-            Some(e) => format!("  efficiency        {:.2} %  (minimum / arrival)", 100.0 * e),
+            Some(e) => format!("  efficiency        {} %  (minimum / arrival)", fixed(100.0 * e, 2)),
             None => "  efficiency        unknown".to_string(),
         },
         format!(
-            "  max |swing|       {:.4} deg  (limit {:.4} deg)",
-            ev.max_swing.to_degrees(),
-            lim.swing_angle.to_degrees()
+            "  max |swing|       {} deg  (limit {} deg)",
+            fixed(ev.max_swing.to_degrees(), 4),
+            fixed(lim.swing_angle.to_degrees(), 4)
         ),
         format!(
-            "  max |velocity|    {:.4} m/s  (limit {} m/s)",
-            ev.max_velocity, lim.velocity
+            "  max |velocity|    {} m/s  (limit {} m/s)",
+            fixed(ev.max_velocity, 4),
+            approx(lim.velocity)
         ),
         format!(
-            "  max |accel.|      {:.4} m/s^2  (limit {} m/s^2)",
-            ev.max_acceleration, lim.acceleration
+            "  max |accel.|      {} m/s^2  (limit {} m/s^2)",
+            fixed(ev.max_acceleration, 4),
+            approx(lim.acceleration)
         ),
-        match lim.jerk {
-            Some(j) => format!("  max |jerk|        {:.4} m/s^3  (limit {j} m/s^3)", ev.max_jerk),
-            None => format!("  max |jerk|        {:.4} m/s^3  (no limit)", ev.max_jerk),
+        {
+            let measured = match ev.max_jerk {
+                Some(j) => format!("{} m/s^3", fixed(j, 4)),
+                None => "unbounded (the acceleration jumps between rows)".to_string(),
+            };
+            match lim.jerk {
+                Some(j) => format!("  max |jerk|        {measured}  (limit {} m/s^3)", approx(j)),
+                None => format!("  max |jerk|        {measured}  (no limit)"),
+            }
         },
         format!(
-            "  residual swing    {:.4} deg  (free-swing amplitude at the last row)",
-            ev.residual_swing.to_degrees()
+            "  residual swing    {} deg  (free-swing amplitude at the last row)",
+            fixed(ev.residual_swing.to_degrees(), 4)
         ),
     ];
     if cx.no_overshoot && !ev.violations.iter().any(|v| v.limit == Limit::Overshoot) {
@@ -83,22 +119,32 @@ pub fn evaluation_table(ev: &Evaluation) -> String {
 
 /// `violation         swing -6.2000 deg at t = 3.2000 s  (limit 5.7296 deg, 8.21 % over)`.
 fn violation_line(v: &Violation) -> String {
-    let over = 100.0 * (v.value.abs() / v.bound - 1.0);
+    let at = format!("at t = {} s", fixed(v.time, 4));
+    let Some(value) = v.value else {
+        return format!(
+            "  violation         {} unbounded (the acceleration jumps) {at}  (limit {} {})",
+            v.limit.name(),
+            approx(v.bound),
+            v.limit.unit()
+        );
+    };
+    if v.limit == Limit::Overshoot {
+        return format!(
+            "  violation         overshoot x - x_f = {} m {at}  (tolerance {} m)",
+            fixed(value, 4),
+            approx(v.bound)
+        );
+    }
+    let over = 100.0 * (value.abs() / v.bound - 1.0);
     let (value, bound, unit) = match v.limit {
-        Limit::Swing => (v.value.to_degrees(), v.bound.to_degrees(), "deg"),
-        Limit::Velocity => (v.value, v.bound, "m/s"),
-        Limit::Acceleration => (v.value, v.bound, "m/s^2"),
-        Limit::Jerk => (v.value, v.bound, "m/s^3"),
-        Limit::Overshoot => {
-            return format!(
-                "  violation         overshoot x - x_f = {:.4} m at t = {:.4} s  (tolerance {} m)",
-                v.value, v.time, v.bound
-            )
-        }
+        Limit::Swing => (value.to_degrees(), v.bound.to_degrees(), "deg"),
+        limit => (value, v.bound, limit.unit()),
     };
     format!(
-        "  violation         {} {value:.4} {unit} at t = {:.4} s  (limit {bound:.4} {unit}, {over:.2} % over)",
+        "  violation         {} {} {unit} {at}  (limit {} {unit}, {} % over)",
         v.limit.name(),
-        v.time
+        fixed(value, 4),
+        fixed(bound, 4),
+        fixed(over, 2)
     )
 }

@@ -1,28 +1,42 @@
 //! JSON report of a plan. Field names are an interface:
-//! `status`, `model`, `sample_period`, `samples`, `arrival_time`, `infeasible_samples`,
-//! `lp_solves` (the coarse calibration LP of the fast path included), `solve_time_ms` (the
-//! whole search: every LP, every verification), `lp_backend` (`structured-ipm` or
-//! `clarabel`), `search` (`secant` or `bisection`), `trajectory` (`t`, `x`, `v`, `theta`,
-//! `omega`, `a`, `jerk`), `max_swing_continuous` (the exact `max |θ(t)|` between samples
-//! too), plus `limits`, `verification` (extremes as re-simulated), `certificate`
-//! (`limit_slack` of the plan at `N*`; at `N* − 1` the `limit_shortfall` and the `farkas`
-//! check), and `message` when there is no plan. With `--method reference` the slack and the
-//! shortfall are the LP optima `−t*` and `t*`; the fast path solves the last probes for the
-//! sign only, so its slack is the returned plan's own and its shortfall a lower bound on
-//! `t*`, proven by the same certificate.
+//!
+//! * every plan: `craneplan_version`, `status` (`optimal`, `infeasible`, `solver_failure`),
+//!   `model` (`acceleration` or `jerk`), `swing_model` (`linear` or `nonlinear`),
+//!   `sample_period`, `method` (`fast` or `reference`), `lp_backend` (the first backend
+//!   asked: `structured-ipm` or `clarabel`), `search` (`secant` or `bisection`), `lp_solves`
+//!   (the coarse calibration LP of the fast path and every backend asked included),
+//!   `fallback_solves` (LPs answered by a later backend), `solve_time_ms` (the whole plan:
+//!   every LP, every verification), `limits`, and `solves`: every LP in order, as
+//!   `{samples, purpose, backend, feasible, sign_only}` (`purpose` is `search`,
+//!   `calibration` or `refinement`; `feasible` is `null` when the backend's answer was not
+//!   usable);
+//! * an optimal plan: `samples`, `arrival_time`, `infeasible_samples`, `max_swing_continuous`
+//!   (the exact `max |θ(t)|` between samples too), `verification` (extremes as
+//!   re-simulated), `certificate` (`limit_slack` of the plan at `N*`; at `N* − 1` the
+//!   `limit_shortfall`, `sign_only` and the `farkas` check), `nonlinear` (when refined for
+//!   eq. 1), and `trajectory` (`t`, `x`, `v`, `theta`, `omega`, `a`, `jerk`);
+//! * no plan: `message`, and `no_plan` (`max_samples`, `max_duration`, `evidence`) or
+//!   `failure` (`samples`, `cause`).
+//!
+//! With `--method reference` the slack and the shortfall are the LP optima `−t*` and `t*`;
+//! the fast path solves the last probes for the sign only, so its slack is the returned
+//! plan's own and its shortfall a lower bound on `t*` (`sign_only: true`), proven by the same
+//! certificate.
 
 use crate::crane::trajectory::Trajectory;
-use crate::planner::plan::{Plan, Status};
+use crate::planner::plan::{Outcome, Plan, Status};
 use crate::planner::refine::NonlinearReport;
-use crate::planner::search::{Certificate, Infeasibility, Strategy};
+use crate::planner::search::{Infeasibility, NoPlanEvidence, Solve, Strategy};
 use crate::planner::verify::Verification;
 use crate::problem::Limits;
 use serde::Serialize;
 
 #[derive(Serialize)]
 struct PlanJson<'a> {
+    craneplan_version: &'static str,
     status: Status,
     model: &'static str,
+    swing_model: &'static str,
     sample_period: f64,
     #[serde(skip_serializing_if = "Option::is_none")]
     samples: Option<usize>,
@@ -30,9 +44,11 @@ struct PlanJson<'a> {
     arrival_time: Option<f64>,
     #[serde(skip_serializing_if = "Option::is_none")]
     infeasible_samples: Option<Option<usize>>,
+    method: &'static str,
     lp_backend: &'static str,
     search: Strategy,
     lp_solves: usize,
+    fallback_solves: usize,
     solve_time_ms: f64,
     limits: &'a Limits,
     #[serde(skip_serializing_if = "Option::is_none")]
@@ -44,7 +60,12 @@ struct PlanJson<'a> {
     #[serde(skip_serializing_if = "Option::is_none")]
     nonlinear: Option<&'a NonlinearReport>,
     #[serde(skip_serializing_if = "Option::is_none")]
-    message: Option<&'a str>,
+    message: Option<String>,
+    #[serde(skip_serializing_if = "Option::is_none")]
+    no_plan: Option<NoPlanJson<'a>>,
+    #[serde(skip_serializing_if = "Option::is_none")]
+    failure: Option<FailureJson>,
+    solves: &'a [Solve],
     #[serde(skip_serializing_if = "Option::is_none")]
     trajectory: Option<&'a Trajectory>,
 }
@@ -56,38 +77,68 @@ struct CertificateJson<'a> {
     infeasible: Option<&'a Infeasibility>,
 }
 
-impl<'a> From<&'a Certificate> for CertificateJson<'a> {
-    fn from(c: &'a Certificate) -> Self {
-        CertificateJson {
-            limit_slack: c.limit_slack,
-            infeasible: c.infeasibility.as_ref(),
-        }
-    }
+#[derive(Serialize)]
+struct NoPlanJson<'a> {
+    max_samples: usize,
+    max_duration: f64,
+    evidence: &'a NoPlanEvidence,
+}
+
+#[derive(Serialize)]
+struct FailureJson {
+    samples: usize,
+    cause: String,
 }
 
 /// The plan as pretty-printed JSON with a trailing newline.
 pub fn plan_json(plan: &Plan, limits: &Limits) -> String {
-    let cert = plan.certificate.as_ref();
+    let stats = &plan.stats;
+    let optimal = plan.optimal();
+    let cert = optimal.map(|o| &o.certificate);
     let doc = PlanJson {
-        status: plan.status,
-        model: plan.model.name(),
-        sample_period: plan.sample_period,
+        craneplan_version: crate::VERSION,
+        status: plan.status(),
+        model: stats.model.name(),
+        swing_model: stats.swing_model.name(),
+        sample_period: stats.sample_period,
         samples: cert.map(|c| c.samples),
         arrival_time: plan.arrival_time(),
         infeasible_samples: cert.map(|c| c.infeasible_samples),
-        lp_backend: plan.lp_backend,
-        search: plan.search,
-        lp_solves: plan.lp_solves,
-        solve_time_ms: plan.solve_time.as_secs_f64() * 1e3,
+        method: stats.method.name(),
+        lp_backend: stats.lp_backend,
+        search: stats.search,
+        lp_solves: stats.lp_solves,
+        fallback_solves: stats.fallback_solves,
+        solve_time_ms: stats.solve_time.as_secs_f64() * 1e3,
         limits,
-        max_swing_continuous: plan.verification.map(|v| v.max_swing_continuous),
-        verification: plan.verification.as_ref(),
-        certificate: cert.map(CertificateJson::from),
-        nonlinear: plan.nonlinear.as_ref(),
-        message: plan.message.as_deref(),
-        trajectory: plan.trajectory.as_ref(),
+        max_swing_continuous: optimal.map(|o| o.verification.max_swing_continuous),
+        verification: optimal.map(|o| &o.verification),
+        certificate: cert.map(|c| CertificateJson {
+            limit_slack: c.limit_slack,
+            infeasible: c.infeasibility.as_ref(),
+        }),
+        nonlinear: optimal.and_then(|o| o.nonlinear.as_ref()),
+        message: plan.message(),
+        no_plan: match &plan.outcome {
+            Outcome::Infeasible(no) => Some(NoPlanJson {
+                max_samples: no.max_samples,
+                max_duration: no.max_duration,
+                evidence: &no.evidence,
+            }),
+            _ => None,
+        },
+        failure: match &plan.outcome {
+            Outcome::SolverFailure(f) => Some(FailureJson {
+                samples: f.samples,
+                cause: f.cause.to_string(),
+            }),
+            _ => None,
+        },
+        solves: &stats.solves,
+        trajectory: optimal.map(|o| &o.trajectory),
     };
-    let mut text = serde_json::to_string_pretty(&doc).expect("plan JSON serializes");
+    // Only maps with non-string keys fail to serialize, and the document has none.
+    let mut text = serde_json::to_string_pretty(&doc).expect("the plan serializes");
     text.push('\n');
     text
 }

@@ -1,8 +1,10 @@
 //! The human-readable report: a summary, then the trajectory at about 20 instants
-//! (angles in degrees, labelled; everything else SI).
+//! (angles in degrees, labelled; everything else SI). Numbers print as [`crate::numbers`]
+//! says: fixed decimals per column, no negative zero.
 
 use crate::crane::trajectory::Trajectory;
-use crate::planner::plan::Plan;
+use crate::numbers::{approx, fixed, sci};
+use crate::planner::plan::{Optimal, Plan};
 use crate::planner::search::Certificate;
 use crate::problem::Problem;
 
@@ -11,60 +13,92 @@ const TABLE_ROWS: usize = 20;
 
 /// The plan as a text report for a person.
 pub fn plan_table(plan: &Plan, problem: &Problem) -> String {
-    let (Some(cert), Some(tr), Some(ver)) =
-        (&plan.certificate, &plan.trajectory, &plan.verification)
-    else {
-        let msg = plan.message.as_deref().unwrap_or("no plan");
-        return format!("status: {}\n{msg}\n", plan.status.name());
+    let Some(optimal) = plan.optimal() else {
+        let msg = plan.message().unwrap_or_else(|| "no plan".into());
+        return format!("status: {}\n{msg}\n", plan.status().name());
     };
-    let t = plan.sample_period;
+    let mut lines = summary(plan, optimal, problem);
+    lines.push(String::new());
+    lines.extend(rows(&optimal.trajectory));
+    lines.join("\n") + "\n"
+}
+
+fn summary(plan: &Plan, optimal: &Optimal, problem: &Problem) -> Vec<String> {
+    let (stats, cert, ver) = (&plan.stats, &optimal.certificate, &optimal.verification);
+    let t = stats.sample_period;
     let lim = &problem.limits;
     let mut lines = vec![
-        format!("craneplan: minimum-time plan ({} model)", plan.model.name()),
         format!(
-            "  arrival time      {:.4} s  ({} samples of {t} s)",
-            cert.samples as f64 * t,
-            cert.samples
+            "craneplan: minimum-time plan ({} model, {} pendulum)",
+            stats.model.name(),
+            stats.swing_model.name()
+        ),
+        format!(
+            "  arrival time      {} s  ({} samples of {} s)",
+            fixed(plan.arrival_time().unwrap_or(0.0), 4),
+            cert.samples,
+            approx(t)
         ),
         certificate_line(cert),
         format!(
-            "  limit slack       {:.4} %  (every limit holds with this margin)",
-            100.0 * cert.limit_slack
-        ),
-        format!(
-            "  LP solves         {} in {:.1} ms  ({}, {} search)",
-            plan.lp_solves,
-            plan.solve_time.as_secs_f64() * 1e3,
-            plan.lp_backend,
-            plan.search.name()
-        ),
-        format!(
-            "  max |swing|       {:.4} deg  (limit {:.4} deg)",
-            ver.max_swing.to_degrees(),
-            lim.swing_angle.to_degrees()
-        ),
-        format!(
-            "  between samples   {:.4} deg  (max |swing| over continuous time)",
-            ver.max_swing_continuous.to_degrees()
-        ),
-        format!(
-            "  max |velocity|    {:.4} m/s  (limit {} m/s)",
-            ver.max_velocity, lim.velocity
-        ),
-        format!(
-            "  max |accel.|      {:.4} m/s^2  (limit {} m/s^2)",
-            ver.max_acceleration, lim.acceleration
+            "  limit slack       {} %  (every limit holds with this margin)",
+            fixed(100.0 * cert.limit_slack, 4)
         ),
     ];
-    if let (Some(j), Some(jl)) = (ver.max_jerk, lim.jerk) {
+    if let Some(nl) = &optimal.nonlinear {
         lines.push(format!(
-            "  max |jerk|        {j:.4} m/s^3  (limit {jl} m/s^3)"
+            "  nonlinear         refined for eq. (1) in {} linearizations: {} samples on the \
+             small-angle model, {:+} s here",
+            nl.iterations,
+            nl.linear_samples,
+            approx(nl.extra_time)
         ));
     }
-    lines.push(format!("  terminal error    {:.1e}", ver.terminal_error));
-    lines.push(String::new());
-    lines.extend(rows(tr));
-    lines.join("\n") + "\n"
+    let fallback = match stats.fallback_solves {
+        0 => String::new(),
+        n => format!(", {n} answered by a fallback backend"),
+    };
+    lines.extend([
+        format!(
+            "  LP solves         {} in {} ms  ({}, {} search, {} method{fallback})",
+            stats.lp_solves,
+            fixed(stats.solve_time.as_secs_f64() * 1e3, 1),
+            stats.lp_backend,
+            stats.search.name(),
+            stats.method.name()
+        ),
+        format!(
+            "  max |swing|       {} deg  (limit {} deg)",
+            fixed(ver.max_swing.to_degrees(), 4),
+            fixed(lim.swing_angle.to_degrees(), 4)
+        ),
+        format!(
+            "  between samples   {} deg  (max |swing| over continuous time)",
+            fixed(ver.max_swing_continuous.to_degrees(), 4)
+        ),
+        format!(
+            "  max |velocity|    {} m/s  (limit {} m/s)",
+            fixed(ver.max_velocity, 4),
+            approx(lim.velocity)
+        ),
+        format!(
+            "  max |accel.|      {} m/s^2  (limit {} m/s^2)",
+            fixed(ver.max_acceleration, 4),
+            approx(lim.acceleration)
+        ),
+    ]);
+    if let (Some(j), Some(jl)) = (ver.max_jerk, lim.jerk) {
+        lines.push(format!(
+            "  max |jerk|        {} m/s^3  (limit {} m/s^3)",
+            fixed(j, 4),
+            approx(jl)
+        ));
+    }
+    lines.push(format!(
+        "  terminal error    {}",
+        sci(ver.terminal_error, 2)
+    ));
+    lines
 }
 
 fn certificate_line(cert: &Certificate) -> String {
@@ -79,10 +113,12 @@ fn certificate_line(cert: &Certificate) -> String {
     } else {
         "solver's word: its certificate did not check"
     };
+    let at_least = if inf.sign_only { "at least " } else { "" };
     match inf.limit_shortfall {
         Some(s) => format!(
-            "  certificate       {n} samples infeasible: every limit would have to be {:.4} % looser ({proof})",
-            100.0 * s
+            "  certificate       {n} samples infeasible: every limit would have to be \
+             {at_least}{} % looser ({proof})",
+            fixed(100.0 * s, 4)
         ),
         None => format!(
             "  certificate       {n} samples cannot reach the target at any limits ({proof})"
@@ -105,16 +141,16 @@ fn rows(tr: &Trajectory) -> Vec<String> {
     }
     let row = |k: usize| {
         let mut line = format!(
-            "{:>9.3} {:>10.4} {:>9.4} {:>11.4} {:>13.4} {:>10.4}",
-            tr.t[k],
-            tr.x[k],
-            tr.v[k],
-            tr.theta[k].to_degrees(),
-            tr.omega[k].to_degrees(),
-            tr.a[k]
+            "{:>9} {:>10} {:>9} {:>11} {:>13} {:>10}",
+            fixed(tr.t[k], 3),
+            fixed(tr.x[k], 4),
+            fixed(tr.v[k], 4),
+            fixed(tr.theta[k].to_degrees(), 4),
+            fixed(tr.omega[k].to_degrees(), 4),
+            fixed(tr.a[k], 4)
         );
         if let Some(j) = &tr.jerk {
-            line += &format!(" {:>12.4}", j[k]);
+            line += &format!(" {:>12}", fixed(j[k], 4));
         }
         line
     };

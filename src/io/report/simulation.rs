@@ -1,18 +1,24 @@
-//! A [`Simulation`] for programs (JSON) and for people (a table, angles in degrees).
+//! A [`Simulation`] for programs (JSON, CSV) and for people (a table, angles in degrees).
 //!
-//! The JSON field names are an interface: `status` (`optimal`), `controller` (`open-loop` or
-//! `pd`), `pendulum` (`nonlinear` or `linear`), `planned_arrival_time`, `arrival_time`
-//! (`null` when the trolley is not within the tolerances at the end), `max_swing`,
-//! `residual_swing`, `max_tracking_error`, `final_position_error`, `final_velocity`, `gains`
-//! (`{kp, kd, source}` with `source` `problem` or `default`; `null` open loop),
-//! `disturbance` (as in the problem file, `null` when none is applied), `sample_period`,
-//! `step`, `steps_per_sample`, `settle_window`, `end_time`, `position_tolerance`,
-//! `velocity_tolerance`, `target`, `limits`, `notes`, and `trajectory` with equal-length
-//! arrays `t, x, v, theta, omega, a, x_ref` at the plan's sample instants. SI units,
-//! radians. Without a plan the document is `{status, message}`.
+//! The JSON field names are an interface: `craneplan_version`, `status` (`optimal`),
+//! `passed` (the run keeps every limit and arrives), `controller` (`open-loop` or `pd`),
+//! `pendulum` (`nonlinear` or `linear`), `planned_arrival_time`, `arrival_time` (`null` when
+//! the trolley is not within the tolerances at the end), `max_swing`, `residual_swing`,
+//! `max_tracking_error`, `max_velocity`, `max_acceleration`, `limits_kept` (`{swing,
+//! velocity, acceleration}`), `final_position_error`, `final_velocity`, `gains` (`{kp, kd,
+//! source}` with `source` `problem` or `default`; `null` open loop), `disturbance` (as in the
+//! problem file, `null` when none is applied), `sample_period`, `step`, `steps_per_sample`,
+//! `settle_window`, `end_time`, `position_tolerance`, `velocity_tolerance`, `target`,
+//! `limits`, `notes`, and `trajectory` with equal-length arrays
+//! `t, x, v, theta, omega, a, x_ref` at the plan's sample instants. SI units, radians.
+//! Without a plan the document is `{craneplan_version, status, message}`.
+//!
+//! The CSV is the run at the sample instants: `t,x,v,theta,omega,a,x_ref`.
 
-use crate::analysis::simulate::{GainSource, Simulation};
+use crate::analysis::simulate::{DisturbanceKind, GainSource, Simulation};
+use crate::numbers::{approx, exact, fixed, sci};
 use crate::planner::plan::{Plan, Status};
+use crate::problem::SwingModel;
 use serde::Serialize;
 
 /// Number of trajectory rows shown in the table, about.
@@ -20,37 +26,63 @@ const TABLE_ROWS: usize = 20;
 
 #[derive(Serialize)]
 struct Document<'a> {
+    craneplan_version: &'static str,
     status: Status,
     #[serde(flatten)]
     simulation: &'a Simulation,
 }
 
 #[derive(Serialize)]
-struct NoPlan<'a> {
+struct NoPlan {
+    craneplan_version: &'static str,
     status: Status,
-    message: &'a str,
+    message: String,
 }
 
 /// The simulation as pretty-printed JSON with a trailing newline.
 pub fn simulation_json(simulation: &Simulation) -> String {
     let doc = Document {
+        craneplan_version: crate::VERSION,
         status: Status::Optimal,
         simulation,
     };
-    let mut text = serde_json::to_string_pretty(&doc).expect("simulation JSON serializes");
+    let mut text = serde_json::to_string_pretty(&doc).expect("the simulation serializes");
     text.push('\n');
     text
 }
 
-/// The status document when there is no plan to simulate: `{status, message}`.
+/// The status document when there is no plan to simulate: `{craneplan_version, status,
+/// message}`.
 pub fn no_plan_json(plan: &Plan) -> String {
     let doc = NoPlan {
-        status: plan.status,
-        message: plan.message.as_deref().unwrap_or("no plan"),
+        craneplan_version: crate::VERSION,
+        status: plan.status(),
+        message: plan.message().unwrap_or_else(|| "no plan".into()),
     };
-    let mut text = serde_json::to_string_pretty(&doc).expect("status JSON serializes");
+    let mut text = serde_json::to_string_pretty(&doc).expect("the status serializes");
     text.push('\n');
     text
+}
+
+/// The run at the sample instants as CSV: `t,x,v,theta,omega,a,x_ref`.
+pub fn simulation_csv(sim: &Simulation) -> String {
+    let (tr, x_ref) = (&sim.trajectory.run, &sim.trajectory.x_ref);
+    let mut out = String::from("t,x,v,theta,omega,a,x_ref\n");
+    for (k, x_ref) in x_ref.iter().enumerate() {
+        let cells = [
+            tr.t[k],
+            tr.x[k],
+            tr.v[k],
+            tr.theta[k],
+            tr.omega[k],
+            tr.a[k],
+            *x_ref,
+        ];
+        let row: Vec<String> = cells.iter().map(|v| exact(*v)).collect();
+        out += &row.join(",");
+        out.push('\n');
+    }
+    out
 }
 
 /// The simulation as a text report for a person: the summary, then the run at about 20
@@ -58,9 +90,9 @@ pub fn no_plan_json(plan: &Plan) -> String {
 pub fn simulation_table(sim: &Simulation) -> String {
     let controller = match &sim.gains {
         Some(g) => format!(
-            "pd, kp = {:.4} N/m, kd = {:.4} N s/m ({})",
-            g.kp,
-            g.kd,
+            "pd, kp = {} N/m, kd = {} N s/m ({})",
+            fixed(g.kp, 4),
+            fixed(g.kd, 4),
             match g.source {
                 GainSource::Problem => "from the problem",
                 GainSource::Default => "default",
@@ -69,59 +101,97 @@ pub fn simulation_table(sim: &Simulation) -> String {
         None => "open loop: the trolley follows the plan exactly".to_string(),
     };
     let pendulum = match sim.pendulum {
-        crate::problem::SwingModel::Nonlinear => "nonlinear pendulum, eq. 1",
-        crate::problem::SwingModel::Linear => "linear pendulum, eq. 2",
+        SwingModel::Nonlinear => "nonlinear pendulum, eq. 1",
+        SwingModel::Linear => "linear pendulum, eq. 2",
     };
     let tolerances = format!(
         "{} m of the target and {} m/s of rest",
-        sim.position_tolerance, sim.velocity_tolerance
+        approx(sim.position_tolerance),
+        approx(sim.velocity_tolerance)
     );
     let lim = &sim.limits;
+    let kept = &sim.limits_kept;
+    let broken: Vec<&str> = [
+        ("swing", kept.swing),
+        ("velocity", kept.velocity),
+        ("acceleration", kept.acceleration),
+    ]
+    .iter()
+    .filter(|(_, ok)| !ok)
+    .map(|(name, _)| *name)
+    .collect();
+    let verdict = match (broken.as_slice(), sim.arrival_time) {
+        ([], Some(_)) => "passed: keeps every limit and arrives".to_string(),
+        ([], None) => "failed: keeps every limit but does not arrive".to_string(),
+        (names, _) => format!("failed: breaks the {} limit", names.join(", ")),
+    };
     let mut lines = vec![
         format!("craneplan: simulation of the plan ({pendulum})"),
+        format!("  verdict           {verdict}"),
         format!("  controller        {controller}"),
         format!(
-            "  planned arrival   {:.4} s  ({} samples of {} s)",
-            sim.planned_arrival_time,
+            "  planned arrival   {} s  ({} samples of {} s)",
+            fixed(sim.planned_arrival_time, 4),
             (sim.planned_arrival_time / sim.sample_period).round(),
-            sim.sample_period
+            approx(sim.sample_period)
         ),
         match sim.arrival_time {
-            Some(t) => format!("  arrival time      {t:.4} s  (stays within {tolerances})"),
+            Some(t) => format!("  arrival time      {} s  (stays within {tolerances})", fixed(t, 4)),
             None => format!("  arrival time      never  (not within {tolerances} at the end)"),
         },
         format!(
-            "  max |swing|       {:.4} deg = {:.6} rad  (limit {:.4} deg)",
-            sim.max_swing.to_degrees(),
-            sim.max_swing,
-            lim.swing_angle.to_degrees()
+            "  max |swing|       {} deg = {} rad  (limit {} deg)",
+            fixed(sim.max_swing.to_degrees(), 4),
+            fixed(sim.max_swing, 6),
+            fixed(lim.swing_angle.to_degrees(), 4)
         ),
         format!(
-            "  residual swing    {:.4} deg = {:.3e} rad  (free-swing amplitude from the energy at the end)",
-            sim.residual_swing.to_degrees(),
-            sim.residual_swing
+            "  max |velocity|    {} m/s  (limit {} m/s)",
+            fixed(sim.max_velocity, 4),
+            approx(lim.velocity)
         ),
         format!(
-            "  max tracking err. {:.3e} m  (max |x - x_d|)",
-            sim.max_tracking_error
+            "  max |accel.|      {} m/s^2  (limit {} m/s^2)",
+            fixed(sim.max_acceleration, 4),
+            approx(lim.acceleration)
         ),
         format!(
-            "  at the end        x - x_f = {:.3e} m, v = {:.3e} m/s",
-            sim.final_position_error, sim.final_velocity
+            "  residual swing    {} deg = {} rad  (free-swing amplitude from the energy at the end)",
+            fixed(sim.residual_swing.to_degrees(), 4),
+            sci(sim.residual_swing, 3)
+        ),
+        format!(
+            "  max tracking err. {} m  (max |x - x_d|)",
+            sci(sim.max_tracking_error, 3)
+        ),
+        format!(
+            "  at the end        x - x_f = {} m, v = {} m/s",
+            sci(sim.final_position_error, 3),
+            sci(sim.final_velocity, 3)
         ),
     ];
     if let Some(d) = &sim.disturbance {
         let kind = match d.kind {
-            crate::problem::DisturbanceKind::Impulse => {
-                format!("impulse of {} N for {} s", d.force, d.duration)
+            DisturbanceKind::Impulse => {
+                format!(
+                    "impulse of {} N for {} s",
+                    approx(d.force),
+                    approx(d.duration)
+                )
             }
-            crate::problem::DisturbanceKind::Step => format!("step of {} N", d.force),
+            DisturbanceKind::Step => format!("step of {} N", approx(d.force)),
         };
-        lines.push(format!("  disturbance       {kind} from t = {} s", d.time));
+        lines.push(format!(
+            "  disturbance       {kind} from t = {} s",
+            approx(d.time)
+        ));
     }
     lines.push(format!(
-        "  integration       RK4, step {:.4e} s ({} per sample), t = 0 to {:.4} s (settle window {:.4} s)",
-        sim.step, sim.steps_per_sample, sim.end_time, sim.settle_window
+        "  integration       RK4, step {} s ({} per sample), t = 0 to {} s (settle window {} s)",
+        sci(sim.step, 4),
+        sim.steps_per_sample,
+        fixed(sim.end_time, 4),
+        fixed(sim.settle_window, 4)
     ));
     lines.extend(sim.notes.iter().map(|n| format!("  note              {n}")));
     lines.push(String::new());
@@ -143,14 +213,14 @@ fn rows(sim: &Simulation) -> Vec<String> {
     }
     let row = |k: usize| {
         format!(
-            "{:>9.3} {:>10.4} {:>10.4} {:>9.4} {:>11.4} {:>13.4} {:>10.4}",
-            tr.t[k],
-            tr.x[k],
-            x_ref[k],
-            tr.v[k],
-            tr.theta[k].to_degrees(),
-            tr.omega[k].to_degrees(),
-            tr.a[k]
+            "{:>9} {:>10} {:>10} {:>9} {:>11} {:>13} {:>10}",
+            fixed(tr.t[k], 3),
+            fixed(tr.x[k], 4),
+            fixed(x_ref[k], 4),
+            fixed(tr.v[k], 4),
+            fixed(tr.theta[k].to_degrees(), 4),
+            fixed(tr.omega[k].to_degrees(), 4),
+            fixed(tr.a[k], 4)
         )
     };
     std::iter::once(header)

@@ -1,25 +1,75 @@
 //! The trusted backend: Clarabel's interior-point method on the sparse LP.
 //!
 //! Clarabel solves `min ½xᵀPx + cᵀx  s.t.  A x + s = b, s ∈ K` with dual `max −bᵀy` s.t.
-//! `Aᵀy + c = 0`, `y ∈ K*`. The margin LP of a feasibility LP maps to `x = (z, t)`, `P = 0`,
-//! `c = e_t`, `A = [[A_eq, 0]; [A_le, −w]]`, `K = {0}^{m_eq} × ℝ₊^{m_le}`. At the optimum
-//! `Aᵀy = 0` on the `z` columns and `bᵀy = −t*`; when even the equalities are infeasible
-//! Clarabel returns the Farkas multipliers in its dual vector instead.
+//! `Aᵀy + c = 0`, `y ∈ K*`. The margin LP of a feasibility LP maps to `x = (z, σ)` with
+//! `σ = 1 + t` (the fraction of every limit the plan uses), `P = 0`, `c = e_σ`,
+//! `A = [[A_eq, 0]; [A_le, −w]]`, `b = (b_eq, b_le − w)`, `K = {0}^{m_eq} × ℝ₊^{m_le}`. At
+//! the optimum `Aᵀy = 0` on the `z` columns, `wᵀy = 1` and `(b_le − w)ᵀy = −σ*`, so
+//! `bᵀy = −t*` as for the margin itself; when even the equalities are infeasible Clarabel
+//! returns the Farkas multipliers in its dual vector instead.
 
-use super::{FarkasCertificate, FeasibilityLp, LpAnswer, LpBackend};
+use super::{FarkasCertificate, FeasibilityLp, LpAnswer, LpBackend, LpFailure, SolveContext};
 use clarabel::algebra::CscMatrix;
 use clarabel::solver::{DefaultSettings, DefaultSolver, IPSolver, SolverStatus, SupportedConeT};
 
-/// Clarabel with its default tolerances (1e-8), quiet.
-#[derive(Debug, Clone, Default)]
-pub struct ClarabelBackend;
+/// Clarabel, quiet, with its default tolerances (1e-8) or tighter ones.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct ClarabelBackend {
+    /// Feasibility and gap tolerance (Clarabel's `tol_feas`, `tol_gap_abs`, `tol_gap_rel`).
+    pub tolerance: f64,
+    /// The largest LP it is asked about (nonzeros); `None`: any. As a fallback it is
+    /// limited: it needs about 4.5 µs and 0.4 KiB per nonzero here (3.5 s and 280 MiB for a
+    /// 26 000-sample horizon of the acceleration model, 780 000 nonzeros), more beyond.
+    pub max_size: Option<usize>,
+}
+
+/// Clarabel's own default tolerance.
+pub const DEFAULT_TOLERANCE: f64 = 1e-8;
+/// The tolerance of [`ClarabelBackend::tight`]: an answer that failed its check at the default
+/// is solved again at this one.
+pub const TIGHT_TOLERANCE: f64 = 1e-10;
+
+impl Default for ClarabelBackend {
+    fn default() -> Self {
+        ClarabelBackend {
+            tolerance: DEFAULT_TOLERANCE,
+            max_size: None,
+        }
+    }
+}
+
+impl ClarabelBackend {
+    /// Clarabel at [`TIGHT_TOLERANCE`].
+    pub fn tight() -> Self {
+        ClarabelBackend {
+            tolerance: TIGHT_TOLERANCE,
+            max_size: None,
+        }
+    }
+
+    /// The same, asked about LPs of at most `size` nonzeros.
+    pub fn up_to(self, size: usize) -> Self {
+        ClarabelBackend {
+            max_size: Some(size),
+            ..self
+        }
+    }
+}
 
 impl LpBackend for ClarabelBackend {
     fn name(&self) -> &'static str {
-        "clarabel"
+        if self.tolerance < DEFAULT_TOLERANCE {
+            "clarabel-tight"
+        } else {
+            "clarabel"
+        }
     }
 
-    fn solve(&self, lp: &FeasibilityLp) -> LpAnswer {
+    fn max_size(&self) -> Option<usize> {
+        self.max_size
+    }
+
+    fn solve(&self, lp: &FeasibilityLp, context: &SolveContext) -> LpAnswer {
         let (eq, le) = (&lp.equalities, &lp.inequalities);
         let (m_eq, n) = (eq.len(), lp.num_vars);
         let eq_entries = eq.row.iter().zip(&eq.col).zip(&eq.val);
@@ -37,7 +87,15 @@ impl LpBackend for ClarabelBackend {
             vals.push(v);
         }
         let a = CscMatrix::new_from_triplets(m_eq + le.len(), n + 1, rows, cols, vals);
-        let b: Vec<f64> = eq.rhs.iter().chain(&le.rhs).copied().collect();
+        // Solved for `s = 1 + t`: `A_le z − w s ≤ b_le − w`, which is `a z ≤ w s` for every
+        // limit row (`b = w`). With limits far above the move's own size `t*` is close to
+        // −1, and `b + w t` would cancel most of its digits; `s*` has them all.
+        let le_rhs = le
+            .rhs
+            .iter()
+            .zip(&lp.relaxation_weights)
+            .map(|(b, w)| b - w);
+        let b: Vec<f64> = eq.rhs.iter().copied().chain(le_rhs).collect();
         let p = CscMatrix::zeros((n + 1, n + 1));
         let mut c = vec![0.0; n + 1];
         c[n] = 1.0;
@@ -45,13 +103,26 @@ impl LpBackend for ClarabelBackend {
             SupportedConeT::ZeroConeT(m_eq),
             SupportedConeT::NonnegativeConeT(le.len()),
         ];
+        let time_limit = match context.deadline {
+            Some(d) => match d.checked_duration_since(std::time::Instant::now()) {
+                Some(left) => left.as_secs_f64(),
+                None => return LpAnswer::Failed(LpFailure::Deadline),
+            },
+            None => f64::INFINITY,
+        };
         let settings = DefaultSettings {
-            verbose: std::env::var("CRANEPLAN_VERBOSE").is_ok(),
+            verbose: false,
+            time_limit,
+            tol_feas: self.tolerance,
+            tol_gap_abs: self.tolerance,
+            tol_gap_rel: self.tolerance,
+            tol_infeas_abs: self.tolerance,
+            tol_infeas_rel: self.tolerance,
             ..DefaultSettings::default()
         };
         let mut solver = match DefaultSolver::new(&p, &c, &a, &b, &cones, settings) {
             Ok(s) => s,
-            Err(e) => return LpAnswer::Failed(format!("clarabel setup: {e}")),
+            Err(e) => return LpAnswer::Failed(LpFailure::ClarabelSetup(e.to_string())),
         };
         solver.solve();
         let sol = &solver.solution;
@@ -61,17 +132,18 @@ impl LpBackend for ClarabelBackend {
         };
         match sol.status {
             SolverStatus::Solved | SolverStatus::AlmostSolved => LpAnswer::Margin {
-                margin: sol.x[n],
+                margin: sol.x[n] - 1.0,
                 z: sol.x[..n].to_vec(),
                 dual: multipliers(),
             },
             SolverStatus::PrimalInfeasible | SolverStatus::AlmostPrimalInfeasible => {
                 LpAnswer::Infeasible(multipliers())
             }
-            other => LpAnswer::Failed(format!(
-                "clarabel stopped with status {other:?} after {} iterations",
-                sol.iterations
-            )),
+            SolverStatus::MaxTime => LpAnswer::Failed(LpFailure::Deadline),
+            other => LpAnswer::Failed(LpFailure::Clarabel {
+                status: format!("{other:?}"),
+                iterations: sol.iterations,
+            }),
         }
     }
 }

@@ -17,37 +17,21 @@
 //! `O(N)` nonzeros instead of `O(N²)`.
 //!
 //! The variables are scaled deviations from the target, `ζ_{k,i} = (q_{k,i} − q_{f,i}) / s_i`
-//! and `ζ_{u,k} = u_k / s_u`, with `s` the natural size of each quantity (its limit; the move
-//! length for `x`; `θ_max w` for `ω`), and each dynamics row is divided by `s_i`. Since
-//! `G q_f = q_f`, the deviations obey the same eq. (10). Every variable is then of order one,
-//! which the interior-point method needs on fine sample periods (at `T = 0.005 s` the jerk
-//! enters `x` through `T³/6 ≈ 2e-8`).
+//! and `ζ_{u,k} = u_k / s_u`, with `s` the natural size of each quantity in this move
+//! ([`Scales`]), and each dynamics row is divided by `s_i`. Since `G q_f = q_f`, the
+//! deviations obey the same eq. (10). Every variable is then of order one, which the
+//! interior-point method needs on fine sample periods (at `T = 0.005 s` the jerk enters `x`
+//! through `T³/6 ≈ 2e-8`) and on moves far smaller than the limits (a 1e-7 m move, whose
+//! states are 1e-7 of the limits: a solver tolerance of 1e-8 on the limits' scale would
+//! admit plans that miss the target by more than the move).
 
 use super::intersample::Intersample;
 use super::{FeasibilityLp, SparseRows, StageLayout};
-use crate::crane::discretize::DiscreteModel;
+use crate::crane::discretize::{AffineStep, DiscreteModel};
 use crate::crane::model::{ModelKind, ACC, OMEGA, THETA, V, X};
+use crate::planner::search::bounds::rigid_body_time;
 use crate::problem::Problem;
 use nalgebra::{DMatrix, DVector};
-
-/// One affine step `q_{k+1} = G q_k + H u_k + c`: a linearization of the nonlinear crane
-/// about a trajectory (the linear model is `c = 0` with the same `G`, `H` at every step).
-#[derive(Debug, Clone, PartialEq)]
-pub struct AffineStep {
-    /// `∂q_{k+1}/∂q_k`.
-    pub g: DMatrix<f64>,
-    /// `∂q_{k+1}/∂u_k`.
-    pub h: DVector<f64>,
-    /// The constant term.
-    pub c: DVector<f64>,
-}
-
-impl AffineStep {
-    /// `G q + H u + c`.
-    pub fn apply(&self, q: &DVector<f64>, u: f64) -> DVector<f64> {
-        &self.g * q + &self.h * u + &self.c
-    }
-}
 
 /// The maps of the dynamics rows.
 #[derive(Debug, Clone, Copy)]
@@ -154,6 +138,7 @@ impl HorizonLp {
         let n = model.g.nrows();
         // Room for the rows of the limits at the samples; check points may add more.
         let limit_rows = horizon * (2 * n + 1);
+        let scales = Scales::of(problem, n);
         let mut this = HorizonLp {
             horizon,
             state_dim: n,
@@ -168,8 +153,8 @@ impl HorizonLp {
                 }),
             },
             variable_bounds: Vec::new(),
-            state_scale: state_scales(problem, model),
-            input_scale: problem.input_limit(),
+            state_scale: scales.state,
+            input_scale: scales.input,
             target: target_state(problem),
         };
         this.add_dynamics(problem, dynamics);
@@ -328,29 +313,120 @@ impl HorizonLp {
     }
 }
 
-/// The natural size of each state component: the move length (at least one sample at full
-/// speed) for `x`, the limits for `v`, `θ`, `a`, and `θ_max w` for `ω`.
-fn state_scales(problem: &Problem, model: &DiscreteModel) -> Vec<f64> {
-    let l = &problem.limits;
-    let move_length = (problem.target.position - problem.start.position).abs();
-    let x_scale = move_length.max(l.velocity * model.sample_period);
-    let all = [
-        x_scale,
-        l.velocity,
-        l.swing_angle,
-        l.swing_angle * problem.swing_frequency(),
-        l.acceleration,
-    ];
-    all[..model.g.nrows()].to_vec()
+/// The natural size of each quantity in a move, which the LP's variables are measured in.
+///
+/// With `L = |x_f − x_0|`, the rigid-body time `t_rb` of the move at `v_max` and `a_max`
+/// ([`rigid_body_time`], moving starts included) and `τ = max(t_rb, n T)` (an `n`-state
+/// model needs `n` samples), the move's own sizes are
+///
+/// ```text
+/// a = max(a_max (t_rb/τ)², |a_0|, g |θ_0| + l w |ω_0|),   v = max(v_e t_e/τ_e, |v_0|),
+/// θ = max(a / (g + l/τ²), |θ_0|, |ω_0|/w),   ω = max(θ max(w, 1/τ), |ω_0|),
+/// x = max(L, v τ / K),   u = a (acceleration model) or a / (n T) (jerk model),
+/// ```
+///
+/// where the velocity is the rigid profile's peak `v_e = min(v_max, √(a_e L))` at the
+/// acceleration `a_e = min(a_max, g θ_max)` the payload can keep up (its acceleration is
+/// `−g θ`), with `t_e`, `τ_e` the times at `a_e`. A move that takes more than `n` samples
+/// has `τ = t_rb` and sizes at its limits (`v_e` for the velocity); a move far shorter than
+/// `n T` has sizes proportional to `L`. The swing limit does not shrink the accelerations:
+/// held only at the samples, it lets a plan use accelerations far beyond `g θ_max` within
+/// one sample.
+/// Each scale is `K = `[`SCALE_SPAN`] times its size, but never above its limit (`θ_max w`
+/// for `ω`) and never below [`SCALE_FLOOR`] of it; the position's is the move's length. On the paper's cases every scale is the
+/// limit. The scaling changes the LP's conditioning, not its feasible set.
+#[derive(Debug, Clone, PartialEq)]
+pub struct Scales {
+    /// `s_i` of each state component.
+    pub state: Vec<f64>,
+    /// `s_u` of the input.
+    pub input: f64,
 }
 
-/// Adds `z_col ≤ bound` and `−z_col ≤ bound`, each relaxed by `t · bound` in the margin LP.
+/// How far above its estimated size a quantity's scale is set ([`Scales`]).
+pub const SCALE_SPAN: f64 = 10.0;
+/// The least scale, relative to the quantity's limit ([`Scales`]).
+pub const SCALE_FLOOR: f64 = 1e-12;
+/// The least position scale, relative to `max(|x_0|, |x_f|)`: where rounding lies. The
+/// position is always scaled by the move itself, so that a plan that gets the move wrong
+/// misses by the whole move in the LP's units.
+pub const POSITION_FLOOR: f64 = 1e-12;
+
+impl Scales {
+    /// The scales of `problem` for a model with `n` states (4 or 5).
+    pub fn of(problem: &Problem, n: usize) -> Self {
+        let lim = &problem.limits;
+        let s = &problem.start;
+        let (l, g) = (problem.crane.rope_length, problem.crane.gravity);
+        let w = problem.swing_frequency();
+        let t = problem.planner.sample_period;
+        let d = problem.target.position - s.position;
+        let length = d.abs();
+        let shortest = n as f64 * t;
+        let t_rb = rigid_body_time(d, s.velocity, lim.velocity, lim.acceleration);
+        let tau = t_rb.max(shortest);
+        let ratio = t_rb / tau;
+        let a_e = lim.acceleration.min(g * lim.swing_angle);
+        let t_e = rigid_body_time(d, s.velocity, lim.velocity, a_e);
+        let v_peak = lim.velocity.min((a_e * length).sqrt());
+        let a = (lim.acceleration * ratio * ratio)
+            .max(s.acceleration.abs())
+            .max(g * s.swing_angle.abs() + l * w * s.swing_rate.abs());
+        let v = (v_peak * t_e / t_e.max(shortest)).max(s.velocity.abs());
+        let theta = (a / (g + l / (tau * tau)))
+            .max(s.swing_angle.abs())
+            .max(s.swing_rate.abs() / w);
+        let omega = (theta * w.max(1.0 / tau)).max(s.swing_rate.abs());
+        let x = length.max(v * tau / SCALE_SPAN);
+        let u = match problem.model_kind() {
+            ModelKind::Acceleration => a,
+            ModelKind::Jerk => a / (n as f64 * t),
+        };
+        let scaled = |size: f64, limit: f64| {
+            let scale = (SCALE_SPAN * size).min(limit);
+            if scale.is_finite() {
+                scale.max(SCALE_FLOOR * limit)
+            } else {
+                limit
+            }
+        };
+        let positions = s.position.abs().max(problem.target.position.abs());
+        let all = [
+            x.max(POSITION_FLOOR * positions).max(f64::MIN_POSITIVE),
+            scaled(v, lim.velocity),
+            scaled(theta, lim.swing_angle),
+            scaled(omega, lim.swing_angle * w),
+            scaled(a, lim.acceleration),
+        ];
+        Scales {
+            state: all[..n].to_vec(),
+            input: scaled(u, problem.input_limit()),
+        }
+    }
+}
+
+/// Adds `z_col ≤ bound` and `−z_col ≤ bound`, each relaxed by `t ·`[`relaxation`]`(bound)`
+/// in the margin LP.
 pub(super) fn add_box(lp: &mut FeasibilityLp, col: usize, bound: f64) {
     for sign in [1.0, -1.0] {
         let row = lp.inequalities.push_row(bound);
         lp.inequalities.add(row, col, sign);
-        lp.relaxation_weights.push(bound);
+        lp.relaxation_weights.push(relaxation(bound));
     }
+}
+
+/// The largest weight of a row in the margin LP: a limit row's weight is its scaled bound,
+/// but at most this (see the module docs of [`crate::planner::lp`]).
+pub const MAX_WEIGHT: f64 = 1e3;
+
+/// The weight of a limit row with scaled bound `b`: `b` itself (so that `t` relaxes every
+/// limit by the same fraction), but at most [`MAX_WEIGHT`]. Any weights `w ≥ 0` leave the
+/// LP feasible iff `t* ≤ 0`, with the same certificates; a bound far above the move's own
+/// size (`b` in the millions: a limit a million times the motion it bounds) would otherwise
+/// put `t*` at `−1 + 1e-7` and make `b + w t` cancel seven digits. On every move whose scales
+/// are its limits `b = 1` and nothing changes.
+pub(super) fn relaxation(bound: f64) -> f64 {
+    bound.min(MAX_WEIGHT)
 }
 
 #[cfg(test)]
@@ -358,29 +434,14 @@ mod tests {
     use super::*;
     use crate::crane::discretize::zero_order_hold;
     use crate::crane::model::ContinuousModel;
-    use crate::problem::{Crane, Limits, Planner, Start, Target};
+    use crate::problem::{Crane, Limits};
 
     fn problem(jerk: Option<f64>) -> Problem {
-        Problem {
-            crane: Crane::new(1.2, 9.8),
-            start: Start::default(),
-            target: Target { position: 1.0 },
-            limits: Limits {
-                swing_angle: 0.1,
-                velocity: 2.0,
-                acceleration: 1.0,
-                jerk,
-            },
-            planner: Planner {
-                sample_period: 0.1,
-                no_overshoot: true,
-                max_duration: 60.0,
-                between_samples: false,
-                model: crate::problem::SwingModel::Linear,
-            },
-            controller: None,
-            disturbance: None,
-        }
+        let mut p = Problem::new(Crane::new(1.2, 9.8), 1.0, Limits::new(0.1, 2.0, 1.0), 0.1);
+        p.limits.jerk = jerk;
+        p.planner.no_overshoot = true;
+        p.planner.max_duration = Some(60.0);
+        p
     }
 
     #[test]
@@ -430,5 +491,47 @@ mod tests {
         // 4 free samples × (3 boxes × 2 + 1 no-overshoot) + 5 inputs × 2.
         assert_eq!(lp.lp.inequalities.len(), 4 * 7 + 10);
         assert_eq!(lp.lp.num_vars, 5 * 6 - 5);
+    }
+}
+
+#[cfg(test)]
+mod scale_tests {
+    use super::*;
+    use crate::problem::paper_simulation;
+
+    #[test]
+    fn the_paper_case_is_scaled_by_its_limits() {
+        let p = paper_simulation();
+        let s = Scales::of(&p, 4);
+        let w = p.swing_frequency();
+        assert_eq!(s.state, vec![10.0, 2.0, 0.1, 0.1 * w]);
+        assert_eq!(s.input, 1.0);
+        let mut jerk = p.clone();
+        jerk.limits.jerk = Some(2.0);
+        let s = Scales::of(&jerk, 5);
+        assert_eq!(s.state[4], 1.0);
+        assert_eq!(s.input, 2.0);
+    }
+
+    #[test]
+    fn a_tiny_move_is_scaled_by_its_length() {
+        let mut p = paper_simulation();
+        p.target.position = 1e-7;
+        p.planner.sample_period = 0.1;
+        let s = Scales::of(&p, 4);
+        assert_eq!(s.state[0], 1e-7);
+        // Every scale is proportional to the move, far below its limit.
+        for (scale, limit) in s.state[1..]
+            .iter()
+            .zip([2.0, 0.1, 0.1 * p.swing_frequency()])
+        {
+            assert!(*scale < 1e-4 * limit, "{scale} vs {limit}");
+        }
+        let mut q = p.clone();
+        q.target.position = 2e-7;
+        let twice = Scales::of(&q, 4);
+        for (a, b) in s.state.iter().zip(&twice.state) {
+            assert!((b / a - 2.0).abs() < 1e-9, "{a} {b}");
+        }
     }
 }

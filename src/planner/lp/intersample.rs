@@ -15,16 +15,26 @@
 //!
 //! The acceleration is held or linear between samples, so C3 and C4 at the samples already
 //! hold everywhere. `M` is the least number of sub-intervals for which each margin is at most
-//! [`MARGIN_FRACTION`] of its limit; the cost in arrival time is what that margin costs.
+//! [`MARGIN_FRACTION`] of its limit, but at most [`MAX_SUBINTERVALS`] (with a larger margin)
+//! unless the margin would then exceed [`MAX_MARGIN_FRACTION`]; the cost in arrival time is
+//! what that margin costs.
 
-use super::formulation::{add_box, start_state, target_state, AffineStep, HorizonLp};
+use super::formulation::{add_box, relaxation, start_state, target_state, HorizonLp};
+use crate::crane::discretize::AffineStep;
 use crate::crane::discretize::{zero_order_hold, DiscreteModel};
 use crate::crane::model::{ContinuousModel, ModelKind, THETA, V};
 use crate::problem::Problem;
 use nalgebra::{DMatrix, DVector};
 
-/// Largest margin, as a fraction of its limit, that the check points leave.
+/// Largest margin, as a fraction of its limit, that the check points leave when at most
+/// [`MAX_SUBINTERVALS`] per interval suffice.
 pub const MARGIN_FRACTION: f64 = 1e-4;
+/// Most sub-intervals per sample interval, unless the margin would exceed
+/// [`MAX_MARGIN_FRACTION`]: a coarse sample period with a jerk limit far above the
+/// acceleration limit would otherwise ask for hundreds per interval (a million rows).
+pub const MAX_SUBINTERVALS: usize = 64;
+/// The margin the check points may leave at most, as a fraction of its limit.
+pub const MAX_MARGIN_FRACTION: f64 = 0.1;
 
 /// The check points of one interval and the bounds that hold there.
 #[derive(Debug, Clone, PartialEq)]
@@ -54,7 +64,11 @@ impl Intersample {
         if jerk > 0.0 {
             h_max = h_max.min((8.0 * MARGIN_FRACTION * lim.velocity / jerk).sqrt());
         }
-        let m = (t / h_max).ceil().max(1.0) as usize;
+        // As many check points as the margin fraction needs, but at most MAX_SUBINTERVALS
+        // unless the margin would then exceed MAX_MARGIN_FRACTION (it grows with 1/M²).
+        let needed = (t / h_max).ceil().max(1.0);
+        let widest = (needed * (MARGIN_FRACTION / MAX_MARGIN_FRACTION).sqrt()).ceil();
+        let m = needed.min(widest.max(MAX_SUBINTERVALS as f64)) as usize;
         let h = t / m as f64;
         Intersample {
             subintervals: m,
@@ -139,7 +153,7 @@ impl HorizonLp {
             for &(col, coef) in terms {
                 self.lp.inequalities.add(row, col, sign * coef);
             }
-            self.lp.relaxation_weights.push(bound);
+            self.lp.relaxation_weights.push(relaxation(bound));
         }
     }
 }

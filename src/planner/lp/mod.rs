@@ -16,10 +16,13 @@
 pub mod certificate;
 pub mod clarabel_backend;
 mod costate;
+pub mod dynamics_only;
 pub mod formulation;
 pub mod intersample;
+pub mod landing;
 pub mod structured;
 
+use crate::planner::settings::Observer;
 pub use clarabel_backend::ClarabelBackend;
 pub use formulation::HorizonLp;
 pub use structured::StructuredBackend;
@@ -145,8 +148,94 @@ pub enum LpAnswer {
     },
     /// The equalities cannot hold whatever the limits: a Farkas certificate.
     Infeasible(FarkasCertificate),
-    /// The solver stopped without an answer (iteration limit, numerical trouble, ...).
-    Failed(String),
+    /// The solver stopped without an answer.
+    Failed(LpFailure),
+}
+
+/// Why a backend gave no answer.
+#[derive(Debug, Clone, PartialEq, thiserror::Error)]
+#[non_exhaustive]
+pub enum LpFailure {
+    /// A structured backend was given an LP without a [`StageLayout`].
+    #[error("the LP has no stage layout")]
+    NoStageLayout,
+    /// The LP's rows do not have the stage structure its layout claims.
+    #[error("the LP is not in stage form: {0}")]
+    NotStageForm(String),
+    /// The structured backend has no kernel for this state dimension.
+    #[error("state dimension {0} is not supported")]
+    StateDimension(usize),
+    /// The dynamics alone cannot hold (no starting point exists).
+    #[error("the dynamics cannot reach the target in this horizon (no starting point)")]
+    NoStart,
+    /// The Newton step broke down before the iterate was accurate enough.
+    #[error("{what} at error {error:.1e}")]
+    Breakdown {
+        /// What broke down.
+        what: &'static str,
+        /// The iterate's error then.
+        error: f64,
+    },
+    /// The iteration limit was reached.
+    #[error("no convergence in {0} interior-point iterations")]
+    NoConvergence(usize),
+    /// The iterates left every sensible range (a margin beyond [`MAX_MARGIN`]).
+    #[error("the iterates diverge (margin {0:.3e})")]
+    Diverged(f64),
+    /// The deadline passed during the solve.
+    #[error("the time limit passed during the solve")]
+    Deadline,
+    /// The LP is larger than the backend is asked about ([`LpBackend::max_size`]).
+    #[error("not asked: the LP has {size} nonzeros, more than its limit of {limit}")]
+    TooLarge {
+        /// The LP's nonzeros.
+        size: usize,
+        /// The backend's limit.
+        limit: usize,
+    },
+    /// The plan's fallback budget is spent
+    /// ([`crate::planner::settings::PlanSettings::max_fallback_size`]).
+    #[error(
+        "not asked: the LP's {size} nonzeros would pass the plan's fallback budget of {limit}"
+    )]
+    BudgetSpent {
+        /// The LP's nonzeros.
+        size: usize,
+        /// The budget.
+        limit: usize,
+    },
+    /// Clarabel could not be set up.
+    #[error("clarabel setup: {0}")]
+    ClarabelSetup(String),
+    /// Clarabel stopped with a status other than solved or infeasible.
+    #[error("clarabel stopped with status {status} after {iterations} iterations")]
+    Clarabel {
+        /// Its status, as Clarabel names it.
+        status: String,
+        /// Its iterations.
+        iterations: u32,
+    },
+}
+
+/// Margins beyond this mean the iterates diverge: every limit would have to be a million
+/// times looser, which no horizon the search asks about needs.
+pub const MAX_MARGIN: f64 = 1e6;
+
+/// What a backend may use beside the LP: where to report its iterations, and when to stop.
+#[derive(Clone, Copy, Default)]
+pub struct SolveContext<'a> {
+    /// Receives one [`crate::planner::settings::Event::Iteration`] per interior-point iteration, when set.
+    pub observer: Option<&'a dyn Observer>,
+    /// The solve gives up ([`LpFailure::Deadline`]) once this instant has passed.
+    pub deadline: Option<std::time::Instant>,
+}
+
+impl SolveContext<'_> {
+    /// Whether the deadline has passed.
+    pub fn expired(&self) -> bool {
+        self.deadline
+            .is_some_and(|d| std::time::Instant::now() >= d)
+    }
 }
 
 /// Multipliers `y = (y_eq, y_le)`, `y_le ≥ 0`, with `A_eqᵀ y_eq + A_leᵀ y_le = 0` and
@@ -164,12 +253,18 @@ pub struct FarkasCertificate {
 pub trait LpBackend: Sync {
     /// A short name for reports, e.g. `"clarabel"`.
     fn name(&self) -> &'static str;
+    /// The largest LP (nonzeros of its equality and inequality rows together) the backend is
+    /// asked about; `None` (the default): any. A larger one passes to the next backend
+    /// without a solve.
+    fn max_size(&self) -> Option<usize> {
+        None
+    }
     /// Solves the margin LP of `lp`.
-    fn solve(&self, lp: &FeasibilityLp) -> LpAnswer;
+    fn solve(&self, lp: &FeasibilityLp, context: &SolveContext) -> LpAnswer;
     /// Like [`LpBackend::solve`], but may stop once the sign of `t*` is decided: the margin
     /// is then the one `z` attains when `≤ 0` (an upper bound on `t*`), or the bound the dual
     /// multipliers give when `> 0` (a lower bound). The default solves to optimality.
-    fn solve_for_sign(&self, lp: &FeasibilityLp) -> LpAnswer {
-        self.solve(lp)
+    fn solve_for_sign(&self, lp: &FeasibilityLp, context: &SolveContext) -> LpAnswer {
+        self.solve(lp, context)
     }
 }

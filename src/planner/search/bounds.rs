@@ -8,6 +8,11 @@
 //! The swing is ignored, so the double integrator's minimum time `t_rb` bounds the arrival
 //! time from below: `N* ≥ ⌈t_rb / T⌉`.
 //!
+//! A second bound comes from the payload: the swing limit bounds the payload's own
+//! acceleration ([`payload_time`]). On the paper's cases the rigid-body bound is the larger;
+//! on a long move with a tight swing limit the payload's can exceed the cap by itself, which
+//! proves "no plan" without an LP.
+//!
 //! `t_rb` is the bang-(cruise)-bang closed form: with `d = x_f − x0 ≥ 0` (mirror otherwise)
 //! and stopping distance `s = v0|v0|/(2 a_max)`:
 //! * if `v0 ≥ 0` and `s ≤ d`: peak `v_p = √((2 a_max d + v0²)/2)`; if `v_p ≤ v_max`,
@@ -17,6 +22,7 @@
 
 use crate::crane::model::ModelKind;
 use crate::problem::Problem;
+use serde::Serialize;
 
 /// Minimum time (s) for a double integrator from `(0, v0)` to `(d, 0)` with `|v| ≤ v_max`,
 /// `|a| ≤ a_max`; requires `|v0| ≤ v_max`.
@@ -45,8 +51,59 @@ pub fn rest_to_rest_time(d: f64, v_max: f64, a_max: f64) -> f64 {
     }
 }
 
-/// The least horizon (samples) not ruled out by [`rigid_body_time`]; at least 1.
-pub fn lower_bound_samples(problem: &Problem) -> usize {
+/// Which argument gives a [`LowerBound`].
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Serialize)]
+#[serde(rename_all = "snake_case")]
+pub enum BoundKind {
+    /// The trolley alone, without the swing: [`rigid_body_time`].
+    RigidBody,
+    /// The payload alone, whose acceleration the swing limit bounds: [`payload_time`].
+    Payload,
+}
+
+/// A horizon below which no plan exists, and why.
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Serialize)]
+pub struct LowerBound {
+    /// No plan has fewer samples (at least 1).
+    pub samples: usize,
+    /// The argument (JSON `bound`: `rigid_body` or `payload`).
+    #[serde(rename = "bound")]
+    pub kind: BoundKind,
+}
+
+/// The largest `|θ(t)|` any plan can reach between samples when `|θ_k| ≤ θ_max` at the samples
+/// and `|a| ≤ a_max` (rad): with `F = w² Θ + a_max/l` bounding `|θ''|`, a peak `Θ` lies within
+/// `T/2` of a sample, so `Θ ≤ θ_max + F T²/8`, i.e.
+/// `Θ = (θ_max + a_max T²/(8 l)) / (1 − w² T²/8)` (`wT ≤ π/2` keeps the denominator above
+/// 0.69).
+pub fn swing_between_samples(problem: &Problem) -> f64 {
+    let t = problem.planner.sample_period;
+    let (l, w) = (problem.crane.rope_length, problem.swing_frequency());
+    let lim = &problem.limits;
+    let theta = if problem.planner.between_samples {
+        lim.swing_angle
+    } else {
+        (lim.swing_angle + lim.acceleration * t * t / (8.0 * l)) / (1.0 - w * w * t * t / 8.0)
+    };
+    theta.max(problem.start.swing_angle.abs())
+}
+
+/// Minimum time (s) for the payload: on the linear model the payload's position
+/// `p = x + l θ` obeys `p'' = x'' + l θ'' = −g θ`, so `|p''| ≤ g Θ` with Θ from
+/// [`swing_between_samples`]. It starts at `p0 = x0 + l θ0` with `p0' = v0 + l ω0` and ends at
+/// rest at `x_f`, so the double integrator's time with that acceleration limit alone bounds
+/// the arrival time from below.
+pub fn payload_time(problem: &Problem) -> f64 {
+    let (l, g) = (problem.crane.rope_length, problem.crane.gravity);
+    let s = &problem.start;
+    let d = problem.target.position - (s.position + l * s.swing_angle);
+    let v0 = s.velocity + l * s.swing_rate;
+    rigid_body_time(d, v0, f64::INFINITY, g * swing_between_samples(problem))
+}
+
+/// The least horizon (samples) not ruled out by [`rigid_body_time`] or [`payload_time`],
+/// whichever rules out more; at least 1.
+pub fn lower_bound(problem: &Problem) -> LowerBound {
     let t = problem.planner.sample_period;
     let l = &problem.limits;
     let v_max = match problem.model_kind() {
@@ -54,10 +111,38 @@ pub fn lower_bound_samples(problem: &Problem) -> usize {
         ModelKind::Jerk => l.velocity + l.jerk.unwrap_or(0.0) * t * t / 8.0,
     };
     let d = problem.target.position - problem.start.position;
-    let t_rb = rigid_body_time(d, problem.start.velocity, v_max, l.acceleration);
-    // Rounding must never raise the bound: shave a relative 1e-9 before the ceiling.
-    let samples = (t_rb / t * (1.0 - 1e-9)).ceil();
-    (samples as usize).max(1)
+    let samples = |seconds: f64| {
+        // Rounding must never raise the bound: shave a relative 1e-9 before the ceiling.
+        let n = (seconds / t * (1.0 - 1e-9)).ceil();
+        if n.is_finite() && n >= 1.0 {
+            n.min(usize::MAX as f64) as usize
+        } else {
+            1
+        }
+    };
+    let rigid = LowerBound {
+        samples: samples(rigid_body_time(
+            d,
+            problem.start.velocity,
+            v_max,
+            l.acceleration,
+        )),
+        kind: BoundKind::RigidBody,
+    };
+    let payload = LowerBound {
+        samples: samples(payload_time(problem)),
+        kind: BoundKind::Payload,
+    };
+    if payload.samples > rigid.samples {
+        payload
+    } else {
+        rigid
+    }
+}
+
+/// [`lower_bound`]'s samples.
+pub fn lower_bound_samples(problem: &Problem) -> usize {
+    lower_bound(problem).samples
 }
 
 #[cfg(test)]
@@ -83,6 +168,34 @@ mod tests {
         // Too fast to stop before a target 0.1 m ahead: stop after 0.5 m, come back 0.4 m.
         let t = rigid_body_time(0.1, 1.0, 2.0, 1.0);
         assert!((t - (1.0 + 2.0 * 0.4f64.sqrt())).abs() < 1e-12);
+    }
+
+    #[test]
+    fn the_payload_bound_is_the_double_integrator_at_g_theta() {
+        // 1 km with a 1e-5 rad swing limit: the payload accelerates at most g Θ, with Θ a
+        // little above 1e-5 rad between samples, so it needs about 2 sqrt(1000 / 1.07e-4)
+        // ≈ 6100 s, ten times the 600 s cap.
+        let mut p = crate::problem::paper_simulation();
+        p.target.position = 1000.0;
+        p.limits.swing_angle = 1e-5;
+        p.planner.sample_period = 0.003;
+        let t = payload_time(&p);
+        assert!((t - 2.0 * (1000.0 / (9.8 * swing_between_samples(&p))).sqrt()).abs() < 1e-9);
+        assert!((6000.0..6389.0).contains(&t), "{t}");
+        assert_eq!(lower_bound(&p).kind, BoundKind::Payload);
+        // On the paper's case the rigid body binds: 7 s against 2 sqrt(10 / 0.98) = 6.4 s.
+        let p = crate::problem::paper_simulation();
+        assert_eq!(lower_bound(&p).kind, BoundKind::RigidBody);
+        assert_eq!(lower_bound(&p).samples, 350);
+    }
+
+    #[test]
+    fn the_swing_between_samples_bounds_a_free_oscillation() {
+        // A plan may hold θ_max at two samples with a peak between: the bound covers the
+        // largest such peak of a free swing with a = a_max.
+        let p = crate::problem::paper_simulation();
+        let bound = swing_between_samples(&p);
+        assert!(bound > p.limits.swing_angle && bound < 1.01 * p.limits.swing_angle);
     }
 
     #[test]

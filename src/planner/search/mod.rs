@@ -21,14 +21,19 @@
 //! two threads when the guess is sharp.
 
 pub mod bounds;
+pub mod failure;
 mod oracle;
 pub mod secant;
+pub mod work;
 
+pub use failure::{Attempt, AttemptProblem, FailureCause, RefineFailure, SearchFailure};
 pub use oracle::{HorizonOracle, Infeasibility, Precision, Probe};
+pub use work::{Purpose, Solve, Work};
 
-use crate::planner::lp::LpBackend;
+use crate::planner::settings::Event;
 use crate::planner::verify::{verify, VerifiedPlan};
 use crate::problem::Problem;
+use bounds::LowerBound;
 use serde::Serialize;
 
 /// The evidence that `samples` is the minimum.
@@ -46,6 +51,17 @@ pub struct Certificate {
     pub infeasibility: Option<Infeasibility>,
 }
 
+/// Why nothing arrives within the cap.
+#[derive(Debug, Clone, Copy, PartialEq, Serialize)]
+#[serde(tag = "kind", rename_all = "snake_case")]
+#[non_exhaustive]
+pub enum NoPlanEvidence {
+    /// A lower bound on `N*` beyond the cap: no LP needed ([`bounds`]).
+    LowerBound(LowerBound),
+    /// The LP at the cap is infeasible, with its checked certificate.
+    AtCap(Infeasibility),
+}
+
 /// How the search ended.
 #[derive(Debug, Clone, PartialEq)]
 pub enum SearchOutcome {
@@ -60,28 +76,11 @@ pub enum SearchOutcome {
     NoPlan {
         /// The cap searched (samples).
         max_samples: usize,
-        /// The LP's evidence at the cap; `None` when the rigid-body bound alone exceeds the
-        /// cap (no LP needed).
-        at_cap: Option<Infeasibility>,
+        /// Why.
+        evidence: NoPlanEvidence,
     },
-    /// A solver gave no answer, or a plan it returned failed verification.
-    Failed {
-        /// The horizon at which it happened.
-        samples: usize,
-        /// What went wrong.
-        reason: String,
-    },
-}
-
-/// The outcome with the LP work it took.
-#[derive(Debug, Clone, PartialEq)]
-pub struct SearchResult {
-    /// How the search ended.
-    pub outcome: SearchOutcome,
-    /// Every LP solved, in order: `(N, feasible)`.
-    pub probes: Vec<(usize, bool)>,
-    /// LPs solved on a coarser grid to calibrate the search ([`secant`]).
-    pub calibration_solves: usize,
+    /// No backend gave a usable answer at some horizon, or the work budget ran out.
+    Failed(SearchFailure),
 }
 
 /// How the search picks the next horizon to probe.
@@ -104,33 +103,23 @@ impl Strategy {
     }
 }
 
-/// Finds the minimum horizon for a validated `problem` with `backend`.
+/// Finds the minimum horizon for a validated `problem`, asking `oracle`'s backends.
 pub fn minimum_horizon(
     problem: &Problem,
-    backend: &dyn LpBackend,
+    oracle: &HorizonOracle,
     strategy: Strategy,
-) -> SearchResult {
-    let mut oracle = HorizonOracle::new(problem, backend);
-    let mut calibration_solves = 0;
-    let outcome = match search(problem, &mut oracle, strategy, &mut calibration_solves) {
+) -> SearchOutcome {
+    match search(problem, oracle, strategy) {
         Ok(outcome) => outcome,
-        Err((samples, reason)) => SearchOutcome::Failed { samples, reason },
-    };
-    SearchResult {
-        outcome,
-        probes: oracle.probes,
-        calibration_solves,
+        Err(failure) => SearchOutcome::Failed(failure),
     }
 }
 
-type Failure = (usize, String);
-
 fn search(
     problem: &Problem,
-    oracle: &mut HorizonOracle,
+    oracle: &HorizonOracle,
     strategy: Strategy,
-    calibration_solves: &mut usize,
-) -> Result<SearchOutcome, Failure> {
+) -> Result<SearchOutcome, SearchFailure> {
     if oracle.start_is_target() {
         let certificate = Certificate {
             samples: 0,
@@ -138,38 +127,46 @@ fn search(
             infeasible_samples: None,
             infeasibility: None,
         };
-        let plan = verify(problem, Vec::new()).map_err(|e| (0, e.to_string()))?;
+        let plan = verify(problem, Vec::new()).map_err(|e| SearchFailure {
+            samples: 0,
+            cause: FailureCause::Unanswered(vec![Attempt {
+                backend: "none",
+                problem: AttemptProblem::Unverified(e),
+            }]),
+        })?;
         return Ok(SearchOutcome::Found {
             certificate,
             plan: Box::new(plan),
         });
     }
     let max_samples = problem.max_samples();
-    let lower = bounds::lower_bound_samples(problem);
-    if lower > max_samples {
+    let lower = bounds::lower_bound(problem);
+    oracle.work().settings().notify(&Event::Search {
+        lower_bound: lower.samples,
+        max_samples,
+    });
+    if lower.samples > max_samples {
         return Ok(SearchOutcome::NoPlan {
             max_samples,
-            at_cap: None,
+            evidence: NoPlanEvidence::LowerBound(lower),
         });
     }
     let mut bracket = Bracket {
-        lo: lower - 1,
+        lo: lower.samples - 1,
         lo_evidence: None,
         hi: None,
     };
     let mut next = match strategy {
-        Strategy::Bisection => Next::Bisection(Gallop::new(lower)),
-        Strategy::Secant => {
-            let secant = secant::Secant::new(problem, oracle.backend());
-            *calibration_solves = secant.calibration_solves();
-            Next::Secant(secant)
-        }
+        Strategy::Bisection => Next::Bisection(Gallop::new(lower.samples)),
+        Strategy::Secant => Next::Secant(secant::Secant::new(problem, oracle)?),
     };
-    loop {
+    let hi = loop {
         if bracket.hi_samples() == bracket.lo + 1 {
             // Make sure N* − 1 has an LP's evidence, not only the bound's.
             if bracket.lo == 0 || bracket.lo_evidence.is_some() {
-                break;
+                if let Some(hi) = bracket.hi.take() {
+                    break hi;
+                }
             }
             let lo = bracket.lo;
             let precision = match next {
@@ -180,9 +177,13 @@ fn search(
             continue;
         }
         if bracket.hi.is_none() && bracket.lo >= max_samples {
+            let evidence = match bracket.lo_evidence {
+                Some(e) => NoPlanEvidence::AtCap(e),
+                None => NoPlanEvidence::LowerBound(lower),
+            };
             return Ok(SearchOutcome::NoPlan {
                 max_samples,
-                at_cap: bracket.lo_evidence,
+                evidence,
             });
         }
         let (guess, near) = match &mut next {
@@ -221,8 +222,7 @@ fn search(
             secant.record(candidate, &probe, precision, candidate >= guess, false);
         }
         bracket.record(candidate, probe);
-    }
-    let hi = bracket.hi.expect("the loop ends with a feasible horizon");
+    };
     let certificate = Certificate {
         samples: hi.samples,
         limit_slack: hi.slack,

@@ -1,20 +1,25 @@
-//! One question to the LP backend: "can the crane arrive in `N` samples?", with the answer
+//! One question to the LP backends: "can the crane arrive in `N` samples?", with the answer
 //! checked before the search may use it.
 
-use super::Failure;
+use super::failure::{Attempt, AttemptProblem, FailureCause, SearchFailure};
+use super::work::{Purpose, Solve, Work};
 use crate::crane::discretize::{zero_order_hold, DiscreteModel};
 use crate::crane::model::ContinuousModel;
 use crate::planner::lp::certificate::{self, InfeasibilityCheck};
+use crate::planner::lp::dynamics_only;
 use crate::planner::lp::formulation::Dynamics;
 use crate::planner::lp::formulation::{start_state, target_state};
 use crate::planner::lp::intersample::Intersample;
+use crate::planner::lp::landing::land;
 use crate::planner::lp::{FarkasCertificate, HorizonLp, LpAnswer, LpBackend};
 use crate::planner::verify::{verify, VerifiedPlan};
 use crate::problem::Problem;
 use serde::Serialize;
+use std::time::Instant;
 
 /// How precisely a probe's margin is needed.
-#[derive(Debug, Clone, Copy, PartialEq, Eq)]
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Serialize)]
+#[serde(rename_all = "snake_case")]
 pub enum Precision {
     /// `t*` itself ([`LpBackend::solve`]).
     Margin,
@@ -46,21 +51,39 @@ pub struct Infeasibility {
     pub limit_shortfall: Option<f64>,
     /// The independent check of the Farkas certificate.
     pub farkas: InfeasibilityCheck,
+    /// Solved for the sign only ([`Precision::Sign`]): `limit_shortfall` is a lower bound.
+    pub sign_only: bool,
 }
 
-/// Builds, solves and checks feasibility LPs for one problem; records every solve.
+/// Builds, solves and checks feasibility LPs for one problem.
+///
+/// A probe asks the backends in order. The first checked answer is the probe's: a plan that
+/// passes verification, or an infeasibility whose certificate is proven. A backend that fails,
+/// claims a plan that fails verification, or claims infeasibility without a proof passes the
+/// question to the next one (an unproven infeasibility is kept, and is the answer when no
+/// backend does better). Every solve counts against the [`Work`] budget.
 pub struct HorizonOracle<'a> {
     problem: &'a Problem,
-    backend: &'a dyn LpBackend,
+    backends: &'a [&'a dyn LpBackend],
+    work: &'a Work<'a>,
     model: DiscreteModel,
     intersample: Option<Intersample>,
-    /// Every LP solved: `(N, feasible)`.
-    pub probes: Vec<(usize, bool)>,
+}
+
+/// A backend's answer, checked.
+enum Checked {
+    Feasible(Box<VerifiedPlan>, f64),
+    Infeasible(Infeasibility),
+    Unusable(AttemptProblem),
 }
 
 impl<'a> HorizonOracle<'a> {
     /// Discretizes the problem's model once for all probes.
-    pub fn new(problem: &'a Problem, backend: &'a dyn LpBackend) -> Self {
+    pub fn new(
+        problem: &'a Problem,
+        backends: &'a [&'a dyn LpBackend],
+        work: &'a Work<'a>,
+    ) -> Self {
         let continuous = ContinuousModel::crane(
             problem.model_kind(),
             problem.crane.rope_length,
@@ -68,19 +91,24 @@ impl<'a> HorizonOracle<'a> {
         );
         HorizonOracle {
             problem,
-            backend,
+            backends,
+            work,
             model: zero_order_hold(&continuous, problem.planner.sample_period),
             intersample: problem
                 .planner
                 .between_samples
                 .then(|| Intersample::new(problem, &continuous)),
-            probes: Vec::new(),
         }
     }
 
-    /// The LP backend.
-    pub fn backend(&self) -> &'a dyn LpBackend {
-        self.backend
+    /// The backends, in the order they are asked.
+    pub fn backends(&self) -> &'a [&'a dyn LpBackend] {
+        self.backends
+    }
+
+    /// The work budget.
+    pub fn work(&self) -> &'a Work<'a> {
+        self.work
     }
 
     /// Whether the start is already the target at rest (`N* = 0`).
@@ -88,78 +116,193 @@ impl<'a> HorizonOracle<'a> {
         start_state(self.problem) == target_state(self.problem)
     }
 
-    /// Decides horizon `samples ≥ 1`; a plan that fails verification is an error.
-    pub fn probe(&mut self, samples: usize, precision: Precision) -> Result<Probe, Failure> {
-        let (lp, answer) = self.solve(samples, precision);
-        self.check(samples, &lp, answer)
+    /// Decides horizon `samples ≥ 1`.
+    pub fn probe(&self, samples: usize, precision: Precision) -> Result<Probe, SearchFailure> {
+        let lp = self.build(samples);
+        let fail = |cause| SearchFailure { samples, cause };
+        let mut attempts = Vec::new();
+        let mut unproven = None;
+        if samples < lp.state_dim {
+            if let Some(evidence) = self.dynamics_only(&lp)? {
+                return Ok(Probe::Infeasible(evidence));
+            }
+        }
+        let size = lp.lp.equalities.val.len() + lp.lp.inequalities.val.len();
+        for (position, &backend) in self.backends.iter().enumerate() {
+            if let Err(why) = self.work.may_ask(position, backend, size) {
+                attempts.push(Attempt {
+                    backend: backend.name(),
+                    problem: AttemptProblem::Failed(why),
+                });
+                continue;
+            }
+            self.work.spend().map_err(fail)?;
+            let started = Instant::now();
+            let context = self.work.context();
+            let answer = match precision {
+                Precision::Margin => backend.solve(&lp.lp, &context),
+                Precision::Sign => backend.solve_for_sign(&lp.lp, &context),
+            };
+            let margin = match &answer {
+                LpAnswer::Margin { margin, .. } => Some(*margin),
+                _ => None,
+            };
+            let checked = self.check(&lp, answer, precision);
+            let feasible = match &checked {
+                Checked::Feasible(..) => Some(true),
+                Checked::Infeasible(_) => Some(false),
+                Checked::Unusable(_) => None,
+            };
+            let solve = Solve {
+                samples,
+                purpose: Purpose::Search,
+                backend: backend.name(),
+                feasible,
+                sign_only: precision == Precision::Sign,
+            };
+            let problem = match &checked {
+                Checked::Unusable(AttemptProblem::Failed(why)) => Some(why.to_string()),
+                Checked::Unusable(AttemptProblem::Unverified(why)) => Some(why.to_string()),
+                _ => None,
+            };
+            self.work.record(solve, margin, problem, started.elapsed());
+            match checked {
+                Checked::Feasible(plan, slack) => return Ok(Probe::Feasible { plan, slack }),
+                Checked::Infeasible(evidence) if evidence.farkas.proven => {
+                    return Ok(Probe::Infeasible(evidence))
+                }
+                Checked::Infeasible(evidence) => {
+                    unproven.get_or_insert(evidence);
+                }
+                Checked::Unusable(problem) => attempts.push(Attempt {
+                    backend: backend.name(),
+                    problem,
+                }),
+            }
+        }
+        match unproven {
+            Some(evidence) => Ok(Probe::Infeasible(evidence)),
+            None => Err(fail(FailureCause::Unanswered(attempts))),
+        }
+    }
+
+    /// Fewer samples than states: the proven infeasibility of the dynamics alone, when they
+    /// cannot reach the target ([`crate::planner::lp::dynamics_only`]).
+    fn dynamics_only(&self, lp: &HorizonLp) -> Result<Option<Infeasibility>, SearchFailure> {
+        let samples = lp.horizon;
+        self.work
+            .spend()
+            .map_err(|cause| SearchFailure { samples, cause })?;
+        let started = Instant::now();
+        let evidence = dynamics_only::certificate(&lp.lp)
+            .map(|cert| certificate::check(&lp.lp, &lp.variable_bounds, &cert))
+            .filter(|check| check.proven)
+            .map(|farkas| Infeasibility {
+                limit_shortfall: None,
+                farkas,
+                sign_only: false,
+            });
+        let solve = Solve {
+            samples,
+            purpose: Purpose::Search,
+            backend: "dynamics-only",
+            feasible: evidence.map(|_| false),
+            sign_only: false,
+        };
+        self.work.record(solve, None, None, started.elapsed());
+        Ok(evidence)
     }
 
     /// Decides two horizons at once, the second on another thread (the LPs are
     /// independent); the results in the same order.
     pub fn probe_pair(
-        &mut self,
+        &self,
         (first, second): (usize, usize),
         precision: Precision,
-    ) -> [Result<Probe, Failure>; 2] {
-        let this = &*self;
-        let (a, b) = std::thread::scope(|scope| {
-            let other = scope.spawn(move || this.solve(second, precision));
-            let here = this.solve(first, precision);
-            (here, other.join().expect("an LP solve does not panic"))
-        });
-        [self.check(first, &a.0, a.1), self.check(second, &b.0, b.1)]
+    ) -> [Result<Probe, SearchFailure>; 2] {
+        std::thread::scope(|scope| {
+            let other = scope.spawn(move || self.probe(second, precision));
+            let here = self.probe(first, precision);
+            let there = other.join().unwrap_or_else(|_| {
+                Err(SearchFailure {
+                    samples: second,
+                    cause: FailureCause::Unanswered(Vec::new()),
+                })
+            });
+            [here, there]
+        })
     }
 
-    /// Builds and solves the LP of horizon `samples`.
-    pub(super) fn solve(&self, samples: usize, precision: Precision) -> (HorizonLp, LpAnswer) {
-        let checks = self.intersample.as_ref();
-        let lp = HorizonLp::build_with(
+    /// The margin `t*` of horizon `samples` from the first backend, unchecked (for the
+    /// calibration of the secant search); `None` when it gives none.
+    pub fn margin(&self, samples: usize) -> Result<Option<f64>, SearchFailure> {
+        let Some(&backend) = self.backends.first() else {
+            return Ok(None);
+        };
+        self.work
+            .spend()
+            .map_err(|cause| SearchFailure { samples, cause })?;
+        let started = Instant::now();
+        let lp = self.build(samples);
+        let answer = backend.solve(&lp.lp, &self.work.context());
+        let (margin, problem) = match answer {
+            LpAnswer::Margin { margin, .. } => (Some(margin), None),
+            LpAnswer::Failed(why) => (None, Some(why.to_string())),
+            LpAnswer::Infeasible(_) => (None, None),
+        };
+        let solve = Solve {
+            samples,
+            purpose: Purpose::Calibration,
+            backend: backend.name(),
+            feasible: margin.map(|t| t <= 0.0),
+            sign_only: false,
+        };
+        self.work.record(solve, margin, problem, started.elapsed());
+        Ok(margin)
+    }
+
+    /// The LP of horizon `samples`.
+    fn build(&self, samples: usize) -> HorizonLp {
+        HorizonLp::build_with(
             self.problem,
             Dynamics::Invariant(&self.model),
             samples,
-            checks,
-        );
-        let answer = match precision {
-            Precision::Margin => self.backend.solve(&lp.lp),
-            Precision::Sign => self.backend.solve_for_sign(&lp.lp),
-        };
-        (lp, answer)
+            self.intersample.as_ref(),
+        )
     }
 
-    /// Checks `answer` for `lp` and records the probe.
-    fn check(
-        &mut self,
-        samples: usize,
-        lp: &HorizonLp,
-        answer: LpAnswer,
-    ) -> Result<Probe, Failure> {
-        let probe = match answer {
+    /// Checks `answer` for `lp`: a plan is landed exactly on the target
+    /// ([`crate::planner::lp::landing`]) and re-simulated, a certificate checked.
+    fn check(&self, lp: &HorizonLp, answer: LpAnswer, precision: Precision) -> Checked {
+        let sign_only = precision == Precision::Sign;
+        match answer {
             LpAnswer::Margin { margin, z, .. } if margin <= 0.0 => {
-                let plan = verify(self.problem, lp.inputs(&z)).map_err(|e| {
-                    let reason = format!(
-                        "{} reported N = {samples} feasible, but {e}",
-                        self.backend.name()
-                    );
-                    (samples, reason)
-                })?;
-                Probe::Feasible {
-                    plan: Box::new(plan),
-                    slack: -margin,
+                let mut inputs = lp.inputs(&z);
+                land(
+                    &self.model,
+                    &start_state(self.problem),
+                    &target_state(self.problem),
+                    &lp.state_scale,
+                    lp.input_scale,
+                    &mut inputs,
+                );
+                match verify(self.problem, inputs) {
+                    Ok(plan) => Checked::Feasible(Box::new(plan), -margin),
+                    Err(why) => Checked::Unusable(AttemptProblem::Unverified(why)),
                 }
             }
-            LpAnswer::Margin { margin, dual, .. } => Probe::Infeasible(Infeasibility {
+            LpAnswer::Margin { margin, dual, .. } => Checked::Infeasible(Infeasibility {
                 limit_shortfall: Some(margin),
                 farkas: best_check(lp, &dual),
+                sign_only,
             }),
-            LpAnswer::Infeasible(cert) => Probe::Infeasible(Infeasibility {
+            LpAnswer::Infeasible(cert) => Checked::Infeasible(Infeasibility {
                 limit_shortfall: None,
                 farkas: best_check(lp, &cert),
+                sign_only: false,
             }),
-            LpAnswer::Failed(reason) => return Err((samples, reason)),
-        };
-        self.probes
-            .push((samples, matches!(probe, Probe::Feasible { .. })));
-        Ok(probe)
+            LpAnswer::Failed(why) => Checked::Unusable(AttemptProblem::Failed(why)),
+        }
     }
 }
 

@@ -19,17 +19,17 @@
 //! clamped inside it, and after [`MAX_GUESSES`] probes, or when a probe says nothing about the
 //! margin (the target out of reach whatever the limits), it bisects. With a moving start the
 //! start's own state can bind, and `t*` is flat in `N` once feasible: then only the
-//! infeasible probes are extrapolated, with bisection whenever that overshoots twice.
+//! infeasible probes of the problem's own grid are extrapolated (their margins fall about in
+//! proportion to the distance to `N*`), with bisection until there are two.
 
-use super::{bounds, Bracket, HorizonOracle, Precision, Probe};
-use crate::planner::lp::{LpAnswer, LpBackend};
+use super::{bounds, Bracket, HorizonOracle, Precision, Probe, SearchFailure};
 use crate::problem::Problem;
 
 /// Interpolated probes before falling back to bisection.
-pub const MAX_GUESSES: usize = 8;
+pub const MAX_GUESSES: usize = 16;
 /// A guess interpolated within this many samples of a probe, or within `N /`
 /// [`NEAR_FRACTION`], is taken as a certification probe, solved only for the sign of its
-/// margin ([`LpBackend::solve_for_sign`]). On the paper's simulation cases the
+/// margin ([`crate::planner::lp::LpBackend::solve_for_sign`]). On the paper's simulation cases the
 /// interpolation from the first probe on the problem's grid, 4 to 14 samples away, gives
 /// `N*` itself (T = 0.02 to 0.005 s); on the experiment cases and the jerk case at the finest
 /// periods it falls 1 to 5 samples short (`φ` is convex there).
@@ -47,6 +47,11 @@ pub const CALIBRATION_SAMPLES: usize = 32;
 pub struct Secant {
     /// `φ` gained per sample at cruise speed, `v_max T / L`.
     cruise_rate: f64,
+    /// Move length `L` (m), velocity limit (m/s) and sample period (s), for the rigid-body
+    /// model of one probe ([`Secant::one_point`]).
+    length: f64,
+    v_max: f64,
+    period: f64,
     points: Vec<(usize, f64)>,
     /// The horizons probed (on the problem's own grid).
     probed: Vec<usize>,
@@ -59,30 +64,21 @@ pub struct Secant {
     blind: bool,
     /// Gallop step once guessing is over and nothing is feasible yet.
     step: usize,
-    calibration_solves: usize,
-}
-
-/// The margin LP of `problem` at `samples` on the grid of period `factor · T`.
-fn coarse_lp(
-    problem: &Problem,
-    factor: usize,
-    samples: usize,
-    backend: &dyn LpBackend,
-) -> LpAnswer {
-    let mut coarse = problem.clone();
-    coarse.planner.sample_period *= factor as f64;
-    HorizonOracle::new(&coarse, backend)
-        .solve(samples, Precision::Margin)
-        .1
+    /// How many of `points` come from the coarse calibration grid (0 or 1, first).
+    calibration_points: usize,
 }
 
 impl Secant {
-    /// The model, calibrated by one LP on a coarse grid when the horizon is long.
-    pub fn new(problem: &Problem, backend: &dyn LpBackend) -> Self {
+    /// The model, calibrated by one LP on a coarse grid when the horizon is long (solved by
+    /// `oracle`'s first backend, counted in its budget).
+    pub fn new(problem: &Problem, oracle: &HorizonOracle) -> Result<Self, SearchFailure> {
         let length = (problem.target.position - problem.start.position).abs();
         let t = problem.planner.sample_period;
         let mut this = Secant {
             cruise_rate: problem.limits.velocity * t / length,
+            length,
+            v_max: problem.limits.velocity,
+            period: t,
             points: Vec::new(),
             probed: Vec::new(),
             misses: 0,
@@ -90,27 +86,25 @@ impl Secant {
             from_rest: problem.start.is_at_rest(),
             blind: false,
             step: 1,
-            calibration_solves: 0,
+            calibration_points: 0,
         };
         let lower = bounds::lower_bound_samples(problem);
         // The coarse period stays within a quarter of the pendulum period, like any other.
         let quarter = std::f64::consts::FRAC_PI_2 / problem.swing_frequency();
         let factor = (lower / CALIBRATION_SAMPLES).min((quarter / t).floor() as usize);
         if factor >= 2 {
-            let coarse = lower.div_ceil(factor);
-            this.calibration_solves = 1;
-            if let LpAnswer::Margin { margin, .. } = coarse_lp(problem, factor, coarse, backend) {
+            let samples = lower.div_ceil(factor);
+            let mut coarse = problem.clone();
+            coarse.planner.sample_period *= factor as f64;
+            let calibration = HorizonOracle::new(&coarse, oracle.backends(), oracle.work());
+            if let Some(margin) = calibration.margin(samples)? {
                 if margin > -1.0 && margin.is_finite() {
-                    this.points.push((coarse * factor, 1.0 / (1.0 + margin)));
+                    this.points.push((samples * factor, 1.0 / (1.0 + margin)));
+                    this.calibration_points = 1;
                 }
             }
         }
-        this
-    }
-
-    /// LPs solved on the coarse grid (not probes of the search).
-    pub fn calibration_solves(&self) -> usize {
-        self.calibration_solves
+        Ok(this)
     }
 
     /// Whether the next probe may be solved for its sign only: from rest (elsewhere `t*`
@@ -178,6 +172,52 @@ impl Secant {
         }
     }
 
+    /// The horizon predicted from one probe `φ(n) = f`. From rest, `f L` is the longest move
+    /// that fits in `τ_0 = n T`; read as a rigid-body move at `v_max` and an effective
+    /// acceleration `A` (what the swing and acceleration limits allow together), it gives `A`:
+    /// `A = 4 f L / τ_0²` when the peak `2 f L / τ_0` stays below `v_max` (a triangle),
+    /// else `A = v_max² / (v_max τ_0 − f L)` (a trapezoid). The full move then takes
+    /// [`bounds::rest_to_rest_time`]`(L, v_max, A)`. On a cruise-limited move this is the
+    /// step at the cruise rate `v_max T / L`; where the velocity limit never binds, `φ` grows
+    /// with `N²` and the step is `n/√f − n`. With a moving start `φ` is no such fraction, and
+    /// the step is the cruise rate's.
+    fn one_point(&self, n: usize, f: f64) -> f64 {
+        let cruise = n as f64 + (1.0 - f) / self.cruise_rate;
+        if !(self.from_rest && f > 0.0 && f < 1.0) {
+            return cruise;
+        }
+        let (tau, reach) = (n as f64 * self.period, f * self.length);
+        let a = if 2.0 * reach / tau <= self.v_max {
+            4.0 * reach / (tau * tau)
+        } else {
+            self.v_max * self.v_max / (self.v_max * tau - reach)
+        };
+        let seconds = bounds::rest_to_rest_time(self.length, self.v_max, a);
+        if seconds.is_finite() && a > 0.0 {
+            seconds / self.period
+        } else {
+            cruise
+        }
+    }
+
+    /// On a flat feasible side, where the margin `t = 1/φ − 1` of two infeasible probes,
+    /// extrapolated linearly, reaches 0; `None` (bisect) when that is at or past the feasible
+    /// end of the bracket, where the model has nothing to say.
+    fn flat_root(
+        &self,
+        (n0, f0): (usize, f64),
+        (n1, f1): (usize, f64),
+        bracket: &Bracket,
+    ) -> Option<(usize, bool)> {
+        let (t0, t1) = (1.0 / f0 - 1.0, 1.0 / f1 - 1.0);
+        if n0 == n1 || t0 == t1 {
+            return None;
+        }
+        let root = (n1 as f64 + t1 * (n1 as f64 - n0 as f64) / (t0 - t1)).ceil();
+        (root.is_finite() && root > bracket.lo as f64 && root < bracket.hi_samples() as f64)
+            .then_some((root as usize, true))
+    }
+
     /// The least `N` predicted to have `φ(N) ≥ 1`, if the model gives one, and whether it
     /// was interpolated through two points (not stepped from one at the cruise rate).
     fn root(&self, bracket: &Bracket) -> Option<(usize, bool)> {
@@ -194,12 +234,15 @@ impl Secant {
             .hi
             .as_ref()
             .and_then(|hi| Some((at(bracket.lo)?, at(hi.samples)?)));
-        let infeasible: Vec<_> = self.points.iter().filter(|p| p.1 < 1.0).collect();
-        let feasible_twice =
-            matches!(self.points.as_slice(), [.., a, b] if a.1 >= 1.0 && b.1 >= 1.0);
+        // On a flat side only the infeasible probes of the problem's own grid say where the
+        // feasible side begins (the calibration's grid differs): their margins fall about in
+        // proportion to the distance to N*.
+        let infeasible: Vec<_> = self.points[self.calibration_points..]
+            .iter()
+            .filter(|p| p.1 < 1.0)
+            .collect();
         let line = match (flat, infeasible.as_slice()) {
-            (true, _) if feasible_twice => return None,
-            (true, [.., a, b]) => Some((**a, **b)),
+            (true, [.., a, b]) => return self.flat_root(**a, **b, bracket),
             (true, _) => return None,
             (false, _) => ends.or(match self.points.as_slice() {
                 [.., a, b] => Some((*a, *b)),
@@ -211,7 +254,7 @@ impl Secant {
                 let root = n0 as f64 + (1.0 - f0) * (n1 as f64 - n0 as f64) / (f1 - f0);
                 (root, true)
             }
-            (_, Some(&(n, f))) => (n as f64 + (1.0 - f) / self.cruise_rate, false),
+            (_, Some(&(n, f))) => (self.one_point(n, f), false),
             _ => (bracket.lo as f64 + 1.0, false),
         };
         let root = root.ceil();

@@ -22,34 +22,54 @@
 //! rounding from the first iterate on; the multipliers are the least-norm dual solution,
 //! shifted positive (Mehrotra's heuristic).
 //!
-//! [`LpBackend::solve`] stops when the residuals are below [`TOLERANCE`] and the duality gap
-//! `(C t − dual objective) / C` is below [`TOLERANCE`] or [`MARGIN_ACCURACY`]` |t|`.
+//! [`LpBackend::solve`] stops when the residuals are below `TOLERANCE` (1e-8) and the duality
+//! gap `(C t − dual objective) / C` is below `TOLERANCE` or [`MARGIN_ACCURACY`]` |t|`.
 //! [`LpBackend::solve_for_sign`] stops as soon as the sign of `t*` is decided: at a primal
 //! feasible iterate with `t < 0` (answering that `t`, the margin of the point returned) or at
 //! dual feasible multipliers with a positive dual objective (answering that lower bound).
-//! Either reports [`LpAnswer::Failed`] when the iteration breaks down, which [`WithFallback`]
-//! answers with Clarabel instead.
+//! It also accepts evidence that the planner makes exact downstream: a point whose limits
+//! hold with `t < −CLAIM_MARGIN` and whose dynamics miss by at most `CLAIM_TOLERANCE`
+//! (the planner lands its inputs on the target, [`crate::planner::lp::landing`], and
+//! re-simulates them), or multipliers with a dual residual of at most `CLAIM_TOLERANCE`
+//! (the planner rebuilds the certificate exactly, [`crate::planner::lp::certificate`]). On
+//! long horizons (tens of thousands of samples) the terminal system is too ill-conditioned
+//! for the dynamics to close to `TOLERANCE`, and these answers are what the iterate has.
+//! Either reports [`LpAnswer::Failed`] when the iteration breaks down, diverges or runs past
+//! `MAX_ITERATIONS` (80) or the deadline; the planner then asks its next backend
+//! ([`crate::planner::search::HorizonOracle`]).
 
 mod riccati;
 mod stages;
 
-use super::{FarkasCertificate, FeasibilityLp, LpAnswer, LpBackend, StageLayout};
+use super::{
+    FarkasCertificate, FeasibilityLp, LpAnswer, LpBackend, LpFailure, SolveContext, StageLayout,
+    MAX_MARGIN,
+};
+use crate::planner::settings::Event;
 use riccati::{Factor, Hessian, Step, StepRhs, Work};
 use stages::{Stage, StageLp, Vector};
 
 /// The stopping test (Clarabel's default tolerance): every equality and inequality residual
 /// (scaled units), every dual residual relative to the largest multiplier, and the duality gap
 /// relative to `max(1, |t|)` at most this.
-pub const TOLERANCE: f64 = 1e-8;
+pub(crate) const TOLERANCE: f64 = 1e-8;
 /// The margin's relative accuracy: the solve also stops once `t*` is known to this fraction
 /// of itself, which decides its sign (`[t − gap, t]` excludes 0). Far from the boundary this
-/// saves iterations; near it, where `|t*|` is small, [`TOLERANCE`] is what stops it.
+/// saves iterations; near it, where `|t*|` is small, `TOLERANCE` (1e-8) is what stops it.
 pub const MARGIN_ACCURACY: f64 = 1e-3;
 /// When the Newton step breaks down numerically (weights `σ` spanning over 20 orders of
 /// magnitude near the optimum), the iterate is the answer if its error is at most this.
-pub const REDUCED_TOLERANCE: f64 = 1e-7;
+pub(crate) const REDUCED_TOLERANCE: f64 = 1e-7;
 /// Iterations before giving up.
-const MAX_ITERATIONS: usize = 80;
+pub(crate) const MAX_ITERATIONS: usize = 80;
+/// The residual a sign-only solve may leave where the planner makes its answer exact:
+/// the dynamics of a plan (landed on the target, then verified) or the dual residual of a
+/// certificate (rebuilt, then checked). See [`LpBackend::solve_for_sign`].
+pub(crate) const CLAIM_TOLERANCE: f64 = 1e-4;
+/// The margin a plan with inexact dynamics must keep to be claimed (its landing moves it).
+pub(crate) const CLAIM_MARGIN: f64 = 1e-6;
+/// An error this many times above the best one seen means the iteration has broken down.
+pub(crate) const BREAKDOWN_GROWTH: f64 = 1e6;
 /// Fraction of the distance to the boundary of `s, λ ≥ 0` taken per step.
 const STEP_FRACTION: f64 = 0.99;
 
@@ -62,12 +82,12 @@ impl LpBackend for StructuredBackend {
         "structured-ipm"
     }
 
-    fn solve(&self, lp: &FeasibilityLp) -> LpAnswer {
-        solve(lp, Goal::Margin)
+    fn solve(&self, lp: &FeasibilityLp, context: &SolveContext) -> LpAnswer {
+        solve(lp, Goal::Margin, context)
     }
 
-    fn solve_for_sign(&self, lp: &FeasibilityLp) -> LpAnswer {
-        solve(lp, Goal::Sign)
+    fn solve_for_sign(&self, lp: &FeasibilityLp, context: &SolveContext) -> LpAnswer {
+        solve(lp, Goal::Sign, context)
     }
 }
 
@@ -81,48 +101,26 @@ enum Goal {
     Sign,
 }
 
-fn solve(lp: &FeasibilityLp, goal: Goal) -> LpAnswer {
+fn solve(lp: &FeasibilityLp, goal: Goal, context: &SolveContext) -> LpAnswer {
     let Some(layout) = lp.stages else {
-        return LpAnswer::Failed("the LP has no stage layout".into());
+        return LpAnswer::Failed(LpFailure::NoStageLayout);
     };
     match layout.state_dim {
-        4 => solve_stages::<4>(lp, layout, goal),
-        5 => solve_stages::<5>(lp, layout, goal),
-        n => LpAnswer::Failed(format!("state dimension {n} is not 4 or 5")),
+        4 => solve_stages::<4>(lp, layout, goal, context),
+        5 => solve_stages::<5>(lp, layout, goal, context),
+        n => LpAnswer::Failed(LpFailure::StateDimension(n)),
     }
 }
 
-/// The structured backend, with `fallback` answering every LP it fails on.
-#[derive(Debug, Clone, Copy)]
-pub struct WithFallback<F> {
-    /// The backend of last resort.
-    pub fallback: F,
-}
-
-impl<F: LpBackend> LpBackend for WithFallback<F> {
-    fn name(&self) -> &'static str {
-        "structured-ipm"
-    }
-
-    fn solve(&self, lp: &FeasibilityLp) -> LpAnswer {
-        match StructuredBackend.solve(lp) {
-            LpAnswer::Failed(_) => self.fallback.solve(lp),
-            answer => answer,
-        }
-    }
-
-    fn solve_for_sign(&self, lp: &FeasibilityLp) -> LpAnswer {
-        match StructuredBackend.solve_for_sign(lp) {
-            LpAnswer::Failed(_) => self.fallback.solve_for_sign(lp),
-            answer => answer,
-        }
-    }
-}
-
-fn solve_stages<const N: usize>(lp: &FeasibilityLp, layout: StageLayout, goal: Goal) -> LpAnswer {
+fn solve_stages<const N: usize>(
+    lp: &FeasibilityLp,
+    layout: StageLayout,
+    goal: Goal,
+    context: &SolveContext,
+) -> LpAnswer {
     match StageLp::<N>::read(lp, layout) {
-        Ok(stages) => Ipm::new(&stages).run(goal),
-        Err(why) => LpAnswer::Failed(format!("not in stage form: {why}")),
+        Ok(stages) => Ipm::new(&stages).run(goal, context),
+        Err(why) => LpAnswer::Failed(LpFailure::NotStageForm(why)),
     }
 }
 
@@ -198,26 +196,38 @@ impl<'a, const N: usize> Ipm<'a, N> {
         }
     }
 
-    fn run(mut self, goal: Goal) -> LpAnswer {
+    fn run(mut self, goal: Goal, context: &SolveContext) -> LpAnswer {
         let rows = self.lp.rows();
         let mut affine = Direction::new(self.lp.horizon, rows);
         let mut combined = Direction::new(self.lp.horizon, rows);
         if !self.start(&mut affine) {
-            return LpAnswer::Failed("the target is not reachable in this horizon".into());
+            return LpAnswer::Failed(LpFailure::NoStart);
         }
-        let verbose = std::env::var("CRANEPLAN_VERBOSE").is_ok();
+        let mut best = f64::INFINITY;
         for iteration in 0..MAX_ITERATIONS {
             self.residuals();
             let mu = self.complementarity();
-            if verbose {
-                eprintln!(
-                    "structured-ipm {iteration:3}  t {:+.10e}  mu {mu:.3e}",
-                    self.t
-                );
+            if let Some(observer) = context.observer {
+                observer.notify(&Event::Iteration {
+                    samples: self.lp.horizon,
+                    iteration,
+                    margin: self.t,
+                    mu,
+                });
+            }
+            if !(self.t.abs() <= MAX_MARGIN && mu.is_finite()) {
+                return LpAnswer::Failed(LpFailure::Diverged(self.t));
+            }
+            if context.expired() {
+                return LpAnswer::Failed(LpFailure::Deadline);
             }
             let (error, decided) = self.error();
             if error <= TOLERANCE {
                 return self.answer(self.t);
+            }
+            best = best.min(error);
+            if error > BREAKDOWN_GROWTH * best {
+                return self.give_up(error, "the error grows");
             }
             if let (Goal::Sign, Some(margin)) = (goal, decided) {
                 return self.answer(margin);
@@ -251,9 +261,7 @@ impl<'a, const N: usize> Ipm<'a, N> {
             let (ap, ad) = ((STEP_FRACTION * ap).min(1.0), (STEP_FRACTION * ad).min(1.0));
             self.take(&combined, ap, ad);
         }
-        LpAnswer::Failed(format!(
-            "no convergence in {MAX_ITERATIONS} interior-point iterations"
-        ))
+        LpAnswer::Failed(LpFailure::NoConvergence(MAX_ITERATIONS))
     }
 
     /// The starting point, after Mehrotra's: `z` minimizing `‖G x − b‖` subject to
@@ -398,12 +406,9 @@ impl<'a, const N: usize> Ipm<'a, N> {
     /// Also the margin's sign when it is decided: `t` once `t < 0` at a primal feasible
     /// point, or the dual bound once it is positive at dual feasible multipliers.
     fn error(&self) -> (f64, Option<f64>) {
-        let primal = self
-            .r_e
-            .iter()
-            .map(|r| r.amax())
-            .chain(self.r_i.iter().map(|r| r.abs()))
-            .fold(0.0, f64::max);
+        let dynamics = self.r_e.iter().map(|r| r.amax()).fold(0.0, f64::max);
+        let rows = self.r_i.iter().map(|r| r.abs()).fold(0.0, f64::max);
+        let primal = dynamics.max(rows);
         let lambda_max = self.lambda.iter().fold(1.0, |m: f64, l| m.max(*l));
         let dual = self
             .r_d
@@ -424,9 +429,17 @@ impl<'a, const N: usize> Ipm<'a, N> {
         let gap = (self.scale * self.t - dual_objective).abs() / self.scale;
         let allowed_gap = (TOLERANCE * self.t.abs().max(1.0)).max(MARGIN_ACCURACY * self.t.abs());
         let lower = dual_objective / self.scale;
-        let decided = if primal <= TOLERANCE && self.t < -TOLERANCE {
+        // The sign may also be claimed on looser evidence that the planner makes exact: a
+        // plan whose limits hold and whose dynamics miss by at most CLAIM_TOLERANCE (it is
+        // landed on the target exactly and re-simulated), or multipliers whose dual residual
+        // is at most CLAIM_TOLERANCE (the certificate is rebuilt exactly and checked).
+        let margin_to_spare = self.t < -CLAIM_MARGIN;
+        let decided = if rows <= TOLERANCE
+            && ((dynamics <= TOLERANCE && self.t < -TOLERANCE)
+                || (dynamics <= CLAIM_TOLERANCE && margin_to_spare))
+        {
             Some(self.t)
-        } else if dual <= TOLERANCE && lower > TOLERANCE {
+        } else if dual <= CLAIM_TOLERANCE && lower > TOLERANCE {
             Some(lower)
         } else {
             None
@@ -499,11 +512,11 @@ impl<'a, const N: usize> Ipm<'a, N> {
     }
 
     /// The answer when the step breaks down: the iterate if it is close enough.
-    fn give_up(&self, error: f64, why: &str) -> LpAnswer {
+    fn give_up(&self, error: f64, what: &'static str) -> LpAnswer {
         if error <= REDUCED_TOLERANCE {
             self.answer(self.t)
         } else {
-            LpAnswer::Failed(format!("{why} at error {error:.1e}"))
+            LpAnswer::Failed(LpFailure::Breakdown { what, error })
         }
     }
 
@@ -557,8 +570,8 @@ mod tests {
             other => panic!("{other:?}"),
         };
         (
-            get(StructuredBackend.solve(&lp.lp)),
-            get(ClarabelBackend.solve(&lp.lp)),
+            get(StructuredBackend.solve(&lp.lp, &SolveContext::default())),
+            get(ClarabelBackend::default().solve(&lp.lp, &SolveContext::default())),
         )
     }
 

@@ -32,7 +32,7 @@
 //! `hᵀ ∂y/∂ρ = (∂ζ_N/∂Δt)ᵀ` by symmetry of the KKT matrix.
 
 use super::stages::{Matrix, Stage, StageLp, Vector};
-use nalgebra::linalg::LU;
+use nalgebra::linalg::FullPivLU;
 use nalgebra::{DMatrix, DVector, Dyn};
 
 /// The quadratic part of the step problem: per stage `Q_k`, `s_k`, `r_k` and the coupling
@@ -92,8 +92,12 @@ pub(super) struct Factor<const N: usize> {
     h_ux: Vec<Vector<N>>,
     h_uu: Vec<f64>,
     schur: DMatrix<f64>,
-    /// Its LU factors, once per factorization.
-    schur_lu: Option<LU<f64, Dyn, Dyn>>,
+    /// The equilibration `D` of the system: `(D⁻¹ S D⁻¹)(D x) = D⁻¹ b`, with `D_ii` the root
+    /// of `|S_ii|` (1 where that is 0), which its entries need on long horizons (they span
+    /// over 15 orders of magnitude when the position's scale dwarfs the swing's).
+    schur_scale: DVector<f64>,
+    /// The equilibrated system's LU factors (full pivoting), once per factorization.
+    schur_lu: Option<FullPivLU<f64, Dyn, Dyn>>,
 }
 
 /// The right-hand side of one step problem: the linear terms `g_k` (of `y_k`) and `−g_t`
@@ -130,6 +134,7 @@ impl<const N: usize> Factor<N> {
             h_ux: vec![Vector::zeros(); horizon],
             h_uu: vec![0.0; horizon],
             schur: DMatrix::zeros(N + 1, N + 1),
+            schur_scale: DVector::from_element(N + 1, 1.0),
             schur_lu: None,
         }
     }
@@ -178,7 +183,13 @@ impl<const N: usize> Factor<N> {
                 schur[(i + 1, j + 1)] = m_rho[(i, j)];
             }
         }
-        self.schur_lu = Some(self.schur.clone().lu());
+        for i in 0..=N {
+            let d = schur[(i, i)].abs().sqrt();
+            self.schur_scale[i] = if d > 0.0 && d.is_finite() { d } else { 1.0 };
+        }
+        let d = &self.schur_scale;
+        let equilibrated = DMatrix::from_fn(N + 1, N + 1, |i, j| schur[(i, j)] / (d[i] * d[j]));
+        self.schur_lu = Some(equilibrated.full_piv_lu());
         true
     }
 
@@ -241,6 +252,15 @@ impl<const N: usize> Factor<N> {
         }
     }
 
+    /// Solves the `(n+1)×(n+1)` system for the right-hand side `b`, equilibrated
+    /// (`Factor::schur_scale`).
+    fn terminal(&self, b: &DVector<f64>) -> Option<DVector<f64>> {
+        let d = &self.schur_scale;
+        let sol = self.schur_lu.as_ref()?.solve(&b.component_div(d))?;
+        let sol = sol.component_div(d);
+        sol.iter().all(|v| v.is_finite()).then_some(sol)
+    }
+
     /// Solves the step problem for `rhs` into `step`; `false` if the small system is
     /// singular (the target cannot be reached in this horizon).
     pub fn solve(
@@ -259,12 +279,9 @@ impl<const N: usize> Factor<N> {
         for i in 0..N {
             b[i + 1] = -zn[i];
         }
-        let Some(sol) = self.schur_lu.as_ref().and_then(|lu| lu.solve(&b)) else {
+        let Some(sol) = self.terminal(&b) else {
             return false;
         };
-        if !sol.iter().all(|v| v.is_finite()) {
-            return false;
-        }
         let dt = sol[0];
         let rho = Vector::<N>::from_fn(|i, _| sol[i + 1]);
         for (k, g) in rhs.g.iter().enumerate() {

@@ -1,0 +1,462 @@
+//! A seeded soak over random problems of every kind the planner accepts: moving and swinging
+//! starts, both input models, no_overshoot, between_samples, the nonlinear crane, moves from
+//! a micrometre to a hundred metres and limits at the edges of the documented range.
+//!
+//! Every case is planned on the fast path. Every plan is re-simulated by this program's own
+//! integrator (classical RK4 at 256 steps per sample, written here, sharing nothing with the
+//! planner) and checked against every limit and the arrival at rest. Every
+//! `--reference-every`-th case (with a cap of at most 10 000 samples) is also planned on the
+//! reference path, which must give the same status and `N*` (a
+//! difference where one side's certificate is unproven is counted apart: the verified plan
+//! stands, and the solver's unproven "infeasible" was wrong). Each
+//! case's time and peak heap (a counting allocator) are recorded.
+//!
+//! Run: `cargo run --release --example soak -- --cases 1000 --seed 1`
+//! Options: `--cases N` (default 300), `--seed S` (default 1), `--reference-every K`
+//! (default 10; 0 never), `--save DIR` (write each failing case and each solver failure as a problem file),
+//! `--verbose` (a line per case on standard error), `--tiny` (only moves of 1e-9 to 1e-3 m),
+//! `--dump N` (print case N as a problem file, and stop).
+//! Exit code 0 when no case panicked, failed the independent check or disagreed; 1 otherwise.
+
+use craneplan::problem::{Crane, Limits, Problem, SwingModel};
+use craneplan::{Method, Outcome, Plan};
+use std::alloc::{GlobalAlloc, Layout, System};
+use std::sync::atomic::{AtomicUsize, Ordering};
+use std::time::Instant;
+
+/// The system allocator, counting the bytes in use and their peak.
+struct Counting;
+
+static IN_USE: AtomicUsize = AtomicUsize::new(0);
+static PEAK: AtomicUsize = AtomicUsize::new(0);
+
+unsafe impl GlobalAlloc for Counting {
+    unsafe fn alloc(&self, layout: Layout) -> *mut u8 {
+        let p = unsafe { System.alloc(layout) };
+        if !p.is_null() {
+            let now = IN_USE.fetch_add(layout.size(), Ordering::Relaxed) + layout.size();
+            PEAK.fetch_max(now, Ordering::Relaxed);
+        }
+        p
+    }
+
+    unsafe fn dealloc(&self, ptr: *mut u8, layout: Layout) {
+        unsafe { System.dealloc(ptr, layout) };
+        IN_USE.fetch_sub(layout.size(), Ordering::Relaxed);
+    }
+}
+
+#[global_allocator]
+static ALLOCATOR: Counting = Counting;
+
+/// SplitMix64: a seeded stream of uniform numbers.
+struct Random(u64);
+
+impl Random {
+    fn next(&mut self) -> u64 {
+        self.0 = self.0.wrapping_add(0x9E37_79B9_7F4A_7C15);
+        let mut z = self.0;
+        z = (z ^ (z >> 30)).wrapping_mul(0xBF58_476D_1CE4_E5B9);
+        z = (z ^ (z >> 27)).wrapping_mul(0x94D0_49BB_1331_11EB);
+        z ^ (z >> 31)
+    }
+
+    /// Uniform in [0, 1).
+    fn unit(&mut self) -> f64 {
+        (self.next() >> 11) as f64 / (1u64 << 53) as f64
+    }
+
+    fn uniform(&mut self, lo: f64, hi: f64) -> f64 {
+        lo + (hi - lo) * self.unit()
+    }
+
+    /// Log-uniform in [lo, hi].
+    fn log(&mut self, lo: f64, hi: f64) -> f64 {
+        (lo.ln() + (hi.ln() - lo.ln()) * self.unit()).exp()
+    }
+
+    fn chance(&mut self, p: f64) -> bool {
+        self.unit() < p
+    }
+}
+
+/// A random valid problem; its horizon stays in the thousands of samples (hundreds for the
+/// nonlinear crane) so that a soak of 100 000 cases ends in hours.
+fn problem(r: &mut Random, tiny: bool) -> Problem {
+    let l = r.log(0.2, 20.0);
+    let g = if r.chance(0.9) {
+        9.81
+    } else {
+        r.uniform(1.6, 25.0)
+    };
+    let extreme = r.chance(0.03);
+    let mut limits = Limits::new(r.log(0.01, 0.5), r.log(0.1, 5.0), r.log(0.1, 5.0));
+    if extreme {
+        // Limits at the edge of the range: they never bind, the swing does.
+        limits.velocity = 1e6;
+        limits.acceleration = r.log(10.0, 1e6);
+        limits.swing_angle = r.uniform(0.5, 1.5);
+    }
+    if r.chance(0.5) {
+        limits.jerk = Some(r.log(0.5, 20.0));
+    }
+    let distance = if tiny || r.chance(0.1) {
+        r.log(1e-9, 1e-3)
+    } else {
+        r.log(1e-3, 100.0)
+    };
+    let target = if r.chance(0.5) { distance } else { -distance };
+    let w = (g / l).sqrt();
+    let quarter = std::f64::consts::FRAC_PI_2 / w;
+    let nonlinear = r.chance(0.02);
+    // About 2 d / v + v / a seconds, sampled at least every quarter period; at most 2000
+    // samples (250 for the nonlinear crane).
+    let duration = 2.0 * distance / limits.velocity + 2.0 * limits.velocity / limits.acceleration;
+    let cap = if nonlinear { 250.0 } else { 2000.0 };
+    let t = quarter
+        .min(r.log(0.002, 0.5))
+        .max(duration / cap)
+        .min(quarter);
+    let mut p = Problem::new(Crane::new(l, g), target, limits, t);
+    p.start.position = r.uniform(-10.0, 10.0);
+    p.target.position += p.start.position;
+    if r.chance(0.4) {
+        p.start.velocity = r.uniform(-0.9, 0.9) * limits.velocity;
+        p.start.swing_angle = r.uniform(-0.9, 0.9) * limits.swing_angle;
+        p.start.swing_rate = r.uniform(-0.5, 0.5) * limits.swing_angle * w;
+        if limits.jerk.is_some() {
+            p.start.acceleration = r.uniform(-0.9, 0.9) * limits.acceleration;
+        }
+    }
+    p.planner.no_overshoot = r.chance(0.2);
+    p.planner.between_samples = r.chance(0.2);
+    if nonlinear {
+        p.planner.model = SwingModel::Nonlinear;
+        p.limits.swing_angle = p.limits.swing_angle.min(0.3);
+        p.start.swing_angle = p.start.swing_angle.clamp(-0.9, 0.9) * p.limits.swing_angle;
+    }
+    p.planner.max_duration = Some((50.0 * duration).clamp(5.0 * t, 40_000.0 * t));
+    p
+}
+
+/// `[x, v, θ, ω, a]' = [v, a, ω, −(g θ + a)/l, j]` on the linear crane, or with `sin θ`,
+/// `cos θ` (eq. 1) on the nonlinear one.
+fn derivative(y: [f64; 5], jerk: f64, l: f64, g: f64, nonlinear: bool) -> [f64; 5] {
+    let [_, v, theta, omega, a] = y;
+    let swing = if nonlinear {
+        -(g * theta.sin() + theta.cos() * a) / l
+    } else {
+        -(g * theta + a) / l
+    };
+    [v, a, omega, swing, jerk]
+}
+
+/// What the independent re-simulation found wrong, if anything.
+fn check(p: &Problem, inputs: &[f64]) -> Option<String> {
+    const STEPS: usize = 256;
+    let (l, g, t) = (
+        p.crane.rope_length,
+        p.crane.gravity,
+        p.planner.sample_period,
+    );
+    let nonlinear = p.planner.model == SwingModel::Nonlinear;
+    let jerk_model = p.limits.jerk.is_some();
+    let s = &p.start;
+    let mut y = [
+        s.position,
+        s.velocity,
+        s.swing_angle,
+        s.swing_rate,
+        s.acceleration,
+    ];
+    let h = t / STEPS as f64;
+    let lim = &p.limits;
+    let slack = 1e-5;
+    let (mut swing, mut speed, mut acc) = (y[2].abs(), y[1].abs(), y[4].abs());
+    let mut x_travel = (y[0] - p.target.position).abs();
+    let mut peaks = [y[1].abs(), y[2].abs(), y[3].abs(), y[4].abs()];
+    let between = p.planner.between_samples || nonlinear;
+    for &u in inputs {
+        let (jerk, held) = if jerk_model { (u, y[4]) } else { (0.0, u) };
+        y[4] = held;
+        acc = acc.max(held.abs());
+        if jerk_model && u.abs() > lim.jerk.unwrap_or(0.0) * (1.0 + slack) {
+            return Some(format!("jerk {u} over the limit"));
+        }
+        for step in 0..STEPS {
+            let f = |y: [f64; 5]| derivative(y, jerk, l, g, nonlinear);
+            let add = |y: [f64; 5], k: [f64; 5], c: f64| std::array::from_fn(|i| y[i] + c * k[i]);
+            let k1 = f(y);
+            let k2 = f(add(y, k1, h / 2.0));
+            let k3 = f(add(y, k2, h / 2.0));
+            let k4 = f(add(y, k3, h));
+            y = std::array::from_fn(|i| {
+                y[i] + h / 6.0 * (k1[i] + 2.0 * k2[i] + 2.0 * k3[i] + k4[i])
+            });
+            if between || step + 1 == STEPS {
+                swing = swing.max(y[2].abs());
+                speed = speed.max(y[1].abs());
+            }
+        }
+        x_travel = x_travel.max((y[0] - p.target.position).abs());
+        peaks = std::array::from_fn(|i| peaks[i].max(y[i + 1].abs()));
+        // Positions are absolute: rounding alone is about 1e-12 of their size.
+        let rounding = 1e-12 * (p.start.position.abs() + p.target.position.abs());
+        if p.planner.no_overshoot
+            && p.direction() * (y[0] - p.target.position) > 1e-5 * x_travel + rounding
+        {
+            return Some(format!("overshoots to x = {}", y[0]));
+        }
+    }
+    acc = acc.max(if jerk_model { y[4].abs() } else { 0.0 });
+    let over = |value: f64, limit: f64| value > limit * (1.0 + slack) + 1e-12;
+    if over(swing, lim.swing_angle) {
+        return Some(format!("swing {swing} over {}", lim.swing_angle));
+    }
+    if over(speed, lim.velocity) {
+        return Some(format!("velocity {speed} over {}", lim.velocity));
+    }
+    if over(acc, lim.acceleration) {
+        return Some(format!("acceleration {acc} over {}", lim.acceleration));
+    }
+    let miss = (y[0] - p.target.position).abs();
+    let rounding = 1e-12 * (p.start.position.abs() + p.target.position.abs());
+    if miss > 1e-5 * x_travel + rounding {
+        return Some(format!(
+            "ends {miss} m from the target (travel {x_travel} m)"
+        ));
+    }
+    for (i, name) in ["v", "theta", "omega", "a"].iter().enumerate() {
+        let end = if i == 3 && !jerk_model { 0.0 } else { y[i + 1] };
+        if end.abs() > 1e-5 * peaks[i] + 1e-12 {
+            return Some(format!("ends with {name} = {end} (peak {})", peaks[i]));
+        }
+    }
+    None
+}
+
+/// Problems whose cap is at most this many samples are also planned on the reference path
+/// (Clarabel on every LP needs seconds and hundreds of MiB per LP beyond it).
+const REFERENCE_SAMPLES: usize = 10_000;
+
+/// One case's result.
+struct Case {
+    status: &'static str,
+    samples: Option<usize>,
+    proven: Option<bool>,
+    seconds: f64,
+    bytes: usize,
+    message: Option<String>,
+}
+
+fn run(p: &Problem, method: Method) -> Result<(Case, Option<Vec<f64>>), String> {
+    PEAK.store(IN_USE.load(Ordering::Relaxed), Ordering::Relaxed);
+    let before = IN_USE.load(Ordering::Relaxed);
+    let started = Instant::now();
+    let plan: Plan = match std::panic::catch_unwind(|| craneplan::plan_by(p, method)) {
+        Ok(Ok(plan)) => plan,
+        Ok(Err(e)) => return Err(format!("refused a generated problem: {e}")),
+        Err(_) => return Err("panicked".to_string()),
+    };
+    let seconds = started.elapsed().as_secs_f64();
+    let bytes = PEAK.load(Ordering::Relaxed).saturating_sub(before);
+    let (samples, proven) = match &plan.outcome {
+        Outcome::Optimal(o) => (
+            Some(o.certificate.samples),
+            o.certificate.infeasibility.map(|i| i.farkas.proven),
+        ),
+        _ => (None, None),
+    };
+    let case = Case {
+        status: plan.status().name(),
+        samples,
+        proven,
+        seconds,
+        bytes,
+        message: plan.message(),
+    };
+    Ok((case, plan.optimal().map(|o| o.inputs.clone())))
+}
+
+fn percentile(sorted: &[f64], q: f64) -> f64 {
+    if sorted.is_empty() {
+        return f64::NAN;
+    }
+    sorted[((sorted.len() - 1) as f64 * q).round() as usize]
+}
+
+fn main() {
+    let args: Vec<String> = std::env::args().collect();
+    let option = |name: &str| {
+        args.iter()
+            .position(|a| a == name)
+            .and_then(|i| args.get(i + 1).cloned())
+    };
+    let cases: usize = option("--cases")
+        .and_then(|v| v.parse().ok())
+        .unwrap_or(300);
+    let seed: u64 = option("--seed").and_then(|v| v.parse().ok()).unwrap_or(1);
+    let every: usize = option("--reference-every")
+        .and_then(|v| v.parse().ok())
+        .unwrap_or(10);
+    let save = option("--save").map(std::path::PathBuf::from);
+    let verbose = args.iter().any(|a| a == "--verbose");
+    let tiny = args.iter().any(|a| a == "--tiny");
+    if let Some(index) = option("--dump").and_then(|v| v.parse::<u64>().ok()) {
+        let mut r = Random(seed.wrapping_mul(1_000_003).wrapping_add(index));
+        print!(
+            "{}",
+            toml::to_string(&problem(&mut r, tiny)).unwrap_or_default()
+        );
+        return;
+    }
+    std::panic::set_hook(Box::new(|_| {}));
+
+    let mut counts = std::collections::BTreeMap::<&str, usize>::new();
+    let (mut times, mut memory) = (Vec::new(), Vec::new());
+    let (mut reference_times, mut reference_memory) = (Vec::new(), Vec::new());
+    let (mut failures, mut unproven, mut reference_runs) = (Vec::new(), 0, 0);
+    let mut bad = Vec::new();
+    let mut explained = Vec::new();
+    let started = Instant::now();
+    for index in 0..cases {
+        let mut r = Random(seed.wrapping_mul(1_000_003).wrapping_add(index as u64));
+        let p = problem(&mut r, tiny);
+        let mut report = |what: String| {
+            if let Some(dir) = &save {
+                let _ = std::fs::create_dir_all(dir);
+                let text = toml::to_string(&p).unwrap_or_default();
+                let _ = std::fs::write(dir.join(format!("case-{seed}-{index}.toml")), text);
+            }
+            bad.push(format!("case {index}: {what}"));
+        };
+        let (fast, inputs) = match run(&p, Method::Fast) {
+            Ok(result) => result,
+            Err(why) => {
+                *counts.entry("panic or refusal").or_default() += 1;
+                report(why);
+                continue;
+            }
+        };
+        *counts.entry(fast.status).or_default() += 1;
+        if verbose {
+            eprintln!(
+                "case {index}: {} {:?} in {:.1} ms, {} kB ({} m, {} model, T = {} s)",
+                fast.status,
+                fast.samples,
+                fast.seconds * 1e3,
+                fast.bytes / 1024,
+                craneplan::numbers::approx(p.target.position - p.start.position),
+                p.model_kind().name(),
+                p.planner.sample_period
+            );
+        }
+        times.push(fast.seconds);
+        memory.push(fast.bytes as f64);
+        if fast.proven == Some(false) {
+            unproven += 1;
+        }
+        if fast.status == "solver_failure" {
+            if let Some(dir) = &save {
+                let _ = std::fs::create_dir_all(dir);
+                let text = toml::to_string(&p).unwrap_or_default();
+                let _ = std::fs::write(dir.join(format!("failure-{seed}-{index}.toml")), text);
+            }
+            failures.push(format!(
+                "case {index}: {}",
+                fast.message.clone().unwrap_or_default()
+            ));
+        }
+        if let Some(why) = inputs.and_then(|u| check(&p, &u)) {
+            report(format!("independent check: {why}"));
+        }
+        let small = p.max_samples() <= REFERENCE_SAMPLES;
+        if every > 0 && index % every == 0 && p.planner.model == SwingModel::Linear && small {
+            reference_runs += 1;
+            match run(&p, Method::Reference) {
+                Ok((reference, _)) => {
+                    reference_times.push(reference.seconds);
+                    reference_memory.push(reference.bytes as f64);
+                    let both =
+                        fast.status != "solver_failure" && reference.status != "solver_failure";
+                    let differ =
+                        reference.status != fast.status || reference.samples != fast.samples;
+                    let proven = fast.proven != Some(false) && reference.proven != Some(false);
+                    let what = format!(
+                        "fast {} {:?} (certificate proven: {:?}), reference {} {:?} (proven: {:?})",
+                        fast.status,
+                        fast.samples,
+                        fast.proven,
+                        reference.status,
+                        reference.samples,
+                        reference.proven
+                    );
+                    if both && differ && proven {
+                        report(format!("disagreement: {what}"));
+                    } else if both && differ {
+                        // A verified plan and an unproven "infeasible" at the same horizon:
+                        // the plan stands, the solver's word was wrong.
+                        *counts.entry("disagreement, unproven side").or_default() += 1;
+                        explained.push(format!("case {index}: {what}"));
+                    }
+                    if reference.status == "solver_failure" {
+                        *counts.entry("reference solver_failure").or_default() += 1;
+                    }
+                }
+                Err(why) => report(format!("reference: {why}")),
+            }
+        }
+    }
+    for v in [
+        &mut times,
+        &mut memory,
+        &mut reference_times,
+        &mut reference_memory,
+    ] {
+        v.sort_by(f64::total_cmp);
+    }
+    println!(
+        "soak: {cases} cases, seed {seed}, {} s; {reference_runs} also on the reference path",
+        started.elapsed().as_secs()
+    );
+    for (status, n) in &counts {
+        println!("  {status:<26} {n}");
+    }
+    println!("  unproven certificates      {unproven}");
+    let ms = |q: f64| percentile(&times, q) * 1e3;
+    println!(
+        "  time per case (ms)         p50 {:.1}, p90 {:.1}, p99 {:.1}, max {:.1}",
+        ms(0.5),
+        ms(0.9),
+        ms(0.99),
+        ms(1.0)
+    );
+    let mib = |q: f64| percentile(&memory, q) / (1024.0 * 1024.0);
+    println!(
+        "  peak heap per case (MiB)   p50 {:.2}, p90 {:.2}, p99 {:.2}, max {:.2}",
+        mib(0.5),
+        mib(0.9),
+        mib(0.99),
+        mib(1.0)
+    );
+    let ms = |q: f64| percentile(&reference_times, q) * 1e3;
+    let mib = |q: f64| percentile(&reference_memory, q) / (1024.0 * 1024.0);
+    println!(
+        "  reference path (ms, MiB)   p50 {:.1}, p99 {:.1}, max {:.1}; heap p50 {:.2}, max {:.2}",
+        ms(0.5),
+        ms(0.99),
+        ms(1.0),
+        mib(0.5),
+        mib(1.0)
+    );
+    for f in &failures {
+        println!("  solver failure: {f}");
+    }
+    for e in &explained {
+        println!("  disagreement with an unproven certificate: {e}");
+    }
+    for b in &bad {
+        println!("  FAILED {b}");
+    }
+    std::process::exit(if bad.is_empty() { 0 } else { 1 });
+}

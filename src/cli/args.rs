@@ -1,0 +1,169 @@
+//! The command line's grammar: commands, their arguments and the options they share.
+
+use clap::{Args, Parser, Subcommand, ValueEnum};
+use craneplan::analysis::evaluate;
+use std::path::PathBuf;
+
+/// Minimum-time trajectory planning for overhead cranes.
+#[derive(Parser)]
+#[command(name = "craneplan", version, about)]
+pub struct Cli {
+    /// What to do.
+    #[command(subcommand)]
+    pub command: Command,
+}
+
+/// The commands.
+#[derive(Subcommand)]
+pub enum Command {
+    /// Plan the minimum-time move described in a problem file (TOML).
+    #[command(
+        after_help = "The problem file's format: craneplan plan --help.",
+        after_long_help = problem_file_help()
+    )]
+    Plan {
+        /// The problem file.
+        file: PathBuf,
+        /// Output format.
+        #[arg(long, value_enum, default_value_t = Format::Table)]
+        format: Format,
+        #[command(flatten)]
+        output: OutputArgs,
+        #[command(flatten)]
+        planning: PlanningArgs,
+    },
+    /// Compare the minimum-time plan with bang-bang control and ZV/ZVD input shaping.
+    Compare {
+        /// The problem file.
+        file: PathBuf,
+        /// Output format.
+        #[arg(long, value_enum, default_value_t = Format::Table)]
+        format: Format,
+        /// Also write each method's trajectory as DIR/<method>.csv (on the plan's time grid);
+        /// DIR is created when missing, and the files are written as a set or not at all.
+        #[arg(long, value_name = "DIR")]
+        trajectories: Option<PathBuf>,
+        #[command(flatten)]
+        output: OutputArgs,
+        #[command(flatten)]
+        planning: PlanningArgs,
+    },
+    /// Judge a recorded motion (CSV with columns t,x and optionally v,a,theta,omega,jerk)
+    /// against the problem's limits and its minimum time. Exits 0 when the recording arrives
+    /// and keeps every limit, 1 otherwise.
+    Evaluate {
+        /// The problem file.
+        file: PathBuf,
+        /// The recorded motion (CSV, SI units, radians).
+        #[arg(long, value_name = "RUN.csv")]
+        trajectory: PathBuf,
+        /// Output format.
+        #[arg(long, value_enum, default_value_t = ReportFormat::Table)]
+        format: ReportFormat,
+        /// Arrived means |x - x_f| at most this from then on (m).
+        #[arg(long, value_name = "M", default_value_t = evaluate::DEFAULT_POSITION_TOLERANCE)]
+        position_tolerance: f64,
+        /// Arrived means |v| at most this from then on (m/s).
+        #[arg(long, value_name = "M/S", default_value_t = evaluate::DEFAULT_VELOCITY_TOLERANCE)]
+        velocity_tolerance: f64,
+        #[command(flatten)]
+        output: OutputArgs,
+        #[command(flatten)]
+        planning: PlanningArgs,
+    },
+    /// Plan, then simulate the plan on the nonlinear crane (eq. 1) with RK4: open loop, or a
+    /// force-driven trolley under PD control with feedforward. Exits 0 when the simulated
+    /// crane arrives and keeps every limit, 1 otherwise.
+    Simulate {
+        /// The problem file.
+        file: PathBuf,
+        /// How the trolley follows the plan.
+        #[arg(long, value_enum, default_value_t = Controller::OpenLoop)]
+        controller: Controller,
+        /// Output format.
+        #[arg(long, value_enum, default_value_t = Format::Table)]
+        format: Format,
+        #[command(flatten)]
+        output: OutputArgs,
+        #[command(flatten)]
+        planning: PlanningArgs,
+    },
+}
+
+fn problem_file_help() -> String {
+    format!(
+        "The problem file (TOML, SI units, angles in radians), every table and key:\n\n{}\n\
+         Every number must be finite and at most {:e} in magnitude; positive quantities at \
+         least {:e}.",
+        craneplan::schema::reference_toml(),
+        craneplan::schema::MAX_MAGNITUDE,
+        craneplan::schema::MIN_POSITIVE
+    )
+}
+
+/// Where the report and the plot go.
+#[derive(Args)]
+pub struct OutputArgs {
+    /// Write the report to this file instead of standard output (`-` is standard output).
+    /// A regular file is replaced whole or not at all, keeping its permissions; a special
+    /// file (a terminal, a FIFO) is written through; a symbolic link is followed.
+    #[arg(long, value_name = "PATH")]
+    pub output: Option<PathBuf>,
+    /// Draw the motion over time (x, v, a, theta [deg], and jerk) to this .svg or .png file.
+    #[arg(long, value_name = "PATH")]
+    pub plot: Option<PathBuf>,
+}
+
+/// How the plan is made, and what is shown while it is.
+#[derive(Args)]
+pub struct PlanningArgs {
+    /// How to solve: `fast` (structured interior point, secant search) or `reference`
+    /// (Clarabel on every LP, plain bisection; slower, the cross-check).
+    #[arg(long, value_enum, default_value_t = MethodArg::Fast)]
+    pub method: MethodArg,
+    /// Give up planning after this many seconds (a solver failure, exit 1).
+    #[arg(long, value_name = "SECONDS")]
+    pub time_limit: Option<f64>,
+    /// Print every LP solved, every interior-point iteration and every linearization, with
+    /// its horizon N, to standard error.
+    #[arg(long)]
+    pub verbose: bool,
+}
+
+/// How the trolley follows the plan in simulation.
+#[derive(Clone, Copy, ValueEnum)]
+pub enum Controller {
+    /// The trolley moves exactly as planned; only the swing is simulated.
+    OpenLoop,
+    /// PD tracking of the planned position and velocity, with computed-torque feedforward.
+    Pd,
+}
+
+/// Output format of a report that holds a table of numbers.
+#[derive(Clone, Copy, PartialEq, Eq, ValueEnum)]
+pub enum Format {
+    /// A summary and a table, for a person.
+    Table,
+    /// Everything, for programs.
+    Json,
+    /// The table's numbers with a header row.
+    Csv,
+}
+
+/// Output format of a report without a table of numbers.
+#[derive(Clone, Copy, PartialEq, Eq, ValueEnum)]
+pub enum ReportFormat {
+    /// For a person.
+    Table,
+    /// For programs.
+    Json,
+}
+
+/// The planning method.
+#[derive(Clone, Copy, ValueEnum)]
+pub enum MethodArg {
+    /// Structured interior-point method and secant search.
+    Fast,
+    /// Clarabel and plain bisection.
+    Reference,
+}

@@ -1,0 +1,348 @@
+//! What each command does: read, plan, write the report (and the plot), and the exit code.
+//!
+//! Exit codes: 0 success; 1 no plan, a failed operation, or (evaluate, simulate) a motion
+//! that breaks a limit or does not arrive; 2 invalid usage or input.
+
+use super::args::{Controller, Format, MethodArg, OutputArgs, PlanningArgs, ReportFormat};
+use super::progress;
+use craneplan::analysis::compare::{compare, label};
+use craneplan::analysis::evaluate::{self, EvaluateOptions, Recording};
+use craneplan::analysis::simulate::{self, ControllerKind, SimulationOptions};
+use craneplan::io::plot::{self, Figure, Series, Stroke};
+use craneplan::io::report::{comparison, csv, evaluation, plan_json, plan_table, simulation};
+use craneplan::io::{problem_file, recording_file, write};
+use craneplan::numbers::approx;
+use craneplan::{Error, Method, PlanSettings, Problem, Trajectory};
+use std::path::Path;
+use std::process::ExitCode;
+use std::time::Duration;
+
+/// An error with the exit code it earns: 2 for bad input, 1 for a failed operation.
+pub struct Failure(pub Error);
+
+impl From<Error> for Failure {
+    fn from(e: Error) -> Self {
+        Failure(e)
+    }
+}
+
+impl Failure {
+    /// 2 for bad input, 1 for a failed write.
+    pub fn code(&self) -> u8 {
+        if self.0.is_invalid_input() {
+            2
+        } else {
+            1
+        }
+    }
+}
+
+type Outcome = Result<ExitCode, Failure>;
+
+fn exit(ok: bool) -> ExitCode {
+    ExitCode::from(if ok { 0 } else { 1 })
+}
+
+/// The planning settings of the command's options.
+fn settings(args: &PlanningArgs) -> Result<PlanSettings, Error> {
+    let time_limit = match args.time_limit {
+        None => None,
+        Some(s) if s.is_finite() && s > 0.0 => Some(Duration::from_secs_f64(s)),
+        Some(s) => {
+            return Err(Error::invalid_option(
+                "--time-limit",
+                approx(s),
+                "must be a finite number of seconds > 0",
+            ))
+        }
+    };
+    let mut settings = PlanSettings::with_method(match args.method {
+        MethodArg::Fast => Method::Fast,
+        MethodArg::Reference => Method::Reference,
+    });
+    settings.time_limit = time_limit;
+    settings.observer = progress::observer(args.verbose);
+    Ok(settings)
+}
+
+/// Refuses a plot path with an unknown extension, or the same path for the plot and the
+/// report, before any work is done.
+fn check_outputs(output: &OutputArgs) -> Result<(), Error> {
+    if let Some(p) = &output.plot {
+        plot::check_path(p)?;
+        if let Some(o) = &output.output {
+            if write::same_destination(p, o) {
+                return Err(Error::invalid_option(
+                    "--plot",
+                    p.display(),
+                    format!("names the same file as --output {}", o.display()),
+                ));
+            }
+        }
+    }
+    Ok(())
+}
+
+/// Prints `text`, or writes it to `--output`. A reader that closes standard output early
+/// (`craneplan plan ... | head`) has read what it wanted: that is not an error.
+fn emit(text: &str, output: &OutputArgs) -> Result<(), Failure> {
+    let path = output.output.as_deref().unwrap_or(Path::new("-"));
+    match write::write_atomic(path, text) {
+        Err(Error::Output { source, .. })
+            if source.kind() == std::io::ErrorKind::BrokenPipe && output.output.is_none() =>
+        {
+            Ok(())
+        }
+        result => Ok(result?),
+    }
+}
+
+/// Draws `figure` to `--plot`, or says on standard error that nothing was drawn.
+fn draw(output: &OutputArgs, figure: Option<Figure>) -> Result<(), Failure> {
+    match (&output.plot, figure) {
+        (Some(path), Some(figure)) => Ok(plot::plot(path, &figure)?),
+        (Some(path), None) => {
+            eprintln!(
+                "craneplan: --plot {}: nothing written (there is no plan to draw)",
+                path.display()
+            );
+            Ok(())
+        }
+        (None, _) => Ok(()),
+    }
+}
+
+fn no_plan(file: &Path, message: Option<String>) {
+    let msg = message.unwrap_or_else(|| "no plan".into());
+    eprintln!("craneplan: {}: {msg}", file.display());
+}
+
+/// `craneplan plan`.
+pub fn plan(file: &Path, format: Format, output: &OutputArgs, args: &PlanningArgs) -> Outcome {
+    let problem = problem_file::load(file)?;
+    check_outputs(output)?;
+    let plan = {
+        let settings = settings(args)?;
+        craneplan::plan_with(&problem, &settings)?
+    };
+    let title = match plan.arrival_time() {
+        Some(t) => format!(
+            "{}: minimum-time plan, arrives at {} s",
+            file.display(),
+            approx(t)
+        ),
+        None => String::new(),
+    };
+    let series: Vec<Series> = plan
+        .trajectory()
+        .map(|tr| Series::solid(label("mttp"), tr))
+        .into_iter()
+        .collect();
+    let figure = plan.trajectory().map(|_| Figure {
+        title: &title,
+        series: &series,
+        limits: &problem.limits,
+        target: Some(problem.target.position),
+    });
+    draw(output, figure)?;
+    let text = match (format, plan.trajectory()) {
+        (Format::Json, _) => plan_json::plan_json(&plan, &problem.limits),
+        (Format::Csv, Some(tr)) => csv::trajectory_csv(tr),
+        (Format::Table, _) | (Format::Csv, None) => plan_table::plan_table(&plan, &problem),
+    };
+    let optimal = plan.optimal().is_some();
+    if !optimal {
+        no_plan(file, plan.message());
+        if format != Format::Json {
+            return Ok(exit(false));
+        }
+    }
+    emit(&text, output)?;
+    Ok(exit(optimal))
+}
+
+/// `craneplan compare`.
+pub fn compare_methods(
+    file: &Path,
+    format: Format,
+    trajectories: Option<&Path>,
+    output: &OutputArgs,
+    args: &PlanningArgs,
+) -> Outcome {
+    let problem = problem_file::load(file)?;
+    check_outputs(output)?;
+    let result = {
+        let settings = settings(args)?;
+        compare(&problem, &settings)?
+    };
+    let sampled = result.trajectories(&problem);
+    if let Some(dir) = trajectories {
+        let files: Vec<(String, String)> = sampled
+            .iter()
+            .map(|(name, tr)| (format!("{name}.csv"), csv::trajectory_csv(tr)))
+            .collect();
+        write::write_set(dir, &files)?;
+    }
+    let series: Vec<Series> = sampled
+        .iter()
+        .map(|(name, tr)| Series::solid(label(name), tr))
+        .collect();
+    let mttp = result.methods.iter().find(|m| m.name == "mttp");
+    let title = match mttp {
+        Some(m) => format!(
+            "{}: every method; the minimum-time plan arrives at {} s",
+            file.display(),
+            approx(m.metrics.arrival_time)
+        ),
+        None => format!("{}: every method; no minimum-time plan", file.display()),
+    };
+    let figure = (!series.is_empty()).then(|| Figure {
+        title: &title,
+        series: &series,
+        limits: &problem.limits,
+        target: Some(problem.target.position),
+    });
+    draw(output, figure)?;
+    let text = match format {
+        Format::Table => comparison::comparison_table(&result),
+        Format::Json => comparison::comparison_json(&result),
+        Format::Csv => comparison::comparison_csv(&result),
+    };
+    emit(&text, output)?;
+    if mttp.is_none() {
+        eprintln!(
+            "craneplan: {}: no minimum-time plan (see the notes)",
+            file.display()
+        );
+    }
+    Ok(exit(mttp.is_some()))
+}
+
+/// `craneplan evaluate`.
+pub fn evaluate_recording(
+    file: &Path,
+    run: &Path,
+    format: ReportFormat,
+    options: &EvaluateOptions,
+    output: &OutputArgs,
+    args: &PlanningArgs,
+) -> Outcome {
+    let problem = problem_file::load(file)?;
+    options.validate()?;
+    check_outputs(output)?;
+    let recording = recording_file::load(run)?;
+    let plan = {
+        let settings = settings(args)?;
+        craneplan::plan_with(&problem, &settings)?
+    };
+    let verdict = evaluate::evaluate_with_plan(&problem, &recording, options, &plan)?;
+    let recorded = recorded_trajectory(&recording, &problem);
+    let mut series = vec![Series::solid("recording", &recorded)];
+    if let Some(tr) = plan.trajectory() {
+        series.push(Series {
+            name: label("mttp"),
+            trajectory: tr,
+            stroke: Stroke::Dashed,
+        });
+    }
+    let title = format!(
+        "{} against {}: {}",
+        run.display(),
+        file.display(),
+        if verdict.passed { "passed" } else { "failed" }
+    );
+    let figure = Figure {
+        title: &title,
+        series: &series,
+        limits: &problem.limits,
+        target: Some(problem.target.position),
+    };
+    draw(output, Some(figure))?;
+    let report = match format {
+        ReportFormat::Table => evaluation::evaluation_table(&verdict),
+        ReportFormat::Json => evaluation::evaluation_json(&verdict),
+    };
+    emit(&report, output)?;
+    Ok(exit(verdict.passed))
+}
+
+/// The recording as a trajectory to draw, its swing simulated when it was not recorded.
+fn recorded_trajectory(recording: &Recording, problem: &Problem) -> Trajectory {
+    let mut r = recording.clone();
+    r.simulate_swing(problem);
+    Trajectory {
+        t: r.t,
+        x: r.x,
+        v: r.v,
+        theta: r.theta,
+        omega: r.omega,
+        a: r.a,
+        jerk: r.jerk,
+    }
+}
+
+/// `craneplan simulate`.
+pub fn simulate_plan(
+    file: &Path,
+    controller: Controller,
+    format: Format,
+    output: &OutputArgs,
+    args: &PlanningArgs,
+) -> Outcome {
+    let loaded = problem_file::load_with_setup(file)?;
+    check_outputs(output)?;
+    let options = SimulationOptions {
+        controller: match controller {
+            Controller::OpenLoop => ControllerKind::OpenLoop,
+            Controller::Pd => ControllerKind::Pd,
+        },
+        ..SimulationOptions::default()
+    };
+    let outcome = {
+        let settings = settings(args)?;
+        simulate::simulate(&loaded.problem, &loaded.setup, &options, &settings)?
+    };
+    let Some(sim) = &outcome.simulation else {
+        no_plan(file, outcome.plan.message());
+        draw(output, None)?;
+        if format == Format::Json {
+            emit(&simulation::no_plan_json(&outcome.plan), output)?;
+        }
+        return Ok(exit(false));
+    };
+    let series = [
+        Series::solid("plan", &sim.planned),
+        Series {
+            name: "simulated",
+            trajectory: sim.simulated(),
+            stroke: Stroke::Dashed,
+        },
+    ];
+    let title = format!(
+        "{}: plan and simulated run ({}, {}), {}",
+        file.display(),
+        match sim.pendulum {
+            craneplan::problem::SwingModel::Nonlinear => "nonlinear pendulum",
+            craneplan::problem::SwingModel::Linear => "linear pendulum",
+        },
+        match controller {
+            Controller::OpenLoop => "open loop",
+            Controller::Pd => "PD control",
+        },
+        if sim.passed { "passed" } else { "failed" }
+    );
+    let figure = Figure {
+        title: &title,
+        series: &series,
+        limits: &loaded.problem.limits,
+        target: Some(loaded.problem.target.position),
+    };
+    draw(output, Some(figure))?;
+    let text = match format {
+        Format::Table => simulation::simulation_table(sim),
+        Format::Json => simulation::simulation_json(sim),
+        Format::Csv => simulation::simulation_csv(sim),
+    };
+    emit(&text, output)?;
+    Ok(exit(sim.passed))
+}

@@ -1,0 +1,281 @@
+//! A recorded motion's CSV form.
+//!
+//! # The file
+//!
+//! Comma-separated text: a header row naming the columns, then one row per sample. Cells may
+//! have surrounding whitespace; there is no quoting. Blank lines are skipped (line numbers in
+//! messages still count them). Column names are matched without regard to ASCII case:
+//!
+//! | column | quantity | unit | when absent |
+//! | --- | --- | --- | --- |
+//! | `t` | time | s | required |
+//! | `x` | trolley position | m | required |
+//! | `v` | trolley velocity | m/s | central differences of `x` |
+//! | `theta` | swing angle | rad | simulated from the trolley motion (with `omega`) |
+//! | `omega` | swing rate | rad/s | central differences of `theta`, or simulated |
+//! | `a` | trolley acceleration | m/s² | forward differences of `v` |
+//! | `jerk` | trolley jerk | m/s³ | none: the acceleration is held over each row |
+//!
+//! craneplan's own CSV output (`t,x,v,theta,omega,a[,jerk]`) is such a file. The derivation
+//! rules are in [`crate::analysis::evaluate::derive`].
+//!
+//! # What is refused
+//!
+//! Each with the 1-based line number of the file (the header is where column errors are):
+//!
+//! * an unknown column (with the nearest known name), a repeated or unnamed column, no `t` or
+//!   no `x` column, `omega` without `theta`, and a first row of numbers instead of names;
+//! * a row with more or fewer cells than the header has columns;
+//! * an empty cell, a cell that is not a number, NaN, and an infinite value;
+//! * a row whose `t` is not after the previous row's (rows must be in time order);
+//! * a time step more than [`MAX_STEP_RATIO`] times the median step (a gap in the log);
+//! * fewer than [`MIN_ROWS`] data rows.
+
+use crate::analysis::evaluate::recording::{Columns, Recording, KNOWN_COLUMNS, MIN_ROWS};
+use crate::error::{shortened, Error, RecordingError, RecordingErrorKind};
+use crate::numbers::approx;
+use std::path::Path;
+
+/// A step between rows larger than this multiple of the median step is a gap, and an error:
+/// differences across it would not be derivatives, nor would the swing simulation hold the
+/// acceleration constant over it.
+pub const MAX_STEP_RATIO: f64 = 2.0;
+
+/// Longest cell a message quotes, in characters.
+const SHOWN_CHARACTERS: usize = 40;
+
+/// Reads the recording in `path` (see the module docs).
+pub fn load(path: &Path) -> Result<Recording, Error> {
+    let in_file = |error| Error::Recording {
+        path: Some(path.to_path_buf()),
+        error: Box::new(error),
+    };
+    let text = std::fs::read_to_string(path).map_err(|e| {
+        in_file(RecordingError {
+            line: None,
+            kind: RecordingErrorKind::Read(e.to_string()),
+        })
+    })?;
+    read_csv(&text).map_err(in_file)
+}
+
+/// Reads a recording from CSV text (see the module docs); derives the missing trolley
+/// columns. The error has no file name (the caller has it), for example
+/// `line 7: column v = "abc": not a number`.
+pub fn read_csv(text: &str) -> Result<Recording, RecordingError> {
+    let table = parse(text)?;
+    check_steps(&table)?;
+    Ok(Recording::from_columns(table.columns))
+}
+
+/// An error at `line`.
+fn at(line: usize, kind: RecordingErrorKind) -> RecordingError {
+    RecordingError {
+        line: Some(line),
+        kind,
+    }
+}
+
+/// The cells of a CSV file, by column, with the line of each row.
+struct Table {
+    /// The columns the file has.
+    columns: Columns,
+    /// The `t` cells as written, for messages.
+    t_text: Vec<String>,
+    /// The 1-based line of each row.
+    lines: Vec<usize>,
+}
+
+fn column_index(name: &str) -> Option<usize> {
+    KNOWN_COLUMNS.iter().position(|c| *c == name)
+}
+
+/// Header, cells and time order.
+fn parse(text: &str) -> Result<Table, RecordingError> {
+    let text = text.strip_prefix('\u{feff}').unwrap_or(text);
+    let mut rows = text
+        .lines()
+        .enumerate()
+        .map(|(i, line)| (i + 1, line))
+        .filter(|(_, line)| !line.trim().is_empty());
+    let Some((header_line, header)) = rows.next() else {
+        return Err(RecordingError {
+            line: None,
+            kind: RecordingErrorKind::Empty,
+        });
+    };
+    let names = parse_header(header_line, header)?;
+    let mut values: Vec<Vec<f64>> = vec![Vec::new(); names.len()];
+    let (mut t_text, mut lines) = (Vec::new(), Vec::new());
+    let t_cell = names.iter().position(|&i| i == 0).unwrap_or(0);
+    for (line, row) in rows {
+        let cells: Vec<&str> = row.split(',').map(str::trim).collect();
+        if cells.len() != names.len() {
+            let list: Vec<&str> = names.iter().map(|&i| KNOWN_COLUMNS[i]).collect();
+            return Err(at(
+                line,
+                RecordingErrorKind::CellCount {
+                    cells: cells.len(),
+                    columns: names.len(),
+                    names: list.join(","),
+                },
+            ));
+        }
+        for ((&index, cell), column) in names.iter().zip(&cells).zip(&mut values) {
+            column.push(parse_cell(line, KNOWN_COLUMNS[index], cell)?);
+        }
+        if let [.., before, now] = values[t_cell].as_slice() {
+            if now <= before {
+                return Err(at(
+                    line,
+                    RecordingErrorKind::TimeOrder {
+                        t: shortened(cells[t_cell], SHOWN_CHARACTERS),
+                        previous: t_text.last().cloned().unwrap_or_default(),
+                    },
+                ));
+            }
+        }
+        t_text.push(shortened(cells[t_cell], SHOWN_CHARACTERS));
+        lines.push(line);
+    }
+    if lines.len() < MIN_ROWS {
+        return Err(RecordingError {
+            line: None,
+            kind: RecordingErrorKind::TooFewRows {
+                rows: lines.len(),
+                needed: MIN_ROWS,
+            },
+        });
+    }
+    let mut by_name: [Option<Vec<f64>>; 7] = Default::default();
+    for (&index, column) in names.iter().zip(values) {
+        by_name[index] = Some(column);
+    }
+    let [t, x, v, theta, omega, a, jerk] = by_name;
+    let columns = Columns {
+        t: t.unwrap_or_default(),
+        x: x.unwrap_or_default(),
+        v,
+        theta,
+        omega,
+        a,
+        jerk,
+    };
+    Ok(Table {
+        columns,
+        t_text,
+        lines,
+    })
+}
+
+/// The header's columns as indices into [`KNOWN_COLUMNS`], in file order.
+fn parse_header(line: usize, header: &str) -> Result<Vec<usize>, RecordingError> {
+    let mut names = Vec::new();
+    for (position, cell) in header.split(',').map(str::trim).enumerate() {
+        if cell.is_empty() {
+            return Err(at(
+                line,
+                RecordingErrorKind::UnnamedColumn {
+                    position: position + 1,
+                },
+            ));
+        }
+        let name = cell.to_ascii_lowercase();
+        let Some(index) = column_index(&name) else {
+            if cell.parse::<f64>().is_ok() {
+                return Err(at(line, RecordingErrorKind::HeaderIsData));
+            }
+            return Err(at(
+                line,
+                RecordingErrorKind::UnknownColumn {
+                    name: shortened(cell, SHOWN_CHARACTERS),
+                    hint: suggestion(&name),
+                },
+            ));
+        };
+        if names.contains(&index) {
+            return Err(at(line, RecordingErrorKind::RepeatedColumn(name)));
+        }
+        names.push(index);
+    }
+    let has = |name: &str| column_index(name).is_some_and(|i| names.contains(&i));
+    for required in ["t", "x"] {
+        if !has(required) {
+            return Err(at(line, RecordingErrorKind::MissingColumn(required)));
+        }
+    }
+    if has("omega") && !has("theta") {
+        return Err(at(line, RecordingErrorKind::OmegaWithoutTheta));
+    }
+    Ok(names)
+}
+
+/// `", did you mean theta?"` when one known column is nearest and close; otherwise the list.
+fn suggestion(name: &str) -> String {
+    let mut by_distance: Vec<(usize, &str)> = KNOWN_COLUMNS
+        .iter()
+        .map(|k| (strsim::damerau_levenshtein(name, k), *k))
+        .collect();
+    by_distance.sort();
+    let close = (name.chars().count() / 3).max(2);
+    match by_distance.as_slice() {
+        [(d, best), (next, _), ..] if *d <= close && d < next => {
+            format!(", did you mean {best}?")
+        }
+        _ => format!(" (known columns: {})", KNOWN_COLUMNS.join(", ")),
+    }
+}
+
+fn parse_cell(line: usize, column: &'static str, cell: &str) -> Result<f64, RecordingError> {
+    if cell.is_empty() {
+        return Err(at(line, RecordingErrorKind::EmptyCell(column)));
+    }
+    match cell.parse::<f64>() {
+        Err(_) => Err(at(
+            line,
+            RecordingErrorKind::NotANumber {
+                column,
+                cell: shortened(cell, SHOWN_CHARACTERS),
+            },
+        )),
+        Ok(v) if v.is_nan() => Err(at(line, RecordingErrorKind::NotANumberValue(column))),
+        Ok(v) if v.is_infinite() => Err(at(
+            line,
+            RecordingErrorKind::Infinite {
+                column,
+                cell: shortened(cell, SHOWN_CHARACTERS),
+            },
+        )),
+        Ok(v) => Ok(v),
+    }
+}
+
+/// Refuses a step more than [`MAX_STEP_RATIO`] times the median step.
+fn check_steps(table: &Table) -> Result<(), RecordingError> {
+    let t = &table.columns.t;
+    let steps: Vec<f64> = t.windows(2).map(|w| w[1] - w[0]).collect();
+    let median = median(&steps);
+    match steps.iter().position(|&s| s > MAX_STEP_RATIO * median) {
+        None => Ok(()),
+        Some(k) => Err(at(
+            table.lines[k + 1],
+            RecordingErrorKind::Gap {
+                step: approx(steps[k]),
+                after: table.t_text[k].clone(),
+                ratio: MAX_STEP_RATIO,
+                median: approx(median),
+            },
+        )),
+    }
+}
+
+fn median(values: &[f64]) -> f64 {
+    let mut sorted = values.to_vec();
+    sorted.sort_by(f64::total_cmp);
+    let n = sorted.len();
+    if n % 2 == 1 {
+        sorted[n / 2]
+    } else {
+        (sorted[n / 2 - 1] + sorted[n / 2]) / 2.0
+    }
+}

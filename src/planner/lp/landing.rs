@@ -1,0 +1,134 @@
+//! Landing exactly: the least-norm change of a solver's inputs that makes the discrete
+//! dynamics end exactly at the target.
+//!
+//! An LP solver meets each dynamics row to its tolerance, and over a long horizon the
+//! inputs' own trajectory drifts from the solver's states: a residual `ε` per velocity row
+//! grows into `~N² T ε` of position. Re-simulating the inputs then misses the target by more
+//! than the move's arrival tolerance, although a plan a hair away exists. With
+//! `q_N(u) = G^N q_0 + Σ_k G^{N−1−k} H u_k` (eq. 12) the miss `δ = q_N(u) − q_f` is linear in
+//! the inputs, so in the LP's scaled units (`S` the state scales, `s_u` the input scale)
+//!
+//! ```text
+//! r_k = S⁻¹ G^{N−1−k} H s_u,   W = Σ_k r_k r_kᵀ,   Δu_k = −s_u r_kᵀ W⁻¹ S⁻¹ δ
+//! ```
+//!
+//! is the smallest change (in scaled inputs) that removes it. It is spread over the whole
+//! horizon, so on a solver's near-solution it moves each input by far less than the limits'
+//! tolerance. Nothing is trusted: the corrected inputs go through the same independent
+//! verification ([`crate::planner::verify`]).
+
+use crate::crane::discretize::DiscreteModel;
+use nalgebra::{DMatrix, DVector};
+
+/// `W` counts as singular when its singular values span more than `1 / STEERABLE`.
+pub const STEERABLE: f64 = 1e-13;
+
+/// Changes `inputs` so that `model` from `start` ends at `target` (module docs). Leaves them
+/// as they are when the horizon is too short to steer every state (`W` singular).
+pub fn land(
+    model: &DiscreteModel,
+    start: &DVector<f64>,
+    target: &DVector<f64>,
+    state_scale: &[f64],
+    input_scale: f64,
+    inputs: &mut [f64],
+) {
+    let n = start.len();
+    let unscale = DVector::from_iterator(n, state_scale.iter().map(|s| 1.0 / s));
+    // Two passes: the second removes what rounding left of the first.
+    for _ in 0..2 {
+        let mut q = start.clone();
+        for &u in inputs.iter() {
+            q = model.step(&q, u);
+        }
+        let miss = (q - target).component_mul(&unscale);
+        if miss.amax() == 0.0 || !miss.iter().all(|m| m.is_finite()) {
+            return;
+        }
+        let columns = reach_columns(model, &unscale, input_scale, inputs.len());
+        let mut w = DMatrix::zeros(n, n);
+        for r in &columns {
+            w += r * r.transpose();
+        }
+        let svd = w.svd(true, true);
+        let largest = svd.singular_values.max();
+        let steerable = svd.singular_values.min() > STEERABLE * largest;
+        if !steerable {
+            return;
+        }
+        let Ok(lambda) = svd.solve(&miss, 0.0) else {
+            return;
+        };
+        for (u, r) in inputs.iter_mut().zip(&columns) {
+            *u -= input_scale * r.dot(&lambda);
+        }
+    }
+}
+
+/// `r_k = S⁻¹ G^{N−1−k} H s_u` for `k = 0 … N−1`.
+fn reach_columns(
+    model: &DiscreteModel,
+    unscale: &DVector<f64>,
+    input_scale: f64,
+    horizon: usize,
+) -> Vec<DVector<f64>> {
+    let mut columns = vec![DVector::zeros(unscale.len()); horizon];
+    let mut effect = model.h.clone();
+    for k in (0..horizon).rev() {
+        columns[k] = effect.component_mul(unscale) * input_scale;
+        effect = &model.g * effect;
+    }
+    columns
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use crate::crane::discretize::zero_order_hold;
+    use crate::crane::model::{ContinuousModel, ModelKind};
+
+    #[test]
+    fn a_perturbed_plan_lands_exactly_with_a_tiny_change() {
+        // A rest-to-rest bang-coast-bang of the double integrator part lands off target once
+        // the inputs are disturbed; the correction brings every state back to rounding.
+        let model = zero_order_hold(
+            &ContinuousModel::crane(ModelKind::Acceleration, 1.2, 9.8),
+            0.05,
+        );
+        let n = 200;
+        let mut inputs: Vec<f64> = (0..n).map(|k| 0.3 * ((k as f64) * 0.1).sin()).collect();
+        let start = DVector::from_vec(vec![0.0, 0.0, 0.0, 0.0]);
+        let mut q = start.clone();
+        for &u in &inputs {
+            q = model.step(&q, u);
+        }
+        let target = q.clone() + DVector::from_vec(vec![1e-3, -2e-4, 1e-5, 3e-5]);
+        let before = inputs.clone();
+        let scales = [1.0, 1.0, 0.1, 0.3];
+        land(&model, &start, &target, &scales, 1.0, &mut inputs);
+        let mut q = start.clone();
+        for &u in &inputs {
+            q = model.step(&q, u);
+        }
+        assert!((q - &target).amax() < 1e-12);
+        let change = inputs
+            .iter()
+            .zip(&before)
+            .map(|(a, b)| (a - b).abs())
+            .fold(0.0, f64::max);
+        assert!(change < 1e-3, "{change}");
+    }
+
+    #[test]
+    fn too_short_a_horizon_is_left_alone() {
+        let model = zero_order_hold(
+            &ContinuousModel::crane(ModelKind::Acceleration, 1.2, 9.8),
+            0.05,
+        );
+        let mut inputs = vec![0.5, -0.5];
+        let start = DVector::zeros(4);
+        let target = DVector::from_vec(vec![1.0, 0.0, 0.0, 0.0]);
+        land(&model, &start, &target, &[1.0; 4], 1.0, &mut inputs);
+        assert_eq!(inputs, vec![0.5, -0.5]);
+    }
+}

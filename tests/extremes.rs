@@ -1,0 +1,232 @@
+//! Valid problems at the edges of the documented range, each with the bound the issue sets
+//! on its time (10 s) and memory (1 GiB): the binary runs under `ulimit -v` and a timeout,
+//! one case at a time. Each ends in a verified plan, a proven "no plan", or a solver failure
+//! that says why, never in a hang.
+//!
+//! These are the only tests with a time bound, because the bound is the property under test;
+//! it is ten times what each case takes on a quiet 2-core machine, or more (see the README's
+//! *Bounded work*).
+
+mod common;
+
+use common::json;
+use std::process::Command;
+use std::sync::Mutex;
+use std::time::{Duration, Instant};
+
+/// One case at a time: the bounds are per process, and two at once would share the cores.
+static ONE_AT_A_TIME: Mutex<()> = Mutex::new(());
+
+/// The time bound (s).
+const SECONDS: u64 = 10;
+/// The memory bound: 1 GiB of address space, in KiB for `ulimit -v`.
+const KIB: u64 = 1 << 20;
+
+/// Runs `craneplan plan` on `text` with JSON output under the bounds; returns the document,
+/// the exit code and the wall time.
+fn plan_bounded(text: &str) -> (serde_json::Value, i32, Duration) {
+    let _one = ONE_AT_A_TIME.lock().unwrap_or_else(|p| p.into_inner());
+    let dir = tempfile::tempdir().unwrap();
+    let file = dir.path().join("problem.toml");
+    std::fs::write(&file, text).unwrap();
+    let binary = env!("CARGO_BIN_EXE_craneplan");
+    let script = format!(
+        "ulimit -v {KIB}; exec timeout {SECONDS} '{binary}' plan '{}' --format json",
+        file.display()
+    );
+    let started = Instant::now();
+    let out = Command::new("sh").arg("-c").arg(&script).output().unwrap();
+    let took = started.elapsed();
+    let code = out.status.code().unwrap_or(-1);
+    let stderr = String::from_utf8_lossy(&out.stderr);
+    assert!(
+        code != 124,
+        "took more than {SECONDS} s (killed):\n{stderr}"
+    );
+    assert!(!stderr.contains("panicked"), "{stderr}");
+    assert!(
+        !stderr.contains("memory allocation") && !stderr.contains("out of memory"),
+        "needed more than 1 GiB:\n{stderr}"
+    );
+    let doc = json(&String::from_utf8_lossy(&out.stdout));
+    (doc, code, took)
+}
+
+fn problem(crane: &str, target: f64, limits: &str, planner: &str) -> String {
+    format!(
+        "[crane]\n{crane}\n[target]\nposition = {target:e}\n[limits]\n{limits}\n[planner]\n{planner}\n"
+    )
+}
+
+fn paper_limits(jerk: bool) -> String {
+    let mut limits = "swing_angle = 0.1\nvelocity = 2.0\nacceleration = 1.0".to_string();
+    if jerk {
+        limits += "\njerk = 2.0";
+    }
+    limits
+}
+
+#[test]
+fn the_paper_move_near_the_horizon_cap_plans_within_the_bounds() {
+    // 7.68 s at T = 0.000155 s: N* = 49 545 of the 50 000 allowed.
+    let text = problem(
+        "rope_length = 1.2\ngravity = 9.8",
+        10.0,
+        &paper_limits(false),
+        "sample_period = 0.000155",
+    );
+    let (doc, code, _) = plan_bounded(&text);
+    assert_eq!(code, 0, "{doc}");
+    assert_eq!(doc["samples"], 49545);
+    assert_eq!(doc["certificate"]["farkas"]["proven"], true);
+}
+
+#[test]
+fn the_jerk_model_near_the_horizon_cap_plans_within_the_bounds() {
+    let text = problem(
+        "rope_length = 1.2\ngravity = 9.8",
+        10.0,
+        &paper_limits(true),
+        "sample_period = 0.000165",
+    );
+    let (doc, code, _) = plan_bounded(&text);
+    assert_eq!(code, 0, "{doc}");
+    assert!(
+        doc["samples"].as_u64().unwrap() > 49_000,
+        "{}",
+        doc["samples"]
+    );
+}
+
+#[test]
+fn a_moving_start_near_the_horizon_cap_plans_within_the_bounds() {
+    // The moving start needs the most LPs (its margin is flat in N once feasible).
+    let text = std::fs::read_to_string(common::example_path("paper-moving-start"))
+        .unwrap()
+        .replace("sample_period = 0.02", "sample_period = 0.00014");
+    let (doc, code, _) = plan_bounded(&text);
+    assert_eq!(code, 0, "{doc}");
+    assert!(
+        doc["samples"].as_u64().unwrap() > 49_000,
+        "{}",
+        doc["samples"]
+    );
+}
+
+#[test]
+fn no_plan_at_the_horizon_cap_is_proven_within_the_bounds() {
+    // 7.68 s does not fit in 7.6 s: the LP at the cap (47 500 samples) proves it.
+    let text = problem(
+        "rope_length = 1.2\ngravity = 9.8",
+        10.0,
+        &paper_limits(false),
+        "sample_period = 0.00016\nmax_duration = 7.6",
+    );
+    let (doc, code, _) = plan_bounded(&text);
+    assert_eq!(code, 1);
+    assert_eq!(doc["status"], "infeasible");
+    assert_eq!(doc["no_plan"]["evidence"]["kind"], "at_cap", "{doc}");
+    assert_eq!(
+        doc["no_plan"]["evidence"]["farkas"]["proven"], true,
+        "{doc}"
+    );
+}
+
+#[test]
+fn every_limit_at_the_top_of_the_range_plans_within_the_bounds() {
+    // Target, velocity and acceleration 1e6, swing 1.5 rad: the swing alone binds, and the
+    // plan needs 26 084 samples. It used to end in "x - x_f = -46 m".
+    let text = problem(
+        "rope_length = 1.2\ngravity = 9.8",
+        1e6,
+        "swing_angle = 1.5\nvelocity = 1e6\nacceleration = 1e6",
+        "sample_period = 0.02",
+    );
+    let (doc, code, _) = plan_bounded(&text);
+    assert_eq!(code, 0, "{doc}");
+    assert_eq!(doc["samples"], 26084);
+}
+
+#[test]
+fn a_tight_swing_limit_over_a_kilometre_is_no_plan_by_the_payload_bound() {
+    // 1 km with |θ| ≤ 1e-5 rad at T = 0.003 s, both models: the payload alone needs about
+    // 6100 s, far past the cap, so no LP is solved. It used to take 82 s and 2.3 GiB.
+    for jerk in ["", "\njerk = 2.0"] {
+        let text = problem(
+            "rope_length = 1.2\ngravity = 9.8",
+            1000.0,
+            &format!("swing_angle = 1e-5\nvelocity = 2.0\nacceleration = 1.0{jerk}"),
+            "sample_period = 0.003",
+        );
+        let (doc, code, _) = plan_bounded(&text);
+        assert_eq!(code, 1);
+        assert_eq!(doc["status"], "infeasible");
+        assert_eq!(doc["no_plan"]["evidence"]["kind"], "lower_bound", "{doc}");
+        assert_eq!(doc["lp_solves"], 0);
+    }
+}
+
+#[test]
+fn a_wide_swinging_nonlinear_crane_ends_with_a_reason_instead_of_running_for_minutes() {
+    // |θ| ≤ 1.5 rad on eq. (1): the refinement cannot settle; it used to run for minutes.
+    let text = problem(
+        "rope_length = 1.2\ngravity = 9.8",
+        10.0,
+        "swing_angle = 1.5\nvelocity = 40\nacceleration = 9",
+        "sample_period = 0.05\nmodel = \"nonlinear\"",
+    );
+    let (doc, code, _) = plan_bounded(&text);
+    assert_eq!(code, 1);
+    assert_eq!(doc["status"], "solver_failure", "{doc}");
+    assert!(
+        doc["message"]
+            .as_str()
+            .unwrap()
+            .contains("nonlinear refinement"),
+        "{doc}"
+    );
+}
+
+#[test]
+fn tiny_moves_plan_in_the_samples_their_states_need() {
+    // 1e-7 m in the jerk model (5 states) and 1e-9 m in the acceleration model (4 states):
+    // they used to end in a solver failure, or in 2-3 samples no exact plan has.
+    for (target, jerk, samples) in [(1e-7, true, 5), (1e-9, false, 4)] {
+        let text = problem(
+            "rope_length = 1.2\ngravity = 9.8",
+            target,
+            &paper_limits(jerk),
+            "sample_period = 0.1",
+        );
+        let (doc, code, _) = plan_bounded(&text);
+        assert_eq!(code, 0, "{doc}");
+        assert_eq!(doc["samples"], samples, "{doc}");
+        assert_eq!(doc["certificate"]["farkas"]["proven"], true);
+    }
+}
+
+#[test]
+fn a_velocity_limit_far_above_the_move_plans_on_both_methods() {
+    // It used to fail verification on the reference path (1.4e-5 m off the target).
+    let text = problem(
+        "rope_length = 1.2\ngravity = 9.8",
+        10.0,
+        "swing_angle = 0.1\nvelocity = 1e4\nacceleration = 1.0",
+        "sample_period = 0.02",
+    );
+    let (doc, code, _) = plan_bounded(&text);
+    assert_eq!(code, 0, "{doc}");
+    let dir = tempfile::tempdir().unwrap();
+    let file = dir.path().join("p.toml");
+    std::fs::write(&file, &text).unwrap();
+    let reference = common::craneplan([
+        "plan",
+        file.to_str().unwrap(),
+        "--format",
+        "json",
+        "--method",
+        "reference",
+    ]);
+    assert_eq!(reference.code, Some(0), "{}", reference.stderr);
+    assert_eq!(json(&reference.stdout)["samples"], doc["samples"]);
+}
