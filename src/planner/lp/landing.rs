@@ -34,51 +34,54 @@ pub fn land(
     inputs: &mut [f64],
 ) {
     let n = start.len();
+    let horizon = inputs.len();
     let unscale = DVector::from_iterator(n, state_scale.iter().map(|s| 1.0 / s));
+    // r_k for every k, one after the other in one buffer (no allocation per sample).
+    let mut columns = vec![0.0; horizon * n];
+    let (mut effect, mut next) = (model.h.clone(), DVector::zeros(n));
+    for k in (0..horizon).rev() {
+        for i in 0..n {
+            columns[k * n + i] = effect[i] * unscale[i] * input_scale;
+        }
+        next.gemv(1.0, &model.g, &effect, 0.0);
+        std::mem::swap(&mut effect, &mut next);
+    }
+    let column = |k: usize| &columns[k * n..(k + 1) * n];
+    let mut w = DMatrix::zeros(n, n);
+    for k in 0..horizon {
+        let r = column(k);
+        for a in 0..n {
+            for b in 0..n {
+                w[(a, b)] += r[a] * r[b];
+            }
+        }
+    }
+    let svd = w.svd(true, true);
+    let steerable = svd.singular_values.min() > STEERABLE * svd.singular_values.max();
+    if !steerable {
+        return;
+    }
     // Two passes: the second removes what rounding left of the first.
+    let (mut q, mut stepped) = (DVector::zeros(n), DVector::zeros(n));
     for _ in 0..2 {
-        let mut q = start.clone();
+        q.copy_from(start);
         for &u in inputs.iter() {
-            q = model.step(&q, u);
+            stepped.gemv(1.0, &model.g, &q, 0.0);
+            stepped.axpy(u, &model.h, 1.0);
+            std::mem::swap(&mut q, &mut stepped);
         }
-        let miss = (q - target).component_mul(&unscale);
+        let miss = (&q - target).component_mul(&unscale);
         if miss.amax() == 0.0 || !miss.iter().all(|m| m.is_finite()) {
-            return;
-        }
-        let columns = reach_columns(model, &unscale, input_scale, inputs.len());
-        let mut w = DMatrix::zeros(n, n);
-        for r in &columns {
-            w += r * r.transpose();
-        }
-        let svd = w.svd(true, true);
-        let largest = svd.singular_values.max();
-        let steerable = svd.singular_values.min() > STEERABLE * largest;
-        if !steerable {
             return;
         }
         let Ok(lambda) = svd.solve(&miss, 0.0) else {
             return;
         };
-        for (u, r) in inputs.iter_mut().zip(&columns) {
-            *u -= input_scale * r.dot(&lambda);
+        for (k, u) in inputs.iter_mut().enumerate() {
+            let r = column(k);
+            *u -= input_scale * (0..n).map(|i| r[i] * lambda[i]).sum::<f64>();
         }
     }
-}
-
-/// `r_k = S⁻¹ G^{N−1−k} H s_u` for `k = 0 … N−1`.
-fn reach_columns(
-    model: &DiscreteModel,
-    unscale: &DVector<f64>,
-    input_scale: f64,
-    horizon: usize,
-) -> Vec<DVector<f64>> {
-    let mut columns = vec![DVector::zeros(unscale.len()); horizon];
-    let mut effect = model.h.clone();
-    for k in (0..horizon).rev() {
-        columns[k] = effect.component_mul(unscale) * input_scale;
-        effect = &model.g * effect;
-    }
-    columns
 }
 
 #[cfg(test)]
