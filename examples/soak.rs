@@ -239,6 +239,90 @@ fn check(p: &Problem, inputs: &[f64]) -> Option<String> {
 /// (Clarabel on every LP needs seconds and hundreds of MiB per LP beyond it).
 const REFERENCE_SAMPLES: usize = 10_000;
 
+/// A summary is printed on standard error every this many cases.
+const PROGRESS_EVERY: usize = 5000;
+
+/// What the soak has counted so far.
+struct Tally<'a> {
+    counts: &'a std::collections::BTreeMap<&'static str, usize>,
+    unproven: usize,
+    times: &'a [f64],
+    memory: &'a [f64],
+    reference_times: &'a [f64],
+    reference_memory: &'a [f64],
+    failures: &'a [String],
+    explained: &'a [String],
+    bad: &'a [String],
+}
+
+impl Tally<'_> {
+    /// The summary's lines.
+    fn lines(&self) -> Vec<String> {
+        let sorted = |v: &[f64]| {
+            let mut v = v.to_vec();
+            v.sort_by(f64::total_cmp);
+            v
+        };
+        let (times, memory) = (sorted(self.times), sorted(self.memory));
+        let (reference_times, reference_memory) =
+            (sorted(self.reference_times), sorted(self.reference_memory));
+        let mut out: Vec<String> = self
+            .counts
+            .iter()
+            .map(|(status, n)| format!("  {status:<26} {n}"))
+            .collect();
+        out.push(format!("  unproven certificates      {}", self.unproven));
+        let ms = |v: &[f64], q: f64| percentile(v, q) * 1e3;
+        let mib = |v: &[f64], q: f64| percentile(v, q) / (1024.0 * 1024.0);
+        out.push(format!(
+            "  time per case (ms)         p50 {:.1}, p90 {:.1}, p99 {:.1}, max {:.1}",
+            ms(&times, 0.5),
+            ms(&times, 0.9),
+            ms(&times, 0.99),
+            ms(&times, 1.0)
+        ));
+        out.push(format!(
+            "  peak heap per case (MiB)   p50 {:.2}, p90 {:.2}, p99 {:.2}, max {:.2}",
+            mib(&memory, 0.5),
+            mib(&memory, 0.9),
+            mib(&memory, 0.99),
+            mib(&memory, 1.0)
+        ));
+        out.push(format!(
+            "  reference path (ms, MiB)   p50 {:.1}, p99 {:.1}, max {:.1}; heap p50 {:.2}, max {:.2}",
+            ms(&reference_times, 0.5),
+            ms(&reference_times, 0.99),
+            ms(&reference_times, 1.0),
+            mib(&reference_memory, 0.5),
+            mib(&reference_memory, 1.0)
+        ));
+        out.extend(
+            self.failures
+                .iter()
+                .map(|f| format!("  solver failure: {f}")),
+        );
+        out.extend(
+            self.explained
+                .iter()
+                .map(|e| format!("  disagreement with an unproven certificate: {e}")),
+        );
+        out.extend(self.bad.iter().map(|b| format!("  FAILED {b}")));
+        out
+    }
+
+    fn print(&self) {
+        for line in self.lines() {
+            println!("{line}");
+        }
+    }
+
+    fn eprint(&self) {
+        for line in self.lines() {
+            eprintln!("{line}");
+        }
+    }
+}
+
 /// One case's result.
 struct Case {
     status: &'static str,
@@ -320,6 +404,21 @@ fn main() {
     let mut explained = Vec::new();
     let started = Instant::now();
     for index in 0..cases {
+        if index > 0 && index % PROGRESS_EVERY == 0 {
+            eprintln!("after {index} cases, {} s:", started.elapsed().as_secs());
+            Tally {
+                counts: &counts,
+                unproven,
+                times: &times,
+                memory: &memory,
+                reference_times: &reference_times,
+                reference_memory: &reference_memory,
+                failures: &failures,
+                explained: &explained,
+                bad: &bad,
+            }
+            .eprint();
+        }
         let mut r = Random(seed.wrapping_mul(1_000_003).wrapping_add(index as u64));
         let p = problem(&mut r, tiny);
         let mut report = |what: String| {
@@ -328,6 +427,7 @@ fn main() {
                 let text = toml::to_string(&p).unwrap_or_default();
                 let _ = std::fs::write(dir.join(format!("case-{seed}-{index}.toml")), text);
             }
+            eprintln!("FAILED case {index}: {what}");
             bad.push(format!("case {index}: {what}"));
         };
         let (fast, inputs) = match run(&p, Method::Fast) {
@@ -407,56 +507,21 @@ fn main() {
             }
         }
     }
-    for v in [
-        &mut times,
-        &mut memory,
-        &mut reference_times,
-        &mut reference_memory,
-    ] {
-        v.sort_by(f64::total_cmp);
-    }
+    let tally = Tally {
+        counts: &counts,
+        unproven,
+        times: &times,
+        memory: &memory,
+        reference_times: &reference_times,
+        reference_memory: &reference_memory,
+        failures: &failures,
+        explained: &explained,
+        bad: &bad,
+    };
     println!(
         "soak: {cases} cases, seed {seed}, {} s; {reference_runs} also on the reference path",
         started.elapsed().as_secs()
     );
-    for (status, n) in &counts {
-        println!("  {status:<26} {n}");
-    }
-    println!("  unproven certificates      {unproven}");
-    let ms = |q: f64| percentile(&times, q) * 1e3;
-    println!(
-        "  time per case (ms)         p50 {:.1}, p90 {:.1}, p99 {:.1}, max {:.1}",
-        ms(0.5),
-        ms(0.9),
-        ms(0.99),
-        ms(1.0)
-    );
-    let mib = |q: f64| percentile(&memory, q) / (1024.0 * 1024.0);
-    println!(
-        "  peak heap per case (MiB)   p50 {:.2}, p90 {:.2}, p99 {:.2}, max {:.2}",
-        mib(0.5),
-        mib(0.9),
-        mib(0.99),
-        mib(1.0)
-    );
-    let ms = |q: f64| percentile(&reference_times, q) * 1e3;
-    let mib = |q: f64| percentile(&reference_memory, q) / (1024.0 * 1024.0);
-    println!(
-        "  reference path (ms, MiB)   p50 {:.1}, p99 {:.1}, max {:.1}; heap p50 {:.2}, max {:.2}",
-        ms(0.5),
-        ms(0.99),
-        ms(1.0),
-        mib(0.5),
-        mib(1.0)
-    );
-    for f in &failures {
-        println!("  solver failure: {f}");
-    }
-    for e in &explained {
-        println!("  disagreement with an unproven certificate: {e}");
-    }
-    for b in &bad {
-        println!("  FAILED {b}");
-    }
+    tally.print();
     std::process::exit(if bad.is_empty() { 0 } else { 1 });
 }

@@ -230,3 +230,26 @@ fn a_velocity_limit_far_above_the_move_plans_on_both_methods() {
     assert_eq!(reference.code, Some(0), "{}", reference.stderr);
     assert_eq!(json(&reference.stdout)["samples"], doc["samples"]);
 }
+
+#[test]
+fn a_horizon_whose_lp_would_pass_the_size_limit_is_a_solver_failure_that_says_so() {
+    // A 78 km/s start 1.7 mm before the target with no overshoot has no plan. Its limits held
+    // at 64 check points per 1.79 s sample make the LP at the lower bound (10 042 samples)
+    // 9.2 million nonzeros, and at the cap (40 000) 37 million: this took 68 s and 3 GB.
+    let text = "[crane]\nrope_length = 12.8\ngravity = 9.81\n\
+        [start]\nvelocity = 7.8e4\nswing_angle = -0.27\nswing_rate = 0.065\nacceleration = 87.6\n\
+        [target]\nposition = 0.0017\n\
+        [limits]\nswing_angle = 1.06\nvelocity = 1e6\nacceleration = 216.0\njerk = 7.7\n\
+        [planner]\nsample_period = 1.79\nno_overshoot = true\nbetween_samples = true\n\
+        max_duration = 71600.0\n";
+    let (doc, code, _) = plan_bounded(text);
+    assert_eq!(code, 1, "{doc}");
+    assert_eq!(doc["status"], "solver_failure", "{doc}");
+    let cause = doc["failure"]["cause"].as_str().unwrap();
+    assert!(
+        cause.contains("more than the plan's limit of 8000000"),
+        "{cause}"
+    );
+    assert!(cause.contains("max_lp_size"), "{cause}");
+    assert_eq!(doc["lp_solves"], 0, "{doc}");
+}

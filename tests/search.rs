@@ -288,6 +288,25 @@ fn two_lp_solves_are_not_enough_for_the_paper_case_and_the_plan_says_so() {
 }
 
 #[test]
+fn an_lp_size_limit_below_the_first_horizon_s_lp_is_a_failure_before_any_solve() {
+    let mut settings = PlanSettings::default();
+    settings.max_lp_size = 100;
+    let result = plan_with(&example("paper-simulation"), &settings).unwrap();
+    let Outcome::SolverFailure(failure) = &result.outcome else {
+        panic!("{:?}", result.outcome)
+    };
+    let FailureCause::LpTooLarge { size, limit } = failure.cause else {
+        panic!("{:?}", failure.cause)
+    };
+    assert_eq!(limit, 100);
+    assert!(size > 100, "{size}");
+    assert_eq!(result.stats.lp_solves, 0);
+    // The default is far above the paper case's LPs: it plans.
+    let planned = plan_with(&example("paper-simulation"), &PlanSettings::default()).unwrap();
+    assert_eq!(planned.status(), Status::Optimal);
+}
+
+#[test]
 fn a_time_limit_of_one_nanosecond_ends_as_a_time_limit_failure() {
     let limit = Duration::from_nanos(1);
     let mut settings = PlanSettings::default();

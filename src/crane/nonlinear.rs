@@ -109,33 +109,70 @@ fn step_over(
 /// The affine map `q_{k+1} ≈ F(q̄, ū) + G (q − q̄) + H (u − ū)` of one interval about
 /// `(q̄, ū)`, with `G`, `H` from central differences of the RK4 flow (steps of `1e-7`).
 pub fn step_map(problem: &Problem, q_bar: &DVector<f64>, u_bar: f64) -> AffineStep {
-    step_map_over(problem, q_bar, u_bar, problem.planner.sample_period)
+    let (t, substeps) = (problem.planner.sample_period, substeps(problem));
+    let mut maps = linearize(q_bar, u_bar, |q, u| {
+        vec![step_over(problem, q, u, t, substeps)]
+    });
+    maps.swap_remove(0)
 }
 
-/// [`step_map`] over the first `duration` seconds of the interval (a check point inside it).
-pub fn step_map_over(
+/// The maps of [`step_map`] from the start of the interval to each of its check points
+/// `τ_i = i T / M`, `i = 1 … M−1` (`M = subintervals`; the limits between samples), from one
+/// pass along it: each perturbed flow is integrated once, with `⌈S / M⌉` RK4 steps per
+/// sub-interval (`S` = [`substeps`]), and read at every check point.
+pub fn check_point_maps(
     problem: &Problem,
     q_bar: &DVector<f64>,
     u_bar: f64,
-    duration: f64,
-) -> AffineStep {
+    subintervals: usize,
+) -> Vec<AffineStep> {
+    let h = problem.planner.sample_period / subintervals as f64;
+    let steps = substeps(problem).div_ceil(subintervals).max(1);
+    linearize(q_bar, u_bar, |q, u| {
+        let mut q = q.clone();
+        (1..subintervals)
+            .map(|_| {
+                q = step_over(problem, &q, u, h, steps);
+                q.clone()
+            })
+            .collect()
+    })
+}
+
+/// The affine maps about `(q̄, ū)` of every point `flows` returns, by central differences.
+fn linearize(
+    q_bar: &DVector<f64>,
+    u_bar: f64,
+    flows: impl Fn(&DVector<f64>, f64) -> Vec<DVector<f64>>,
+) -> Vec<AffineStep> {
     let n = q_bar.len();
-    let fraction = duration / problem.planner.sample_period;
-    let substeps = ((substeps(problem) as f64 * fraction).ceil() as usize).max(1);
-    let flow = |q: &DVector<f64>, u: f64| step_over(problem, q, u, duration, substeps);
-    let f0 = flow(q_bar, u_bar);
     let delta = 1e-7;
-    let mut g = DMatrix::zeros(n, n);
+    let difference = |plus: Vec<DVector<f64>>, minus: Vec<DVector<f64>>| -> Vec<DVector<f64>> {
+        plus.into_iter()
+            .zip(minus)
+            .map(|(p, m)| (p - m) / (2.0 * delta))
+            .collect()
+    };
+    let f0 = flows(q_bar, u_bar);
+    let mut g = vec![DMatrix::zeros(n, n); f0.len()];
     for j in 0..n {
         let (mut plus, mut minus) = (q_bar.clone(), q_bar.clone());
         plus[j] += delta;
         minus[j] -= delta;
-        let column = (flow(&plus, u_bar) - flow(&minus, u_bar)) / (2.0 * delta);
-        g.set_column(j, &column);
+        let columns = difference(flows(&plus, u_bar), flows(&minus, u_bar));
+        for (g, column) in g.iter_mut().zip(&columns) {
+            g.set_column(j, column);
+        }
     }
-    let h = (flow(q_bar, u_bar + delta) - flow(q_bar, u_bar - delta)) / (2.0 * delta);
-    let c = &f0 - &g * q_bar - &h * u_bar;
-    AffineStep { g, h, c }
+    let h = difference(flows(q_bar, u_bar + delta), flows(q_bar, u_bar - delta));
+    f0.into_iter()
+        .zip(g)
+        .zip(h)
+        .map(|((f0, g), h)| {
+            let c = &f0 - &g * q_bar - &h * u_bar;
+            AffineStep { g, h, c }
+        })
+        .collect()
 }
 
 #[cfg(test)]
@@ -163,5 +200,45 @@ mod tests {
             lin.theta
         );
         assert!((nl.x - lin.x).abs() < 1e-14);
+    }
+
+    #[test]
+    fn the_check_point_maps_are_the_flow_and_its_linearization_to_each_check_point() {
+        // About rest the nonlinear crane's linearization is the linear one: the map to
+        // τ_i must be the ZOH model of length τ_i; about a wide swing each map must give
+        // the flow to τ_i itself at the linearization point.
+        use crate::crane::discretize::zero_order_hold;
+        use crate::crane::model::ContinuousModel;
+        use crate::problem::{Crane, Limits};
+        for jerk in [None, Some(2.0)] {
+            let mut p = Problem::new(Crane::new(1.2, 9.8), 1.0, Limits::new(0.1, 2.0, 1.0), 0.3);
+            p.limits.jerk = jerk;
+            let kind = p.model_kind();
+            let continuous = ContinuousModel::crane(kind, 1.2, 9.8);
+            let m = 5;
+            let rest = DVector::zeros(kind.state_dim());
+            let maps = check_point_maps(&p, &rest, 0.0, m);
+            assert_eq!(maps.len(), m - 1);
+            for (i, map) in maps.iter().enumerate() {
+                let tau = (i + 1) as f64 * 0.3 / m as f64;
+                let exact = zero_order_hold(&continuous, tau);
+                assert!((&map.g - &exact.g).amax() < 1e-7, "G at τ = {tau}");
+                assert!((&map.h - &exact.h).amax() < 1e-7, "H at τ = {tau}");
+                assert!(map.c.amax() < 1e-12);
+            }
+            let mut wide = rest.clone();
+            wide[2] = 0.8;
+            wide[3] = -0.5;
+            let maps = check_point_maps(&p, &wide, 0.7, m);
+            for (i, map) in maps.iter().enumerate() {
+                let tau = (i + 1) as f64 * 0.3 / m as f64;
+                let there = step_over(&p, &wide, 0.7, tau, 400);
+                let at = map.apply(&wide, 0.7);
+                assert!(
+                    (&at - &there).amax() < 1e-9,
+                    "at τ = {tau}: {at} vs {there}"
+                );
+            }
+        }
     }
 }

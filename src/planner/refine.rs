@@ -25,9 +25,9 @@
 
 use crate::crane::discretize::DiscreteModel;
 use crate::crane::model::ContinuousModel;
-use crate::crane::nonlinear::{step_map, step_map_over};
+use crate::crane::nonlinear::{check_point_maps, step_map};
 use crate::planner::lp::certificate;
-use crate::planner::lp::formulation::{start_state, Dynamics};
+use crate::planner::lp::formulation::{start_state, Dynamics, SizeRule};
 use crate::planner::lp::intersample::Intersample;
 use crate::planner::lp::{HorizonLp, LpAnswer, LpBackend};
 use crate::planner::search::{
@@ -95,6 +95,7 @@ struct Linearizer<'a> {
     problem: &'a Problem,
     model: &'a DiscreteModel,
     checks: Intersample,
+    size: SizeRule,
     backends: &'a [&'a dyn LpBackend],
     work: &'a Work<'a>,
     iterations: usize,
@@ -118,10 +119,12 @@ pub fn refine(
         problem.crane.rope_length,
         problem.crane.gravity,
     );
+    let checks = Intersample::new(problem, &continuous);
     let mut lin = Linearizer {
         problem,
         model,
-        checks: Intersample::new(problem, &continuous),
+        size: SizeRule::of(problem, model, Some(&checks)),
+        checks,
         backends,
         work,
         iterations: 0,
@@ -183,21 +186,27 @@ pub fn refine(
 }
 
 impl Linearizer<'_> {
-    /// The LP of the linearization about `inputs` (simulated on eq. 1 from the start).
-    fn linearized_lp(&self, inputs: &[f64]) -> HorizonLp {
+    /// The LP of the linearization about `inputs` (simulated on eq. 1 from the start), with
+    /// the trust region `|u − inputs| ≤ radius` when given; unless it would pass the plan's
+    /// size limit.
+    fn linearized_lp(
+        &self,
+        inputs: &[f64],
+        radius: Option<f64>,
+    ) -> Result<HorizonLp, SearchFailure> {
         let (problem, checks) = (self.problem, &self.checks);
         let n = inputs.len();
+        // Two rows of one nonzero per input for the trust region.
+        let trust_region = if radius.is_some() { 2 * n } else { 0 };
+        self.work
+            .may_build(self.size.size(n) + trust_region)
+            .map_err(|cause| SearchFailure { samples: n, cause })?;
         let mut q = start_state(problem);
         let mut steps = Vec::with_capacity(n);
         let mut points = Vec::with_capacity(n);
-        let h = problem.planner.sample_period / checks.subintervals as f64;
         for &u in inputs {
             let map = step_map(problem, &q, u);
-            points.push(
-                (1..checks.subintervals)
-                    .map(|i| step_map_over(problem, &q, u, i as f64 * h))
-                    .collect::<Vec<_>>(),
-            );
+            points.push(check_point_maps(problem, &q, u, checks.subintervals));
             // At the linearization point the map is the flow itself (its constant makes it so).
             q = map.apply(&q, u);
             steps.push(map);
@@ -208,14 +217,17 @@ impl Linearizer<'_> {
         };
         let mut lp = HorizonLp::build_with(problem, dynamics, n, Some(checks));
         lp.add_varying_intersample_rows(problem, checks, &points);
-        lp
+        if let Some(r) = radius {
+            lp.add_trust_region(inputs, r);
+        }
+        Ok(lp)
     }
 
     /// Solves `lp` with the backends in order until one answers.
     fn solve(&mut self, lp: &HorizonLp) -> Result<LpAnswer, SearchFailure> {
         let samples = lp.horizon;
         let mut attempts = Vec::new();
-        let size = lp.lp.equalities.val.len() + lp.lp.inequalities.val.len();
+        let size = lp.lp.nonzeros();
         for (position, &backend) in self.backends.iter().enumerate() {
             if let Err(why) = self.work.may_ask(position, backend, size) {
                 attempts.push(Attempt {
@@ -279,10 +291,7 @@ impl Linearizer<'_> {
                     }),
                 });
             }
-            let mut lp = self.linearized_lp(&inputs);
-            if let Some(r) = radius {
-                lp.add_trust_region(&inputs, r);
-            }
+            let lp = self.linearized_lp(&inputs, radius)?;
             let answer = self.solve(&lp)?;
             let refuted = match &answer {
                 LpAnswer::Infeasible(_) => true,

@@ -31,6 +31,12 @@ pub const DEFAULT_MAX_LP_SOLVES: usize = 600;
 /// Default [`PlanSettings::max_fallback_size`]: about 7 s of Clarabel here.
 pub const DEFAULT_MAX_FALLBACK_SIZE: usize = 1_600_000;
 
+/// Default [`PlanSettings::max_lp_size`]: the structured interior-point method needed about
+/// 80 bytes and 1 µs per nonzero on an LP of 9.2 million (a 10 042-sample jerk-model horizon
+/// held at 64 check points per sample: 9 s, 750 MB), so an LP of this size stays within
+/// about 650 MB and 8 s. The paper's cases at their 50 000-sample cap have 1-2 million.
+pub const DEFAULT_MAX_LP_SIZE: usize = 8_000_000;
+
 /// Which LP solver and which search plan a problem.
 #[derive(Debug, Clone, Copy, PartialEq, Eq, Default)]
 pub enum Method {
@@ -129,12 +135,18 @@ pub struct PlanSettings {
     /// [`DEFAULT_MAX_LP_SOLVES`]; at least 1.
     pub max_lp_solves: usize,
     /// Wall time one plan may take; past it the plan is a solver failure. Default `None`: the
-    /// work is bounded by `max_lp_solves`, `max_fallback_rows` and the horizon cap.
+    /// work is bounded by `max_lp_solves`, `max_lp_size`, `max_fallback_size` and the
+    /// horizon cap.
     pub time_limit: Option<Duration>,
     /// The nonzeros of all the LPs one plan may pass to a backend after the first, together;
     /// past it a backend's failure is the plan's. Default [`DEFAULT_MAX_FALLBACK_SIZE`]: the
     /// fallback's time grows with its LPs' size, and this keeps a plan within seconds.
     pub max_fallback_size: usize,
+    /// Most nonzeros of any one LP; a horizon whose LP would be larger is not built, and the
+    /// plan is a solver failure. Default [`DEFAULT_MAX_LP_SIZE`]: memory and time grow with
+    /// the LP's size (a horizon at the cap with limits held at 64 check points per sample
+    /// would otherwise need gigabytes).
+    pub max_lp_size: usize,
     /// Receives progress events; default `None`.
     pub observer: Option<Arc<dyn Observer>>,
 }
@@ -146,6 +158,7 @@ impl Default for PlanSettings {
             max_lp_solves: DEFAULT_MAX_LP_SOLVES,
             time_limit: None,
             max_fallback_size: DEFAULT_MAX_FALLBACK_SIZE,
+            max_lp_size: DEFAULT_MAX_LP_SIZE,
             observer: None,
         }
     }
@@ -158,6 +171,7 @@ impl std::fmt::Debug for PlanSettings {
             .field("max_lp_solves", &self.max_lp_solves)
             .field("time_limit", &self.time_limit)
             .field("max_fallback_size", &self.max_fallback_size)
+            .field("max_lp_size", &self.max_lp_size)
             .field("observer", &self.observer.as_ref().map(|_| "set"))
             .finish()
     }

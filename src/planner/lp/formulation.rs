@@ -118,6 +118,47 @@ pub fn target_state(problem: &Problem) -> DVector<f64> {
     q
 }
 
+/// The nonzeros of a problem's LP as a function of its horizon, known before the LP is built:
+/// every sample but the first and the last adds the same rows, so past the first few the
+/// count is affine in `N`, `size(N) = size(N₀) + (N − N₀) · (size(N₀ + 1) − size(N₀))`,
+/// read off two small builds.
+#[derive(Debug, Clone, Copy, PartialEq, Eq)]
+pub struct SizeRule {
+    from: usize,
+    at_from: usize,
+    per_sample: usize,
+}
+
+impl SizeRule {
+    /// The rule for `problem` on `model`, with `intersample`'s check points when given.
+    pub fn of(problem: &Problem, model: &DiscreteModel, intersample: Option<&Intersample>) -> Self {
+        let from = model.g.nrows() + 1;
+        let size = |horizon| {
+            HorizonLp::build_with(problem, Dynamics::Invariant(model), horizon, intersample)
+                .lp
+                .nonzeros()
+        };
+        let at_from = size(from);
+        SizeRule {
+            from,
+            at_from,
+            per_sample: size(from + 1).saturating_sub(at_from),
+        }
+    }
+
+    /// The nonzeros at horizon `samples` (exact from `N₀ = n + 1` on, the affine
+    /// extrapolation below it).
+    pub fn size(&self, samples: usize) -> usize {
+        if samples >= self.from {
+            self.at_from
+                .saturating_add((samples - self.from).saturating_mul(self.per_sample))
+        } else {
+            self.at_from
+                .saturating_sub((self.from - samples).saturating_mul(self.per_sample))
+        }
+    }
+}
+
 impl HorizonLp {
     /// Builds the LP deciding whether `problem` can arrive in `horizon ≥ 1` samples, with the
     /// limits at the samples only.
@@ -126,7 +167,9 @@ impl HorizonLp {
     }
 
     /// [`HorizonLp::build`], with the limits held between samples too when `intersample`
-    /// is given (see [`super::intersample`]).
+    /// is given (see [`super::intersample`]): the margins at the samples, and for
+    /// [`Dynamics::Invariant`] the check-point rows (a varying model adds its own with
+    /// [`HorizonLp::add_varying_intersample_rows`]).
     pub fn build_with(
         problem: &Problem,
         dynamics: Dynamics,
@@ -159,7 +202,9 @@ impl HorizonLp {
         };
         this.add_dynamics(problem, dynamics);
         this.add_bounds(problem, intersample);
-        if let Some(checks) = intersample {
+        // The check points of a time-varying model are its caller's: the invariant model's
+        // would bound the linear crane's swing, not the linearization's.
+        if let (Some(checks), Dynamics::Invariant(_)) = (intersample, &dynamics) {
             this.add_intersample_rows(problem, checks);
         }
         this.variable_bounds = this.a_priori_bounds(problem, dynamics);
@@ -491,6 +536,69 @@ mod tests {
         // 4 free samples × (3 boxes × 2 + 1 no-overshoot) + 5 inputs × 2.
         assert_eq!(lp.lp.inequalities.len(), 4 * 7 + 10);
         assert_eq!(lp.lp.num_vars, 5 * 6 - 5);
+    }
+
+    #[test]
+    fn the_size_rule_is_the_size_of_every_lp_it_predicts() {
+        use crate::planner::lp::intersample::Intersample;
+        for (jerk, between, moving) in [
+            (None, false, false),
+            (Some(2.0), false, true),
+            (None, true, true),
+            (Some(2.0), true, false),
+        ] {
+            let mut p = problem(jerk);
+            p.planner.between_samples = between;
+            if moving {
+                p.start.velocity = 0.3;
+                p.start.swing_angle = -0.02;
+            }
+            let continuous = ContinuousModel::crane(p.model_kind(), 1.2, 9.8);
+            let model = zero_order_hold(&continuous, 0.1);
+            let checks = between.then(|| Intersample::new(&p, &continuous));
+            let rule = SizeRule::of(&p, &model, checks.as_ref());
+            for horizon in (model.g.nrows() + 1..40).chain([97, 400]) {
+                let lp = HorizonLp::build_with(
+                    &p,
+                    Dynamics::Invariant(&model),
+                    horizon,
+                    checks.as_ref(),
+                );
+                assert_eq!(rule.size(horizon), lp.lp.nonzeros(), "N = {horizon}");
+            }
+        }
+    }
+
+    #[test]
+    fn a_varying_model_equal_to_the_invariant_one_gives_the_same_lp_between_samples() {
+        // Each step and check point of the varying model is the invariant one (constant 0):
+        // the LP must be the invariant LP row for row, the check points not counted twice.
+        use crate::crane::discretize::AffineStep;
+        use crate::planner::lp::intersample::Intersample;
+        let mut p = problem(Some(2.0));
+        p.planner.between_samples = true;
+        let continuous = ContinuousModel::crane(ModelKind::Jerk, 1.2, 9.8);
+        let model = zero_order_hold(&continuous, 0.1);
+        let checks = Intersample::new(&p, &continuous);
+        assert!(checks.points.len() >= 2);
+        let horizon = 6;
+        let affine = |m: &DiscreteModel| AffineStep {
+            g: m.g.clone(),
+            h: m.h.clone(),
+            c: DVector::zeros(m.g.nrows()),
+        };
+        let steps = vec![affine(&model); horizon];
+        let points = vec![checks.points.iter().map(affine).collect::<Vec<_>>(); horizon];
+        let invariant =
+            HorizonLp::build_with(&p, Dynamics::Invariant(&model), horizon, Some(&checks));
+        let varying = Dynamics::Varying {
+            model: &model,
+            steps: &steps,
+        };
+        let mut lp = HorizonLp::build_with(&p, varying, horizon, Some(&checks));
+        lp.add_varying_intersample_rows(&p, &checks, &points);
+        assert_eq!(lp.lp.inequalities.len(), invariant.lp.inequalities.len());
+        assert_eq!(lp.lp, invariant.lp);
     }
 }
 

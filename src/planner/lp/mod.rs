@@ -118,6 +118,13 @@ pub struct FeasibilityLp {
     pub stages: Option<StageLayout>,
 }
 
+impl FeasibilityLp {
+    /// Nonzeros of both constraint matrices: the size the backends' limits are stated in.
+    pub fn nonzeros(&self) -> usize {
+        self.equalities.val.len() + self.inequalities.val.len()
+    }
+}
+
 /// The optimal-control structure of a horizon LP ([`formulation`]): variables interleaved in
 /// time as `u_0, q_1, u_1, …, q_{N−1}, u_{N−1}` (`q_k ∈ ℝⁿ`), equality row `k n + i` the
 /// dynamics `q_{k+1,i} − (G_k q_k + H_k u_k)_i = c_{k,i}` (with coefficient 1 on

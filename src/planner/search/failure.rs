@@ -26,6 +26,14 @@ pub enum FailureCause {
     LpLimit(usize),
     /// [`crate::planner::settings::PlanSettings::time_limit`] passed.
     TimeLimit(Duration),
+    /// The horizon's LP would have `size` nonzeros, more than
+    /// [`crate::planner::settings::PlanSettings::max_lp_size`] (`limit`).
+    LpTooLarge {
+        /// Its nonzeros.
+        size: usize,
+        /// The limit.
+        limit: usize,
+    },
     /// The nonlinear refinement gave no plan.
     Refinement(RefineFailure),
 }
@@ -107,6 +115,12 @@ impl fmt::Display for FailureCause {
             FailureCause::TimeLimit(limit) => {
                 write!(f, "the time limit of {} s passed", limit.as_secs_f64())
             }
+            FailureCause::LpTooLarge { size, limit } => write!(
+                f,
+                "its LP would have {size} nonzeros, more than the plan's limit of {limit} \
+                 (PlanSettings::max_lp_size); fewer samples (a longer planner.sample_period) or \
+                 fewer rows per sample (planner.between_samples = false) make it smaller"
+            ),
             FailureCause::Refinement(r) => write!(f, "nonlinear refinement: {r}"),
         }
     }

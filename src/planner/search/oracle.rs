@@ -8,7 +8,7 @@ use crate::crane::model::ContinuousModel;
 use crate::planner::lp::certificate::{self, InfeasibilityCheck};
 use crate::planner::lp::dynamics_only;
 use crate::planner::lp::formulation::Dynamics;
-use crate::planner::lp::formulation::{start_state, target_state};
+use crate::planner::lp::formulation::{start_state, target_state, SizeRule};
 use crate::planner::lp::intersample::Intersample;
 use crate::planner::lp::landing::land;
 use crate::planner::lp::{FarkasCertificate, HorizonLp, LpAnswer, LpBackend};
@@ -68,6 +68,7 @@ pub struct HorizonOracle<'a> {
     work: &'a Work<'a>,
     model: DiscreteModel,
     intersample: Option<Intersample>,
+    size: SizeRule,
 }
 
 /// A backend's answer, checked.
@@ -89,15 +90,18 @@ impl<'a> HorizonOracle<'a> {
             problem.crane.rope_length,
             problem.crane.gravity,
         );
+        let model = zero_order_hold(&continuous, problem.planner.sample_period);
+        let intersample = problem
+            .planner
+            .between_samples
+            .then(|| Intersample::new(problem, &continuous));
         HorizonOracle {
             problem,
             backends,
             work,
-            model: zero_order_hold(&continuous, problem.planner.sample_period),
-            intersample: problem
-                .planner
-                .between_samples
-                .then(|| Intersample::new(problem, &continuous)),
+            size: SizeRule::of(problem, &model, intersample.as_ref()),
+            model,
+            intersample,
         }
     }
 
@@ -118,8 +122,8 @@ impl<'a> HorizonOracle<'a> {
 
     /// Decides horizon `samples ≥ 1`.
     pub fn probe(&self, samples: usize, precision: Precision) -> Result<Probe, SearchFailure> {
-        let lp = self.build(samples);
         let fail = |cause| SearchFailure { samples, cause };
+        let lp = self.build(samples)?;
         let mut attempts = Vec::new();
         let mut unproven = None;
         if samples < lp.state_dim {
@@ -127,7 +131,7 @@ impl<'a> HorizonOracle<'a> {
                 return Ok(Probe::Infeasible(evidence));
             }
         }
-        let size = lp.lp.equalities.val.len() + lp.lp.inequalities.val.len();
+        let size = lp.lp.nonzeros();
         for (position, &backend) in self.backends.iter().enumerate() {
             if let Err(why) = self.work.may_ask(position, backend, size) {
                 attempts.push(Attempt {
@@ -239,11 +243,11 @@ impl<'a> HorizonOracle<'a> {
         let Some(&backend) = self.backends.first() else {
             return Ok(None);
         };
+        let lp = self.build(samples)?;
         self.work
             .spend()
             .map_err(|cause| SearchFailure { samples, cause })?;
         let started = Instant::now();
-        let lp = self.build(samples);
         let answer = backend.solve(&lp.lp, &self.work.context());
         let (margin, problem) = match answer {
             LpAnswer::Margin { margin, .. } => (Some(margin), None),
@@ -261,14 +265,17 @@ impl<'a> HorizonOracle<'a> {
         Ok(margin)
     }
 
-    /// The LP of horizon `samples`.
-    fn build(&self, samples: usize) -> HorizonLp {
-        HorizonLp::build_with(
+    /// The LP of horizon `samples`, unless it would pass the plan's size limit.
+    fn build(&self, samples: usize) -> Result<HorizonLp, SearchFailure> {
+        self.work
+            .may_build(self.size.size(samples))
+            .map_err(|cause| SearchFailure { samples, cause })?;
+        Ok(HorizonLp::build_with(
             self.problem,
             Dynamics::Invariant(&self.model),
             samples,
             self.intersample.as_ref(),
-        )
+        ))
     }
 
     /// Checks `answer` for `lp`: a plan is landed exactly on the target

@@ -91,6 +91,16 @@ impl<'a> Work<'a> {
         Ok(())
     }
 
+    /// Whether an LP of `size` nonzeros may be built
+    /// ([`PlanSettings::max_lp_size`]).
+    pub fn may_build(&self, size: usize) -> Result<(), FailureCause> {
+        let limit = self.settings.max_lp_size;
+        if size > limit {
+            return Err(FailureCause::LpTooLarge { size, limit });
+        }
+        Ok(())
+    }
+
     /// Whether backend number `position` (0 the first) may be asked about an LP of `size`
     /// nonzeros: its own limit, and for a fallback the plan's budget (taken when it may).
     pub fn may_ask(
