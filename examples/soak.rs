@@ -272,21 +272,24 @@ impl Tally<'_> {
             .map(|(status, n)| format!("  {status:<26} {n}"))
             .collect();
         out.push(format!("  unproven certificates      {}", self.unproven));
+        let spread = |label: &str, v: &[f64], unit: f64, digits: usize| {
+            let at = |q: f64| percentile(v, q) / unit;
+            format!(
+                "  {label:<26} p50 {:.digits$}, p90 {:.digits$}, p99 {:.digits$}, max {:.digits$}",
+                at(0.5),
+                at(0.9),
+                at(0.99),
+                at(1.0)
+            )
+        };
         let ms = |v: &[f64], q: f64| percentile(v, q) * 1e3;
         let mib = |v: &[f64], q: f64| percentile(v, q) / (1024.0 * 1024.0);
-        out.push(format!(
-            "  time per case (ms)         p50 {:.1}, p90 {:.1}, p99 {:.1}, max {:.1}",
-            ms(&times, 0.5),
-            ms(&times, 0.9),
-            ms(&times, 0.99),
-            ms(&times, 1.0)
-        ));
-        out.push(format!(
-            "  peak heap per case (MiB)   p50 {:.2}, p90 {:.2}, p99 {:.2}, max {:.2}",
-            mib(&memory, 0.5),
-            mib(&memory, 0.9),
-            mib(&memory, 0.99),
-            mib(&memory, 1.0)
+        out.push(spread("time per case (ms)", &times, 1e-3, 1));
+        out.push(spread(
+            "peak heap per case (MiB)",
+            &memory,
+            1024.0 * 1024.0,
+            2,
         ));
         out.push(format!(
             "  reference path (ms, MiB)   p50 {:.1}, p99 {:.1}, max {:.1}; heap p50 {:.2}, max {:.2}",

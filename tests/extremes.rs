@@ -253,3 +253,23 @@ fn a_horizon_whose_lp_would_pass_the_size_limit_is_a_solver_failure_that_says_so
     assert!(cause.contains("max_lp_size"), "{cause}");
     assert_eq!(doc["lp_solves"], 0, "{doc}");
 }
+
+#[test]
+fn a_long_jerk_model_move_held_between_samples_plans_where_the_newton_step_breaks_down() {
+    // A soak case (seed 101, case 7729): 96 m at 0.17 m/s with |θ| ≤ 0.0147 rad held between
+    // samples. Near the optimum of the LP at N* the Riccati pivots lose positivity at an
+    // error of 1.4e-7, and Clarabel is not asked at 916 000 nonzeros: with the iterate
+    // accepted only below 1e-7 this was a solver failure. The iterate there is a plan that
+    // lands and verifies.
+    let text = "[crane]\nrope_length = 10.654283540479438\ngravity = 9.81\n\
+        [start]\nposition = 5.290489870742213\n\
+        [target]\nposition = -90.92098017029718\n\
+        [limits]\nswing_angle = 0.014731982649507331\nvelocity = 0.17393801244141585\n\
+        acceleration = 1.8974565464534257\njerk = 3.5943885764698846\n\
+        [planner]\nsample_period = 0.5532282071083908\nbetween_samples = true\n\
+        max_duration = 22129.12828433563\n";
+    let (doc, code, _) = plan_bounded(text);
+    assert_eq!(code, 0, "{doc}");
+    assert_eq!(doc["samples"], 1005, "{doc}");
+    assert_eq!(doc["certificate"]["farkas"]["proven"], true, "{doc}");
+}

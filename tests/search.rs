@@ -8,7 +8,9 @@ use craneplan::planner::lp::{
     ClarabelBackend, FeasibilityLp, LpAnswer, LpBackend, LpFailure, SolveContext,
 };
 use craneplan::planner::plan::plan_with_backends;
-use craneplan::planner::search::{Attempt, AttemptProblem, FailureCause, Purpose, Strategy};
+use craneplan::planner::search::{
+    Attempt, AttemptProblem, FailureCause, Purpose, Strategy, MAX_PASSED_OVER_IN_A_ROW,
+};
 use craneplan::planner::settings::{Event, PlanSettings};
 use craneplan::planner::verify::VerificationFailure;
 use craneplan::problem::Limit;
@@ -79,6 +81,21 @@ impl LpBackend for Quitter {
     }
 }
 
+/// Fails on the horizons given, delegates to clarabel on the others.
+struct FailsAt(Vec<usize>);
+
+impl LpBackend for FailsAt {
+    fn name(&self) -> &'static str {
+        "fails-at"
+    }
+    fn solve(&self, lp: &FeasibilityLp, ctx: &SolveContext) -> LpAnswer {
+        if self.0.contains(&horizon(lp)) {
+            return LpAnswer::Failed(LpFailure::NoConvergence(80));
+        }
+        ClarabelBackend::default().solve(lp, ctx)
+    }
+}
+
 /// `N*` of an optimal plan, with its certificate at `N* − 1` proven.
 fn proven_samples(plan: &Plan) -> usize {
     let optimal = plan
@@ -133,9 +150,15 @@ fn a_solver_failure_is_a_status_with_the_horizon() {
     assert_eq!(result.status(), Status::SolverFailure);
     let msg = result.message().unwrap();
     // Bisection first asks the last horizon the bound rules out plus a tenth of the bound:
-    // 69 + 7 = 76 samples.
+    // 69 + 7 = 76 samples; it passes over MAX_PASSED_OVER_IN_A_ROW unanswered horizons, and
+    // the failure is the next one's.
+    let first = result.stats.solves[0].samples;
+    assert_eq!(first, 76);
+    let last = result.stats.solves.last().unwrap().samples;
     assert!(
-        msg.contains("solver failure at N = 76: quitter: no convergence in 80"),
+        msg.contains(&format!(
+            "solver failure at N = {last}: quitter: no convergence in 80"
+        )),
         "{msg}"
     );
 }
@@ -153,10 +176,11 @@ fn a_single_failing_backend_is_a_solver_failure_whose_cause_lists_the_attempt() 
             problem: AttemptProblem::Failed(LpFailure::NoConvergence(80)),
         }])
     );
-    assert_eq!(result.stats.lp_solves, 1);
+    // MAX_PASSED_OVER_IN_A_ROW horizons passed over, then the failure.
+    assert_eq!(result.stats.lp_solves, MAX_PASSED_OVER_IN_A_ROW + 1);
     assert_eq!(result.stats.fallback_solves, 0);
-    assert_eq!(result.stats.solves.len(), 1);
-    let solve = result.stats.solves[0];
+    assert_eq!(result.stats.solves.len(), MAX_PASSED_OVER_IN_A_ROW + 1);
+    let solve = *result.stats.solves.last().unwrap();
     assert_eq!(
         (solve.samples, solve.backend, solve.feasible),
         (failure.samples, "quitter", None)
@@ -230,6 +254,33 @@ fn the_search_solves_n_star_and_n_star_minus_one_and_nothing_below_the_bound() {
     unique.sort();
     unique.dedup();
     assert_eq!(unique.len(), asked.len(), "{asked:?}");
+}
+
+#[test]
+fn a_horizon_no_backend_answers_is_passed_over_unless_it_is_n_star_minus_one() {
+    // Bisection on the coarse paper case asks 70 + 7 = 77 first (feasible), then horizons
+    // between 70 and 77, ending at N* = 77 and N* - 1 = 76.
+    let p = paper_case_coarse();
+    let recorder = Recorder(Mutex::new(Vec::new()));
+    plan_on(&p, &[&recorder]);
+    let asked = recorder.0.into_inner().unwrap();
+    let away: Vec<usize> = asked
+        .iter()
+        .copied()
+        .filter(|&n| n != 77 && n != 76)
+        .collect();
+    assert!(!away.is_empty(), "{asked:?}");
+    // Failing at every horizon away from N* and N* - 1: the search goes round them.
+    let result = plan_on(&p, &[&FailsAt(away.clone())]);
+    assert_eq!(proven_samples(&result), 77, "{:?}", result.message());
+    let unanswered = result.stats.solves.iter().filter(|s| s.feasible.is_none());
+    assert!(unanswered.count() >= 1, "{:?}", result.stats.solves);
+    // Failing at N* - 1: the certificate cannot be had, and the plan says where.
+    let result = plan_on(&p, &[&FailsAt(vec![76])]);
+    let Outcome::SolverFailure(failure) = &result.outcome else {
+        panic!("{:?}", result.outcome)
+    };
+    assert_eq!(failure.samples, 76);
 }
 
 #[test]

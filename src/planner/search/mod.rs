@@ -15,6 +15,12 @@
 //! Every "feasible" answer is re-simulated and checked ([`crate::planner::verify`]) before the search
 //! uses it.
 //!
+//! A horizon that no backend answers (each failed, or claimed a plan that did not verify) is
+//! passed over while others can still narrow the bracket: the search goes on with the nearest
+//! horizon not yet passed over, at most [`MAX_PASSED_OVER`] times and
+//! [`MAX_PASSED_OVER_IN_A_ROW`] in a row. Only `N*` and `N* − 1`
+//! must be decided, so this costs no certainty; a failure at `N* − 1` ends the search.
+//!
 //! [`Strategy::Bisection`] is exactly that. [`Strategy::Secant`] keeps the bracket and the
 //! checks but picks each horizon from the margins seen so far ([`secant`]), and solves the
 //! probes that are likely `N*` or `N* − 1` for the sign of their margin only, both at once on
@@ -35,6 +41,13 @@ use crate::planner::verify::{verify, VerifiedPlan};
 use crate::problem::Problem;
 use bounds::LowerBound;
 use serde::Serialize;
+
+/// Most horizons one search passes over when no backend answers them.
+pub const MAX_PASSED_OVER: usize = 8;
+/// Most horizons passed over in a row: where the backends fail on one horizon after another
+/// (large LPs the interior-point method cannot solve, too large for the fallback), more
+/// tries cost seconds each and do not help.
+pub const MAX_PASSED_OVER_IN_A_ROW: usize = 2;
 
 /// The evidence that `samples` is the minimum.
 #[derive(Debug, Clone, Copy, PartialEq, Serialize)]
@@ -160,6 +173,7 @@ fn search(
         Strategy::Bisection => Next::Bisection(Gallop::new(lower.samples)),
         Strategy::Secant => Next::Secant(secant::Secant::new(problem, oracle)?),
     };
+    let mut passed = PassedOver::default();
     let hi = loop {
         if bracket.hi_samples() == bracket.lo + 1 {
             // Make sure N* − 1 has an LP's evidence, not only the bound's.
@@ -193,6 +207,7 @@ fn search(
         let candidate = guess
             .clamp(bracket.lo + 1, bracket.hi_samples().saturating_sub(1))
             .min(max_samples);
+        let candidate = passed.nearest_other(candidate, &bracket, max_samples)?;
         // Next to an end of the bracket that a probe set, either answer ends the search or
         // moves the end by one: only the sign matters there too.
         let above_lo = candidate == bracket.lo + 1 && bracket.lo_evidence.is_some();
@@ -206,9 +221,11 @@ fn search(
         // A sharp guess with room below it: N* and N* − 1 at once, on two threads.
         let pair = precision == Precision::Sign && near && candidate == guess;
         let below = candidate - 1;
-        if pair && below > bracket.lo {
+        if pair && below > bracket.lo && !passed.horizons.contains(&below) {
             let [at, under] = oracle.probe_pair((candidate, below), precision);
-            let (at, under) = (at?, under?);
+            let (Some(at), Some(under)) = (passed.answer(at)?, passed.answer(under)?) else {
+                continue;
+            };
             if let Next::Secant(secant) = &mut next {
                 secant.record(below, &under, precision, false, false);
                 secant.record(candidate, &at, precision, true, true);
@@ -217,7 +234,9 @@ fn search(
             bracket.record(candidate, at);
             continue;
         }
-        let probe = oracle.probe(candidate, precision)?;
+        let Some(probe) = passed.answer(oracle.probe(candidate, precision))? else {
+            continue;
+        };
         if let Next::Secant(secant) = &mut next {
             secant.record(candidate, &probe, precision, candidate >= guess, false);
         }
@@ -233,6 +252,69 @@ fn search(
         certificate,
         plan: hi.plan,
     })
+}
+
+/// The horizons no backend answered, passed over while others can narrow the bracket.
+#[derive(Default)]
+struct PassedOver {
+    horizons: std::collections::BTreeSet<usize>,
+    in_a_row: usize,
+    last: Option<SearchFailure>,
+}
+
+impl PassedOver {
+    /// The probe's answer; `None` when no backend answered and the horizon is passed over;
+    /// the failure when it is of another kind (budget, time, size) or too many were.
+    fn answer(
+        &mut self,
+        probe: Result<Probe, SearchFailure>,
+    ) -> Result<Option<Probe>, SearchFailure> {
+        match probe {
+            Ok(probe) => {
+                self.in_a_row = 0;
+                Ok(Some(probe))
+            }
+            Err(failure)
+                if matches!(failure.cause, FailureCause::Unanswered(_))
+                    && self.horizons.len() < MAX_PASSED_OVER
+                    && self.in_a_row < MAX_PASSED_OVER_IN_A_ROW =>
+            {
+                self.horizons.insert(failure.samples);
+                self.in_a_row += 1;
+                self.last = Some(failure);
+                Ok(None)
+            }
+            Err(failure) => Err(failure),
+        }
+    }
+
+    /// `candidate`, or the nearest horizon inside the bracket (and the cap) not passed over;
+    /// the last failure when there is none.
+    fn nearest_other(
+        &self,
+        candidate: usize,
+        bracket: &Bracket,
+        max_samples: usize,
+    ) -> Result<usize, SearchFailure> {
+        if !self.horizons.contains(&candidate) {
+            return Ok(candidate);
+        }
+        let (first, last) = (
+            bracket.lo + 1,
+            bracket.hi_samples().saturating_sub(1).min(max_samples),
+        );
+        let open = |n: &usize| (first..=last).contains(n) && !self.horizons.contains(n);
+        let up = (candidate + 1..=last).find(|n| open(n));
+        let down = (first..candidate).rev().find(|n| open(n));
+        match (up, down) {
+            (Some(u), Some(d)) => Ok(if u - candidate <= candidate - d { u } else { d }),
+            (Some(n), None) | (None, Some(n)) => Ok(n),
+            (None, None) => Err(self.last.clone().unwrap_or(SearchFailure {
+                samples: candidate,
+                cause: FailureCause::Unanswered(Vec::new()),
+            })),
+        }
+    }
 }
 
 /// The rule for the next horizon.

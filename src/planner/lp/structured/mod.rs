@@ -58,8 +58,11 @@ pub(crate) const TOLERANCE: f64 = 1e-8;
 /// saves iterations; near it, where `|t*|` is small, `TOLERANCE` (1e-8) is what stops it.
 pub const MARGIN_ACCURACY: f64 = 1e-3;
 /// When the Newton step breaks down numerically (weights `σ` spanning over 20 orders of
-/// magnitude near the optimum), the iterate is the answer if its error is at most this.
-pub(crate) const REDUCED_TOLERANCE: f64 = 1e-7;
+/// magnitude near the optimum), the iterate is the answer if its error is at most this. It
+/// is trusted no more than any answer: its plan is landed and re-simulated, its certificate
+/// rebuilt and checked; only the margin's value is less exact. (At 1e-7, 7 of 46 soak
+/// failures broke down between 1e-7 and 1e-5 on large jerk-model LPs, and planned at 1e-5.)
+pub(crate) const REDUCED_TOLERANCE: f64 = 1e-5;
 /// Iterations before giving up.
 pub(crate) const MAX_ITERATIONS: usize = 80;
 /// The residual a sign-only solve may leave where the planner makes its answer exact:
