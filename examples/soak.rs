@@ -11,13 +11,11 @@
 //! stands, and the solver's unproven "infeasible" was wrong). Each
 //! case's time and peak heap (a counting allocator) are recorded.
 //!
-//! Run: `cargo run --release --example soak -- --cases 1000 --seed 1`
-//! Options: `--cases N` (default 300), `--seed S` (default 1), `--reference-every K`
-//! (default 10; 0 never), `--save DIR` (write each failing case and each solver failure as a problem file),
-//! `--verbose` (a line per case on standard error), `--tiny` (only moves of 1e-9 to 1e-3 m),
-//! `--dump N` (print case N as a problem file, and stop).
-//! Exit code 0 when no case panicked, failed the independent check or disagreed; 1 otherwise.
+//! Run: `cargo run --release --example soak -- --cases 1000 --seed 1` (`--help` lists the
+//! options). Exit code 0 when no case panicked, failed the independent check or disagreed;
+//! 1 otherwise; 2 on a bad option.
 
+use clap::Parser;
 use craneplan::problem::{Crane, Limits, Problem, SwingModel};
 use craneplan::{Method, Outcome, Plan};
 use std::alloc::{GlobalAlloc, Layout, System};
@@ -243,19 +241,22 @@ const REFERENCE_SAMPLES: usize = 10_000;
 const PROGRESS_EVERY: usize = 5000;
 
 /// What the soak has counted so far.
-struct Tally<'a> {
-    counts: &'a std::collections::BTreeMap<&'static str, usize>,
+#[derive(Default)]
+struct Tally {
+    counts: std::collections::BTreeMap<&'static str, usize>,
     unproven: usize,
-    times: &'a [f64],
-    memory: &'a [f64],
-    reference_times: &'a [f64],
-    reference_memory: &'a [f64],
-    failures: &'a [String],
-    explained: &'a [String],
-    bad: &'a [String],
+    reference_runs: usize,
+    /// Seconds and peak heap bytes per case, on the fast and the reference path.
+    times: Vec<f64>,
+    memory: Vec<f64>,
+    reference_times: Vec<f64>,
+    reference_memory: Vec<f64>,
+    failures: Vec<String>,
+    explained: Vec<String>,
+    bad: Vec<String>,
 }
 
-impl Tally<'_> {
+impl Tally {
     /// The summary's lines.
     fn lines(&self) -> Vec<String> {
         let sorted = |v: &[f64]| {
@@ -263,9 +264,11 @@ impl Tally<'_> {
             v.sort_by(f64::total_cmp);
             v
         };
-        let (times, memory) = (sorted(self.times), sorted(self.memory));
-        let (reference_times, reference_memory) =
-            (sorted(self.reference_times), sorted(self.reference_memory));
+        let (times, memory) = (sorted(&self.times), sorted(&self.memory));
+        let (reference_times, reference_memory) = (
+            sorted(&self.reference_times),
+            sorted(&self.reference_memory),
+        );
         let mut out: Vec<String> = self
             .counts
             .iter()
@@ -372,24 +375,60 @@ fn percentile(sorted: &[f64], q: f64) -> f64 {
     sorted[((sorted.len() - 1) as f64 * q).round() as usize]
 }
 
+/// Writes `p` to `path` as a problem file; a failure to write is said, not fatal.
+fn save_case(path: &std::path::Path, p: &Problem) {
+    let written = toml::to_string(p)
+        .map_err(|e| e.to_string())
+        .and_then(|text| std::fs::write(path, text).map_err(|e| e.to_string()));
+    if let Err(e) = written {
+        eprintln!("soak: could not save {}: {e}", path.display());
+    }
+}
+
+/// The soak's command line.
+#[derive(Parser)]
+#[command(about = "A seeded soak over random problems, each plan checked independently")]
+struct Options {
+    /// Number of cases.
+    #[arg(long, default_value_t = 300)]
+    cases: usize,
+    /// The seed: the same seed gives the same cases.
+    #[arg(long, default_value_t = 1)]
+    seed: u64,
+    /// Plan every K-th case on the reference path too (0: never).
+    #[arg(long, value_name = "K", default_value_t = 10)]
+    reference_every: usize,
+    /// Write each failing case and each solver failure to this directory as a problem file.
+    #[arg(long, value_name = "DIR")]
+    save: Option<std::path::PathBuf>,
+    /// A line per case on standard error.
+    #[arg(long)]
+    verbose: bool,
+    /// Only moves of 1e-9 to 1e-3 m.
+    #[arg(long)]
+    tiny: bool,
+    /// Print case N as a problem file, and stop.
+    #[arg(long, value_name = "N")]
+    dump: Option<u64>,
+}
+
 fn main() {
-    let args: Vec<String> = std::env::args().collect();
-    let option = |name: &str| {
-        args.iter()
-            .position(|a| a == name)
-            .and_then(|i| args.get(i + 1).cloned())
-    };
-    let cases: usize = option("--cases")
-        .and_then(|v| v.parse().ok())
-        .unwrap_or(300);
-    let seed: u64 = option("--seed").and_then(|v| v.parse().ok()).unwrap_or(1);
-    let every: usize = option("--reference-every")
-        .and_then(|v| v.parse().ok())
-        .unwrap_or(10);
-    let save = option("--save").map(std::path::PathBuf::from);
-    let verbose = args.iter().any(|a| a == "--verbose");
-    let tiny = args.iter().any(|a| a == "--tiny");
-    if let Some(index) = option("--dump").and_then(|v| v.parse::<u64>().ok()) {
+    let Options {
+        cases,
+        seed,
+        reference_every: every,
+        save,
+        verbose,
+        tiny,
+        dump,
+    } = Options::parse();
+    if let Some(dir) = &save {
+        if let Err(e) = std::fs::create_dir_all(dir) {
+            eprintln!("soak: --save {}: {e}", dir.display());
+            std::process::exit(2);
+        }
+    }
+    if let Some(index) = dump {
         let mut r = Random(seed.wrapping_mul(1_000_003).wrapping_add(index));
         print!(
             "{}",
@@ -399,49 +438,31 @@ fn main() {
     }
     std::panic::set_hook(Box::new(|_| {}));
 
-    let mut counts = std::collections::BTreeMap::<&str, usize>::new();
-    let (mut times, mut memory) = (Vec::new(), Vec::new());
-    let (mut reference_times, mut reference_memory) = (Vec::new(), Vec::new());
-    let (mut failures, mut unproven, mut reference_runs) = (Vec::new(), 0, 0);
-    let mut bad = Vec::new();
-    let mut explained = Vec::new();
+    let mut tally = Tally::default();
     let started = Instant::now();
     for index in 0..cases {
         if index > 0 && index % PROGRESS_EVERY == 0 {
             eprintln!("after {index} cases, {} s:", started.elapsed().as_secs());
-            Tally {
-                counts: &counts,
-                unproven,
-                times: &times,
-                memory: &memory,
-                reference_times: &reference_times,
-                reference_memory: &reference_memory,
-                failures: &failures,
-                explained: &explained,
-                bad: &bad,
-            }
-            .eprint();
+            tally.eprint();
         }
         let mut r = Random(seed.wrapping_mul(1_000_003).wrapping_add(index as u64));
         let p = problem(&mut r, tiny);
         let mut report = |what: String| {
             if let Some(dir) = &save {
-                let _ = std::fs::create_dir_all(dir);
-                let text = toml::to_string(&p).unwrap_or_default();
-                let _ = std::fs::write(dir.join(format!("case-{seed}-{index}.toml")), text);
+                save_case(&dir.join(format!("case-{seed}-{index}.toml")), &p);
             }
             eprintln!("FAILED case {index}: {what}");
-            bad.push(format!("case {index}: {what}"));
+            tally.bad.push(format!("case {index}: {what}"));
         };
         let (fast, inputs) = match run(&p, Method::Fast) {
             Ok(result) => result,
             Err(why) => {
-                *counts.entry("panic or refusal").or_default() += 1;
+                *tally.counts.entry("panic or refusal").or_default() += 1;
                 report(why);
                 continue;
             }
         };
-        *counts.entry(fast.status).or_default() += 1;
+        *tally.counts.entry(fast.status).or_default() += 1;
         if verbose {
             eprintln!(
                 "case {index}: {} {:?} in {:.1} ms, {} kB ({} m, {} model, T = {} s)",
@@ -454,18 +475,16 @@ fn main() {
                 p.planner.sample_period
             );
         }
-        times.push(fast.seconds);
-        memory.push(fast.bytes as f64);
+        tally.times.push(fast.seconds);
+        tally.memory.push(fast.bytes as f64);
         if fast.proven == Some(false) {
-            unproven += 1;
+            tally.unproven += 1;
         }
         if fast.status == "solver_failure" {
             if let Some(dir) = &save {
-                let _ = std::fs::create_dir_all(dir);
-                let text = toml::to_string(&p).unwrap_or_default();
-                let _ = std::fs::write(dir.join(format!("failure-{seed}-{index}.toml")), text);
+                save_case(&dir.join(format!("failure-{seed}-{index}.toml")), &p);
             }
-            failures.push(format!(
+            tally.failures.push(format!(
                 "case {index}: {}",
                 fast.message.clone().unwrap_or_default()
             ));
@@ -475,11 +494,11 @@ fn main() {
         }
         let small = p.max_samples() <= REFERENCE_SAMPLES;
         if every > 0 && index % every == 0 && p.planner.model == SwingModel::Linear && small {
-            reference_runs += 1;
+            tally.reference_runs += 1;
             match run(&p, Method::Reference) {
                 Ok((reference, _)) => {
-                    reference_times.push(reference.seconds);
-                    reference_memory.push(reference.bytes as f64);
+                    tally.reference_times.push(reference.seconds);
+                    tally.reference_memory.push(reference.bytes as f64);
                     let both =
                         fast.status != "solver_failure" && reference.status != "solver_failure";
                     let differ =
@@ -499,32 +518,25 @@ fn main() {
                     } else if both && differ {
                         // A verified plan and an unproven "infeasible" at the same horizon:
                         // the plan stands, the solver's word was wrong.
-                        *counts.entry("disagreement, unproven side").or_default() += 1;
-                        explained.push(format!("case {index}: {what}"));
+                        *tally
+                            .counts
+                            .entry("disagreement, unproven side")
+                            .or_default() += 1;
+                        tally.explained.push(format!("case {index}: {what}"));
                     }
                     if reference.status == "solver_failure" {
-                        *counts.entry("reference solver_failure").or_default() += 1;
+                        *tally.counts.entry("reference solver_failure").or_default() += 1;
                     }
                 }
                 Err(why) => report(format!("reference: {why}")),
             }
         }
     }
-    let tally = Tally {
-        counts: &counts,
-        unproven,
-        times: &times,
-        memory: &memory,
-        reference_times: &reference_times,
-        reference_memory: &reference_memory,
-        failures: &failures,
-        explained: &explained,
-        bad: &bad,
-    };
     println!(
-        "soak: {cases} cases, seed {seed}, {} s; {reference_runs} also on the reference path",
-        started.elapsed().as_secs()
+        "soak: {cases} cases, seed {seed}, {} s; {} also on the reference path",
+        started.elapsed().as_secs(),
+        tally.reference_runs
     );
     tally.print();
-    std::process::exit(if bad.is_empty() { 0 } else { 1 });
+    std::process::exit(if tally.bad.is_empty() { 0 } else { 1 });
 }
