@@ -56,12 +56,17 @@ pub fn fixed(value: f64, decimals: usize) -> String {
     }
 }
 
-/// `value` in exponent form with `digits` significant digits (`7.76e-4`); `0` for zero.
+/// `value` in exponent form with `digits` significant digits (`7.76e-4`); `0` for zero, and
+/// without the exponent when it is 0 (`5.00`, not `5.00e0`).
 pub fn sci(value: f64, digits: usize) -> String {
     if value == 0.0 {
         return "0".to_string();
     }
-    format!("{:.*e}", digits.saturating_sub(1), value)
+    let text = format!("{:.*e}", digits.saturating_sub(1), value);
+    match text.strip_suffix("e0") {
+        Some(mantissa) => mantissa.to_string(),
+        None => text,
+    }
 }
 
 /// The time of sample `k` on a grid of period `period` (s): `k · period`, rounded to the
@@ -108,6 +113,13 @@ mod tests {
         assert_eq!(fixed(-0.5, 2), "-0.50");
         assert_eq!(sci(0.0, 3), "0");
         assert_eq!(sci(7.7612e-4, 3), "7.76e-4");
+    }
+
+    #[test]
+    fn sci_leaves_out_an_exponent_of_zero() {
+        assert_eq!(sci(5.0, 3), "5.00");
+        assert_eq!(sci(-9.996, 2), "-1.0e1");
+        assert_eq!(sci(12.5, 3), "1.25e1");
     }
 
     #[test]

@@ -33,6 +33,7 @@ pub const MAX_SAMPLE_PERIOD_FRACTION: f64 = 0.25;
 /// Which input drives the model.
 #[derive(Debug, Clone, Copy, PartialEq, Eq, Serialize)]
 #[serde(rename_all = "lowercase")]
+#[non_exhaustive]
 pub enum ModelKind {
     /// Input `a` (m/s²), state `[x, v, θ, ω]` (eq. 7-9).
     Acceleration,
@@ -159,6 +160,7 @@ impl Limits {
 /// [`Limit::name`].
 #[derive(Debug, Clone, Copy, PartialEq, Eq, Serialize)]
 #[serde(rename_all = "snake_case")]
+#[non_exhaustive]
 pub enum Limit {
     /// C1, `|θ| ≤ limits.swing_angle` (rad).
     Swing,
@@ -246,6 +248,7 @@ impl Planner {
 /// Which pendulum a plan is made for.
 #[derive(Debug, Clone, Copy, PartialEq, Eq, Default, Serialize, Deserialize)]
 #[serde(rename_all = "lowercase")]
+#[non_exhaustive]
 pub enum SwingModel {
     /// `θ'' + (g/l) θ = −x''/l` (eq. 2).
     #[default]

@@ -2192,3 +2192,110 @@ fn the_comparison_table_names_the_methods_by_their_labels() {
     );
     assert!(run.stdout.starts_with("method "), "{}", run.stdout);
 }
+
+#[test]
+fn the_certificate_line_says_at_least_exactly_when_the_margin_is_a_bound() {
+    // The fast path decides N* − 1 by its sign only (a bound on the shortfall); the
+    // reference path solves it to the optimum (the shortfall itself).
+    for (method, sign_only) in [("fast", true), ("reference", false)] {
+        let (_dir, path, run) = plan_text(BASE, &["--method", method]);
+        assert_eq!(run.code, Some(0), "{}", run.stderr);
+        let line = run
+            .stdout
+            .lines()
+            .find(|l| l.trim_start().starts_with("certificate"))
+            .unwrap()
+            .to_string();
+        let doc = json(
+            &craneplan([
+                "plan",
+                path.to_str().unwrap(),
+                "--format",
+                "json",
+                "--method",
+                method,
+            ])
+            .stdout,
+        );
+        assert_eq!(doc["certificate"]["sign_only"], sign_only, "{method}");
+        assert_eq!(line.contains("at least"), sign_only, "{method}: {line}");
+    }
+}
+
+#[test]
+fn the_table_says_when_a_plan_was_refined_on_the_nonlinear_crane() {
+    let (_dir, _path, linear) = plan_text(BASE, &[]);
+    assert!(!linear.stdout.contains("nonlinear "), "{}", linear.stdout);
+    let (_dir, _path, run) = plan_text(&base_with_planner("model = \"nonlinear\""), &[]);
+    assert_eq!(run.code, Some(0), "{}", run.stderr);
+    assert!(
+        run.stdout.contains("nonlinear pendulum)")
+            && run.stdout.contains("refined for eq. (1) in "),
+        "{}",
+        run.stdout
+    );
+}
+
+#[test]
+fn an_over_long_line_with_a_syntax_error_is_shortened_in_the_message() {
+    const LENGTH: usize = 10 * 1024 * 1024;
+    let line = format!("position = 1.0 {}", "x".repeat(LENGTH));
+    let msg = refused(
+        "plan",
+        &base_with("position = 10.0", &line),
+        &[],
+        &["line 6", "TOML syntax", "characters)"],
+    );
+    assert!(msg.len() < 500, "{} bytes: {msg}", msg.len());
+}
+
+#[cfg(unix)]
+#[test]
+fn output_to_a_fifo_is_written_through_and_leaves_it_a_fifo() {
+    use std::os::unix::fs::FileTypeExt;
+    let (dir, path) = problem_file(BASE);
+    let fifo = dir.path().join("report.fifo");
+    let made = std::process::Command::new("mkfifo")
+        .arg(&fifo)
+        .status()
+        .unwrap();
+    assert!(made.success());
+    let printed = craneplan(["plan", text_of(&path), "--format", "csv"]);
+    // The reader opens the FIFO, which lets the writer's open return.
+    let reader = {
+        let fifo = fifo.clone();
+        std::thread::spawn(move || std::fs::read_to_string(fifo).unwrap())
+    };
+    let run = craneplan([
+        "plan",
+        text_of(&path),
+        "--format",
+        "csv",
+        "--output",
+        text_of(&fifo),
+    ]);
+    assert_eq!(run.code, Some(0), "{}", run.stderr);
+    assert_eq!(reader.join().unwrap(), printed.stdout);
+    let kind = std::fs::symlink_metadata(&fifo).unwrap().file_type();
+    assert!(kind.is_fifo(), "the FIFO was replaced");
+    assert_eq!(names_in(dir.path()), ["problem.toml", "report.fifo"]);
+}
+
+#[cfg(unix)]
+#[test]
+fn output_through_a_symlink_loop_is_refused_naming_it_and_leaves_the_links() {
+    let (dir, path) = problem_file(BASE);
+    let (a, b) = (dir.path().join("a"), dir.path().join("b"));
+    std::os::unix::fs::symlink(&b, &a).unwrap();
+    std::os::unix::fs::symlink(&a, &b).unwrap();
+    let run = craneplan(["plan", text_of(&path), "--output", text_of(&a)]);
+    assert_eq!(run.code, Some(1), "{}", run.stderr);
+    assert!(
+        run.stderr.contains(text_of(&a)) && run.stderr.contains("symbolic links"),
+        "{}",
+        run.stderr
+    );
+    assert_eq!(std::fs::read_link(&a).unwrap(), b);
+    assert_eq!(std::fs::read_link(&b).unwrap(), a);
+    assert_eq!(names_in(dir.path()), ["a", "b", "problem.toml"]);
+}

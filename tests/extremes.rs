@@ -22,16 +22,16 @@ const SECONDS: u64 = 10;
 /// The memory bound: 1 GiB of address space, in KiB for `ulimit -v`.
 const KIB: u64 = 1 << 20;
 
-/// Runs `craneplan plan` on `text` with JSON output under the bounds; returns the document,
-/// the exit code and the wall time.
-fn plan_bounded(text: &str) -> (serde_json::Value, i32, Duration) {
+/// Runs `craneplan COMMAND` on `text` with JSON output under the bounds; returns the
+/// document, the exit code and the wall time.
+fn run_bounded(command: &str, text: &str) -> (serde_json::Value, i32, Duration) {
     let _one = ONE_AT_A_TIME.lock().unwrap_or_else(|p| p.into_inner());
     let dir = tempfile::tempdir().unwrap();
     let file = dir.path().join("problem.toml");
     std::fs::write(&file, text).unwrap();
     let binary = env!("CARGO_BIN_EXE_craneplan");
     let script = format!(
-        "ulimit -v {KIB}; exec timeout {SECONDS} '{binary}' plan '{}' --format json",
+        "ulimit -v {KIB}; exec timeout {SECONDS} '{binary}' {command} '{}' --format json",
         file.display()
     );
     let started = Instant::now();
@@ -50,6 +50,11 @@ fn plan_bounded(text: &str) -> (serde_json::Value, i32, Duration) {
     );
     let doc = json(&String::from_utf8_lossy(&out.stdout));
     (doc, code, took)
+}
+
+/// [`run_bounded`] for `plan`.
+fn plan_bounded(text: &str) -> (serde_json::Value, i32, Duration) {
+    run_bounded("plan", text)
 }
 
 fn problem(crane: &str, target: f64, limits: &str, planner: &str) -> String {
@@ -166,16 +171,20 @@ fn a_tight_swing_limit_over_a_kilometre_is_no_plan_by_the_payload_bound() {
     }
 }
 
-#[test]
-fn a_wide_swinging_nonlinear_crane_ends_with_a_reason_instead_of_running_for_minutes() {
-    // |θ| ≤ 1.5 rad on eq. (1): the refinement cannot settle; it used to run for minutes.
-    let text = problem(
+/// The nonlinear crane with |θ| ≤ 1.5 rad.
+fn wide_swinging_nonlinear_crane() -> String {
+    problem(
         "rope_length = 1.2\ngravity = 9.8",
         10.0,
         "swing_angle = 1.5\nvelocity = 40\nacceleration = 9",
         "sample_period = 0.05\nmodel = \"nonlinear\"",
-    );
-    let (doc, code, _) = plan_bounded(&text);
+    )
+}
+
+#[test]
+fn a_wide_swinging_nonlinear_crane_ends_with_a_reason_instead_of_running_for_minutes() {
+    // |θ| ≤ 1.5 rad on eq. (1): the refinement cannot settle; it used to run for minutes.
+    let (doc, code, _) = plan_bounded(&wide_swinging_nonlinear_crane());
     assert_eq!(code, 1);
     assert_eq!(doc["status"], "solver_failure", "{doc}");
     assert!(
@@ -184,6 +193,25 @@ fn a_wide_swinging_nonlinear_crane_ends_with_a_reason_instead_of_running_for_min
             .unwrap()
             .contains("nonlinear refinement"),
         "{doc}"
+    );
+}
+
+#[test]
+fn compare_on_the_wide_swinging_nonlinear_crane_ends_within_the_bounds() {
+    // It used to hang: the bang-bang baseline kept the nonlinear model. Now every method
+    // has a row, and the minimum-time plan's says why there is none.
+    let (doc, code, _) = run_bounded("compare", &wide_swinging_nonlinear_crane());
+    assert!(code == 0 || code == 1, "{code}: {doc}");
+    let methods = doc["methods"].as_array().unwrap();
+    let names: Vec<&str> = methods
+        .iter()
+        .map(|m| m["name"].as_str().unwrap())
+        .collect();
+    assert!(names.contains(&"bang-bang"), "{names:?}");
+    let bang_bang = methods.iter().find(|m| m["name"] == "bang-bang").unwrap();
+    assert!(
+        bang_bang["arrival_time"].as_f64().unwrap() > 0.0,
+        "{bang_bang}"
     );
 }
 

@@ -267,10 +267,7 @@ fn simulated(name: &str, t: Option<f64>, controller: ControllerKind, nonlinear: 
     } else {
         name.to_string()
     };
-    let controller = match controller {
-        ControllerKind::OpenLoop => "open-loop",
-        ControllerKind::Pd => "pd",
-    };
+    let controller = controller.name();
     let arrival = sim.arrival_time.map_or("never".into(), |a| fixed(a, 3));
     format!(
         "| {case} | {controller} | {} | {} | {arrival} | {} | {} | {} |\n",

@@ -319,12 +319,9 @@ pub fn simulate_plan(
         },
     ];
     let title = format!(
-        "{}: plan and simulated run ({}, {}), {}",
+        "{}: plan and simulated run ({} pendulum, {}), {}",
         file.display(),
-        match sim.pendulum {
-            craneplan::problem::SwingModel::Nonlinear => "nonlinear pendulum",
-            craneplan::problem::SwingModel::Linear => "linear pendulum",
-        },
+        sim.pendulum.name(),
         match controller {
             Controller::OpenLoop => "open loop",
             Controller::Pd => "PD control",

@@ -40,6 +40,7 @@ use std::time::Duration;
 /// How planning ended, in one word. "No plan" is an answer, not an error.
 #[derive(Debug, Clone, Copy, PartialEq, Eq, Serialize)]
 #[serde(rename_all = "snake_case")]
+#[non_exhaustive]
 pub enum Status {
     /// A minimum-time plan, verified, with its certificate.
     Optimal,

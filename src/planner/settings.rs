@@ -39,6 +39,7 @@ pub const DEFAULT_MAX_LP_SIZE: usize = 8_000_000;
 
 /// Which LP solver and which search plan a problem.
 #[derive(Debug, Clone, Copy, PartialEq, Eq, Default)]
+#[non_exhaustive]
 pub enum Method {
     /// The structured interior-point method ([`crate::planner::lp::structured`]), with
     /// Clarabel answering any LP it fails or whose answer fails its check, and the secant

@@ -35,6 +35,7 @@ pub const DEFAULT_BANDWIDTH_RATIO: f64 = 5.0;
 /// How the trolley follows the plan.
 #[derive(Debug, Clone, Copy, PartialEq, Eq, Default, Serialize)]
 #[serde(rename_all = "kebab-case")]
+#[non_exhaustive]
 pub enum ControllerKind {
     /// The trolley moves exactly as planned (`x'' = a_d(t)`); only the swing is integrated.
     #[default]

@@ -85,6 +85,7 @@ fn default_pulse() -> f64 {
 /// The shape of a [`Disturbance`].
 #[derive(Debug, Clone, Copy, PartialEq, Eq, Serialize, Deserialize)]
 #[serde(rename_all = "lowercase")]
+#[non_exhaustive]
 pub enum DisturbanceKind {
     /// `force` for `duration` seconds.
     Impulse,

@@ -140,6 +140,7 @@ pub struct StageLayout {
 
 /// A solver's answer to the margin LP of a feasibility LP.
 #[derive(Debug, Clone, PartialEq)]
+#[non_exhaustive]
 pub enum LpAnswer {
     /// The optimal margin `t*`, its point `z` (feasible for the original LP when `t* ≤ 0`)
     /// and the dual multipliers `y` (a Farkas certificate for the original LP when `t* > 0`).

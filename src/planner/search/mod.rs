@@ -99,6 +99,7 @@ pub enum SearchOutcome {
 /// How the search picks the next horizon to probe.
 #[derive(Debug, Clone, Copy, PartialEq, Eq, Serialize)]
 #[serde(rename_all = "snake_case")]
+#[non_exhaustive]
 pub enum Strategy {
     /// Gallop from the bound, then bisect (steps 2 and 3 above): the straightforward path.
     Bisection,

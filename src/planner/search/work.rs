@@ -15,6 +15,7 @@ use std::time::{Duration, Instant};
 /// What an LP was solved for.
 #[derive(Debug, Clone, Copy, PartialEq, Eq, Serialize)]
 #[serde(rename_all = "snake_case")]
+#[non_exhaustive]
 pub enum Purpose {
     /// A horizon of the search.
     Search,
