@@ -336,6 +336,65 @@ duration = 0.05
     }
 
     #[test]
+    fn every_field_of_the_types_is_a_schema_key() {
+        // The other direction of `every_schema_key_is_accepted`: nothing the types hold is
+        // missing from the schema (and so from the README's reference).
+        let file = parse(FULL).unwrap();
+        let problem = toml::Table::try_from(&file.problem).unwrap();
+        let setup = toml::Table::try_from(file.setup).unwrap();
+        let mut fields = 0;
+        for (table, values) in problem.iter().chain(&setup) {
+            let toml::Value::Table(values) = values else {
+                panic!("{table} is not a table");
+            };
+            let t = SCHEMA.iter().find(|t| t.name == table.as_str());
+            let t = t.unwrap_or_else(|| panic!("[{table}] is not in the schema"));
+            for key in values.keys() {
+                assert!(
+                    t.keys.iter().any(|k| k.name == key.as_str()),
+                    "{table}.{key} is not in the schema"
+                );
+                fields += 1;
+            }
+        }
+        assert!(fields >= 20, "{fields}");
+    }
+
+    #[test]
+    fn every_number_key_of_every_table_is_range_checked_by_its_name() {
+        // 2e6 is beyond the magnitude rule (1e6) for every number key.
+        let mut checked = 0;
+        for t in SCHEMA {
+            for k in t.keys.iter().filter(|k| matches!(k.kind, Kind::Number { .. })) {
+                let mut table = "";
+                let mut line_number = 0;
+                let text: Vec<String> = FULL
+                    .lines()
+                    .enumerate()
+                    .map(|(i, line)| {
+                        if let Some(name) = line.strip_prefix('[') {
+                            table = name.trim_end_matches(']');
+                        }
+                        if table == t.name && line.starts_with(&format!("{} = ", k.name)) {
+                            line_number = i + 1;
+                            format!("{} = 2e6", k.name)
+                        } else {
+                            line.to_string()
+                        }
+                    })
+                    .collect();
+                assert!(line_number > 0, "{}.{} is not in FULL", t.name, k.name);
+                let msg = parse(&text.join("\n")).unwrap_err().to_string();
+                let expected = format!("line {line_number}: {}.{} = 2e6: ", t.name, k.name);
+                assert!(msg.starts_with(&expected), "{msg}");
+                assert!(msg.contains("at most 1e6"), "{msg}");
+                checked += 1;
+            }
+        }
+        assert!(checked >= 20, "{checked}");
+    }
+
+    #[test]
     fn a_typo_gets_the_nearest_key_and_its_line() {
         let text = FULL.replace("rope_length", "rope_lenght");
         let msg = parse(&text).unwrap_err().to_string();
