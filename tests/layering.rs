@@ -59,7 +59,7 @@ fn every_import_runs_one_way() {
     let mut checked = 0;
     for file in &files {
         let relative = file.strip_prefix(&src).unwrap();
-        let top = relative.components().next().unwrap().as_os_str().to_str().unwrap();
+        let top = relative.iter().next().and_then(|c| c.to_str()).unwrap();
         let Some(own) = rank(top.trim_end_matches(".rs")) else {
             continue; // lib.rs, main.rs and the command line come after every layer.
         };

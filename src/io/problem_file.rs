@@ -365,7 +365,11 @@ duration = 0.05
         // 2e6 is beyond the magnitude rule (1e6) for every number key.
         let mut checked = 0;
         for t in SCHEMA {
-            for k in t.keys.iter().filter(|k| matches!(k.kind, Kind::Number { .. })) {
+            for k in t
+                .keys
+                .iter()
+                .filter(|k| matches!(k.kind, Kind::Number { .. }))
+            {
                 let mut table = "";
                 let mut line_number = 0;
                 let text: Vec<String> = FULL
