@@ -301,3 +301,42 @@ fn a_long_jerk_model_move_held_between_samples_plans_where_the_newton_step_break
     assert_eq!(doc["samples"], 1005, "{doc}");
     assert_eq!(doc["certificate"]["farkas"]["proven"], true, "{doc}");
 }
+
+#[test]
+fn a_nonlinear_start_the_limits_cannot_hold_ends_when_longer_plans_stop_helping() {
+    // A soak case (seed 202, case 591): swinging and moving away at the start, on a
+    // nonlinear crane. The converged linearization's shortfall stays at 0.198 whatever the
+    // horizon; growing it 5 % at a time to the 13 326-sample cap took 247 s.
+    let text = "[crane]\nrope_length = 9.496253966951945\ngravity = 23.165495283514478\n\
+        [start]\nposition = 9.321805157149097\nvelocity = -0.09607609704149427\n\
+        swing_angle = -0.00023051792525108613\nswing_rate = 0.023920454638286202\n\
+        acceleration = -0.573265816993696\n\
+        [target]\nposition = -14.84830946622899\n\
+        [limits]\nswing_angle = 0.05309204271480217\nvelocity = 0.18064492028423831\n\
+        acceleration = 0.7887436323172136\njerk = 6.966103810783902\n\
+        [planner]\nsample_period = 1.0057157292174836\nno_overshoot = true\n\
+        max_duration = 13402.805600400614\nmodel = \"nonlinear\"\n";
+    let (doc, code, _) = plan_bounded(text);
+    assert_eq!(code, 1, "{doc}");
+    assert_eq!(doc["status"], "solver_failure", "{doc}");
+    let message = doc["message"].as_str().unwrap();
+    assert!(message.contains("a longer plan does not help"), "{message}");
+}
+
+#[test]
+fn a_horizon_clarabel_cannot_answer_in_seconds_ends_the_plan_within_the_bounds() {
+    // A soak case (seed 101, case 3481): 14 km/s at the start, 4 cm from the target, with
+    // limits of 1e6 m/s and 1.8e4 m/s². The structured IPM breaks down on every horizon and
+    // Clarabel took 40 s on the LP at the 40 000-sample cap (840 000 nonzeros). Its limit
+    // per LP as a fallback makes this a solver failure in seconds.
+    let text = "[crane]\nrope_length = 0.2928063844761792\ngravity = 9.81\n\
+        [start]\nposition = -4.827800393947584\nvelocity = 14317.95048919604\n\
+        swing_angle = -0.8148853376771945\nswing_rate = -2.4656202508536613\n\
+        [target]\nposition = -4.868907707942439\n\
+        [limits]\nswing_angle = 1.1031579373625804\nvelocity = 1000000.0\n\
+        acceleration = 18088.575030114596\n\
+        [planner]\nsample_period = 0.05528351454322588\nmax_duration = 2211.340581729035\n";
+    let (doc, code, _) = plan_bounded(text);
+    assert_eq!(code, 1, "{doc}");
+    assert_eq!(doc["status"], "solver_failure", "{doc}");
+}

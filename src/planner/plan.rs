@@ -214,6 +214,9 @@ impl std::fmt::Display for NoPlan {
 pub const FALLBACK_SIZE: usize = 900_000;
 /// The largest LP its tighter second try answers (about 1 s).
 pub const TIGHT_FALLBACK_SIZE: usize = 250_000;
+/// The longest one fallback solve may take (s), whatever its size: a plan keeps within
+/// seconds, and a horizon it gives up on is passed over like any unanswered one.
+pub const FALLBACK_SECONDS: f64 = 4.0;
 
 /// Plans `problem` with the default settings ([`Method::Fast`]).
 pub fn plan(problem: &Problem) -> Result<Plan, Error> {
@@ -235,8 +238,8 @@ pub fn plan_with(problem: &Problem, settings: &PlanSettings) -> Result<Plan, Err
             problem,
             &[
                 &structured,
-                &clarabel.up_to(FALLBACK_SIZE),
-                &tight.up_to(TIGHT_FALLBACK_SIZE),
+                &clarabel.up_to(FALLBACK_SIZE).within(FALLBACK_SECONDS),
+                &tight.up_to(TIGHT_FALLBACK_SIZE).within(FALLBACK_SECONDS),
             ],
             Strategy::Secant,
             settings,

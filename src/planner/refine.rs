@@ -21,7 +21,8 @@
 //! ([`crate::planner::settings::PlanSettings::max_lp_solves`]), a horizon gets at most
 //! [`MAX_ITERATIONS`], and a linearization whose margin exceeds [`DIVERGED_MARGIN`] ends the
 //! refinement ([`RefineFailure::Diverged`]): its plan has left the range where the
-//! linearization describes the crane.
+//! linearization describes the crane. So does a shortfall that does not fall while the
+//! horizon grows by [`STALL_GROWTH`] ([`RefineFailure::Stalled`]).
 
 use crate::crane::discretize::DiscreteModel;
 use crate::crane::model::ContinuousModel;
@@ -54,6 +55,10 @@ pub const MAX_LINEARIZATIONS: usize = 200;
 /// The smallest trust-region radius, relative to the input limit, before a horizon is
 /// given up as not settling.
 pub const MIN_TRUST_REGION: f64 = 1e-6;
+/// The growth of the horizon, as a fraction, over which an infeasible linearization's
+/// shortfall must fall by [`SHORTFALL_SPREAD`] of itself; otherwise the refinement stops
+/// ([`RefineFailure::Stalled`]).
+pub const STALL_GROWTH: f64 = 0.25;
 /// A linearization whose margin exceeds this has left the range where it means anything:
 /// every limit would have to be ten times looser. The refinement gives up there.
 pub const DIVERGED_MARGIN: f64 = 9.0;
@@ -133,6 +138,8 @@ pub fn refine(
     let mut n = linear_samples;
     let mut inputs = linear_inputs.to_vec();
     let mut below = None;
+    // The horizon and shortfall where the shortfall last fell.
+    let mut progress: Option<(usize, f64)> = None;
     let (inputs, slack) = loop {
         match lin.converge(inputs.clone())? {
             AtHorizon::Feasible { inputs: u, slack } => {
@@ -159,6 +166,21 @@ pub fn refine(
                     });
                 }
                 let shortfall = evidence.limit_shortfall.unwrap_or(0.0).max(0.0);
+                match progress {
+                    Some((from, before)) if shortfall > (1.0 - SHORTFALL_SPREAD) * before => {
+                        if n as f64 >= (1.0 + STALL_GROWTH) * from as f64 && n >= from + 4 {
+                            return Err(SearchFailure {
+                                samples: n,
+                                cause: FailureCause::Refinement(RefineFailure::Stalled {
+                                    from,
+                                    to: n,
+                                    shortfall,
+                                }),
+                            });
+                        }
+                    }
+                    _ => progress = Some((n, shortfall)),
+                }
                 let step = ((n as f64 * shortfall / 4.0).ceil() as usize).max(1);
                 let next = (n + step).min(max_samples);
                 below = (next == n + 1).then_some(evidence);

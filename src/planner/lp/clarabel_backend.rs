@@ -21,6 +21,10 @@ pub struct ClarabelBackend {
     /// limited: it needs about 4.5 µs and 0.4 KiB per nonzero here (3.5 s and 280 MiB for a
     /// 26 000-sample horizon of the acceleration model, 780 000 nonzeros), more beyond.
     pub max_size: Option<usize>,
+    /// The longest one solve may take (s); `None`: no limit of its own (the plan's time
+    /// limit still holds). Its time per nonzero varies tenfold with the LP's conditioning
+    /// (40 s for an 800 000-nonzero LP with limits of 1e6 m/s), so a fallback has one.
+    pub max_seconds: Option<f64>,
 }
 
 /// Clarabel's own default tolerance.
@@ -34,6 +38,7 @@ impl Default for ClarabelBackend {
         ClarabelBackend {
             tolerance: DEFAULT_TOLERANCE,
             max_size: None,
+            max_seconds: None,
         }
     }
 }
@@ -44,6 +49,7 @@ impl ClarabelBackend {
         ClarabelBackend {
             tolerance: TIGHT_TOLERANCE,
             max_size: None,
+            max_seconds: None,
         }
     }
 
@@ -51,6 +57,14 @@ impl ClarabelBackend {
     pub fn up_to(self, size: usize) -> Self {
         ClarabelBackend {
             max_size: Some(size),
+            ..self
+        }
+    }
+
+    /// The same, giving up on an LP after `seconds`.
+    pub fn within(self, seconds: f64) -> Self {
+        ClarabelBackend {
+            max_seconds: Some(seconds),
             ..self
         }
     }
@@ -110,6 +124,7 @@ impl LpBackend for ClarabelBackend {
             },
             None => f64::INFINITY,
         };
+        let time_limit = time_limit.min(self.max_seconds.unwrap_or(f64::INFINITY));
         let settings = DefaultSettings {
             verbose: false,
             time_limit,
@@ -139,7 +154,12 @@ impl LpBackend for ClarabelBackend {
             SolverStatus::PrimalInfeasible | SolverStatus::AlmostPrimalInfeasible => {
                 LpAnswer::Infeasible(multipliers())
             }
-            SolverStatus::MaxTime => LpAnswer::Failed(LpFailure::Deadline),
+            SolverStatus::MaxTime => match self.max_seconds {
+                Some(seconds) if !context.expired() => {
+                    LpAnswer::Failed(LpFailure::OwnTimeLimit(seconds))
+                }
+                _ => LpAnswer::Failed(LpFailure::Deadline),
+            },
             other => LpAnswer::Failed(LpFailure::Clarabel {
                 status: format!("{other:?}"),
                 iterations: sol.iterations,

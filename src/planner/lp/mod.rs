@@ -193,6 +193,9 @@ pub enum LpFailure {
     /// The deadline passed during the solve.
     #[error("the time limit passed during the solve")]
     Deadline,
+    /// The backend's own time limit for one LP passed (seconds).
+    #[error("no answer within its limit of {0} s per LP")]
+    OwnTimeLimit(f64),
     /// The LP is larger than the backend is asked about ([`LpBackend::max_size`]).
     #[error("not asked: the LP has {size} nonzeros, more than its limit of {limit}")]
     TooLarge {

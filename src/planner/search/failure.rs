@@ -81,6 +81,21 @@ pub enum RefineFailure {
         /// The margin when it was given up.
         margin: f64,
     },
+    /// Growing the horizon did not lower the converged linearization's shortfall: what
+    /// binds does not depend on the move's duration (a start the limits cannot hold on the
+    /// nonlinear crane, say), and a longer plan would not help.
+    #[error(
+        "the linearization's shortfall stays at {} from N = {from} to N = {to}: a longer plan does not help",
+        crate::numbers::sci(*.shortfall, 3)
+    )]
+    Stalled {
+        /// The horizon where the shortfall last fell.
+        from: usize,
+        /// The horizon where the refinement gave up.
+        to: usize,
+        /// The shortfall there (every limit would have to be this fraction looser).
+        shortfall: f64,
+    },
     /// The refinement solved its limit of linearizations without a plan.
     #[error("the refinement reached its limit of {linearizations} linearizations without a plan")]
     Budget {
