@@ -16,7 +16,8 @@
 //!   solves it for the sign of its margin only, together with its neighbour below.
 //!
 //! It is a guess, never trusted: the bracket keeps only what probes showed, candidates are
-//! clamped inside it, and after [`MAX_GUESSES`] probes, or when a probe says nothing about the
+//! clamped inside it (and, until one is feasible, to [`MAX_GROWTH`] times the largest
+//! infeasible one), and after [`MAX_GUESSES`] probes, or when a probe says nothing about the
 //! margin (the target out of reach whatever the limits), it bisects. With a moving start the
 //! start's own state can bind, and `t*` is flat in `N` once feasible: then only the
 //! infeasible probes of the problem's own grid are extrapolated (their margins fall about in
@@ -36,6 +37,11 @@ pub const MAX_GUESSES: usize = 16;
 pub const NEAR: usize = 8;
 /// See [`NEAR`].
 pub const NEAR_FRACTION: usize = 50;
+/// Until a probe is feasible, a guess is at most this many times the largest infeasible
+/// horizon: far below `N*` the model is a poor guide (a margin of 2.4e4 at 36 samples,
+/// with the jerk limit alone binding, predicted 5595 for an `N*` of 265), and an LP that
+/// far above `N*` costs seconds where the ones near it cost milliseconds.
+pub const MAX_GROWTH: usize = 4;
 /// The first probe only calibrates `φ`, so it is solved on a grid `k` times coarser, with
 /// `k` the largest factor leaving at least this many samples at the rigid-body bound and the
 /// period within a quarter of the pendulum's (none when that is `k < 2`). `φ` at the same time differs between grids by the cost of the
@@ -159,7 +165,11 @@ impl Secant {
             .then(|| self.root(bracket))
             .flatten();
         match (guess, &bracket.hi) {
-            (Some((root, interpolated)), _) => {
+            (Some((root, interpolated)), hi) => {
+                let limit = bracket.lo.saturating_mul(MAX_GROWTH).max(bracket.lo + NEAR);
+                if hi.is_none() && root > limit {
+                    return (limit, false);
+                }
                 let reach = NEAR.max(root / NEAR_FRACTION);
                 let near = self.probed.iter().any(|&n| n.abs_diff(root) <= reach);
                 (root, interpolated && near)
