@@ -340,3 +340,28 @@ fn a_horizon_clarabel_cannot_answer_in_seconds_ends_the_plan_within_the_bounds()
     assert_eq!(code, 1, "{doc}");
     assert_eq!(doc["status"], "solver_failure", "{doc}");
 }
+
+#[test]
+fn a_jerk_bound_move_is_not_probed_far_above_its_minimum() {
+    // A soak case (seed 101, case 2011): 1.2 m with only the jerk limit binding. From one
+    // probe at 36 samples (margin 2.4e4) the rigid-body model guessed 5595 samples; the LPs
+    // between there and N* = 265 took 11 of the plan's 14 s.
+    let text = "[crane]\nrope_length = 8.214730573537395\ngravity = 9.81\n\
+        [start]\nposition = -9.663675743562239\n\
+        [target]\nposition = -10.84392301560793\n\
+        [limits]\nswing_angle = 1.4201975924246668\nvelocity = 1000000.0\n\
+        acceleration = 171469.10389993948\njerk = 3.6302769983930094\n\
+        [planner]\nsample_period = 0.016328410350508367\nno_overshoot = true\n\
+        max_duration = 583.1955609679343\nbetween_samples = true\n";
+    let (doc, code, _) = plan_bounded(text);
+    assert_eq!(code, 0, "{doc}");
+    assert_eq!(doc["samples"], 265);
+    let largest = doc["solves"]
+        .as_array()
+        .unwrap()
+        .iter()
+        .map(|s| s["samples"].as_u64().unwrap())
+        .max()
+        .unwrap();
+    assert!(largest <= 4 * 265, "an LP at {largest} samples");
+}

@@ -8,7 +8,9 @@
 //! that sizes their margin holds for the nonlinear pendulum too: `|sin θ| ≤ |θ|`,
 //! `|cos θ| ≤ 1`). The horizon LP with these maps ([`Dynamics::Varying`]) gives new
 //! inputs, the nonlinear re-simulation of those inputs gives the next `q̄`, and so on until the
-//! inputs change by less than [`CONVERGED_CHANGE`] of the input limit. At the fixed point the
+//! inputs change by less than [`CONVERGED_CHANGE`] of the input limit, or until a feasible
+//! margin has settled (within [`SHORTFALL_SPREAD`]) and the inputs already pass
+//! [`crate::planner::verify::verify_nonlinear`]. At the fixed point the
 //! LP's dynamics are the nonlinear flow itself, so its limits and its arrival hold on the
 //! nonlinear model; [`crate::planner::verify::verify_nonlinear`] checks that independently.
 //!
@@ -295,6 +297,7 @@ impl Linearizer<'_> {
         let n = inputs.len();
         let u_max = self.problem.input_limit();
         let mut previous_margin = f64::NAN;
+        let mut previous_feasible = f64::NAN;
         let mut positive_in_a_row = 0;
         // Once a linearization is feasible, a feasible optimum need not be unique in the
         // inputs, and the iterates may jump between optima: a trust region
@@ -391,7 +394,16 @@ impl Linearizer<'_> {
                 0
             };
             previous_margin = margin;
-            if change < CONVERGED_CHANGE && margin <= 0.0 {
+            // A feasible margin that has settled while the inputs still move (the trust
+            // region halving between optima, an iteration a second on long horizons) ends
+            // the iteration as soon as the inputs pass the nonlinear verification.
+            let feasible_settled = margin < 0.0
+                && previous_feasible < 0.0
+                && (margin - previous_feasible).abs() <= SHORTFALL_SPREAD * margin.abs();
+            previous_feasible = if margin < 0.0 { margin } else { f64::NAN };
+            let converged = change < CONVERGED_CHANGE
+                || (feasible_settled && verify_nonlinear(self.problem, inputs.clone()).is_ok());
+            if converged && margin <= 0.0 {
                 return Ok(AtHorizon::Feasible {
                     inputs,
                     slack: -margin,

@@ -16,8 +16,8 @@
 //!   solves it for the sign of its margin only, together with its neighbour below.
 //!
 //! It is a guess, never trusted: the bracket keeps only what probes showed, candidates are
-//! clamped inside it (and, until one is feasible, to [`MAX_GROWTH`] times the largest
-//! infeasible one), and after [`MAX_GUESSES`] probes, or when a probe says nothing about the
+//! clamped inside it (and in the jerk model, until one is feasible, to [`MAX_GROWTH`] times
+//! the largest infeasible one), and after [`MAX_GUESSES`] probes, or when a probe says nothing about the
 //! margin (the target out of reach whatever the limits), it bisects. With a moving start the
 //! start's own state can bind, and `t*` is flat in `N` once feasible: then only the
 //! infeasible probes of the problem's own grid are extrapolated (their margins fall about in
@@ -37,10 +37,13 @@ pub const MAX_GUESSES: usize = 16;
 pub const NEAR: usize = 8;
 /// See [`NEAR`].
 pub const NEAR_FRACTION: usize = 50;
-/// Until a probe is feasible, a guess is at most this many times the largest infeasible
-/// horizon: far below `N*` the model is a poor guide (a margin of 2.4e4 at 36 samples,
-/// with the jerk limit alone binding, predicted 5595 for an `N*` of 265), and an LP that
-/// far above `N*` costs seconds where the ones near it cost milliseconds.
+/// In the jerk model, until a probe is feasible, a guess is at most this many times the
+/// largest infeasible horizon. The one-probe model is a rigid body without a jerk limit
+/// (`φ` growing as `N²`); where the jerk binds, `φ` grows as `N³` and the model overshoots
+/// (a margin of 2.4e4 at 36 samples predicted 5595 for an `N*` of 265), and an LP that far
+/// above `N*` costs seconds where the ones near it cost milliseconds. In the acceleration
+/// model the same guess is sharp (4861 → 26 000 for an `N*` of 26 084 with every limit at
+/// 1e6), and capping it would only add LPs.
 pub const MAX_GROWTH: usize = 4;
 /// The first probe only calibrates `φ`, so it is solved on a grid `k` times coarser, with
 /// `k` the largest factor leaving at least this many samples at the rigid-body bound and the
@@ -72,6 +75,8 @@ pub struct Secant {
     step: usize,
     /// How many of `points` come from the coarse calibration grid (0 or 1, first).
     calibration_points: usize,
+    /// The jerk model ([`MAX_GROWTH`]).
+    jerk: bool,
 }
 
 impl Secant {
@@ -93,6 +98,7 @@ impl Secant {
             blind: false,
             step: 1,
             calibration_points: 0,
+            jerk: problem.limits.jerk.is_some(),
         };
         let lower = bounds::lower_bound_samples(problem);
         // The coarse period stays within a quarter of the pendulum period, like any other.
@@ -167,7 +173,7 @@ impl Secant {
         match (guess, &bracket.hi) {
             (Some((root, interpolated)), hi) => {
                 let limit = bracket.lo.saturating_mul(MAX_GROWTH).max(bracket.lo + NEAR);
-                if hi.is_none() && root > limit {
+                if self.jerk && hi.is_none() && root > limit {
                     return (limit, false);
                 }
                 let reach = NEAR.max(root / NEAR_FRACTION);
