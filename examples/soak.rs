@@ -295,7 +295,8 @@ impl Tally {
             2,
         ));
         out.push(format!(
-            "  reference path (ms, MiB)   p50 {:.1}, p99 {:.1}, max {:.1}; heap p50 {:.2}, max {:.2}",
+            "  reference path (ms, MiB)   {} cases: p50 {:.1}, p99 {:.1}, max {:.1}; heap p50 {:.2}, max {:.2}",
+            self.reference_runs,
             ms(&reference_times, 0.5),
             ms(&reference_times, 0.99),
             ms(&reference_times, 1.0),
