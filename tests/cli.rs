@@ -1855,20 +1855,24 @@ fn compare_and_simulate_write_csv() {
     );
 }
 
+/// Each command on `problem`, `evaluate` judging the recording `csv`.
+fn every_command<'a>(problem: &'a str, csv: &'a str) -> [Vec<&'a str>; 4] {
+    [
+        vec!["plan", problem],
+        vec!["compare", problem],
+        vec!["evaluate", problem, "--trajectory", csv],
+        vec!["simulate", problem],
+    ]
+}
+
 #[test]
 fn every_command_accepts_the_reference_method() {
     let (_dir, path) = problem_file(BASE);
     let file = text_of(&path);
     let csv = plan_csv_beside(&path);
-    let evaluate = ["evaluate", file, "--trajectory", text_of(&csv)];
-    let commands: [&[&str]; 4] = [
-        &["plan", file],
-        &["compare", file],
-        &evaluate,
-        &["simulate", file],
-    ];
-    for command in commands {
-        let run = craneplan([command, &["--method", "reference", "--format", "json"]].concat());
+    for command in every_command(file, text_of(&csv)) {
+        let run =
+            craneplan([&command[..], &["--method", "reference", "--format", "json"]].concat());
         assert_eq!(run.code, Some(0), "{command:?}: {}", run.stderr);
         let doc = json(&run.stdout);
         if command[0] == "plan" {
@@ -1876,7 +1880,7 @@ fn every_command_accepts_the_reference_method() {
             assert_eq!(doc["lp_backend"], "clarabel");
             assert_eq!(doc["search"], "bisection");
         }
-        let run = craneplan([command, &["--method", "fastest"]].concat());
+        let run = craneplan([&command[..], &["--method", "fastest"]].concat());
         assert_eq!(run.code, Some(2), "{command:?}: {}", run.stderr);
         assert!(run.stderr.contains("'fastest'"), "{}", run.stderr);
     }
@@ -1948,15 +1952,8 @@ fn every_json_report_names_the_crate_version() {
     let (_dir, path) = problem_file(BASE);
     let file = text_of(&path);
     let csv = plan_csv_beside(&path);
-    let evaluate = ["evaluate", file, "--trajectory", text_of(&csv)];
-    let commands: [&[&str]; 4] = [
-        &["plan", file],
-        &["compare", file],
-        &evaluate,
-        &["simulate", file],
-    ];
-    for command in commands {
-        let run = craneplan([command, &["--format", "json"]].concat());
+    for command in every_command(file, text_of(&csv)) {
+        let run = craneplan([&command[..], &["--format", "json"]].concat());
         assert_eq!(run.code, Some(0), "{command:?}: {}", run.stderr);
         assert_eq!(
             json(&run.stdout)["craneplan_version"],
