@@ -253,16 +253,10 @@ impl Linearizer<'_> {
         let mut attempts = Vec::new();
         let size = lp.lp.nonzeros();
         for (position, &backend) in self.backends.iter().enumerate() {
-            if let Err(why) = self.work.may_ask(position, backend, size) {
-                attempts.push(Attempt {
-                    backend: backend.name(),
-                    problem: AttemptProblem::Failed(why),
-                });
+            let admitted = self.work.admit(position, backend, size, &mut attempts);
+            if !admitted.map_err(|cause| SearchFailure { samples, cause })? {
                 continue;
             }
-            self.work
-                .spend()
-                .map_err(|cause| SearchFailure { samples, cause })?;
             let started = Instant::now();
             let answer = backend.solve(&lp.lp, &self.work.context());
             let (feasible, margin, problem) = match &answer {

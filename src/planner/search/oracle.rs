@@ -133,14 +133,13 @@ impl<'a> HorizonOracle<'a> {
         }
         let size = lp.lp.nonzeros();
         for (position, &backend) in self.backends.iter().enumerate() {
-            if let Err(why) = self.work.may_ask(position, backend, size) {
-                attempts.push(Attempt {
-                    backend: backend.name(),
-                    problem: AttemptProblem::Failed(why),
-                });
+            if !self
+                .work
+                .admit(position, backend, size, &mut attempts)
+                .map_err(fail)?
+            {
                 continue;
             }
-            self.work.spend().map_err(fail)?;
             let started = Instant::now();
             let context = self.work.context();
             let answer = match precision {

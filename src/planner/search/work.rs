@@ -4,7 +4,7 @@
 //!
 //! The search may solve two LPs at once, so the count and the record are shared safely.
 
-use super::failure::FailureCause;
+use super::failure::{Attempt, AttemptProblem, FailureCause};
 use crate::planner::lp::SolveContext;
 use crate::planner::settings::{Event, PlanSettings};
 use serde::Serialize;
@@ -100,6 +100,28 @@ impl<'a> Work<'a> {
             return Err(FailureCause::LpTooLarge { size, limit });
         }
         Ok(())
+    }
+
+    /// Whether backend number `position` may be asked about an LP of `size` nonzeros
+    /// ([`Work::may_ask`]), taking the solve from the budget ([`Work::spend`]) when it may;
+    /// `false` with the refusal added to `attempts` when it may not (the next backend is
+    /// asked); the cause when the plan's budget or time is spent.
+    pub fn admit(
+        &self,
+        position: usize,
+        backend: &dyn crate::planner::lp::LpBackend,
+        size: usize,
+        attempts: &mut Vec<Attempt>,
+    ) -> Result<bool, FailureCause> {
+        if let Err(why) = self.may_ask(position, backend, size) {
+            attempts.push(Attempt {
+                backend: backend.name(),
+                problem: AttemptProblem::Failed(why),
+            });
+            return Ok(false);
+        }
+        self.spend()?;
+        Ok(true)
     }
 
     /// Whether backend number `position` (0 the first) may be asked about an LP of `size`
