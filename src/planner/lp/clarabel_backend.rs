@@ -167,3 +167,33 @@ impl LpBackend for ClarabelBackend {
         }
     }
 }
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use crate::crane::discretize::zero_order_hold;
+    use crate::crane::model::ContinuousModel;
+    use crate::planner::lp::HorizonLp;
+    use crate::problem::paper_simulation;
+
+    /// The paper's LP at T = 0.0025 s and its N* = 3072: Clarabel takes tens of iterations
+    /// of milliseconds each on it.
+    fn paper_lp() -> HorizonLp {
+        let mut p = paper_simulation();
+        p.planner.sample_period = 0.0025;
+        let c = ContinuousModel::crane(p.model_kind(), p.crane.rope_length, p.crane.gravity);
+        HorizonLp::build(&p, &zero_order_hold(&c, p.planner.sample_period), 3072)
+    }
+
+    #[test]
+    fn a_solve_past_its_own_time_limit_fails_saying_so() {
+        let lp = paper_lp();
+        let answer = ClarabelBackend::default()
+            .within(1e-3)
+            .solve(&lp.lp, &SolveContext::default());
+        assert!(
+            matches!(answer, LpAnswer::Failed(LpFailure::OwnTimeLimit(s)) if s == 1e-3),
+            "{answer:?}"
+        );
+    }
+}

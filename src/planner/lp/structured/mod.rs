@@ -36,7 +36,10 @@
 //! for the dynamics to close to `TOLERANCE`, and these answers are what the iterate has.
 //! Either reports [`LpAnswer::Failed`] when the iteration breaks down, diverges or runs past
 //! `MAX_ITERATIONS` (80) or the deadline; the planner then asks its next backend
-//! ([`crate::planner::search::HorizonOracle`]).
+//! ([`crate::planner::search::HorizonOracle`]). Before failing, [`LpBackend::solve`] answers
+//! with the last iterate that decided the sign, if one did: on long
+//! horizons the margin is often settled to three digits, and its sign proven, a few
+//! iterations before the terminal system's rounding stops the iteration.
 
 mod riccati;
 mod stages;
@@ -92,6 +95,19 @@ impl LpBackend for StructuredBackend {
     fn solve_for_sign(&self, lp: &FeasibilityLp, context: &SolveContext) -> LpAnswer {
         solve(lp, Goal::Sign, context)
     }
+}
+
+/// The last iterate of a margin solve whose evidence decided the sign of `t*` (a primal
+/// point with `t < 0` or multipliers with a positive dual bound, as
+/// [`LpBackend::solve_for_sign`] would answer), kept so that a margin solve that then breaks
+/// down can answer with it: the planner lands and re-simulates its plan, or rebuilds and
+/// checks its certificate, as for any answer. Only the margin's value is less exact.
+struct Decided<const N: usize> {
+    margin: f64,
+    y: Vec<Stage<N>>,
+    t: f64,
+    lambda: Vec<f64>,
+    nu: Vec<Vector<N>>,
 }
 
 /// When the interior-point method may stop.
@@ -151,6 +167,8 @@ struct Ipm<'a, const N: usize> {
     rc: Vec<f64>,
     inv_s: Vec<f64>,
     sigma: Vec<f64>,
+    /// The last iterate that decided the sign, in a margin solve.
+    decided: Option<Decided<N>>,
 }
 
 /// The complementarity right-hand side `r_c` of a Newton step.
@@ -196,6 +214,7 @@ impl<'a, const N: usize> Ipm<'a, N> {
             rc: vec![0.0; rows],
             inv_s: vec![0.0; rows],
             sigma: vec![0.0; rows],
+            decided: None,
         }
     }
 
@@ -219,7 +238,8 @@ impl<'a, const N: usize> Ipm<'a, N> {
                 });
             }
             if !(self.t.abs() <= MAX_MARGIN && mu.is_finite()) {
-                return LpAnswer::Failed(LpFailure::Diverged(self.t));
+                let margin = self.t;
+                return self.fail(LpFailure::Diverged(margin));
             }
             if context.expired() {
                 return LpAnswer::Failed(LpFailure::Deadline);
@@ -232,8 +252,10 @@ impl<'a, const N: usize> Ipm<'a, N> {
             if error > BREAKDOWN_GROWTH * best {
                 return self.give_up(error, "the error grows");
             }
-            if let (Goal::Sign, Some(margin)) = (goal, decided) {
-                return self.answer(margin);
+            match (goal, decided) {
+                (Goal::Sign, Some(margin)) => return self.answer(margin),
+                (Goal::Margin, Some(margin)) => self.keep(margin),
+                _ => {}
             }
             for r in 0..rows {
                 self.inv_s[r] = 1.0 / self.s[r];
@@ -264,7 +286,7 @@ impl<'a, const N: usize> Ipm<'a, N> {
             let (ap, ad) = ((STEP_FRACTION * ap).min(1.0), (STEP_FRACTION * ad).min(1.0));
             self.take(&combined, ap, ad);
         }
-        LpAnswer::Failed(LpFailure::NoConvergence(MAX_ITERATIONS))
+        self.fail(LpFailure::NoConvergence(MAX_ITERATIONS))
     }
 
     /// The starting point, after Mehrotra's: `z` minimizing `‖G x − b‖` subject to
@@ -515,12 +537,38 @@ impl<'a, const N: usize> Ipm<'a, N> {
     }
 
     /// The answer when the step breaks down: the iterate if it is close enough.
-    fn give_up(&self, error: f64, what: &'static str) -> LpAnswer {
+    fn give_up(self, error: f64, what: &'static str) -> LpAnswer {
         if error <= REDUCED_TOLERANCE {
             self.answer(self.t)
         } else {
-            LpAnswer::Failed(LpFailure::Breakdown { what, error })
+            self.fail(LpFailure::Breakdown { what, error })
         }
+    }
+
+    /// Keeps the iterate as [`Decided`] with `margin`, reusing the kept buffers.
+    fn keep(&mut self, margin: f64) {
+        let kept = self.decided.get_or_insert_with(|| Decided {
+            margin,
+            y: Vec::new(),
+            t: 0.0,
+            lambda: Vec::new(),
+            nu: Vec::new(),
+        });
+        kept.margin = margin;
+        kept.t = self.t;
+        kept.y.clone_from(&self.y);
+        kept.lambda.clone_from(&self.lambda);
+        kept.nu.clone_from(&self.nu);
+    }
+
+    /// The answer when the iteration ends without one: the last [`Decided`] iterate if a
+    /// margin solve kept one, else `failure`.
+    fn fail(mut self, failure: LpFailure) -> LpAnswer {
+        let Some(kept) = self.decided.take() else {
+            return LpAnswer::Failed(failure);
+        };
+        (self.y, self.t, self.lambda, self.nu) = (kept.y, kept.t, kept.lambda, kept.nu);
+        self.answer(kept.margin)
     }
 
     /// The iterate as the answer, with `margin` (`t`, or the dual bound).
