@@ -170,9 +170,6 @@ pub enum LpFailure {
     /// The LP's rows do not have the stage structure its layout claims.
     #[error("the LP is not in stage form: {0}")]
     NotStageForm(String),
-    /// The structured backend has no kernel for this state dimension.
-    #[error("state dimension {0} is not supported")]
-    StateDimension(usize),
     /// The dynamics alone cannot hold (no starting point exists).
     #[error("the dynamics cannot reach the target in this horizon (no starting point)")]
     NoStart,

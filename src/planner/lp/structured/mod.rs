@@ -49,8 +49,9 @@ use super::{
     MAX_MARGIN,
 };
 use crate::planner::settings::Event;
+use nalgebra::{Const, DefaultAllocator, Dim, Dyn};
 use riccati::{Factor, Hessian, Step, StepRhs, Work};
-use stages::{Stage, StageLp, Vector};
+use stages::{Space, Stage, StageLp, Vector};
 
 /// The stopping test (Clarabel's default tolerance): every equality and inequality residual
 /// (scaled units), every dual residual relative to the largest multiplier, and the duality gap
@@ -102,12 +103,15 @@ impl LpBackend for StructuredBackend {
 /// [`LpBackend::solve_for_sign`] would answer), kept so that a margin solve that then breaks
 /// down can answer with it: the planner lands and re-simulates its plan, or rebuilds and
 /// checks its certificate, as for any answer. Only the margin's value is less exact.
-struct Decided<const N: usize> {
+struct Decided<D: Dim>
+where
+    DefaultAllocator: Space<D>,
+{
     margin: f64,
-    y: Vec<Stage<N>>,
+    y: Vec<Stage<D>>,
     t: f64,
     lambda: Vec<f64>,
-    nu: Vec<Vector<N>>,
+    nu: Vec<Vector<D>>,
 }
 
 /// When the interior-point method may stop.
@@ -125,92 +129,111 @@ fn solve(lp: &FeasibilityLp, goal: Goal, context: &SolveContext) -> LpAnswer {
         return LpAnswer::Failed(LpFailure::NoStageLayout);
     };
     match layout.state_dim {
-        4 => solve_stages::<4>(lp, layout, goal, context),
-        5 => solve_stages::<5>(lp, layout, goal, context),
-        n => LpAnswer::Failed(LpFailure::StateDimension(n)),
+        4 => solve_stages::<Const<4>>(lp, layout, goal, context),
+        5 => solve_stages::<Const<5>>(lp, layout, goal, context),
+        6 => solve_stages::<Const<6>>(lp, layout, goal, context),
+        7 => solve_stages::<Const<7>>(lp, layout, goal, context),
+        _ => solve_stages::<Dyn>(lp, layout, goal, context),
     }
 }
 
-fn solve_stages<const N: usize>(
+/// The interior-point method on `lp` read in stage form with state dimension type `D`
+/// (see [`stages`]: `Const<n>` for the models' sizes, `Dyn` for any other).
+fn solve_stages<D: Dim>(
     lp: &FeasibilityLp,
     layout: StageLayout,
     goal: Goal,
     context: &SolveContext,
-) -> LpAnswer {
-    match StageLp::<N>::read(lp, layout) {
+) -> LpAnswer
+where
+    DefaultAllocator: Space<D>,
+{
+    match StageLp::<D>::read(lp, layout) {
         Ok(stages) => Ipm::new(&stages).run(goal, context),
         Err(why) => LpAnswer::Failed(LpFailure::NotStageForm(why)),
     }
 }
 
 /// The iterate and its workspace.
-struct Ipm<'a, const N: usize> {
-    lp: &'a StageLp<N>,
+struct Ipm<'a, D: Dim>
+where
+    DefaultAllocator: Space<D>,
+{
+    lp: &'a StageLp<D>,
     /// Objective coefficient `C` of `t`.
     scale: f64,
-    y: Vec<Stage<N>>,
+    y: Vec<Stage<D>>,
     t: f64,
     s: Vec<f64>,
     lambda: Vec<f64>,
-    nu: Vec<Vector<N>>,
+    nu: Vec<Vector<D>>,
     // Residuals.
-    r_e: Vec<Vector<N>>,
+    r_e: Vec<Vector<D>>,
     r_i: Vec<f64>,
-    r_d: Vec<Stage<N>>,
+    r_d: Vec<Stage<D>>,
     r_dt: f64,
     // Newton step workspace.
-    hess: Hessian<N>,
-    factor: Factor<N>,
-    work: Work<N>,
-    g: Vec<Stage<N>>,
-    e: Vec<Vector<N>>,
+    hess: Hessian<D>,
+    factor: Factor<D>,
+    work: Work<D>,
+    g: Vec<Stage<D>>,
+    e: Vec<Vector<D>>,
     rc: Vec<f64>,
     inv_s: Vec<f64>,
     sigma: Vec<f64>,
     /// The last iterate that decided the sign, in a margin solve.
-    decided: Option<Decided<N>>,
+    decided: Option<Decided<D>>,
 }
 
 /// The complementarity right-hand side `r_c` of a Newton step.
-enum Complementarity<'a, const N: usize> {
+enum Complementarity<'a, D: Dim>
+where
+    DefaultAllocator: Space<D>,
+{
     /// `s ∘ λ`: the affine-scaling (predictor) direction.
     Affine,
     /// `s ∘ λ + Δs_a ∘ Δλ_a − σ_c μ`: Mehrotra's corrector.
     Corrector {
-        affine: &'a Direction<N>,
+        affine: &'a Direction<D>,
         target: f64,
     },
 }
 
 /// A full step: the Newton direction and the slack and multiplier changes.
-struct Direction<const N: usize> {
-    step: Step<N>,
+struct Direction<D: Dim>
+where
+    DefaultAllocator: Space<D>,
+{
+    step: Step<D>,
     ds: Vec<f64>,
     dlambda: Vec<f64>,
 }
 
-impl<'a, const N: usize> Ipm<'a, N> {
+impl<'a, D: Dim> Ipm<'a, D>
+where
+    DefaultAllocator: Space<D>,
+{
     /// The workspace for `lp`; [`Ipm::start`] sets the first iterate.
-    fn new(lp: &'a StageLp<N>) -> Self {
+    fn new(lp: &'a StageLp<D>) -> Self {
         let (horizon, rows) = (lp.horizon, lp.rows());
         let scale = lp.weight.iter().sum::<f64>().max(1.0);
         Ipm {
             lp,
             scale,
-            y: vec![Stage::zero(); horizon],
+            y: vec![lp.zero_stage(); horizon],
             t: 0.0,
             s: vec![1.0; rows],
             lambda: vec![1.0; rows],
-            nu: vec![Vector::zeros(); horizon],
-            r_e: vec![Vector::zeros(); horizon],
+            nu: vec![lp.zero_vector(); horizon],
+            r_e: vec![lp.zero_vector(); horizon],
             r_i: vec![0.0; rows],
-            r_d: vec![Stage::zero(); horizon],
+            r_d: vec![lp.zero_stage(); horizon],
             r_dt: 0.0,
-            hess: Hessian::new(horizon),
-            factor: Factor::new(horizon),
-            work: Work::new(horizon),
-            g: vec![Stage::zero(); horizon],
-            e: vec![Vector::zeros(); horizon],
+            hess: Hessian::new(lp),
+            factor: Factor::new(lp),
+            work: Work::new(lp),
+            g: vec![lp.zero_stage(); horizon],
+            e: vec![lp.zero_vector(); horizon],
             rc: vec![0.0; rows],
             inv_s: vec![0.0; rows],
             sigma: vec![0.0; rows],
@@ -220,8 +243,8 @@ impl<'a, const N: usize> Ipm<'a, N> {
 
     fn run(mut self, goal: Goal, context: &SolveContext) -> LpAnswer {
         let rows = self.lp.rows();
-        let mut affine = Direction::new(self.lp.horizon, rows);
-        let mut combined = Direction::new(self.lp.horizon, rows);
+        let mut affine = Direction::new(self.lp);
+        let mut combined = Direction::new(self.lp);
         if !self.start(&mut affine) {
             return LpAnswer::Failed(LpFailure::NoStart);
         }
@@ -293,7 +316,7 @@ impl<'a, const N: usize> Ipm<'a, N> {
     /// `E z = b_e`, and the multipliers of least norm with `C e_t + Eᵀν + Gᵀλ = 0`, both from
     /// one factorization with `σ = 1`. Then `t` just above the worst row, so that
     /// `s = b + w t − A z > 0` and the start is primal feasible, and `λ` shifted positive.
-    fn start(&mut self, dir: &mut Direction<N>) -> bool {
+    fn start(&mut self, dir: &mut Direction<D>) -> bool {
         let lp = self.lp;
         let rows = lp.rows();
         self.hess.assemble(lp, &vec![1.0; rows]);
@@ -303,18 +326,19 @@ impl<'a, const N: usize> Ipm<'a, N> {
         // Primal: min ½‖G x‖² − (Gᵀb)ᵀx subject to the dynamics.
         let mut g_t = 0.0;
         for k in 0..lp.horizon {
-            let mut g = Stage::zero();
+            let g = &mut self.g[k];
+            g.x.fill(0.0);
+            g.u = 0.0;
             for r in lp.rows_of(k) {
-                lp.add_row(r, -lp.rhs[r], &mut g);
+                lp.add_row(r, -lp.rhs[r], g);
                 g_t -= lp.weight[r] * lp.rhs[r];
             }
-            self.g[k] = g;
-            self.e[k] = lp.c[k];
+            self.e[k].copy_from(&lp.c[k]);
         }
         if !self.solve_step(g_t, &mut dir.step) {
             return false;
         }
-        self.y.copy_from_slice(&dir.step.y);
+        self.y.clone_from_slice(&dir.step.y);
         // The least margin making every weighted row hold, plus 0.1: then s ≥ 0.1 w and the
         // start is primal feasible (the dynamics hold too, and Newton steps keep them).
         let mut t = f64::NEG_INFINITY;
@@ -331,8 +355,9 @@ impl<'a, const N: usize> Ipm<'a, N> {
         }
         // Dual: Gᵀ G w + Eᵀ ν' = C e_t, E w = 0; then λ = −G w, ν = −ν'.
         for k in 0..lp.horizon {
-            self.g[k] = Stage::zero();
-            self.e[k] = Vector::zeros();
+            self.g[k].x.fill(0.0);
+            self.g[k].u = 0.0;
+            self.e[k].fill(0.0);
         }
         if !self.solve_step(self.scale, &mut dir.step) {
             return false;
@@ -344,7 +369,8 @@ impl<'a, const N: usize> Ipm<'a, N> {
             }
         }
         for (nu, d) in self.nu.iter_mut().zip(&dir.step.nu) {
-            *nu = -d;
+            nu.copy_from(d);
+            nu.neg_mut();
         }
         // Rows without weight may start violated: their slack starts at 1.
         for s in self.s.iter_mut().filter(|s| **s <= 0.0) {
@@ -364,7 +390,7 @@ impl<'a, const N: usize> Ipm<'a, N> {
     }
 
     /// Solves the step problem with the gradients `self.g`, offsets `self.e` and `g_t`.
-    fn solve_step(&mut self, g_t: f64, step: &mut Step<N>) -> bool {
+    fn solve_step(&mut self, g_t: f64, step: &mut Step<D>) -> bool {
         let rhs = StepRhs {
             g: &self.g,
             g_t,
@@ -379,12 +405,16 @@ impl<'a, const N: usize> Ipm<'a, N> {
         let lp = self.lp;
         let n = lp.horizon;
         for k in 0..n {
-            let next = if k + 1 < n {
-                self.y[k + 1].x
+            // r_e = ζ_{k+1} − A_k ζ_k − B_k μ_k − c_k, with ζ_N = 0.
+            let r = &mut self.r_e[k];
+            if k + 1 < n {
+                r.copy_from(&self.y[k + 1].x);
             } else {
-                Vector::zeros()
-            };
-            self.r_e[k] = next - lp.a[k] * self.y[k].x - lp.b[k] * self.y[k].u - lp.c[k];
+                r.fill(0.0);
+            }
+            r.gemv(-1.0, &lp.a[k], &self.y[k].x, 1.0);
+            r.axpy(-self.y[k].u, &lp.b[k], 1.0);
+            *r -= &lp.c[k];
         }
         for k in 0..n {
             for r in lp.rows_of(k) {
@@ -394,22 +424,22 @@ impl<'a, const N: usize> Ipm<'a, N> {
         }
         self.r_dt = self.scale;
         for k in 0..n {
-            let mut d = Stage {
-                x: if k > 0 {
-                    self.nu[k - 1]
-                } else {
-                    Vector::zeros()
-                } - lp.a[k].transpose() * self.nu[k],
-                u: -lp.b[k].dot(&self.nu[k]),
-            };
+            // r_d = ν_{k−1} − A_kᵀ ν_k + Σ λ_r a_r over the state, −B_kᵀ ν_k + … over the input.
+            let d = &mut self.r_d[k];
+            if k > 0 {
+                d.x.copy_from(&self.nu[k - 1]);
+            } else {
+                d.x.fill(0.0);
+            }
+            d.x.gemv_tr(-1.0, &lp.a[k], &self.nu[k], 1.0);
+            d.u = -lp.b[k].dot(&self.nu[k]);
             for r in lp.rows_of(k) {
-                lp.add_row(r, self.lambda[r], &mut d);
+                lp.add_row(r, self.lambda[r], d);
                 self.r_dt -= lp.weight[r] * self.lambda[r];
             }
             if k == 0 {
-                d.x = Vector::zeros();
+                d.x.fill(0.0);
             }
-            self.r_d[k] = d;
         }
     }
 
@@ -477,13 +507,14 @@ impl<'a, const N: usize> Ipm<'a, N> {
     /// decreases), or `None` when the terminal system is singular.
     fn direction(
         &mut self,
-        dir: &mut Direction<N>,
-        kind: Complementarity<N>,
+        dir: &mut Direction<D>,
+        kind: Complementarity<D>,
     ) -> Option<(f64, f64)> {
         let lp = self.lp;
         let mut g_t = -self.r_dt;
         for k in 0..lp.horizon {
-            let mut g = self.r_d[k];
+            let g = &mut self.g[k];
+            g.clone_from(&self.r_d[k]);
             for r in lp.rows_of(k) {
                 self.rc[r] = self.s[r] * self.lambda[r]
                     + match &kind {
@@ -493,12 +524,12 @@ impl<'a, const N: usize> Ipm<'a, N> {
                         }
                     };
                 let rho = (self.lambda[r] * self.r_i[r] - self.rc[r]) * self.inv_s[r];
-                lp.add_row(r, rho, &mut g);
+                lp.add_row(r, rho, g);
                 g_t += lp.weight[r] * rho;
             }
             // The step problem's gradient is −r_x = r_d + Gᵀ S⁻¹(Λ r_i − r_c).
-            self.g[k] = g;
-            self.e[k] = -self.r_e[k];
+            self.e[k].copy_from(&self.r_e[k]);
+            self.e[k].neg_mut();
         }
         if !self.solve_step(g_t, &mut dir.step) {
             return None;
@@ -521,13 +552,13 @@ impl<'a, const N: usize> Ipm<'a, N> {
         Some((primal, dual))
     }
 
-    fn take(&mut self, dir: &Direction<N>, ap: f64, ad: f64) {
+    fn take(&mut self, dir: &Direction<D>, ap: f64, ad: f64) {
         for k in 1..self.lp.horizon {
-            self.y[k].x += dir.step.y[k].x * ap;
+            self.y[k].x.axpy(ap, &dir.step.y[k].x, 1.0);
         }
         for k in 0..self.lp.horizon {
             self.y[k].u += dir.step.y[k].u * ap;
-            self.nu[k] += dir.step.nu[k] * ad;
+            self.nu[k].axpy(ad, &dir.step.nu[k], 1.0);
         }
         self.t += dir.step.t * ap;
         for r in 0..self.lp.rows() {
@@ -594,10 +625,14 @@ impl<'a, const N: usize> Ipm<'a, N> {
     }
 }
 
-impl<const N: usize> Direction<N> {
-    fn new(horizon: usize, rows: usize) -> Self {
+impl<D: Dim> Direction<D>
+where
+    DefaultAllocator: Space<D>,
+{
+    fn new(lp: &StageLp<D>) -> Self {
+        let rows = lp.rows();
         Direction {
-            step: Step::new(horizon),
+            step: Step::new(lp),
             ds: vec![0.0; rows],
             dlambda: vec![0.0; rows],
         }
@@ -624,6 +659,56 @@ mod tests {
             get(StructuredBackend.solve(&lp.lp, &SolveContext::default())),
             get(ClarabelBackend::default().solve(&lp.lp, &SolveContext::default())),
         )
+    }
+
+    #[test]
+    fn the_dynamic_size_kernel_gives_the_fixed_size_kernels_answers() {
+        // The paper's LPs read with `Dyn` instead of `Const<4>` / `Const<5>`: the same
+        // algorithm on other storage, so the same margins and points up to rounding.
+        for jerk in [false, true] {
+            let mut p = paper_simulation();
+            p.planner.sample_period = 0.1;
+            if jerk {
+                p.limits.jerk = Some(2.0);
+            }
+            let c = ContinuousModel::crane(p.model_kind(), p.crane.rope_length, p.crane.gravity);
+            let model = zero_order_hold(&c, p.planner.sample_period);
+            for n in [70, 77, 90] {
+                let lp = HorizonLp::build(&p, &model, n);
+                let layout = lp.lp.stages.unwrap();
+                let context = SolveContext::default();
+                let fixed = if jerk {
+                    solve_stages::<Const<5>>(&lp.lp, layout, Goal::Margin, &context)
+                } else {
+                    solve_stages::<Const<4>>(&lp.lp, layout, Goal::Margin, &context)
+                };
+                let dynamic = solve_stages::<Dyn>(&lp.lp, layout, Goal::Margin, &context);
+                let (
+                    LpAnswer::Margin {
+                        margin: a, z: za, ..
+                    },
+                    LpAnswer::Margin {
+                        margin: b, z: zb, ..
+                    },
+                ) = (&fixed, &dynamic)
+                else {
+                    panic!("jerk {jerk}, N = {n}: {fixed:?} / {dynamic:?}");
+                };
+                assert!(
+                    (a - b).abs() <= 1e-9 * a.abs().max(1.0),
+                    "N = {n}: {a} vs {b}"
+                );
+                let worst = za
+                    .iter()
+                    .zip(zb)
+                    .map(|(x, y)| (x - y).abs())
+                    .fold(0.0, f64::max);
+                assert!(
+                    worst <= 1e-9,
+                    "jerk {jerk}, N = {n}: points differ by {worst:e}"
+                );
+            }
+        }
     }
 
     #[test]

@@ -31,54 +31,65 @@
 //! (superscript `t`: the recursion for the gradient `h`, no offsets, `ρ = 0`), and
 //! `hᵀ ∂y/∂ρ = (∂ζ_N/∂Δt)ᵀ` by symmetry of the KKT matrix.
 
-use super::stages::{Matrix, Stage, StageLp, Vector};
+use super::stages::{Matrix, Space, Stage, StageLp, Vector};
 use nalgebra::linalg::FullPivLU;
-use nalgebra::{DMatrix, DVector, Dyn};
+use nalgebra::{DMatrix, DVector, DefaultAllocator, Dim, Dyn};
 
 /// The quadratic part of the step problem: per stage `Q_k`, `s_k`, `r_k` and the coupling
 /// `h_k` with `Δt`, and `h_tt`.
 #[derive(Debug, Clone)]
-pub(super) struct Hessian<const N: usize> {
-    pub q: Vec<Matrix<N>>,
-    pub s: Vec<Vector<N>>,
+pub(super) struct Hessian<D: Dim>
+where
+    DefaultAllocator: Space<D>,
+{
+    pub q: Vec<Matrix<D>>,
+    pub s: Vec<Vector<D>>,
     pub r: Vec<f64>,
-    pub h: Vec<Stage<N>>,
+    pub h: Vec<Stage<D>>,
     pub h_tt: f64,
 }
 
-impl<const N: usize> Hessian<N> {
+impl<D: Dim> Hessian<D>
+where
+    DefaultAllocator: Space<D>,
+{
     /// `Gᵀ diag(σ) G` for the rows `a_rᵀ y_k − w_r t` of `lp`.
-    pub fn assemble(&mut self, lp: &StageLp<N>, sigma: &[f64]) {
+    pub fn assemble(&mut self, lp: &StageLp<D>, sigma: &[f64]) {
+        let n = lp.n();
         self.h_tt = 0.0;
         for k in 0..lp.horizon {
-            let (mut q, mut s, mut r) = (Matrix::<N>::zeros(), Vector::<N>::zeros(), 0.0);
-            let mut h = Stage::zero();
+            let (q, s, h) = (&mut self.q[k], &mut self.s[k], &mut self.h[k]);
+            q.fill(0.0);
+            s.fill(0.0);
+            h.x.fill(0.0);
+            h.u = 0.0;
+            let mut r = 0.0;
             for row in lp.rows_of(k) {
                 let (sg, w, a) = (sigma[row], lp.weight[row], &lp.coef[row]);
                 match lp.single[row] {
-                    Some(j) if j < N => q[(j, j)] += sg * a.x[j] * a.x[j],
+                    Some(j) if j < n => q[(j, j)] += sg * a.x[j] * a.x[j],
                     Some(_) => r += sg * a.u * a.u,
                     None => {
-                        q += a.x * (a.x.transpose() * sg);
-                        s += a.x * (a.u * sg);
+                        q.ger(sg, &a.x, &a.x, 1.0);
+                        s.axpy(a.u * sg, &a.x, 1.0);
                         r += a.u * a.u * sg;
                     }
                 }
-                h.x -= a.x * (sg * w);
+                h.x.axpy(-sg * w, &a.x, 1.0);
                 h.u -= a.u * sg * w;
                 self.h_tt += sg * w * w;
             }
-            (self.q[k], self.s[k], self.r[k], self.h[k]) = (q, s, r, h);
+            self.r[k] = r;
         }
     }
 
-    /// Zeros for `horizon` stages.
-    pub fn new(horizon: usize) -> Self {
+    /// Zeros for the stages of `lp`.
+    pub fn new(lp: &StageLp<D>) -> Self {
         Hessian {
-            q: vec![Matrix::zeros(); horizon],
-            s: vec![Vector::zeros(); horizon],
-            r: vec![0.0; horizon],
-            h: vec![Stage::zero(); horizon],
+            q: vec![lp.zero_matrix(); lp.horizon],
+            s: vec![lp.zero_vector(); lp.horizon],
+            r: vec![0.0; lp.horizon],
+            h: vec![lp.zero_stage(); lp.horizon],
             h_tt: 0.0,
         }
     }
@@ -86,10 +97,13 @@ impl<const N: usize> Hessian<N> {
 
 /// The factorization: gains per stage and the `(n+1)×(n+1)` system.
 #[derive(Debug, Clone)]
-pub(super) struct Factor<const N: usize> {
-    p_next: Vec<Matrix<N>>,
-    gain: Vec<Vector<N>>,
-    h_ux: Vec<Vector<N>>,
+pub(super) struct Factor<D: Dim>
+where
+    DefaultAllocator: Space<D>,
+{
+    p_next: Vec<Matrix<D>>,
+    gain: Vec<Vector<D>>,
+    h_ux: Vec<Vector<D>>,
     h_uu: Vec<f64>,
     schur: DMatrix<f64>,
     /// The equilibration `D` of the system: `(D⁻¹ S D⁻¹)(D x) = D⁻¹ b`, with `D_ii` the root
@@ -103,92 +117,111 @@ pub(super) struct Factor<const N: usize> {
 /// The right-hand side of one step problem: the linear terms `g_k` (of `y_k`) and `−g_t`
 /// (of `Δt`), and the offsets `e_k`. Its solution satisfies `H Δx + Eᵀν = (−g, g_t)` and
 /// `E Δx = e`.
-pub(super) struct StepRhs<'a, const N: usize> {
-    pub g: &'a [Stage<N>],
+pub(super) struct StepRhs<'a, D: Dim>
+where
+    DefaultAllocator: Space<D>,
+{
+    pub g: &'a [Stage<D>],
     pub g_t: f64,
-    pub e: &'a [Vector<N>],
+    pub e: &'a [Vector<D>],
 }
 
 /// The solution: `y`, `Δt` and the multipliers `ν`.
-pub(super) struct Step<const N: usize> {
-    pub y: Vec<Stage<N>>,
+pub(super) struct Step<D: Dim>
+where
+    DefaultAllocator: Space<D>,
+{
+    pub y: Vec<Stage<D>>,
     pub t: f64,
-    pub nu: Vec<Vector<N>>,
+    pub nu: Vec<Vector<D>>,
 }
 
-impl<const N: usize> Step<N> {
-    pub fn new(horizon: usize) -> Self {
+impl<D: Dim> Step<D>
+where
+    DefaultAllocator: Space<D>,
+{
+    pub fn new(lp: &StageLp<D>) -> Self {
         Step {
-            y: vec![Stage::zero(); horizon],
+            y: vec![lp.zero_stage(); lp.horizon],
             t: 0.0,
-            nu: vec![Vector::zeros(); horizon],
+            nu: vec![lp.zero_vector(); lp.horizon],
         }
     }
 }
 
-impl<const N: usize> Factor<N> {
-    pub fn new(horizon: usize) -> Self {
+impl<D: Dim> Factor<D>
+where
+    DefaultAllocator: Space<D>,
+{
+    pub fn new(lp: &StageLp<D>) -> Self {
+        let n = lp.n();
         Factor {
-            p_next: vec![Matrix::zeros(); horizon],
-            gain: vec![Vector::zeros(); horizon],
-            h_ux: vec![Vector::zeros(); horizon],
-            h_uu: vec![0.0; horizon],
-            schur: DMatrix::zeros(N + 1, N + 1),
-            schur_scale: DVector::from_element(N + 1, 1.0),
+            p_next: vec![lp.zero_matrix(); lp.horizon],
+            gain: vec![lp.zero_vector(); lp.horizon],
+            h_ux: vec![lp.zero_vector(); lp.horizon],
+            h_uu: vec![0.0; lp.horizon],
+            schur: DMatrix::zeros(n + 1, n + 1),
+            schur_scale: DVector::from_element(n + 1, 1.0),
             schur_lu: None,
         }
     }
 
     /// The backward sweep for `hess`; `false` if a pivot `H_uu` is not positive.
-    pub fn factor(&mut self, lp: &StageLp<N>, hess: &Hessian<N>) -> bool {
-        let mut p = Matrix::<N>::zeros();
-        let mut phi = Matrix::<N>::identity();
-        let mut p_t = Vector::<N>::zeros();
-        let (mut m_rho, mut zn_t, mut hdz_t) = (Matrix::<N>::zeros(), Vector::<N>::zeros(), 0.0);
+    pub fn factor(&mut self, lp: &StageLp<D>, hess: &Hessian<D>) -> bool {
+        let n = lp.n();
+        let mut p = lp.zero_matrix();
+        let mut phi = Matrix::<D>::identity_generic(lp.dim, lp.dim);
+        let mut p_t = lp.zero_vector();
+        let (mut m_rho, mut zn_t, mut hdz_t) = (lp.zero_matrix(), lp.zero_vector(), 0.0);
         for k in (0..lp.horizon).rev() {
             let (a, b) = (&lp.a[k], &lp.b[k]);
-            self.p_next[k] = p;
-            let pb = p * b;
+            self.p_next[k].copy_from(&p);
+            let pb = &p * b;
             let h_uu = hess.r[k] + b.dot(&pb);
             if !(h_uu > 0.0 && h_uu.is_finite()) {
                 return false;
             }
-            let h_ux = hess.s[k] + a.transpose() * pb;
-            let gain = -h_ux / h_uu;
+            let h_ux = &hess.s[k] + a.tr_mul(&pb);
+            let gain = &h_ux * (-1.0 / h_uu);
             let g_u = hess.h[k].u + b.dot(&p_t);
             let kappa_t = -g_u / h_uu;
-            let v = phi.transpose() * b;
-            m_rho -= v * (v.transpose() / h_uu);
-            zn_t += v * kappa_t;
+            let v = phi.tr_mul(b);
+            m_rho.ger(-1.0 / h_uu, &v, &v, 1.0);
+            zn_t.axpy(kappa_t, &v, 1.0);
             hdz_t -= g_u * g_u / h_uu;
-            (self.h_ux[k], self.h_uu[k], self.gain[k]) = (h_ux, h_uu, gain);
             if k > 0 {
-                p_t = hess.h[k].x + a.transpose() * p_t + h_ux * kappa_t;
+                p_t = &hess.h[k].x + a.tr_mul(&p_t) + &h_ux * kappa_t;
                 // Joseph form: a sum of positive semidefinite terms, so rounding cannot make
                 // P indefinite when the weights σ span many orders of magnitude.
-                let closed = a + b * gain.transpose();
-                let sk = hess.s[k] * gain.transpose();
-                let stage = hess.q[k] + sk + sk.transpose() + gain * (gain.transpose() * hess.r[k]);
-                let next = stage + closed.transpose() * p * closed;
-                p = (next + next.transpose()) * 0.5;
-                phi = closed.transpose() * phi;
+                let mut closed = a.clone();
+                closed.ger(1.0, b, &gain, 1.0);
+                let mut stage = hess.q[k].clone();
+                stage.ger(1.0, &hess.s[k], &gain, 1.0);
+                stage.ger(1.0, &gain, &hess.s[k], 1.0);
+                stage.ger(hess.r[k], &gain, &gain, 1.0);
+                let next = stage + closed.tr_mul(&(&p * &closed));
+                p = (&next + next.transpose()) * 0.5;
+                phi = closed.tr_mul(&phi);
             }
+            self.h_ux[k] = h_ux;
+            self.h_uu[k] = h_uu;
+            self.gain[k] = gain;
         }
         let schur = &mut self.schur;
         schur[(0, 0)] = hess.h_tt + hdz_t;
-        for i in 0..N {
+        for i in 0..n {
             schur[(0, i + 1)] = zn_t[i];
             schur[(i + 1, 0)] = zn_t[i];
-            for j in 0..N {
+            for j in 0..n {
                 schur[(i + 1, j + 1)] = m_rho[(i, j)];
             }
         }
-        for i in 0..=N {
+        for i in 0..=n {
             let d = schur[(i, i)].abs().sqrt();
             self.schur_scale[i] = if d > 0.0 && d.is_finite() { d } else { 1.0 };
         }
         let d = &self.schur_scale;
-        let equilibrated = DMatrix::from_fn(N + 1, N + 1, |i, j| schur[(i, j)] / (d[i] * d[j]));
+        let equilibrated = DMatrix::from_fn(n + 1, n + 1, |i, j| schur[(i, j)] / (d[i] * d[j]));
         self.schur_lu = Some(equilibrated.full_piv_lu());
         true
     }
@@ -197,21 +230,24 @@ impl<const N: usize> Factor<N> {
     /// `κ_k` and `p_{k+1}` for every stage.
     fn backward(
         &self,
-        lp: &StageLp<N>,
-        g: &[Stage<N>],
-        e: &[Vector<N>],
-        rho: Vector<N>,
+        lp: &StageLp<D>,
+        g: &[Stage<D>],
+        e: &[Vector<D>],
+        rho: Vector<D>,
         kappa: &mut [f64],
-        p_next: &mut [Vector<N>],
+        p_next: &mut [Vector<D>],
     ) {
         let mut p = rho;
         for k in (0..lp.horizon).rev() {
-            p_next[k] = p;
-            let m = self.p_next[k] * e[k] + p;
+            let m = &self.p_next[k] * &e[k] + &p;
             let kap = -(g[k].u + lp.b[k].dot(&m)) / self.h_uu[k];
             kappa[k] = kap;
             if k > 0 {
-                p = g[k].x + lp.a[k].transpose() * m + self.h_ux[k] * kap;
+                let next = &g[k].x + lp.a[k].tr_mul(&m) + &self.h_ux[k] * kap;
+                p_next[k] = std::mem::replace(&mut p, next);
+            } else {
+                p_next[k] = p;
+                break;
             }
         }
     }
@@ -219,17 +255,17 @@ impl<const N: usize> Factor<N> {
     /// The forward pass without the solution: `hᵀ y` and `ζ_N`.
     fn forward_summary(
         &self,
-        lp: &StageLp<N>,
-        hess: &Hessian<N>,
-        e: &[Vector<N>],
+        lp: &StageLp<D>,
+        hess: &Hessian<D>,
+        e: &[Vector<D>],
         kappa: &[f64],
-    ) -> (f64, Vector<N>) {
-        let mut x = Vector::<N>::zeros();
+    ) -> (f64, Vector<D>) {
+        let mut x = lp.zero_vector();
         let mut h_dot = 0.0;
         for k in 0..lp.horizon {
             let u = self.gain[k].dot(&x) + kappa[k];
             h_dot += hess.h[k].x.dot(&x) + hess.h[k].u * u;
-            x = lp.a[k] * x + lp.b[k] * u + e[k];
+            x = &lp.a[k] * &x + &lp.b[k] * u + &e[k];
         }
         (h_dot, x)
     }
@@ -237,18 +273,19 @@ impl<const N: usize> Factor<N> {
     /// The forward pass: fills `step.y` and `step.nu`.
     fn forward(
         &self,
-        lp: &StageLp<N>,
-        e: &[Vector<N>],
+        lp: &StageLp<D>,
+        e: &[Vector<D>],
         kappa: &[f64],
-        p_next: &[Vector<N>],
-        step: &mut Step<N>,
+        p_next: &[Vector<D>],
+        step: &mut Step<D>,
     ) {
-        let mut x = Vector::<N>::zeros();
+        let mut x = lp.zero_vector();
         for k in 0..lp.horizon {
             let u = self.gain[k].dot(&x) + kappa[k];
-            step.y[k] = Stage { x, u };
-            x = lp.a[k] * x + lp.b[k] * u + e[k];
-            step.nu[k] = -(self.p_next[k] * x + p_next[k]);
+            let next = &lp.a[k] * &x + &lp.b[k] * u + &e[k];
+            step.nu[k] = -(&self.p_next[k] * &next + &p_next[k]);
+            step.y[k].x = std::mem::replace(&mut x, next);
+            step.y[k].u = u;
         }
     }
 
@@ -265,30 +302,37 @@ impl<const N: usize> Factor<N> {
     /// singular (the target cannot be reached in this horizon).
     pub fn solve(
         &self,
-        lp: &StageLp<N>,
-        hess: &Hessian<N>,
-        rhs: &StepRhs<N>,
-        work: &mut Work<N>,
-        step: &mut Step<N>,
+        lp: &StageLp<D>,
+        hess: &Hessian<D>,
+        rhs: &StepRhs<D>,
+        work: &mut Work<D>,
+        step: &mut Step<D>,
     ) -> bool {
-        let zero = Vector::<N>::zeros();
-        self.backward(lp, rhs.g, rhs.e, zero, &mut work.kappa, &mut work.p);
+        let n = lp.n();
+        self.backward(
+            lp,
+            rhs.g,
+            rhs.e,
+            lp.zero_vector(),
+            &mut work.kappa,
+            &mut work.p,
+        );
         let (h_dot, zn) = self.forward_summary(lp, hess, rhs.e, &work.kappa);
-        let mut b = DVector::zeros(N + 1);
+        let mut b = DVector::zeros(n + 1);
         b[0] = rhs.g_t - h_dot;
-        for i in 0..N {
+        for i in 0..n {
             b[i + 1] = -zn[i];
         }
         let Some(sol) = self.terminal(&b) else {
             return false;
         };
         let dt = sol[0];
-        let rho = Vector::<N>::from_fn(|i, _| sol[i + 1]);
+        let rho = Vector::<D>::from_fn_generic(lp.dim, nalgebra::U1, |i, _| sol[i + 1]);
         for (k, g) in rhs.g.iter().enumerate() {
-            work.g[k] = Stage {
-                x: g.x + hess.h[k].x * dt,
-                u: g.u + hess.h[k].u * dt,
-            };
+            let w = &mut work.g[k];
+            w.x.copy_from(&g.x);
+            w.x.axpy(dt, &hess.h[k].x, 1.0);
+            w.u = g.u + hess.h[k].u * dt;
         }
         self.backward(lp, &work.g, rhs.e, rho, &mut work.kappa, &mut work.p);
         self.forward(lp, rhs.e, &work.kappa, &work.p, step);
@@ -298,18 +342,24 @@ impl<const N: usize> Factor<N> {
 }
 
 /// Scratch space for [`Factor::solve`].
-pub(super) struct Work<const N: usize> {
+pub(super) struct Work<D: Dim>
+where
+    DefaultAllocator: Space<D>,
+{
     kappa: Vec<f64>,
-    p: Vec<Vector<N>>,
-    g: Vec<Stage<N>>,
+    p: Vec<Vector<D>>,
+    g: Vec<Stage<D>>,
 }
 
-impl<const N: usize> Work<N> {
-    pub fn new(horizon: usize) -> Self {
+impl<D: Dim> Work<D>
+where
+    DefaultAllocator: Space<D>,
+{
+    pub fn new(lp: &StageLp<D>) -> Self {
         Work {
-            kappa: vec![0.0; horizon],
-            p: vec![Vector::zeros(); horizon],
-            g: vec![Stage::zero(); horizon],
+            kappa: vec![0.0; lp.horizon],
+            p: vec![lp.zero_vector(); lp.horizon],
+            g: vec![lp.zero_stage(); lp.horizon],
         }
     }
 }
@@ -317,7 +367,7 @@ impl<const N: usize> Work<N> {
 #[cfg(test)]
 mod tests {
     use super::*;
-    use nalgebra::DMatrix;
+    use nalgebra::{Const, DMatrix, U1};
 
     /// Deterministic numbers in (−1, 1).
     struct Numbers(u64);
@@ -331,21 +381,29 @@ mod tests {
         }
     }
 
-    /// A small random step problem: stage Hessians `Σ σ a aᵀ` over random rows.
-    fn problem(
-        horizon: usize,
-        seed: u64,
-    ) -> (StageLp<3>, Hessian<3>, Vec<Stage<3>>, f64, Vec<Vector<3>>) {
+    type Problem<D> = (StageLp<D>, Hessian<D>, Vec<Stage<D>>, f64, Vec<Vector<D>>);
+
+    /// A small random step problem of state dimension `dim`: stage Hessians `Σ σ a aᵀ`
+    /// over random rows.
+    fn problem<D: Dim>(dim: D, horizon: usize, seed: u64) -> Problem<D>
+    where
+        DefaultAllocator: Space<D>,
+    {
         let mut rnd = Numbers(seed);
-        let mut lp = StageLp::<3> {
+        let vector = |rnd: &mut Numbers| Vector::<D>::from_fn_generic(dim, U1, |_, _| rnd.next());
+        let mut lp = StageLp::<D> {
+            dim,
             horizon,
+            // Entries of size 1/√n keep the products of the A_k bounded, as a discretized
+            // crane's are, so that the dense solve is as exact as the recursion.
             a: (0..horizon)
-                .map(|_| Matrix::<3>::from_fn(|_, _| rnd.next()))
+                .map(|_| {
+                    let scale = 1.0 / (dim.value() as f64).sqrt();
+                    Matrix::<D>::from_fn_generic(dim, dim, |_, _| rnd.next() * scale)
+                })
                 .collect(),
-            b: (0..horizon)
-                .map(|_| Vector::<3>::from_fn(|_, _| rnd.next()))
-                .collect(),
-            c: vec![Vector::zeros(); horizon],
+            b: (0..horizon).map(|_| vector(&mut rnd)).collect(),
+            c: vec![Vector::zeros_generic(dim, U1); horizon],
             coef: Vec::new(),
             single: Vec::new(),
             rhs: Vec::new(),
@@ -356,7 +414,7 @@ mod tests {
         for _ in 0..horizon {
             for _ in 0..5 {
                 lp.coef.push(Stage {
-                    x: Vector::<3>::from_fn(|_, _| rnd.next()),
+                    x: vector(&mut rnd),
                     u: rnd.next(),
                 });
                 lp.single.push(None);
@@ -368,90 +426,135 @@ mod tests {
         let sigma: Vec<f64> = (0..lp.coef.len())
             .map(|_| 10f64.powf(3.0 * rnd.next()))
             .collect();
-        let mut hess = Hessian::new(horizon);
+        let mut hess = Hessian::new(&lp);
         hess.assemble(&lp, &sigma);
         let g = (0..horizon)
             .map(|_| Stage {
-                x: Vector::from_fn(|_, _| rnd.next()),
+                x: vector(&mut rnd),
                 u: rnd.next(),
             })
             .collect();
-        let e = (0..horizon)
-            .map(|_| Vector::from_fn(|_, _| rnd.next()))
-            .collect();
+        let e = (0..horizon).map(|_| vector(&mut rnd)).collect();
         (lp, hess, g, rnd.next(), e)
+    }
+
+    /// The relative residual of the Riccati step in the dense KKT system of a random problem
+    /// of dimension `dim`, and the step (`y`, `t`, `ν`).
+    fn kkt_residual<D: Dim>(dim: D, horizon: usize, seed: u64) -> (f64, Vec<f64>)
+    where
+        DefaultAllocator: Space<D>,
+    {
+        let n = dim.value();
+        let (lp, hess, g, g_t, e) = problem(dim, horizon, seed);
+        let mut factor = Factor::new(&lp);
+        assert!(factor.factor(&lp, &hess));
+        let mut step = Step::new(&lp);
+        let rhs = StepRhs { g: &g, g_t, e: &e };
+        assert!(factor.solve(&lp, &hess, &rhs, &mut Work::new(&lp), &mut step));
+        // The same system, dense: unknowns (μ_0, ζ_1, μ_1, …, μ_{N−1}, t, ν).
+        let nv = horizon * (n + 1) - n;
+        let size = nv + 1 + horizon * n;
+        let var = |k: usize, j: usize| super::super::stages::variable(k, j, n);
+        let mut kkt = DMatrix::<f64>::zeros(size, size);
+        let mut rhs = DMatrix::<f64>::zeros(size, 1);
+        for k in 0..horizon {
+            for i in 0..=n {
+                let Some(gi) = var(k, i) else { continue };
+                for j in 0..=n {
+                    let Some(gj) = var(k, j) else { continue };
+                    kkt[(gi, gj)] = match (i < n, j < n) {
+                        (true, true) => hess.q[k][(i, j)],
+                        (true, false) => hess.s[k][i],
+                        (false, true) => hess.s[k][j],
+                        (false, false) => hess.r[k],
+                    };
+                }
+                let h = if i < n { hess.h[k].x[i] } else { hess.h[k].u };
+                kkt[(gi, nv)] = h;
+                kkt[(nv, gi)] = h;
+                rhs[gi] = -(if i < n { g[k].x[i] } else { g[k].u });
+            }
+            for (i, &offset) in e[k].iter().enumerate() {
+                let row = nv + 1 + k * n + i;
+                let mut put = |col: usize, v: f64| {
+                    kkt[(row, col)] = v;
+                    kkt[(col, row)] = v;
+                };
+                if let Some(next) = (k + 1 < horizon).then(|| var(k + 1, i)).flatten() {
+                    put(next, 1.0);
+                }
+                for j in 0..n {
+                    if let Some(col) = var(k, j) {
+                        put(col, -lp.a[k][(i, j)]);
+                    }
+                }
+                put(var(k, n).unwrap(), -lp.b[k][i]);
+                rhs[row] = offset;
+            }
+        }
+        kkt[(nv, nv)] = hess.h_tt;
+        rhs[nv] = g_t;
+        // The Riccati step in the dense ordering, and its residual in the dense system:
+        // relative to ‖K‖ ‖x‖ + ‖r‖ it is the backward error, small however ill-conditioned
+        // the system is.
+        let mut x = DMatrix::<f64>::zeros(size, 1);
+        for k in 0..horizon {
+            for j in 0..=n {
+                if let Some(gj) = var(k, j) {
+                    x[gj] = if j < n { step.y[k].x[j] } else { step.y[k].u };
+                }
+            }
+            for i in 0..n {
+                x[nv + 1 + k * n + i] = step.nu[k][i];
+            }
+        }
+        x[nv] = step.t;
+        let residual = (&kkt * &x - &rhs).amax();
+        let norm_k = kkt
+            .row_iter()
+            .map(|r| r.iter().map(|v| v.abs()).sum::<f64>())
+            .fold(0.0, f64::max);
+        let worst = residual / (norm_k * x.amax() + rhs.amax());
+        let mut values = lp.flatten(&step.y);
+        values.push(step.t);
+        values.extend(step.nu.iter().flat_map(|v| v.iter().copied()));
+        (worst, values)
     }
 
     #[test]
     fn the_riccati_step_solves_the_kkt_system() {
-        const N: usize = 3;
         for (horizon, seed) in [(4, 1), (7, 2), (12, 3)] {
-            let (lp, hess, g, g_t, e) = problem(horizon, seed);
-            let mut factor = Factor::new(horizon);
-            assert!(factor.factor(&lp, &hess));
-            let mut step = Step::new(horizon);
-            let rhs = StepRhs { g: &g, g_t, e: &e };
-            assert!(factor.solve(&lp, &hess, &rhs, &mut Work::new(horizon), &mut step));
-            // The same system, dense: unknowns (μ_0, ζ_1, μ_1, …, μ_{N−1}, t, ν).
-            let nv = horizon * (N + 1) - N;
-            let dim = nv + 1 + horizon * N;
-            let var = |k: usize, j: usize| super::super::stages::variable(k, j, N);
-            let mut kkt = DMatrix::<f64>::zeros(dim, dim);
-            let mut rhs = DMatrix::<f64>::zeros(dim, 1);
-            for k in 0..horizon {
-                for i in 0..=N {
-                    let Some(gi) = var(k, i) else { continue };
-                    for j in 0..=N {
-                        let Some(gj) = var(k, j) else { continue };
-                        kkt[(gi, gj)] = match (i < N, j < N) {
-                            (true, true) => hess.q[k][(i, j)],
-                            (true, false) => hess.s[k][i],
-                            (false, true) => hess.s[k][j],
-                            (false, false) => hess.r[k],
-                        };
-                    }
-                    let h = if i < N { hess.h[k].x[i] } else { hess.h[k].u };
-                    kkt[(gi, nv)] = h;
-                    kkt[(nv, gi)] = h;
-                    rhs[gi] = -(if i < N { g[k].x[i] } else { g[k].u });
-                }
-                for (i, &offset) in e[k].iter().enumerate() {
-                    let row = nv + 1 + k * N + i;
-                    let mut put = |col: usize, v: f64| {
-                        kkt[(row, col)] = v;
-                        kkt[(col, row)] = v;
-                    };
-                    if let Some(next) = (k + 1 < horizon).then(|| var(k + 1, i)).flatten() {
-                        put(next, 1.0);
-                    }
-                    for j in 0..N {
-                        if let Some(col) = var(k, j) {
-                            put(col, -lp.a[k][(i, j)]);
-                        }
-                    }
-                    put(var(k, N).unwrap(), -lp.b[k][i]);
-                    rhs[row] = offset;
-                }
-            }
-            kkt[(nv, nv)] = hess.h_tt;
-            rhs[nv] = g_t;
-            let dense = kkt.lu().solve(&rhs).expect("nonsingular");
-            let mut worst: f64 = (dense[nv] - step.t).abs();
-            for k in 0..horizon {
-                for j in 0..=N {
-                    if let Some(gj) = var(k, j) {
-                        let got = if j < N { step.y[k].x[j] } else { step.y[k].u };
-                        worst = worst.max((dense[gj] - got).abs());
-                    }
-                }
-                for i in 0..N {
-                    worst = worst.max((dense[nv + 1 + k * N + i] - step.nu[k][i]).abs());
-                }
-            }
+            let (worst, _) = kkt_residual(Const::<3>, horizon, seed);
             assert!(
-                worst < 1e-8,
-                "horizon {horizon}: largest difference {worst:e}"
+                worst < 1e-12,
+                "horizon {horizon}: relative residual {worst:e}"
             );
         }
+    }
+
+    #[test]
+    fn the_riccati_step_solves_the_kkt_system_at_any_state_dimension() {
+        // The horizon at least the dimension: one input per stage must reach ζ_N = 0.
+        for (n, horizon, seed) in [(1, 9, 4), (2, 6, 5), (8, 14, 6), (13, 20, 7)] {
+            let (worst, _) = kkt_residual(Dyn(n), horizon, seed);
+            assert!(
+                worst < 1e-12,
+                "n = {n}, horizon {horizon}: relative residual {worst:e}"
+            );
+        }
+    }
+
+    #[test]
+    fn the_fixed_and_the_dynamic_kernels_give_the_same_step() {
+        // Same numbers (the generator is seeded), two storage types, one algorithm.
+        let (_, fixed) = kkt_residual(Const::<5>, 9, 8);
+        let (_, dynamic) = kkt_residual(Dyn(5), 9, 8);
+        assert_eq!(fixed.len(), dynamic.len());
+        let worst = fixed
+            .iter()
+            .zip(&dynamic)
+            .map(|(f, d)| (f - d).abs() / f.abs().max(1.0))
+            .fold(0.0, f64::max);
+        assert!(worst < 1e-12, "largest relative difference {worst:e}");
     }
 }

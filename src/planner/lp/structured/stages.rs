@@ -7,28 +7,63 @@
 //! dynamics rows become `ζ_{k+1} = A_k ζ_k + B_k μ_k + c_k` with `ζ_N = 0`, and each inequality
 //! row `a_rᵀ (ζ_k, μ_k) ≤ b_r + w_r t` sits in one stage.
 
+//!
+//! The state dimension is a type `D`: `Const<n>` for the sizes the planner's models have
+//! today, whose matrices live on the stack and whose loops the compiler unrolls, and `Dyn`
+//! for every other size (one heap allocation per temporary, little against the `O(n³)`
+//! work of a stage at the sizes that need it).
+
 use crate::planner::lp::{FeasibilityLp, StageLayout};
-use nalgebra::{SMatrix, SVector};
+use nalgebra::allocator::Allocator;
+use nalgebra::{DefaultAllocator, Dim, OMatrix, OVector, U1};
 
 /// A state-sized vector.
-pub(super) type Vector<const N: usize> = SVector<f64, N>;
+pub(super) type Vector<D> = OVector<f64, D>;
 /// A state-by-state matrix.
-pub(super) type Matrix<const N: usize> = SMatrix<f64, N, N>;
+pub(super) type Matrix<D> = OMatrix<f64, D, D>;
+
+/// The storage a state dimension `D` needs: state vectors, state matrices and their
+/// transposes. `DefaultAllocator` provides it for every `D`.
+pub(super) trait Space<D: Dim>: Allocator<D, D> + Allocator<D> + Allocator<U1, D> {}
+
+impl<D: Dim, A: Allocator<D, D> + Allocator<D> + Allocator<U1, D>> Space<D> for A {}
+
+/// A zero vector of dimension `d`.
+pub(super) fn zeros<D: Dim>(d: D) -> Vector<D>
+where
+    DefaultAllocator: Space<D>,
+{
+    Vector::zeros_generic(d, U1)
+}
+
+/// A zero matrix of dimension `d`.
+pub(super) fn zeros_matrix<D: Dim>(d: D) -> Matrix<D>
+where
+    DefaultAllocator: Space<D>,
+{
+    Matrix::zeros_generic(d, d)
+}
 
 /// The values of one stage: state `ζ_k` and input `μ_k`.
-#[derive(Debug, Clone, Copy, PartialEq)]
-pub(super) struct Stage<const N: usize> {
+#[derive(Debug, Clone, PartialEq)]
+pub(super) struct Stage<D: Dim>
+where
+    DefaultAllocator: Space<D>,
+{
     /// `ζ_k` (zero and fixed at `k = 0`).
-    pub x: Vector<N>,
+    pub x: Vector<D>,
     /// `μ_k`.
     pub u: f64,
 }
 
-impl<const N: usize> Stage<N> {
-    /// Zero state and input.
-    pub fn zero() -> Self {
+impl<D: Dim> Stage<D>
+where
+    DefaultAllocator: Space<D>,
+{
+    /// Zero state and input, of dimension `d`.
+    pub fn zero(d: D) -> Self {
         Stage {
-            x: Vector::zeros(),
+            x: zeros(d),
             u: 0.0,
         }
     }
@@ -37,17 +72,22 @@ impl<const N: usize> Stage<N> {
 /// The LP in stage form. Inequality rows are stored ordered by stage; `order` maps them
 /// back to the LP's numbering.
 #[derive(Debug, Clone)]
-pub(super) struct StageLp<const N: usize> {
+pub(super) struct StageLp<D: Dim>
+where
+    DefaultAllocator: Space<D>,
+{
+    /// The state dimension `n`.
+    pub dim: D,
     /// Horizon `N`.
     pub horizon: usize,
     /// `A_k`, `k < N`.
-    pub a: Vec<Matrix<N>>,
+    pub a: Vec<Matrix<D>>,
     /// `B_k`.
-    pub b: Vec<Vector<N>>,
+    pub b: Vec<Vector<D>>,
     /// `c_k`.
-    pub c: Vec<Vector<N>>,
+    pub c: Vec<Vector<D>>,
     /// `a_r` of each row, over its stage's coordinates.
-    pub coef: Vec<Stage<N>>,
+    pub coef: Vec<Stage<D>>,
     /// The local coordinate of a row with a single entry (a bound on one variable).
     pub single: Vec<Option<usize>>,
     /// `b_r`.
@@ -70,33 +110,43 @@ pub(super) fn variable(k: usize, j: usize, n: usize) -> Option<usize> {
     (k > 0 || j == n).then(|| k * (n + 1) + j - n)
 }
 
-impl<const N: usize> StageLp<N> {
+impl<D: Dim> StageLp<D>
+where
+    DefaultAllocator: Space<D>,
+{
     /// Reads `lp` in stage form; `Err` says which part of it does not have the structure.
+    /// `D` must be `Dyn` or `Const` of the layout's state dimension.
     pub fn read(lp: &FeasibilityLp, layout: StageLayout) -> Result<Self, String> {
-        let horizon = layout.horizon;
-        if layout.state_dim != N || horizon == 0 || lp.num_vars != horizon * (N + 1) - N {
+        let (horizon, n) = (layout.horizon, layout.state_dim);
+        if D::try_to_usize().is_some_and(|fixed| fixed != n) {
             return Err(format!(
-                "{} variables do not form {horizon} stages of state dimension {N}",
+                "a kernel of fixed dimension cannot read state dimension {n}"
+            ));
+        }
+        let dim = D::from_usize(n);
+        if horizon == 0 || lp.num_vars != horizon * (n + 1) - n {
+            return Err(format!(
+                "{} variables do not form {horizon} stages of state dimension {n}",
                 lp.num_vars
             ));
         }
         let eq = &lp.equalities;
-        if eq.len() != horizon * N {
+        if eq.len() != horizon * n {
             return Err(format!(
-                "{} dynamics rows for {horizon} steps of dimension {N}",
+                "{} dynamics rows for {horizon} steps of dimension {n}",
                 eq.len()
             ));
         }
-        let mut a = vec![Matrix::<N>::zeros(); horizon];
-        let mut b = vec![Vector::<N>::zeros(); horizon];
+        let mut a = vec![zeros_matrix(dim); horizon];
+        let mut b = vec![zeros(dim); horizon];
         let c = (0..horizon)
-            .map(|k| Vector::<N>::from_fn(|i, _| eq.rhs[k * N + i]))
+            .map(|k| Vector::from_fn_generic(dim, U1, |i, _| eq.rhs[k * n + i]))
             .collect();
         for ((&r, &g), &v) in eq.row.iter().zip(&eq.col).zip(&eq.val) {
-            let (k, i) = (r / N, r % N);
-            match locate(g, N) {
+            let (k, i) = (r / n, r % n);
+            match locate(g, n) {
                 (s, j) if s == k + 1 && j == i && v == 1.0 => {}
-                (s, j) if s == k && j < N => a[k][(i, j)] = -v,
+                (s, j) if s == k && j < n => a[k][(i, j)] = -v,
                 (s, _) if s == k => b[k][i] = -v,
                 _ => return Err(format!("dynamics row {r} reaches outside its step")),
             }
@@ -104,16 +154,16 @@ impl<const N: usize> StageLp<N> {
         let le = &lp.inequalities;
         let rows = le.len();
         let mut row_stage: Vec<Option<usize>> = vec![None; rows];
-        let mut coef = vec![Stage::<N>::zero(); rows];
+        let mut coef = vec![Stage::zero(dim); rows];
         let mut entries = vec![0usize; rows];
         let mut last_local = vec![0usize; rows];
         for ((&r, &g), &v) in le.row.iter().zip(&le.col).zip(&le.val) {
-            let (k, j) = locate(g, N);
+            let (k, j) = locate(g, n);
             if row_stage[r].is_some_and(|s| s != k) {
                 return Err(format!("inequality row {r} spans two stages"));
             }
             row_stage[r] = Some(k);
-            if j < N {
+            if j < n {
                 coef[r].x[j] += v;
             } else {
                 coef[r].u += v;
@@ -133,11 +183,12 @@ impl<const N: usize> StageLp<N> {
             stage_start[k + 1] += stage_start[k];
         }
         Ok(StageLp {
+            dim,
             horizon,
             a,
             b,
             c,
-            coef: order.iter().map(|&r| coef[r]).collect(),
+            coef: order.iter().map(|&r| coef[r].clone()).collect(),
             single: order
                 .iter()
                 .map(|&r| (entries[r] == 1).then_some(last_local[r]))
@@ -147,6 +198,27 @@ impl<const N: usize> StageLp<N> {
             stage_start,
             order,
         })
+    }
+
+    /// The state dimension `n`.
+    #[inline]
+    pub fn n(&self) -> usize {
+        self.dim.value()
+    }
+
+    /// A zero state vector.
+    pub fn zero_vector(&self) -> Vector<D> {
+        zeros(self.dim)
+    }
+
+    /// A zero state matrix.
+    pub fn zero_matrix(&self) -> Matrix<D> {
+        zeros_matrix(self.dim)
+    }
+
+    /// A zero stage.
+    pub fn zero_stage(&self) -> Stage<D> {
+        Stage::zero(self.dim)
     }
 
     /// Number of inequality rows.
@@ -161,10 +233,10 @@ impl<const N: usize> StageLp<N> {
 
     /// `a_rᵀ y` for the values `y` of row `r`'s stage.
     #[inline]
-    pub fn row_times(&self, r: usize, y: &Stage<N>) -> f64 {
+    pub fn row_times(&self, r: usize, y: &Stage<D>) -> f64 {
         let a = &self.coef[r];
         match self.single[r] {
-            Some(j) if j < N => a.x[j] * y.x[j],
+            Some(j) if j < self.n() => a.x[j] * y.x[j],
             Some(_) => a.u * y.u,
             None => a.x.dot(&y.x) + a.u * y.u,
         }
@@ -172,13 +244,13 @@ impl<const N: usize> StageLp<N> {
 
     /// Adds `α a_r` to the stage vector `out`.
     #[inline]
-    pub fn add_row(&self, r: usize, alpha: f64, out: &mut Stage<N>) {
+    pub fn add_row(&self, r: usize, alpha: f64, out: &mut Stage<D>) {
         let a = &self.coef[r];
         match self.single[r] {
-            Some(j) if j < N => out.x[j] += a.x[j] * alpha,
+            Some(j) if j < self.n() => out.x[j] += a.x[j] * alpha,
             Some(_) => out.u += a.u * alpha,
             None => {
-                out.x += a.x * alpha;
+                out.x.axpy(alpha, &a.x, 1.0);
                 out.u += a.u * alpha;
             }
         }
@@ -194,12 +266,13 @@ impl<const N: usize> StageLp<N> {
     }
 
     /// The flat LP variables of the stage values `y`.
-    pub fn flatten(&self, y: &[Stage<N>]) -> Vec<f64> {
-        let mut z = vec![0.0; self.horizon * (N + 1) - N];
+    pub fn flatten(&self, y: &[Stage<D>]) -> Vec<f64> {
+        let n = self.n();
+        let mut z = vec![0.0; self.horizon * (n + 1) - n];
         for (k, stage) in y.iter().enumerate() {
-            for j in 0..=N {
-                if let Some(g) = variable(k, j, N) {
-                    z[g] = if j < N { stage.x[j] } else { stage.u };
+            for j in 0..=n {
+                if let Some(g) = variable(k, j, n) {
+                    z[g] = if j < n { stage.x[j] } else { stage.u };
                 }
             }
         }
