@@ -389,3 +389,47 @@ fn a_jerk_bound_move_is_not_probed_far_above_its_minimum() {
         .unwrap();
     assert!(largest <= 4 * 265, "an LP at {largest} samples");
 }
+
+#[test]
+fn a_start_no_horizon_can_rescue_is_proven_no_plan_by_the_lp_at_the_cap() {
+    // A soak case (seed 505, case 4602): accelerating at 2.86 m/s² at the start with a jerk
+    // limit of 2.3 m/s³, the swing passes its 0.0225 rad limit whatever follows; the margin
+    // is 4.310 at 929 samples, at 1741, and at the 40 000-sample cap. Two equal margins now
+    // send the search to the cap: 3 LPs. It probed 17 horizons near 7000 and 28 000 first
+    // (16 s with the soak running beside it).
+    let text = "[crane]
+rope_length = 0.5389750397991576
+gravity = 9.81
+[start]
+position = -8.872675278866407
+velocity = -0.11123331450530777
+swing_angle = 0.004212372860709318
+swing_rate = 0.015859094888731516
+acceleration = -2.858545379192215
+[target]
+position = -49.80727577290759
+[limits]
+swing_angle = 0.022457826570575826
+velocity = 0.184219073779781
+acceleration = 4.085055104831277
+jerk = 2.3018222223990805
+[planner]
+sample_period = 0.22225118806414304
+max_duration = 8890.047522565721
+";
+    let (doc, code) = plan_bounded(text);
+    assert_eq!(code, 1, "{doc}");
+    assert_eq!(doc["status"], "infeasible", "{doc}");
+    assert_eq!(doc["no_plan"]["evidence"]["kind"], "at_cap", "{doc}");
+    assert_eq!(
+        doc["no_plan"]["evidence"]["farkas"]["proven"], true,
+        "{doc}"
+    );
+    let probed: Vec<u64> = doc["solves"]
+        .as_array()
+        .unwrap()
+        .iter()
+        .map(|s| s["samples"].as_u64().unwrap())
+        .collect();
+    assert_eq!(probed, [929, 1741, 40000], "{doc}");
+}

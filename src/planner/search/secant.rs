@@ -45,6 +45,15 @@ pub const NEAR_FRACTION: usize = 50;
 /// model the same guess is sharp (4861 → 26 000 for an `N*` of 26 084 with every limit at
 /// 1e6), and capping it would only add LPs.
 pub const MAX_GROWTH: usize = 4;
+/// Two infeasible margins on the problem's grid within this fraction of each other (twice
+/// the accuracy of each, [`crate::planner::lp::structured::MARGIN_ACCURACY`]) mean the
+/// shortfall does not depend on the horizon: what binds is the start's own state (a swing or
+/// a speed it cannot shed in time whatever comes after), and no horizon short of the cap is
+/// worth an LP. The next probe is then the far end of the bracket, past [`MAX_GROWTH`]: its
+/// LP proves "no plan" if the plateau holds, and only moves the bracket if it does not. A
+/// soak case (seed 505, case 1594: 0.0186 m with a moving start, margin 6.161e-2 from 8399
+/// samples to the 40 000-sample cap) probed 36 700, 36 702, 36 706 and 36 714 on the way.
+pub const FLAT_SHORTFALL: f64 = 2e-3;
 /// The first probe only calibrates `φ`, so it is solved on a grid `k` times coarser, with
 /// `k` the largest factor leaving at least this many samples at the rigid-body bound and the
 /// period within a quarter of the pendulum's (none when that is `k < 2`). `φ` at the same time differs between grids by the cost of the
@@ -167,6 +176,9 @@ impl Secant {
     /// was interpolated near a probe ([`NEAR`]): then it is most likely `N*` or `N* − 1`,
     /// and the sign of its margin is all the search needs.
     pub(crate) fn next(&mut self, bracket: &Bracket) -> (usize, bool) {
+        if bracket.hi.is_none() && self.flat_shortfall() {
+            return (usize::MAX, false);
+        }
         let guess = (!self.blind && self.points.len() < MAX_GUESSES)
             .then(|| self.root(bracket))
             .flatten();
@@ -185,6 +197,18 @@ impl Secant {
                 self.step = self.step.saturating_mul(2);
                 (bracket.lo.saturating_add(self.step), false)
             }
+        }
+    }
+
+    /// Whether the last two margins on the problem's grid are infeasible, at different
+    /// horizons, and equal within [`FLAT_SHORTFALL`].
+    fn flat_shortfall(&self) -> bool {
+        match self.points[self.calibration_points..] {
+            [.., (n0, f0), (n1, f1)] if n0 != n1 && f0 < 1.0 && f1 < 1.0 => {
+                let (t0, t1) = (1.0 / f0 - 1.0, 1.0 / f1 - 1.0);
+                (t0 - t1).abs() <= FLAT_SHORTFALL * t0.abs().max(t1.abs())
+            }
+            _ => false,
         }
     }
 
