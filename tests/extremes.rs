@@ -73,6 +73,17 @@ fn plan_bounded(text: &str) -> (serde_json::Value, i32) {
     run_bounded("plan", text)
 }
 
+/// The plan ended as "no plan", proven by a Farkas certificate of the LP at the cap.
+fn assert_proven_no_plan_at_the_cap(doc: &serde_json::Value, code: i32) {
+    assert_eq!(code, 1, "{doc}");
+    assert_eq!(doc["status"], "infeasible", "{doc}");
+    assert_eq!(doc["no_plan"]["evidence"]["kind"], "at_cap", "{doc}");
+    assert_eq!(
+        doc["no_plan"]["evidence"]["farkas"]["proven"], true,
+        "{doc}"
+    );
+}
+
 fn problem(crane: &str, target: f64, limits: &str, planner: &str) -> String {
     format!(
         "[crane]\n{crane}\n[target]\nposition = {target:e}\n[limits]\n{limits}\n[planner]\n{planner}\n"
@@ -144,13 +155,7 @@ fn no_plan_at_the_horizon_cap_is_proven_within_the_bounds() {
         "sample_period = 0.00016\nmax_duration = 7.6",
     );
     let (doc, code) = plan_bounded(&text);
-    assert_eq!(code, 1);
-    assert_eq!(doc["status"], "infeasible");
-    assert_eq!(doc["no_plan"]["evidence"]["kind"], "at_cap", "{doc}");
-    assert_eq!(
-        doc["no_plan"]["evidence"]["farkas"]["proven"], true,
-        "{doc}"
-    );
+    assert_proven_no_plan_at_the_cap(&doc, code);
 }
 
 #[test]
@@ -355,13 +360,7 @@ fn a_fast_start_beside_the_target_is_proven_no_plan_at_the_cap_within_the_bounds
         acceleration = 18088.575030114596\n\
         [planner]\nsample_period = 0.05528351454322588\nmax_duration = 2211.340581729035\n";
     let (doc, code) = plan_bounded(text);
-    assert_eq!(code, 1, "{doc}");
-    assert_eq!(doc["status"], "infeasible", "{doc}");
-    assert_eq!(doc["no_plan"]["evidence"]["kind"], "at_cap", "{doc}");
-    assert_eq!(
-        doc["no_plan"]["evidence"]["farkas"]["proven"], true,
-        "{doc}"
-    );
+    assert_proven_no_plan_at_the_cap(&doc, code);
     assert_eq!(doc["fallback_solves"], 0, "{doc}");
 }
 
@@ -418,13 +417,7 @@ sample_period = 0.22225118806414304
 max_duration = 8890.047522565721
 ";
     let (doc, code) = plan_bounded(text);
-    assert_eq!(code, 1, "{doc}");
-    assert_eq!(doc["status"], "infeasible", "{doc}");
-    assert_eq!(doc["no_plan"]["evidence"]["kind"], "at_cap", "{doc}");
-    assert_eq!(
-        doc["no_plan"]["evidence"]["farkas"]["proven"], true,
-        "{doc}"
-    );
+    assert_proven_no_plan_at_the_cap(&doc, code);
     let probed: Vec<u64> = doc["solves"]
         .as_array()
         .unwrap()
