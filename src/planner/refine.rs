@@ -15,9 +15,11 @@
 //! nonlinear model; [`crate::planner::verify::verify_nonlinear`] checks that independently.
 //!
 //! The horizon starts at the small-angle minimum `N*`: up while the converged LP is
-//! infeasible, down one sample at a time while it is feasible. The evidence for `N − 1` is the
-//! converged linearization's LP: a Farkas certificate about that linearization, not a proof
-//! for the nonlinear problem.
+//! infeasible, down one sample at a time while it is feasible. An infeasible horizon has
+//! settled when its shortfall has ([`Shortfalls::settled`]): it no longer changes, or it
+//! cycles and could not close before [`MAX_ITERATIONS`] at the rate it falls. The evidence for
+//! `N − 1` is the last linearization's LP: a Farkas certificate about that linearization, not
+//! a proof for the nonlinear problem.
 //!
 //! The work is bounded: every linearization counts against the plan's LP budget
 //! ([`crate::planner::settings::PlanSettings::max_lp_solves`]), a horizon gets at most
@@ -50,6 +52,9 @@ pub const CONVERGED_CHANGE: f64 = 1e-7;
 pub const MAX_ITERATIONS: usize = 40;
 /// Relative spread of successive positive shortfalls that counts as settled.
 pub const SHORTFALL_SPREAD: f64 = 1e-2;
+/// Positive shortfalls in a row after which one that cycles instead of settling is judged by
+/// its trend ([`Shortfalls::settled`]).
+pub const SHORTFALL_WINDOW: usize = 6;
 /// First trust-region radius, relative to the input limit.
 pub const TRUST_REGION: f64 = 0.1;
 /// Linearizations one refinement may solve, over every horizon.
@@ -290,9 +295,8 @@ impl Linearizer<'_> {
     fn converge(&mut self, mut inputs: Vec<f64>) -> Result<AtHorizon, SearchFailure> {
         let n = inputs.len();
         let u_max = self.problem.input_limit();
-        let mut previous_margin = f64::NAN;
+        let mut shortfalls = Shortfalls::default();
         let mut previous_feasible = f64::NAN;
-        let mut positive_in_a_row = 0;
         // Once a linearization is feasible, a feasible optimum need not be unique in the
         // inputs, and the iterates may jump between optima: a trust region
         // `|u − ū| ≤ radius`, halved at every iteration, then makes them settle.
@@ -300,7 +304,7 @@ impl Linearizer<'_> {
         // The linearization point of the last feasible LP: a trust-region LP that comes out
         // infeasible rejects the step that led away from it.
         let mut anchor: Option<Vec<f64>> = None;
-        for _ in 0..MAX_ITERATIONS {
+        for iteration in 1..=MAX_ITERATIONS {
             self.iterations += 1;
             if self.iterations > MAX_LINEARIZATIONS {
                 return Err(SearchFailure {
@@ -376,18 +380,7 @@ impl Linearizer<'_> {
             inputs = next;
             // An infeasible horizon's optimum is not unique in the inputs (any that reach the
             // least shortfall will do), so there the margin settling is what counts.
-            // The linearization points may alternate between optima, and the shortfall with
-            // them, by a little: three positive shortfalls in a row within
-            // [`SHORTFALL_SPREAD`] of each other settle it.
-            let margin_settled = margin > 0.0
-                && previous_margin > 0.0
-                && (margin - previous_margin).abs() <= SHORTFALL_SPREAD * margin;
-            positive_in_a_row = if margin_settled {
-                positive_in_a_row + 1
-            } else {
-                0
-            };
-            previous_margin = margin;
+            shortfalls.push(margin);
             // A feasible margin that has settled while the inputs still move (the trust
             // region halving between optima, an iteration a second on long horizons) ends
             // the iteration as soon as the inputs pass the nonlinear verification.
@@ -407,7 +400,8 @@ impl Linearizer<'_> {
                 radius = Some(radius.map_or(TRUST_REGION * u_max, |r| r / 2.0));
                 anchor = Some(lp_point);
             }
-            if margin > 0.0 && (change < CONVERGED_CHANGE || positive_in_a_row >= 2) {
+            let settled = shortfalls.settled(MAX_ITERATIONS - iteration);
+            if margin > 0.0 && (change < CONVERGED_CHANGE || settled) {
                 let rebuilt = lp.rebuild_certificate(&dual);
                 let farkas = certificate::check(&lp.lp, &lp.variable_bounds, &rebuilt);
                 return Ok(AtHorizon::Infeasible(Infeasibility {
@@ -424,5 +418,102 @@ impl Linearizer<'_> {
                 iterations: MAX_ITERATIONS,
             }),
         })
+    }
+}
+
+/// The positive shortfalls (margins) of the successive linearizations at one infeasible
+/// horizon, since the last feasible one.
+#[derive(Debug, Default)]
+struct Shortfalls(Vec<f64>);
+
+impl Shortfalls {
+    /// Records a linearization's margin; a feasible one (`≤ 0`) starts the run again.
+    fn push(&mut self, margin: f64) {
+        if margin > 0.0 {
+            self.0.push(margin);
+        } else {
+            self.0.clear();
+        }
+    }
+
+    /// Whether the shortfall has settled, with `iterations_left` at this horizon:
+    ///
+    /// - the last three are within [`SHORTFALL_SPREAD`] of each other, one to the next (the
+    ///   linearization points alternate between optima, the shortfall with them, by a little);
+    /// - or, when the points cycle and the shortfall with them by more, the last
+    ///   [`SHORTFALL_WINDOW`] cannot close within the iterations left: with `s₁` the least of
+    ///   the window's first half, `s₂` of its second half (`h` each), the fall per iteration
+    ///   `d = max(0, s₁ − s₂) / h` keeps `d · iterations_left < s₂`. Past that the horizon
+    ///   would end at [`MAX_ITERATIONS`] with the shortfall still positive.
+    fn settled(&self, iterations_left: usize) -> bool {
+        let s = &self.0;
+        let close = |a: f64, b: f64| (a - b).abs() <= SHORTFALL_SPREAD * a;
+        if s.len() >= 3 {
+            let [a, b, c] = [s[s.len() - 3], s[s.len() - 2], s[s.len() - 1]];
+            if close(b, a) && close(c, b) {
+                return true;
+            }
+        }
+        if s.len() < SHORTFALL_WINDOW {
+            return false;
+        }
+        let window = &s[s.len() - SHORTFALL_WINDOW..];
+        let (first, second) = window.split_at(SHORTFALL_WINDOW / 2);
+        let least = |v: &[f64]| v.iter().copied().fold(f64::INFINITY, f64::min);
+        let (s1, s2) = (least(first), least(second));
+        let fall = (s1 - s2).max(0.0) / second.len() as f64;
+        fall * (iterations_left as f64) < s2
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    fn shortfalls(margins: &[f64]) -> Shortfalls {
+        let mut s = Shortfalls::default();
+        for &m in margins {
+            s.push(m);
+        }
+        s
+    }
+
+    #[test]
+    fn three_shortfalls_within_the_spread_settle() {
+        assert!(shortfalls(&[3.0e-4, 3.01e-4, 3.005e-4]).settled(30));
+        assert!(!shortfalls(&[3.0e-4, 3.1e-4, 3.005e-4]).settled(30));
+        assert!(!shortfalls(&[3.01e-4, 3.005e-4]).settled(30));
+    }
+
+    /// The margins of a nonlinear soak case (seed 1, case 274) at its infeasible `N = 1245`:
+    /// they cycle between 3.18e-4 and 3.51e-4 for 40 iterations, never three within 1 %.
+    const CYCLING: [f64; 10] = [
+        3.338e-4, 3.234e-4, 3.478e-4, 3.504e-4, 3.293e-4, 3.177e-4, 3.495e-4, 3.514e-4, 3.308e-4,
+        3.182e-4,
+    ];
+
+    #[test]
+    fn a_shortfall_that_cycles_about_a_level_settles_after_the_window() {
+        assert!(!shortfalls(&CYCLING[..SHORTFALL_WINDOW - 1]).settled(35));
+        assert!(shortfalls(&CYCLING[..SHORTFALL_WINDOW]).settled(34));
+    }
+
+    #[test]
+    fn a_shortfall_falling_fast_enough_to_close_does_not_settle() {
+        // 4 % of its first value per iteration: about 25 iterations to close.
+        let falling: Vec<f64> = (0..SHORTFALL_WINDOW)
+            .map(|k| 1e-3 * (1.0 - 0.04 * k as f64))
+            .collect();
+        assert!(!shortfalls(&falling).settled(34));
+        // With only 5 iterations left it cannot close before the cap.
+        assert!(shortfalls(&falling).settled(5));
+    }
+
+    #[test]
+    fn a_feasible_linearization_starts_the_run_again() {
+        let mut s = shortfalls(&CYCLING[..SHORTFALL_WINDOW - 1]);
+        s.push(-1e-4);
+        s.push(CYCLING[SHORTFALL_WINDOW - 1]);
+        assert!(!s.settled(34));
     }
 }
