@@ -255,6 +255,52 @@ fn tiny_moves_plan_in_the_samples_their_states_need() {
 }
 
 #[test]
+fn a_tiny_move_under_limits_at_the_top_of_the_range_plans_in_as_many_samples_as_states() {
+    // Soak seed 707, case 1525: 2.9e-8 m with the velocity limit at 1e6 m/s. At N = 4 the
+    // dynamics allow one plan, every limit 90 000 times loose; both interior-point solvers
+    // stalled on it (solver failure).
+    let text = "[crane]\nrope_length = 4.038130692361285\ngravity = 9.81\n\
+        [start]\nposition = -6.4161715954643395\n\
+        [target]\nposition = -6.416171566141609\n\
+        [limits]\nswing_angle = 1.1872340200544476\nvelocity = 1e6\nacceleration = 1354.73\n\
+        [planner]\nsample_period = 0.7381531163415619\n";
+    let (doc, code) = plan_bounded(text);
+    assert_eq!(code, 0, "{doc}");
+    assert_eq!(doc["samples"], 4, "{doc}");
+    assert_eq!(doc["certificate"]["farkas"]["proven"], true, "{doc}");
+    let at_four: Vec<_> = doc["solves"]
+        .as_array()
+        .unwrap()
+        .iter()
+        .filter(|s| s["samples"] == 4)
+        .collect();
+    assert_eq!(at_four.len(), 1, "{doc}");
+    assert_eq!(at_four[0]["backend"], "dynamics-only", "{doc}");
+}
+
+#[test]
+fn a_tiny_move_on_the_nonlinear_crane_is_refused_fewer_samples_than_states_exactly() {
+    // Soak seed 808, case 4717: 3.6e-9 m on the nonlinear crane. The linearization at N = 3
+    // cannot reach the target with 3 inputs; its LP's margin of 7e6 ended the refinement as
+    // "diverged" instead of proving N = 3 infeasible.
+    let text = "[crane]\nrope_length = 1.689210833819186\ngravity = 9.81\n\
+        [start]\nposition = 5.654766054204144\n\
+        [target]\nposition = 5.6547660577689225\n\
+        [limits]\nswing_angle = 0.021213479231331503\nvelocity = 0.15370678237216265\n\
+        acceleration = 0.6648993417541236\n\
+        [planner]\nsample_period = 0.009818971685395392\nmodel = \"nonlinear\"\n";
+    let (doc, code) = plan_bounded(text);
+    assert_eq!(code, 0, "{doc}");
+    assert_eq!(doc["samples"], 4, "{doc}");
+    assert_eq!(
+        doc["certificate"]["limit_shortfall"],
+        serde_json::Value::Null,
+        "{doc}"
+    );
+    assert_eq!(doc["certificate"]["farkas"]["proven"], true, "{doc}");
+}
+
+#[test]
 fn a_velocity_limit_far_above_the_move_plans_on_both_methods() {
     // It used to fail verification on the reference path (1.4e-5 m off the target).
     let text = problem(

@@ -25,7 +25,7 @@ use crate::crane::discretize::zero_order_hold;
 use crate::crane::model::{ContinuousModel, ModelKind};
 use crate::crane::trajectory::Trajectory;
 use crate::error::Error;
-use crate::planner::lp::{ClarabelBackend, LpBackend, StructuredBackend};
+use crate::planner::lp::{dynamics_only, ClarabelBackend, LpBackend, StructuredBackend};
 use crate::planner::refine::{refine, NonlinearReport};
 use crate::planner::search::{
     minimum_horizon, Certificate, HorizonOracle, NoPlanEvidence, SearchFailure, SearchOutcome,
@@ -130,7 +130,8 @@ pub struct Stats {
     /// Number of LPs solved (the coarse calibration and every backend asked included).
     pub lp_solves: usize,
     /// LPs answered by a backend after the first (a failure or an answer that did not
-    /// check passed them on).
+    /// check passed them on); the exact decisions of the dynamics alone
+    /// ([`dynamics_only`]) are not among them.
     pub fallback_solves: usize,
     /// Every LP solved, in order.
     pub solves: Vec<Solve>,
@@ -322,7 +323,8 @@ pub fn plan_with_backends(
     let solves = work.into_record();
     let fallback_solves = solves
         .iter()
-        .filter(|s| s.backend != first.name() && s.feasible.is_some())
+        .filter(|s| s.feasible.is_some())
+        .filter(|s| s.backend != first.name() && s.backend != dynamics_only::NAME)
         .count();
     Ok(Plan {
         outcome,

@@ -126,9 +126,9 @@ impl<'a> HorizonOracle<'a> {
         let lp = self.build(samples)?;
         let mut attempts = Vec::new();
         let mut unproven = None;
-        if samples < lp.state_dim {
-            if let Some(evidence) = self.dynamics_only(&lp)? {
-                return Ok(Probe::Infeasible(evidence));
+        if samples <= lp.state_dim {
+            if let Some(decided) = self.dynamics_only(&lp)? {
+                return Ok(decided);
             }
         }
         let size = lp.lp.nonzeros();
@@ -189,31 +189,56 @@ impl<'a> HorizonOracle<'a> {
         }
     }
 
-    /// Fewer samples than states: the proven infeasibility of the dynamics alone, when they
-    /// cannot reach the target ([`crate::planner::lp::dynamics_only`]).
-    fn dynamics_only(&self, lp: &HorizonLp) -> Result<Option<Infeasibility>, SearchFailure> {
+    /// No more samples than states, where the dynamics alone decide
+    /// ([`crate::planner::lp::dynamics_only`]): fewer, the proven infeasibility of a target
+    /// they cannot reach; as many, the one point they allow, checked as any backend's answer
+    /// (verified, or its certificate proven). `None` leaves the horizon to the backends.
+    fn dynamics_only(&self, lp: &HorizonLp) -> Result<Option<Probe>, SearchFailure> {
         let samples = lp.horizon;
         self.work
             .spend()
             .map_err(|cause| SearchFailure { samples, cause })?;
         let started = Instant::now();
-        let evidence = dynamics_only::certificate(&lp.lp)
-            .map(|cert| certificate::check(&lp.lp, &lp.variable_bounds, &cert))
-            .filter(|check| check.proven)
-            .map(|farkas| Infeasibility {
-                limit_shortfall: None,
-                farkas,
-                sign_only: false,
-            });
+        let (decided, margin) = if samples < lp.state_dim {
+            let evidence = dynamics_only::certificate(&lp.lp)
+                .map(|cert| certificate::check(&lp.lp, &lp.variable_bounds, &cert))
+                .filter(|check| check.proven)
+                .map(|farkas| Infeasibility {
+                    limit_shortfall: None,
+                    farkas,
+                    sign_only: false,
+                });
+            (evidence.map(Probe::Infeasible), None)
+        } else {
+            match dynamics_only::fixed(&lp.lp) {
+                Some(answer) => {
+                    let margin = match &answer {
+                        LpAnswer::Margin { margin, .. } => Some(*margin),
+                        _ => None,
+                    };
+                    let decided = match self.check(lp, answer, Precision::Margin) {
+                        Checked::Feasible(plan, slack) => Some(Probe::Feasible { plan, slack }),
+                        Checked::Infeasible(evidence) if evidence.farkas.proven => {
+                            Some(Probe::Infeasible(evidence))
+                        }
+                        _ => None,
+                    };
+                    (decided, margin)
+                }
+                None => (None, None),
+            }
+        };
         let solve = Solve {
             samples,
             purpose: Purpose::Search,
-            backend: "dynamics-only",
-            feasible: evidence.map(|_| false),
+            backend: dynamics_only::NAME,
+            feasible: decided
+                .as_ref()
+                .map(|probe| matches!(probe, Probe::Feasible { .. })),
             sign_only: false,
         };
-        self.work.record(solve, None, None, started.elapsed());
-        Ok(evidence)
+        self.work.record(solve, margin, None, started.elapsed());
+        Ok(decided)
     }
 
     /// Decides two horizons at once, the second on another thread (the LPs are
