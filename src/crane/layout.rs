@@ -1,0 +1,117 @@
+//! Where each quantity sits in the state vector.
+//!
+//! One layout serves every model: the drive first, then one `(θ, ω)` block per pendulum, then
+//! the acceleration in the jerk model,
+//!
+//! ```text
+//! q = [x, v, θ_1, ω_1, …, θ_M, ω_M, (a)]        n = 2 + 2M (+1)
+//! ```
+//!
+//! With `M = 1` it is the paper's `[x, v, θ, ω, (a)]` index for index
+//! ([`crate::crane::model::X`] … [`crate::crane::model::ACC`]). The double pendulum
+//! ([`crate::crane::double_pendulum`]) has `M = 2`: the hook, then the payload.
+
+use crate::crane::model::{ModelKind, OMEGA, THETA, V, X};
+
+/// The indices of a state vector with `blocks` pendulum blocks.
+#[derive(Debug, Clone, Copy, PartialEq, Eq)]
+pub struct StateLayout {
+    /// Acceleration-driven (input `a`) or jerk-driven (input `j`, `a` a state).
+    pub kind: ModelKind,
+    /// Number of `(θ, ω)` blocks, at least 1.
+    pub blocks: usize,
+}
+
+impl StateLayout {
+    /// The paper's single pendulum.
+    pub fn single(kind: ModelKind) -> Self {
+        StateLayout { kind, blocks: 1 }
+    }
+
+    /// `blocks ≥ 1` pendulum blocks.
+    ///
+    /// # Panics
+    /// When `blocks` is 0: every crane has a pendulum.
+    pub fn new(kind: ModelKind, blocks: usize) -> Self {
+        assert!(
+            blocks >= 1,
+            "a state layout needs at least one pendulum block"
+        );
+        StateLayout { kind, blocks }
+    }
+
+    /// The trolley position `x` (m).
+    pub fn position(&self) -> usize {
+        X
+    }
+
+    /// The trolley velocity `v` (m/s).
+    pub fn velocity(&self) -> usize {
+        V
+    }
+
+    /// The angle `θ` (rad) of block `block` (from 0).
+    pub fn swing(&self, block: usize) -> usize {
+        debug_assert!(block < self.blocks);
+        THETA + 2 * block
+    }
+
+    /// The angular rate `ω = θ'` (rad/s) of block `block` (from 0).
+    pub fn rate(&self, block: usize) -> usize {
+        debug_assert!(block < self.blocks);
+        OMEGA + 2 * block
+    }
+
+    /// The trolley acceleration `a` (m/s²): a state in the jerk model only.
+    pub fn acceleration(&self) -> Option<usize> {
+        match self.kind {
+            ModelKind::Acceleration => None,
+            ModelKind::Jerk => Some(THETA + 2 * self.blocks),
+        }
+    }
+
+    /// The number of states `n`.
+    pub fn dim(&self) -> usize {
+        THETA + 2 * self.blocks + usize::from(self.kind == ModelKind::Jerk)
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use crate::crane::model::ACC;
+
+    #[test]
+    fn one_block_is_the_papers_state_index_for_index() {
+        for kind in [ModelKind::Acceleration, ModelKind::Jerk] {
+            let layout = StateLayout::single(kind);
+            assert_eq!(layout.dim(), kind.state_dim());
+            assert_eq!((layout.position(), layout.velocity()), (X, V));
+            assert_eq!((layout.swing(0), layout.rate(0)), (THETA, OMEGA));
+        }
+        assert_eq!(
+            StateLayout::single(ModelKind::Jerk).acceleration(),
+            Some(ACC)
+        );
+        assert_eq!(
+            StateLayout::single(ModelKind::Acceleration).acceleration(),
+            None
+        );
+    }
+
+    #[test]
+    fn every_index_of_a_layout_is_used_once() {
+        for kind in [ModelKind::Acceleration, ModelKind::Jerk] {
+            for blocks in 1..=5 {
+                let layout = StateLayout::new(kind, blocks);
+                let mut indices = vec![layout.position(), layout.velocity()];
+                for b in 0..blocks {
+                    indices.extend([layout.swing(b), layout.rate(b)]);
+                }
+                indices.extend(layout.acceleration());
+                indices.sort_unstable();
+                assert_eq!(indices, (0..layout.dim()).collect::<Vec<_>>(), "{layout:?}");
+            }
+        }
+    }
+}
