@@ -1,6 +1,6 @@
 //! A seeded soak over random problems of every kind the planner accepts: moving and swinging
 //! starts, both input models, no_overshoot, between_samples, the nonlinear crane, moves from
-//! a micrometre to a hundred metres and limits at the edges of the documented range.
+//! a nanometre to a hundred metres and limits at the edges of the documented range.
 //!
 //! Every case is planned on the fast path. Every plan is re-simulated by this program's own
 //! integrator (classical RK4 at 256 steps per sample, written here, sharing nothing with the

@@ -283,7 +283,11 @@ pub enum RecordingErrorKind {
         value: f64,
     },
     /// `t` of a recording built in code does not increase.
-    #[error("t[{row}] = {value} is not after t[{}] (rows in time order)", .row - 1)]
+    #[error(
+        "t[{row}] = {} is not after t[{}] (rows in time order)",
+        crate::numbers::approx(*.value),
+        .row - 1
+    )]
     NotIncreasing {
         /// 0-based row.
         row: usize,

@@ -1708,6 +1708,17 @@ fn evaluate_passes_the_plans_own_csv_and_exits_0() {
     assert_eq!(doc["violations"], Value::Array(vec![]), "{doc}");
     assert_eq!(doc["arrival_time"], 7.7, "{doc}");
     assert_eq!(doc["minimum_time"], 7.7, "{doc}");
+    // Its plot's title names both files, the arrival and the minimum time, and the verdict.
+    let svg = path.with_file_name("run.svg");
+    let run = craneplan([&args[..], &["--plot", text_of(&svg)]].concat());
+    assert_eq!(run.code, Some(0), "{}", run.stderr);
+    let title = format!(
+        "{} against {}: arrives at 7.7 s (minimum 7.7 s), passed",
+        text_of(&csv),
+        text_of(&path)
+    );
+    let text = std::fs::read_to_string(&svg).unwrap();
+    assert!(text.contains(&title), "no title {title:?}");
 }
 
 #[test]

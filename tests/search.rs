@@ -5,7 +5,7 @@ mod common;
 
 use common::{example, example_at};
 use craneplan::planner::lp::{
-    ClarabelBackend, FeasibilityLp, LpAnswer, LpBackend, LpFailure, SolveContext,
+    ClarabelBackend, FarkasCertificate, FeasibilityLp, LpAnswer, LpBackend, LpFailure, SolveContext,
 };
 use craneplan::planner::plan::plan_with_backends;
 use craneplan::planner::search::{
@@ -52,6 +52,25 @@ impl LpBackend for Optimist {
             margin: -0.5,
             z: vec![0.0; lp.num_vars],
             dual,
+        }
+    }
+}
+
+/// Claims every LP infeasible, with multipliers that prove nothing (all zero).
+struct Pessimist;
+
+impl LpBackend for Pessimist {
+    fn name(&self) -> &'static str {
+        "pessimist"
+    }
+    fn solve(&self, lp: &FeasibilityLp, _: &SolveContext) -> LpAnswer {
+        LpAnswer::Margin {
+            margin: 0.5,
+            z: vec![0.0; lp.num_vars],
+            dual: FarkasCertificate {
+                y_eq: vec![0.0; lp.equalities.len()],
+                y_le: vec![0.0; lp.inequalities.len()],
+            },
         }
     }
 }
@@ -212,6 +231,27 @@ fn a_backend_that_fails_every_lp_followed_by_clarabel_still_gives_the_optimal_pl
     }
     let answered = stats.solves.iter().filter(|s| s.feasible.is_some());
     assert_eq!(answered.count(), stats.fallback_solves);
+}
+
+#[test]
+fn an_infeasibility_claimed_without_proof_is_passed_to_the_next_backend() {
+    let p = paper_case_coarse();
+    let clarabel = ClarabelBackend::default();
+    let result = plan_on(&p, &[&Pessimist, &clarabel]);
+    assert_eq!(proven_samples(&result), 77);
+    let alone = plan_on(&p, &[&clarabel]);
+    assert_eq!(
+        result.optimal().unwrap().trajectory,
+        alone.optimal().unwrap().trajectory
+    );
+    // Every claim is followed by clarabel's answer at the same horizon.
+    let solves = &result.stats.solves;
+    assert!(!solves.is_empty());
+    for pair in solves.chunks(2) {
+        assert_eq!(pair[0].backend, "pessimist", "{solves:?}");
+        assert_eq!(pair[1].backend, "clarabel", "{solves:?}");
+        assert_eq!(pair[0].samples, pair[1].samples);
+    }
 }
 
 #[test]

@@ -636,6 +636,11 @@ fn cli_plot_draws_the_plan_and_the_simulated_run() {
     for name in [">\nplan\n</text>", ">\nsimulated\n</text>", "theta [deg]"] {
         assert!(text.contains(name), "{name}");
     }
+    // The title names the file, the plan's arrival time and the verdict.
+    let title = format!(
+        "{file}: plan arriving at 6.92 s and simulated run (nonlinear pendulum, PD control), passed"
+    );
+    assert!(text.contains(&title), "no title {title:?}");
     // The plan (first colour) is solid: one line per panel and its legend swatch; the
     // simulated run (second colour) is dashed over it, each dash a line of its own.
     let lines = |colour: &str| text.matches(&format!("stroke=\"{colour}\"")).count();

@@ -245,8 +245,16 @@ pub fn evaluate_recording(
             stroke: Stroke::Dashed,
         });
     }
+    let arrival = match verdict.arrival_time {
+        Some(t) => format!("arrives at {} s", approx(t)),
+        None => "never arrives".to_string(),
+    };
+    let minimum = match verdict.minimum_time {
+        Some(t) => format!(" (minimum {} s)", approx(t)),
+        None => String::new(),
+    };
     let title = format!(
-        "{} against {}: {}",
+        "{} against {}: {arrival}{minimum}, {}",
         run.display(),
         file.display(),
         if verdict.passed { "passed" } else { "failed" }
@@ -318,8 +326,12 @@ pub fn simulate_plan(
             stroke: Stroke::Dashed,
         },
     ];
+    let arrival = outcome
+        .plan
+        .arrival_time()
+        .map_or_else(String::new, |t| format!(" arriving at {} s", approx(t)));
     let title = format!(
-        "{}: plan and simulated run ({} pendulum, {}), {}",
+        "{}: plan{arrival} and simulated run ({} pendulum, {}), {}",
         file.display(),
         sim.pendulum.name(),
         match controller {

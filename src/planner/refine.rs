@@ -16,8 +16,8 @@
 //!
 //! The horizon starts at the small-angle minimum `N*`: up while the converged LP is
 //! infeasible, down one sample at a time while it is feasible. An infeasible horizon has
-//! settled when its shortfall has ([`Shortfalls::settled`]): it no longer changes, or it
-//! cycles and could not close before [`MAX_ITERATIONS`] at the rate it falls. The evidence for
+//! settled when its shortfall has: it no longer changes, or it cycles and could not close
+//! before [`MAX_ITERATIONS`] at the rate it falls ([`SHORTFALL_WINDOW`]). The evidence for
 //! `N − 1` is the last linearization's LP: a Farkas certificate about that linearization, not
 //! a proof for the nonlinear problem.
 //!
@@ -53,7 +53,8 @@ pub const MAX_ITERATIONS: usize = 40;
 /// Relative spread of successive positive shortfalls that counts as settled.
 pub const SHORTFALL_SPREAD: f64 = 1e-2;
 /// Positive shortfalls in a row after which one that cycles instead of settling is judged by
-/// its trend ([`Shortfalls::settled`]).
+/// its trend: settled when, at the rate the least of them falls, they could not close before
+/// [`MAX_ITERATIONS`].
 pub const SHORTFALL_WINDOW: usize = 6;
 /// First trust-region radius, relative to the input limit.
 pub const TRUST_REGION: f64 = 0.1;

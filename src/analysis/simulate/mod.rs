@@ -73,6 +73,7 @@ use crate::analysis::motion::Motion;
 use crate::crane::closed_form::CraneState;
 use crate::crane::trajectory::Trajectory;
 use crate::error::Error;
+use crate::numbers;
 use crate::planner::plan::{plan_with, Plan};
 use crate::planner::settings::PlanSettings;
 use crate::planner::verify::LIMIT_TOLERANCE;
@@ -526,9 +527,10 @@ pub fn simulate_trajectory(
 
     if last.v.abs() > VELOCITY_TOLERANCE || last.a.abs() > 1e-6 {
         notes.push(format!(
-            "the trolley is still moving at the end (v = {:.3e} m/s, a = {:.3e} m/s^2): the \
+            "the trolley is still moving at the end (v = {} m/s, a = {} m/s^2): the \
              residual swing is not that of a free swing",
-            last.v, last.a
+            numbers::sci(last.v, 4),
+            numbers::sci(last.a, 4)
         ));
     }
     let within = |value: f64, bound: f64| value <= bound * (1.0 + LIMIT_TOLERANCE);

@@ -174,7 +174,7 @@ pub enum LpFailure {
     #[error("the dynamics cannot reach the target in this horizon (no starting point)")]
     NoStart,
     /// The Newton step broke down before the iterate was accurate enough.
-    #[error("{what} at error {error:.1e}")]
+    #[error("{what} at error {}", crate::numbers::sci(*.error, 2))]
     Breakdown {
         /// What broke down.
         what: &'static str,
@@ -185,7 +185,7 @@ pub enum LpFailure {
     #[error("no convergence in {0} interior-point iterations")]
     NoConvergence(usize),
     /// The iterates left every sensible range (a margin beyond [`MAX_MARGIN`]).
-    #[error("the iterates diverge (margin {0:.3e})")]
+    #[error("the iterates diverge (margin {})", crate::numbers::sci(*.0, 4))]
     Diverged(f64),
     /// The deadline passed during the solve.
     #[error("the time limit passed during the solve")]

@@ -72,8 +72,8 @@ pub enum RefineFailure {
     /// The linearization's plan moves the pendulum outside the range where the iteration
     /// means anything (its margin grows without bound).
     #[error(
-        "the linearization at N = {samples} diverges (every limit would have to be {:.3e} times looser)",
-        1.0 + .margin
+        "the linearization at N = {samples} diverges (every limit would have to be {} times looser)",
+        crate::numbers::sci(1.0 + .margin, 4)
     )]
     Diverged {
         /// The horizon.
