@@ -31,13 +31,13 @@
 use crate::crane::discretize::DiscreteModel;
 use crate::crane::model::ContinuousModel;
 use crate::crane::nonlinear::{check_point_maps, step_map};
+use crate::planner::lp::certificate;
 use crate::planner::lp::formulation::{start_state, Dynamics, SizeRule};
 use crate::planner::lp::intersample::Intersample;
-use crate::planner::lp::{certificate, dynamics_only};
 use crate::planner::lp::{HorizonLp, LpAnswer, LpBackend};
 use crate::planner::search::{
-    Attempt, AttemptProblem, FailureCause, Infeasibility, Purpose, RefineFailure, SearchFailure,
-    Solve, Work,
+    unreachable, Attempt, AttemptProblem, FailureCause, Infeasibility, Purpose, RefineFailure,
+    SearchFailure, Solve, Work,
 };
 use crate::planner::settings::Event;
 use crate::planner::verify::{verify_nonlinear, VerifiedPlan};
@@ -319,14 +319,8 @@ impl Linearizer<'_> {
             if n < lp.state_dim {
                 // Fewer samples than states: the linearization's dynamics alone may not reach
                 // the target, which an interior-point solver reports as a diverging margin.
-                let farkas = dynamics_only::certificate(&lp.lp)
-                    .map(|cert| certificate::check(&lp.lp, &lp.variable_bounds, &cert));
-                if let Some(farkas) = farkas.filter(|check| check.proven) {
-                    return Ok(AtHorizon::Infeasible(Infeasibility {
-                        limit_shortfall: None,
-                        farkas,
-                        sign_only: false,
-                    }));
+                if let Some(evidence) = unreachable(&lp) {
+                    return Ok(AtHorizon::Infeasible(evidence));
                 }
             }
             let answer = self.solve(&lp)?;

@@ -20,7 +20,7 @@
 //! `bᵀy = (b_r − a_r z*) / w_r = −t*`.
 
 use super::{FarkasCertificate, FeasibilityLp, LpAnswer};
-use nalgebra::{DMatrix, DVector};
+use nalgebra::{DMatrix, DVector, SVD};
 
 /// The name its answers are recorded under, as a backend's are.
 pub const NAME: &str = "dynamics-only";
@@ -74,7 +74,7 @@ pub fn fixed(lp: &FeasibilityLp) -> Option<LpAnswer> {
     if a.nrows() != a.ncols() || lp.inequalities.is_empty() {
         return None;
     }
-    let svd = a.clone().svd(true, true);
+    let svd = a.svd(true, true);
     if svd.singular_values.min() <= REGULAR * svd.singular_values.max() {
         return None;
     }
@@ -109,7 +109,13 @@ pub fn fixed(lp: &FeasibilityLp) -> Option<LpAnswer> {
             a_r[c] -= v / w;
         }
     }
-    let y_eq = a.transpose().svd(true, true).solve(&a_r, 0.0).ok()?;
+    // With A_eq = U Σ Vᵀ, A_eqᵀ = V Σ Uᵀ: the same decomposition, transposed.
+    let transposed = SVD {
+        u: svd.v_t.as_ref().map(|v_t| v_t.transpose()),
+        v_t: svd.u.as_ref().map(|u| u.transpose()),
+        singular_values: svd.singular_values.clone(),
+    };
+    let y_eq = transposed.solve(&a_r, 0.0).ok()?;
     Some(LpAnswer::Margin {
         margin,
         z: z.iter().copied().collect(),

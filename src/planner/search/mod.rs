@@ -33,6 +33,7 @@ pub mod secant;
 pub mod work;
 
 pub use failure::{Attempt, AttemptProblem, FailureCause, RefineFailure, SearchFailure};
+pub(crate) use oracle::unreachable;
 pub use oracle::{HorizonOracle, Infeasibility, Precision, Probe};
 pub use work::{Purpose, Solve, Work};
 

@@ -200,15 +200,7 @@ impl<'a> HorizonOracle<'a> {
             .map_err(|cause| SearchFailure { samples, cause })?;
         let started = Instant::now();
         let (decided, margin) = if samples < lp.state_dim {
-            let evidence = dynamics_only::certificate(&lp.lp)
-                .map(|cert| certificate::check(&lp.lp, &lp.variable_bounds, &cert))
-                .filter(|check| check.proven)
-                .map(|farkas| Infeasibility {
-                    limit_shortfall: None,
-                    farkas,
-                    sign_only: false,
-                });
-            (evidence.map(Probe::Infeasible), None)
+            (unreachable(lp).map(Probe::Infeasible), None)
         } else {
             match dynamics_only::fixed(&lp.lp) {
                 Some(answer) => {
@@ -335,6 +327,20 @@ impl<'a> HorizonOracle<'a> {
             LpAnswer::Failed(why) => Checked::Unusable(AttemptProblem::Failed(why)),
         }
     }
+}
+
+/// The proven infeasibility of a horizon of fewer samples than states whose dynamics alone
+/// cannot reach the target ([`crate::planner::lp::dynamics_only::certificate`]); `None` when
+/// they can, or it is not proven.
+pub(crate) fn unreachable(lp: &HorizonLp) -> Option<Infeasibility> {
+    dynamics_only::certificate(&lp.lp)
+        .map(|cert| certificate::check(&lp.lp, &lp.variable_bounds, &cert))
+        .filter(|check| check.proven)
+        .map(|farkas| Infeasibility {
+            limit_shortfall: None,
+            farkas,
+            sign_only: false,
+        })
 }
 
 /// Checks the rebuilt certificate, and the solver's own where rebuilding did not prove it.
