@@ -131,7 +131,7 @@ pub struct Stats {
     pub lp_solves: usize,
     /// LPs answered by a backend after the first (a failure or an answer that did not
     /// check passed them on); the exact decisions of the dynamics alone
-    /// ([`dynamics_only`]) are not among them.
+    /// (`lp::dynamics_only`) are not among them.
     pub fallback_solves: usize,
     /// Every LP solved, in order.
     pub solves: Vec<Solve>,

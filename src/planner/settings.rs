@@ -43,7 +43,7 @@ pub const DEFAULT_MAX_LP_SIZE: usize = 8_000_000;
 pub enum Method {
     /// The structured interior-point method ([`crate::planner::lp::structured`]), with
     /// Clarabel answering any LP it fails or whose answer fails its check, and the secant
-    /// search ([`crate::planner::search::secant`]).
+    /// search (`planner::search::secant`).
     #[default]
     Fast,
     /// Clarabel on every LP (at tighter tolerances for an answer that fails its check) and

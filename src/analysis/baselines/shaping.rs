@@ -20,6 +20,7 @@ use crate::problem::Problem;
 
 /// A shaper: impulses `(time, amplitude)` for a pendulum of natural frequency `w` (rad/s).
 #[derive(Debug, Clone, Copy, PartialEq, Eq)]
+#[non_exhaustive]
 pub enum Shaper {
     /// Zero vibration.
     Zv,

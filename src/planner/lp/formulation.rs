@@ -35,6 +35,7 @@ use nalgebra::{DMatrix, DVector};
 
 /// The maps of the dynamics rows.
 #[derive(Debug, Clone, Copy)]
+#[non_exhaustive]
 pub enum Dynamics<'a> {
     /// The linear crane's ZOH model at every step (eq. 10).
     Invariant(&'a DiscreteModel),

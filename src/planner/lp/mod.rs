@@ -16,10 +16,10 @@
 pub mod certificate;
 pub mod clarabel_backend;
 mod costate;
-pub mod dynamics_only;
+pub(crate) mod dynamics_only;
 pub mod formulation;
 pub mod intersample;
-pub mod landing;
+pub(crate) mod landing;
 pub mod structured;
 
 use crate::planner::settings::Observer;
@@ -138,6 +138,46 @@ pub struct StageLayout {
     pub state_dim: usize,
 }
 
+/// Why an LP's rows do not have the structure its [`StageLayout`] claims.
+#[derive(Debug, Clone, PartialEq, Eq, thiserror::Error)]
+#[non_exhaustive]
+pub enum StageFormError {
+    /// A kernel compiled for one state dimension was given another.
+    #[error("a kernel of fixed dimension {kernel} cannot read state dimension {state_dim}")]
+    KernelDimension {
+        /// The kernel's dimension.
+        kernel: usize,
+        /// The layout's.
+        state_dim: usize,
+    },
+    /// The variables are not `N` stages of `(ζ, u)` (`N (n + 1) − n` of them).
+    #[error("{variables} variables do not form {horizon} stages of state dimension {state_dim}")]
+    Variables {
+        /// Variables in the LP.
+        variables: usize,
+        /// The layout's horizon.
+        horizon: usize,
+        /// The layout's state dimension.
+        state_dim: usize,
+    },
+    /// There are not `N n` dynamics rows.
+    #[error("{rows} dynamics rows for {horizon} steps of dimension {state_dim}")]
+    DynamicsRows {
+        /// Equality rows in the LP.
+        rows: usize,
+        /// The layout's horizon.
+        horizon: usize,
+        /// The layout's state dimension.
+        state_dim: usize,
+    },
+    /// A dynamics row has an entry outside its own step `(ζ_k, u_k, ζ_{k+1})`.
+    #[error("dynamics row {0} reaches outside its step")]
+    DynamicsOutsideStep(usize),
+    /// An inequality row has entries in two stages.
+    #[error("inequality row {0} spans two stages")]
+    RowSpansStages(usize),
+}
+
 /// A solver's answer to the margin LP of a feasibility LP.
 #[derive(Debug, Clone, PartialEq)]
 #[non_exhaustive]
@@ -169,7 +209,7 @@ pub enum LpFailure {
     NoStageLayout,
     /// The LP's rows do not have the stage structure its layout claims.
     #[error("the LP is not in stage form: {0}")]
-    NotStageForm(String),
+    NotStageForm(#[from] StageFormError),
     /// The dynamics alone cannot hold (no starting point exists).
     #[error("the dynamics cannot reach the target in this horizon (no starting point)")]
     NoStart,

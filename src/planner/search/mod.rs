@@ -22,20 +22,22 @@
 //! must be decided, so this costs no certainty; a failure at `N* − 1` ends the search.
 //!
 //! [`Strategy::Bisection`] is exactly that. [`Strategy::Secant`] keeps the bracket and the
-//! checks but picks each horizon from the margins seen so far ([`secant`]), and solves the
+//! checks but picks each horizon from the margins seen so far (`search::secant`), and solves the
 //! probes that are likely `N*` or `N* − 1` for the sign of their margin only, both at once on
 //! two threads when the guess is sharp.
 
 pub mod bounds;
 pub mod failure;
 mod oracle;
-pub mod secant;
-pub mod work;
+pub(crate) mod secant;
+pub(crate) mod work;
 
 pub use failure::{Attempt, AttemptProblem, FailureCause, RefineFailure, SearchFailure};
 pub(crate) use oracle::unreachable;
-pub use oracle::{HorizonOracle, Infeasibility, Precision, Probe};
-pub use work::{Purpose, Solve, Work};
+pub use oracle::Infeasibility;
+pub(crate) use oracle::{HorizonOracle, Precision, Probe};
+pub(crate) use work::Work;
+pub use work::{Purpose, Solve};
 
 use crate::planner::settings::Event;
 use crate::planner::verify::{verify, VerifiedPlan};
@@ -56,7 +58,7 @@ pub struct Certificate {
     /// `N*`: the LP at this horizon is feasible and its plan verifies.
     pub samples: usize,
     /// Relative slack of every limit in the plan at `N*` (`≥ 0`): `−t*` of its margin LP, or
-    /// less when that LP was solved for its sign only ([`Precision::Sign`]).
+    /// less when that LP was solved for its sign only.
     pub limit_slack: f64,
     /// `N* − 1`, shown infeasible; `None` when `N* = 0`.
     pub infeasible_samples: Option<usize>,
@@ -78,7 +80,7 @@ pub enum NoPlanEvidence {
 
 /// How the search ended.
 #[derive(Debug, Clone, PartialEq)]
-pub enum SearchOutcome {
+pub(crate) enum SearchOutcome {
     /// The minimum horizon and its inputs.
     Found {
         /// The evidence.
@@ -104,7 +106,7 @@ pub enum SearchOutcome {
 pub enum Strategy {
     /// Gallop from the bound, then bisect (steps 2 and 3 above): the straightforward path.
     Bisection,
-    /// Interpolate the margin `t*(N)` ([`secant`]): usually three or four LPs in all.
+    /// Interpolate the margin `t*(N)` (`search::secant`): usually three or four LPs in all.
     Secant,
 }
 
@@ -119,7 +121,7 @@ impl Strategy {
 }
 
 /// Finds the minimum horizon for a validated `problem`, asking `oracle`'s backends.
-pub fn minimum_horizon(
+pub(crate) fn minimum_horizon(
     problem: &Problem,
     oracle: &HorizonOracle,
     strategy: Strategy,

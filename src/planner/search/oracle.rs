@@ -46,12 +46,12 @@ pub enum Probe {
 #[derive(Debug, Clone, Copy, PartialEq, Serialize)]
 pub struct Infeasibility {
     /// `t* > 0`: the relative relaxation of every limit that would make the horizon feasible
-    /// (a lower bound on it when solved for the sign only, [`Precision::Sign`]); `None` when
+    /// (a lower bound on it when solved for the sign only); `None` when
     /// the start cannot reach the target in so few samples whatever the limits.
     pub limit_shortfall: Option<f64>,
     /// The independent check of the Farkas certificate.
     pub farkas: InfeasibilityCheck,
-    /// Solved for the sign only ([`Precision::Sign`]): `limit_shortfall` is a lower bound.
+    /// Solved for the sign only: `limit_shortfall` is a lower bound.
     pub sign_only: bool,
 }
 

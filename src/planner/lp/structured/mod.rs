@@ -29,14 +29,14 @@
 //! dual feasible multipliers with a positive dual objective (answering that lower bound).
 //! It also accepts evidence that the planner makes exact downstream: a point whose limits
 //! hold with `t < −CLAIM_MARGIN` and whose dynamics miss by at most `CLAIM_TOLERANCE`
-//! (the planner lands its inputs on the target, [`crate::planner::lp::landing`], and
+//! (the planner lands its inputs on the target, `planner::lp::landing`, and
 //! re-simulates them), or multipliers with a dual residual of at most `CLAIM_TOLERANCE`
 //! (the planner rebuilds the certificate exactly, [`crate::planner::lp::certificate`]). On
 //! long horizons (tens of thousands of samples) the terminal system is too ill-conditioned
 //! for the dynamics to close to `TOLERANCE`, and these answers are what the iterate has.
 //! Either reports [`LpAnswer::Failed`] when the iteration breaks down, diverges or runs past
 //! `MAX_ITERATIONS` (80) or the deadline; the planner then asks its next backend
-//! ([`crate::planner::search::HorizonOracle`]). Before failing, [`LpBackend::solve`] answers
+//! (the search's horizon oracle). Before failing, [`LpBackend::solve`] answers
 //! with the last iterate that decided the sign, if one did: on long
 //! horizons the margin is often settled to three digits, and its sign proven, a few
 //! iterations before the terminal system's rounding stops the iteration.
@@ -150,7 +150,7 @@ where
 {
     match StageLp::<D>::read(lp, layout) {
         Ok(stages) => Ipm::new(&stages).run(goal, context),
-        Err(why) => LpAnswer::Failed(LpFailure::NotStageForm(why)),
+        Err(why) => LpAnswer::Failed(why.into()),
     }
 }
 
@@ -644,7 +644,7 @@ mod tests {
     use super::*;
     use crate::crane::discretize::zero_order_hold;
     use crate::crane::model::ContinuousModel;
-    use crate::planner::lp::{ClarabelBackend, HorizonLp};
+    use crate::planner::lp::{ClarabelBackend, HorizonLp, StageFormError, StageLayout};
     use crate::problem::{paper_simulation, Problem};
 
     fn margins(p: &Problem, horizon: usize) -> (f64, f64) {
@@ -659,6 +659,58 @@ mod tests {
             get(StructuredBackend.solve(&lp.lp, &SolveContext::default())),
             get(ClarabelBackend::default().solve(&lp.lp, &SolveContext::default())),
         )
+    }
+
+    #[test]
+    fn an_lp_that_is_not_in_its_claimed_stage_form_is_refused_with_the_reason() {
+        let mut p = paper_simulation();
+        p.planner.sample_period = 0.1;
+        let c = ContinuousModel::crane(p.model_kind(), p.crane.rope_length, p.crane.gravity);
+        let model = zero_order_hold(&c, p.planner.sample_period);
+        let lp = HorizonLp::build(&p, &model, 80);
+        let layout = lp.lp.stages.unwrap();
+        let context = SolveContext::default();
+        let refused = |d: LpAnswer| match d {
+            LpAnswer::Failed(LpFailure::NotStageForm(why)) => why,
+            other => panic!("{other:?}"),
+        };
+        assert_eq!(
+            refused(solve_stages::<Const<5>>(
+                &lp.lp,
+                layout,
+                Goal::Margin,
+                &context
+            )),
+            StageFormError::KernelDimension {
+                kernel: 5,
+                state_dim: 4
+            }
+        );
+        let longer = StageLayout {
+            horizon: 81,
+            ..layout
+        };
+        assert_eq!(
+            refused(solve_stages::<Dyn>(&lp.lp, longer, Goal::Margin, &context)),
+            StageFormError::Variables {
+                variables: lp.lp.num_vars,
+                horizon: 81,
+                state_dim: 4
+            }
+        );
+        // A dynamics row that reaches two steps ahead is not a stage map.
+        let mut skewed = lp.lp.clone();
+        let entry = skewed.equalities.row.iter().position(|&r| r == 0).unwrap();
+        skewed.equalities.col[entry] += 3 * (layout.state_dim + 1);
+        assert_eq!(
+            refused(solve_stages::<Const<4>>(
+                &skewed,
+                layout,
+                Goal::Margin,
+                &context
+            )),
+            StageFormError::DynamicsOutsideStep(0)
+        );
     }
 
     #[test]

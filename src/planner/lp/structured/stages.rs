@@ -13,7 +13,7 @@
 //! for every other size (one heap allocation per temporary, little against the `O(n³)`
 //! work of a stage at the sizes that need it).
 
-use crate::planner::lp::{FeasibilityLp, StageLayout};
+use crate::planner::lp::{FeasibilityLp, StageFormError, StageLayout};
 use nalgebra::allocator::Allocator;
 use nalgebra::{DefaultAllocator, Dim, OMatrix, OVector, U1};
 
@@ -116,26 +116,29 @@ where
 {
     /// Reads `lp` in stage form; `Err` says which part of it does not have the structure.
     /// `D` must be `Dyn` or `Const` of the layout's state dimension.
-    pub fn read(lp: &FeasibilityLp, layout: StageLayout) -> Result<Self, String> {
+    pub fn read(lp: &FeasibilityLp, layout: StageLayout) -> Result<Self, StageFormError> {
         let (horizon, n) = (layout.horizon, layout.state_dim);
-        if D::try_to_usize().is_some_and(|fixed| fixed != n) {
-            return Err(format!(
-                "a kernel of fixed dimension cannot read state dimension {n}"
-            ));
+        if let Some(kernel) = D::try_to_usize().filter(|&fixed| fixed != n) {
+            return Err(StageFormError::KernelDimension {
+                kernel,
+                state_dim: n,
+            });
         }
         let dim = D::from_usize(n);
         if horizon == 0 || lp.num_vars != horizon * (n + 1) - n {
-            return Err(format!(
-                "{} variables do not form {horizon} stages of state dimension {n}",
-                lp.num_vars
-            ));
+            return Err(StageFormError::Variables {
+                variables: lp.num_vars,
+                horizon,
+                state_dim: n,
+            });
         }
         let eq = &lp.equalities;
         if eq.len() != horizon * n {
-            return Err(format!(
-                "{} dynamics rows for {horizon} steps of dimension {n}",
-                eq.len()
-            ));
+            return Err(StageFormError::DynamicsRows {
+                rows: eq.len(),
+                horizon,
+                state_dim: n,
+            });
         }
         let mut a = vec![zeros_matrix(dim); horizon];
         let mut b = vec![zeros(dim); horizon];
@@ -148,7 +151,7 @@ where
                 (s, j) if s == k + 1 && j == i && v == 1.0 => {}
                 (s, j) if s == k && j < n => a[k][(i, j)] = -v,
                 (s, _) if s == k => b[k][i] = -v,
-                _ => return Err(format!("dynamics row {r} reaches outside its step")),
+                _ => return Err(StageFormError::DynamicsOutsideStep(r)),
             }
         }
         let le = &lp.inequalities;
@@ -160,7 +163,7 @@ where
         for ((&r, &g), &v) in le.row.iter().zip(&le.col).zip(&le.val) {
             let (k, j) = locate(g, n);
             if row_stage[r].is_some_and(|s| s != k) {
-                return Err(format!("inequality row {r} spans two stages"));
+                return Err(StageFormError::RowSpansStages(r));
             }
             row_stage[r] = Some(k);
             if j < n {
