@@ -7,7 +7,8 @@
 //! * [`crane`]: the physics. The linearized crane ([`crane::model`], eq. 2, 7-9, 41-43), its
 //!   exact zero-order-hold discretization ([`crane::discretize`], eq. 10-11), the closed form
 //!   of one interval ([`crane::closed_form`]), the nonlinear crane of eq. (1)
-//!   ([`crane::nonlinear`]) and the sampled motion ([`crane::trajectory`]).
+//!   ([`crane::nonlinear`]), the double pendulum of a swinging hook
+//!   ([`crane::double_pendulum`]) and the sampled motion ([`crane::trajectory`]).
 //! * [`planner`]: the feasibility LP for a horizon ([`planner::lp`], eq. 33-39), the search
 //!   for the least horizon ([`planner::search`], Algorithm 1), the independent re-simulation
 //!   of every answer ([`planner::verify`]), plans that hold on eq. (1) ([`planner::refine`])

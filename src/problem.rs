@@ -68,6 +68,18 @@ pub struct Crane {
     /// Gravity `g` (m/s²), > 0.
     #[serde(default = "default_gravity")]
     pub gravity: f64,
+    /// Hook to the payload's centre of mass `l2` (m), > 0: present, the crane is a double
+    /// pendulum (the hook on the rope, the payload on the rigging), and `rope_length` is
+    /// trolley to hook.
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub rigging_length: Option<f64>,
+    /// The hook block's mass `m1` (kg), > 0; required with `rigging_length`, read only then.
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub hook_mass: Option<f64>,
+    /// The payload's mass `m2` (kg), > 0; required with `rigging_length`. Without it, only
+    /// closed-loop simulation reads it ([`crate::analysis::simulate::Setup`]).
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub payload_mass: Option<f64>,
 }
 
 fn default_gravity() -> f64 {
@@ -80,6 +92,47 @@ impl Crane {
         Crane {
             rope_length,
             gravity,
+            rigging_length: None,
+            hook_mass: None,
+            payload_mass: None,
+        }
+    }
+
+    /// A double pendulum: the hook `hook_mass` (kg) on the rope `rope_length` (m), the
+    /// payload `payload_mass` (kg) on `rigging_length` (m) below it.
+    pub fn double(
+        rope_length: f64,
+        rigging_length: f64,
+        hook_mass: f64,
+        payload_mass: f64,
+        gravity: f64,
+    ) -> Self {
+        Crane {
+            rope_length,
+            gravity,
+            rigging_length: Some(rigging_length),
+            hook_mass: Some(hook_mass),
+            payload_mass: Some(payload_mass),
+        }
+    }
+
+    /// Whether the hook swings too (`rigging_length` is set).
+    pub fn is_double(&self) -> bool {
+        self.rigging_length.is_some()
+    }
+
+    /// The angular frequency of the fastest swing mode (rad/s): `√(g/l)` for the single
+    /// pendulum; for the double pendulum the larger `√λ` of the roots of
+    /// `m1 l1 l2 λ² − (m1+m2) g (l1+l2) λ + (m1+m2) g² = 0` (the normal modes,
+    /// [`crate::crane::double_pendulum`]).
+    pub fn fastest_mode(&self) -> f64 {
+        let (l1, g) = (self.rope_length, self.gravity);
+        match (self.rigging_length, self.hook_mass, self.payload_mass) {
+            (Some(l2), Some(m1), Some(m2)) => {
+                let (qa, qb, qc) = (m1 * l1 * l2, -(m1 + m2) * g * (l1 + l2), (m1 + m2) * g * g);
+                ((-qb + (qb * qb - 4.0 * qa * qc).max(0.0).sqrt()) / (2.0 * qa)).sqrt()
+            }
+            _ => (g / l1).sqrt(),
         }
     }
 }
@@ -311,9 +364,10 @@ impl Problem {
         self.limits.jerk.unwrap_or(self.limits.acceleration)
     }
 
-    /// Pendulum natural frequency `w = √(g/l)` (rad/s).
+    /// Pendulum natural frequency `w = √(g/l)` (rad/s); for the double pendulum, its
+    /// fastest mode ([`Crane::fastest_mode`]), which sets how fine the sampling must be.
     pub fn swing_frequency(&self) -> f64 {
-        (self.crane.gravity / self.crane.rope_length).sqrt()
+        self.crane.fastest_mode()
     }
 
     /// The cap on the arrival time searched (s): `planner.max_duration`, or by default
@@ -343,8 +397,69 @@ impl Problem {
     /// Checks every rule on values, ranges and the start state.
     pub fn validate(&self) -> Result<(), Error> {
         schema::check_serialized(self)?;
+        self.validate_double_pendulum()?;
         self.validate_start()?;
         self.validate_sampling()
+    }
+
+    /// `rigging_length` needs both masses; the masses alone make no double pendulum; what
+    /// the double pendulum does not support yet is refused, not ignored.
+    fn validate_double_pendulum(&self) -> Result<(), Error> {
+        let c = &self.crane;
+        let Some(rigging) = c.rigging_length else {
+            return match c.hook_mass {
+                Some(m) => Err(Error::invalid(
+                    "crane.hook_mass",
+                    approx(m),
+                    "is read only with crane.rigging_length (the double pendulum); without it \
+                     the crane is a single pendulum and has no hook mass (kg)",
+                )),
+                None => Ok(()),
+            };
+        };
+        for (key, value) in [
+            ("crane.hook_mass", c.hook_mass),
+            ("crane.payload_mass", c.payload_mass),
+        ] {
+            if value.is_none() {
+                return Err(Error::invalid(
+                    "crane.rigging_length",
+                    approx(rigging),
+                    format!("needs {key} too: the double pendulum needs both masses (kg)"),
+                ));
+            }
+        }
+        let unsupported = [
+            (
+                "start.swing_angle",
+                self.start.swing_angle != 0.0,
+                approx(self.start.swing_angle),
+            ),
+            (
+                "start.swing_rate",
+                self.start.swing_rate != 0.0,
+                approx(self.start.swing_rate),
+            ),
+            (
+                "planner.between_samples",
+                self.planner.between_samples,
+                "true".to_string(),
+            ),
+            (
+                "planner.model",
+                self.planner.model == SwingModel::Nonlinear,
+                "\"nonlinear\"".to_string(),
+            ),
+        ];
+        match unsupported.into_iter().find(|u| u.1) {
+            Some((key, _, value)) => Err(Error::invalid(
+                key,
+                value,
+                "is not supported with crane.rigging_length (the double pendulum) yet: it plans \
+                 from a swing at rest, with the limits at the samples, on the linearized model",
+            )),
+            None => Ok(()),
+        }
     }
 
     fn validate_start(&self) -> Result<(), Error> {
@@ -517,6 +632,74 @@ mod tests {
             msg.starts_with("start.swing_rate = NaN: must be a finite number"),
             "{msg}"
         );
+    }
+
+    #[test]
+    fn a_double_pendulum_needs_both_masses_and_refuses_what_it_cannot_plan_yet() {
+        let double = || {
+            let mut p = paper_simulation();
+            p.crane = Crane::double(5.0, 1.5, 1.0, 4.0, 9.81);
+            p.planner.sample_period = 0.05;
+            p
+        };
+        assert!(double().validate().is_ok());
+        let mut p = double();
+        p.crane.hook_mass = None;
+        assert_eq!(
+            p.validate().unwrap_err().to_string(),
+            "crane.rigging_length = 1.5: needs crane.hook_mass too: the double pendulum needs \
+             both masses (kg)"
+        );
+        let mut p = paper_simulation();
+        p.crane.hook_mass = Some(1.0);
+        let msg = p.validate().unwrap_err().to_string();
+        assert!(
+            msg.starts_with("crane.hook_mass = 1: is read only with crane.rigging_length"),
+            "{msg}"
+        );
+        // A payload mass alone is the simulation's, as before.
+        let mut p = paper_simulation();
+        p.crane.payload_mass = Some(1.0);
+        assert!(p.validate().is_ok());
+        let mut p = double();
+        p.start.swing_angle = 0.01;
+        let msg = p.validate().unwrap_err().to_string();
+        assert!(
+            msg.starts_with("start.swing_angle = 0.01: is not supported with crane.rigging_length"),
+            "{msg}"
+        );
+        let mut p = double();
+        p.planner.between_samples = true;
+        let msg = p.validate().unwrap_err().to_string();
+        assert!(
+            msg.starts_with("planner.between_samples = true: is not supported"),
+            "{msg}"
+        );
+        let mut p = double();
+        p.planner.model = SwingModel::Nonlinear;
+        let msg = p.validate().unwrap_err().to_string();
+        assert!(
+            msg.starts_with("planner.model = \"nonlinear\": is not supported"),
+            "{msg}"
+        );
+    }
+
+    #[test]
+    fn the_sample_period_is_held_to_the_fastest_mode_of_the_double_pendulum() {
+        // l1 = 5 m, l2 = 1.5 m, 1 kg and 4 kg: the fast mode swings at 6.399 rad/s, a quarter
+        // period of 0.2455 s, where the rope alone (1.401 rad/s) would allow 1.121 s.
+        let mut p = paper_simulation();
+        p.crane = Crane::double(5.0, 1.5, 1.0, 4.0, 9.81);
+        assert!(
+            (p.swing_frequency() - 6.3987).abs() < 1e-4,
+            "{}",
+            p.swing_frequency()
+        );
+        p.planner.sample_period = 0.25;
+        let msg = p.validate().unwrap_err().to_string();
+        assert!(msg.contains("quarter of the pendulum period"), "{msg}");
+        p.planner.sample_period = 0.24;
+        assert!(p.validate().is_ok());
     }
 
     #[test]

@@ -122,7 +122,8 @@ const fn flag(name: &'static str, example: &'static str, doc: &'static str) -> K
     }
 }
 
-/// The keys of `[crane]` that only closed-loop simulation reads.
+/// The keys of `[crane]` that only closed-loop simulation reads (`payload_mass` too, unless
+/// the crane is a double pendulum).
 pub const SIMULATION_CRANE_KEYS: [&str; 3] = ["trolley_mass", "payload_mass", "friction"];
 
 /// The file format.
@@ -142,6 +143,23 @@ pub const SCHEMA: &[Table] = &[
                 "m/s^2; default 9.81",
             ),
             number(
+                "rigging_length",
+                false,
+                "m",
+                Range::Positive,
+                "1.5",
+                "m, hook to the payload's centre of mass; present: a double pendulum \
+                 (rope_length is then trolley to hook); needs hook_mass and payload_mass",
+            ),
+            number(
+                "hook_mass",
+                false,
+                "kg",
+                Range::Positive,
+                "1.0",
+                "kg; the hook block, with rigging_length only",
+            ),
+            number(
                 "trolley_mass",
                 false,
                 "kg",
@@ -155,7 +173,7 @@ pub const SCHEMA: &[Table] = &[
                 "kg",
                 Range::Positive,
                 "1.0",
-                "kg; default 1; simulate --controller pd only",
+                "kg; required with rigging_length; else default 1, simulate --controller pd only",
             ),
             number(
                 "friction",

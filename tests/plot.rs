@@ -59,15 +59,7 @@ fn trapezoid(a: f64, v_max: f64, distance: f64, dt: f64, jerk: bool) -> Trajecto
     let coast = distance / v_max - ramp;
     let end = 2.0 * ramp + coast;
     let n = (end / dt).ceil() as usize + 20;
-    let mut tr = Trajectory {
-        t: Vec::new(),
-        x: Vec::new(),
-        v: Vec::new(),
-        theta: Vec::new(),
-        omega: Vec::new(),
-        a: Vec::new(),
-        jerk: None,
-    };
+    let mut tr = Trajectory::with_capacity(n + 1, false);
     let (mut x, mut v, mut th, mut om) = (0.0, 0.0, 0.0, 0.0);
     for k in 0..=n {
         let t = k as f64 * dt;

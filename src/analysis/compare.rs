@@ -51,6 +51,7 @@ pub fn label(name: &str) -> &'static str {
 /// Runs every method on `problem` (validated first), planning with `settings`.
 pub fn compare(problem: &Problem, settings: &PlanSettings) -> Result<Comparison, Error> {
     problem.validate()?;
+    super::single_pendulum_only(problem, "compare")?;
     let mut comparison = Comparison {
         methods: Vec::new(),
         notes: Vec::new(),

@@ -284,6 +284,8 @@ fn recorded_trajectory(recording: &Recording, problem: &Problem) -> Trajectory {
         v: r.v,
         theta: r.theta,
         omega: r.omega,
+        theta2: None,
+        omega2: None,
         a: r.a,
         jerk: r.jerk,
     }

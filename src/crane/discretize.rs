@@ -4,14 +4,15 @@
 //! `H = ∫₀ᵀ e^{At} dt B`. Both come from one matrix exponential of the augmented matrix:
 //! `exp([[A, B], [0, 0]] T) = [[G, H], [0, 1]]` (Van Loan's identity).
 
-use crate::crane::model::{ContinuousModel, ModelKind};
+use crate::crane::layout::StateLayout;
+use crate::crane::model::ContinuousModel;
 use nalgebra::{DMatrix, DVector};
 
 /// The discrete-time model `q(k+1) = G q(k) + H u(k)` for a sample period `T`.
 #[derive(Debug, Clone, PartialEq)]
 pub struct DiscreteModel {
-    /// Which model this is.
-    pub kind: ModelKind,
+    /// Where each quantity sits in `q` (and which input drives it).
+    pub layout: StateLayout,
     /// Sample period `T` (s).
     pub sample_period: f64,
     /// State transition `G = e^{AT}`.
@@ -28,7 +29,7 @@ pub fn zero_order_hold(model: &ContinuousModel, sample_period: f64) -> DiscreteM
     augmented.view_mut((0, n), (n, 1)).copy_from(&model.b);
     let phi = (augmented * sample_period).exp();
     DiscreteModel {
-        kind: model.kind,
+        layout: model.layout,
         sample_period,
         g: phi.view((0, 0), (n, n)).into_owned(),
         h: phi.view((0, n), (n, 1)).column(0).into_owned(),
@@ -65,7 +66,7 @@ impl AffineStep {
 mod tests {
     use super::*;
     use crate::crane::closed_form::{advance, CraneState};
-    use crate::crane::model::{ACC, OMEGA, THETA, V, X};
+    use crate::crane::model::{ModelKind, ACC, OMEGA, THETA, V, X};
 
     fn to_vector(kind: ModelKind, s: CraneState) -> DVector<f64> {
         let mut q = DVector::from_vec(vec![s.x, s.v, s.theta, s.omega]);
@@ -78,8 +79,12 @@ mod tests {
     #[test]
     fn double_integrator_matches_its_closed_form() {
         // x'' = u: G = [[1, T], [0, 1]], H = [T²/2, T].
+        // No pendulum block: only the layout's drive indices are read.
         let model = ContinuousModel {
-            kind: ModelKind::Acceleration,
+            layout: StateLayout {
+                kind: ModelKind::Acceleration,
+                blocks: 0,
+            },
             a: DMatrix::from_row_slice(2, 2, &[0.0, 1.0, 0.0, 0.0]),
             b: DVector::from_vec(vec![0.0, 1.0]),
         };

@@ -27,7 +27,8 @@
 //! `g/(l1+l2)`, one pendulum of the whole length.
 
 use crate::crane::layout::StateLayout;
-use crate::crane::model::{ContinuousModel, ModelKind};
+use crate::crane::model::{ContinuousModel, ModelKind, Pendulum};
+use crate::problem::Crane;
 use nalgebra::{DMatrix, DVector};
 
 /// The geometry and masses of a crane whose hook swings too (SI units: m, kg, m/s²).
@@ -49,45 +50,43 @@ pub struct DoublePendulum {
 pub type Swing = [f64; 4];
 
 impl DoublePendulum {
+    /// The double pendulum of `crane`, when it has a rigging length and both masses.
+    pub fn of(crane: &Crane) -> Option<Self> {
+        Some(DoublePendulum {
+            rope_length: crane.rope_length,
+            rigging_length: crane.rigging_length?,
+            hook_mass: crane.hook_mass?,
+            payload_mass: crane.payload_mass?,
+            gravity: crane.gravity,
+        })
+    }
+
     /// Its state layout: two pendulum blocks, the hook first.
     pub fn layout(&self, kind: ModelKind) -> StateLayout {
         StateLayout::new(kind, 2)
     }
 
+    /// The linearized blocks `[θ1, ω1, θ2, ω2]' = A_p [θ1, ω1, θ2, ω2] + B_p a` about rest
+    /// (module docs).
+    pub fn pendulum(&self) -> Pendulum {
+        let (l1, l2, m1, m2, g) = self.parameters();
+        #[rustfmt::skip]
+        let a = DMatrix::from_row_slice(4, 4, &[
+            0.0, 1.0, 0.0, 0.0,
+            -(m1 + m2) * g / (m1 * l1), 0.0, m2 * g / (m1 * l1), 0.0,
+            0.0, 0.0, 0.0, 1.0,
+            (m1 + m2) * g / (m1 * l2), 0.0, -(m1 + m2) * g / (m1 * l2), 0.0,
+        ]);
+        Pendulum {
+            a,
+            b: DVector::from_vec(vec![0.0, -1.0 / l1, 0.0, 0.0]),
+        }
+    }
+
     /// The linearized model `q' = A q + B u` about rest (module docs), with input `a`
     /// (acceleration model) or `j = a'` (jerk model, `a` the last state).
     pub fn linear_model(&self, kind: ModelKind) -> ContinuousModel {
-        let layout = self.layout(kind);
-        let (l1, l2, m1, m2, g) = self.parameters();
-        let n = layout.dim();
-        let mut a = DMatrix::zeros(n, n);
-        let mut b = DVector::zeros(n);
-        let (x, v) = (layout.position(), layout.velocity());
-        let (t1, w1, t2, w2) = (
-            layout.swing(0),
-            layout.rate(0),
-            layout.swing(1),
-            layout.rate(1),
-        );
-        a[(x, v)] = 1.0;
-        a[(t1, w1)] = 1.0;
-        a[(t2, w2)] = 1.0;
-        a[(w1, t1)] = -(m1 + m2) * g / (m1 * l1);
-        a[(w1, t2)] = m2 * g / (m1 * l1);
-        a[(w2, t1)] = (m1 + m2) * g / (m1 * l2);
-        a[(w2, t2)] = -(m1 + m2) * g / (m1 * l2);
-        match layout.acceleration() {
-            None => {
-                b[v] = 1.0;
-                b[w1] = -1.0 / l1;
-            }
-            Some(acc) => {
-                a[(v, acc)] = 1.0;
-                a[(w1, acc)] = -1.0 / l1;
-                b[acc] = 1.0;
-            }
-        }
-        ContinuousModel { kind, a, b }
+        ContinuousModel::driven(kind, &self.pendulum())
     }
 
     /// The two normal-mode angular frequencies (rad/s), the slow one first: `√λ` for the
@@ -180,6 +179,23 @@ mod tests {
         }
         let [slow, fast] = p.mode_frequencies();
         assert!(slow < fast);
+    }
+
+    #[test]
+    fn the_problems_sampling_rule_uses_the_fast_mode() {
+        // `Problem::swing_frequency` writes the fast root out again (the problem sits below
+        // the crane's physics); it must be this module's.
+        let p = crane();
+        let crane = Crane::double(
+            p.rope_length,
+            p.rigging_length,
+            p.hook_mass,
+            p.payload_mass,
+            p.gravity,
+        );
+        let fast = p.mode_frequencies()[1];
+        assert!((crane.fastest_mode() - fast).abs() < 1e-12 * fast);
+        assert_eq!(DoublePendulum::of(&crane), Some(p));
     }
 
     #[test]

@@ -18,6 +18,13 @@ pub struct Trajectory {
     pub theta: Vec<f64>,
     /// Swing rate (rad/s).
     pub omega: Vec<f64>,
+    /// The payload's swing angle on the double pendulum (rad; `theta` is then the hook's);
+    /// absent on the single pendulum.
+    #[serde(skip_serializing_if = "Option::is_none")]
+    pub theta2: Option<Vec<f64>>,
+    /// The payload's swing rate on the double pendulum (rad/s).
+    #[serde(skip_serializing_if = "Option::is_none")]
+    pub omega2: Option<Vec<f64>>,
     /// Trolley acceleration (m/s²): the held input, or the state of the jerk model.
     pub a: Vec<f64>,
     /// Jerk (m/s³), held input of the jerk model; absent in the acceleration model.
@@ -34,8 +41,26 @@ impl Trajectory {
             v: Vec::with_capacity(rows),
             theta: Vec::with_capacity(rows),
             omega: Vec::with_capacity(rows),
+            theta2: None,
+            omega2: None,
             a: Vec::with_capacity(rows),
             jerk: with_jerk.then(|| Vec::with_capacity(rows)),
+        }
+    }
+
+    /// The same, with the payload's columns `theta2` and `omega2` of the double pendulum.
+    pub fn with_payload_columns(mut self) -> Self {
+        let rows = self.t.capacity();
+        self.theta2 = Some(Vec::with_capacity(rows));
+        self.omega2 = Some(Vec::with_capacity(rows));
+        self
+    }
+
+    /// Appends the payload's angle and rate to `theta2`, `omega2` (double pendulum only).
+    pub fn push_payload(&mut self, theta2: f64, omega2: f64) {
+        if let (Some(t), Some(w)) = (self.theta2.as_mut(), self.omega2.as_mut()) {
+            t.push(theta2);
+            w.push(omega2);
         }
     }
 
@@ -57,9 +82,14 @@ impl Trajectory {
         self.t.len().saturating_sub(1)
     }
 
-    /// Column names in output order: `t, x, v, theta, omega, a` and `jerk` when present.
+    /// Column names in output order: `t, x, v, theta, omega`, `theta2, omega2` when present,
+    /// `a`, and `jerk` when present.
     pub fn column_names(&self) -> Vec<&'static str> {
-        let mut names = vec!["t", "x", "v", "theta", "omega", "a"];
+        let mut names = vec!["t", "x", "v", "theta", "omega"];
+        if self.theta2.is_some() {
+            names.extend(["theta2", "omega2"]);
+        }
+        names.push("a");
         if self.jerk.is_some() {
             names.push("jerk");
         }
@@ -68,8 +98,11 @@ impl Trajectory {
 
     /// Columns in the order of [`Trajectory::column_names`].
     pub fn columns(&self) -> Vec<&[f64]> {
-        let mut cols: Vec<&[f64]> =
-            vec![&self.t, &self.x, &self.v, &self.theta, &self.omega, &self.a];
+        let mut cols: Vec<&[f64]> = vec![&self.t, &self.x, &self.v, &self.theta, &self.omega];
+        if let (Some(theta2), Some(omega2)) = (&self.theta2, &self.omega2) {
+            cols.extend([theta2.as_slice(), omega2.as_slice()]);
+        }
+        cols.push(&self.a);
         if let Some(j) = &self.jerk {
             cols.push(j);
         }

@@ -1,6 +1,7 @@
 //! Figures of planned motions, like Fig. 3 and 4 of the paper: stacked panels over a shared
 //! time axis `time [s]`, one panel each for the trolley position `x [m]`, velocity `v [m/s]`,
-//! acceleration `a [m/s^2]`, swing angle `theta [deg]` and, when any trajectory has a jerk
+//! acceleration `a [m/s^2]`, swing angle `theta [deg]`, the payload's `theta2 [deg]` on the
+//! double pendulum (`theta` is then the hook's) and, when any trajectory has a jerk
 //! column or the limits bound the jerk, the jerk `jerk [m/s^3]`.
 //!
 //! A title names what is drawn (the problem file, the arrival time). Several trajectories (one
@@ -199,6 +200,8 @@ enum Quantity {
     Velocity,
     Acceleration,
     Swing,
+    /// The payload's angle on the double pendulum (`Swing` is then the hook's).
+    PayloadSwing,
     Jerk,
 }
 
@@ -218,6 +221,7 @@ impl Quantity {
             Quantity::Velocity => "v [m/s]",
             Quantity::Acceleration => "a [m/s^2]",
             Quantity::Swing => "theta [deg]",
+            Quantity::PayloadSwing => "theta2 [deg]",
             Quantity::Jerk => "jerk [m/s^3]",
         }
     }
@@ -229,6 +233,10 @@ impl Quantity {
             Quantity::Position => lines(&tr.t, tr.x.iter().copied()),
             Quantity::Velocity => lines(&tr.t, tr.v.iter().copied()),
             Quantity::Swing => lines(&tr.t, tr.theta.iter().map(|th| th.to_degrees())),
+            Quantity::PayloadSwing => match &tr.theta2 {
+                Some(theta2) => lines(&tr.t, theta2.iter().map(|th| th.to_degrees())),
+                None => Vec::new(),
+            },
             Quantity::Acceleration if held_jerk => lines(&tr.t, tr.a.iter().copied()),
             Quantity::Acceleration => staircase(&tr.t, &tr.a),
             Quantity::Jerk => match &tr.jerk {
@@ -255,6 +263,12 @@ fn panels(series: &[Series], limits: &Limits, target: Option<f64>) -> Vec<Panel>
         panel(Quantity::Acceleration, Some(limits.acceleration)),
         panel(Quantity::Swing, Some(limits.swing_angle.to_degrees())),
     ];
+    if series.iter().any(|s| s.trajectory.theta2.is_some()) {
+        panels.push(panel(
+            Quantity::PayloadSwing,
+            Some(limits.swing_angle.to_degrees()),
+        ));
+    }
     if limits.jerk.is_some() || series.iter().any(|s| s.trajectory.jerk.is_some()) {
         panels.push(panel(Quantity::Jerk, limits.jerk));
     }
@@ -552,6 +566,8 @@ mod tests {
             v: vec![0.0, 0.0],
             theta: vec![0.1, -std::f64::consts::FRAC_PI_4],
             omega: vec![0.0, 0.0],
+            theta2: None,
+            omega2: None,
             a: vec![1.0, 0.0],
             jerk: None,
         };
@@ -572,6 +588,18 @@ mod tests {
         assert!((limit - 5.729_577_951).abs() < 1e-8);
         // The acceleration-driven model holds `a`: a staircase.
         assert_eq!(Quantity::Acceleration.curve(&tr).len(), 3);
+        // The double pendulum adds the payload's angle, with the same limit.
+        let double = Trajectory {
+            theta2: Some(vec![0.0, 0.05]),
+            omega2: Some(vec![0.0, 0.0]),
+            ..tr.clone()
+        };
+        let series = [Series::solid("m", &double)];
+        let shown = super::panels(&series, &limits, Some(1.0));
+        assert_eq!(shown[4].quantity.label(), "theta2 [deg]");
+        assert_eq!(shown[4].limit, shown[3].limit);
+        let payload = Quantity::PayloadSwing.curve(&double);
+        assert!((payload[1].1 - 0.05f64.to_degrees()).abs() < 1e-12);
     }
 
     #[test]

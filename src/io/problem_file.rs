@@ -292,6 +292,8 @@ mod tests {
 [crane]
 rope_length = 1.2
 gravity = 9.8
+rigging_length = 0.5
+hook_mass = 2.0
 trolley_mass = 7.0
 payload_mass = 1.0
 friction = 5.0
@@ -424,7 +426,7 @@ duration = 0.05
     fn a_range_error_names_its_line() {
         let text = FULL.replace("swing_angle = 0.1", "swing_angle = -0.1");
         let msg = parse(&text).unwrap_err().to_string();
-        assert_eq!(msg, "line 17: limits.swing_angle = -0.1: must be > 0 (rad)");
+        assert_eq!(msg, "line 19: limits.swing_angle = -0.1: must be > 0 (rad)");
     }
 }
 

@@ -23,6 +23,19 @@
 //! A plan for the nonlinear crane (eq. 1) is checked by [`verify_nonlinear`] with an
 //! integrator of this module's own (Kutta's 3/8 rule, which shares no code with the
 //! planner's classical RK4 of [`crate::crane::rk4`]).
+//!
+//! A plan for the double pendulum (`crane.rigging_length`) is re-simulated with the same
+//! integrator on the linearized equations as the problem states them, in their mass-matrix
+//! form (not the planner's state matrix, nor its matrix exponential):
+//!
+//! ```text
+//! (m1+m2) l1 θ1'' + m2 l2 θ2'' = −(m1+m2) (a + g θ1)
+//!         l1 θ1'' +    l2 θ2'' = −(a + g θ2)
+//! ```
+//!
+//! solved by Cramer's rule (determinant `m1 l1 l2`), with [`NONLINEAR_STEPS`] steps per sample
+//! or more (`w h ≤` [`NONLINEAR_STEP_RATE`] for the fastest mode `w`). Both angles are held
+//! to the swing limit, both end at rest, and the continuous maxima are taken over the steps.
 
 use crate::crane::closed_form::{self, advance, CraneState};
 use crate::crane::model::ModelKind;
@@ -197,6 +210,9 @@ fn run(
 
 /// Re-simulates `inputs` and checks every limit and the arrival; see the module docs.
 pub fn verify(problem: &Problem, inputs: Vec<f64>) -> Result<VerifiedPlan, VerificationFailure> {
+    if problem.crane.is_double() {
+        return verify_double(problem, inputs);
+    }
     let tr = simulate(problem, &inputs);
     check_samples(problem, &tr, false)?;
     let terminal_error = check_arrival(problem, &tr)?;
@@ -302,29 +318,27 @@ pub fn verify_nonlinear(
     })
 }
 
-/// One step of Kutta's 3/8 rule for eq. (1), `[x, v, θ, ω, a]' = [v, a, ω,
-/// −(g sin θ + cos θ a)/l, j]`:
+/// One step of Kutta's 3/8 rule for `y' = f(y)`:
 ///
 /// ```text
 /// k1 = f(y), k2 = f(y + h k1/3), k3 = f(y − h k1/3 + h k2), k4 = f(y + h (k1 − k2 + k3)),
 /// y(τ + h) ≈ y + h (k1 + 3 k2 + 3 k3 + k4)/8
 /// ```
-fn three_eighths_step(s: CraneState, jerk: f64, h: f64, l: f64, g: f64) -> CraneState {
-    let f = |y: [f64; 5]| {
-        let [_, v, theta, omega, a] = y;
-        [v, a, omega, -(g * theta.sin() + theta.cos() * a) / l, jerk]
-    };
-    let add = |y: [f64; 5], terms: &[(f64, [f64; 5])]| {
-        std::array::from_fn::<f64, 5, _>(|i| {
+fn three_eighths<const M: usize>(
+    y: [f64; M],
+    h: f64,
+    f: impl Fn([f64; M]) -> [f64; M],
+) -> [f64; M] {
+    let add = |y: [f64; M], terms: &[(f64, [f64; M])]| {
+        std::array::from_fn::<f64, M, _>(|i| {
             y[i] + terms.iter().map(|(c, k)| c * k[i]).sum::<f64>()
         })
     };
-    let y = [s.x, s.v, s.theta, s.omega, s.a];
     let k1 = f(y);
     let k2 = f(add(y, &[(h / 3.0, k1)]));
     let k3 = f(add(y, &[(-h / 3.0, k1), (h, k2)]));
     let k4 = f(add(y, &[(h, k1), (-h, k2), (h, k3)]));
-    let [x, v, theta, omega, a] = add(
+    add(
         y,
         &[
             (h / 8.0, k1),
@@ -332,7 +346,16 @@ fn three_eighths_step(s: CraneState, jerk: f64, h: f64, l: f64, g: f64) -> Crane
             (3.0 * h / 8.0, k3),
             (h / 8.0, k4),
         ],
-    );
+    )
+}
+
+/// One 3/8-rule step of eq. (1), `[x, v, θ, ω, a]' = [v, a, ω, −(g sin θ + cos θ a)/l, j]`.
+fn three_eighths_step(s: CraneState, jerk: f64, h: f64, l: f64, g: f64) -> CraneState {
+    let f = |y: [f64; 5]| {
+        let [_, v, theta, omega, a] = y;
+        [v, a, omega, -(g * theta.sin() + theta.cos() * a) / l, jerk]
+    };
+    let [x, v, theta, omega, a] = three_eighths([s.x, s.v, s.theta, s.omega, s.a], h, f);
     CraneState {
         x,
         v,
@@ -342,6 +365,101 @@ fn three_eighths_step(s: CraneState, jerk: f64, h: f64, l: f64, g: f64) -> Crane
     }
 }
 
+/// The linearized double pendulum `[x, v, θ1, ω1, θ2, ω2, a]' = [v, a, ω1, θ1'', ω2, θ2'', j]`
+/// in its mass-matrix form (module docs), solved by Cramer's rule.
+fn double_pendulum_rates([l1, l2, m1, m2, g]: [f64; 5], y: [f64; 7], jerk: f64) -> [f64; 7] {
+    let [_, v, theta1, omega1, theta2, omega2, a] = y;
+    let r1 = -(m1 + m2) * (a + g * theta1);
+    let r2 = -(a + g * theta2);
+    let det = m1 * l1 * l2;
+    let alpha1 = (r1 * l2 - m2 * l2 * r2) / det;
+    let alpha2 = ((m1 + m2) * l1 * r2 - l1 * r1) / det;
+    [v, a, omega1, alpha1, omega2, alpha2, jerk]
+}
+
+/// Re-simulates `inputs` on the linearized double pendulum (module docs) and checks every
+/// limit on both angles and the arrival of both at rest.
+fn verify_double(problem: &Problem, inputs: Vec<f64>) -> Result<VerifiedPlan, VerificationFailure> {
+    let c = &problem.crane;
+    let (Some(l2), Some(m1), Some(m2)) = (c.rigging_length, c.hook_mass, c.payload_mass) else {
+        unreachable!("a validated double pendulum has its rigging and both masses");
+    };
+    let parameters = [c.rope_length, l2, m1, m2, c.gravity];
+    let dt = problem.planner.sample_period;
+    let rate = problem.swing_frequency() * dt / NONLINEAR_STEP_RATE;
+    let steps = NONLINEAR_STEPS.max(rate.ceil() as usize);
+    let h = dt / steps as f64;
+    let kind = problem.model_kind();
+    let s = &problem.start;
+    let mut y = [
+        s.position,
+        s.velocity,
+        s.swing_angle,
+        s.swing_rate,
+        0.0,
+        0.0,
+        s.acceleration,
+    ];
+    let (mut swing, mut speed) = ((0.0f64, 0.0), (0.0f64, 0.0));
+    let rows = inputs.len() + 1;
+    let mut tr = Trajectory::with_capacity(rows, kind == ModelKind::Jerk).with_payload_columns();
+    for k in 0..rows {
+        let u = inputs.get(k).copied().unwrap_or(0.0);
+        let jerk = match kind {
+            ModelKind::Acceleration => {
+                y[6] = u;
+                0.0
+            }
+            ModelKind::Jerk => u,
+        };
+        let [x, v, theta, omega, theta2, omega2, a] = y;
+        let state = CraneState {
+            x,
+            v,
+            theta,
+            omega,
+            a,
+        };
+        tr.push(grid_time(k, dt), &state, jerk);
+        tr.push_payload(theta2, omega2);
+        if k == inputs.len() {
+            break;
+        }
+        for i in 0..steps {
+            y = three_eighths(y, h, |y| double_pendulum_rates(parameters, y, jerk));
+            let t = grid_time(k, dt) + (i + 1) as f64 * h;
+            let peak = y[2].abs().max(y[4].abs());
+            if peak > swing.0 {
+                swing = (peak, t);
+            }
+            if y[1].abs() > speed.0 {
+                speed = (y[1].abs(), t);
+            }
+        }
+    }
+    if let Some(k) = (0..tr.t.len()).find(|&k| !(tr.theta[k].is_finite() && tr.x[k].is_finite())) {
+        return Err(VerificationFailure::NotFinite { time: tr.t[k] });
+    }
+    check_samples(problem, &tr, false)?;
+    let terminal_error = check_arrival(problem, &tr)?;
+    let payload = tr.theta2.as_deref().map_or(0.0, Trajectory::max_abs);
+    let max_swing = Trajectory::max_abs(&tr.theta).max(payload);
+    let verification = Verification {
+        max_swing,
+        max_velocity: Trajectory::max_abs(&tr.v),
+        max_acceleration: Trajectory::max_abs(&tr.a),
+        max_jerk: tr.jerk.as_deref().map(Trajectory::max_abs),
+        max_swing_continuous: swing.0.max(max_swing),
+        max_velocity_continuous: speed.0.max(Trajectory::max_abs(&tr.v)),
+        terminal_error,
+    };
+    Ok(VerifiedPlan {
+        inputs,
+        trajectory: tr,
+        verification,
+    })
+}
+
 /// C1-C4 and no overshoot at every sample.
 fn check_samples(
     problem: &Problem,
@@ -349,11 +467,14 @@ fn check_samples(
     nonlinear: bool,
 ) -> Result<(), VerificationFailure> {
     let lim = &problem.limits;
-    let mut checks = vec![
-        (Limit::Swing, &tr.theta, lim.swing_angle),
+    let mut checks = vec![(Limit::Swing, &tr.theta, lim.swing_angle)];
+    if let Some(theta2) = &tr.theta2 {
+        checks.push((Limit::Swing, theta2, lim.swing_angle));
+    }
+    checks.extend([
         (Limit::Velocity, &tr.v, lim.velocity),
         (Limit::Acceleration, &tr.a, lim.acceleration),
-    ];
+    ]);
     if let (Some(j), Some(j_max)) = (&tr.jerk, lim.jerk) {
         checks.push((Limit::Jerk, j, j_max));
     }
@@ -372,7 +493,7 @@ fn check_samples(
     }
     if problem.planner.no_overshoot {
         let (s, xf) = (problem.direction(), problem.target.position);
-        let allowed = arrival_tolerances(problem, tr)[0].0;
+        let allowed = arrival_tolerances(problem, tr)[0].3;
         if let Some(k) = tr.x.iter().position(|x| s * (x - xf) > allowed) {
             return Err(VerificationFailure::Overshoot {
                 time: tr.t[k],
@@ -427,50 +548,90 @@ fn continuous_maxima(problem: &Problem, tr: &Trajectory) -> ((f64, f64), (f64, f
     (swing, speed)
 }
 
-/// The tolerance of each arrival error, `[x, v, θ, ω, a]`, and its scale (module docs).
-fn arrival_tolerances(problem: &Problem, tr: &Trajectory) -> [(f64, f64); 5] {
+/// Each component of the final state that must be at rest: its name, its error, its unit,
+/// its tolerance and its scale (module docs), `x − x_f` first.
+fn arrival_tolerances(
+    problem: &Problem,
+    tr: &Trajectory,
+) -> Vec<(&'static str, f64, &'static str, f64, f64)> {
     let xf = problem.target.position;
     let lim = &problem.limits;
+    let last = tr.t.len() - 1;
     let travel = tr.x.iter().fold(0.0f64, |m, x| m.max((x - xf).abs()));
-    let floors = [
-        problem.start.position.abs() + xf.abs(),
-        lim.velocity,
-        lim.swing_angle,
-        lim.swing_angle * problem.swing_frequency(),
+    let rate_floor = lim.swing_angle * problem.swing_frequency();
+    // (name, column, its final value's deviation, unit, floor, excursion)
+    let mut components = vec![
+        (
+            "x - x_f",
+            tr.x[last] - xf,
+            "m",
+            problem.start.position.abs() + xf.abs(),
+            travel,
+        ),
+        (
+            "v",
+            tr.v[last],
+            "m/s",
+            lim.velocity,
+            Trajectory::max_abs(&tr.v),
+        ),
+        (
+            "theta",
+            tr.theta[last],
+            "rad",
+            lim.swing_angle,
+            Trajectory::max_abs(&tr.theta),
+        ),
+        (
+            "omega",
+            tr.omega[last],
+            "rad/s",
+            rate_floor,
+            Trajectory::max_abs(&tr.omega),
+        ),
+    ];
+    if let (Some(theta2), Some(omega2)) = (&tr.theta2, &tr.omega2) {
+        components.push((
+            "theta2",
+            theta2[last],
+            "rad",
+            lim.swing_angle,
+            Trajectory::max_abs(theta2),
+        ));
+        components.push((
+            "omega2",
+            omega2[last],
+            "rad/s",
+            rate_floor,
+            Trajectory::max_abs(omega2),
+        ));
+    }
+    components.push((
+        "a",
+        tr.a[last],
+        "m/s^2",
         lim.acceleration,
-    ];
-    let excursions = [
-        travel,
-        Trajectory::max_abs(&tr.v),
-        Trajectory::max_abs(&tr.theta),
-        Trajectory::max_abs(&tr.omega),
         Trajectory::max_abs(&tr.a),
-    ];
-    std::array::from_fn(|i| {
-        let tolerance = (ARRIVAL_TOLERANCE * excursions[i]).max(ROUNDING_FLOOR * floors[i]);
-        (tolerance, excursions[i])
-    })
+    ));
+    components
+        .into_iter()
+        .map(|(name, error, unit, floor, excursion)| {
+            let tolerance = (ARRIVAL_TOLERANCE * excursion).max(ROUNDING_FLOOR * floor);
+            (name, error, unit, tolerance, excursion)
+        })
+        .collect()
 }
 
 /// Checks the arrival; returns the largest error.
 fn check_arrival(problem: &Problem, tr: &Trajectory) -> Result<f64, VerificationFailure> {
-    let last = tr.t.len() - 1;
-    let tolerances = arrival_tolerances(problem, tr);
-    let errors = [
-        ("x - x_f", tr.x[last] - problem.target.position, "m"),
-        ("v", tr.v[last], "m/s"),
-        ("theta", tr.theta[last], "rad"),
-        ("omega", tr.omega[last], "rad/s"),
-        ("a", tr.a[last], "m/s^2"),
-    ];
+    let time = tr.t[tr.t.len() - 1];
     let mut worst = 0.0f64;
-    for ((quantity, error, unit), (tolerance, scale)) in errors.into_iter().zip(tolerances) {
-        let arrived = error.abs() <= tolerance;
-        if !arrived {
+    for (quantity, error, unit, tolerance, scale) in arrival_tolerances(problem, tr) {
+        if error.abs() > tolerance || error.is_nan() {
             return Err(VerificationFailure::NotAtRest {
                 quantity,
                 unit,
-                time: tr.t[last],
+                time,
                 error,
                 tolerance,
                 scale,

@@ -187,6 +187,7 @@ pub fn evaluate(
     settings: &PlanSettings,
 ) -> Result<Evaluation, Error> {
     problem.validate()?;
+    crate::analysis::single_pendulum_only(problem, "evaluate")?;
     options.validate()?;
     recording.check()?;
     let plan = plan_with(problem, settings)?;
@@ -202,6 +203,7 @@ pub fn evaluate_with_plan(
     plan: &Plan,
 ) -> Result<Evaluation, Error> {
     problem.validate()?;
+    crate::analysis::single_pendulum_only(problem, "evaluate")?;
     options.validate()?;
     recording.check()?;
     let r: Cow<Recording> = if recording.derived.theta && recording.theta.is_empty() {

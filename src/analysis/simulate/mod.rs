@@ -233,6 +233,8 @@ pub fn simulate(
     options: &SimulationOptions,
     settings: &PlanSettings,
 ) -> Result<Outcome, Error> {
+    problem.validate()?;
+    crate::analysis::single_pendulum_only(problem, "simulate")?;
     setup.validate()?;
     options.validate()?;
     let plan = plan_with(problem, settings)?;
@@ -403,6 +405,7 @@ pub fn simulate_trajectory(
     options: &SimulationOptions,
 ) -> Result<Simulation, Error> {
     problem.validate()?;
+    crate::analysis::single_pendulum_only(problem, "simulate")?;
     setup.validate()?;
     options.validate()?;
     let crane = &problem.crane;

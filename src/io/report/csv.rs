@@ -1,4 +1,5 @@
-//! CSV: the trajectory columns with a header row (`t,x,v,theta,omega,a[,jerk]`), SI units,
+//! CSV: the trajectory columns with a header row (`t,x,v,theta,omega[,theta2,omega2],a[,jerk]`:
+//! the payload's columns on the double pendulum, the jerk in the jerk model), SI units,
 //! radians, every number the shortest text that reads back as the same value
 //! ([`crate::numbers::exact`]: plain decimals, exponents below 1e-5).
 

@@ -14,7 +14,8 @@
 //!   (the exact `max |θ(t)|` between samples too), `verification` (extremes as
 //!   re-simulated), `certificate` (`limit_slack` of the plan at `N*`; at `N* − 1` the
 //!   `limit_shortfall`, `sign_only` and the `farkas` check), `nonlinear` (when refined for
-//!   eq. 1), and `trajectory` (`t`, `x`, `v`, `theta`, `omega`, `a`, `jerk`);
+//!   eq. 1), and `trajectory` (`t`, `x`, `v`, `theta`, `omega`, `theta2` and `omega2` on the
+//!   double pendulum, `a`, `jerk` in the jerk model);
 //! * no plan: `message`, and `no_plan` (`max_samples`, `max_duration`, `evidence`) or
 //!   `failure` (`samples`, `cause`).
 //!

@@ -29,9 +29,14 @@ fn summary(plan: &Plan, optimal: &Optimal, problem: &Problem) -> Vec<String> {
     let lim = &problem.limits;
     let mut lines = vec![
         format!(
-            "craneplan: minimum-time plan ({} model, {} pendulum)",
+            "craneplan: minimum-time plan ({} model, {} {}pendulum)",
             stats.model.name(),
-            stats.swing_model.name()
+            stats.swing_model.name(),
+            if problem.crane.is_double() {
+                "double "
+            } else {
+                ""
+            }
         ),
         format!(
             "  arrival time      {} s  ({} samples of {} s)",
@@ -128,9 +133,13 @@ fn certificate_line(cert: &Certificate) -> String {
 
 fn rows(tr: &Trajectory) -> Vec<String> {
     let mut header = format!(
-        "{:>9} {:>10} {:>9} {:>11} {:>13} {:>10}",
-        "t [s]", "x [m]", "v [m/s]", "theta [deg]", "omega [deg/s]", "a [m/s^2]"
+        "{:>9} {:>10} {:>9} {:>11} {:>13}",
+        "t [s]", "x [m]", "v [m/s]", "theta [deg]", "omega [deg/s]"
     );
+    if tr.theta2.is_some() {
+        header += &format!(" {:>12} {:>14}", "theta2 [deg]", "omega2 [deg/s]");
+    }
+    header += &format!(" {:>10}", "a [m/s^2]");
     if tr.jerk.is_some() {
         header += &format!(" {:>12}", "jerk [m/s^3]");
     }
@@ -141,14 +150,21 @@ fn rows(tr: &Trajectory) -> Vec<String> {
     }
     let row = |k: usize| {
         let mut line = format!(
-            "{:>9} {:>10} {:>9} {:>11} {:>13} {:>10}",
+            "{:>9} {:>10} {:>9} {:>11} {:>13}",
             fixed(tr.t[k], 3),
             fixed(tr.x[k], 4),
             fixed(tr.v[k], 4),
             fixed(tr.theta[k].to_degrees(), 4),
             fixed(tr.omega[k].to_degrees(), 4),
-            fixed(tr.a[k], 4)
         );
+        if let (Some(theta2), Some(omega2)) = (&tr.theta2, &tr.omega2) {
+            line += &format!(
+                " {:>12} {:>14}",
+                fixed(theta2[k].to_degrees(), 4),
+                fixed(omega2[k].to_degrees(), 4)
+            );
+        }
+        line += &format!(" {:>10}", fixed(tr.a[k], 4));
         if let Some(j) = &tr.jerk {
             line += &format!(" {:>12}", fixed(j[k], 4));
         }

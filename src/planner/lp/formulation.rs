@@ -5,13 +5,17 @@
 //! start and `q_N` the target at rest, both constants. Rows:
 //!
 //! * dynamics, eq. (10): `q_{k+1} − G q_k − H u_k = 0` for `k = 0 … N−1`;
-//! * C1, C2 (and C3 on the acceleration state of the jerk model): `|θ_k| ≤ θ_max`,
+//! * C1, C2 (and C3 on the acceleration state of the jerk model): `|θ_k| ≤ θ_max` for the
+//!   angle of every pendulum block (the hook's and the payload's on the double pendulum),
 //!   `|v_k| ≤ v_max` (`|a_k| ≤ a_max`) for `k = 1 … N−1`;
 //! * the input bound, C3 or C4: `|u_k| ≤ u_max` for `k = 0 … N−1`;
 //! * optionally no overshoot: `s x_k ≤ s x_f` with `s` the direction of the move.
 //!
 //! Each inequality row carries its weight in the margin LP (see [`super`]): the bound itself
 //! for the limits, the move length for no overshoot.
+//!
+//! Which component of `q` is which comes from the model's [`StateLayout`]
+//! (`[x, v, θ_1, ω_1, …, θ_M, ω_M, (a)]`), so the same rows serve any number of blocks.
 //!
 //! Writing the states as variables (instead of substituting eq. 12) keeps the matrix sparse:
 //! `O(N)` nonzeros instead of `O(N²)`.
@@ -28,7 +32,8 @@
 use super::intersample::Intersample;
 use super::{FeasibilityLp, SparseRows, StageLayout};
 use crate::crane::discretize::{AffineStep, DiscreteModel};
-use crate::crane::model::{ModelKind, ACC, OMEGA, THETA, V, X};
+use crate::crane::layout::StateLayout;
+use crate::crane::model::ModelKind;
 use crate::planner::search::bounds::rigid_body_time;
 use crate::problem::Problem;
 use nalgebra::{DMatrix, DVector};
@@ -87,8 +92,10 @@ impl Dynamics<'_> {
 pub struct HorizonLp {
     /// Horizon `N` (samples).
     pub horizon: usize,
-    /// State dimension `n` (4 or 5).
+    /// State dimension `n` (`layout.dim()`).
     pub state_dim: usize,
+    /// Where each quantity sits in the state.
+    pub layout: StateLayout,
     /// The LP itself.
     pub lp: FeasibilityLp,
     /// A priori bound on `|z_i|` for every feasible `z`, implied by the rows (used to turn an
@@ -102,20 +109,27 @@ pub struct HorizonLp {
     target: DVector<f64>,
 }
 
-/// The initial state `q0` of `problem` as a vector of the model's dimension.
+/// The initial state `q0` of `problem` in its layout ([`crate::crane::state_layout`]); the
+/// start's swing is the first block's (the others start at rest).
 pub fn start_state(problem: &Problem) -> DVector<f64> {
+    let layout = crate::crane::state_layout(problem);
     let s = &problem.start;
-    let q = DVector::from_vec(vec![s.position, s.velocity, s.swing_angle, s.swing_rate]);
-    match problem.model_kind() {
-        ModelKind::Acceleration => q,
-        ModelKind::Jerk => q.push(s.acceleration),
+    let mut q = DVector::zeros(layout.dim());
+    q[layout.position()] = s.position;
+    q[layout.velocity()] = s.velocity;
+    q[layout.swing(0)] = s.swing_angle;
+    q[layout.rate(0)] = s.swing_rate;
+    if let Some(acc) = layout.acceleration() {
+        q[acc] = s.acceleration;
     }
+    q
 }
 
 /// The target state `q_f`: at `x_f`, at rest, no swing.
 pub fn target_state(problem: &Problem) -> DVector<f64> {
-    let mut q = DVector::zeros(problem.model_kind().state_dim());
-    q[X] = problem.target.position;
+    let layout = crate::crane::state_layout(problem);
+    let mut q = DVector::zeros(layout.dim());
+    q[layout.position()] = problem.target.position;
     q
 }
 
@@ -179,13 +193,16 @@ impl HorizonLp {
     ) -> Self {
         let model = dynamics.model();
         assert!(horizon >= 1, "a horizon has at least one sample");
-        let n = model.g.nrows();
+        let layout = model.layout;
+        let n = layout.dim();
+        debug_assert_eq!(n, model.g.nrows());
         // Room for the rows of the limits at the samples; check points may add more.
         let limit_rows = horizon * (2 * n + 1);
-        let scales = Scales::of(problem, n);
+        let scales = Scales::of(problem, layout);
         let mut this = HorizonLp {
             horizon,
             state_dim: n,
+            layout,
             lp: FeasibilityLp {
                 num_vars: horizon * (n + 1) - n,
                 equalities: SparseRows::with_capacity(horizon * n, horizon * n * (n + 2)),
@@ -287,10 +304,10 @@ impl HorizonLp {
             Some(checks) => (checks.velocity_bound, checks.swing_bound),
             None => (limits.velocity, limits.swing_angle),
         };
-        let mut bounded = vec![(V, velocity), (THETA, swing)];
-        if problem.model_kind() == ModelKind::Jerk {
-            bounded.push((ACC, limits.acceleration));
-        }
+        let layout = self.layout;
+        let mut bounded = vec![(layout.velocity(), velocity)];
+        bounded.extend((0..layout.blocks).map(|b| (layout.swing(b), swing)));
+        bounded.extend(layout.acceleration().map(|acc| (acc, limits.acceleration)));
         for k in 1..self.horizon {
             for &(i, bound) in &bounded {
                 let col = self.state_index(k, i).expect("k in 1..N");
@@ -298,7 +315,7 @@ impl HorizonLp {
             }
             if problem.planner.no_overshoot {
                 // s (x_k − x_f) ≤ 0, in deviation variables.
-                let col = self.state_index(k, X).expect("k in 1..N");
+                let col = self.state_index(k, layout.position()).expect("k in 1..N");
                 // Relaxed by t times the move length in the margin LP.
                 let row = self.lp.inequalities.push_row(0.0);
                 self.lp.inequalities.add(row, col, problem.direction());
@@ -313,45 +330,82 @@ impl HorizonLp {
     }
 
     /// Bounds on every variable that any feasible point obeys:
-    /// `|u| ≤ u_max`, `|v| ≤ v_max`, `|θ| ≤ θ_max`, `|a| ≤ a_max` directly;
+    /// `|u| ≤ u_max`, `|v| ≤ v_max`, `|θ_b| ≤ θ_max`, `|a| ≤ a_max` directly;
     /// `|x_k − x_f| ≤ |x_0 − x_f| + k (T v_max + T² a_max/2 + T³ j_max/6)` from the position
-    /// row of eq. (10);
-    /// `|ω_k| ≤ (θ_max (1 + |G_θθ|) + |G_θa| a_max + |H_θ| u_max + |d_θ|) / G_θω` from the
-    /// swing row of step `k` (`d` its constant in deviation coordinates; `G_θω ≈ sin(wT)/w > 0`
-    /// because `T` is under half a period).
+    /// row of eq. (10); and the rates from the swing rows of step `k`, which give
+    /// `W ω_k = θ_{k+1} − G_θθ θ_k − G_θx x_k − G_θv v_k − G_θa a_k − H_θ u_k − d_θ` with
+    /// `W = G_θω` (the blocks' angle rows and rate columns, `d` the step's constant in
+    /// deviation coordinates), so
+    /// `|ω_{k,b}| ≤ Σ_c |W⁻¹|_bc r_c` with `r_c` the bound of the right-hand side's row `c`
+    /// from the bounds above. For one block `W = G_θω ≈ sin(wT)/w > 0`, because `T` is under
+    /// half a period; a `W` that cannot be inverted leaves the rates unbounded (infinite).
     fn a_priori_bounds(&self, problem: &Problem, dynamics: Dynamics) -> Vec<f64> {
         let l = &problem.limits;
+        let layout = self.layout;
         let t = dynamics.model().sample_period;
         let u_max = problem.input_limit();
         let j_max = l.jerk.unwrap_or(0.0);
         let dx = t * l.velocity + t * t * l.acceleration / 2.0 + t * t * t * j_max / 6.0;
-        let omega_max = |k: usize| {
+        let x_offset = (problem.start.position - problem.target.position).abs();
+        let x_bound = |k: usize| x_offset + k as f64 * dx;
+        let blocks = layout.blocks;
+        let omega_max = |k: usize| -> Vec<f64> {
             let (g, h) = (dynamics.g(k), dynamics.h(k));
-            let g_theta_a = if self.state_dim > ACC {
-                g[(THETA, ACC)].abs()
-            } else {
-                0.0
-            };
-            let d_theta = dynamics
-                .deviation_offset(k, &self.target)
-                .map_or(0.0, |d| d[THETA].abs());
-            (l.swing_angle * (1.0 + g[(THETA, THETA)].abs())
-                + g_theta_a * l.acceleration
-                + h[THETA].abs() * u_max
-                + d_theta)
-                / g[(THETA, OMEGA)]
+            let offset = dynamics.deviation_offset(k, &self.target);
+            let w = DMatrix::from_fn(blocks, blocks, |r, c| g[(layout.swing(r), layout.rate(c))]);
+            let rhs: Vec<f64> = (0..blocks)
+                .map(|r| {
+                    let row = layout.swing(r);
+                    let angles: f64 = (0..blocks).map(|c| g[(row, layout.swing(c))].abs()).sum();
+                    let acc = layout
+                        .acceleration()
+                        .map_or(0.0, |acc| g[(row, acc)].abs() * l.acceleration);
+                    l.swing_angle * (1.0 + angles)
+                        + g[(row, layout.position())].abs() * x_bound(k)
+                        + g[(row, layout.velocity())].abs() * l.velocity
+                        + acc
+                        + h[row].abs() * u_max
+                        + offset.as_ref().map_or(0.0, |d| d[row].abs())
+                })
+                .collect();
+            match w.try_inverse() {
+                Some(inverse) => (0..blocks)
+                    .map(|b| (0..blocks).map(|c| inverse[(b, c)].abs() * rhs[c]).sum())
+                    .collect(),
+                None => vec![f64::INFINITY; blocks],
+            }
+        };
+        // The invariant model's rows, and so its rate bounds, are the same at every step
+        // when the angles do not see the position (whose bound grows with k).
+        let invariant = match dynamics {
+            Dynamics::Invariant(m) => (0..blocks)
+                .all(|r| m.g[(layout.swing(r), layout.position())] == 0.0)
+                .then(|| omega_max(1)),
+            _ => None,
         };
         let mut bounds = vec![u_max / self.input_scale; self.lp.num_vars];
-        let x_offset = (problem.start.position - problem.target.position).abs();
+        let mut per_state = vec![0.0; self.state_dim];
+        per_state[layout.velocity()] = l.velocity;
+        for b in 0..blocks {
+            per_state[layout.swing(b)] = l.swing_angle;
+        }
+        if let Some(acc) = layout.acceleration() {
+            per_state[acc] = l.acceleration;
+        }
         for k in 1..self.horizon {
-            let per_state = [
-                x_offset + k as f64 * dx,
-                l.velocity,
-                l.swing_angle,
-                omega_max(k),
-                l.acceleration,
-            ];
-            for (i, &b) in per_state.iter().enumerate().take(self.state_dim) {
+            per_state[layout.position()] = x_bound(k);
+            let varying;
+            let omegas = match &invariant {
+                Some(omegas) => omegas,
+                None => {
+                    varying = omega_max(k);
+                    &varying
+                }
+            };
+            for (b, &omega) in omegas.iter().enumerate() {
+                per_state[layout.rate(b)] = omega;
+            }
+            for (i, &b) in per_state.iter().enumerate() {
                 bounds[self.state_index(k, i).expect("k in 1..N")] = b / self.state_scale[i];
             }
         }
@@ -380,7 +434,9 @@ impl HorizonLp {
 /// one sample.
 /// Each scale is `K = `[`SCALE_SPAN`] times its size, but never above its limit (`θ_max w`
 /// for `ω`) and never below [`SCALE_FLOOR`] of it; the position's is the move's length. On the paper's cases every scale is the
-/// limit. The scaling changes the LP's conditioning, not its feasible set.
+/// limit. Every pendulum block gets the same `θ` and `ω` scales, with `w` the fastest mode
+/// ([`Problem::swing_frequency`]). The scaling changes the LP's conditioning, not its
+/// feasible set.
 #[derive(Debug, Clone, PartialEq)]
 pub struct Scales {
     /// `s_i` of each state component.
@@ -399,8 +455,9 @@ pub const SCALE_FLOOR: f64 = 1e-12;
 pub const POSITION_FLOOR: f64 = 1e-12;
 
 impl Scales {
-    /// The scales of `problem` for a model with `n` states (4 or 5).
-    pub fn of(problem: &Problem, n: usize) -> Self {
+    /// The scales of `problem` for a model with the states of `layout`.
+    pub fn of(problem: &Problem, layout: StateLayout) -> Self {
+        let n = layout.dim();
         let lim = &problem.limits;
         let s = &problem.start;
         let (l, g) = (problem.crane.rope_length, problem.crane.gravity);
@@ -437,15 +494,18 @@ impl Scales {
             }
         };
         let positions = s.position.abs().max(problem.target.position.abs());
-        let all = [
-            x.max(POSITION_FLOOR * positions).max(f64::MIN_POSITIVE),
-            scaled(v, lim.velocity),
-            scaled(theta, lim.swing_angle),
-            scaled(omega, lim.swing_angle * w),
-            scaled(a, lim.acceleration),
-        ];
+        let mut state = vec![0.0; n];
+        state[layout.position()] = x.max(POSITION_FLOOR * positions).max(f64::MIN_POSITIVE);
+        state[layout.velocity()] = scaled(v, lim.velocity);
+        for b in 0..layout.blocks {
+            state[layout.swing(b)] = scaled(theta, lim.swing_angle);
+            state[layout.rate(b)] = scaled(omega, lim.swing_angle * w);
+        }
+        if let Some(acc) = layout.acceleration() {
+            state[acc] = scaled(a, lim.acceleration);
+        }
         Scales {
-            state: all[..n].to_vec(),
+            state,
             input: scaled(u, problem.input_limit()),
         }
     }
@@ -611,13 +671,13 @@ mod scale_tests {
     #[test]
     fn the_paper_case_is_scaled_by_its_limits() {
         let p = paper_simulation();
-        let s = Scales::of(&p, 4);
+        let s = Scales::of(&p, StateLayout::single(ModelKind::Acceleration));
         let w = p.swing_frequency();
         assert_eq!(s.state, vec![10.0, 2.0, 0.1, 0.1 * w]);
         assert_eq!(s.input, 1.0);
         let mut jerk = p.clone();
         jerk.limits.jerk = Some(2.0);
-        let s = Scales::of(&jerk, 5);
+        let s = Scales::of(&jerk, StateLayout::single(ModelKind::Jerk));
         assert_eq!(s.state[4], 1.0);
         assert_eq!(s.input, 2.0);
     }
@@ -627,7 +687,7 @@ mod scale_tests {
         let mut p = paper_simulation();
         p.target.position = 1e-7;
         p.planner.sample_period = 0.1;
-        let s = Scales::of(&p, 4);
+        let s = Scales::of(&p, StateLayout::single(ModelKind::Acceleration));
         assert_eq!(s.state[0], 1e-7);
         // Every scale is proportional to the move, far below its limit.
         for (scale, limit) in s.state[1..]
@@ -638,7 +698,7 @@ mod scale_tests {
         }
         let mut q = p.clone();
         q.target.position = 2e-7;
-        let twice = Scales::of(&q, 4);
+        let twice = Scales::of(&q, StateLayout::single(ModelKind::Acceleration));
         for (a, b) in s.state.iter().zip(&twice.state) {
             assert!((b / a - 2.0).abs() < 1e-9, "{a} {b}");
         }

@@ -57,7 +57,7 @@ impl Intersample {
         let w2 = problem.crane.gravity / problem.crane.rope_length;
         let swing_curvature = w2 * lim.swing_angle + lim.acceleration / problem.crane.rope_length;
         let mut h_max = (8.0 * MARGIN_FRACTION * lim.swing_angle / swing_curvature).sqrt();
-        let jerk = match continuous.kind {
+        let jerk = match continuous.kind() {
             ModelKind::Jerk => lim.jerk.unwrap_or(0.0),
             ModelKind::Acceleration => 0.0,
         };

@@ -4,7 +4,7 @@
 use super::failure::{Attempt, AttemptProblem, FailureCause, SearchFailure};
 use super::work::{Purpose, Solve, Work};
 use crate::crane::discretize::{zero_order_hold, DiscreteModel};
-use crate::crane::model::ContinuousModel;
+use crate::crane::linear_model;
 use crate::planner::lp::certificate::{self, InfeasibilityCheck};
 use crate::planner::lp::dynamics_only;
 use crate::planner::lp::formulation::Dynamics;
@@ -85,11 +85,7 @@ impl<'a> HorizonOracle<'a> {
         backends: &'a [&'a dyn LpBackend],
         work: &'a Work<'a>,
     ) -> Self {
-        let continuous = ContinuousModel::crane(
-            problem.model_kind(),
-            problem.crane.rope_length,
-            problem.crane.gravity,
-        );
+        let continuous = linear_model(problem);
         let model = zero_order_hold(&continuous, problem.planner.sample_period);
         let intersample = problem
             .planner

@@ -1,0 +1,250 @@
+//! The double pendulum (a hook that swings too) planned end to end: the issue's case, the
+//! two methods, the outputs, the refusals, and random cranes.
+
+mod common;
+
+use common::{craneplan, example_path, json};
+use craneplan::problem::{Crane, Limits};
+use craneplan::{plan_by, Method, Problem, Status};
+use proptest::prelude::*;
+use serde_json::Value;
+
+fn column(doc: &Value, name: &str) -> Vec<f64> {
+    doc["trajectory"][name]
+        .as_array()
+        .unwrap_or_else(|| panic!("no column {name}"))
+        .iter()
+        .map(|v| v.as_f64().unwrap())
+        .collect()
+}
+
+fn max_abs(values: &[f64]) -> f64 {
+    values.iter().fold(0.0, |m, v| m.max(v.abs()))
+}
+
+/// The nonlinear double pendulum (this test's own Lagrangian, RK4 with 50 steps per sample)
+/// under the trolley accelerations `a`, each held for `dt`; returns the largest angle over
+/// the motion and the residual after it, `max |θ_i|, |ω_i|` at the end.
+fn run_nonlinear(a: &[f64], dt: f64, [l1, l2, m1, m2, g]: [f64; 5]) -> (f64, f64) {
+    let rates = |y: [f64; 4], acc: f64| {
+        let [t1, w1, t2, w2] = y;
+        let (s12, c12) = (t1 - t2).sin_cos();
+        // [[(m1+m2) l1, m2 l2 c12], [l1 c12, l2]] [θ1'', θ2''] = [r1, r2]
+        let r1 = -m2 * l2 * s12 * w2 * w2 - (m1 + m2) * (g * t1.sin() + acc * t1.cos());
+        let r2 = l1 * s12 * w1 * w1 - g * t2.sin() - acc * t2.cos();
+        let (m11, m12, m21, m22) = ((m1 + m2) * l1, m2 * l2 * c12, l1 * c12, l2);
+        let det = m11 * m22 - m12 * m21;
+        [
+            w1,
+            (r1 * m22 - m12 * r2) / det,
+            w2,
+            (m11 * r2 - m21 * r1) / det,
+        ]
+    };
+    let steps = 50;
+    let h = dt / steps as f64;
+    let mut y = [0.0; 4];
+    let mut peak = 0.0f64;
+    for &acc in a {
+        for _ in 0..steps {
+            let add = |y: [f64; 4], k: [f64; 4], c: f64| std::array::from_fn(|i| y[i] + c * k[i]);
+            let k1 = rates(y, acc);
+            let k2 = rates(add(y, k1, h / 2.0), acc);
+            let k3 = rates(add(y, k2, h / 2.0), acc);
+            let k4 = rates(add(y, k3, h), acc);
+            y = std::array::from_fn(|i| {
+                y[i] + h / 6.0 * (k1[i] + 2.0 * k2[i] + 2.0 * k3[i] + k4[i])
+            });
+            peak = peak.max(y[0].abs()).max(y[2].abs());
+        }
+    }
+    (peak, y.iter().fold(0.0f64, |m, v| m.max(v.abs())))
+}
+
+#[test]
+fn the_issues_double_pendulum_arrives_in_12_05_s_on_both_methods_with_a_proof() {
+    // l1 = 5 m, l2 = 1.5 m, hook 1 kg, payload 4 kg, 10 m at v <= 1, a <= 0.5, swing <= 0.1,
+    // T = 0.05: the issue's independent calculation finds 12.05 s.
+    let file = example_path("double-pendulum");
+    for method in ["fast", "reference"] {
+        let run = craneplan([
+            "plan".as_ref(),
+            file.as_os_str(),
+            "--format".as_ref(),
+            "json".as_ref(),
+            "--method".as_ref(),
+            method.as_ref(),
+        ]);
+        assert_eq!(run.code, Some(0), "{}", run.stderr);
+        let doc = json(&run.stdout);
+        assert_eq!(doc["samples"], 241, "{method}");
+        let readme =
+            std::fs::read_to_string(concat!(env!("CARGO_MANIFEST_DIR"), "/README.md")).unwrap();
+        assert!(readme.contains("**12.05 s (241 samples)** on both methods"));
+        assert_eq!(doc["arrival_time"], 12.05, "{method}");
+        assert_eq!(doc["infeasible_samples"], 240, "{method}");
+        assert_eq!(doc["certificate"]["farkas"]["proven"], true, "{method}");
+        // Both angles are columns, both within the limit, both at rest at the end.
+        let (theta, theta2, omega2) = (
+            column(&doc, "theta"),
+            column(&doc, "theta2"),
+            column(&doc, "omega2"),
+        );
+        assert!(max_abs(&theta) <= 0.1 * (1.0 + 1e-6));
+        assert!(max_abs(&theta2) <= 0.1 * (1.0 + 1e-6));
+        // The payload's angle is the one the limit holds here.
+        assert!(max_abs(&theta2) > 0.0995, "{}", max_abs(&theta2));
+        assert!(theta2.last().unwrap().abs() < 1e-9 && omega2.last().unwrap().abs() < 1e-9);
+        let mut keys: Vec<&str> = doc["trajectory"]
+            .as_object()
+            .unwrap()
+            .keys()
+            .map(String::as_str)
+            .collect();
+        keys.sort_unstable();
+        assert_eq!(
+            keys,
+            ["a", "omega", "omega2", "t", "theta", "theta2", "v", "x"]
+        );
+    }
+}
+
+#[test]
+fn the_plan_holds_on_the_nonlinear_double_pendulum_and_a_single_pendulum_plan_does_not() {
+    let parameters = [5.0, 1.5, 1.0, 4.0, 9.81];
+    let run = craneplan([
+        "plan".as_ref(),
+        example_path("double-pendulum").as_os_str(),
+        "--format".as_ref(),
+        "json".as_ref(),
+    ]);
+    let doc = json(&run.stdout);
+    let a = column(&doc, "a");
+    let (peak, residual) = run_nonlinear(&a[..a.len() - 1], 0.05, parameters);
+    // Planned on the linearization: within 1 % of the limit and nearly at rest on the
+    // nonlinear crane (angles of 0.1 rad differ from their sines by 0.17 %).
+    assert!(peak < 0.101, "{peak}");
+    assert!(residual < 2e-3, "{residual}");
+
+    // The paper's single pendulum at the total length 6.5 m, planned as if the hook did not
+    // swing, leaves both modes swinging on the same crane.
+    let mut single = std::fs::read_to_string(example_path("double-pendulum")).unwrap();
+    for key in ["rigging_length", "hook_mass", "payload_mass"] {
+        single = single
+            .lines()
+            .filter(|l| !l.starts_with(key))
+            .collect::<Vec<_>>()
+            .join("\n");
+    }
+    let single = single.replace("rope_length = 5.0", "rope_length = 6.5");
+    let dir = tempfile::tempdir().unwrap();
+    let path = dir.path().join("single.toml");
+    std::fs::write(&path, single).unwrap();
+    let run = craneplan([
+        "plan".as_ref(),
+        path.as_os_str(),
+        "--format".as_ref(),
+        "json".as_ref(),
+    ]);
+    assert_eq!(run.code, Some(0), "{}", run.stderr);
+    let a = column(&json(&run.stdout), "a");
+    let (_, residual_single) = run_nonlinear(&a[..a.len() - 1], 0.05, parameters);
+    eprintln!("residual on the nonlinear double pendulum: {residual} (double plan), {residual_single} (single plan at 6.5 m), peak {peak}");
+    assert!(
+        residual_single > 10.0 * residual && residual_single > 5e-3,
+        "{residual_single} vs {residual}"
+    );
+}
+
+#[test]
+fn a_rigging_without_its_masses_and_the_commands_that_cannot_model_it_are_refused() {
+    let dir = tempfile::tempdir().unwrap();
+    let path = dir.path().join("crane.toml");
+    let text = std::fs::read_to_string(example_path("double-pendulum")).unwrap();
+    std::fs::write(&path, text.replace("hook_mass = 1.0", "")).unwrap();
+    let run = craneplan(["plan".as_ref(), path.as_os_str()]);
+    assert_eq!(run.code, Some(2), "{}", run.stderr);
+    assert!(
+        run.stderr
+            .contains("line 7: crane.rigging_length = 1.5: needs crane.hook_mass too"),
+        "{}",
+        run.stderr
+    );
+    for command in ["compare", "simulate"] {
+        let run = craneplan([
+            command.as_ref(),
+            example_path("double-pendulum").as_os_str(),
+        ]);
+        assert_eq!(run.code, Some(2), "{command}: {}", run.stderr);
+        assert!(
+            run.stderr.contains(&format!(
+                "crane.rigging_length = 1.5: {command} does not support the double pendulum yet"
+            )),
+            "{}",
+            run.stderr
+        );
+    }
+    let recording = dir.path().join("run.csv");
+    std::fs::write(&recording, "t,x\n0,0\n1,1\n").unwrap();
+    let run = craneplan([
+        "evaluate".as_ref(),
+        example_path("double-pendulum").as_os_str(),
+        "--trajectory".as_ref(),
+        recording.as_os_str(),
+    ]);
+    assert_eq!(run.code, Some(2), "{}", run.stderr);
+    assert!(
+        run.stderr.contains("evaluate does not support"),
+        "{}",
+        run.stderr
+    );
+}
+
+fn any_double_pendulum() -> impl Strategy<Value = Problem> {
+    (
+        (1.0f64..8.0, 0.3f64..3.0, 0.5f64..5.0, 0.5f64..10.0),
+        (0.5f64..12.0, 0.05f64..0.2, 0.5f64..2.0, 0.3f64..1.5),
+        (any::<bool>(), any::<bool>(), 0.5f64..3.0),
+    )
+        .prop_map(
+            |((l1, l2, m1, m2), (target, swing, velocity, acceleration), (jerk, overshoot, j))| {
+                let crane = Crane::double(l1, l2, m1, m2, 9.81);
+                let mut p = Problem::new(
+                    crane,
+                    target,
+                    Limits::new(swing, velocity, acceleration),
+                    0.1,
+                );
+                // A tenth of the fastest mode's period, at most 0.1 s.
+                let period = 2.0 * std::f64::consts::PI / p.swing_frequency();
+                p.planner.sample_period = (period / 10.0).min(0.1);
+                p.limits.jerk = jerk.then_some(j);
+                p.planner.no_overshoot = overshoot;
+                p
+            },
+        )
+}
+
+proptest! {
+    #![proptest_config(ProptestConfig { cases: 12, ..ProptestConfig::default() })]
+
+    #[test]
+    fn random_double_pendulums_get_the_same_proven_minimum_on_both_methods(p in any_double_pendulum()) {
+        prop_assert!(p.validate().is_ok(), "{:?}", p.validate());
+        let fast = plan_by(&p, Method::Fast).unwrap();
+        let reference = plan_by(&p, Method::Reference).unwrap();
+        prop_assert_eq!(fast.status(), Status::Optimal, "{:?}", fast.message());
+        prop_assert_eq!(reference.status(), Status::Optimal, "{:?}", reference.message());
+        let (f, r) = (fast.optimal().unwrap(), reference.optimal().unwrap());
+        prop_assert_eq!(f.certificate.samples, r.certificate.samples);
+        for o in [f, r] {
+            if o.certificate.samples > 1 {
+                prop_assert!(o.certificate.infeasibility.unwrap().farkas.proven);
+            }
+            let tr = &o.trajectory;
+            let payload = tr.theta2.as_deref().expect("the payload's column");
+            prop_assert!(max_abs(payload) <= p.limits.swing_angle * (1.0 + 1e-6));
+            prop_assert!(max_abs(&tr.theta) <= p.limits.swing_angle * (1.0 + 1e-6));
+        }
+    }
+}
