@@ -1,6 +1,7 @@
 //! A seeded soak over random problems of every kind the planner accepts: moving and swinging
-//! starts, both input models, no_overshoot, between_samples, the nonlinear crane, moves from
-//! a nanometre to a hundred metres and limits at the edges of the documented range.
+//! starts, both input models, no_overshoot, between_samples, the nonlinear crane, the double
+//! pendulum (a hook that swings too), moves from a nanometre to a hundred metres and limits at
+//! the edges of the documented range.
 //!
 //! Every case is planned on the fast path. Every plan is re-simulated by this program's own
 //! integrator (classical RK4 at 256 steps per sample, written here, sharing nothing with the
@@ -134,29 +135,58 @@ fn problem(r: &mut Random, tiny: bool) -> Problem {
         p.start.swing_angle = p.start.swing_angle.clamp(-0.9, 0.9) * p.limits.swing_angle;
     }
     p.planner.max_duration = Some((50.0 * duration).clamp(5.0 * t, 40_000.0 * t));
+    // Drawn last, so that the other kinds keep the cases of earlier soaks.
+    if r.chance(0.15) {
+        double_pendulum(r, &mut p);
+    }
     p
 }
 
-/// `[x, v, θ, ω, a]' = [v, a, ω, −(g θ + a)/l, j]` on the linear crane, or with `sin θ`,
-/// `cos θ` (eq. 1) on the nonlinear one.
-fn derivative(y: [f64; 5], jerk: f64, l: f64, g: f64, nonlinear: bool) -> [f64; 5] {
-    let [_, v, theta, omega, a] = y;
-    let swing = if nonlinear {
-        -(g * theta.sin() + theta.cos() * a) / l
-    } else {
-        -(g * theta + a) / l
+/// Makes `p` a double pendulum (what it supports: a start with the swing at rest, limits at
+/// the samples, the linear model), sampled within a quarter of its fast mode's period.
+fn double_pendulum(r: &mut Random, p: &mut Problem) {
+    let (l1, g) = (p.crane.rope_length, p.crane.gravity);
+    p.crane = Crane::double(
+        l1,
+        r.log(0.05, 1.0) * l1,
+        r.log(0.1, 50.0),
+        r.log(0.1, 50.0),
+        g,
+    );
+    p.start.swing_angle = 0.0;
+    p.start.swing_rate = 0.0;
+    p.planner.between_samples = false;
+    p.planner.model = SwingModel::Linear;
+    let quarter = std::f64::consts::FRAC_PI_2 / p.swing_frequency();
+    let t = p.planner.sample_period.min(quarter);
+    let cap = p.max_duration().min(40_000.0 * t);
+    p.planner.sample_period = t;
+    p.planner.max_duration = Some(cap);
+}
+
+/// `[x, v, θ, ω, θ2, ω2, a]' = [v, a, ω, θ'', ω2, θ2'', j]`: on the linear crane
+/// `θ'' = −(g θ + a)/l` (eq. 2) and `θ2` unused, with `sin θ`, `cos θ` (eq. 1) on the
+/// nonlinear one; on the double pendulum the linearized pair
+/// `(m1+m2) l1 θ'' + m2 l2 θ2'' = −(m1+m2)(a + g θ)`, `l1 θ'' + l2 θ2'' = −(a + g θ2)`.
+fn derivative(y: [f64; 7], jerk: f64, crane: &Crane, nonlinear: bool) -> [f64; 7] {
+    let [_, v, theta, omega, theta2, omega2, a] = y;
+    let (l, g) = (crane.rope_length, crane.gravity);
+    let (swing, swing2) = match (crane.rigging_length, crane.hook_mass, crane.payload_mass) {
+        (Some(l2), Some(m1), Some(m2)) => {
+            // Eliminate θ2'' from the first equation with the second.
+            let swing = (-(m1 + m2) * (a + g * theta) + m2 * (a + g * theta2)) / (m1 * l);
+            (swing, (-(a + g * theta2) - l * swing) / l2)
+        }
+        _ if nonlinear => (-(g * theta.sin() + theta.cos() * a) / l, 0.0),
+        _ => (-(g * theta + a) / l, 0.0),
     };
-    [v, a, omega, swing, jerk]
+    [v, a, omega, swing, omega2, swing2, jerk]
 }
 
 /// What the independent re-simulation found wrong, if anything.
 fn check(p: &Problem, inputs: &[f64]) -> Option<String> {
     const STEPS: usize = 256;
-    let (l, g, t) = (
-        p.crane.rope_length,
-        p.crane.gravity,
-        p.planner.sample_period,
-    );
+    let t = p.planner.sample_period;
     let nonlinear = p.planner.model == SwingModel::Nonlinear;
     let jerk_model = p.limits.jerk.is_some();
     let s = &p.start;
@@ -165,25 +195,27 @@ fn check(p: &Problem, inputs: &[f64]) -> Option<String> {
         s.velocity,
         s.swing_angle,
         s.swing_rate,
+        0.0,
+        0.0,
         s.acceleration,
     ];
     let h = t / STEPS as f64;
     let lim = &p.limits;
     let slack = 1e-5;
-    let (mut swing, mut speed, mut acc) = (y[2].abs(), y[1].abs(), y[4].abs());
+    let (mut swing, mut speed, mut acc) = (y[2].abs(), y[1].abs(), y[6].abs());
     let mut x_travel = (y[0] - p.target.position).abs();
-    let mut peaks = [y[1].abs(), y[2].abs(), y[3].abs(), y[4].abs()];
+    let mut peaks = [0.0f64; 6];
     let between = p.planner.between_samples || nonlinear;
     for &u in inputs {
-        let (jerk, held) = if jerk_model { (u, y[4]) } else { (0.0, u) };
-        y[4] = held;
+        let (jerk, held) = if jerk_model { (u, y[6]) } else { (0.0, u) };
+        y[6] = held;
         acc = acc.max(held.abs());
         if jerk_model && u.abs() > lim.jerk.unwrap_or(0.0) * (1.0 + slack) {
             return Some(format!("jerk {u} over the limit"));
         }
         for step in 0..STEPS {
-            let f = |y: [f64; 5]| derivative(y, jerk, l, g, nonlinear);
-            let add = |y: [f64; 5], k: [f64; 5], c: f64| std::array::from_fn(|i| y[i] + c * k[i]);
+            let f = |y: [f64; 7]| derivative(y, jerk, &p.crane, nonlinear);
+            let add = |y: [f64; 7], k: [f64; 7], c: f64| std::array::from_fn(|i| y[i] + c * k[i]);
             let k1 = f(y);
             let k2 = f(add(y, k1, h / 2.0));
             let k3 = f(add(y, k2, h / 2.0));
@@ -192,7 +224,7 @@ fn check(p: &Problem, inputs: &[f64]) -> Option<String> {
                 y[i] + h / 6.0 * (k1[i] + 2.0 * k2[i] + 2.0 * k3[i] + k4[i])
             });
             if between || step + 1 == STEPS {
-                swing = swing.max(y[2].abs());
+                swing = swing.max(y[2].abs()).max(y[4].abs());
                 speed = speed.max(y[1].abs());
             }
         }
@@ -206,7 +238,7 @@ fn check(p: &Problem, inputs: &[f64]) -> Option<String> {
             return Some(format!("overshoots to x = {}", y[0]));
         }
     }
-    acc = acc.max(if jerk_model { y[4].abs() } else { 0.0 });
+    acc = acc.max(if jerk_model { y[6].abs() } else { 0.0 });
     let over = |value: f64, limit: f64| value > limit * (1.0 + slack) + 1e-12;
     if over(swing, lim.swing_angle) {
         return Some(format!("swing {swing} over {}", lim.swing_angle));
@@ -224,8 +256,11 @@ fn check(p: &Problem, inputs: &[f64]) -> Option<String> {
             "ends {miss} m from the target (travel {x_travel} m)"
         ));
     }
-    for (i, name) in ["v", "theta", "omega", "a"].iter().enumerate() {
-        let end = if i == 3 && !jerk_model { 0.0 } else { y[i + 1] };
+    for (i, name) in ["v", "theta", "omega", "theta2", "omega2", "a"]
+        .iter()
+        .enumerate()
+    {
+        let end = if i == 5 && !jerk_model { 0.0 } else { y[i + 1] };
         if end.abs() > 1e-5 * peaks[i] + 1e-12 {
             return Some(format!("ends with {name} = {end} (peak {})", peaks[i]));
         }

@@ -157,7 +157,77 @@ fn the_plan_holds_on_the_nonlinear_double_pendulum_and_a_single_pendulum_plan_do
 }
 
 #[test]
-fn a_rigging_without_its_masses_and_the_commands_that_cannot_model_it_are_refused() {
+fn compare_runs_every_method_on_the_double_pendulum() {
+    // The case: two-mode ZV shaping takes about 15 s, the minimum-time plan 12.05 s.
+    let run = craneplan([
+        "compare".as_ref(),
+        example_path("double-pendulum").as_os_str(),
+        "--format".as_ref(),
+        "json".as_ref(),
+    ]);
+    assert_eq!(run.code, Some(0), "{}", run.stderr);
+    let doc = json(&run.stdout);
+    let methods = doc["methods"].as_array().unwrap();
+    let names: Vec<&str> = methods
+        .iter()
+        .map(|m| m["name"].as_str().unwrap())
+        .collect();
+    assert_eq!(
+        names,
+        ["mttp", "bang-bang", "zv-zv", "zvd-zvd", "single-pendulum"]
+    );
+    let method = |name: &str| methods.iter().find(|m| m["name"] == name).unwrap();
+    let f = |m: &Value, key: &str| m[key].as_f64().unwrap();
+    let mttp = method("mttp");
+    assert_eq!(f(mttp, "arrival_time"), 12.05);
+    assert!(f(mttp, "residual_swing") < 1e-9);
+    assert!(mttp["satisfies"]["swing"].as_bool().unwrap());
+    // The normal modes from the characteristic equation, written out here:
+    // m1 l1 l2 λ² − (m1+m2) g (l1+l2) λ + (m1+m2) g² = 0.
+    let (l1, l2, m1, m2, g) = (5.0f64, 1.5f64, 1.0f64, 4.0f64, 9.81f64);
+    let (qa, qb, qc) = (m1 * l1 * l2, -(m1 + m2) * g * (l1 + l2), (m1 + m2) * g * g);
+    let root = (qb * qb - 4.0 * qa * qc).sqrt();
+    let modes = [(-qb - root) / (2.0 * qa), (-qb + root) / (2.0 * qa)].map(f64::sqrt);
+    // The rigid move (10 m at 1 m/s and 0.5 m/s²: 12 s), delayed by half a period of each
+    // mode for ZV and a whole period for ZVD, and nothing left swinging on either mode.
+    let pi = std::f64::consts::PI;
+    for (name, periods) in [("zv-zv", 1.0), ("zvd-zvd", 2.0)] {
+        let m = method(name);
+        let expected = 12.0 + periods * modes.iter().map(|w| pi / w).sum::<f64>();
+        assert!(
+            (f(m, "arrival_time") - expected).abs() < 1e-6,
+            "{name}: {} vs {expected}",
+            f(m, "arrival_time")
+        );
+        assert!(
+            f(m, "residual_swing") < 1e-9,
+            "{name}: {}",
+            f(m, "residual_swing")
+        );
+        assert!(m["satisfies"]["swing"].as_bool().unwrap());
+    }
+    assert!((f(method("zv-zv"), "arrival_time") - 15.0).abs() < 0.01);
+    // Planned for one rope of 6.5 m, the plan breaks the swing limit on the real crane and
+    // leaves it swinging.
+    let single = method("single-pendulum");
+    assert!(!single["satisfies"]["swing"].as_bool().unwrap());
+    assert!(
+        f(single, "residual_swing") > 0.02,
+        "{}",
+        f(single, "residual_swing")
+    );
+    let readme =
+        std::fs::read_to_string(concat!(env!("CARGO_MANIFEST_DIR"), "/README.md")).unwrap();
+    assert!(readme.contains("two-mode ZV shaping takes **15.00 s**"));
+    assert!(readme.contains("two-mode ZVD 18.00 s"));
+    assert!((f(method("zvd-zvd"), "arrival_time") - 18.0).abs() < 0.005);
+    assert!(readme.contains("leaves it swinging (1.43°)"));
+    let residual = f(single, "residual_swing").to_degrees();
+    assert!((residual - 1.43).abs() < 0.005, "{residual}");
+}
+
+#[test]
+fn a_rigging_without_its_masses_and_the_commands_that_cannot_model_it_yet_are_refused() {
     let dir = tempfile::tempdir().unwrap();
     let path = dir.path().join("crane.toml");
     let text = std::fs::read_to_string(example_path("double-pendulum")).unwrap();
@@ -170,20 +240,18 @@ fn a_rigging_without_its_masses_and_the_commands_that_cannot_model_it_are_refuse
         "{}",
         run.stderr
     );
-    for command in ["compare", "simulate"] {
-        let run = craneplan([
-            command.as_ref(),
-            example_path("double-pendulum").as_os_str(),
-        ]);
-        assert_eq!(run.code, Some(2), "{command}: {}", run.stderr);
-        assert!(
-            run.stderr.contains(&format!(
-                "crane.rigging_length = 1.5: {command} does not support the double pendulum yet"
-            )),
-            "{}",
-            run.stderr
-        );
-    }
+    let run = craneplan([
+        "simulate".as_ref(),
+        example_path("double-pendulum").as_os_str(),
+    ]);
+    assert_eq!(run.code, Some(2), "{}", run.stderr);
+    assert!(
+        run.stderr.contains(
+            "crane.rigging_length = 1.5: simulate does not support the double pendulum yet"
+        ),
+        "{}",
+        run.stderr
+    );
     let recording = dir.path().join("run.csv");
     std::fs::write(&recording, "t,x\n0,0\n1,1\n").unwrap();
     let run = craneplan([

@@ -11,7 +11,7 @@ use crate::crane::trajectory::Trajectory;
 use crate::error::Error;
 use crate::planner::plan::plan_with;
 use crate::planner::settings::PlanSettings;
-use crate::problem::{Problem, SwingModel};
+use crate::problem::{Crane, Problem, SwingModel};
 
 /// One method's motion and what it does.
 #[derive(Debug, Clone, PartialEq)]
@@ -44,6 +44,9 @@ pub fn label(name: &str) -> &'static str {
         "bang-bang" => "bang-bang",
         "zv" => "ZV shaper",
         "zvd" => "ZVD shaper",
+        "zv-zv" => "two-mode ZV shaper",
+        "zvd-zvd" => "two-mode ZVD shaper",
+        "single-pendulum" => "single-pendulum plan",
         _ => "method",
     }
 }
@@ -51,7 +54,6 @@ pub fn label(name: &str) -> &'static str {
 /// Runs every method on `problem` (validated first), planning with `settings`.
 pub fn compare(problem: &Problem, settings: &PlanSettings) -> Result<Comparison, Error> {
     problem.validate()?;
-    super::single_pendulum_only(problem, "compare")?;
     let mut comparison = Comparison {
         methods: Vec::new(),
         notes: Vec::new(),
@@ -63,12 +65,23 @@ pub fn compare(problem: &Problem, settings: &PlanSettings) -> Result<Comparison,
             mttp.message().unwrap_or_else(|| "no plan".into()),
         )),
     };
-    let candidates: [(&'static str, Result<Motion, Unavailable>); 4] = [
+    let double = problem.crane.is_double();
+    let shaper_name = |s: Shaper| if double { s.two_mode_name() } else { s.name() };
+    let mut candidates: Vec<(&'static str, Result<Motion, Unavailable>)> = vec![
         ("mttp", mttp_motion),
         ("bang-bang", bang_bang_motion(problem, settings)),
-        (Shaper::Zv.name(), shaped_motion(problem, Shaper::Zv)),
-        (Shaper::Zvd.name(), shaped_motion(problem, Shaper::Zvd)),
+        (shaper_name(Shaper::Zv), shaped_motion(problem, Shaper::Zv)),
+        (
+            shaper_name(Shaper::Zvd),
+            shaped_motion(problem, Shaper::Zvd),
+        ),
     ];
+    if let (true, Some(rigging)) = (double, problem.crane.rigging_length) {
+        candidates.push((
+            "single-pendulum",
+            single_pendulum_motion(problem, rigging, settings),
+        ));
+    }
     for (name, motion) in candidates {
         match motion {
             Ok(motion) => {
@@ -85,6 +98,18 @@ pub fn compare(problem: &Problem, settings: &PlanSettings) -> Result<Comparison,
             Err(why) => comparison.notes.push(format!("{name} left out: {why}")),
         }
     }
+    if double {
+        comparison.notes.push(format!(
+            "on the double pendulum max|θ| and the residual are over both angles (the hook's and \
+             the payload's), the angles between samples on a grid of {} points per period of \
+             the fast mode; the shapers act on both modes; the single-pendulum plan is made for \
+             one rope of the whole length {} m",
+            crate::analysis::metrics::GRID_PER_PERIOD,
+            crate::numbers::approx(
+                problem.crane.rope_length + problem.crane.rigging_length.unwrap_or(0.0)
+            ),
+        ));
+    }
     if problem.planner.model == SwingModel::Nonlinear {
         comparison.notes.push(
             "every method is measured on the small-angle model (eq. 2); the minimum-time plan \
@@ -93,6 +118,25 @@ pub fn compare(problem: &Problem, settings: &PlanSettings) -> Result<Comparison,
         );
     }
     Ok(comparison)
+}
+
+/// The minimum-time plan for the single pendulum of the whole length `l1 + l2` (the hook
+/// taken as not swinging), as a planner for one rope would make it; it is measured on the
+/// double pendulum like every other method.
+fn single_pendulum_motion(
+    problem: &Problem,
+    rigging: f64,
+    settings: &PlanSettings,
+) -> Result<Motion, Unavailable> {
+    let mut single = problem.clone();
+    single.crane = Crane::new(problem.crane.rope_length + rigging, problem.crane.gravity);
+    let plan = plan_with(&single, settings).map_err(|e| Unavailable::NoPlan(e.to_string()))?;
+    match plan.optimal() {
+        Some(optimal) => Ok(Motion::from_trajectory(&optimal.trajectory)),
+        None => Err(Unavailable::NoPlan(
+            plan.message().unwrap_or_else(|| "no plan".into()),
+        )),
+    }
 }
 
 impl Comparison {

@@ -6,12 +6,25 @@
 //! ([`closed_form::max_abs_swing`]). The jerk is unbounded where the acceleration jumps,
 //! including at the start and at the stop. The residual swing is the amplitude
 //! `√(θ² + (ω/w)²)` of the free pendulum after the trolley stops.
+//!
+//! On the double pendulum each normal mode is a single pendulum driven by the trolley
+//! ([`crate::crane::double_pendulum::Mode`]), so each mode is exact in closed form too; the
+//! angles are sums of the two modes, and their largest values over a segment are taken on a
+//! grid of [`GRID_PER_PERIOD`] points per period of the fast mode (at least
+//! [`GRID_PER_SEGMENT`] per segment). The residual swing is the largest angle the free swing
+//! can reach, `max_b Σ_i |shape_bi| A_i` with `A_i` each mode's amplitude.
 
 use crate::analysis::motion::Motion;
-use crate::crane::closed_form::{self, advance};
+use crate::crane::closed_form::{self, advance, CraneState};
+use crate::crane::double_pendulum::{DoublePendulum, Mode};
 use crate::planner::verify::LIMIT_TOLERANCE;
 use crate::problem::{Crane, Limits};
 use serde::Serialize;
+
+/// Grid points per period of the fast mode for the double pendulum's angles (module docs).
+pub const GRID_PER_PERIOD: f64 = 64.0;
+/// Fewest grid points per segment for the double pendulum's angles.
+pub const GRID_PER_SEGMENT: usize = 16;
 
 /// Acceleration jumps smaller than this, relative to `max(1 m/s², |a|)`, count as continuous.
 pub const JUMP_TOLERANCE: f64 = 1e-9;
@@ -77,13 +90,21 @@ impl Metrics {
     }
 }
 
-/// Measures `motion` on `crane`.
+/// Measures `motion` on `crane` (a single or a double pendulum).
 pub fn measure(motion: &Motion, crane: &Crane) -> Metrics {
-    let (l, g) = (crane.rope_length, crane.gravity);
-    let starts = motion.segment_starts(crane);
+    match DoublePendulum::of(crane) {
+        Some(double) => measure_double(motion, &double),
+        None => measure_single(motion, crane),
+    }
+}
+
+/// The trolley's figures (time, velocity, acceleration, jerk) of `motion`; swing left at 0.
+fn measure_trolley(motion: &Motion) -> Metrics {
+    // The trolley does not depend on the pendulum: any crane gives the same x, v, a.
+    let starts = motion.segment_starts(&Crane::new(1.0, 1.0));
     let mut m = Metrics {
         arrival_time: motion.duration(),
-        max_swing: motion.start.theta.abs(),
+        max_swing: 0.0,
         max_velocity: motion.start.v.abs(),
         max_acceleration: motion.start.a.abs(),
         max_jerk: Some(0.0),
@@ -91,21 +112,71 @@ pub fn measure(motion: &Motion, crane: &Crane) -> Metrics {
     };
     let mut previous_a = motion.start.a;
     for (seg, &s) in motion.segments.iter().zip(&starts) {
-        let end = advance(s, seg.jerk, seg.duration, l, g);
         if jumps(previous_a, seg.acceleration) {
             m.max_jerk = None;
         }
-        previous_a = end.a;
+        let end_a = s.a + seg.jerk * seg.duration;
+        previous_a = end_a;
         m.max_jerk = m.max_jerk.map(|j| j.max(seg.jerk.abs()));
-        m.max_acceleration = m.max_acceleration.max(s.a.abs()).max(end.a.abs());
+        m.max_acceleration = m.max_acceleration.max(s.a.abs()).max(end_a.abs());
         m.max_velocity = m
             .max_velocity
             .max(segment_max_speed(s.v, s.a, seg.jerk, seg.duration));
-        let swing = closed_form::max_abs_swing(s, seg.jerk, seg.duration, l, g);
-        m.max_swing = m.max_swing.max(swing);
     }
     if jumps(previous_a, 0.0) {
         m.max_jerk = None;
+    }
+    m
+}
+
+/// The double pendulum's angles over `motion` from its two modes (module docs).
+fn measure_double(motion: &Motion, double: &DoublePendulum) -> Metrics {
+    let mut m = measure_trolley(motion);
+    let modes = double.modes();
+    let cranes = modes.map(|mode| Crane::new(mode.length(), mode.gravity()));
+    let starts = cranes.clone().map(|c| motion.segment_starts(&c));
+    let fast = modes[1].frequency;
+    let angles = |etas: &[CraneState; 2]| -> [f64; 2] {
+        std::array::from_fn(|b| (0..2).map(|i| modes[i].shape[b] * etas[i].theta).sum())
+    };
+    for (k, seg) in motion.segments.iter().enumerate() {
+        let per_period = seg.duration * fast / (2.0 * std::f64::consts::PI) * GRID_PER_PERIOD;
+        let points = GRID_PER_SEGMENT.max(per_period.ceil() as usize);
+        for p in 0..=points {
+            let tau = seg.duration * p as f64 / points as f64;
+            let etas: [CraneState; 2] = std::array::from_fn(|i| {
+                let c = &cranes[i];
+                advance(starts[i][k], seg.jerk, tau, c.rope_length, c.gravity)
+            });
+            let [theta1, theta2] = angles(&etas);
+            m.max_swing = m.max_swing.max(theta1.abs()).max(theta2.abs());
+        }
+    }
+    let ends: [CraneState; 2] = std::array::from_fn(|i| *starts[i].last().expect("final state"));
+    let amplitudes: [f64; 2] =
+        std::array::from_fn(|i| ends[i].theta.hypot(ends[i].omega / modes[i].frequency));
+    m.residual_swing = (0..2)
+        .map(|b| residual_of(&modes, &amplitudes, b))
+        .fold(0.0, f64::max);
+    m
+}
+
+/// The largest `|θ_b|` the free swing of modes with `amplitudes` can reach.
+fn residual_of(modes: &[Mode; 2], amplitudes: &[f64; 2], b: usize) -> f64 {
+    (0..2)
+        .map(|i| modes[i].shape[b].abs() * amplitudes[i])
+        .sum()
+}
+
+/// Measures `motion` on the single pendulum of `crane`.
+fn measure_single(motion: &Motion, crane: &Crane) -> Metrics {
+    let (l, g) = (crane.rope_length, crane.gravity);
+    let starts = motion.segment_starts(crane);
+    let mut m = measure_trolley(motion);
+    m.max_swing = motion.start.theta.abs();
+    for (seg, &s) in motion.segments.iter().zip(&starts) {
+        let swing = closed_form::max_abs_swing(s, seg.jerk, seg.duration, l, g);
+        m.max_swing = m.max_swing.max(swing);
     }
     let last = starts.last().expect("segment_starts has the final state");
     let w = (g / l).sqrt();

@@ -11,6 +11,7 @@
 //! ([`crate::crane::closed_form::advance`]), so sampling and measuring need no numerical integration.
 
 use crate::crane::closed_form::{advance, CraneState};
+use crate::crane::double_pendulum::DoublePendulum;
 use crate::crane::trajectory::Trajectory;
 use crate::problem::Crane;
 
@@ -125,7 +126,47 @@ impl Motion {
 
     /// Samples the motion at `t_k = k dt`, `k = 0 … ⌈until/dt⌉`. The `a` column is the
     /// acceleration just after `t_k`; the `jerk` column is present when `with_jerk`.
+    /// On the double pendulum `theta`, `omega` are the hook's and `theta2`, `omega2` the
+    /// payload's, each the sum of the two modes ([`crate::crane::double_pendulum::Mode`]).
     pub fn sample(&self, dt: f64, until: f64, crane: &Crane, with_jerk: bool) -> Trajectory {
+        match DoublePendulum::of(crane) {
+            Some(double) => self.sample_double(dt, until, &double, with_jerk),
+            None => self.sample_single(dt, until, crane, with_jerk),
+        }
+    }
+
+    fn sample_double(
+        &self,
+        dt: f64,
+        until: f64,
+        double: &DoublePendulum,
+        with_jerk: bool,
+    ) -> Trajectory {
+        let modes = double.modes();
+        let runs = modes.map(|m| {
+            let c = Crane::new(m.length(), m.gravity());
+            self.sample_single(dt, until, &c, with_jerk)
+        });
+        let mut tr = runs[0].clone().with_payload_columns();
+        let combine = |b: usize, column: fn(&Trajectory) -> &Vec<f64>| -> Vec<f64> {
+            (0..tr.t.len())
+                .map(|k| {
+                    (0..2)
+                        .map(|i| modes[i].shape[b] * column(&runs[i])[k])
+                        .sum()
+                })
+                .collect()
+        };
+        let (theta, omega) = (combine(0, |t| &t.theta), combine(0, |t| &t.omega));
+        let (theta2, omega2) = (combine(1, |t| &t.theta), combine(1, |t| &t.omega));
+        tr.theta = theta;
+        tr.omega = omega;
+        tr.theta2 = Some(theta2);
+        tr.omega2 = Some(omega2);
+        tr
+    }
+
+    fn sample_single(&self, dt: f64, until: f64, crane: &Crane, with_jerk: bool) -> Trajectory {
         let starts = self.segment_starts(crane);
         let count = (until / dt - 1e-9).ceil().max(0.0) as usize + 1;
         let mut tr = Trajectory::with_capacity(count, with_jerk);

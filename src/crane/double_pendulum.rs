@@ -49,6 +49,31 @@ pub struct DoublePendulum {
 /// The angles and rates of both blocks: `[θ1, ω1, θ2, ω2]` (rad, rad/s).
 pub type Swing = [f64; 4];
 
+/// One normal mode of the linearized double pendulum: the angles are
+/// `[θ1, θ2] = Σ_i shape_i η_i` with `η_i'' = −w_i² η_i − gain_i a`, each mode a single
+/// pendulum of length `1/gain_i` under gravity `w_i²/gain_i` driven by the trolley.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct Mode {
+    /// `w_i` (rad/s).
+    pub frequency: f64,
+    /// `gain_i > 0` (1/m).
+    pub gain: f64,
+    /// `[θ1, θ2]` per unit of `η_i`: the hook's component is 1.
+    pub shape: [f64; 2],
+}
+
+impl Mode {
+    /// The length `1/gain` of the single pendulum this mode is (m).
+    pub fn length(&self) -> f64 {
+        1.0 / self.gain
+    }
+
+    /// The gravity `w²/gain` of the single pendulum this mode is (m/s²).
+    pub fn gravity(&self) -> f64 {
+        self.frequency * self.frequency / self.gain
+    }
+}
+
 impl DoublePendulum {
     /// The double pendulum of `crane`, when it has a rigging length and both masses.
     pub fn of(crane: &Crane) -> Option<Self> {
@@ -99,6 +124,28 @@ impl DoublePendulum {
         let fast = (-qb + (qb * qb - 4.0 * qa * qc).max(0.0).sqrt()) / (2.0 * qa);
         let slow = qc / (qa * fast);
         [slow.sqrt(), fast.sqrt()]
+    }
+
+    /// The two normal modes, the slow one first. With `θ'' = −K θ − (a/l1) e1` (module docs),
+    /// `K [1, r_i]ᵀ = λ_i [1, r_i]ᵀ` gives `r_i = (λ_i − K11)/K12`, and `e1 = Σ_i c_i [1, r_i]ᵀ`
+    /// gives `c_1 = r_2/(r_2 − r_1)`, `c_2 = −r_1/(r_2 − r_1)`, so `gain_i = c_i/l1`. A mode
+    /// with a negative gain is flipped (`η_i → −η_i`), which keeps the hook's component at
+    /// ±1. Requires `m2 > 0` (`K12 ≠ 0`).
+    pub fn modes(&self) -> [Mode; 2] {
+        let (l1, _, m1, m2, g) = self.parameters();
+        let k11 = (m1 + m2) * g / (m1 * l1);
+        let k12 = -m2 * g / (m1 * l1);
+        let [slow, fast] = self.mode_frequencies();
+        let r = [slow, fast].map(|w| (w * w - k11) / k12);
+        let c = [r[1] / (r[1] - r[0]), -r[0] / (r[1] - r[0])];
+        std::array::from_fn(|i| {
+            let sign = c[i].signum();
+            Mode {
+                frequency: [slow, fast][i],
+                gain: sign * c[i] / l1,
+                shape: [sign, sign * r[i]],
+            }
+        })
     }
 
     /// `[θ1'', θ2'']` of the nonlinear double pendulum (module docs) at `swing` with the
@@ -179,6 +226,43 @@ mod tests {
         }
         let [slow, fast] = p.mode_frequencies();
         assert!(slow < fast);
+    }
+
+    #[test]
+    fn the_modes_rebuild_the_linear_model_and_its_response() {
+        // A held acceleration from rest: the exact discretization of the 4-state blocks
+        // against the sum of the two modes, each the single pendulum's closed form.
+        use crate::crane::closed_form::{advance, CraneState};
+        use crate::crane::discretize::zero_order_hold;
+        for p in [
+            crane(),
+            DoublePendulum {
+                rope_length: 5.0,
+                rigging_length: 1.5,
+                hook_mass: 1.0,
+                payload_mass: 4.0,
+                gravity: 9.81,
+            },
+        ] {
+            let modes = p.modes();
+            assert!(modes.iter().all(|m| m.gain > 0.0));
+            let d = zero_order_hold(&p.linear_model(ModelKind::Acceleration), 0.7);
+            let l = p.layout(ModelKind::Acceleration);
+            let a = 0.4;
+            let mut q = nalgebra::DVector::zeros(l.dim());
+            let mut etas = [CraneState::default(); 2];
+            for _ in 0..9 {
+                q = d.step(&q, a);
+                for (eta, m) in etas.iter_mut().zip(&modes) {
+                    eta.a = a;
+                    *eta = advance(*eta, 0.0, 0.7, m.length(), m.gravity());
+                }
+                for (b, index) in [l.swing(0), l.swing(1)].into_iter().enumerate() {
+                    let sum: f64 = (0..2).map(|i| modes[i].shape[b] * etas[i].theta).sum();
+                    assert!((sum - q[index]).abs() < 1e-10, "{sum} vs {}", q[index]);
+                }
+            }
+        }
     }
 
     #[test]

@@ -10,12 +10,17 @@
 //! `|j|` stay within the rigid profile's limits. The move takes `τ_last` longer. The swing during
 //! the move is whatever it is; [`crate::analysis::metrics`] measures it.
 //!
+//! On the double pendulum the shaper is applied once per normal mode (two-mode shaping: the
+//! shaper at the slow mode convolved with the shaper at the fast mode), which cancels both
+//! modes' residual swing and adds both delays.
+//!
 //! Reference: N. C. Singer, W. P. Seering, "Preshaping command inputs to reduce system
 //! vibration", ASME J. Dyn. Sys. Meas. Control 112 (1990).
 
 use super::rigid_body::rigid_body_motion;
 use super::Unavailable;
 use crate::analysis::motion::{Motion, Segment};
+use crate::crane::double_pendulum::DoublePendulum;
 use crate::problem::Problem;
 
 /// A shaper: impulses `(time, amplitude)` for a pendulum of natural frequency `w` (rad/s).
@@ -37,6 +42,14 @@ impl Shaper {
         }
     }
 
+    /// The two-mode shaper's name in reports: `zv-zv`, `zvd-zvd`.
+    pub fn two_mode_name(self) -> &'static str {
+        match self {
+            Shaper::Zv => "zv-zv",
+            Shaper::Zvd => "zvd-zvd",
+        }
+    }
+
     /// The impulses for natural frequency `w`.
     pub fn impulses(self, w: f64) -> Vec<(f64, f64)> {
         let half = std::f64::consts::PI / w;
@@ -47,13 +60,16 @@ impl Shaper {
     }
 }
 
-/// The rigid-body move of `problem` shaped by `shaper`.
+/// The rigid-body move of `problem` shaped by `shaper`, once per swing mode of its crane.
 pub fn shaped_motion(problem: &Problem, shaper: Shaper) -> Result<Motion, Unavailable> {
     let rigid = rigid_body_motion(problem)?;
-    Ok(convolve(
-        &rigid,
-        &shaper.impulses(problem.swing_frequency()),
-    ))
+    let frequencies = match DoublePendulum::of(&problem.crane) {
+        Some(double) => double.mode_frequencies().to_vec(),
+        None => vec![problem.swing_frequency()],
+    };
+    Ok(frequencies
+        .into_iter()
+        .fold(rigid, |motion, w| convolve(&motion, &shaper.impulses(w))))
 }
 
 /// `Σ A_i a(t − τ_i)`, piecewise linear again: breakpoints are the rigid profile's shifted by
