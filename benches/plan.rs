@@ -1,6 +1,7 @@
 //! Whole-plan time (search, every LP, verification) on the paper's cases, the fast path
 //! against the straightforward one (Clarabel on every LP, plain bisection) in the same run.
-//! Run: `cargo bench --bench plan`.
+//! Also the double pendulum against the single pendulum of the same rope.
+//! Run: `cargo bench --bench plan` (`-- double-pendulum` for that group alone).
 
 #[path = "../tests/common/mod.rs"]
 mod common;
@@ -27,11 +28,30 @@ fn paper_cases(c: &mut Criterion) {
     group.finish();
 }
 
+/// The double pendulum (`examples/double-pendulum.toml`) against the same move on one rope of
+/// the hook's length (the budget: within 2x), both on the fast path.
+fn double_pendulum(c: &mut Criterion) {
+    let mut group = c.benchmark_group("double-pendulum");
+    group
+        .sample_size(20)
+        .warm_up_time(Duration::from_secs(1))
+        .measurement_time(Duration::from_secs(3));
+    let double = common::example("double-pendulum");
+    let mut single = double.clone();
+    single.crane = craneplan::problem::Crane::new(double.crane.rope_length, double.crane.gravity);
+    for (name, problem) in [("double", &double), ("single", &single)] {
+        group.bench_function(name, |b| {
+            b.iter(|| plan_by(problem, Method::Fast).expect("valid"))
+        });
+    }
+    group.finish();
+}
+
 criterion_group! {
     name = benches;
     // No HTML plots: criterion draws them with plotters, whose text here is the embedded font
     // that only craneplan's plot module registers.
     config = Criterion::default().without_plots();
-    targets = paper_cases
+    targets = paper_cases, double_pendulum
 }
 criterion_main!(benches);

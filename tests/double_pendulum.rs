@@ -227,6 +227,46 @@ fn compare_runs_every_method_on_the_double_pendulum() {
 }
 
 #[test]
+fn the_plan_simulated_on_the_double_pendulum_keeps_its_limits_and_comes_to_rest() {
+    use craneplan::analysis::simulate::{simulate, Setup, SimulationOptions};
+    use craneplan::problem::SwingModel;
+    let problem = common::example("double-pendulum");
+    // On the linearized double pendulum the simulation's own RK4 reproduces the plan: both
+    // angles within the limit, and both modes at rest.
+    let linear = SimulationOptions {
+        pendulum: SwingModel::Linear,
+        ..SimulationOptions::default()
+    };
+    let outcome = simulate(&problem, &Setup::default(), &linear, &Default::default()).unwrap();
+    let sim = outcome.simulation.unwrap();
+    assert!(sim.passed, "{sim:?}");
+    assert!(sim.residual_swing < 1e-6, "{}", sim.residual_swing);
+    assert!(sim.max_swing <= 0.1 * (1.0 + 1e-6) && sim.max_swing > 0.0995);
+    assert!(sim.trajectory.run.theta2.is_some());
+    // On the nonlinear double pendulum the plan still keeps the limit and leaves under
+    // 1e-3 rad, as the CLI reports.
+    let run = craneplan([
+        "simulate".as_ref(),
+        example_path("double-pendulum").as_os_str(),
+        "--format".as_ref(),
+        "json".as_ref(),
+    ]);
+    assert_eq!(run.code, Some(0), "{}", run.stderr);
+    let doc = json(&run.stdout);
+    let sim = &doc;
+    let residual = sim["residual_swing"].as_f64().unwrap();
+    assert!(residual < 1e-3 && residual > 1e-5, "{residual}");
+    assert_eq!(sim["passed"], true);
+    let readme =
+        std::fs::read_to_string(concat!(env!("CARGO_MANIFEST_DIR"), "/README.md")).unwrap();
+    let quoted = format!(
+        "leaves a residual swing of {} rad",
+        craneplan::numbers::sci(residual, 2)
+    );
+    assert!(readme.contains(&quoted), "README should say: {quoted}");
+}
+
+#[test]
 fn a_rigging_without_its_masses_and_the_commands_that_cannot_model_it_yet_are_refused() {
     let dir = tempfile::tempdir().unwrap();
     let path = dir.path().join("crane.toml");
@@ -243,11 +283,14 @@ fn a_rigging_without_its_masses_and_the_commands_that_cannot_model_it_yet_are_re
     let run = craneplan([
         "simulate".as_ref(),
         example_path("double-pendulum").as_os_str(),
+        "--controller".as_ref(),
+        "pd".as_ref(),
     ]);
     assert_eq!(run.code, Some(2), "{}", run.stderr);
     assert!(
         run.stderr.contains(
-            "crane.rigging_length = 1.5: simulate does not support the double pendulum yet"
+            "crane.rigging_length = 1.5: simulate --controller pd does not support the double \
+             pendulum yet"
         ),
         "{}",
         run.stderr

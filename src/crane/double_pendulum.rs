@@ -148,6 +148,34 @@ impl DoublePendulum {
         })
     }
 
+    /// The largest angle (rad) the free swing from `swing` (the trolley at rest) reaches on
+    /// the linearized double pendulum: with `swing` split into the modes, `η = S⁻¹ θ`,
+    /// `η' = S⁻¹ ω` (`S` the mode shapes as columns), each mode swings with amplitude
+    /// `A_i = √(η_i² + (η_i'/w_i)²)` and `|θ_b| ≤ Σ_i |S_bi| A_i`, a bound the motion comes
+    /// arbitrarily close to when the frequencies are incommensurate.
+    pub fn free_swing_bound(&self, swing: &Swing) -> f64 {
+        let modes = self.modes();
+        let [t1, w1, t2, w2] = *swing;
+        let (a, b, c, d) = (
+            modes[0].shape[0],
+            modes[1].shape[0],
+            modes[0].shape[1],
+            modes[1].shape[1],
+        );
+        let det = a * d - b * c;
+        let split = |x1: f64, x2: f64| [(d * x1 - b * x2) / det, (a * x2 - c * x1) / det];
+        let (eta, rate) = (split(t1, t2), split(w1, w2));
+        let amplitude: [f64; 2] =
+            std::array::from_fn(|i| eta[i].hypot(rate[i] / modes[i].frequency));
+        (0..2)
+            .map(|bl| {
+                (0..2)
+                    .map(|i| modes[i].shape[bl].abs() * amplitude[i])
+                    .sum()
+            })
+            .fold(0.0, f64::max)
+    }
+
     /// `[θ1'', θ2'']` of the nonlinear double pendulum (module docs) at `swing` with the
     /// trolley accelerating at `a` (m/s²).
     pub fn angular_accelerations(&self, swing: &Swing, a: f64) -> [f64; 2] {
@@ -263,6 +291,32 @@ mod tests {
                 }
             }
         }
+    }
+
+    #[test]
+    fn the_free_swing_bound_is_reached_and_never_passed() {
+        // Released from a mixed state, the linear free swing stays within the bound and comes
+        // within 1 % of it over a long run (the two frequencies are incommensurate).
+        let p = crane();
+        let start = [0.02, -0.01, 0.035, 0.02];
+        let bound = p.free_swing_bound(&start);
+        let model = p.linear_model(ModelKind::Acceleration);
+        let l = p.layout(ModelKind::Acceleration);
+        let d = crate::crane::discretize::zero_order_hold(&model, 0.05);
+        let mut q = nalgebra::DVector::zeros(l.dim());
+        for (i, &index) in [l.swing(0), l.rate(0), l.swing(1), l.rate(1)]
+            .iter()
+            .enumerate()
+        {
+            q[index] = start[i];
+        }
+        let mut peak = 0.0f64;
+        for _ in 0..200_000 {
+            q = d.step(&q, 0.0);
+            peak = peak.max(q[l.swing(0)].abs()).max(q[l.swing(1)].abs());
+        }
+        assert!(peak <= bound * (1.0 + 1e-9), "{peak} > {bound}");
+        assert!(peak > 0.99 * bound, "{peak} vs {bound}");
     }
 
     #[test]

@@ -59,6 +59,15 @@
 //! when it keeps them all and arrives. The command exits 0 then and 1 otherwise. The jerk is
 //! not judged: under PD the trolley's acceleration follows from the force, and open loop it
 //! is the plan's.
+//!
+//! **The double pendulum** (`crane.rigging_length`) is simulated open loop: the trolley
+//! follows the plan and the hook and payload angles `[θ1, ω1, θ2, ω2]` are integrated on the
+//! nonlinear double pendulum ([`DoublePendulum::angular_accelerations`], or its linearization
+//! with [`SwingModel::Linear`]); `max_swing` is over both angles, the step and the settle
+//! window use the fast and the slow mode, and `residual_swing` is the largest angle the free
+//! swing left at the end reaches on the linearized modes
+//! ([`DoublePendulum::free_swing_bound`]). PD control of the double pendulum is not built
+//! yet and is refused.
 
 pub mod controller;
 pub mod dynamics;
@@ -71,6 +80,7 @@ pub use setup::{ControllerGains, Disturbance, DisturbanceKind, Masses, Setup};
 
 use crate::analysis::motion::Motion;
 use crate::crane::closed_form::CraneState;
+use crate::crane::double_pendulum::DoublePendulum;
 use crate::crane::trajectory::Trajectory;
 use crate::error::Error;
 use crate::numbers;
@@ -234,7 +244,7 @@ pub fn simulate(
     settings: &PlanSettings,
 ) -> Result<Outcome, Error> {
     problem.validate()?;
-    crate::analysis::single_pendulum_only(problem, "simulate")?;
+    double_pendulum_open_loop_only(problem, options)?;
     setup.validate()?;
     options.validate()?;
     let plan = plan_with(problem, settings)?;
@@ -243,6 +253,22 @@ pub fn simulate(
         None => None,
     };
     Ok(Outcome { plan, simulation })
+}
+
+/// Refuses PD control of a double pendulum, which is not built yet.
+fn double_pendulum_open_loop_only(
+    problem: &Problem,
+    options: &SimulationOptions,
+) -> Result<(), Error> {
+    match (problem.crane.rigging_length, options.controller) {
+        (Some(rigging), ControllerKind::Pd) => Err(Error::invalid(
+            "crane.rigging_length",
+            numbers::approx(rigging),
+            "simulate --controller pd does not support the double pendulum yet (open loop \
+             does): the force-driven trolley carries a single pendulum (m)",
+        )),
+        _ => Ok(()),
+    }
 }
 
 impl SimulationOptions {
@@ -275,6 +301,9 @@ struct Observed {
     v: f64,
     theta: f64,
     omega: f64,
+    /// The payload's angle and rate on the double pendulum (0 on the single).
+    theta2: f64,
+    omega2: f64,
     a: f64,
     x_ref: f64,
 }
@@ -300,7 +329,8 @@ struct Recorder {
 }
 
 impl Recorder {
-    fn new(target: f64, capacity: usize) -> Self {
+    fn new(target: f64, capacity: usize, double: bool) -> Self {
+        let run = Trajectory::with_capacity(capacity, false);
         Recorder {
             target,
             max_swing: 0.0,
@@ -309,7 +339,11 @@ impl Recorder {
             max_acceleration: 0.0,
             arrival: Arrival::default(),
             samples: SimulatedTrajectory {
-                run: Trajectory::with_capacity(capacity, false),
+                run: if double {
+                    run.with_payload_columns()
+                } else {
+                    run
+                },
                 x_ref: Vec::with_capacity(capacity),
             },
             last: None,
@@ -319,8 +353,9 @@ impl Recorder {
     /// The state at the end of a step of length `h` ending at `t` (or the start, `h = 0`).
     fn step(&mut self, t: f64, h: f64, o: &Observed) {
         let peak = match &self.last {
-            Some(p) => hermite_peak(p.theta, p.omega, o.theta, o.omega, h),
-            None => o.theta.abs(),
+            Some(p) => hermite_peak(p.theta, p.omega, o.theta, o.omega, h)
+                .max(hermite_peak(p.theta2, p.omega2, o.theta2, o.omega2, h)),
+            None => o.theta.abs().max(o.theta2.abs()),
         };
         self.max_swing = self.max_swing.max(peak);
         self.max_tracking_error = self.max_tracking_error.max((o.x - o.x_ref).abs());
@@ -341,6 +376,7 @@ impl Recorder {
             a: o.a,
         };
         self.samples.run.push(t, &state, 0.0);
+        self.samples.run.push_payload(o.theta2, o.omega2);
         self.samples.x_ref.push(o.x_ref);
     }
 }
@@ -405,10 +441,11 @@ pub fn simulate_trajectory(
     options: &SimulationOptions,
 ) -> Result<Simulation, Error> {
     problem.validate()?;
-    crate::analysis::single_pendulum_only(problem, "simulate")?;
+    double_pendulum_open_loop_only(problem, options)?;
     setup.validate()?;
     options.validate()?;
     let crane = &problem.crane;
+    let double = DoublePendulum::of(crane);
     let (l, g) = (crane.rope_length, crane.gravity);
     let period = problem.planner.sample_period;
     let model = options.pendulum;
@@ -432,7 +469,11 @@ pub fn simulate_trajectory(
             DisturbanceForce(setup.disturbance),
         ),
     };
-    let swing_rate = (g / l).sqrt();
+    // The fastest swing sets the step, the slowest the settle window.
+    let (swing_rate, slowest) = match &double {
+        Some(d) => (d.mode_frequencies()[1], d.mode_frequencies()[0]),
+        None => ((g / l).sqrt(), (g / l).sqrt()),
+    };
     let fastest = match &gains {
         Some(gains) => swing_rate.max(controller::loop_rate(&plant, gains)),
         None => swing_rate,
@@ -440,7 +481,7 @@ pub fn simulate_trajectory(
     let steps = options
         .steps_per_sample
         .unwrap_or_else(|| steps_per_sample(period, fastest));
-    let pendulum_period = 2.0 * std::f64::consts::PI / swing_rate;
+    let pendulum_period = 2.0 * std::f64::consts::PI / slowest;
     let settle_window = SETTLE_PERIODS * pendulum_period;
     let until = planned_arrival_time.max(disturbance.last_switch()) + settle_window;
     let samples = (until / period - 1e-9).ceil().max(1.0) as usize;
@@ -469,12 +510,41 @@ pub fn simulate_trajectory(
     };
     let end_time = crate::numbers::grid_time(samples, period);
     let target = problem.target.position;
-    let mut rec = Recorder::new(target, samples + 1);
+    let mut rec = Recorder::new(target, samples + 1, double.is_some());
     let s0 = (trajectory.x[0], trajectory.v[0]);
     let (th0, om0) = (trajectory.theta[0], trajectory.omega[0]);
 
-    let last = match &gains {
-        None => {
+    let last = match (&gains, &double) {
+        (None, Some(d)) => {
+            let linear = d.pendulum();
+            let rhs = |k: usize, tau: f64, y: &[f64; 4], _: f64| {
+                let a = reference.at(k, tau).a;
+                let [alpha1, alpha2] = match model {
+                    SwingModel::Nonlinear => d.angular_accelerations(y, a),
+                    SwingModel::Linear => std::array::from_fn(|b| {
+                        let row = 2 * b + 1;
+                        (0..4).map(|j| linear.a[(row, j)] * y[j]).sum::<f64>() + linear.b[row] * a
+                    }),
+                };
+                [y[1], alpha1, y[3], alpha2]
+            };
+            let observe = |k: usize, tau: f64, y: &[f64; 4], _: f64| {
+                let sp = reference.at(k, tau);
+                Observed {
+                    x: sp.x,
+                    v: sp.v,
+                    theta: y[0],
+                    omega: y[1],
+                    theta2: y[2],
+                    omega2: y[3],
+                    a: sp.a,
+                    x_ref: sp.x,
+                }
+            };
+            let start = [th0, om0, 0.0, 0.0];
+            integrate(start, grid, &disturbance, rhs, observe, &mut rec)
+        }
+        (None, None) => {
             let rhs = |k: usize, tau: f64, y: &[f64; 2], _: f64| {
                 let a = reference.at(k, tau).a;
                 [y[1], dynamics::swing_acceleration(model, l, g, y[0], a)]
@@ -486,13 +556,15 @@ pub fn simulate_trajectory(
                     v: sp.v,
                     theta: y[0],
                     omega: y[1],
+                    theta2: 0.0,
+                    omega2: 0.0,
                     a: sp.a,
                     x_ref: sp.x,
                 }
             };
             integrate([th0, om0], grid, &disturbance, rhs, observe, &mut rec)
         }
-        Some(gains) => {
+        (Some(gains), _) => {
             let pd = Pd {
                 plant,
                 gains: *gains,
@@ -513,6 +585,8 @@ pub fn simulate_trajectory(
                     v: y[1],
                     theta: y[2],
                     omega: y[3],
+                    theta2: 0.0,
+                    omega2: 0.0,
                     a: xa,
                     x_ref: sp.x,
                 }
@@ -555,7 +629,10 @@ pub fn simulate_trajectory(
         planned_arrival_time,
         arrival_time: rec.arrival.time(),
         max_swing: rec.max_swing,
-        residual_swing: dynamics::swing_amplitude(model, l, g, last.theta, last.omega),
+        residual_swing: match &double {
+            Some(d) => d.free_swing_bound(&[last.theta, last.omega, last.theta2, last.omega2]),
+            None => dynamics::swing_amplitude(model, l, g, last.theta, last.omega),
+        },
         max_tracking_error: rec.max_tracking_error,
         max_velocity: rec.max_velocity,
         max_acceleration: rec.max_acceleration,

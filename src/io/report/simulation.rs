@@ -64,20 +64,17 @@ pub fn no_plan_json(plan: &Plan) -> String {
     text
 }
 
-/// The run at the sample instants as CSV: `t,x,v,theta,omega,a,x_ref`.
+/// The run at the sample instants as CSV: `t,x,v,theta,omega,a,x_ref`, with
+/// `theta2,omega2` after `omega` on the double pendulum.
 pub fn simulation_csv(sim: &Simulation) -> String {
     let (tr, x_ref) = (&sim.trajectory.run, &sim.trajectory.x_ref);
-    let mut out = String::from("t,x,v,theta,omega,a,x_ref\n");
+    let mut names = tr.column_names();
+    names.push("x_ref");
+    let mut out = names.join(",") + "\n";
+    let columns = tr.columns();
     for (k, x_ref) in x_ref.iter().enumerate() {
-        let cells = [
-            tr.t[k],
-            tr.x[k],
-            tr.v[k],
-            tr.theta[k],
-            tr.omega[k],
-            tr.a[k],
-            *x_ref,
-        ];
+        let mut cells: Vec<f64> = columns.iter().map(|c| c[k]).collect();
+        cells.push(*x_ref);
         let row: Vec<String> = cells.iter().map(|v| exact(*v)).collect();
         out += &row.join(",");
         out.push('\n');
@@ -100,9 +97,12 @@ pub fn simulation_table(sim: &Simulation) -> String {
         ),
         None => "open loop: the trolley follows the plan exactly".to_string(),
     };
-    let pendulum = match sim.pendulum {
-        SwingModel::Nonlinear => "nonlinear pendulum, eq. 1",
-        SwingModel::Linear => "linear pendulum, eq. 2",
+    let double = sim.trajectory.run.theta2.is_some();
+    let pendulum = match (sim.pendulum, double) {
+        (SwingModel::Nonlinear, false) => "nonlinear pendulum, eq. 1",
+        (SwingModel::Linear, false) => "linear pendulum, eq. 2",
+        (SwingModel::Nonlinear, true) => "nonlinear double pendulum",
+        (SwingModel::Linear, true) => "linearized double pendulum",
     };
     let tolerances = format!(
         "{} m of the target and {} m/s of rest",
@@ -136,7 +136,10 @@ pub fn simulation_table(sim: &Simulation) -> String {
             approx(sim.sample_period)
         ),
         match sim.arrival_time {
-            Some(t) => format!("  arrival time      {} s  (stays within {tolerances})", fixed(t, 4)),
+            Some(t) => format!(
+                "  arrival time      {} s  (stays within {tolerances})",
+                fixed(t, 4)
+            ),
             None => format!("  arrival time      never  (not within {tolerances} at the end)"),
         },
         format!(
@@ -156,9 +159,14 @@ pub fn simulation_table(sim: &Simulation) -> String {
             approx(lim.acceleration)
         ),
         format!(
-            "  residual swing    {} deg = {} rad  (free-swing amplitude from the energy at the end)",
+            "  residual swing    {} deg = {} rad  ({})",
             fixed(sim.residual_swing.to_degrees(), 4),
-            sci(sim.residual_swing, 3)
+            sci(sim.residual_swing, 3),
+            if double {
+                "the largest angle the free swing left at the end reaches, from its modes"
+            } else {
+                "free-swing amplitude from the energy at the end"
+            }
         ),
         format!(
             "  max tracking err. {} m  (max |x - x_d|)",
@@ -201,10 +209,14 @@ pub fn simulation_table(sim: &Simulation) -> String {
 
 fn rows(sim: &Simulation) -> Vec<String> {
     let (tr, x_ref) = (&sim.trajectory.run, &sim.trajectory.x_ref);
-    let header = format!(
-        "{:>9} {:>10} {:>10} {:>9} {:>11} {:>13} {:>10}",
-        "t [s]", "x [m]", "x_ref [m]", "v [m/s]", "theta [deg]", "omega [deg/s]", "a [m/s^2]"
+    let mut header = format!(
+        "{:>9} {:>10} {:>10} {:>9} {:>11} {:>13}",
+        "t [s]", "x [m]", "x_ref [m]", "v [m/s]", "theta [deg]", "omega [deg/s]"
     );
+    if tr.theta2.is_some() {
+        header += &format!(" {:>12} {:>14}", "theta2 [deg]", "omega2 [deg/s]");
+    }
+    header += &format!(" {:>10}", "a [m/s^2]");
     let last = tr.t.len().saturating_sub(1);
     let stride = last.div_ceil(TABLE_ROWS).max(1);
     let mut ks: Vec<usize> = (0..=last).step_by(stride).collect();
@@ -212,16 +224,23 @@ fn rows(sim: &Simulation) -> Vec<String> {
         ks.push(last);
     }
     let row = |k: usize| {
-        format!(
-            "{:>9} {:>10} {:>10} {:>9} {:>11} {:>13} {:>10}",
+        let mut line = format!(
+            "{:>9} {:>10} {:>10} {:>9} {:>11} {:>13}",
             fixed(tr.t[k], 3),
             fixed(tr.x[k], 4),
             fixed(x_ref[k], 4),
             fixed(tr.v[k], 4),
             fixed(tr.theta[k].to_degrees(), 4),
             fixed(tr.omega[k].to_degrees(), 4),
-            fixed(tr.a[k], 4)
-        )
+        );
+        if let (Some(theta2), Some(omega2)) = (&tr.theta2, &tr.omega2) {
+            line += &format!(
+                " {:>12} {:>14}",
+                fixed(theta2[k].to_degrees(), 4),
+                fixed(omega2[k].to_degrees(), 4)
+            );
+        }
+        line + &format!(" {:>10}", fixed(tr.a[k], 4))
     };
     std::iter::once(header)
         .chain(ks.into_iter().map(row))
