@@ -302,20 +302,29 @@ pub fn verify_nonlinear(
         });
     }
     let terminal_error = check_arrival(problem, &tr)?;
-    let verification = Verification {
-        max_swing: Trajectory::max_abs(&tr.theta),
-        max_velocity: Trajectory::max_abs(&tr.v),
-        max_acceleration: Trajectory::max_abs(&tr.a),
-        max_jerk: tr.jerk.as_deref().map(Trajectory::max_abs),
-        max_swing_continuous: swing.0.max(Trajectory::max_abs(&tr.theta)),
-        max_velocity_continuous: speed.0.max(Trajectory::max_abs(&tr.v)),
-        terminal_error,
-    };
     Ok(VerifiedPlan {
+        verification: stepped_extremes(&tr, swing.0, speed.0, terminal_error),
         inputs,
         trajectory: tr,
-        verification,
     })
+}
+
+/// The extremes of a re-simulation by integration steps: the sampled ones of `tr` (both
+/// angles on the double pendulum), and over continuous time the larger of those and the
+/// largest `|θ|` and `|v|` seen at the steps, `swing` and `speed`.
+fn stepped_extremes(tr: &Trajectory, swing: f64, speed: f64, terminal_error: f64) -> Verification {
+    let payload = tr.theta2.as_deref().map_or(0.0, Trajectory::max_abs);
+    let max_swing = Trajectory::max_abs(&tr.theta).max(payload);
+    let max_velocity = Trajectory::max_abs(&tr.v);
+    Verification {
+        max_swing,
+        max_velocity,
+        max_acceleration: Trajectory::max_abs(&tr.a),
+        max_jerk: tr.jerk.as_deref().map(Trajectory::max_abs),
+        max_swing_continuous: swing.max(max_swing),
+        max_velocity_continuous: speed.max(max_velocity),
+        terminal_error,
+    }
 }
 
 /// One step of Kutta's 3/8 rule for `y' = f(y)`:
@@ -442,21 +451,10 @@ fn verify_double(problem: &Problem, inputs: Vec<f64>) -> Result<VerifiedPlan, Ve
     }
     check_samples(problem, &tr, false)?;
     let terminal_error = check_arrival(problem, &tr)?;
-    let payload = tr.theta2.as_deref().map_or(0.0, Trajectory::max_abs);
-    let max_swing = Trajectory::max_abs(&tr.theta).max(payload);
-    let verification = Verification {
-        max_swing,
-        max_velocity: Trajectory::max_abs(&tr.v),
-        max_acceleration: Trajectory::max_abs(&tr.a),
-        max_jerk: tr.jerk.as_deref().map(Trajectory::max_abs),
-        max_swing_continuous: swing.0.max(max_swing),
-        max_velocity_continuous: speed.0.max(Trajectory::max_abs(&tr.v)),
-        terminal_error,
-    };
     Ok(VerifiedPlan {
+        verification: stepped_extremes(&tr, swing.0, speed.0, terminal_error),
         inputs,
         trajectory: tr,
-        verification,
     })
 }
 
