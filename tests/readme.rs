@@ -6,19 +6,18 @@
 //! `README_BLESS=1 cargo test --release --test readme` writes the blocks as they are now into
 //! the README instead (after a change that moves a figure on purpose).
 //!
+//! Every block comes from the command line the README quotes (`craneplan plan`, `compare`,
+//! `evaluate`, `simulate` with `--format json`), run on the example files, with the sample
+//! period or the swing model changed in a copy of the file where a row says so.
+//!
 //! Timings are not figures of this kind (they depend on the machine): the README quotes them
 //! from `cargo bench --bench plan` with the date of the run.
 
 mod common;
 
-use common::{craneplan, example, example_at, example_path, json};
-use craneplan::analysis::compare::compare;
-use craneplan::analysis::simulate::{simulate, ControllerKind, SimulationOptions};
-use craneplan::io::problem_file;
+use common::{craneplan, example_path, json};
 use craneplan::numbers::{fixed, sci, significant};
-use craneplan::planner::search::Infeasibility;
-use craneplan::problem::SwingModel;
-use craneplan::{plan_by, Method, Plan, PlanSettings, Problem};
+use serde_json::Value;
 
 fn readme() -> String {
     std::fs::read_to_string(concat!(env!("CARGO_MANIFEST_DIR"), "/README.md")).unwrap()
@@ -62,10 +61,51 @@ fn percent(value: f64) -> String {
     format!("{} %", significant(100.0 * value, 2))
 }
 
-fn certificate(plan: &Plan) -> (usize, Option<Infeasibility>, f64) {
-    let o = plan.optimal().expect("optimal");
-    let c = &o.certificate;
-    (c.samples, c.infeasibility, c.limit_slack)
+/// `examples/<name>.toml`, with `sample_period = t` when given and
+/// `model = "nonlinear"` when `nonlinear`, written into `dir`; its path.
+fn example_file(dir: &std::path::Path, name: &str, t: Option<f64>, nonlinear: bool) -> String {
+    let text = std::fs::read_to_string(example_path(name)).unwrap();
+    let mut lines: Vec<String> = Vec::new();
+    for line in text.lines() {
+        if line.starts_with("sample_period") {
+            lines.push(match t {
+                Some(t) => format!("sample_period = {t}"),
+                None => line.to_string(),
+            });
+            if nonlinear {
+                lines.push("model = \"nonlinear\"".to_string());
+            }
+        } else {
+            lines.push(line.to_string());
+        }
+    }
+    let suffix = format!(
+        "{}{}",
+        t.map_or(String::new(), |t| format!("-{t}")),
+        if nonlinear { "-nonlinear" } else { "" }
+    );
+    let path = dir.join(format!("{name}{suffix}.toml"));
+    std::fs::write(&path, lines.join("\n") + "\n").unwrap();
+    path.to_str().unwrap().to_string()
+}
+
+/// `craneplan <args> --format json`: the document and the exit code.
+fn cli_json(args: &[&str]) -> (Value, i32) {
+    let mut all: Vec<&str> = args.to_vec();
+    all.extend(["--format", "json"]);
+    let run = craneplan(&all);
+    let code = run.code.expect("exits");
+    assert!(code <= 1, "{args:?}: {}", run.stderr);
+    (json(&run.stdout), code)
+}
+
+fn number(doc: &Value, path: &[&str]) -> f64 {
+    let mut v = doc;
+    for key in path {
+        v = &v[*key];
+    }
+    v.as_f64()
+        .unwrap_or_else(|| panic!("{path:?} is not a number in {doc}"))
 }
 
 #[test]
@@ -107,26 +147,27 @@ fn the_paper_results_are_the_code_s() {
         "| case | T (s) | N* | arrival (s) | paper (s) | LPs reference / fast | shortfall at N*−1, reference / fast | slack at N*, reference / fast |\n\
          | --- | --- | --- | --- | --- | --- | --- | --- |\n",
     );
+    let dir = tempfile::tempdir().unwrap();
     for (name, t, paper) in cases {
-        let p = example_at(name, t);
-        let (fast, reference) = (
-            plan_by(&p, Method::Fast).unwrap(),
-            plan_by(&p, Method::Reference).unwrap(),
+        let file = example_file(dir.path(), name, Some(t), false);
+        let (fast, _) = cli_json(&["plan", &file, "--method", "fast"]);
+        let (reference, _) = cli_json(&["plan", &file, "--method", "reference"]);
+        let n_fast = fast["samples"].as_u64().unwrap();
+        assert_eq!(
+            n_fast,
+            reference["samples"].as_u64().unwrap(),
+            "{name} at T = {t}: the methods disagree"
         );
-        let (n_fast, below_fast, slack_fast) = certificate(&fast);
-        let (n_ref, below_ref, slack_ref) = certificate(&reference);
-        assert_eq!(n_fast, n_ref, "{name} at T = {t}: the methods disagree");
-        for below in [below_fast, below_ref] {
-            assert!(
-                below.expect("N* − 1 has evidence").farkas.proven,
-                "{name} {t}"
-            );
+        for doc in [&fast, &reference] {
+            assert_eq!(doc["certificate"]["farkas"]["proven"], true, "{name} {t}");
         }
-        let shortfall = |b: Option<Infeasibility>| {
-            b.and_then(|b| b.limit_shortfall)
+        let shortfall = |doc: &Value| {
+            doc["certificate"]["limit_shortfall"]
+                .as_f64()
                 .map_or("none".into(), percent)
         };
-        let arrival = fast.arrival_time().unwrap();
+        let slack = |doc: &Value| percent(number(doc, &["certificate", "limit_slack"]));
+        let arrival = number(&fast, &["arrival_time"]);
         let bold = if paper.contains('.') && !paper.contains('(') {
             "**"
         } else {
@@ -135,12 +176,12 @@ fn the_paper_results_are_the_code_s() {
         now += &format!(
             "| {name} | {t} | {n_fast} | {bold}{}{bold} | {paper} | {} / {} | {} / {} | {} / {} |\n",
             fixed(arrival, 2),
-            reference.stats.lp_solves,
-            fast.stats.lp_solves,
-            shortfall(below_ref),
-            shortfall(below_fast),
-            percent(slack_ref),
-            percent(slack_fast),
+            reference["lp_solves"],
+            fast["lp_solves"],
+            shortfall(&reference),
+            shortfall(&fast),
+            slack(&reference),
+            slack(&fast),
         );
     }
     check("paper-results", now);
@@ -153,30 +194,33 @@ fn the_comparison_tables_are_the_code_s() {
          | --- | --- | --- | --- | --- | --- | --- | --- | --- | --- |\n",
     );
     for name in ["paper-simulation", "paper-simulation-jerk"] {
-        let p = example(name);
-        let c = compare(&p, &PlanSettings::default()).unwrap();
+        let file = example_path(name);
+        let (doc, _) = cli_json(&["compare", file.to_str().unwrap()]);
+        let jerk_limit = name.ends_with("jerk");
         let mark = |ok: bool| if ok { "yes" } else { "**no**" };
-        for m in &c.methods {
-            let x = &m.metrics;
-            let jerk = x.max_jerk.map_or("unbounded".into(), |j| fixed(j, 3));
-            let c4 = if p.limits.jerk.is_none() {
-                "(no limit)".to_string()
+        for m in doc["methods"].as_array().unwrap() {
+            let ok = |limit: &str| m["satisfies"][limit].as_bool().unwrap();
+            let jerk = m["max_jerk"]
+                .as_f64()
+                .map_or("unbounded".into(), |j| fixed(j, 3));
+            let c4 = if jerk_limit {
+                mark(ok("jerk")).to_string()
             } else {
-                mark(m.satisfies.jerk).to_string()
+                "(no limit)".to_string()
             };
-            let label = match (m.name, p.limits.jerk) {
-                ("mttp", Some(_)) => "minimum-time plan, jerk ≤ 2".to_string(),
-                _ => m.label.to_string(),
+            let label = match (m["name"].as_str().unwrap(), jerk_limit) {
+                ("mttp", true) => "minimum-time plan, jerk ≤ 2".to_string(),
+                _ => m["label"].as_str().unwrap().to_string(),
             };
             now += &format!(
                 "| {label} | {} | {} | {} | {} | {jerk} | {} | {} | {} | {c4} |\n",
-                fixed(x.arrival_time, 2),
-                fixed(x.max_swing.to_degrees(), 3),
-                fixed(x.max_velocity, 3),
-                fixed(x.max_acceleration, 3),
-                mark(m.satisfies.swing),
-                mark(m.satisfies.velocity),
-                mark(m.satisfies.acceleration),
+                fixed(number(m, &["arrival_time"]), 2),
+                fixed(number(m, &["max_swing"]).to_degrees(), 3),
+                fixed(number(m, &["max_velocity"]), 3),
+                fixed(number(m, &["max_acceleration"]), 3),
+                mark(ok("swing")),
+                mark(ok("velocity")),
+                mark(ok("acceleration")),
             );
         }
     }
@@ -245,37 +289,37 @@ fn the_evaluation_table_is_the_code_s() {
     check("evaluate", now);
 }
 
-/// The simulation of `name` at `t` (`None`: the file's), with `controller`, `nonlinear`
-/// plans refined for eq. (1).
-fn simulated(name: &str, t: Option<f64>, controller: ControllerKind, nonlinear: bool) -> String {
-    let loaded = problem_file::load_with_setup(&example_path(name)).unwrap();
-    let mut p: Problem = loaded.problem;
-    if let Some(t) = t {
-        p.planner.sample_period = t;
-    }
-    if nonlinear {
-        p.planner.model = SwingModel::Nonlinear;
-    }
-    let options = SimulationOptions {
-        controller,
-        ..SimulationOptions::default()
-    };
-    let outcome = simulate(&p, &loaded.setup, &options, &PlanSettings::default()).unwrap();
-    let sim = outcome.simulation.expect("a plan to simulate");
+/// `craneplan simulate` of `name` at `t` (`None`: the file's), with `controller`,
+/// `nonlinear` plans refined for eq. (1): its row.
+fn simulated(
+    dir: &std::path::Path,
+    name: &str,
+    t: Option<f64>,
+    controller: &str,
+    nonlinear: bool,
+) -> String {
+    let file = example_file(dir, name, t, nonlinear);
+    let (doc, code) = cli_json(&["simulate", &file, "--controller", controller]);
     let case = if nonlinear {
         format!("{name}, `planner.model = \"nonlinear\"`")
     } else {
         name.to_string()
     };
-    let controller = controller.name();
-    let arrival = sim.arrival_time.map_or("never".into(), |a| fixed(a, 3));
+    let arrival = doc["arrival_time"]
+        .as_f64()
+        .map_or("never".into(), |a| fixed(a, 3));
+    assert_eq!(
+        code == 0,
+        doc["passed"].as_bool().unwrap(),
+        "{name}: the exit code is the verdict"
+    );
     format!(
-        "| {case} | {controller} | {} | {} | {arrival} | {} | {} | {} |\n",
-        p.planner.sample_period,
-        fixed(sim.planned_arrival_time, 2),
-        fixed(sim.max_swing, 6),
-        sci(sim.residual_swing, 3),
-        if sim.passed { "0" } else { "1" }
+        "| {case} | {} | {} | {} | {arrival} | {} | {} | {code} |\n",
+        doc["controller"].as_str().unwrap(),
+        number(&doc, &["sample_period"]),
+        fixed(number(&doc, &["planned_arrival_time"]), 2),
+        fixed(number(&doc, &["max_swing"]), 6),
+        sci(number(&doc, &["residual_swing"]), 3),
     )
 }
 
@@ -285,14 +329,16 @@ fn the_simulation_table_is_the_code_s() {
         "| case | controller | T (s) | planned (s) | arrival (s) | max \\|θ\\| (rad) | residual swing (rad) | exit code |\n\
          | --- | --- | --- | --- | --- | --- | --- | --- |\n",
     );
-    let open = ControllerKind::OpenLoop;
-    now += &simulated("paper-simulation", None, open, false);
-    now += &simulated("paper-simulation", Some(0.1), open, false);
-    now += &simulated("paper-simulation-jerk", None, open, false);
-    now += &simulated("paper-simulation", Some(0.1), open, true);
-    now += &simulated("paper-simulation", None, open, true);
-    now += &simulated("paper-experiment", None, ControllerKind::Pd, false);
-    now += &simulated("paper-experiment-jerk", None, ControllerKind::Pd, false);
+    let dir = tempfile::tempdir().unwrap();
+    let d = dir.path();
+    let open = "open-loop";
+    now += &simulated(d, "paper-simulation", None, open, false);
+    now += &simulated(d, "paper-simulation", Some(0.1), open, false);
+    now += &simulated(d, "paper-simulation-jerk", None, open, false);
+    now += &simulated(d, "paper-simulation", Some(0.1), open, true);
+    now += &simulated(d, "paper-simulation", None, open, true);
+    now += &simulated(d, "paper-experiment", None, "pd", false);
+    now += &simulated(d, "paper-experiment-jerk", None, "pd", false);
     check("simulate", now);
 }
 
@@ -302,6 +348,7 @@ fn the_nonlinear_table_is_the_code_s() {
         "| case (nonlinear) | T (s) | small-angle arrival | nonlinear arrival | linearizations | LPs |\n\
          | --- | --- | --- | --- | --- | --- |\n",
     );
+    let dir = tempfile::tempdir().unwrap();
     for (name, t) in [
         ("paper-simulation", 0.1),
         ("paper-simulation", 0.02),
@@ -309,18 +356,17 @@ fn the_nonlinear_table_is_the_code_s() {
         ("paper-experiment", 0.02),
         ("paper-moving-start", 0.02),
     ] {
-        let mut p = example_at(name, t);
-        p.planner.model = SwingModel::Nonlinear;
-        let plan = craneplan::plan(&p).unwrap();
-        let o = plan.optimal().expect("a nonlinear plan");
-        let report = o.nonlinear.expect("refined");
-        let linear = craneplan::numbers::grid_time(report.linear_samples, t);
+        let file = example_file(dir.path(), name, Some(t), true);
+        let (doc, _) = cli_json(&["plan", &file]);
+        let report = &doc["nonlinear"];
+        let linear =
+            craneplan::numbers::grid_time(report["linear_samples"].as_u64().unwrap() as usize, t);
         now += &format!(
             "| {name} | {t} | {} | {} | {} | {} |\n",
             fixed(linear, 2),
-            fixed(plan.arrival_time().unwrap(), 2),
-            report.iterations,
-            plan.stats.lp_solves
+            fixed(number(&doc, &["arrival_time"]), 2),
+            report["iterations"],
+            doc["lp_solves"]
         );
     }
     check("nonlinear", now);
