@@ -81,7 +81,7 @@ impl Random {
 
 /// A random valid problem; its horizon stays in the thousands of samples (hundreds for the
 /// nonlinear crane) so that a soak of 100 000 cases ends in hours.
-fn problem(r: &mut Random, tiny: bool) -> Problem {
+fn problem(r: &mut Random, tiny: bool, double_pendulums: f64) -> Problem {
     let l = r.log(0.2, 20.0);
     let g = if r.chance(0.9) {
         9.81
@@ -136,7 +136,7 @@ fn problem(r: &mut Random, tiny: bool) -> Problem {
     }
     p.planner.max_duration = Some((50.0 * duration).clamp(5.0 * t, 40_000.0 * t));
     // Drawn last, so that the other kinds keep the cases of earlier soaks.
-    if r.chance(0.15) {
+    if r.chance(double_pendulums) {
         double_pendulum(r, &mut p);
     }
     p
@@ -446,6 +446,19 @@ struct Options {
     /// Print case N as a problem file, and stop.
     #[arg(long, value_name = "N")]
     dump: Option<u64>,
+    /// The fraction of cases made double pendulums (0 to 1).
+    #[arg(long, value_name = "P", default_value_t = DOUBLE_PENDULUMS, value_parser = fraction)]
+    double_pendulums: f64,
+}
+
+/// The default `--double-pendulums`.
+const DOUBLE_PENDULUMS: f64 = 0.15;
+
+fn fraction(text: &str) -> Result<f64, String> {
+    match text.parse::<f64>() {
+        Ok(p) if (0.0..=1.0).contains(&p) => Ok(p),
+        _ => Err(format!("{text} is not a fraction from 0 to 1")),
+    }
 }
 
 fn main() {
@@ -457,6 +470,7 @@ fn main() {
         verbose,
         tiny,
         dump,
+        double_pendulums,
     } = Options::parse();
     if let Some(dir) = &save {
         if let Err(e) = std::fs::create_dir_all(dir) {
@@ -468,7 +482,7 @@ fn main() {
         let mut r = Random(seed.wrapping_mul(1_000_003).wrapping_add(index));
         print!(
             "{}",
-            toml::to_string(&problem(&mut r, tiny)).unwrap_or_default()
+            toml::to_string(&problem(&mut r, tiny, double_pendulums)).unwrap_or_default()
         );
         return;
     }
@@ -482,7 +496,7 @@ fn main() {
             tally.eprint();
         }
         let mut r = Random(seed.wrapping_mul(1_000_003).wrapping_add(index as u64));
-        let p = problem(&mut r, tiny);
+        let p = problem(&mut r, tiny, double_pendulums);
         let mut report = |what: String| {
             if let Some(dir) = &save {
                 save_case(&dir.join(format!("case-{seed}-{index}.toml")), &p);

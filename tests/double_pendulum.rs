@@ -267,6 +267,79 @@ fn the_plan_simulated_on_the_double_pendulum_keeps_its_limits_and_comes_to_rest(
 }
 
 #[test]
+fn evaluate_judges_both_angles_simulated_from_the_recorded_trolley_motion() {
+    // compare's sampled motions, with only t, x, v, a kept, evaluated on the double pendulum:
+    // the minimum-time plan passes at 100 %, the single-rope plan breaks the swing limit,
+    // as compare measured it.
+    let dir = tempfile::tempdir().unwrap();
+    let file = example_path("double-pendulum");
+    let run = craneplan([
+        "compare".as_ref(),
+        file.as_os_str(),
+        "--trajectories".as_ref(),
+        dir.path().as_os_str(),
+    ]);
+    assert_eq!(run.code, Some(0), "{}", run.stderr);
+    let evaluate = |name: &str| {
+        let text = std::fs::read_to_string(dir.path().join(format!("{name}.csv"))).unwrap();
+        let kept: String = text
+            .lines()
+            .map(|line| {
+                let cells: Vec<&str> = line.split(',').collect();
+                // t, x, v, theta, omega, theta2, omega2, a
+                format!("{},{},{},{}\n", cells[0], cells[1], cells[2], cells[7])
+            })
+            .collect();
+        let path = dir.path().join(format!("{name}-trolley.csv"));
+        std::fs::write(&path, kept).unwrap();
+        let run = craneplan([
+            "evaluate".as_ref(),
+            file.as_os_str(),
+            "--trajectory".as_ref(),
+            path.as_os_str(),
+            "--format".as_ref(),
+            "json".as_ref(),
+        ]);
+        (json(&run.stdout), run.code)
+    };
+    let (mttp, code) = evaluate("mttp");
+    assert_eq!(code, Some(0), "{mttp}");
+    assert_eq!(mttp["efficiency"], 1.0);
+    assert!(mttp["residual_swing"].as_f64().unwrap() < 1e-9);
+    assert!(mttp["max_swing"].as_f64().unwrap() > 0.0995);
+    let (single, code) = evaluate("single-pendulum");
+    assert_eq!(code, Some(1), "{single}");
+    let violations = single["violations"].as_array().unwrap();
+    assert_eq!(violations.len(), 1, "{single}");
+    assert_eq!(violations[0]["limit"], "swing");
+    // The same motion as compare measured it: its sampled maximum at most compare's
+    // continuous one, its residual the same (both from the modes, exactly).
+    let run = craneplan([
+        "compare".as_ref(),
+        file.as_os_str(),
+        "--format".as_ref(),
+        "json".as_ref(),
+    ]);
+    let cmp = json(&run.stdout);
+    let single_cmp = cmp["methods"]
+        .as_array()
+        .unwrap()
+        .iter()
+        .find(|m| m["name"] == "single-pendulum")
+        .unwrap()
+        .clone();
+    let sampled = single["max_swing"].as_f64().unwrap();
+    let continuous = single_cmp["max_swing"].as_f64().unwrap();
+    assert!(sampled <= continuous * (1.0 + 1e-9) && sampled > 0.999 * continuous);
+    let residual = single["residual_swing"].as_f64().unwrap();
+    let residual_cmp = single_cmp["residual_swing"].as_f64().unwrap();
+    assert!(
+        (residual - residual_cmp).abs() < 1e-6 * residual_cmp,
+        "{residual} vs {residual_cmp}"
+    );
+}
+
+#[test]
 fn a_rigging_without_its_masses_and_the_commands_that_cannot_model_it_yet_are_refused() {
     let dir = tempfile::tempdir().unwrap();
     let path = dir.path().join("crane.toml");
@@ -295,8 +368,9 @@ fn a_rigging_without_its_masses_and_the_commands_that_cannot_model_it_yet_are_re
         "{}",
         run.stderr
     );
+    // A recorded angle could be either the hook's or the payload's.
     let recording = dir.path().join("run.csv");
-    std::fs::write(&recording, "t,x\n0,0\n1,1\n").unwrap();
+    std::fs::write(&recording, "t,x,theta\n0,0,0\n1,1,0\n").unwrap();
     let run = craneplan([
         "evaluate".as_ref(),
         example_path("double-pendulum").as_os_str(),
@@ -305,7 +379,8 @@ fn a_rigging_without_its_masses_and_the_commands_that_cannot_model_it_yet_are_re
     ]);
     assert_eq!(run.code, Some(2), "{}", run.stderr);
     assert!(
-        run.stderr.contains("evaluate does not support"),
+        run.stderr
+            .contains("evaluate simulates both angles of the double pendulum"),
         "{}",
         run.stderr
     );

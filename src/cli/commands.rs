@@ -8,6 +8,7 @@ use super::progress;
 use craneplan::analysis::compare::{compare, label};
 use craneplan::analysis::evaluate::{self, EvaluateOptions, Recording};
 use craneplan::analysis::simulate::{self, ControllerKind, SimulationOptions};
+use craneplan::crane::double_pendulum::DoublePendulum;
 use craneplan::io::plot::{self, Figure, Series, Stroke};
 use craneplan::io::report::{comparison, csv, evaluation, plan_json, plan_table, simulation};
 use craneplan::io::{problem_file, recording_file, write};
@@ -274,18 +275,30 @@ pub fn evaluate_recording(
     Ok(exit(verdict.passed))
 }
 
-/// The recording as a trajectory to draw, its swing simulated when it was not recorded.
+/// The recording as a trajectory to draw, its swing simulated when it was not recorded (both
+/// angles on the double pendulum).
 fn recorded_trajectory(recording: &Recording, problem: &Problem) -> Trajectory {
     let mut r = recording.clone();
-    r.simulate_swing(problem);
+    let (theta2, omega2) = match DoublePendulum::of(&problem.crane) {
+        Some(double) => {
+            let [theta, omega, theta2, omega2] =
+                evaluate::derive::double_pendulum_swing(&r, problem, &double);
+            (r.theta, r.omega) = (theta, omega);
+            (Some(theta2), Some(omega2))
+        }
+        None => {
+            r.simulate_swing(problem);
+            (None, None)
+        }
+    };
     Trajectory {
         t: r.t,
         x: r.x,
         v: r.v,
         theta: r.theta,
         omega: r.omega,
-        theta2: None,
-        omega2: None,
+        theta2,
+        omega2,
         a: r.a,
         jerk: r.jerk,
     }

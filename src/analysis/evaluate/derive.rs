@@ -26,13 +26,18 @@
 //!   craneplan's jerk-model output). For a craneplan plan this reproduces its `theta` and
 //!   `omega` columns to rounding.
 //!
+//! * **both angles on the double pendulum** ([`double_pendulum_swing`]): each normal mode
+//!   ([`crate::crane::double_pendulum::Mode`]) is a single pendulum driven by the trolley, solved
+//!   the same way from rest, and the hook's and the payload's angles are their sums.
+//!
 //! The jerk is never derived: without a `jerk` column the acceleration is held over each
 //! row, so its jerk is 0 inside the rows and unbounded where it jumps between them
 //! ([`super::recording`]).
 
 use super::recording::Recording;
 use crate::crane::closed_form::{advance, CraneState};
-use crate::problem::Problem;
+use crate::crane::double_pendulum::DoublePendulum;
+use crate::problem::{Crane, Problem};
 
 /// Central differences of `y` over `t`, one-sided (three rows) at the ends (module docs).
 /// Needs at least two rows.
@@ -102,6 +107,36 @@ pub fn simulate_swing(recording: &Recording, problem: &Problem) -> (Vec<f64>, Ve
         }
     }
     (theta, omega)
+}
+
+/// The hook's and the payload's angles and rates `[θ1, ω1, θ2, ω2]` at every row of
+/// `recording` under its trolley motion, on `double` from rest (module docs).
+pub fn double_pendulum_swing(
+    recording: &Recording,
+    problem: &Problem,
+    double: &DoublePendulum,
+) -> [Vec<f64>; 4] {
+    let modes = double.modes();
+    let runs = modes.map(|mode| {
+        let mut single = problem.clone();
+        single.crane = Crane::new(mode.length(), mode.gravity());
+        single.start.swing_angle = 0.0;
+        single.start.swing_rate = 0.0;
+        simulate_swing(recording, &single)
+    });
+    let sum = |block: usize, rate: bool| -> Vec<f64> {
+        (0..recording.len())
+            .map(|k| {
+                (0..2)
+                    .map(|i| {
+                        let (theta, omega) = &runs[i];
+                        modes[i].shape[block] * if rate { omega[k] } else { theta[k] }
+                    })
+                    .sum()
+            })
+            .collect()
+    };
+    [sum(0, false), sum(0, true), sum(1, false), sum(1, true)]
 }
 
 #[cfg(test)]

@@ -47,6 +47,13 @@
 //!   limit applies.
 //! * **Residual swing**: the free-swing amplitude at the last row,
 //!   `√(θ² + (ω/w)²)`, `w = √(g/l)` (rad).
+//! * **The double pendulum** (`crane.rigging_length`): the hook's and the payload's angles are
+//!   simulated from the recorded trolley motion ([`derive::double_pendulum_swing`]) from rest
+//!   (a recorded `theta` is refused: the recording format has one angle, and on this crane
+//!   it could be either); C1 is checked on both, `θ` in a violation is the angle with the
+//!   larger magnitude at that row, `max_swing` is over both, and the residual swing is the
+//!   largest angle the free swing left at the last row reaches
+//!   ([`crate::crane::double_pendulum::DoublePendulum::free_swing_bound`]).
 //! * **Verdict**: `passed` is true when the recording arrives and breaks no limit; the
 //!   command's exit code is 0 then and 1 otherwise.
 
@@ -56,6 +63,7 @@ pub mod recording;
 pub use recording::{Columns, Derived, Recording};
 
 use crate::analysis::metrics::jumps;
+use crate::crane::double_pendulum::DoublePendulum;
 use crate::error::Error;
 use crate::numbers::approx;
 use crate::planner::plan::{plan_with, Plan};
@@ -187,7 +195,7 @@ pub fn evaluate(
     settings: &PlanSettings,
 ) -> Result<Evaluation, Error> {
     problem.validate()?;
-    crate::analysis::single_pendulum_only(problem, "evaluate")?;
+    double_pendulum_swing_not_recorded(problem, recording)?;
     options.validate()?;
     recording.check()?;
     let plan = plan_with(problem, settings)?;
@@ -203,16 +211,18 @@ pub fn evaluate_with_plan(
     plan: &Plan,
 ) -> Result<Evaluation, Error> {
     problem.validate()?;
-    crate::analysis::single_pendulum_only(problem, "evaluate")?;
+    double_pendulum_swing_not_recorded(problem, recording)?;
     options.validate()?;
     recording.check()?;
-    let r: Cow<Recording> = if recording.derived.theta && recording.theta.is_empty() {
-        let mut completed = recording.clone();
-        completed.simulate_swing(problem);
-        Cow::Owned(completed)
-    } else {
-        Cow::Borrowed(recording)
-    };
+    let double = DoublePendulum::of(&problem.crane);
+    let r: Cow<Recording> =
+        if double.is_none() && recording.derived.theta && recording.theta.is_empty() {
+            let mut completed = recording.clone();
+            completed.simulate_swing(problem);
+            Cow::Owned(completed)
+        } else {
+            Cow::Borrowed(recording)
+        };
     let n = r.len();
     let mut notes = Vec::new();
 
@@ -268,7 +278,21 @@ pub fn evaluate_with_plan(
         }
         values[k].abs()
     };
-    let max_swing = check(Limit::Swing, &r.theta, lim.swing_angle);
+    // On the double pendulum both angles are the simulated ones; each row judged by the
+    // larger.
+    let both = double
+        .as_ref()
+        .map(|d| derive::double_pendulum_swing(&r, problem, d));
+    let swing: Cow<[f64]> = match &both {
+        Some([theta1, _, theta2, _]) => theta1
+            .iter()
+            .zip(theta2)
+            .map(|(a, b)| if b.abs() > a.abs() { *b } else { *a })
+            .collect::<Vec<f64>>()
+            .into(),
+        None => Cow::Borrowed(r.theta.as_slice()),
+    };
+    let max_swing = check(Limit::Swing, &swing, lim.swing_angle);
     let max_velocity = check(Limit::Velocity, &r.v, lim.velocity);
     let max_acceleration = check(Limit::Acceleration, &r.a, lim.acceleration);
     let max_jerk = match largest_jump(&r) {
@@ -306,8 +330,15 @@ pub fn evaluate_with_plan(
         }
     }
 
-    let w = problem.swing_frequency();
-    let residual_swing = r.theta[n - 1].hypot(r.omega[n - 1] / w);
+    let residual_swing = match (&double, &both) {
+        (Some(d), Some([theta1, omega1, theta2, omega2])) => {
+            d.free_swing_bound(&[theta1[n - 1], omega1[n - 1], theta2[n - 1], omega2[n - 1]])
+        }
+        _ => {
+            let w = problem.swing_frequency();
+            r.theta[n - 1].hypot(r.omega[n - 1] / w)
+        }
+    };
 
     start_notes(problem, &r, options, &mut notes);
     if lim.jerk.is_some() && max_jerk.is_none() && !r.piecewise_linear_acceleration() {
@@ -383,6 +414,23 @@ fn worst(values: &[f64]) -> usize {
 }
 
 /// Notes on a recording that does not start where the problem does.
+/// Refuses a recorded `theta` on the double pendulum (module docs).
+fn double_pendulum_swing_not_recorded(
+    problem: &Problem,
+    recording: &Recording,
+) -> Result<(), Error> {
+    match problem.crane.rigging_length {
+        Some(rigging) if !recording.derived.theta => Err(Error::invalid(
+            "crane.rigging_length",
+            approx(rigging),
+            "evaluate simulates both angles of the double pendulum from the recorded trolley \
+             motion; the recording's theta column could be the hook's or the payload's: \
+             evaluate it without theta and omega (m)",
+        )),
+        _ => Ok(()),
+    }
+}
+
 fn start_notes(
     problem: &Problem,
     r: &Recording,

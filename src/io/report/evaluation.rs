@@ -102,7 +102,7 @@ pub fn evaluation_table(ev: &Evaluation) -> String {
             }
         },
         format!(
-            "  residual swing    {} deg  (free-swing amplitude at the last row)",
+            "  residual swing    {} deg  (the largest angle the free swing left at the last row reaches)",
             fixed(ev.residual_swing.to_degrees(), 4)
         ),
     ];
