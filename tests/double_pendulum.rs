@@ -110,6 +110,37 @@ fn the_issues_double_pendulum_arrives_in_12_05_s_on_both_methods_with_a_proof() 
 }
 
 #[test]
+fn the_double_pendulum_in_the_jerk_model_gets_the_same_proven_minimum_on_both_methods() {
+    let text = std::fs::read_to_string(example_path("double-pendulum")).unwrap();
+    let limits = "[limits]\n";
+    assert!(text.contains(limits));
+    let dir = tempfile::tempdir().unwrap();
+    let path = dir.path().join("jerk.toml");
+    std::fs::write(&path, text.replace(limits, "[limits]\njerk = 1.0\n")).unwrap();
+    for method in ["fast", "reference"] {
+        let run = craneplan([
+            "plan".as_ref(),
+            path.as_os_str(),
+            "--format".as_ref(),
+            "json".as_ref(),
+            "--method".as_ref(),
+            method.as_ref(),
+        ]);
+        assert_eq!(run.code, Some(0), "{}", run.stderr);
+        let doc = json(&run.stdout);
+        assert_eq!(doc["model"], "jerk");
+        assert_eq!(doc["samples"], 251, "{method}");
+        assert_eq!(doc["arrival_time"], 12.55, "{method}");
+        assert_eq!(doc["certificate"]["farkas"]["proven"], true, "{method}");
+        assert!(max_abs(&column(&doc, "theta2")) <= 0.1 * (1.0 + 1e-6));
+        assert!(max_abs(&column(&doc, "jerk")) <= 1.0 * (1.0 + 1e-6));
+    }
+    let readme =
+        std::fs::read_to_string(concat!(env!("CARGO_MANIFEST_DIR"), "/README.md")).unwrap();
+    assert!(readme.contains("it takes\n**12.55 s (251 samples)**"));
+}
+
+#[test]
 fn the_plan_holds_on_the_nonlinear_double_pendulum_and_a_single_pendulum_plan_does_not() {
     let parameters = [5.0, 1.5, 1.0, 4.0, 9.81];
     let run = craneplan([
