@@ -18,6 +18,27 @@ fn column(doc: &Value, name: &str) -> Vec<f64> {
         .collect()
 }
 
+/// `craneplan <command> <file> <args> --format json`, which must exit with `code`: its output.
+fn cli_json(command: &str, file: &std::path::Path, args: &[&str], code: i32) -> Value {
+    use std::ffi::OsStr;
+    let mut all: Vec<&OsStr> = vec![OsStr::new(command), file.as_os_str()];
+    all.extend(args.iter().map(OsStr::new));
+    all.extend([OsStr::new("--format"), OsStr::new("json")]);
+    let run = craneplan(all);
+    assert_eq!(
+        run.code,
+        Some(code),
+        "{command} {}: {}",
+        file.display(),
+        run.stderr
+    );
+    json(&run.stdout)
+}
+
+fn readme() -> String {
+    std::fs::read_to_string(concat!(env!("CARGO_MANIFEST_DIR"), "/README.md")).unwrap()
+}
+
 fn max_abs(values: &[f64]) -> f64 {
     values.iter().fold(0.0, |m, v| m.max(v.abs()))
 }
@@ -67,20 +88,9 @@ fn the_issues_double_pendulum_arrives_in_12_05_s_on_both_methods_with_a_proof() 
     // T = 0.05: the issue's independent calculation finds 12.05 s.
     let file = example_path("double-pendulum");
     for method in ["fast", "reference"] {
-        let run = craneplan([
-            "plan".as_ref(),
-            file.as_os_str(),
-            "--format".as_ref(),
-            "json".as_ref(),
-            "--method".as_ref(),
-            method.as_ref(),
-        ]);
-        assert_eq!(run.code, Some(0), "{}", run.stderr);
-        let doc = json(&run.stdout);
+        let doc = cli_json("plan", &file, &["--method", method], 0);
         assert_eq!(doc["samples"], 241, "{method}");
-        let readme =
-            std::fs::read_to_string(concat!(env!("CARGO_MANIFEST_DIR"), "/README.md")).unwrap();
-        assert!(readme.contains("**12.05 s (241 samples)** on both methods"));
+        assert!(readme().contains("**12.05 s (241 samples)** on both methods"));
         assert_eq!(doc["arrival_time"], 12.05, "{method}");
         assert_eq!(doc["infeasible_samples"], 240, "{method}");
         assert_eq!(doc["certificate"]["farkas"]["proven"], true, "{method}");
@@ -118,16 +128,7 @@ fn the_double_pendulum_in_the_jerk_model_gets_the_same_proven_minimum_on_both_me
     let path = dir.path().join("jerk.toml");
     std::fs::write(&path, text.replace(limits, "[limits]\njerk = 1.0\n")).unwrap();
     for method in ["fast", "reference"] {
-        let run = craneplan([
-            "plan".as_ref(),
-            path.as_os_str(),
-            "--format".as_ref(),
-            "json".as_ref(),
-            "--method".as_ref(),
-            method.as_ref(),
-        ]);
-        assert_eq!(run.code, Some(0), "{}", run.stderr);
-        let doc = json(&run.stdout);
+        let doc = cli_json("plan", &path, &["--method", method], 0);
         assert_eq!(doc["model"], "jerk");
         assert_eq!(doc["samples"], 251, "{method}");
         assert_eq!(doc["arrival_time"], 12.55, "{method}");
@@ -135,21 +136,14 @@ fn the_double_pendulum_in_the_jerk_model_gets_the_same_proven_minimum_on_both_me
         assert!(max_abs(&column(&doc, "theta2")) <= 0.1 * (1.0 + 1e-6));
         assert!(max_abs(&column(&doc, "jerk")) <= 1.0 * (1.0 + 1e-6));
     }
-    let readme =
-        std::fs::read_to_string(concat!(env!("CARGO_MANIFEST_DIR"), "/README.md")).unwrap();
+    let readme = readme();
     assert!(readme.contains("it takes\n**12.55 s (251 samples)**"));
 }
 
 #[test]
 fn the_plan_holds_on_the_nonlinear_double_pendulum_and_a_single_pendulum_plan_does_not() {
     let parameters = [5.0, 1.5, 1.0, 4.0, 9.81];
-    let run = craneplan([
-        "plan".as_ref(),
-        example_path("double-pendulum").as_os_str(),
-        "--format".as_ref(),
-        "json".as_ref(),
-    ]);
-    let doc = json(&run.stdout);
+    let doc = cli_json("plan", &example_path("double-pendulum"), &[], 0);
     let a = column(&doc, "a");
     let (peak, residual) = run_nonlinear(&a[..a.len() - 1], 0.05, parameters);
     // Planned on the linearization: within 1 % of the limit and nearly at rest on the
@@ -171,14 +165,7 @@ fn the_plan_holds_on_the_nonlinear_double_pendulum_and_a_single_pendulum_plan_do
     let dir = tempfile::tempdir().unwrap();
     let path = dir.path().join("single.toml");
     std::fs::write(&path, single).unwrap();
-    let run = craneplan([
-        "plan".as_ref(),
-        path.as_os_str(),
-        "--format".as_ref(),
-        "json".as_ref(),
-    ]);
-    assert_eq!(run.code, Some(0), "{}", run.stderr);
-    let a = column(&json(&run.stdout), "a");
+    let a = column(&cli_json("plan", &path, &[], 0), "a");
     let (_, residual_single) = run_nonlinear(&a[..a.len() - 1], 0.05, parameters);
     eprintln!("residual on the nonlinear double pendulum: {residual} (double plan), {residual_single} (single plan at 6.5 m), peak {peak}");
     assert!(
@@ -190,14 +177,7 @@ fn the_plan_holds_on_the_nonlinear_double_pendulum_and_a_single_pendulum_plan_do
 #[test]
 fn compare_runs_every_method_on_the_double_pendulum() {
     // The issue's case: two-mode ZV shaping takes about 15 s, the minimum-time plan 12.05 s.
-    let run = craneplan([
-        "compare".as_ref(),
-        example_path("double-pendulum").as_os_str(),
-        "--format".as_ref(),
-        "json".as_ref(),
-    ]);
-    assert_eq!(run.code, Some(0), "{}", run.stderr);
-    let doc = json(&run.stdout);
+    let doc = cli_json("compare", &example_path("double-pendulum"), &[], 0);
     let methods = doc["methods"].as_array().unwrap();
     let names: Vec<&str> = methods
         .iter()
@@ -247,8 +227,7 @@ fn compare_runs_every_method_on_the_double_pendulum() {
         "{}",
         f(single, "residual_swing")
     );
-    let readme =
-        std::fs::read_to_string(concat!(env!("CARGO_MANIFEST_DIR"), "/README.md")).unwrap();
+    let readme = readme();
     assert!(readme.contains("two-mode ZV shaping takes **15.00 s**"));
     assert!(readme.contains("two-mode ZVD 18.00 s"));
     assert!((f(method("zvd-zvd"), "arrival_time") - 18.0).abs() < 0.005);
@@ -276,20 +255,11 @@ fn the_plan_simulated_on_the_double_pendulum_keeps_its_limits_and_comes_to_rest(
     assert!(sim.trajectory.run.theta2.is_some());
     // On the nonlinear double pendulum the plan still keeps the limit and leaves under
     // 1e-3 rad, as the CLI reports.
-    let run = craneplan([
-        "simulate".as_ref(),
-        example_path("double-pendulum").as_os_str(),
-        "--format".as_ref(),
-        "json".as_ref(),
-    ]);
-    assert_eq!(run.code, Some(0), "{}", run.stderr);
-    let doc = json(&run.stdout);
-    let sim = &doc;
+    let sim = &cli_json("simulate", &example_path("double-pendulum"), &[], 0);
     let residual = sim["residual_swing"].as_f64().unwrap();
     assert!(residual < 1e-3 && residual > 1e-5, "{residual}");
     assert_eq!(sim["passed"], true);
-    let readme =
-        std::fs::read_to_string(concat!(env!("CARGO_MANIFEST_DIR"), "/README.md")).unwrap();
+    let readme = readme();
     let quoted = format!(
         "leaves a residual swing of {} rad",
         craneplan::numbers::sci(residual, 2)
@@ -345,13 +315,7 @@ fn evaluate_judges_both_angles_simulated_from_the_recorded_trolley_motion() {
     assert_eq!(violations[0]["limit"], "swing");
     // The same motion as compare measured it: its sampled maximum at most compare's
     // continuous one, its residual the same (both from the modes, exactly).
-    let run = craneplan([
-        "compare".as_ref(),
-        file.as_os_str(),
-        "--format".as_ref(),
-        "json".as_ref(),
-    ]);
-    let cmp = json(&run.stdout);
+    let cmp = cli_json("compare", &file, &[], 0);
     let single_cmp = cmp["methods"]
         .as_array()
         .unwrap()
