@@ -506,17 +506,25 @@ impl Problem {
             let digits = 3 - coarsest.log10().floor() as i32;
             let scale = 10f64.powi(digits);
             let shown = approx((coarsest * scale).floor() / scale);
-            return Err(Error::invalid(
-                "planner.sample_period",
-                approx(t),
-                format!(
+            let rule = match self.crane.rigging_length {
+                Some(rigging) => format!(
+                    "must be at most a quarter of the period {} s of the faster swing mode of \
+                     the double pendulum with crane.rope_length = {} m, crane.rigging_length = \
+                     {} m and crane.gravity = {} m/s^2, i.e. <= {shown} s",
+                    significant(period, 4),
+                    approx(self.crane.rope_length),
+                    approx(rigging),
+                    approx(self.crane.gravity),
+                ),
+                None => format!(
                     "must be at most a quarter of the pendulum period 2 pi sqrt(l/g) = {} s of \
                      crane.rope_length = {} m and crane.gravity = {} m/s^2, i.e. <= {shown} s",
                     significant(period, 4),
                     approx(self.crane.rope_length),
                     approx(self.crane.gravity),
                 ),
-            ));
+            };
+            return Err(Error::invalid("planner.sample_period", approx(t), rule));
         }
         let samples = self.max_samples();
         if samples > MAX_HORIZON_SAMPLES {
@@ -697,7 +705,7 @@ mod tests {
         );
         p.planner.sample_period = 0.25;
         let msg = p.validate().unwrap_err().to_string();
-        assert!(msg.contains("quarter of the pendulum period"), "{msg}");
+        assert!(msg.contains("quarter of the period 0.982 s of the faster swing mode of the double pendulum with crane.rope_length = 5 m, crane.rigging_length = 1.5 m"), "{msg}");
         p.planner.sample_period = 0.24;
         assert!(p.validate().is_ok());
     }

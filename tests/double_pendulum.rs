@@ -141,6 +141,94 @@ fn the_double_pendulum_in_the_jerk_model_gets_the_same_proven_minimum_on_both_me
 }
 
 #[test]
+fn jerk_model_soak_cases_start_their_search_at_the_jerk_limited_bound() {
+    // Soak seed 21 (all double pendulums): cases 2219 (a 10 mm move from rest) and 1968
+    // (6 mm from a moving start decelerating at 1.29 m/s²) ended in solver failures: their
+    // searches began near the bound without the jerk limit (53 and 25 samples), where the
+    // margins are 1e8 and no backend answers. From the S-curve bound (rest) and |a0|/j_max
+    // (moving), 2219 plans in 774 samples, as the reference path finds, and 1968 is proven
+    // to have no plan within its cap.
+    // The cases as the soak saved them (`--save`).
+    let at_rest = craneplan::io::problem_file::parse(SOAK_21_2219)
+        .unwrap()
+        .problem;
+    let plan = plan_by(&at_rest, Method::Fast).unwrap();
+    assert_eq!(plan.status(), Status::Optimal, "{:?}", plan.message());
+    let optimal = plan.optimal().unwrap();
+    assert_eq!(optimal.certificate.samples, 774);
+    assert!(optimal.certificate.infeasibility.unwrap().farkas.proven);
+    let moving = craneplan::io::problem_file::parse(SOAK_21_1968)
+        .unwrap()
+        .problem;
+    let plan = plan_by(&moving, Method::Fast).unwrap();
+    assert_eq!(plan.status(), Status::Infeasible, "{:?}", plan.message());
+}
+
+const SOAK_21_2219: &str = r#"
+[crane]
+rope_length = 7.390208532341104
+gravity = 9.81
+rigging_length = 5.699191406788249
+hook_mass = 2.141932887111828
+payload_mass = 0.15524431377482958
+
+[start]
+position = -7.988700790829277
+velocity = 0.0
+swing_angle = 0.0
+swing_rate = 0.0
+acceleration = 0.0
+
+[target]
+position = -7.978286710375246
+
+[limits]
+swing_angle = 0.09811593703973677
+velocity = 0.1683762992033116
+acceleration = 1.5567434066141346
+jerk = 4.125732108274408
+
+[planner]
+sample_period = 0.004091792638943826
+no_overshoot = false
+max_duration = 17.000935187646096
+between_samples = false
+model = "linear"
+"#;
+
+const SOAK_21_1968: &str = r#"
+[crane]
+rope_length = 9.38401485309779
+gravity = 9.81
+rigging_length = 2.383616588778407
+hook_mass = 2.301116496634353
+payload_mass = 9.696458767311125
+
+[start]
+position = -1.468511709337502
+velocity = -0.0015748998666258978
+swing_angle = 0.0
+swing_rate = 0.0
+acceleration = -1.2929961306656654
+
+[target]
+position = -1.462433816515335
+
+[limits]
+swing_angle = 0.3187345312102968
+velocity = 0.5280501231538527
+acceleration = 1.9001664891297898
+jerk = 0.5331952114119289
+
+[planner]
+sample_period = 0.004558904898241563
+no_overshoot = true
+max_duration = 28.940683450166254
+between_samples = false
+model = "linear"
+"#;
+
+#[test]
 fn the_plan_holds_on_the_nonlinear_double_pendulum_and_a_single_pendulum_plan_does_not() {
     let parameters = [5.0, 1.5, 1.0, 4.0, 9.81];
     let doc = cli_json("plan", &example_path("double-pendulum"), &[], 0);

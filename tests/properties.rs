@@ -289,6 +289,19 @@ proptest! {
     #![proptest_config(config())]
 
     #[test]
+    fn the_jerk_bound_is_the_rigid_body_s_curve(
+        d in 1e-6f64..100.0, v in 0.05f64..5.0, a in 0.05f64..5.0, j in 0.05f64..50.0,
+    ) {
+        // Two independent constructions of the same time: the search's closed form and the
+        // baseline's S-curve (peak velocity by bisection, built segment by segment).
+        let mut p = Problem::new(Crane::new(1.2, 9.8), d, Limits::new(0.1, v, a), 0.01);
+        p.limits.jerk = Some(j);
+        let baseline = craneplan::analysis::baselines::rigid_body::rigid_body_motion(&p).unwrap();
+        let bound = craneplan::planner::search::bounds::jerk_limited_time(d, v, a, j);
+        prop_assert!((bound - baseline.duration()).abs() <= 1e-9 * bound, "{} vs {}", bound, baseline.duration());
+    }
+
+    #[test]
     fn every_plan_verifies_and_one_sample_less_is_infeasible(p in any_problem()) {
         let result = plan(&p).expect("valid by construction");
         prop_assert_ne!(result.status(), Status::SolverFailure, "{:?}", result.message());

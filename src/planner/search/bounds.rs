@@ -6,7 +6,9 @@
 //! acceleration model. In the jerk model the velocity is quadratic between samples and may
 //! exceed the sampled bound by at most `j_max T²/8`, so the bound uses that larger velocity.
 //! The swing is ignored, so the double integrator's minimum time `t_rb` bounds the arrival
-//! time from below: `N* ≥ ⌈t_rb / T⌉`.
+//! time from below: `N* ≥ ⌈t_rb / T⌉`. In the jerk model `|j| ≤ j_max` too: from rest the
+//! bound is the S-curve's time ([`jerk_limited_time`]); from a moving start it is at least
+//! `|a0| / j_max`, the time the acceleration needs to come back to 0.
 //!
 //! A second bound comes from the payload: the swing limit bounds the payload's own
 //! acceleration ([`payload_time`]). On the paper's cases the rigid-body bound is the larger;
@@ -20,6 +22,7 @@
 //! * otherwise stop first and move back: `t = |v0|/a_max + t_rr(|d − s|)`, with the
 //!   rest-to-rest time `t_rr(D) = D/v_max + v_max/a_max` when `D ≥ v_max²/a_max`, else `2√(D/a_max)`.
 
+use crate::crane::double_pendulum::DoublePendulum;
 use crate::crane::model::ModelKind;
 use crate::problem::Problem;
 use serde::Serialize;
@@ -51,6 +54,36 @@ pub fn rest_to_rest_time(d: f64, v_max: f64, a_max: f64) -> f64 {
     }
 }
 
+/// Minimum time (s) to move a distance `d ≥ 0` from rest to rest with `|v| ≤ v_max`,
+/// `|a| ≤ a_max` and `|j| ≤ j_max`: the symmetric S-curve. Speeding up from rest to `v_p`
+/// takes `τ(v_p) = v_p/a_max + a_max/j_max` when `v_p ≥ a_max²/j_max` (the acceleration limit
+/// is reached), else `2 √(v_p/j_max)`, and covers `v_p τ/2` (the profile is antisymmetric
+/// about its middle); slowing down is the mirror image. So if `d ≥ v_max τ(v_max)` the move
+/// cruises, `t = 2 τ(v_max) + (d − v_max τ(v_max))/v_max`; else `t = 2 τ(v_p)` with
+/// `v_p τ(v_p) = d`: `v_p = (a/2)(√((a/j)² + 4d/a) − a/j)` when that is at least `a²/j`, else
+/// `v_p = (d √j / 2)^(2/3)`.
+pub fn jerk_limited_time(d: f64, v_max: f64, a_max: f64, j_max: f64) -> f64 {
+    let ramp = |v: f64| {
+        if v >= a_max * a_max / j_max {
+            v / a_max + a_max / j_max
+        } else {
+            2.0 * (v / j_max).sqrt()
+        }
+    };
+    let cruise = ramp(v_max);
+    if d >= v_max * cruise {
+        return 2.0 * cruise + (d - v_max * cruise) / v_max;
+    }
+    let (a, j) = (a_max, j_max);
+    let with_a = 0.5 * a * (((a / j) * (a / j) + 4.0 * d / a).sqrt() - a / j);
+    let peak = if with_a >= a * a / j {
+        with_a
+    } else {
+        (d * j.sqrt() / 2.0).powf(2.0 / 3.0)
+    };
+    2.0 * ramp(peak)
+}
+
 /// Which argument gives a [`LowerBound`].
 #[derive(Debug, Clone, Copy, PartialEq, Eq, Serialize)]
 #[serde(rename_all = "snake_case")]
@@ -72,25 +105,40 @@ pub struct LowerBound {
 }
 
 /// The largest `|θ(t)|` any plan can reach between samples when `|θ_k| ≤ θ_max` at the samples
-/// and `|a| ≤ a_max` (rad): with `F = w² Θ + a_max/l` bounding `|θ''|`, a peak `Θ` lies within
+/// and `|a| ≤ a_max` (rad): with `F = κ Θ + β` bounding `|θ''|`, a peak `Θ` lies within
 /// `T/2` of a sample, so `Θ ≤ θ_max + F T²/8`, i.e.
-/// `Θ = (θ_max + a_max T²/(8 l)) / (1 − w² T²/8)` (`wT ≤ π/2` keeps the denominator above
-/// 0.69).
+/// `Θ = (θ_max + β T²/8) / (1 − κ T²/8)`. On the single pendulum `κ = w²`, `β = a_max/l`
+/// (`wT ≤ π/2` keeps the denominator above 0.69). On the double pendulum `Θ` bounds both
+/// angles and `θ'' = −K θ − (a/l1) e1`, so `κ` is the largest row sum of `|K|` and
+/// `β = a_max/l1`; where `κ T²/8 ≥ 1` the argument gives no bound (infinite).
 pub fn swing_between_samples(problem: &Problem) -> f64 {
     let t = problem.planner.sample_period;
-    let (l, w) = (problem.crane.rope_length, problem.swing_frequency());
     let lim = &problem.limits;
+    let (curvature, drive) = match DoublePendulum::of(&problem.crane) {
+        Some(double) => {
+            let p = double.pendulum();
+            let row_sum = |row: usize| p.a[(row, 0)].abs() + p.a[(row, 2)].abs();
+            (row_sum(1).max(row_sum(3)), p.b[1].abs() * lim.acceleration)
+        }
+        None => {
+            let (l, w) = (problem.crane.rope_length, problem.swing_frequency());
+            (w * w, lim.acceleration / l)
+        }
+    };
     let theta = if problem.planner.between_samples {
         lim.swing_angle
+    } else if curvature * t * t / 8.0 < 1.0 {
+        (lim.swing_angle + drive * t * t / 8.0) / (1.0 - curvature * t * t / 8.0)
     } else {
-        (lim.swing_angle + lim.acceleration * t * t / (8.0 * l)) / (1.0 - w * w * t * t / 8.0)
+        f64::INFINITY
     };
     theta.max(problem.start.swing_angle.abs())
 }
 
 /// Minimum time (s) for the payload: on the linear model the payload's position
 /// `p = x + l θ` obeys `p'' = x'' + l θ'' = −g θ`, so `|p''| ≤ g Θ` with Θ from
-/// [`swing_between_samples`]. It starts at `p0 = x0 + l θ0` with `p0' = v0 + l ω0` and ends at
+/// [`swing_between_samples`] (on the double pendulum `p = x + l1 θ1 + l2 θ2` and
+/// `p'' = −g θ2`, the second equation, and the start's swing is at rest). It starts at `p0 = x0 + l θ0` with `p0' = v0 + l ω0` and ends at
 /// rest at `x_f`, so the double integrator's time with that acceleration limit alone bounds
 /// the arrival time from below.
 pub fn payload_time(problem: &Problem) -> f64 {
@@ -120,13 +168,20 @@ pub fn lower_bound(problem: &Problem) -> LowerBound {
             1
         }
     };
+    let s = &problem.start;
+    let seconds = match l.jerk {
+        // From rest the jerk limit binds too: the S-curve.
+        Some(j_max) if s.velocity == 0.0 && s.acceleration == 0.0 => {
+            jerk_limited_time(d.abs(), v_max, l.acceleration, j_max)
+        }
+        // Otherwise the acceleration must at least come back to 0 at |j| ≤ j_max.
+        Some(j_max) => {
+            rigid_body_time(d, s.velocity, v_max, l.acceleration).max(s.acceleration.abs() / j_max)
+        }
+        None => rigid_body_time(d, s.velocity, v_max, l.acceleration),
+    };
     let rigid = LowerBound {
-        samples: samples(rigid_body_time(
-            d,
-            problem.start.velocity,
-            v_max,
-            l.acceleration,
-        )),
+        samples: samples(seconds),
         kind: BoundKind::RigidBody,
     };
     let payload = LowerBound {
@@ -187,6 +242,60 @@ mod tests {
         let p = crate::problem::paper_simulation();
         assert_eq!(lower_bound(&p).kind, BoundKind::RigidBody);
         assert_eq!(lower_bound(&p).samples, 350);
+    }
+
+    #[test]
+    fn the_s_curve_in_its_cases_and_at_its_limits() {
+        // The paper's jerk case cruises with the acceleration limit reached: each ramp takes
+        // τ = v/a + a/j = 2.5 s and covers 2.5 m, the cruise (10 − 5)/2 = 2.5 s: 7.5 s.
+        let t = jerk_limited_time(10.0, 2.0, 1.0, 2.0);
+        assert!((t - 7.5).abs() < 1e-12 && t < 8.2, "{t}");
+        // Jerk only (no cruise, no acceleration limit): t = 4 (d / (2 j))^(1/3).
+        let t = jerk_limited_time(0.006, 1.0, 5.0, 0.53);
+        assert!(
+            (t - 4.0 * (0.006f64 / (2.0 * 0.53)).cbrt()).abs() < 1e-12,
+            "{t}"
+        );
+        // A huge jerk limit is the double integrator's time, a tiny one the jerk's alone.
+        let huge = jerk_limited_time(10.0, 2.0, 1.0, 1e12);
+        assert!(
+            (huge - rest_to_rest_time(10.0, 2.0, 1.0)).abs() < 1e-5,
+            "{huge}"
+        );
+        for (d, v, a, j) in [
+            (10.0, 2.0, 1.0, 0.1),
+            (0.5, 2.0, 1.0, 2.0),
+            (1e-7, 2.0, 1.0, 2.0),
+        ] {
+            assert!(jerk_limited_time(d, v, a, j) >= rest_to_rest_time(d, v, a));
+        }
+        // Continuous where the acceleration limit starts to be reached.
+        let (a, j) = (1.0, 2.0);
+        let d = 2.0 * (a * a / j) * (a / j); // v_p = a²/j exactly: d = v_p · 2 a / j
+        let below = jerk_limited_time(d * (1.0 - 1e-9), 10.0, a, j);
+        let above = jerk_limited_time(d * (1.0 + 1e-9), 10.0, a, j);
+        assert!((below - above).abs() < 1e-6, "{below} vs {above}");
+    }
+
+    #[test]
+    fn the_double_pendulums_bound_covers_the_payloads_curvature() {
+        // A light hook under a heavy payload on short rigging: the payload's row of K,
+        // 2 (m1+m2) g / (m1 l2), is far above the fast mode's w², which the single pendulum's
+        // formula would have used.
+        let mut p = crate::problem::paper_simulation();
+        p.crane = crate::problem::Crane::double(5.0, 0.5, 0.5, 10.0, 9.81);
+        let k22 = (0.5 + 10.0) * 9.81 / (0.5 * 0.5);
+        let w = p.swing_frequency();
+        assert!(2.0 * k22 > 1.5 * w * w, "{} vs {}", 2.0 * k22, w * w);
+        p.planner.sample_period = 0.02;
+        let t = p.planner.sample_period;
+        let theta = swing_between_samples(&p);
+        let expected =
+            (0.1 + p.limits.acceleration / 5.0 * t * t / 8.0) / (1.0 - 2.0 * k22 * t * t / 8.0);
+        assert!((theta - expected).abs() < 1e-12, "{theta} vs {expected}");
+        // Too coarse for the argument (beyond what validation allows this crane): no bound.
+        p.planner.sample_period = (8.0 / (2.0 * k22)).sqrt() * 1.01;
+        assert_eq!(swing_between_samples(&p), f64::INFINITY);
     }
 
     #[test]
