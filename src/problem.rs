@@ -121,18 +121,27 @@ impl Crane {
         self.rigging_length.is_some()
     }
 
-    /// The angular frequency of the fastest swing mode (rad/s): `√(g/l)` for the single
-    /// pendulum; for the double pendulum the larger `√λ` of the roots of
-    /// `m1 l1 l2 λ² − (m1+m2) g (l1+l2) λ + (m1+m2) g² = 0` (the normal modes,
-    /// [`crate::crane::double_pendulum`]).
-    pub fn fastest_mode(&self) -> f64 {
+    /// The double pendulum's two normal-mode angular frequencies (rad/s), the slow one first:
+    /// `√λ` for the roots of `m1 l1 l2 λ² − (m1+m2) g (l1+l2) λ + (m1+m2) g² = 0`
+    /// ([`crate::crane::double_pendulum`], which tests them against its model's eigenvalues);
+    /// `None` without a rigging and both masses.
+    pub fn mode_frequencies(&self) -> Option<[f64; 2]> {
         let (l1, g) = (self.rope_length, self.gravity);
-        match (self.rigging_length, self.hook_mass, self.payload_mass) {
-            (Some(l2), Some(m1), Some(m2)) => {
-                let (qa, qb, qc) = (m1 * l1 * l2, -(m1 + m2) * g * (l1 + l2), (m1 + m2) * g * g);
-                ((-qb + (qb * qb - 4.0 * qa * qc).max(0.0).sqrt()) / (2.0 * qa)).sqrt()
-            }
-            _ => (g / l1).sqrt(),
+        let (l2, m1, m2) = (self.rigging_length?, self.hook_mass?, self.payload_mass?);
+        let (qa, qb, qc) = (m1 * l1 * l2, -(m1 + m2) * g * (l1 + l2), (m1 + m2) * g * g);
+        // Both roots are positive (qb < 0 < qa, qc); the larger by the stable formula, the
+        // smaller from the product of the roots, qc / qa.
+        let fast = (-qb + (qb * qb - 4.0 * qa * qc).max(0.0).sqrt()) / (2.0 * qa);
+        let slow = qc / (qa * fast);
+        Some([slow.sqrt(), fast.sqrt()])
+    }
+
+    /// The angular frequency of the fastest swing mode (rad/s): `√(g/l)` for the single
+    /// pendulum, the faster of [`Crane::mode_frequencies`] for the double pendulum.
+    pub fn fastest_mode(&self) -> f64 {
+        match self.mode_frequencies() {
+            Some([_, fast]) => fast,
+            None => (self.gravity / self.rope_length).sqrt(),
         }
     }
 }

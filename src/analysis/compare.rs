@@ -76,7 +76,7 @@ pub fn compare(problem: &Problem, settings: &PlanSettings) -> Result<Comparison,
             shaped_motion(problem, Shaper::Zvd),
         ),
     ];
-    if let (true, Some(rigging)) = (double, problem.crane.rigging_length) {
+    if let Some(rigging) = problem.crane.rigging_length {
         candidates.push((
             "single-pendulum",
             single_pendulum_motion(problem, rigging, settings),
@@ -98,16 +98,14 @@ pub fn compare(problem: &Problem, settings: &PlanSettings) -> Result<Comparison,
             Err(why) => comparison.notes.push(format!("{name} left out: {why}")),
         }
     }
-    if double {
+    if let Some(rigging) = problem.crane.rigging_length {
         comparison.notes.push(format!(
             "on the double pendulum max|θ| and the residual are over both angles (the hook's and \
              the payload's), the angles between samples on a grid of {} points per period of \
              the fast mode; the shapers act on both modes; the single-pendulum plan is made for \
              one rope of the whole length {} m",
             crate::analysis::metrics::GRID_PER_PERIOD,
-            crate::numbers::approx(
-                problem.crane.rope_length + problem.crane.rigging_length.unwrap_or(0.0)
-            ),
+            crate::numbers::approx(problem.crane.rope_length + rigging),
         ));
     }
     if problem.planner.model == SwingModel::Nonlinear {

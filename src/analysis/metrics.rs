@@ -16,7 +16,7 @@
 
 use crate::analysis::motion::Motion;
 use crate::crane::closed_form::{self, advance, CraneState};
-use crate::crane::double_pendulum::{DoublePendulum, Mode};
+use crate::crane::double_pendulum::{free_swing_of_modes, superpose, DoublePendulum};
 use crate::planner::verify::LIMIT_TOLERANCE;
 use crate::problem::{Crane, Limits};
 use serde::Serialize;
@@ -133,12 +133,9 @@ fn measure_trolley(motion: &Motion) -> Metrics {
 fn measure_double(motion: &Motion, double: &DoublePendulum) -> Metrics {
     let mut m = measure_trolley(motion);
     let modes = double.modes();
-    let cranes = modes.map(|mode| Crane::new(mode.length(), mode.gravity()));
+    let cranes = modes.map(|mode| mode.single_pendulum());
     let starts = cranes.clone().map(|c| motion.segment_starts(&c));
     let fast = modes[1].frequency;
-    let angles = |etas: &[CraneState; 2]| -> [f64; 2] {
-        std::array::from_fn(|b| (0..2).map(|i| modes[i].shape[b] * etas[i].theta).sum())
-    };
     for (k, seg) in motion.segments.iter().enumerate() {
         let per_period = seg.duration * fast / (2.0 * std::f64::consts::PI) * GRID_PER_PERIOD;
         let points = GRID_PER_SEGMENT.max(per_period.ceil() as usize);
@@ -148,24 +145,17 @@ fn measure_double(motion: &Motion, double: &DoublePendulum) -> Metrics {
                 let c = &cranes[i];
                 advance(starts[i][k], seg.jerk, tau, c.rope_length, c.gravity)
             });
-            let [theta1, theta2] = angles(&etas);
-            m.max_swing = m.max_swing.max(theta1.abs()).max(theta2.abs());
+            let eta = [etas[0].theta, etas[1].theta];
+            for block in 0..2 {
+                m.max_swing = m.max_swing.max(superpose(&modes, block, eta).abs());
+            }
         }
     }
     let ends: [CraneState; 2] = std::array::from_fn(|i| *starts[i].last().expect("final state"));
-    let amplitudes: [f64; 2] =
+    let amplitudes =
         std::array::from_fn(|i| ends[i].theta.hypot(ends[i].omega / modes[i].frequency));
-    m.residual_swing = (0..2)
-        .map(|b| residual_of(&modes, &amplitudes, b))
-        .fold(0.0, f64::max);
+    m.residual_swing = free_swing_of_modes(&modes, amplitudes);
     m
-}
-
-/// The largest `|θ_b|` the free swing of modes with `amplitudes` can reach.
-fn residual_of(modes: &[Mode; 2], amplitudes: &[f64; 2], b: usize) -> f64 {
-    (0..2)
-        .map(|i| modes[i].shape[b].abs() * amplitudes[i])
-        .sum()
 }
 
 /// Measures `motion` on the single pendulum of `crane`.

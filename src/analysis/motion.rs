@@ -11,7 +11,7 @@
 //! ([`crate::crane::closed_form::advance`]), so sampling and measuring need no numerical integration.
 
 use crate::crane::closed_form::{advance, CraneState};
-use crate::crane::double_pendulum::DoublePendulum;
+use crate::crane::double_pendulum::{superpose, DoublePendulum};
 use crate::crane::trajectory::Trajectory;
 use crate::problem::Crane;
 
@@ -143,18 +143,11 @@ impl Motion {
         with_jerk: bool,
     ) -> Trajectory {
         let modes = double.modes();
-        let runs = modes.map(|m| {
-            let c = Crane::new(m.length(), m.gravity());
-            self.sample_single(dt, until, &c, with_jerk)
-        });
+        let runs = modes.map(|m| self.sample_single(dt, until, &m.single_pendulum(), with_jerk));
         let mut tr = runs[0].clone().with_payload_columns();
         let combine = |b: usize, column: fn(&Trajectory) -> &Vec<f64>| -> Vec<f64> {
             (0..tr.t.len())
-                .map(|k| {
-                    (0..2)
-                        .map(|i| modes[i].shape[b] * column(&runs[i])[k])
-                        .sum()
-                })
+                .map(|k| superpose(&modes, b, [column(&runs[0])[k], column(&runs[1])[k]]))
                 .collect()
         };
         let (theta, omega) = (combine(0, |t| &t.theta), combine(0, |t| &t.omega));

@@ -72,6 +72,27 @@ impl Mode {
     pub fn gravity(&self) -> f64 {
         self.frequency * self.frequency / self.gain
     }
+
+    /// The single pendulum this mode is, as a crane: its closed form
+    /// ([`crate::crane::closed_form`]) gives `η`, `η'` under any trolley motion.
+    pub fn single_pendulum(&self) -> Crane {
+        Crane::new(self.length(), self.gravity())
+    }
+}
+
+/// Angle (or rate) `block` (0 the hook, 1 the payload) from the modes' coordinates (or their
+/// rates): `Σ_i shape_i[block] η_i`.
+pub fn superpose(modes: &[Mode; 2], block: usize, coordinates: [f64; 2]) -> f64 {
+    modes[0].shape[block] * coordinates[0] + modes[1].shape[block] * coordinates[1]
+}
+
+/// The largest angle the free swing reaches when the modes swing with `amplitudes`:
+/// `max_b Σ_i |shape_i[b]| A_i`, approached arbitrarily closely when the frequencies are
+/// incommensurate.
+pub fn free_swing_of_modes(modes: &[Mode; 2], amplitudes: [f64; 2]) -> f64 {
+    (0..2)
+        .map(|b| modes[0].shape[b].abs() * amplitudes[0] + modes[1].shape[b].abs() * amplitudes[1])
+        .fold(0.0, f64::max)
 }
 
 impl DoublePendulum {
@@ -115,15 +136,14 @@ impl DoublePendulum {
     }
 
     /// The two normal-mode angular frequencies (rad/s), the slow one first: `√λ` for the
-    /// roots of `m1 l1 l2 λ² − (m1+m2) g (l1+l2) λ + (m1+m2) g² = 0`.
+    /// roots of `m1 l1 l2 λ² − (m1+m2) g (l1+l2) λ + (m1+m2) g² = 0`, written once in
+    /// [`Crane::mode_frequencies`] (the problem, which sits below the physics, needs it for
+    /// its sampling rule).
     pub fn mode_frequencies(&self) -> [f64; 2] {
         let (l1, l2, m1, m2, g) = self.parameters();
-        let (qa, qb, qc) = (m1 * l1 * l2, -(m1 + m2) * g * (l1 + l2), (m1 + m2) * g * g);
-        // Both roots are positive (qb < 0 < qa, qc); the larger by the stable formula, the
-        // smaller from the product of the roots, qc / qa.
-        let fast = (-qb + (qb * qb - 4.0 * qa * qc).max(0.0).sqrt()) / (2.0 * qa);
-        let slow = qc / (qa * fast);
-        [slow.sqrt(), fast.sqrt()]
+        Crane::double(l1, l2, m1, m2, g)
+            .mode_frequencies()
+            .expect("a double pendulum has two modes")
     }
 
     /// The two normal modes, the slow one first. With `θ'' = −K θ − (a/l1) e1` (module docs),
@@ -165,15 +185,8 @@ impl DoublePendulum {
         let det = a * d - b * c;
         let split = |x1: f64, x2: f64| [(d * x1 - b * x2) / det, (a * x2 - c * x1) / det];
         let (eta, rate) = (split(t1, t2), split(w1, w2));
-        let amplitude: [f64; 2] =
-            std::array::from_fn(|i| eta[i].hypot(rate[i] / modes[i].frequency));
-        (0..2)
-            .map(|bl| {
-                (0..2)
-                    .map(|i| modes[i].shape[bl].abs() * amplitude[i])
-                    .sum()
-            })
-            .fold(0.0, f64::max)
+        let amplitudes = std::array::from_fn(|i| eta[i].hypot(rate[i] / modes[i].frequency));
+        free_swing_of_modes(&modes, amplitudes)
     }
 
     /// `[θ1'', θ2'']` of the nonlinear double pendulum (module docs) at `swing` with the
@@ -321,8 +334,8 @@ mod tests {
 
     #[test]
     fn the_problems_sampling_rule_uses_the_fast_mode() {
-        // `Problem::swing_frequency` writes the fast root out again (the problem sits below
-        // the crane's physics); it must be this module's.
+        // `Problem::swing_frequency` (the sampling rule) is the faster of this module's modes,
+        // and the problem's crane reads back as this double pendulum.
         let p = crane();
         let crane = Crane::double(
             p.rope_length,

@@ -36,8 +36,8 @@
 
 use super::recording::Recording;
 use crate::crane::closed_form::{advance, CraneState};
-use crate::crane::double_pendulum::DoublePendulum;
-use crate::problem::{Crane, Problem};
+use crate::crane::double_pendulum::{superpose, DoublePendulum};
+use crate::problem::Problem;
 
 /// Central differences of `y` over `t`, one-sided (three rows) at the ends (module docs).
 /// Needs at least two rows.
@@ -119,21 +119,15 @@ pub fn double_pendulum_swing(
     let modes = double.modes();
     let runs = modes.map(|mode| {
         let mut single = problem.clone();
-        single.crane = Crane::new(mode.length(), mode.gravity());
+        single.crane = mode.single_pendulum();
         single.start.swing_angle = 0.0;
         single.start.swing_rate = 0.0;
         simulate_swing(recording, &single)
     });
     let sum = |block: usize, rate: bool| -> Vec<f64> {
+        let pick = |i: usize, k: usize| if rate { runs[i].1[k] } else { runs[i].0[k] };
         (0..recording.len())
-            .map(|k| {
-                (0..2)
-                    .map(|i| {
-                        let (theta, omega) = &runs[i];
-                        modes[i].shape[block] * if rate { omega[k] } else { theta[k] }
-                    })
-                    .sum()
-            })
+            .map(|k| superpose(&modes, block, [pick(0, k), pick(1, k)]))
             .collect()
     };
     [sum(0, false), sum(0, true), sum(1, false), sum(1, true)]

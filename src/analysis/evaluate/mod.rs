@@ -413,7 +413,6 @@ fn worst(values: &[f64]) -> usize {
     best
 }
 
-/// Notes on a recording that does not start where the problem does.
 /// Refuses a recorded `theta` on the double pendulum (module docs).
 fn double_pendulum_swing_not_recorded(
     problem: &Problem,
@@ -431,6 +430,7 @@ fn double_pendulum_swing_not_recorded(
     }
 }
 
+/// Notes on a recording that does not start where the problem does.
 fn start_notes(
     problem: &Problem,
     r: &Recording,

@@ -91,7 +91,7 @@ use crate::problem::{Limits, Problem, SwingModel};
 use controller::{DisturbanceForce, Pd};
 use dynamics::Plant;
 use measure::{hermite_peak, Arrival};
-use reference::Reference;
+use reference::{Reference, Setpoint};
 use serde::Serialize;
 
 /// Largest integration step (s).
@@ -306,6 +306,22 @@ struct Observed {
     omega2: f64,
     a: f64,
     x_ref: f64,
+}
+
+impl Observed {
+    /// Open loop: the trolley exactly at the setpoint `sp`, the swing `[θ, ω, θ2, ω2]`.
+    fn open_loop(sp: Setpoint, [theta, omega, theta2, omega2]: [f64; 4]) -> Self {
+        Observed {
+            x: sp.x,
+            v: sp.v,
+            theta,
+            omega,
+            theta2,
+            omega2,
+            a: sp.a,
+            x_ref: sp.x,
+        }
+    }
 }
 
 /// The time grid: `K` sample periods of `T`, `n` steps each.
@@ -529,17 +545,7 @@ pub fn simulate_trajectory(
                 [y[1], alpha1, y[3], alpha2]
             };
             let observe = |k: usize, tau: f64, y: &[f64; 4], _: f64| {
-                let sp = reference.at(k, tau);
-                Observed {
-                    x: sp.x,
-                    v: sp.v,
-                    theta: y[0],
-                    omega: y[1],
-                    theta2: y[2],
-                    omega2: y[3],
-                    a: sp.a,
-                    x_ref: sp.x,
-                }
+                Observed::open_loop(reference.at(k, tau), *y)
             };
             let start = [th0, om0, 0.0, 0.0];
             integrate(start, grid, &disturbance, rhs, observe, &mut rec)
@@ -550,17 +556,7 @@ pub fn simulate_trajectory(
                 [y[1], dynamics::swing_acceleration(model, l, g, y[0], a)]
             };
             let observe = |k: usize, tau: f64, y: &[f64; 2], _: f64| {
-                let sp = reference.at(k, tau);
-                Observed {
-                    x: sp.x,
-                    v: sp.v,
-                    theta: y[0],
-                    omega: y[1],
-                    theta2: 0.0,
-                    omega2: 0.0,
-                    a: sp.a,
-                    x_ref: sp.x,
-                }
+                Observed::open_loop(reference.at(k, tau), [y[0], y[1], 0.0, 0.0])
             };
             integrate([th0, om0], grid, &disturbance, rhs, observe, &mut rec)
         }

@@ -394,13 +394,9 @@ impl HorizonLp {
         }
         for k in 1..self.horizon {
             per_state[layout.position()] = x_bound(k);
-            let varying;
-            let omegas = match &invariant {
-                Some(omegas) => omegas,
-                None => {
-                    varying = omega_max(k);
-                    &varying
-                }
+            let omegas: std::borrow::Cow<[f64]> = match &invariant {
+                Some(omegas) => omegas.into(),
+                None => omega_max(k).into(),
             };
             for (b, &omega) in omegas.iter().enumerate() {
                 per_state[layout.rate(b)] = omega;
