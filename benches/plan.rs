@@ -1,7 +1,8 @@
 //! Whole-plan time (search, every LP, verification) on the paper's cases, the fast path
 //! against the straightforward one (Clarabel on every LP, plain bisection) in the same run.
-//! Also the double pendulum against the single pendulum of the same rope.
-//! Run: `cargo bench --bench plan` (`-- double-pendulum` for that group alone).
+//! Also the double pendulum against the single pendulum of the same rope, and hoisting
+//! against the same move on a fixed rope.
+//! Run: `cargo bench --bench plan` (`-- double-pendulum` or `-- hoisting` for that group alone).
 
 #[path = "../tests/common/mod.rs"]
 mod common;
@@ -47,11 +48,30 @@ fn double_pendulum(c: &mut Criterion) {
     group.finish();
 }
 
+/// The lift during the paper's move (`examples/hoisting-lift.toml`) against the same move on
+/// a fixed rope of the starting length (the budget: within 2x), both on the fast path.
+fn hoisting(c: &mut Criterion) {
+    let mut group = c.benchmark_group("hoisting");
+    group
+        .sample_size(20)
+        .warm_up_time(Duration::from_secs(1))
+        .measurement_time(Duration::from_secs(3));
+    let lift = common::example("hoisting-lift");
+    let mut fixed = lift.clone();
+    fixed.hoist.clear();
+    for (name, problem) in [("lift", &lift), ("fixed", &fixed)] {
+        group.bench_function(name, |b| {
+            b.iter(|| plan_by(problem, Method::Fast).expect("valid"))
+        });
+    }
+    group.finish();
+}
+
 criterion_group! {
     name = benches;
     // No HTML plots: criterion draws them with plotters, whose text here is the embedded font
     // that only craneplan's plot module registers.
     config = Criterion::default().without_plots();
-    targets = paper_cases, double_pendulum
+    targets = paper_cases, double_pendulum, hoisting
 }
 criterion_main!(benches);

@@ -1,10 +1,12 @@
-//! The planning problem: crane, start state, target, limits and planner settings.
+//! The planning problem: crane, start state, target, limits, planner settings and the hoist
+//! moves (`[[hoist]]`, whose rope-length profile is [`RopeProfile`]).
 //!
 //! Field names match the keys of the problem file ([`crate::schema`]). Units are SI, angles
 //! in radians. [`Problem::validate`] enforces every rule the planner relies on and names the
 //! key, the value and the rule when one is broken: the range of every value
 //! ([`crate::schema`]), the start within the limits, the sample period within a quarter of
-//! the pendulum period, and the horizon cap. What only closed-loop simulation reads (masses,
+//! the pendulum period (of the shortest rope with hoisting), hoist moves in time order, and
+//! the horizon cap. What only closed-loop simulation reads (masses,
 //! friction, gains, a disturbance) is not here: see [`crate::analysis::simulate::Setup`].
 //!
 //! ```
@@ -18,6 +20,9 @@ use crate::error::Error;
 use crate::numbers::{approx, significant};
 use crate::schema::{self, DEFAULT_GRAVITY, DEFAULT_MAX_DURATION};
 use serde::{Deserialize, Serialize};
+
+mod hoist;
+pub use hoist::{HoistMove, Piece, RopeProfile};
 
 /// Largest horizon (samples) the planner may be asked to consider:
 /// `max_duration / sample_period` must not exceed it. Every problem within it plans in
@@ -344,6 +349,9 @@ pub struct Problem {
     pub limits: Limits,
     /// Search settings.
     pub planner: Planner,
+    /// Hoist moves, in time order (`[[hoist]]`); empty: the rope keeps its length.
+    #[serde(default, skip_serializing_if = "Vec::is_empty")]
+    pub hoist: Vec<HoistMove>,
 }
 
 impl Problem {
@@ -357,6 +365,33 @@ impl Problem {
             target: Target { position: target },
             limits,
             planner: Planner::new(sample_period),
+            hoist: Vec::new(),
+        }
+    }
+
+    /// The rope length over time that `hoist` prescribes from `crane.rope_length`.
+    pub fn rope_profile(&self) -> RopeProfile {
+        RopeProfile::new(self.crane.rope_length, &self.hoist)
+    }
+
+    /// Whether the rope length changes during the move (`[[hoist]]` moves the rope).
+    pub fn hoists(&self) -> bool {
+        !self.hoist.is_empty()
+    }
+
+    /// Refuses hoisting in `command`, which does not support it yet (`craneplan plan` does):
+    /// an invalid-input error on the first hoist move.
+    pub fn refuse_hoisting(&self, command: &str) -> Result<(), Error> {
+        match self.hoist.first() {
+            Some(first) => Err(Error::invalid(
+                "hoist[1].rope_length",
+                approx(first.rope_length),
+                format!(
+                    "{command} does not support [[hoist]] yet (craneplan plan does): it \
+                     measures the swing on a rope of fixed length (m)"
+                ),
+            )),
+            None => Ok(()),
         }
     }
 
@@ -374,9 +409,13 @@ impl Problem {
     }
 
     /// Pendulum natural frequency `w = √(g/l)` (rad/s); for the double pendulum, its
-    /// fastest mode ([`Crane::fastest_mode`]), which sets how fine the sampling must be.
+    /// fastest mode ([`Crane::fastest_mode`]); with hoisting, at the shortest rope length of
+    /// the profile. It sets how fine the sampling must be.
     pub fn swing_frequency(&self) -> f64 {
-        self.crane.fastest_mode()
+        match self.hoists() {
+            true => (self.crane.gravity / self.rope_profile().shortest()).sqrt(),
+            false => self.crane.fastest_mode(),
+        }
     }
 
     /// The cap on the arrival time searched (s): `planner.max_duration`, or by default
@@ -407,6 +446,7 @@ impl Problem {
     pub fn validate(&self) -> Result<(), Error> {
         schema::check_serialized(self)?;
         self.validate_double_pendulum()?;
+        self.validate_hoist()?;
         self.validate_start()?;
         self.validate_sampling()
     }
@@ -471,6 +511,59 @@ impl Problem {
         }
     }
 
+    /// Hoist moves in time order, not overlapping; what hoisting does not support yet is
+    /// refused, not ignored.
+    fn validate_hoist(&self) -> Result<(), Error> {
+        let mut length = self.crane.rope_length;
+        let mut ends = 0.0;
+        for (i, m) in self.hoist.iter().enumerate() {
+            if let Some(start) = m.start_time {
+                if start < ends {
+                    return Err(Error::invalid(
+                        &format!("hoist[{}].start_time", i + 1),
+                        approx(start),
+                        format!(
+                            "must be at least {} s, when hoist[{i}] ends: hoist moves are in \
+                             time order and do not overlap (s)",
+                            approx(ends)
+                        ),
+                    ));
+                }
+            }
+            ends = m.start_time.unwrap_or(ends) + m.duration(length);
+            length = m.rope_length;
+        }
+        if !self.hoists() {
+            return Ok(());
+        }
+        let unsupported = [
+            (
+                "crane.rigging_length",
+                self.crane.rigging_length.is_some(),
+                self.crane.rigging_length.map(approx).unwrap_or_default(),
+            ),
+            (
+                "planner.between_samples",
+                self.planner.between_samples,
+                "true".to_string(),
+            ),
+            (
+                "planner.model",
+                self.planner.model == SwingModel::Nonlinear,
+                "\"nonlinear\"".to_string(),
+            ),
+        ];
+        match unsupported.into_iter().find(|u| u.1) {
+            Some((key, _, value)) => Err(Error::invalid(
+                key,
+                value,
+                "is not supported with [[hoist]] yet: hoisting plans a single pendulum on the \
+                 linearized model, with the limits at the samples",
+            )),
+            None => Ok(()),
+        }
+    }
+
     fn validate_start(&self) -> Result<(), Error> {
         let (s, l) = (&self.start, &self.limits);
         within(
@@ -515,7 +608,24 @@ impl Problem {
             let digits = 3 - coarsest.log10().floor() as i32;
             let scale = 10f64.powi(digits);
             let shown = approx((coarsest * scale).floor() / scale);
+            let profile = self.rope_profile();
+            let shortest = profile.shortest();
             let rule = match self.crane.rigging_length {
+                None if shortest < self.crane.rope_length => {
+                    let i = self
+                        .hoist
+                        .iter()
+                        .position(|m| m.rope_length == shortest)
+                        .map_or(0, |i| i + 1);
+                    format!(
+                        "must be at most a quarter of the pendulum period 2 pi sqrt(l/g) = {} s \
+                         of the shortest rope, hoist[{i}].rope_length = {} m, with \
+                         crane.gravity = {} m/s^2, i.e. <= {shown} s",
+                        significant(period, 4),
+                        approx(shortest),
+                        approx(self.crane.gravity),
+                    )
+                }
                 Some(rigging) => format!(
                     "must be at most a quarter of the period {} s of the faster swing mode of \
                      the double pendulum with crane.rope_length = {} m, crane.rigging_length = \

@@ -91,6 +91,9 @@ pub struct Table {
     /// Whether only `craneplan simulate --controller pd` reads it (or, for `[crane]`, the keys
     /// marked so).
     pub simulation_only: bool,
+    /// An array of tables (`[[name]]`, any number of them), named `name[i]` (from 1) in
+    /// messages.
+    pub repeated: bool,
     /// Its keys, in the order [`reference_toml`] lists them.
     pub keys: &'static [Key],
 }
@@ -132,6 +135,7 @@ pub const SCHEMA: &[Table] = &[
         name: "crane",
         required: true,
         simulation_only: false,
+        repeated: false,
         keys: &[
             number("rope_length", true, "m", Range::Positive, "1.2", "m"),
             number(
@@ -189,6 +193,7 @@ pub const SCHEMA: &[Table] = &[
         name: "start",
         required: false,
         simulation_only: false,
+        repeated: false,
         keys: &[
             number("position", false, "m", Range::Any, "0.0", "m; default 0"),
             number(
@@ -229,6 +234,7 @@ pub const SCHEMA: &[Table] = &[
         name: "target",
         required: true,
         simulation_only: false,
+        repeated: false,
         keys: &[number(
             "position",
             true,
@@ -242,6 +248,7 @@ pub const SCHEMA: &[Table] = &[
         name: "limits",
         required: true,
         simulation_only: false,
+        repeated: false,
         keys: &[
             number(
                 "swing_angle",
@@ -274,6 +281,7 @@ pub const SCHEMA: &[Table] = &[
         name: "planner",
         required: true,
         simulation_only: false,
+        repeated: false,
         keys: &[
             number(
                 "sample_period",
@@ -311,9 +319,50 @@ pub const SCHEMA: &[Table] = &[
         ],
     },
     Table {
+        name: "hoist",
+        required: false,
+        simulation_only: false,
+        repeated: true,
+        keys: &[
+            number(
+                "rope_length",
+                true,
+                "m",
+                Range::Positive,
+                "1.0",
+                "m, the length this hoist move ends at (from the length before it)",
+            ),
+            number(
+                "velocity",
+                true,
+                "m/s",
+                Range::Positive,
+                "0.5",
+                "m/s, hoist speed limit",
+            ),
+            number(
+                "acceleration",
+                true,
+                "m/s^2",
+                Range::Positive,
+                "0.5",
+                "m/s^2, hoist acceleration limit",
+            ),
+            number(
+                "start_time",
+                false,
+                "s",
+                Range::NonNegative,
+                "0.0",
+                "s, >= 0; default: when the previous hoist move ends (0 for the first)",
+            ),
+        ],
+    },
+    Table {
         name: "controller",
         required: false,
         simulation_only: true,
+        repeated: false,
         keys: &[
             number("kp", true, "N/m", Range::Positive, "2613.0", "N/m"),
             number("kd", true, "N s/m", Range::Positive, "289.0", "N s/m"),
@@ -323,6 +372,7 @@ pub const SCHEMA: &[Table] = &[
         name: "disturbance",
         required: false,
         simulation_only: true,
+        repeated: false,
         keys: &[
             Key {
                 name: "kind",
@@ -350,9 +400,14 @@ pub fn table(name: &str) -> Option<&'static Table> {
     SCHEMA.iter().find(|t| t.name == name)
 }
 
-/// The key `table.key` (dotted).
+/// The key `table.key` (dotted); a repeated table's key also as `table[i].key`.
 pub fn key(dotted: &str) -> Option<&'static Key> {
     let (t, k) = dotted.split_once('.')?;
+    let t = match t.split_once('[') {
+        Some((name, index)) if index.ends_with(']') && table(name)?.repeated => name,
+        Some(_) => return None,
+        None => t,
+    };
     table(t)?.keys.iter().find(|key| key.name == k)
 }
 
@@ -410,21 +465,35 @@ pub fn check_number(dotted: &str, value: f64) -> Result<(), Error> {
 /// its range: the range rule applied to every key of every table, whatever built the values.
 pub fn check_values(document: &toml::Table) -> Result<(), Error> {
     for t in SCHEMA {
-        let Some(toml::Value::Table(values)) = document.get(t.name) else {
-            continue;
+        // (the table's name in messages, its values)
+        let tables: Vec<(String, &toml::Table)> = match document.get(t.name) {
+            Some(toml::Value::Table(values)) => vec![(t.name.to_string(), values)],
+            Some(toml::Value::Array(items)) if t.repeated => items
+                .iter()
+                .enumerate()
+                .filter_map(|(i, item)| item.as_table().map(|v| (repeated_name(t.name, i), v)))
+                .collect(),
+            _ => continue,
         };
-        for k in t.keys {
-            let number = match values.get(k.name) {
-                Some(toml::Value::Float(v)) => *v,
-                Some(toml::Value::Integer(i)) => *i as f64,
-                _ => continue,
-            };
-            if let Kind::Number { .. } = k.kind {
-                check_number(&format!("{}.{}", t.name, k.name), number)?;
+        for (name, values) in tables {
+            for k in t.keys {
+                let number = match values.get(k.name) {
+                    Some(toml::Value::Float(v)) => *v,
+                    Some(toml::Value::Integer(i)) => *i as f64,
+                    _ => continue,
+                };
+                if let Kind::Number { .. } = k.kind {
+                    check_number(&format!("{name}.{}", k.name), number)?;
+                }
             }
         }
     }
     Ok(())
+}
+
+/// The name of the `index`-th (from 0) table of a repeated table in messages: `hoist[1]`.
+pub fn repeated_name(table: &str, index: usize) -> String {
+    format!("{table}[{}]", index + 1)
 }
 
 /// Serializes `values` (a [`crate::Problem`], a simulation setup) into the tables of the file
@@ -441,11 +510,15 @@ pub fn check_serialized(values: &impl serde::Serialize) -> Result<(), Error> {
 pub fn reference_toml() -> String {
     let mut out = String::new();
     for t in SCHEMA {
-        let mut header = format!("[{}]", t.name);
-        let note = match (t.required, t.simulation_only) {
-            (_, true) => "optional; simulate --controller pd only",
-            (false, false) => "optional",
-            (true, false) => "",
+        let mut header = match t.repeated {
+            true => format!("[[{}]]", t.name),
+            false => format!("[{}]", t.name),
+        };
+        let note = match (t.required, t.simulation_only, t.repeated) {
+            (_, true, _) => "optional; simulate --controller pd only",
+            (false, false, true) => "optional; any number, in time order, not overlapping",
+            (false, false, false) => "optional",
+            (true, false, _) => "",
         };
         if !note.is_empty() {
             header = format!("{header:<25}# {note}");

@@ -54,6 +54,7 @@ pub fn label(name: &str) -> &'static str {
 /// Runs every method on `problem` (validated first), planning with `settings`.
 pub fn compare(problem: &Problem, settings: &PlanSettings) -> Result<Comparison, Error> {
     problem.validate()?;
+    problem.refuse_hoisting("craneplan compare")?;
     let mut comparison = Comparison {
         methods: Vec::new(),
         notes: Vec::new(),

@@ -170,7 +170,8 @@ pub fn compare_methods(
     output: &OutputArgs,
     args: &PlanningArgs,
 ) -> Outcome {
-    let problem = problem_file::load(file)?;
+    let problem =
+        problem_file::load_checked(file, |p| p.refuse_hoisting("craneplan compare"))?.problem;
     check_outputs(output)?;
     let result = {
         let settings = settings(args)?;
@@ -228,7 +229,8 @@ pub fn evaluate_recording(
     output: &OutputArgs,
     args: &PlanningArgs,
 ) -> Outcome {
-    let problem = problem_file::load(file)?;
+    let problem =
+        problem_file::load_checked(file, |p| p.refuse_hoisting("craneplan evaluate"))?.problem;
     options.validate()?;
     check_outputs(output)?;
     let recording = recording_file::load(run)?;
@@ -300,6 +302,8 @@ fn recorded_trajectory(recording: &Recording, problem: &Problem) -> Trajectory {
         theta2,
         omega2,
         a: r.a,
+        rope_length: None,
+        rope_rate: None,
         jerk: r.jerk,
     }
 }
@@ -312,7 +316,7 @@ pub fn simulate_plan(
     output: &OutputArgs,
     args: &PlanningArgs,
 ) -> Outcome {
-    let loaded = problem_file::load_with_setup(file)?;
+    let loaded = problem_file::load_checked(file, |p| p.refuse_hoisting("craneplan simulate"))?;
     check_outputs(output)?;
     let options = SimulationOptions {
         controller: match controller {

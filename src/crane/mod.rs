@@ -10,6 +10,8 @@
 pub mod closed_form;
 pub mod discretize;
 pub mod double_pendulum;
+pub mod gauss_legendre;
+pub mod hoisting;
 pub mod layout;
 pub mod model;
 pub mod nonlinear;

@@ -30,6 +30,12 @@ pub struct Trajectory {
     /// Jerk (m/s³), held input of the jerk model; absent in the acceleration model.
     #[serde(skip_serializing_if = "Option::is_none")]
     pub jerk: Option<Vec<f64>>,
+    /// The rope length (m) with hoisting; absent when the rope keeps its length.
+    #[serde(skip_serializing_if = "Option::is_none")]
+    pub rope_length: Option<Vec<f64>>,
+    /// The rope's rate of change `l'` (m/s) with hoisting.
+    #[serde(skip_serializing_if = "Option::is_none")]
+    pub rope_rate: Option<Vec<f64>>,
 }
 
 impl Trajectory {
@@ -44,7 +50,25 @@ impl Trajectory {
             theta2: None,
             omega2: None,
             a: Vec::with_capacity(rows),
+            rope_length: None,
+            rope_rate: None,
             jerk: with_jerk.then(|| Vec::with_capacity(rows)),
+        }
+    }
+
+    /// The same, with the hoisting rope's columns `rope_length` and `rope_rate`.
+    pub fn with_rope_columns(mut self) -> Self {
+        let rows = self.t.capacity();
+        self.rope_length = Some(Vec::with_capacity(rows));
+        self.rope_rate = Some(Vec::with_capacity(rows));
+        self
+    }
+
+    /// Appends the rope's length and rate (with hoisting only).
+    pub fn push_rope(&mut self, length: f64, rate: f64) {
+        if let (Some(l), Some(r)) = (self.rope_length.as_mut(), self.rope_rate.as_mut()) {
+            l.push(length);
+            r.push(rate);
         }
     }
 
@@ -93,6 +117,9 @@ impl Trajectory {
         if self.jerk.is_some() {
             names.push("jerk");
         }
+        if self.rope_length.is_some() {
+            names.extend(["rope_length", "rope_rate"]);
+        }
         names
     }
 
@@ -105,6 +132,9 @@ impl Trajectory {
         cols.push(&self.a);
         if let Some(j) = &self.jerk {
             cols.push(j);
+        }
+        if let (Some(l), Some(r)) = (&self.rope_length, &self.rope_rate) {
+            cols.extend([l.as_slice(), r.as_slice()]);
         }
         cols
     }

@@ -1,8 +1,9 @@
 //! Figures of planned motions, like Fig. 3 and 4 of the paper: stacked panels over a shared
 //! time axis `time [s]`, one panel each for the trolley position `x [m]`, velocity `v [m/s]`,
 //! acceleration `a [m/s^2]`, swing angle `theta [deg]`, the payload's `theta2 [deg]` on the
-//! double pendulum (`theta` is then the hook's) and, when any trajectory has a jerk
-//! column or the limits bound the jerk, the jerk `jerk [m/s^3]`.
+//! double pendulum (`theta` is then the hook's), when any trajectory has a jerk
+//! column or the limits bound the jerk, the jerk `jerk [m/s^3]`, and with hoisting the rope
+//! length `l [m]`.
 //!
 //! A title names what is drawn (the problem file, the arrival time). Several trajectories (one
 //! per method, say) are overlaid in distinct colours and named in a legend below the title;
@@ -203,6 +204,8 @@ enum Quantity {
     /// The payload's angle on the double pendulum (`Swing` is then the hook's).
     PayloadSwing,
     Jerk,
+    /// The rope length with hoisting.
+    RopeLength,
 }
 
 /// One panel: what it shows, the limit drawn as `±limit` and a level drawn dotted (in the
@@ -223,6 +226,7 @@ impl Quantity {
             Quantity::Swing => "theta [deg]",
             Quantity::PayloadSwing => "theta2 [deg]",
             Quantity::Jerk => "jerk [m/s^3]",
+            Quantity::RopeLength => "l [m]",
         }
     }
 
@@ -241,6 +245,10 @@ impl Quantity {
             Quantity::Acceleration => staircase(&tr.t, &tr.a),
             Quantity::Jerk => match &tr.jerk {
                 Some(j) => staircase(&tr.t, j),
+                None => Vec::new(),
+            },
+            Quantity::RopeLength => match &tr.rope_length {
+                Some(l) => lines(&tr.t, l.iter().copied()),
                 None => Vec::new(),
             },
         }
@@ -271,6 +279,9 @@ fn panels(series: &[Series], limits: &Limits, target: Option<f64>) -> Vec<Panel>
     }
     if limits.jerk.is_some() || series.iter().any(|s| s.trajectory.jerk.is_some()) {
         panels.push(panel(Quantity::Jerk, limits.jerk));
+    }
+    if series.iter().any(|s| s.trajectory.rope_length.is_some()) {
+        panels.push(panel(Quantity::RopeLength, None));
     }
     panels
 }
@@ -570,6 +581,8 @@ mod tests {
             omega2: None,
             a: vec![1.0, 0.0],
             jerk: None,
+            rope_length: None,
+            rope_rate: None,
         };
         let swing = Quantity::Swing.curve(&tr);
         assert!((swing[0].1 - 5.729_577_951).abs() < 1e-8);

@@ -34,16 +34,33 @@ pub fn load(path: &Path) -> Result<Problem, Error> {
 
 /// Reads and validates the problem in `path` and its simulation setup.
 pub fn load_with_setup(path: &Path) -> Result<ProblemFile, Error> {
+    load_checked(path, |_| Ok(()))
+}
+
+/// [`load_with_setup`], with `check` a command's own rule on the problem (what it does not
+/// support), whose error names the file and the line of its key like any other.
+pub fn load_checked(
+    path: &Path,
+    check: impl Fn(&Problem) -> Result<(), Error>,
+) -> Result<ProblemFile, Error> {
     let in_file = |error| Error::ProblemFile {
         path: path.to_path_buf(),
         error: Box::new(error),
     };
     let text = std::fs::read_to_string(path).map_err(|e| in_file(ProblemFileError::Read(e)))?;
-    parse(&text).map_err(in_file)
+    parse_checked(&text, check).map_err(in_file)
 }
 
 /// Parses and validates problem-file text.
 pub fn parse(text: &str) -> Result<ProblemFile, ProblemFileError> {
+    parse_checked(text, |_| Ok(()))
+}
+
+/// [`parse`], with `check` as in [`load_checked`].
+fn parse_checked(
+    text: &str,
+    check: impl Fn(&Problem) -> Result<(), Error>,
+) -> Result<ProblemFile, ProblemFileError> {
     let root = DeTable::parse(text).map_err(|e| syntax_error(text, &e))?;
     let written = check_schema(text, root.get_ref())?;
     let located = |e: toml::de::Error| ProblemFileError::Schema {
@@ -72,6 +89,7 @@ pub fn parse(text: &str) -> Result<ProblemFile, ProblemFileError> {
     };
     problem.validate().map_err(in_place)?;
     setup.validate().map_err(in_place)?;
+    check(&problem).map_err(in_place)?;
     Ok(ProblemFile { problem, setup })
 }
 
@@ -117,63 +135,99 @@ fn check_schema(
     let mut written = HashMap::new();
     for (name_spanned, value) in root {
         let name = name_spanned.get_ref().as_ref();
+        let spec = schema::table(name);
+        if let (Some(spec), Some(items)) = (spec, value.get_ref().as_array()) {
+            if !spec.repeated {
+                let msg = format!("{name} must be a table ([{name}]), not an array of tables");
+                return Err(schema_error(Some(value.span()), msg));
+            }
+            for (i, item) in items.iter().enumerate() {
+                let Some(table) = item.get_ref().as_table() else {
+                    let msg = format!("{name} must be an array of tables ([[{name}]])");
+                    return Err(schema_error(Some(item.span()), msg));
+                };
+                let shown = schema::repeated_name(name, i);
+                check_table(text, &shown, spec, table, &mut written)?;
+                check_required_keys(&shown, spec, table)?;
+            }
+            continue;
+        }
         let Some(table) = value.get_ref().as_table() else {
             let msg = match tables_with(name).as_str() {
-                "" if schema::table(name).is_some() => {
-                    format!("{name} must be a table ([{name}])")
-                }
+                "" if spec.is_some() => format!("{name} must be a table ([{name}])"),
                 "" => format!("unknown top-level key {name}: every key belongs in a table"),
                 tables => format!("{name} must be inside a table: it is a key of {tables}"),
             };
             return Err(schema_error(Some(name_spanned.span()), msg));
         };
-        let Some(spec) = schema::table(name) else {
+        let Some(spec) = spec else {
             let known: Vec<&str> = SCHEMA.iter().map(|t| t.name).collect();
             let msg = format!("unknown table [{name}]{}", suggestion(name, &known, ""));
             return Err(schema_error(Some(value.span()), msg));
         };
-        for (key_spanned, value) in table {
-            let key = key_spanned.get_ref().as_ref();
-            let dotted = format!("{name}.{key}");
-            let Some(key_spec) = spec.keys.iter().find(|k| k.name == key) else {
-                let known: Vec<&str> = spec.keys.iter().map(|k| k.name).collect();
-                let mut hint = suggestion(key, &known, &format!("{name}."));
-                let elsewhere = tables_with(key);
-                if !elsewhere.is_empty() {
-                    hint += &format!("; {key} is a key of {elsewhere}");
-                }
-                let msg = format!("unknown key {dotted}{hint}");
-                return Err(schema_error(Some(key_spanned.span()), msg));
-            };
-            let span = value.span();
-            let as_written = text.get(span.clone()).unwrap_or("?").trim();
-            let shown = shortened(as_written, SHOWN_CHARACTERS);
-            if let Some(rule) = kind_error(value.get_ref(), key_spec.kind) {
-                return Err(schema_error(
-                    Some(span),
-                    format!("{dotted} = {shown}: {rule}"),
-                ));
-            }
-            let at = Location {
-                line: location(text, span.start).line,
-                column: None,
-            };
-            if let (DeValue::Float(_), Kind::Number { unit, .. }) = (value.get_ref(), key_spec.kind)
-            {
-                if overflows(as_written) {
-                    return Err(ProblemFileError::Value {
-                        location: Some(at),
-                        key: dotted,
-                        value: shown,
-                        rule: overflow_rule(unit),
-                    });
-                }
-            }
-            written.insert(dotted, (at, shown));
+        if spec.repeated {
+            let msg = format!("{name} must be an array of tables ([[{name}]]), one per move");
+            return Err(schema_error(Some(name_spanned.span()), msg));
         }
+        check_table(text, name, spec, table, &mut written)?;
     }
     check_required(root)?;
     Ok(written)
+}
+
+/// Checks the keys and kinds of one table, `shown_name` in messages (`hoist[2]` for the second
+/// of a repeated table), and records where each value is written.
+fn check_table(
+    text: &str,
+    shown_name: &str,
+    spec: &schema::Table,
+    table: &DeTable,
+    written: &mut HashMap<String, (Location, String)>,
+) -> Result<(), ProblemFileError> {
+    let schema_error =
+        |span: Option<std::ops::Range<usize>>, message: String| ProblemFileError::Schema {
+            location: span.map(|s| location(text, s.start)),
+            message,
+        };
+    for (key_spanned, value) in table {
+        let key = key_spanned.get_ref().as_ref();
+        let dotted = format!("{shown_name}.{key}");
+        let Some(key_spec) = spec.keys.iter().find(|k| k.name == key) else {
+            let known: Vec<&str> = spec.keys.iter().map(|k| k.name).collect();
+            let mut hint = suggestion(key, &known, &format!("{shown_name}."));
+            let elsewhere = tables_with(key);
+            if !elsewhere.is_empty() {
+                hint += &format!("; {key} is a key of {elsewhere}");
+            }
+            let msg = format!("unknown key {dotted}{hint}");
+            return Err(schema_error(Some(key_spanned.span()), msg));
+        };
+        let span = value.span();
+        let as_written = text.get(span.clone()).unwrap_or("?").trim();
+        let shown = shortened(as_written, SHOWN_CHARACTERS);
+        if let Some(rule) = kind_error(value.get_ref(), key_spec.kind) {
+            return Err(schema_error(
+                Some(span),
+                format!("{dotted} = {shown}: {rule}"),
+            ));
+        }
+        let at = Location {
+            line: location(text, span.start).line,
+            column: None,
+        };
+        if let (DeValue::Float(_), Kind::Number { unit, .. }) = (value.get_ref(), key_spec.kind) {
+            if overflows(as_written) {
+                return Err(ProblemFileError::Value {
+                    location: Some(at),
+                    key: dotted,
+                    value: shown,
+                    rule: overflow_rule(unit),
+                });
+            }
+        }
+        written.insert(dotted, (at, shown));
+    }
+    Ok(())
 }
 
 /// The rule `value` breaks for a key of `kind`, if any.
@@ -215,37 +269,66 @@ fn with_article(noun: &str) -> String {
 }
 
 fn check_required(root: &DeTable) -> Result<(), ProblemFileError> {
-    let missing = |message: String| ProblemFileError::Schema {
-        location: None,
-        message,
-    };
-    for spec in SCHEMA {
+    for spec in SCHEMA.iter().filter(|t| !t.repeated) {
         let name = spec.name;
         let table = root
             .iter()
             .find(|(k, _)| k.get_ref().as_ref() == name)
             .and_then(|(_, v)| v.get_ref().as_table());
-        let Some(table) = table else {
-            if spec.required {
-                return Err(missing(format!("missing table [{name}]")));
+        match table {
+            Some(table) => check_required_keys(name, spec, table)?,
+            None if spec.required => {
+                return Err(ProblemFileError::Schema {
+                    location: None,
+                    message: format!("missing table [{name}]"),
+                })
             }
-            continue;
-        };
-        for key in spec.keys.iter().filter(|k| k.required) {
-            let present = table.iter().any(|(k, _)| k.get_ref().as_ref() == key.name);
-            if !present {
-                let unit = match key.kind {
-                    Kind::Number { unit, .. } => format!(" ({unit})"),
-                    Kind::Bool | Kind::Choice(_) => String::new(),
-                };
-                return Err(missing(format!(
-                    "missing key {name}.{}{unit} in [{name}]",
-                    key.name
-                )));
-            }
+            None => {}
         }
     }
     Ok(())
+}
+
+/// The required keys of `spec` in `table` (`shown_name` in messages).
+fn check_required_keys(
+    shown_name: &str,
+    spec: &schema::Table,
+    table: &DeTable,
+) -> Result<(), ProblemFileError> {
+    for key in spec.keys.iter().filter(|k| k.required) {
+        let present = table.iter().any(|(k, _)| k.get_ref().as_ref() == key.name);
+        if !present {
+            let unit = match key.kind {
+                Kind::Number { unit, .. } => format!(" ({unit})"),
+                Kind::Bool | Kind::Choice(_) => String::new(),
+            };
+            let header = match spec.repeated {
+                true => format!("[[{}]] (the {})", spec.name, ordinal(shown_name)),
+                false => format!("[{shown_name}]"),
+            };
+            return Err(ProblemFileError::Schema {
+                location: None,
+                message: format!("missing key {shown_name}.{}{unit} in {header}", key.name),
+            });
+        }
+    }
+    Ok(())
+}
+
+/// `hoist[2]` as `2nd`.
+fn ordinal(shown_name: &str) -> String {
+    let n: usize = shown_name
+        .rsplit_once('[')
+        .and_then(|(_, i)| i.trim_end_matches(']').parse().ok())
+        .unwrap_or(0);
+    let suffix = match (n % 10, n % 100) {
+        (1, 11) | (2, 12) | (3, 13) => "th",
+        (1, _) => "st",
+        (2, _) => "nd",
+        (3, _) => "rd",
+        _ => "th",
+    };
+    format!("{n}{suffix}")
 }
 
 /// `", did you mean prefix.best?"` when a known name is close to `name`.
@@ -326,6 +409,28 @@ force = 5.0
 duration = 0.05
 "#;
 
+    /// Every key of `[[hoist]]`, twice (hoisting does not combine with the double pendulum
+    /// of [`FULL`], see [`hoisting_full`]).
+    const HOIST: &str = "[[hoist]]
+rope_length = 1.0
+velocity = 0.5
+acceleration = 0.5
+start_time = 0.5
+[[hoist]]
+rope_length = 1.1
+velocity = 0.5
+acceleration = 0.5
+";
+
+    /// [`FULL`] on a single pendulum with [`HOIST`].
+    fn hoisting_full() -> String {
+        let single: Vec<&str> = FULL
+            .lines()
+            .filter(|l| !l.starts_with("rigging_length") && !l.starts_with("hook_mass"))
+            .collect();
+        single.join("\n") + "\n" + HOIST
+    }
+
     #[test]
     fn every_schema_key_is_accepted() {
         // Guards the schema against drifting from the serde structs.
@@ -333,8 +438,26 @@ duration = 0.05
         assert_eq!(file.problem.limits.jerk, Some(2.0));
         assert_eq!(file.problem.target.position, 10.0);
         assert_eq!(file.setup.controller.map(|c| c.kp), Some(100.0));
-        let keys: usize = SCHEMA.iter().map(|t| t.keys.len()).sum();
+        let keys: usize = SCHEMA
+            .iter()
+            .filter(|t| !t.repeated)
+            .map(|t| t.keys.len())
+            .sum();
         assert_eq!(FULL.matches(" = ").count(), keys);
+        let hoisting = parse(&hoisting_full()).unwrap().problem;
+        assert_eq!(hoisting.hoist.len(), 2);
+        assert_eq!(hoisting.hoist[0].start_time, Some(0.5));
+        assert_eq!(hoisting.hoist[1].rope_length, 1.1);
+        let hoist_keys = schema::table("hoist").unwrap().keys.len();
+        assert_eq!(
+            HOIST
+                .split("[[hoist]]")
+                .nth(1)
+                .unwrap()
+                .matches(" = ")
+                .count(),
+            hoist_keys
+        );
     }
 
     #[test]
@@ -344,8 +467,18 @@ duration = 0.05
         let file = parse(FULL).unwrap();
         let problem = toml::Table::try_from(&file.problem).unwrap();
         let setup = toml::Table::try_from(file.setup).unwrap();
+        let hoisting = parse(&hoisting_full()).unwrap().problem;
+        let hoisting = toml::Table::try_from(&hoisting).unwrap();
+        let toml::Value::Array(moves) = &hoisting["hoist"] else {
+            panic!("hoist is not an array of tables");
+        };
+        let hoist = [("hoist".to_string(), moves[0].clone())];
         let mut fields = 0;
-        for (table, values) in problem.iter().chain(&setup) {
+        for (table, values) in problem
+            .iter()
+            .chain(&setup)
+            .chain(hoist.iter().map(|(k, v)| (k, v)))
+        {
             let toml::Value::Table(values) = values else {
                 panic!("{table} is not a table");
             };
@@ -374,14 +507,22 @@ duration = 0.05
             {
                 let mut table = "";
                 let mut line_number = 0;
-                let text: Vec<String> = FULL
+                // The first [[hoist]] table's keys, as hoist[1].
+                let source = match t.repeated {
+                    true => hoisting_full(),
+                    false => FULL.to_string(),
+                };
+                let mut seen = 0;
+                let text: Vec<String> = source
                     .lines()
                     .enumerate()
                     .map(|(i, line)| {
                         if let Some(name) = line.strip_prefix('[') {
-                            table = name.trim_end_matches(']');
+                            table = name.trim_start_matches('[').trim_end_matches(']');
+                            seen += usize::from(table == t.name);
                         }
-                        if table == t.name && line.starts_with(&format!("{} = ", k.name)) {
+                        let first = !t.repeated || seen == 1;
+                        if table == t.name && first && line.starts_with(&format!("{} = ", k.name)) {
                             line_number = i + 1;
                             format!("{} = 2e6", k.name)
                         } else {
@@ -391,7 +532,11 @@ duration = 0.05
                     .collect();
                 assert!(line_number > 0, "{}.{} is not in FULL", t.name, k.name);
                 let msg = parse(&text.join("\n")).unwrap_err().to_string();
-                let expected = format!("line {line_number}: {}.{} = 2e6: ", t.name, k.name);
+                let name = match t.repeated {
+                    true => schema::repeated_name(t.name, 0),
+                    false => t.name.to_string(),
+                };
+                let expected = format!("line {line_number}: {name}.{} = 2e6: ", k.name);
                 assert!(msg.starts_with(&expected), "{msg}");
                 assert!(msg.contains("at most 1e6"), "{msg}");
                 checked += 1;

@@ -192,6 +192,11 @@ impl std::fmt::Display for NoPlan {
                      theta_max, takes {} samples",
                     b.samples
                 ),
+                BoundKind::Hoist => format!(
+                    "the last hoist move ends after {} samples, and the move may not arrive \
+                     before it",
+                    b.samples
+                ),
             },
             NoPlanEvidence::AtCap(e) => match e.limit_shortfall {
                 None => "the target cannot be reached in that many samples".to_string(),
@@ -289,6 +294,7 @@ pub fn plan_with_backends(
                         limit_slack: refined.slack,
                         infeasible_samples: Some(refined.samples - 1),
                         infeasibility: refined.below,
+                        hoist_end_samples: None,
                     },
                     trajectory: refined.plan.trajectory,
                     verification: refined.plan.verification,

@@ -24,6 +24,11 @@
 //! integrator of this module's own (Kutta's 3/8 rule, which shares no code with the
 //! planner's classical RK4 of [`crate::crane::rk4`]).
 //!
+//! A plan with hoisting (`[[hoist]]`) is re-simulated with the same integrator on
+//! `l θ'' + 2 l' θ' + g θ = −a` with the problem's rope length `l(t)` (the planner's maps come
+//! from Gauss–Legendre collocation of the transition matrix, [`crate::crane::hoisting`]),
+//! with the continuous maxima over the steps as below.
+//!
 //! A plan for the double pendulum (`crane.rigging_length`) is re-simulated with the same
 //! integrator on the linearized equations as the problem states them, in their mass-matrix
 //! form (not the planner's state matrix, nor its matrix exponential):
@@ -213,6 +218,9 @@ pub fn verify(problem: &Problem, inputs: Vec<f64>) -> Result<VerifiedPlan, Verif
     if problem.crane.is_double() {
         return verify_double(problem, inputs);
     }
+    if problem.hoists() {
+        return verify_hoisting(problem, inputs);
+    }
     let tr = simulate(problem, &inputs);
     check_samples(problem, &tr, false)?;
     let terminal_error = check_arrival(problem, &tr)?;
@@ -327,26 +335,27 @@ fn stepped_extremes(tr: &Trajectory, swing: f64, speed: f64, terminal_error: f64
     }
 }
 
-/// One step of Kutta's 3/8 rule for `y' = f(y)`:
+/// One step of Kutta's 3/8 rule for `y' = f(t, y)` from `(τ, y)`:
 ///
 /// ```text
-/// k1 = f(y), k2 = f(y + h k1/3), k3 = f(y − h k1/3 + h k2), k4 = f(y + h (k1 − k2 + k3)),
-/// y(τ + h) ≈ y + h (k1 + 3 k2 + 3 k3 + k4)/8
+/// k1 = f(τ, y), k2 = f(τ + h/3, y + h k1/3), k3 = f(τ + 2h/3, y − h k1/3 + h k2),
+/// k4 = f(τ + h, y + h (k1 − k2 + k3)),   y(τ + h) ≈ y + h (k1 + 3 k2 + 3 k3 + k4)/8
 /// ```
 fn three_eighths<const M: usize>(
+    tau: f64,
     y: [f64; M],
     h: f64,
-    f: impl Fn([f64; M]) -> [f64; M],
+    f: impl Fn(f64, [f64; M]) -> [f64; M],
 ) -> [f64; M] {
     let add = |y: [f64; M], terms: &[(f64, [f64; M])]| {
         std::array::from_fn::<f64, M, _>(|i| {
             y[i] + terms.iter().map(|(c, k)| c * k[i]).sum::<f64>()
         })
     };
-    let k1 = f(y);
-    let k2 = f(add(y, &[(h / 3.0, k1)]));
-    let k3 = f(add(y, &[(-h / 3.0, k1), (h, k2)]));
-    let k4 = f(add(y, &[(h, k1), (-h, k2), (h, k3)]));
+    let k1 = f(tau, y);
+    let k2 = f(tau + h / 3.0, add(y, &[(h / 3.0, k1)]));
+    let k3 = f(tau + 2.0 * h / 3.0, add(y, &[(-h / 3.0, k1), (h, k2)]));
+    let k4 = f(tau + h, add(y, &[(h, k1), (-h, k2), (h, k3)]));
     add(
         y,
         &[
@@ -360,11 +369,11 @@ fn three_eighths<const M: usize>(
 
 /// One 3/8-rule step of eq. (1), `[x, v, θ, ω, a]' = [v, a, ω, −(g sin θ + cos θ a)/l, j]`.
 fn three_eighths_step(s: CraneState, jerk: f64, h: f64, l: f64, g: f64) -> CraneState {
-    let f = |y: [f64; 5]| {
+    let f = |_, y: [f64; 5]| {
         let [_, v, theta, omega, a] = y;
         [v, a, omega, -(g * theta.sin() + theta.cos() * a) / l, jerk]
     };
-    let [x, v, theta, omega, a] = three_eighths([s.x, s.v, s.theta, s.omega, s.a], h, f);
+    let [x, v, theta, omega, a] = three_eighths(0.0, [s.x, s.v, s.theta, s.omega, s.a], h, f);
     CraneState {
         x,
         v,
@@ -435,7 +444,7 @@ fn verify_double(problem: &Problem, inputs: Vec<f64>) -> Result<VerifiedPlan, Ve
             break;
         }
         for i in 0..steps {
-            y = three_eighths(y, h, |y| double_pendulum_rates(parameters, y, jerk));
+            y = three_eighths(0.0, y, h, |_, y| double_pendulum_rates(parameters, y, jerk));
             let t = grid_time(k, dt) + (i + 1) as f64 * h;
             let peak = y[2].abs().max(y[4].abs());
             if peak > swing.0 {
@@ -443,6 +452,92 @@ fn verify_double(problem: &Problem, inputs: Vec<f64>) -> Result<VerifiedPlan, Ve
             }
             if y[1].abs() > speed.0 {
                 speed = (y[1].abs(), t);
+            }
+        }
+    }
+    if let Some(k) = (0..tr.t.len()).find(|&k| !(tr.theta[k].is_finite() && tr.x[k].is_finite())) {
+        return Err(VerificationFailure::NotFinite { time: tr.t[k] });
+    }
+    check_samples(problem, &tr, false)?;
+    let terminal_error = check_arrival(problem, &tr)?;
+    Ok(VerifiedPlan {
+        verification: stepped_extremes(&tr, swing.0, speed.0, terminal_error),
+        inputs,
+        trajectory: tr,
+    })
+}
+
+/// Re-simulates `inputs` on the linearized crane with the rope length `l(t)` of the problem's
+/// hoist moves (module docs), `l θ'' + 2 l' θ' + g θ = −a`, and checks every limit and the
+/// arrival at rest; the trajectory gains the rope's length and rate.
+fn verify_hoisting(
+    problem: &Problem,
+    inputs: Vec<f64>,
+) -> Result<VerifiedPlan, VerificationFailure> {
+    let profile = problem.rope_profile();
+    let g = problem.crane.gravity;
+    let dt = problem.planner.sample_period;
+    let rate = problem.swing_frequency() * dt / NONLINEAR_STEP_RATE;
+    let steps = NONLINEAR_STEPS.max(rate.ceil() as usize);
+    let h = dt / steps as f64;
+    let kind = problem.model_kind();
+    let s = &problem.start;
+    let mut y = [
+        s.position,
+        s.velocity,
+        s.swing_angle,
+        s.swing_rate,
+        s.acceleration,
+    ];
+    let (mut swing, mut speed) = ((0.0f64, 0.0), (0.0f64, 0.0));
+    let rows = inputs.len() + 1;
+    let mut tr = Trajectory::with_capacity(rows, kind == ModelKind::Jerk).with_rope_columns();
+    for k in 0..rows {
+        let u = inputs.get(k).copied().unwrap_or(0.0);
+        let jerk = match kind {
+            ModelKind::Acceleration => {
+                y[4] = u;
+                0.0
+            }
+            ModelKind::Jerk => u,
+        };
+        let [x, v, theta, omega, a] = y;
+        let t = grid_time(k, dt);
+        tr.push(
+            t,
+            &CraneState {
+                x,
+                v,
+                theta,
+                omega,
+                a,
+            },
+            jerk,
+        );
+        let (length, rope_rate, _) = profile.at(t);
+        tr.push_rope(length, rope_rate);
+        if k == inputs.len() {
+            break;
+        }
+        let rates = |tau: f64, y: [f64; 5]| {
+            let [_, v, theta, omega, a] = y;
+            let (l, l_rate, _) = profile.at(tau);
+            [
+                v,
+                a,
+                omega,
+                -(g * theta + a + 2.0 * l_rate * omega) / l,
+                jerk,
+            ]
+        };
+        for i in 0..steps {
+            let tau = t + i as f64 * h;
+            y = three_eighths(tau, y, h, rates);
+            if y[2].abs() > swing.0 {
+                swing = (y[2].abs(), tau + h);
+            }
+            if y[1].abs() > speed.0 {
+                speed = (y[1].abs(), tau + h);
             }
         }
     }

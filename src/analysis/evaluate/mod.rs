@@ -196,6 +196,7 @@ pub fn evaluate(
 ) -> Result<Evaluation, Error> {
     problem.validate()?;
     double_pendulum_swing_not_recorded(problem, recording)?;
+    problem.refuse_hoisting("craneplan evaluate")?;
     options.validate()?;
     recording.check()?;
     let plan = plan_with(problem, settings)?;
@@ -212,6 +213,7 @@ pub fn evaluate_with_plan(
 ) -> Result<Evaluation, Error> {
     problem.validate()?;
     double_pendulum_swing_not_recorded(problem, recording)?;
+    problem.refuse_hoisting("craneplan evaluate")?;
     options.validate()?;
     recording.check()?;
     let double = DoublePendulum::of(&problem.crane);

@@ -245,6 +245,7 @@ pub fn simulate(
 ) -> Result<Outcome, Error> {
     problem.validate()?;
     double_pendulum_open_loop_only(problem, options)?;
+    problem.refuse_hoisting("craneplan simulate")?;
     setup.validate()?;
     options.validate()?;
     let plan = plan_with(problem, settings)?;
@@ -458,6 +459,7 @@ pub fn simulate_trajectory(
 ) -> Result<Simulation, Error> {
     problem.validate()?;
     double_pendulum_open_loop_only(problem, options)?;
+    problem.refuse_hoisting("craneplan simulate")?;
     setup.validate()?;
     options.validate()?;
     let crane = &problem.crane;

@@ -1,5 +1,6 @@
-//! CSV: the trajectory columns with a header row (`t,x,v,theta,omega[,theta2,omega2],a[,jerk]`:
-//! the payload's columns on the double pendulum, the jerk in the jerk model), SI units,
+//! CSV: the trajectory columns with a header row
+//! (`t,x,v,theta,omega[,theta2,omega2],a[,jerk][,rope_length,rope_rate]`: the payload's columns
+//! on the double pendulum, the jerk in the jerk model, the rope with hoisting), SI units,
 //! radians, every number the shortest text that reads back as the same value
 //! ([`crate::numbers::exact`]: plain decimals, exponents below 1e-5).
 

@@ -13,9 +13,12 @@
 //! * an optimal plan: `samples`, `arrival_time`, `infeasible_samples`, `max_swing_continuous`
 //!   (the exact `max |θ(t)|` between samples too), `verification` (extremes as
 //!   re-simulated), `certificate` (`limit_slack` of the plan at `N*`; at `N* − 1` the
-//!   `limit_shortfall`, `sign_only` and the `farkas` check), `nonlinear` (when refined for
+//!   `limit_shortfall`, `sign_only` and the `farkas` check; with hoisting
+//!   `hoist_end_samples`, the first sample after the last hoist move, and when that is `N*`
+//!   no LP evidence at `N* − 1`: the rule rules it out), `nonlinear` (when refined for
 //!   eq. 1), and `trajectory` (`t`, `x`, `v`, `theta`, `omega`, `theta2` and `omega2` on the
-//!   double pendulum, `a`, `jerk` in the jerk model);
+//!   double pendulum, `a`, `jerk` in the jerk model, `rope_length` and `rope_rate` with
+//!   hoisting);
 //! * no plan: `message`, and `no_plan` (`max_samples`, `max_duration`, `evidence`) or
 //!   `failure` (`samples`, `cause`).
 //!
@@ -74,6 +77,8 @@ struct PlanJson<'a> {
 #[derive(Serialize)]
 struct CertificateJson<'a> {
     limit_slack: f64,
+    #[serde(skip_serializing_if = "Option::is_none")]
+    hoist_end_samples: Option<usize>,
     #[serde(flatten, skip_serializing_if = "Option::is_none")]
     infeasible: Option<&'a Infeasibility>,
 }
@@ -116,6 +121,7 @@ pub fn plan_json(plan: &Plan, limits: &Limits) -> String {
         verification: optimal.map(|o| &o.verification),
         certificate: cert.map(|c| CertificateJson {
             limit_slack: c.limit_slack,
+            hoist_end_samples: c.hoist_end_samples,
             infeasible: c.infeasibility.as_ref(),
         }),
         nonlinear: optimal.and_then(|o| o.nonlinear.as_ref()),

@@ -109,6 +109,10 @@ fn summary(plan: &Plan, optimal: &Optimal, problem: &Problem) -> Vec<String> {
 fn certificate_line(cert: &Certificate) -> String {
     let (Some(n), Some(inf)) = (cert.infeasible_samples, &cert.infeasibility) else {
         return match cert.infeasible_samples {
+            Some(n) if cert.hoist_end_samples == Some(n + 1) => format!(
+                "  certificate       {n} samples end before the last hoist move does (the \
+                 move may not arrive while the rope moves)"
+            ),
             Some(n) => format!("  certificate       {n} samples cannot leave the start"),
             None => "  certificate       already at rest at the target".to_string(),
         };
@@ -143,6 +147,9 @@ fn rows(tr: &Trajectory) -> Vec<String> {
     if tr.jerk.is_some() {
         header += &format!(" {:>12}", "jerk [m/s^3]");
     }
+    if tr.rope_length.is_some() {
+        header += &format!(" {:>8}", "l [m]");
+    }
     let stride = tr.samples().div_ceil(TABLE_ROWS).max(1);
     let mut ks: Vec<usize> = (0..=tr.samples()).step_by(stride).collect();
     if ks.last() != Some(&tr.samples()) {
@@ -167,6 +174,9 @@ fn rows(tr: &Trajectory) -> Vec<String> {
         line += &format!(" {:>10}", fixed(tr.a[k], 4));
         if let Some(j) = &tr.jerk {
             line += &format!(" {:>12}", fixed(j[k], 4));
+        }
+        if let Some(l) = &tr.rope_length {
+            line += &format!(" {:>8}", fixed(l[k], 4));
         }
         line
     };

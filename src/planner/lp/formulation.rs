@@ -32,6 +32,7 @@
 use super::intersample::Intersample;
 use super::{FeasibilityLp, SparseRows, StageLayout};
 use crate::crane::discretize::{AffineStep, DiscreteModel};
+use crate::crane::hoisting::StageMaps;
 use crate::crane::layout::StateLayout;
 use crate::crane::model::ModelKind;
 use crate::planner::search::bounds::rigid_body_time;
@@ -51,34 +52,42 @@ pub enum Dynamics<'a> {
         /// The maps, step by step.
         steps: &'a [AffineStep],
     },
+    /// The linear crane on a hoisting rope: one map per sample interval while the rope moves,
+    /// the final length's ZOH model after ([`StageMaps`]).
+    Staged(&'a StageMaps),
 }
 
 impl Dynamics<'_> {
     fn model(&self) -> &DiscreteModel {
         match self {
             Dynamics::Invariant(m) | Dynamics::Varying { model: m, .. } => m,
+            Dynamics::Staged(maps) => &maps.after,
         }
     }
 
-    fn g(&self, k: usize) -> &DMatrix<f64> {
+    /// `G_k`.
+    pub(crate) fn g(&self, k: usize) -> &DMatrix<f64> {
         match self {
             Dynamics::Invariant(m) => &m.g,
             Dynamics::Varying { steps, .. } => &steps[k].g,
+            Dynamics::Staged(maps) => maps.g(k),
         }
     }
 
-    fn h(&self, k: usize) -> &DVector<f64> {
+    /// `H_k`.
+    pub(crate) fn h(&self, k: usize) -> &DVector<f64> {
         match self {
             Dynamics::Invariant(m) => &m.h,
             Dynamics::Varying { steps, .. } => &steps[k].h,
+            Dynamics::Staged(maps) => maps.h(k),
         }
     }
 
     /// The constant of step `k` in deviation coordinates, `c + G q_f − q_f` (0 for the linear
-    /// model, whose target is an equilibrium).
+    /// model, whose target is an equilibrium whatever the rope length does).
     fn deviation_offset(&self, k: usize, target: &DVector<f64>) -> Option<DVector<f64>> {
         match self {
-            Dynamics::Invariant(_) => None,
+            Dynamics::Invariant(_) | Dynamics::Staged(_) => None,
             Dynamics::Varying { steps, .. } => {
                 let st = &steps[k];
                 Some(&st.c + &st.g * target - target)

@@ -14,19 +14,21 @@
 //!
 //! is the smallest change (in scaled inputs) that removes it. It is spread over the whole
 //! horizon, so on a solver's near-solution it moves each input by far less than the limits'
-//! tolerance. Nothing is trusted: the corrected inputs go through the same independent
+//! tolerance. With maps that differ from step to step (hoisting) the same holds with
+//! `G^{N−1−k}` the product `G_{N−1} ⋯ G_{k+1}`. Nothing is trusted: the corrected inputs go through the same independent
 //! verification ([`crate::planner::verify`]).
 
-use crate::crane::discretize::DiscreteModel;
+use super::formulation::Dynamics;
 use nalgebra::{DMatrix, DVector};
 
 /// `W` counts as singular when its singular values span more than `1 / STEERABLE`.
 pub const STEERABLE: f64 = 1e-13;
 
-/// Changes `inputs` so that `model` from `start` ends at `target` (module docs). Leaves them
-/// as they are when the horizon is too short to steer every state (`W` singular).
+/// Changes `inputs` so that `dynamics` (its maps `G_k`, `H_k`; the constants are not read)
+/// from `start` ends at `target` (module docs). Leaves them as they are when the horizon is
+/// too short to steer every state (`W` singular).
 pub fn land(
-    model: &DiscreteModel,
+    dynamics: Dynamics,
     start: &DVector<f64>,
     target: &DVector<f64>,
     state_scale: &[f64],
@@ -38,13 +40,16 @@ pub fn land(
     let unscale = DVector::from_iterator(n, state_scale.iter().map(|s| 1.0 / s));
     // r_k for every k, one after the other in one buffer (no allocation per sample).
     let mut columns = vec![0.0; horizon * n];
-    let (mut effect, mut next) = (model.h.clone(), DVector::zeros(n));
+    // `after = G_{N−1} ⋯ G_{k+1}`, so that `r_k ∝ after · H_k`.
+    let (mut after, mut next) = (DMatrix::identity(n, n), DMatrix::zeros(n, n));
+    let mut effect = DVector::zeros(n);
     for k in (0..horizon).rev() {
+        effect.gemv(1.0, &after, dynamics.h(k), 0.0);
         for i in 0..n {
             columns[k * n + i] = effect[i] * unscale[i] * input_scale;
         }
-        next.gemv(1.0, &model.g, &effect, 0.0);
-        std::mem::swap(&mut effect, &mut next);
+        next.gemm(1.0, &after, dynamics.g(k), 0.0);
+        std::mem::swap(&mut after, &mut next);
     }
     let column = |k: usize| &columns[k * n..(k + 1) * n];
     let mut w = DMatrix::zeros(n, n);
@@ -65,9 +70,9 @@ pub fn land(
     let (mut q, mut stepped) = (DVector::zeros(n), DVector::zeros(n));
     for _ in 0..2 {
         q.copy_from(start);
-        for &u in inputs.iter() {
-            stepped.gemv(1.0, &model.g, &q, 0.0);
-            stepped.axpy(u, &model.h, 1.0);
+        for (k, &u) in inputs.iter().enumerate() {
+            stepped.gemv(1.0, dynamics.g(k), &q, 0.0);
+            stepped.axpy(u, dynamics.h(k), 1.0);
             std::mem::swap(&mut q, &mut stepped);
         }
         let miss = (&q - target).component_mul(&unscale);
@@ -108,7 +113,14 @@ mod tests {
         let target = q.clone() + DVector::from_vec(vec![1e-3, -2e-4, 1e-5, 3e-5]);
         let before = inputs.clone();
         let scales = [1.0, 1.0, 0.1, 0.3];
-        land(&model, &start, &target, &scales, 1.0, &mut inputs);
+        land(
+            Dynamics::Invariant(&model),
+            &start,
+            &target,
+            &scales,
+            1.0,
+            &mut inputs,
+        );
         let mut q = start.clone();
         for &u in &inputs {
             q = model.step(&q, u);
@@ -131,7 +143,14 @@ mod tests {
         let mut inputs = vec![0.5, -0.5];
         let start = DVector::zeros(4);
         let target = DVector::from_vec(vec![1.0, 0.0, 0.0, 0.0]);
-        land(&model, &start, &target, &[1.0; 4], 1.0, &mut inputs);
+        land(
+            Dynamics::Invariant(&model),
+            &start,
+            &target,
+            &[1.0; 4],
+            1.0,
+            &mut inputs,
+        );
         assert_eq!(inputs, vec![0.5, -0.5]);
     }
 }

@@ -10,6 +10,9 @@
 //! bound is the S-curve's time ([`jerk_limited_time`]); from a moving start it is at least
 //! `|a0| / j_max`, the time the acceleration needs to come back to 0.
 //!
+//! With hoisting the move may not arrive before the last hoist move has ended
+//! ([`hoist_samples`]): a bound by the problem's rule, not by physics.
+//!
 //! A second bound comes from the payload: the swing limit bounds the payload's own
 //! acceleration ([`payload_time`]). On the paper's cases the rigid-body bound is the larger;
 //! on a long move with a tight swing limit the payload's can exceed the cap by itself, which
@@ -92,6 +95,8 @@ pub enum BoundKind {
     RigidBody,
     /// The payload alone, whose acceleration the swing limit bounds: [`payload_time`].
     Payload,
+    /// The last hoist move, which the move may not end before: [`hoist_samples`].
+    Hoist,
 }
 
 /// A horizon below which no plan exists, and why.
@@ -184,15 +189,32 @@ pub fn lower_bound(problem: &Problem) -> LowerBound {
         samples: samples(seconds),
         kind: BoundKind::RigidBody,
     };
-    let payload = LowerBound {
-        samples: samples(payload_time(problem)),
-        kind: BoundKind::Payload,
+    // The payload's bound assumes a rope of fixed length (its acceleration is −g θ only
+    // then); with hoisting the last hoist move bounds the arrival instead.
+    let other = match problem.hoists() {
+        false => LowerBound {
+            samples: samples(payload_time(problem)),
+            kind: BoundKind::Payload,
+        },
+        true => LowerBound {
+            samples: hoist_samples(problem),
+            kind: BoundKind::Hoist,
+        },
     };
-    if payload.samples > rigid.samples {
-        payload
+    if other.samples > rigid.samples {
+        other
     } else {
         rigid
     }
+}
+
+/// The first sample at or after the end of the last hoist move, `⌈t_end / T⌉` (0 without
+/// hoisting): a move arrives no earlier, by the problem's own rule, so the horizons below it
+/// need no LP.
+pub fn hoist_samples(problem: &Problem) -> usize {
+    let end = problem.rope_profile().end_time();
+    let n = (end / problem.planner.sample_period * (1.0 - 1e-12)).ceil();
+    n.min(usize::MAX as f64) as usize
 }
 
 /// [`lower_bound`]'s samples.

@@ -63,8 +63,12 @@ pub struct Certificate {
     /// `N* − 1`, shown infeasible; `None` when `N* = 0`.
     pub infeasible_samples: Option<usize>,
     /// The evidence at `N* − 1`; `None` when `N* − 1 = 0` (zero samples cannot reach a
-    /// target different from the start).
+    /// target different from the start) or when the last hoist move ends after `N* − 1`
+    /// samples (`hoist_end_samples`).
     pub infeasibility: Option<Infeasibility>,
+    /// With hoisting, the first sample at which the last hoist move has ended
+    /// ([`bounds::hoist_samples`]): no horizon below it is a plan, by the problem's rule.
+    pub hoist_end_samples: Option<usize>,
 }
 
 /// Why nothing arrives within the cap.
@@ -143,6 +147,7 @@ fn search(
             limit_slack: 0.0,
             infeasible_samples: None,
             infeasibility: None,
+            hoist_end_samples: None,
         };
         let plan = verify(problem, Vec::new()).map_err(|e| SearchFailure {
             samples: 0,
@@ -168,10 +173,13 @@ fn search(
             evidence: NoPlanEvidence::LowerBound(lower),
         });
     }
+    // Below the end of the last hoist move nothing is a plan, by the problem's rule.
+    let floor = bounds::hoist_samples(problem).saturating_sub(1);
     let mut bracket = Bracket {
         lo: lower.samples - 1,
         lo_evidence: None,
         hi: None,
+        floor,
     };
     let mut next = match strategy {
         Strategy::Bisection => Next::Bisection(Gallop::new(lower.samples)),
@@ -180,8 +188,9 @@ fn search(
     let mut passed = PassedOver::default();
     let hi = loop {
         if bracket.hi_samples() == bracket.lo + 1 {
-            // Make sure N* − 1 has an LP's evidence, not only the bound's.
-            if bracket.lo == 0 || bracket.lo_evidence.is_some() {
+            // Make sure N* − 1 has an LP's evidence, not only the bound's (unless the rope
+            // is still moving there).
+            if bracket.lo == bracket.floor || bracket.lo_evidence.is_some() {
                 if let Some(hi) = bracket.hi.take() {
                     break hi;
                 }
@@ -251,6 +260,7 @@ fn search(
         limit_slack: hi.slack,
         infeasible_samples: Some(bracket.lo),
         infeasibility: bracket.lo_evidence,
+        hoist_end_samples: problem.hoists().then_some(floor + 1),
     };
     Ok(SearchOutcome::Found {
         certificate,
@@ -359,12 +369,15 @@ struct Feasible {
     slack: f64,
 }
 
-/// The search state: `lo` is infeasible (by the bound, by `N = 0`, or by `lo_evidence`),
-/// `hi` is the least horizon found feasible.
+/// The search state: `lo` is infeasible (by the bound, by `N = 0` or the hoist rule at
+/// `floor`, or by `lo_evidence`), `hi` is the least horizon found feasible.
 pub(crate) struct Bracket {
     lo: usize,
     lo_evidence: Option<Infeasibility>,
     hi: Option<Feasible>,
+    /// The largest horizon infeasible by definition: 0, or with hoisting the last sample
+    /// before the last hoist move ends.
+    floor: usize,
 }
 
 impl Bracket {
@@ -384,8 +397,8 @@ impl Bracket {
                 });
                 if samples <= self.lo {
                     // The bound said infeasible and the LP disagrees: trust neither and
-                    // search down to N = 0, the one horizon surely infeasible.
-                    (self.lo, self.lo_evidence) = (0, None);
+                    // search down to the floor, the horizon surely infeasible.
+                    (self.lo, self.lo_evidence) = (self.floor, None);
                 }
             }
             // Above `hi` an infeasible claim contradicts a verified plan: the plan stands.

@@ -4,6 +4,7 @@
 use super::failure::{Attempt, AttemptProblem, FailureCause, SearchFailure};
 use super::work::{Purpose, Solve, Work};
 use crate::crane::discretize::{zero_order_hold, DiscreteModel};
+use crate::crane::hoisting::StageMaps;
 use crate::crane::linear_model;
 use crate::planner::lp::certificate::{self, InfeasibilityCheck};
 use crate::planner::lp::dynamics_only;
@@ -67,6 +68,8 @@ pub struct HorizonOracle<'a> {
     backends: &'a [&'a dyn LpBackend],
     work: &'a Work<'a>,
     model: DiscreteModel,
+    /// The maps of a hoisting rope, when the problem has `[[hoist]]` moves.
+    stages: Option<StageMaps>,
     intersample: Option<Intersample>,
     size: SizeRule,
 }
@@ -79,7 +82,8 @@ enum Checked {
 }
 
 impl<'a> HorizonOracle<'a> {
-    /// Discretizes the problem's model once for all probes.
+    /// Discretizes the problem's model once for all probes (with hoisting, every interval
+    /// while the rope moves).
     pub fn new(
         problem: &'a Problem,
         backends: &'a [&'a dyn LpBackend],
@@ -96,8 +100,17 @@ impl<'a> HorizonOracle<'a> {
             backends,
             work,
             size: SizeRule::of(problem, &model, intersample.as_ref()),
+            stages: problem.hoists().then(|| StageMaps::of(problem)),
             model,
             intersample,
+        }
+    }
+
+    /// The maps of the dynamics rows.
+    fn dynamics(&self) -> Dynamics<'_> {
+        match &self.stages {
+            Some(maps) => Dynamics::Staged(maps),
+            None => Dynamics::Invariant(&self.model),
         }
     }
 
@@ -284,7 +297,7 @@ impl<'a> HorizonOracle<'a> {
             .map_err(|cause| SearchFailure { samples, cause })?;
         Ok(HorizonLp::build_with(
             self.problem,
-            Dynamics::Invariant(&self.model),
+            self.dynamics(),
             samples,
             self.intersample.as_ref(),
         ))
@@ -298,7 +311,7 @@ impl<'a> HorizonOracle<'a> {
             LpAnswer::Margin { margin, z, .. } if margin <= 0.0 => {
                 let mut inputs = lp.inputs(&z);
                 land(
-                    &self.model,
+                    self.dynamics(),
                     &start_state(self.problem),
                     &target_state(self.problem),
                     &lp.state_scale,

@@ -1,0 +1,322 @@
+//! Hoisting while travelling (`[[hoist]]`) planned end to end: the examples on both methods
+//! against the sequential way, the rule that the move ends after the hoist, the stage maps
+//! against the independent re-simulation, the refusals, and random problems.
+
+mod common;
+
+use common::{craneplan, example, example_path, json};
+use craneplan::crane::hoisting::StageMaps;
+use craneplan::problem::{Crane, HoistMove, Limits};
+use craneplan::{plan_by, Method, Problem, Status};
+use proptest::prelude::*;
+use serde_json::Value;
+
+fn column(doc: &Value, name: &str) -> Vec<f64> {
+    doc["trajectory"][name]
+        .as_array()
+        .unwrap_or_else(|| panic!("no column {name}"))
+        .iter()
+        .map(|v| v.as_f64().unwrap())
+        .collect()
+}
+
+/// `craneplan plan <file> --method <method> --format json`, which must succeed.
+fn plan_json(file: &std::path::Path, method: &str) -> Value {
+    let run = craneplan([
+        "plan",
+        file.to_str().unwrap(),
+        "--method",
+        method,
+        "--format",
+        "json",
+    ]);
+    assert_eq!(run.code, Some(0), "{}", run.stderr);
+    json(&run.stdout)
+}
+
+/// The minimum time (s) of `problem` on the fast path.
+fn arrival(problem: &Problem) -> f64 {
+    let plan = plan_by(problem, Method::Fast).unwrap();
+    assert_eq!(plan.status(), Status::Optimal, "{:?}", plan.message());
+    plan.arrival_time().unwrap()
+}
+
+/// The sequential way: the hoist moves done alone before and after the travel, the travel
+/// planned on the rope length between them (the README's comparison).
+fn sequential(problem: &Problem, before: usize) -> (f64, f64) {
+    let mut length = problem.crane.rope_length;
+    let mut hoisting = 0.0;
+    let mut travel_length = length;
+    for (i, m) in problem.hoist.iter().enumerate() {
+        hoisting += m.duration(length);
+        length = m.rope_length;
+        if i + 1 == before {
+            travel_length = length;
+        }
+    }
+    let mut travel = problem.clone();
+    travel.hoist.clear();
+    travel.crane.rope_length = travel_length;
+    let travel = arrival(&travel);
+    (hoisting + travel, travel)
+}
+
+#[test]
+fn the_lift_during_the_papers_move_takes_7_84_s_against_12_60_s_one_after_the_other() {
+    let path = example_path("hoisting-lift");
+    let fast = plan_json(&path, "fast");
+    let reference = plan_json(&path, "reference");
+    for doc in [&fast, &reference] {
+        assert_eq!(doc["samples"], 392);
+        assert!((doc["arrival_time"].as_f64().unwrap() - 7.84).abs() < 1e-9);
+        let cert = &doc["certificate"];
+        assert_eq!(cert["farkas"]["proven"], true);
+        assert_eq!(cert["hoist_end_samples"], 250);
+        assert_eq!(doc["infeasible_samples"], 391);
+        let length = column(doc, "rope_length");
+        let rate = column(doc, "rope_rate");
+        assert_eq!(length.len(), 393);
+        assert_eq!((length[0], *length.last().unwrap()), (3.0, 1.0));
+        assert!((rate[100] + 0.5).abs() < 1e-12, "{}", rate[100]);
+        assert!(rate.iter().all(|r| (-0.5 - 1e-12..=0.0).contains(r)));
+    }
+    // On a fixed rope of 3 m the move takes 8.12 s, on 1 m 7.60 s; lifting first (5 s) and
+    // travelling on 1 m takes 12.60 s.
+    let p = example("hoisting-lift");
+    let (total, travel) = sequential(&p, 1);
+    assert!((travel - 7.60).abs() < 1e-9, "{travel}");
+    assert!((total - 12.60).abs() < 1e-9, "{total}");
+    let mut fixed = p.clone();
+    fixed.hoist.clear();
+    assert!((arrival(&fixed) - 8.12).abs() < 1e-9);
+}
+
+#[test]
+fn lift_travel_and_lower_take_7_98_s_against_13_60_s_one_after_the_other() {
+    let path = example_path("hoisting-lift-travel-lower");
+    for method in ["fast", "reference"] {
+        let doc = plan_json(&path, method);
+        assert_eq!(doc["samples"], 399, "{method}");
+        assert_eq!(doc["certificate"]["farkas"]["proven"], true);
+        assert_eq!(doc["certificate"]["hoist_end_samples"], 350);
+        let length = column(&doc, "rope_length");
+        let shortest = length.iter().fold(f64::INFINITY, |m, l| m.min(*l));
+        assert_eq!((shortest, *length.last().unwrap()), (1.0, 3.0));
+    }
+    let p = example("hoisting-lift-travel-lower");
+    let (total, travel) = sequential(&p, 1);
+    assert!((travel - 7.60).abs() < 1e-9, "{travel}");
+    assert!((total - 13.60).abs() < 1e-9, "{total}");
+}
+
+#[test]
+fn the_readme_quotes_these_figures() {
+    let readme =
+        std::fs::read_to_string(concat!(env!("CARGO_MANIFEST_DIR"), "/README.md")).unwrap();
+    for figure in [
+        "**7.84 s (392 samples)**",
+        "**12.60 s**",
+        "the move on the 1 m rope, 7.60 s",
+        "the move alone takes 8.12 s",
+        "**7.98 s (399 samples)**",
+        "**13.60 s**",
+    ] {
+        assert!(readme.contains(figure), "{figure}");
+    }
+}
+
+#[test]
+fn a_short_move_arrives_when_the_hoist_ends_with_no_lp_below_it() {
+    // 1 m of travel under a lift of 10.4 s: the arrival is the hoist's end, N* − 1 ruled out
+    // by the rule (no Farkas certificate needed), on both methods.
+    let mut p = example("hoisting-lift");
+    p.target.position = 1.0;
+    p.hoist[0].velocity = 0.2;
+    let end = p.hoist[0].duration(3.0);
+    assert!((end - 10.4).abs() < 1e-12);
+    for method in [Method::Fast, Method::Reference] {
+        let plan = plan_by(&p, method).unwrap();
+        let o = plan.optimal().expect("a plan");
+        assert_eq!(o.certificate.samples, 520);
+        assert_eq!(o.certificate.hoist_end_samples, Some(520));
+        assert!(o.certificate.infeasibility.is_none());
+        assert!(o.certificate.limit_slack > 0.5);
+    }
+}
+
+#[test]
+fn a_hoist_that_keeps_the_length_gives_the_fixed_ropes_answer() {
+    // A "move" to the length the rope has runs the hoisting path (stage maps, landing,
+    // verification) on a rope that never moves: the fixed rope's N* and certificate.
+    let mut p = example("hoisting-lift");
+    p.hoist = vec![HoistMove::new(3.0, 0.5, 0.5)];
+    let mut fixed = p.clone();
+    fixed.hoist.clear();
+    for method in [Method::Fast, Method::Reference] {
+        let (a, b) = (
+            plan_by(&p, method).unwrap(),
+            plan_by(&fixed, method).unwrap(),
+        );
+        let (a, b) = (a.optimal().unwrap(), b.optimal().unwrap());
+        assert_eq!(a.certificate.samples, 406);
+        assert_eq!(a.certificate.samples, b.certificate.samples);
+        assert!(a.certificate.infeasibility.unwrap().farkas.proven);
+        assert!(a.trajectory.rope_length.is_some() && b.trajectory.rope_length.is_none());
+    }
+}
+
+#[test]
+fn the_planners_stage_maps_and_the_independent_re_simulation_agree_on_the_plan() {
+    // The plan's inputs stepped through the planner's maps (collocation) land where the
+    // verification's own integrator (3/8 rule on the varying-rope ODE) says, sample by sample.
+    for jerk in [None, Some(2.0)] {
+        let mut p = example("hoisting-lift-travel-lower");
+        p.limits.jerk = jerk;
+        let plan = plan_by(&p, Method::Fast).unwrap();
+        let o = plan.optimal().expect("a plan");
+        let maps = StageMaps::of(&p);
+        let n = maps.after.g.nrows();
+        let mut q = nalgebra::DVector::zeros(n);
+        let tr = &o.trajectory;
+        let mut worst = 0.0f64;
+        for (k, &u) in o.inputs.iter().enumerate() {
+            q = maps.g(k) * &q + maps.h(k) * u;
+            worst = worst
+                .max((q[0] - tr.x[k + 1]).abs() / 10.0)
+                .max((q[1] - tr.v[k + 1]).abs() / 2.0)
+                .max((q[2] - tr.theta[k + 1]).abs() / 0.1);
+        }
+        assert!(worst < 1e-8, "{jerk:?}: {worst}");
+    }
+}
+
+#[test]
+fn bad_hoisting_is_refused_with_its_key() {
+    let dir = std::env::temp_dir().join(format!("craneplan-hoist-{}", std::process::id()));
+    std::fs::create_dir_all(&dir).unwrap();
+    let base = std::fs::read_to_string(example_path("hoisting-lift-travel-lower")).unwrap();
+    let cases = [
+        (
+            base.replace("start_time = 4.0", "start_time = 2.5"),
+            "line 27: hoist[2].start_time = 2.5: must be at least 3 s, when hoist[1] ends",
+        ),
+        (
+            base.replace(
+                "[[hoist]]\nrope_length = 1.0",
+                "[[hoist]]\nrope_length = 0.001",
+            ),
+            "must be at most a quarter of the pendulum period 2 pi sqrt(l/g) = 0.06347 s of the \
+             shortest rope, hoist[1].rope_length = 0.001 m",
+        ),
+        (
+            base.replace("[planner]", "[planner]\nbetween_samples = true"),
+            "planner.between_samples = true: is not supported with [[hoist]] yet",
+        ),
+        (
+            base.replace("[planner]", "[planner]\nmodel = \"nonlinear\""),
+            "planner.model = \"nonlinear\": is not supported with [[hoist]] yet",
+        ),
+        (
+            base.replace(
+                "gravity = 9.8",
+                "gravity = 9.8\nrigging_length = 1.0\nhook_mass = 1.0\npayload_mass = 2.0",
+            ),
+            "crane.rigging_length = 1.0: is not supported with [[hoist]] yet",
+        ),
+        (
+            base.replace(
+                "velocity = 1.0\nacceleration = 1.0\nstart_time",
+                "velocity = 1.0\nstart_time",
+            ),
+            "missing key hoist[2].acceleration (m/s^2) in [[hoist]] (the 2nd)",
+        ),
+        (
+            std::fs::read_to_string(example_path("hoisting-lift"))
+                .unwrap()
+                .replace("[[hoist]]", "[hoist]"),
+            "hoist must be an array of tables ([[hoist]]), one per move",
+        ),
+    ];
+    for (i, (text, expected)) in cases.iter().enumerate() {
+        let path = dir.join(format!("case{i}.toml"));
+        std::fs::write(&path, text).unwrap();
+        let run = craneplan(["plan", path.to_str().unwrap()]);
+        assert_eq!(run.code, Some(2), "case {i}: {}", run.stderr);
+        assert!(run.stderr.contains(expected), "case {i}: {}", run.stderr);
+    }
+    // The commands that do not support hoisting yet say so, with the file and the line.
+    let path = example_path("hoisting-lift");
+    for command in ["compare", "simulate"] {
+        let run = craneplan([command, path.to_str().unwrap()]);
+        assert_eq!(run.code, Some(2), "{command}");
+        assert!(
+            run.stderr.contains(&format!(
+                "line 19: hoist[1].rope_length = 1.0: craneplan {command} does not support [[hoist]] yet"
+            )),
+            "{command}: {}",
+            run.stderr
+        );
+    }
+    std::fs::remove_dir_all(&dir).ok();
+}
+
+fn any_hoisting_problem() -> impl Strategy<Value = Problem> {
+    (
+        (
+            0.5f64..6.0,
+            0.5f64..6.0,
+            0.2f64..1.5,
+            0.2f64..1.5,
+            0.0f64..3.0,
+        ),
+        (0.5f64..12.0, 0.05f64..0.2, 0.5f64..2.0, 0.3f64..1.5),
+        (any::<bool>(), any::<bool>(), 0.5f64..3.0, 0.02f64..0.08),
+    )
+        .prop_map(
+            |(
+                (l0, l1, hv, ha, start),
+                (target, swing, velocity, acceleration),
+                (jerk, overshoot, j, t),
+            )| {
+                let mut p = Problem::new(
+                    Crane::new(l0, 9.81),
+                    target,
+                    Limits::new(swing, velocity, acceleration),
+                    t,
+                );
+                p.hoist = vec![HoistMove::new(l1, hv, ha).starting_at(start)];
+                p.limits.jerk = jerk.then_some(j);
+                p.planner.no_overshoot = overshoot;
+                p
+            },
+        )
+}
+
+proptest! {
+    #![proptest_config(ProptestConfig { cases: 12, ..ProptestConfig::default() })]
+
+    #[test]
+    fn random_hoisting_problems_get_the_same_proven_minimum_on_both_methods(p in any_hoisting_problem()) {
+        prop_assert!(p.validate().is_ok(), "{:?}", p.validate());
+        let fast = plan_by(&p, Method::Fast).unwrap();
+        let reference = plan_by(&p, Method::Reference).unwrap();
+        prop_assert_eq!(fast.status(), Status::Optimal, "{:?}", fast.message());
+        prop_assert_eq!(reference.status(), Status::Optimal, "{:?}", reference.message());
+        let (f, r) = (fast.optimal().unwrap(), reference.optimal().unwrap());
+        prop_assert_eq!(f.certificate.samples, r.certificate.samples);
+        let end = p.rope_profile().end_time();
+        for o in [f, r] {
+            let n = o.certificate.samples;
+            prop_assert!(n as f64 * p.planner.sample_period >= end * (1.0 - 1e-12));
+            match o.certificate.infeasibility {
+                Some(evidence) => prop_assert!(evidence.farkas.proven),
+                None => prop_assert_eq!(o.certificate.hoist_end_samples, Some(n)),
+            }
+            let tr = &o.trajectory;
+            let swing = tr.theta.iter().fold(0.0f64, |m, v| m.max(v.abs()));
+            prop_assert!(swing <= p.limits.swing_angle * (1.0 + 1e-6));
+            let last = *tr.rope_length.as_ref().unwrap().last().unwrap();
+            prop_assert_eq!(last, p.rope_profile().final_length());
+        }
+    }
+}
