@@ -1,7 +1,7 @@
 //! A seeded soak over random problems of every kind the planner accepts: moving and swinging
 //! starts, both input models, no_overshoot, between_samples, the nonlinear crane, the double
-//! pendulum (a hook that swings too), moves from a nanometre to a hundred metres and limits at
-//! the edges of the documented range.
+//! pendulum (a hook that swings too), hoisting while travelling, moves from a nanometre to a
+//! hundred metres and limits at the edges of the documented range.
 //!
 //! Every case is planned on the fast path. Every plan is re-simulated by this program's own
 //! integrator (classical RK4 at 256 steps per sample, written here, sharing nothing with the
@@ -17,7 +17,7 @@
 //! 1 otherwise; 2 on a bad option.
 
 use clap::Parser;
-use craneplan::problem::{Crane, Limits, Problem, SwingModel};
+use craneplan::problem::{Crane, HoistMove, Limits, Problem, SwingModel};
 use craneplan::{Method, Outcome, Plan};
 use std::alloc::{GlobalAlloc, Layout, System};
 use std::sync::atomic::{AtomicUsize, Ordering};
@@ -81,7 +81,7 @@ impl Random {
 
 /// A random valid problem; its horizon stays in the thousands of samples (hundreds for the
 /// nonlinear crane) so that a soak of 100 000 cases ends in hours.
-fn problem(r: &mut Random, tiny: bool, double_pendulums: f64) -> Problem {
+fn problem(r: &mut Random, tiny: bool, double_pendulums: f64, hoisting: f64) -> Problem {
     let l = r.log(0.2, 20.0);
     let g = if r.chance(0.9) {
         9.81
@@ -138,8 +138,33 @@ fn problem(r: &mut Random, tiny: bool, double_pendulums: f64) -> Problem {
     // Drawn last, so that the other kinds keep the cases of earlier soaks.
     if r.chance(double_pendulums) {
         double_pendulum(r, &mut p);
+    } else if r.chance(hoisting) {
+        hoist(r, &mut p, duration);
     }
     p
+}
+
+/// Gives `p` one or two hoist moves (what hoisting supports: a single pendulum, limits at the
+/// samples, the linear model), overlapping a move of about `duration` seconds, sampled within
+/// a quarter period of the shortest rope.
+fn hoist(r: &mut Random, p: &mut Problem, duration: f64) {
+    let moves = 1 + usize::from(r.chance(0.3));
+    for _ in 0..moves {
+        let mut m = HoistMove::new(r.log(0.2, 20.0), r.log(0.05, 2.0), r.log(0.05, 2.0));
+        if r.chance(0.5) {
+            // Somewhere in the move, after the previous hoist move.
+            let after = p.rope_profile().end_time();
+            m = m.starting_at(after + r.uniform(0.0, 0.5) * duration);
+        }
+        p.hoist.push(m);
+    }
+    p.planner.between_samples = false;
+    p.planner.model = SwingModel::Linear;
+    let quarter = std::f64::consts::FRAC_PI_2 / p.swing_frequency();
+    let t = p.planner.sample_period.min(quarter);
+    let end = p.rope_profile().end_time();
+    p.planner.sample_period = t;
+    p.planner.max_duration = Some((p.max_duration() + end).min(40_000.0 * t));
 }
 
 /// Makes `p` a double pendulum (what it supports: a start with the swing at rest, limits at
@@ -165,12 +190,19 @@ fn double_pendulum(r: &mut Random, p: &mut Problem) {
 }
 
 /// `[x, v, θ, ω, θ2, ω2, a]' = [v, a, ω, θ'', ω2, θ2'', j]`: on the linear crane
-/// `θ'' = −(g θ + a)/l` (eq. 2) and `θ2` unused, with `sin θ`, `cos θ` (eq. 1) on the
-/// nonlinear one; on the double pendulum the linearized pair
+/// `θ'' = −(g θ + a + 2 l' ω)/l` (eq. 2, with the hoisting rope's `rope = (l, l')`) and `θ2`
+/// unused, with `sin θ`, `cos θ` (eq. 1) on the nonlinear one; on the double pendulum the
+/// linearized pair
 /// `(m1+m2) l1 θ'' + m2 l2 θ2'' = −(m1+m2)(a + g θ)`, `l1 θ'' + l2 θ2'' = −(a + g θ2)`.
-fn derivative(y: [f64; 7], jerk: f64, crane: &Crane, nonlinear: bool) -> [f64; 7] {
+fn derivative(
+    y: [f64; 7],
+    jerk: f64,
+    crane: &Crane,
+    (l, rate): (f64, f64),
+    nonlinear: bool,
+) -> [f64; 7] {
     let [_, v, theta, omega, theta2, omega2, a] = y;
-    let (l, g) = (crane.rope_length, crane.gravity);
+    let g = crane.gravity;
     let (swing, swing2) = match (crane.rigging_length, crane.hook_mass, crane.payload_mass) {
         (Some(l2), Some(m1), Some(m2)) => {
             // Eliminate θ2'' from the first equation with the second.
@@ -178,7 +210,7 @@ fn derivative(y: [f64; 7], jerk: f64, crane: &Crane, nonlinear: bool) -> [f64; 7
             (swing, (-(a + g * theta2) - l * swing) / l2)
         }
         _ if nonlinear => (-(g * theta.sin() + theta.cos() * a) / l, 0.0),
-        _ => (-(g * theta + a) / l, 0.0),
+        _ => (-(g * theta + a + 2.0 * rate * omega) / l, 0.0),
     };
     [v, a, omega, swing, omega2, swing2, jerk]
 }
@@ -206,7 +238,13 @@ fn check(p: &Problem, inputs: &[f64]) -> Option<String> {
     let mut x_travel = (y[0] - p.target.position).abs();
     let mut peaks = [0.0f64; 6];
     let between = p.planner.between_samples || nonlinear;
-    for &u in inputs {
+    // The rope's length and rate at `τ` (the problem's own profile: still without hoisting).
+    let profile = p.rope_profile();
+    let rope = |tau: f64| {
+        let (l, rate, _) = profile.at(tau);
+        (l, rate)
+    };
+    for (k, &u) in inputs.iter().enumerate() {
         let (jerk, held) = if jerk_model { (u, y[6]) } else { (0.0, u) };
         y[6] = held;
         acc = acc.max(held.abs());
@@ -214,12 +252,13 @@ fn check(p: &Problem, inputs: &[f64]) -> Option<String> {
             return Some(format!("jerk {u} over the limit"));
         }
         for step in 0..STEPS {
-            let f = |y: [f64; 7]| derivative(y, jerk, &p.crane, nonlinear);
+            let tau = k as f64 * t + step as f64 * h;
+            let f = |tau: f64, y: [f64; 7]| derivative(y, jerk, &p.crane, rope(tau), nonlinear);
             let add = |y: [f64; 7], k: [f64; 7], c: f64| std::array::from_fn(|i| y[i] + c * k[i]);
-            let k1 = f(y);
-            let k2 = f(add(y, k1, h / 2.0));
-            let k3 = f(add(y, k2, h / 2.0));
-            let k4 = f(add(y, k3, h));
+            let k1 = f(tau, y);
+            let k2 = f(tau + h / 2.0, add(y, k1, h / 2.0));
+            let k3 = f(tau + h / 2.0, add(y, k2, h / 2.0));
+            let k4 = f(tau + h, add(y, k3, h));
             y = std::array::from_fn(|i| {
                 y[i] + h / 6.0 * (k1[i] + 2.0 * k2[i] + 2.0 * k3[i] + k4[i])
             });
@@ -449,10 +488,15 @@ struct Options {
     /// The fraction of cases made double pendulums (0 to 1).
     #[arg(long, value_name = "P", default_value_t = DOUBLE_PENDULUMS, value_parser = fraction)]
     double_pendulums: f64,
+    /// The fraction of the other cases given hoist moves (0 to 1).
+    #[arg(long, value_name = "P", default_value_t = HOISTING, value_parser = fraction)]
+    hoisting: f64,
 }
 
 /// The default `--double-pendulums`.
 const DOUBLE_PENDULUMS: f64 = 0.15;
+/// The default `--hoisting`.
+const HOISTING: f64 = 0.15;
 
 fn fraction(text: &str) -> Result<f64, String> {
     match text.parse::<f64>() {
@@ -471,6 +515,7 @@ fn main() {
         tiny,
         dump,
         double_pendulums,
+        hoisting,
     } = Options::parse();
     if let Some(dir) = &save {
         if let Err(e) = std::fs::create_dir_all(dir) {
@@ -482,7 +527,7 @@ fn main() {
         let mut r = Random(seed.wrapping_mul(1_000_003).wrapping_add(index));
         print!(
             "{}",
-            toml::to_string(&problem(&mut r, tiny, double_pendulums)).unwrap_or_default()
+            toml::to_string(&problem(&mut r, tiny, double_pendulums, hoisting)).unwrap_or_default()
         );
         return;
     }
@@ -496,7 +541,7 @@ fn main() {
             tally.eprint();
         }
         let mut r = Random(seed.wrapping_mul(1_000_003).wrapping_add(index as u64));
-        let p = problem(&mut r, tiny, double_pendulums);
+        let p = problem(&mut r, tiny, double_pendulums, hoisting);
         let mut report = |what: String| {
             if let Some(dir) = &save {
                 save_case(&dir.join(format!("case-{seed}-{index}.toml")), &p);

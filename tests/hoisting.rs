@@ -244,19 +244,23 @@ fn bad_hoisting_is_refused_with_its_key() {
         assert_eq!(run.code, Some(2), "case {i}: {}", run.stderr);
         assert!(run.stderr.contains(expected), "case {i}: {}", run.stderr);
     }
-    // The commands that do not support hoisting yet say so, with the file and the line.
+    // evaluate does not support hoisting yet and says so, with the file and the line (it reads
+    // the problem file before the recording, which need not exist).
     let path = example_path("hoisting-lift");
-    for command in ["compare", "simulate"] {
-        let run = craneplan([command, path.to_str().unwrap()]);
-        assert_eq!(run.code, Some(2), "{command}");
-        assert!(
-            run.stderr.contains(&format!(
-                "line 19: hoist[1].rope_length = 1.0: craneplan {command} does not support [[hoist]] yet"
-            )),
-            "{command}: {}",
-            run.stderr
-        );
-    }
+    let run = craneplan([
+        "evaluate",
+        path.to_str().unwrap(),
+        "--trajectory",
+        "run.csv",
+    ]);
+    assert_eq!(run.code, Some(2));
+    assert!(
+        run.stderr.contains(
+            "line 19: hoist[1].rope_length = 1.0: craneplan evaluate does not support [[hoist]] yet"
+        ),
+        "{}",
+        run.stderr
+    );
     std::fs::remove_dir_all(&dir).ok();
 }
 
@@ -318,5 +322,106 @@ proptest! {
             let last = *tr.rope_length.as_ref().unwrap().last().unwrap();
             prop_assert_eq!(last, p.rope_profile().final_length());
         }
+    }
+}
+
+#[test]
+fn simulated_on_the_hoisting_crane_the_plan_holds_on_its_own_model_and_nearly_on_eq_1() {
+    use craneplan::analysis::simulate::{simulate, ControllerKind, SimulationOptions};
+    use craneplan::problem::SwingModel;
+    let file =
+        craneplan::io::problem_file::load_with_setup(&example_path("hoisting-lift-travel-lower"))
+            .unwrap();
+    for controller in [ControllerKind::OpenLoop, ControllerKind::Pd] {
+        // On the linearized varying-rope pendulum the plan keeps the limit and leaves
+        // (almost) no swing: the simulator's RK4 against the planner's collocation maps.
+        let linear = SimulationOptions {
+            controller,
+            pendulum: SwingModel::Linear,
+            ..Default::default()
+        };
+        let outcome = simulate(&file.problem, &file.setup, &linear, &Default::default()).unwrap();
+        let sim = outcome.simulation.expect("a plan");
+        assert!(sim.passed, "{controller:?}: {sim:?}");
+        assert!(
+            sim.residual_swing < 1e-6,
+            "{controller:?}: {}",
+            sim.residual_swing
+        );
+        let rope = sim
+            .trajectory
+            .run
+            .rope_length
+            .as_ref()
+            .expect("the rope's column");
+        assert_eq!(*rope.last().unwrap(), 3.0);
+        // On eq. (1) with the rope's l' and l'' terms the swing stays within 1 % of the
+        // limit and the residual is small, as on the fixed rope.
+        let nonlinear = SimulationOptions {
+            controller,
+            ..Default::default()
+        };
+        let outcome =
+            simulate(&file.problem, &file.setup, &nonlinear, &Default::default()).unwrap();
+        let sim = outcome.simulation.expect("a plan");
+        assert!(sim.max_swing < 0.101, "{controller:?}: {}", sim.max_swing);
+        assert!(
+            sim.residual_swing < 5e-3,
+            "{controller:?}: {}",
+            sim.residual_swing
+        );
+        assert!(sim.arrival_time.is_some());
+    }
+}
+
+#[test]
+fn compare_measures_every_method_on_the_varying_rope_with_the_sequential_way() {
+    for (name, mttp, sequential) in [
+        ("hoisting-lift", 7.84, 12.60),
+        ("hoisting-lift-travel-lower", 7.98, 13.60),
+    ] {
+        let run = craneplan([
+            "compare",
+            example_path(name).to_str().unwrap(),
+            "--format",
+            "json",
+        ]);
+        assert_eq!(run.code, Some(0), "{}", run.stderr);
+        let doc = json(&run.stdout);
+        let method = |id: &str| {
+            doc["methods"]
+                .as_array()
+                .unwrap()
+                .iter()
+                .find(|m| m["name"] == id)
+                .unwrap_or_else(|| panic!("{name}: no {id}"))
+                .clone()
+        };
+        let names: Vec<&str> = doc["methods"]
+            .as_array()
+            .unwrap()
+            .iter()
+            .map(|m| m["name"].as_str().unwrap())
+            .collect();
+        assert_eq!(names, ["mttp", "bang-bang", "sequential"], "{name}");
+        // The plan, integrated on the varying rope by compare's own RK4, keeps the limit and
+        // arrives at rest: the planner's maps and the measurement agree.
+        let m = method("mttp");
+        assert!(
+            (m["arrival_time"].as_f64().unwrap() - mttp).abs() < 1e-9,
+            "{name}"
+        );
+        assert!(m["residual_swing"].as_f64().unwrap() < 1e-6, "{name}");
+        assert!(
+            m["max_swing"].as_f64().unwrap() <= 0.1 * (1.0 + 1e-6),
+            "{name}"
+        );
+        let s = method("sequential");
+        assert!(
+            (s["arrival_time"].as_f64().unwrap() - sequential).abs() < 1e-9,
+            "{name}"
+        );
+        assert_eq!(s["satisfies"]["swing"], true);
+        assert!(s["residual_swing"].as_f64().unwrap() < 1e-6, "{name}");
     }
 }

@@ -1,27 +1,37 @@
 //! Side-by-side comparison of the minimum-time plan (MTTP) with the methods in use today,
 //! like the paper's Tables I and II. Every figure is measured on the method's motion in
 //! continuous time ([`crate::analysis::metrics`]), not taken from the method's own claims.
+//!
+//! With hoisting (`[[hoist]]`) the methods are the minimum-time plan, bang-bang and the
+//! sequential way (the lifts first, then the travel planned by craneplan on the short rope,
+//! then the lowering, the trolley standing still while the rope moves), each measured on the
+//! varying rope it moves under ([`crate::analysis::metrics::measure_on_rope`]); the input
+//! shapers, tuned to one rope length, are left out with a note.
 
 use crate::analysis::baselines::bang_bang::bang_bang_motion;
 use crate::analysis::baselines::shaping::{shaped_motion, Shaper};
 use crate::analysis::baselines::Unavailable;
-use crate::analysis::metrics::{measure, Metrics, Satisfies};
-use crate::analysis::motion::Motion;
+use crate::analysis::metrics::{measure, measure_on_rope, Metrics, Satisfies};
+use crate::analysis::motion::{Motion, Segment};
 use crate::crane::trajectory::Trajectory;
 use crate::error::Error;
 use crate::planner::plan::plan_with;
 use crate::planner::settings::PlanSettings;
-use crate::problem::{Crane, Problem, SwingModel};
+use crate::problem::{Crane, HoistMove, Problem, RopeProfile, SwingModel};
 
 /// One method's motion and what it does.
 #[derive(Debug, Clone, PartialEq)]
 pub struct MethodRun {
-    /// `mttp`, `bang-bang`, `zv` or `zvd`: the name in files (JSON, CSV file names).
+    /// `mttp`, `bang-bang`, `zv`, `zvd`, `zv-zv`, `zvd-zvd`, `single-pendulum` or
+    /// `sequential`: the name in files (JSON, CSV file names).
     pub name: &'static str,
     /// The method as people know it, for tables and plots: `minimum-time plan`, ...
     pub label: &'static str,
     /// The trolley motion.
     pub motion: Motion,
+    /// With hoisting, the rope's length over time under this method (the sequential way has
+    /// its own); `None` on a rope of fixed length.
+    pub rope: Option<RopeProfile>,
     /// Its measured figures.
     pub metrics: Metrics,
     /// Which limits it keeps.
@@ -31,7 +41,9 @@ pub struct MethodRun {
 /// The comparison: the methods that apply to the problem, and why any is missing.
 #[derive(Debug, Clone, PartialEq)]
 pub struct Comparison {
-    /// In order: `mttp`, `bang-bang`, `zv`, `zvd` (those that apply).
+    /// In order: `mttp`, `bang-bang`, then `zv`, `zvd` (or their two-mode forms and
+    /// `single-pendulum` on the double pendulum), or `sequential` with hoisting (those that
+    /// apply).
     pub methods: Vec<MethodRun>,
     /// One line per method left out, with the reason, and remarks on the measurement.
     pub notes: Vec<String>,
@@ -47,14 +59,17 @@ pub fn label(name: &str) -> &'static str {
         "zv-zv" => "two-mode ZV shaper",
         "zvd-zvd" => "two-mode ZVD shaper",
         "single-pendulum" => "single-pendulum plan",
+        "sequential" => "hoist, travel, hoist",
         _ => "method",
     }
 }
 
+/// A method's trolley motion and, with hoisting, its rope; or why it is left out.
+type MethodMotion = Result<(Motion, Option<RopeProfile>), Unavailable>;
+
 /// Runs every method on `problem` (validated first), planning with `settings`.
 pub fn compare(problem: &Problem, settings: &PlanSettings) -> Result<Comparison, Error> {
     problem.validate()?;
-    problem.refuse_hoisting("craneplan compare")?;
     let mut comparison = Comparison {
         methods: Vec::new(),
         notes: Vec::new(),
@@ -68,36 +83,59 @@ pub fn compare(problem: &Problem, settings: &PlanSettings) -> Result<Comparison,
     };
     let double = problem.crane.is_double();
     let shaper_name = |s: Shaper| if double { s.two_mode_name() } else { s.name() };
-    let mut candidates: Vec<(&'static str, Result<Motion, Unavailable>)> = vec![
-        ("mttp", mttp_motion),
-        ("bang-bang", bang_bang_motion(problem, settings)),
-        (shaper_name(Shaper::Zv), shaped_motion(problem, Shaper::Zv)),
-        (
-            shaper_name(Shaper::Zvd),
-            shaped_motion(problem, Shaper::Zvd),
-        ),
+    // With hoisting every method but the sequential way moves on the problem's rope.
+    let rope = problem.hoists().then(|| problem.rope_profile());
+    let on_rope = |motion: Result<Motion, Unavailable>| motion.map(|m| (m, rope.clone()));
+    let mut candidates: Vec<(&'static str, MethodMotion)> = vec![
+        ("mttp", on_rope(mttp_motion)),
+        ("bang-bang", on_rope(bang_bang_motion(problem, settings))),
     ];
+    if problem.hoists() {
+        candidates.push(("sequential", sequential_motion(problem, settings)));
+    } else {
+        candidates.push((
+            shaper_name(Shaper::Zv),
+            on_rope(shaped_motion(problem, Shaper::Zv)),
+        ));
+        candidates.push((
+            shaper_name(Shaper::Zvd),
+            on_rope(shaped_motion(problem, Shaper::Zvd)),
+        ));
+    }
     if let Some(rigging) = problem.crane.rigging_length {
         candidates.push((
             "single-pendulum",
-            single_pendulum_motion(problem, rigging, settings),
+            on_rope(single_pendulum_motion(problem, rigging, settings)),
         ));
     }
-    for (name, motion) in candidates {
-        match motion {
-            Ok(motion) => {
-                let metrics = measure(&motion, &problem.crane);
+    for (name, run) in candidates {
+        match run {
+            Ok((motion, rope)) => {
+                let metrics = match &rope {
+                    Some(profile) => measure_on_rope(&motion, profile, problem.crane.gravity),
+                    None => measure(&motion, &problem.crane),
+                };
                 let satisfies = metrics.satisfies(&problem.limits);
                 comparison.methods.push(MethodRun {
                     name,
                     label: label(name),
                     motion,
+                    rope,
                     metrics,
                     satisfies,
                 });
             }
             Err(why) => comparison.notes.push(format!("{name} left out: {why}")),
         }
+    }
+    if problem.hoists() {
+        comparison.notes.push(format!(
+            "with hoisting the swing is integrated on the varying rope ({} steps per period of \
+             the shortest rope) and a method arrives when its trolley and its rope are both at \
+             rest; the sequential way lifts first, travels on the short rope and lowers after; \
+             the ZV and ZVD shapers are left out (each is tuned to one rope length)",
+            (1.0 / crate::analysis::motion::ROPE_STEP_PERIODS).round(),
+        ));
     }
     if let Some(rigging) = problem.crane.rigging_length {
         comparison.notes.push(format!(
@@ -138,6 +176,67 @@ fn single_pendulum_motion(
     }
 }
 
+/// The sequential way: the hoist moves that shorten the rope first (one after the other from
+/// t = 0), then the travel, planned by craneplan on the rope they leave, then the remaining
+/// hoist moves; the trolley stands still while the rope moves. Its own rope profile.
+fn sequential_motion(problem: &Problem, settings: &PlanSettings) -> MethodMotion {
+    if !problem.start.is_at_rest() {
+        return Err(Unavailable::NeedsStartAtRest);
+    }
+    let mut length = problem.crane.rope_length;
+    let lifts = problem
+        .hoist
+        .iter()
+        .take_while(|m| {
+            let shortens = m.rope_length < length;
+            if shortens {
+                length = m.rope_length;
+            }
+            shortens
+        })
+        .count();
+    let mut travel = problem.clone();
+    travel.hoist.clear();
+    travel.crane.rope_length = length;
+    let plan = plan_with(&travel, settings).map_err(|e| Unavailable::NoPlan(e.to_string()))?;
+    let Some(optimal) = plan.optimal() else {
+        return Err(Unavailable::NoPlan(
+            plan.message().unwrap_or_else(|| "no plan".into()),
+        ));
+    };
+    let travel = Motion::from_trajectory(&optimal.trajectory);
+    let before: Vec<HoistMove> = problem.hoist[..lifts]
+        .iter()
+        .map(|m| HoistMove::new(m.rope_length, m.velocity, m.acceleration))
+        .collect();
+    let lifted = RopeProfile::new(problem.crane.rope_length, &before).end_time();
+    let mut moves = before;
+    for (i, m) in problem.hoist[lifts..].iter().enumerate() {
+        let m = HoistMove::new(m.rope_length, m.velocity, m.acceleration);
+        moves.push(match i {
+            0 => m.starting_at(lifted + travel.duration()),
+            _ => m,
+        });
+    }
+    let mut segments = Vec::with_capacity(travel.segments.len() + 1);
+    if lifted > 0.0 {
+        segments.push(Segment {
+            duration: lifted,
+            acceleration: 0.0,
+            jerk: 0.0,
+        });
+    }
+    segments.extend(travel.segments);
+    let motion = Motion {
+        start: travel.start,
+        segments,
+    };
+    Ok((
+        motion,
+        Some(RopeProfile::new(problem.crane.rope_length, &moves)),
+    ))
+}
+
 impl Comparison {
     /// Every method sampled at `t_k = k T` up to the latest arrival (rounded up to the grid),
     /// so that all share one time axis; after its own arrival a method stands still.
@@ -151,12 +250,14 @@ impl Comparison {
         self.methods
             .iter()
             .map(|m| {
-                let tr = m.motion.sample(
-                    problem.planner.sample_period,
-                    end,
-                    &problem.crane,
-                    with_jerk,
-                );
+                let dt = problem.planner.sample_period;
+                let tr = match &m.rope {
+                    Some(profile) => {
+                        m.motion
+                            .sample_on_rope(dt, end, profile, problem.crane.gravity, with_jerk)
+                    }
+                    None => m.motion.sample(dt, end, &problem.crane, with_jerk),
+                };
                 (m.name, tr)
             })
             .collect()

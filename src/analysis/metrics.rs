@@ -7,6 +7,11 @@
 //! including at the start and at the stop. The residual swing is the amplitude
 //! `√(θ² + (ω/w)²)` of the free pendulum after the trolley stops.
 //!
+//! With hoisting ([`measure_on_rope`]) the swing is integrated ([`Motion::swing_on_rope`])
+//! and its extremes are taken at the steps (256 per period of the shortest rope); the
+//! arrival is when both the trolley and the rope are at rest, and the residual swing is the
+//! amplitude `√(θ² + (l/g) ω²)` there, on the final rope.
+//!
 //! On the double pendulum each normal mode is a single pendulum driven by the trolley
 //! ([`crate::crane::double_pendulum::Mode`]), so each mode is exact in closed form too; the
 //! angles are sums of the two modes, and their largest values over a segment are taken on a
@@ -18,7 +23,7 @@ use crate::analysis::motion::Motion;
 use crate::crane::closed_form::{self, advance, CraneState};
 use crate::crane::double_pendulum::{free_swing_of_modes, superpose, DoublePendulum};
 use crate::planner::verify::LIMIT_TOLERANCE;
-use crate::problem::{Crane, Limits};
+use crate::problem::{Crane, Limits, RopeProfile};
 use serde::Serialize;
 
 /// Grid points per period of the fast mode for the double pendulum's angles (module docs).
@@ -96,6 +101,17 @@ pub fn measure(motion: &Motion, crane: &Crane) -> Metrics {
         Some(double) => measure_double(motion, &double),
         None => measure_single(motion, crane),
     }
+}
+
+/// Measures `motion` on a single pendulum whose rope follows `profile` (module docs).
+pub fn measure_on_rope(motion: &Motion, profile: &RopeProfile, gravity: f64) -> Metrics {
+    let mut m = measure_trolley(motion);
+    m.arrival_time = m.arrival_time.max(profile.end_time());
+    let swing = motion.swing_on_rope(profile, gravity, m.arrival_time, &[]);
+    m.max_swing = swing.iter().fold(0.0, |peak, s| peak.max(s.1.abs()));
+    let &(_, theta, omega) = swing.last().expect("the start at least");
+    m.residual_swing = (theta * theta + profile.final_length() / gravity * omega * omega).sqrt();
+    m
 }
 
 /// The trolley's figures (time, velocity, acceleration, jerk) of `motion`; swing left at 0.

@@ -8,12 +8,19 @@
 //! payload swings freely.
 //!
 //! The state along the motion comes from the exact interval solution
-//! ([`crate::crane::closed_form::advance`]), so sampling and measuring need no numerical integration.
+//! ([`crate::crane::closed_form::advance`]), so sampling and measuring need no numerical
+//! integration. With hoisting the swing has no closed form: [`Motion::swing_on_rope`]
+//! integrates `l θ'' + 2 l' θ' + g θ = −a` (RK4, the steps cut at every segment boundary and
+//! every breakpoint of the rope's profile, so that `a` and `l''` are smooth within a step).
 
 use crate::crane::closed_form::{advance, CraneState};
 use crate::crane::double_pendulum::{superpose, DoublePendulum};
 use crate::crane::trajectory::Trajectory;
-use crate::problem::Crane;
+use crate::problem::{Crane, RopeProfile};
+
+/// Longest integration step of [`Motion::swing_on_rope`], in periods `2π √(l/g)` of the
+/// shortest rope.
+pub const ROPE_STEP_PERIODS: f64 = 1.0 / 256.0;
 
 /// Times closer than this (s) to a segment boundary count as on it.
 pub const BOUNDARY_TOLERANCE: f64 = 1e-9;
@@ -156,6 +163,88 @@ impl Motion {
         tr.omega = omega;
         tr.theta2 = Some(theta2);
         tr.omega2 = Some(omega2);
+        tr
+    }
+
+    /// The swing `(t, θ, ω)` of the linearized pendulum on the rope `profile` (gravity `g`)
+    /// under this motion, from its start state, at every step end up to `until` (module
+    /// docs); `cuts` are further instants every step ends on (a sampling grid).
+    pub fn swing_on_rope(
+        &self,
+        profile: &RopeProfile,
+        gravity: f64,
+        until: f64,
+        cuts: &[f64],
+    ) -> Vec<(f64, f64, f64)> {
+        let period = 2.0 * std::f64::consts::PI * (profile.shortest() / gravity).sqrt();
+        let max_step = ROPE_STEP_PERIODS * period;
+        let mut ends: Vec<f64> = self
+            .segments
+            .iter()
+            .scan(0.0, |t, seg| {
+                *t += seg.duration;
+                Some(*t)
+            })
+            .chain(profile.breakpoints())
+            .chain(cuts.iter().copied())
+            .filter(|&t| t > 0.0 && t < until)
+            .collect();
+        ends.push(until);
+        ends.sort_by(f64::total_cmp);
+        ends.dedup_by(|a, b| (*a - *b).abs() <= BOUNDARY_TOLERANCE);
+        let mut y = [self.start.theta, self.start.omega];
+        let mut out = vec![(0.0, y[0], y[1])];
+        let mut from = 0.0;
+        for &to in &ends {
+            // The segment under this piece, read at its middle, gives `a` on all of it
+            // (`locate` would give the next segment at the piece's right end).
+            let mid = 0.5 * (from + to);
+            let (index, offset) = self.locate(mid);
+            let (a0, jerk, begin) = match self.segments.get(index) {
+                Some(seg) => (seg.acceleration, seg.jerk, mid - offset),
+                None => (0.0, 0.0, mid),
+            };
+            let rates = |t: f64, y: &[f64; 2]| {
+                let (l, rate, _) = profile.at(t);
+                let a = a0 + jerk * (t - begin);
+                [y[1], -(gravity * y[0] + a + 2.0 * rate * y[1]) / l]
+            };
+            let steps = ((to - from) / max_step).ceil().max(1.0) as usize;
+            let h = (to - from) / steps as f64;
+            for i in 0..steps {
+                y = crate::crane::rk4::step(rates, from + i as f64 * h, &y, h);
+            }
+            out.push((to, y[0], y[1]));
+            from = to;
+        }
+        out
+    }
+
+    /// [`Motion::sample`] on the rope `profile` (gravity `g`): the trolley's columns exact,
+    /// the swing from [`Motion::swing_on_rope`], and the rope's length and rate.
+    pub fn sample_on_rope(
+        &self,
+        dt: f64,
+        until: f64,
+        profile: &RopeProfile,
+        gravity: f64,
+        with_jerk: bool,
+    ) -> Trajectory {
+        // Any rope gives the trolley's own columns.
+        let trolley = self.sample_single(dt, until, &Crane::new(1.0, gravity), with_jerk);
+        let grid = &trolley.t;
+        let last = *grid.last().unwrap_or(&0.0);
+        let swing = self.swing_on_rope(profile, gravity, last, grid);
+        let mut tr = trolley.clone().with_rope_columns();
+        let mut next = 0;
+        for (k, &t) in grid.iter().enumerate() {
+            while next + 1 < swing.len() && swing[next].0 < t - BOUNDARY_TOLERANCE {
+                next += 1;
+            }
+            (tr.theta[k], tr.omega[k]) = (swing[next].1, swing[next].2);
+            let (length, rate, _) = profile.at(t);
+            tr.push_rope(length, rate);
+        }
         tr
     }
 

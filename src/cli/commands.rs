@@ -170,8 +170,7 @@ pub fn compare_methods(
     output: &OutputArgs,
     args: &PlanningArgs,
 ) -> Outcome {
-    let problem =
-        problem_file::load_checked(file, |p| p.refuse_hoisting("craneplan compare"))?.problem;
+    let problem = problem_file::load(file)?;
     check_outputs(output)?;
     let result = {
         let settings = settings(args)?;
@@ -316,7 +315,7 @@ pub fn simulate_plan(
     output: &OutputArgs,
     args: &PlanningArgs,
 ) -> Outcome {
-    let loaded = problem_file::load_checked(file, |p| p.refuse_hoisting("craneplan simulate"))?;
+    let loaded = problem_file::load_with_setup(file)?;
     check_outputs(output)?;
     let options = SimulationOptions {
         controller: match controller {

@@ -27,6 +27,18 @@
 //! with determinant `l (M + m sin² θ) > 0`, solved by Cramer's rule at every evaluation
 //! ([`Plant::accelerations`]).
 //!
+//! **Hoisting**: with the rope length `l(t)` prescribed (the hoist drive holds it), the
+//! payload's horizontal acceleration is `x'' + l'' sin θ + 2 l' θ' cos θ + l θ'' cos θ −
+//! l θ'² sin θ` and the pendulum is `l θ'' + 2 l' θ' + g sin θ + x'' cos θ = 0`
+//! ([`crate::crane::hoisting`] derives it), so the system gains the terms in `l'` and `l''`:
+//!
+//! ```text
+//! ⎡ M + m    m l cos θ ⎤ ⎡ x'' ⎤   ⎡ F − f v + m l ω² sin θ − m l'' sin θ − 2 m l' ω cos θ ⎤
+//! ⎣ cos θ    l         ⎦ ⎣ θ'' ⎦ = ⎣ −g sin θ − 2 l' ω                                    ⎦
+//! ```
+//!
+//! with the same determinant; [`Plant::on_rope`] sets `l`, `l'`, `l''` at an instant.
+//!
 //! [`SwingModel::Linear`] substitutes the small-angle pendulum of the planner (eq. 2):
 //! `sin θ → θ`, `cos θ → 1`, and the second-order term `θ'² sin θ → 0`. It exists to check the
 //! integrator against the planner's exact solution.
@@ -55,8 +67,21 @@ pub fn swing_acceleration(
     theta: f64,
     trolley_acc: f64,
 ) -> f64 {
+    hoisted_swing_acceleration(model, (rope_length, 0.0), gravity, theta, 0.0, trolley_acc)
+}
+
+/// `θ''` on a rope of length `l` changing at `l'` (`rope = (l, l')`):
+/// `θ'' = −(g sin θ + cos θ x'' + 2 l' ω) / l` (module docs), or its small-angle form.
+pub fn hoisted_swing_acceleration(
+    model: SwingModel,
+    (l, rate): (f64, f64),
+    gravity: f64,
+    theta: f64,
+    omega: f64,
+    trolley_acc: f64,
+) -> f64 {
     let (s, c, _) = terms(model, theta, 0.0);
-    -(gravity * s + c * trolley_acc) / rope_length
+    -(gravity * s + c * trolley_acc + 2.0 * rate * omega) / l
 }
 
 /// Energy of the swing per unit payload mass (J/kg), with the trolley at rest:
@@ -114,6 +139,10 @@ pub struct Plant {
     pub friction: f64,
     /// Rope length `l` (m).
     pub rope_length: f64,
+    /// The rope's rate `l'` (m/s): 0 unless hoisting ([`Plant::on_rope`]).
+    pub rope_rate: f64,
+    /// The rope's acceleration `l''` (m/s²): 0 unless hoisting.
+    pub rope_acceleration: f64,
     /// Gravity `g` (m/s²).
     pub gravity: f64,
     /// Which pendulum.
@@ -128,8 +157,21 @@ impl Plant {
             payload_mass: masses.payload_mass,
             friction: masses.friction,
             rope_length: crane.rope_length,
+            rope_rate: 0.0,
+            rope_acceleration: 0.0,
             gravity: crane.gravity,
             model,
+        }
+    }
+
+    /// The same plant at an instant where the rope has length `l`, rate `l'` and acceleration
+    /// `l''` (`rope = (l, l', l'')`, as [`crate::problem::RopeProfile::at`] gives them).
+    pub fn on_rope(self, (length, rate, acceleration): (f64, f64, f64)) -> Self {
+        Plant {
+            rope_length: length,
+            rope_rate: rate,
+            rope_acceleration: acceleration,
+            ..self
         }
     }
 
@@ -143,23 +185,32 @@ impl Plant {
             self.gravity,
         );
         let (s, c, centripetal) = terms(self.model, theta, omega);
+        let (rate, rope_acc) = (self.rope_rate, self.rope_acceleration);
         // [[a11, a12], [a21, a22]] [x'', θ''] = [b1, b2]
         let (a11, a12, a21, a22) = (big_m + m, m * l * c, c, l);
-        let b1 = force - self.friction * v + m * l * centripetal;
-        let b2 = -g * s;
+        let b1 = force - self.friction * v + m * l * centripetal
+            - m * rope_acc * s
+            - 2.0 * m * rate * omega * c;
+        let b2 = -g * s - 2.0 * rate * omega;
         let det = a11 * a22 - a12 * a21;
         ((b1 * a22 - a12 * b2) / det, (a11 * b2 - a21 * b1) / det)
     }
 
     /// The force (N) that gives the trolley the acceleration `acc` in the state `(v, θ, ω)`:
     /// the first row of the system solved for `F` with `x'' = acc` and the pendulum's
-    /// `θ''(acc) = −(g sin θ + cos θ acc)/l`:
-    /// `F = (M + m) acc + f v + m l (θ''(acc) cos θ − ω² sin θ)`.
+    /// `θ''(acc) = −(g sin θ + cos θ acc + 2 l' ω)/l`:
+    /// `F = (M + m) acc + f v + m l (θ''(acc) cos θ − ω² sin θ) + m l'' sin θ + 2 m l' ω cos θ`.
     pub fn force_for(&self, acc: f64, v: f64, theta: f64, omega: f64) -> f64 {
-        let (m, l) = (self.payload_mass, self.rope_length);
-        let (_, c, centripetal) = terms(self.model, theta, omega);
-        let theta_acc = swing_acceleration(self.model, l, self.gravity, theta, acc);
-        (self.trolley_mass + m) * acc + self.friction * v + m * l * (theta_acc * c - centripetal)
+        let (m, l, rate) = (self.payload_mass, self.rope_length, self.rope_rate);
+        let (s, c, centripetal) = terms(self.model, theta, omega);
+        let rope = (l, rate);
+        let theta_acc =
+            hoisted_swing_acceleration(self.model, rope, self.gravity, theta, omega, acc);
+        (self.trolley_mass + m) * acc
+            + self.friction * v
+            + m * l * (theta_acc * c - centripetal)
+            + m * self.rope_acceleration * s
+            + 2.0 * m * rate * omega * c
     }
 
     /// The smallest mass the trolley's acceleration answers a force with,
@@ -179,6 +230,8 @@ mod tests {
             payload_mass: 1.5,
             friction: 4.0,
             rope_length: 0.75,
+            rope_rate: 0.0,
+            rope_acceleration: 0.0,
             gravity: 9.8,
             model,
         }
@@ -218,6 +271,25 @@ mod tests {
                 let expect = swing_acceleration(model, p.rope_length, p.gravity, th, acc);
                 assert!((tha - expect).abs() < 1e-12);
             }
+        }
+    }
+
+    #[test]
+    fn on_a_hoisting_rope_the_force_and_the_accelerations_agree_with_the_payloads_balance() {
+        // The payload's horizontal acceleration, written out, satisfies M x'' + m x_p'' = F − f v
+        // and the pendulum row holds with its l' term.
+        for model in [SwingModel::Nonlinear, SwingModel::Linear] {
+            let p = plant(model).on_rope((1.4, -0.5, 0.3));
+            let (v, th, om, acc) = (0.4, 0.07, -0.2, 0.6);
+            let f = p.force_for(acc, v, th, om);
+            let (xa, tha) = p.accelerations(v, th, om, f);
+            assert!((xa - acc).abs() < 1e-12, "{model:?}: {xa}");
+            let (s, c, cen) = terms(model, th, om);
+            let (l, lr, la) = (1.4, -0.5, 0.3);
+            let payload = xa + la * s + 2.0 * lr * om * c + l * tha * c - l * cen;
+            let balance = p.trolley_mass * xa + p.payload_mass * payload - (f - p.friction * v);
+            assert!(balance.abs() < 1e-12, "{model:?}: {balance}");
+            assert!((l * tha + 2.0 * lr * om + 9.8 * s + xa * c).abs() < 1e-12);
         }
     }
 

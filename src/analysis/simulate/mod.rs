@@ -68,6 +68,13 @@
 //! swing left at the end reaches on the linearized modes
 //! ([`DoublePendulum::free_swing_bound`]). PD control of the double pendulum is not built
 //! yet and is refused.
+//!
+//! **Hoisting** (`[[hoist]]`): the rope length `l(t)`, `l'`, `l''` of the problem's profile
+//! enter both models ([`dynamics`]: the pendulum's `2 l' θ'` and the trolley's `l''` and `l'`
+//! terms; the PD feedforward uses the rope as it is at the instant). The step is set by the
+//! shortest rope, the settle window and the residual by the final one; the run records the
+//! rope's length and rate, and the planned swing drawn against it is the plan's own samples
+//! (then at rest).
 
 pub mod controller;
 pub mod dynamics;
@@ -87,7 +94,7 @@ use crate::numbers;
 use crate::planner::plan::{plan_with, Plan};
 use crate::planner::settings::PlanSettings;
 use crate::planner::verify::LIMIT_TOLERANCE;
-use crate::problem::{Limits, Problem, SwingModel};
+use crate::problem::{Limits, Problem, RopeProfile, SwingModel};
 use controller::{DisturbanceForce, Pd};
 use dynamics::Plant;
 use measure::{hermite_peak, Arrival};
@@ -245,7 +252,6 @@ pub fn simulate(
 ) -> Result<Outcome, Error> {
     problem.validate()?;
     double_pendulum_open_loop_only(problem, options)?;
-    problem.refuse_hoisting("craneplan simulate")?;
     setup.validate()?;
     options.validate()?;
     let plan = plan_with(problem, settings)?;
@@ -334,8 +340,10 @@ struct Grid {
 }
 
 /// What the run measures as it goes.
-struct Recorder {
+struct Recorder<'a> {
     target: f64,
+    /// The rope's profile, recorded at every sample, with hoisting.
+    hoisting: Option<&'a RopeProfile>,
     max_swing: f64,
     max_tracking_error: f64,
     max_velocity: f64,
@@ -345,11 +353,15 @@ struct Recorder {
     last: Option<Observed>,
 }
 
-impl Recorder {
-    fn new(target: f64, capacity: usize, double: bool) -> Self {
-        let run = Trajectory::with_capacity(capacity, false);
+impl<'a> Recorder<'a> {
+    fn new(target: f64, capacity: usize, double: bool, hoisting: Option<&'a RopeProfile>) -> Self {
+        let mut run = Trajectory::with_capacity(capacity, false);
+        if hoisting.is_some() {
+            run = run.with_rope_columns();
+        }
         Recorder {
             target,
+            hoisting,
             max_swing: 0.0,
             max_tracking_error: 0.0,
             max_velocity: 0.0,
@@ -394,6 +406,10 @@ impl Recorder {
         };
         self.samples.run.push(t, &state, 0.0);
         self.samples.run.push_payload(o.theta2, o.omega2);
+        if let Some(profile) = self.hoisting {
+            let (length, rate, _) = profile.at(t);
+            self.samples.run.push_rope(length, rate);
+        }
         self.samples.x_ref.push(o.x_ref);
     }
 }
@@ -449,6 +465,29 @@ fn integrate<const N: usize>(
     rec.last.unwrap_or(first)
 }
 
+/// `trajectory` (sampled every `period`) and then, to `until`, the rest it arrives at: the last
+/// sample repeated at every later sample instant (with no acceleration, jerk or rope rate).
+fn at_rest_after(trajectory: &Trajectory, period: f64, until: f64) -> Trajectory {
+    let mut tr = trajectory.clone();
+    let last = tr.t.len() - 1;
+    let rest = CraneState {
+        x: tr.x[last],
+        v: tr.v[last],
+        theta: tr.theta[last],
+        omega: tr.omega[last],
+        a: 0.0,
+    };
+    let length = tr.rope_length.as_ref().map(|l| l[last]);
+    let count = (until / period - 1e-9).ceil().max(0.0) as usize + 1;
+    for k in tr.t.len()..count {
+        tr.push(crate::numbers::grid_time(k, period), &rest, 0.0);
+        if let Some(length) = length {
+            tr.push_rope(length, 0.0);
+        }
+    }
+    tr
+}
+
 /// Simulates a planned trajectory of `problem` (sampled at `planner.sample_period`, from the
 /// problem's start state, as [`crate::plan()`] returns it) with `setup`.
 pub fn simulate_trajectory(
@@ -459,13 +498,17 @@ pub fn simulate_trajectory(
 ) -> Result<Simulation, Error> {
     problem.validate()?;
     double_pendulum_open_loop_only(problem, options)?;
-    problem.refuse_hoisting("craneplan simulate")?;
     setup.validate()?;
     options.validate()?;
     let crane = &problem.crane;
     let double = DoublePendulum::of(crane);
     let (l, g) = (crane.rope_length, crane.gravity);
     let period = problem.planner.sample_period;
+    // The rope length at every instant (still without hoisting), and at the end.
+    let profile = problem.rope_profile();
+    let hoisting = problem.hoists().then_some(&profile);
+    let rope_at = |k: usize, tau: f64| profile.at(k as f64 * period + tau);
+    let final_length = profile.final_length();
     let model = options.pendulum;
     let reference = Reference::new(trajectory, period, crane);
     let planned_arrival_time = crate::numbers::grid_time(reference.samples(), period);
@@ -490,7 +533,7 @@ pub fn simulate_trajectory(
     // The fastest swing sets the step, the slowest the settle window.
     let (swing_rate, slowest) = match &double {
         Some(d) => (d.mode_frequencies()[1], d.mode_frequencies()[0]),
-        None => ((g / l).sqrt(), (g / l).sqrt()),
+        None => ((g / profile.shortest()).sqrt(), (g / final_length).sqrt()),
     };
     let fastest = match &gains {
         Some(gains) => swing_rate.max(controller::loop_rate(&plant, gains)),
@@ -528,7 +571,7 @@ pub fn simulate_trajectory(
     };
     let end_time = crate::numbers::grid_time(samples, period);
     let target = problem.target.position;
-    let mut rec = Recorder::new(target, samples + 1, double.is_some());
+    let mut rec = Recorder::new(target, samples + 1, double.is_some(), hoisting);
     let s0 = (trajectory.x[0], trajectory.v[0]);
     let (th0, om0) = (trajectory.theta[0], trajectory.omega[0]);
 
@@ -555,7 +598,12 @@ pub fn simulate_trajectory(
         (None, None) => {
             let rhs = |k: usize, tau: f64, y: &[f64; 2], _: f64| {
                 let a = reference.at(k, tau).a;
-                [y[1], dynamics::swing_acceleration(model, l, g, y[0], a)]
+                let (length, rate, _) = rope_at(k, tau);
+                let rope = (length, rate);
+                [
+                    y[1],
+                    dynamics::hoisted_swing_acceleration(model, rope, g, y[0], y[1], a),
+                ]
             };
             let observe = |k: usize, tau: f64, y: &[f64; 2], _: f64| {
                 Observed::open_loop(reference.at(k, tau), [y[0], y[1], 0.0, 0.0])
@@ -563,12 +611,14 @@ pub fn simulate_trajectory(
             integrate([th0, om0], grid, &disturbance, rhs, observe, &mut rec)
         }
         (Some(gains), _) => {
-            let pd = Pd {
-                plant,
-                gains: *gains,
-            };
             let accelerations = |k: usize, tau: f64, y: &[f64; 4], f_dist: f64| {
                 let sp = reference.at(k, tau);
+                // The feedforward knows the rope as it is at the instant.
+                let plant = plant.on_rope(rope_at(k, tau));
+                let pd = Pd {
+                    plant,
+                    gains: *gains,
+                };
                 let force = pd.force(&sp, y[0], y[1], y[2], y[3]) + f_dist;
                 (sp, plant.accelerations(y[1], y[2], y[3], force))
             };
@@ -615,12 +665,16 @@ pub fn simulate_trajectory(
         velocity: within(rec.max_velocity, lim.velocity),
         acceleration: within(rec.max_acceleration, lim.acceleration),
     };
-    let planned = Motion::from_trajectory(trajectory).sample(
-        period,
-        end_time,
-        crane,
-        trajectory.jerk.is_some(),
-    );
+    let planned = match hoisting {
+        // The plan's own samples (its swing on the varying rope), then at rest at the target.
+        Some(_) => at_rest_after(trajectory, period, end_time),
+        None => Motion::from_trajectory(trajectory).sample(
+            period,
+            end_time,
+            crane,
+            trajectory.jerk.is_some(),
+        ),
+    };
     Ok(Simulation {
         controller: options.controller,
         pendulum: model,
@@ -629,7 +683,7 @@ pub fn simulate_trajectory(
         max_swing: rec.max_swing,
         residual_swing: match &double {
             Some(d) => d.free_swing_bound(&[last.theta, last.omega, last.theta2, last.omega2]),
-            None => dynamics::swing_amplitude(model, l, g, last.theta, last.omega),
+            None => dynamics::swing_amplitude(model, final_length, g, last.theta, last.omega),
         },
         max_tracking_error: rec.max_tracking_error,
         max_velocity: rec.max_velocity,

@@ -40,16 +40,32 @@ pub fn land(
     let unscale = DVector::from_iterator(n, state_scale.iter().map(|s| 1.0 / s));
     // r_k for every k, one after the other in one buffer (no allocation per sample).
     let mut columns = vec![0.0; horizon * n];
-    // `after = G_{N−1} ⋯ G_{k+1}`, so that `r_k ∝ after · H_k`.
-    let (mut after, mut next) = (DMatrix::identity(n, n), DMatrix::zeros(n, n));
-    let mut effect = DVector::zeros(n);
-    for k in (0..horizon).rev() {
-        effect.gemv(1.0, &after, dynamics.h(k), 0.0);
+    let mut store = |k: usize, effect: &DVector<f64>| {
         for i in 0..n {
             columns[k * n + i] = effect[i] * unscale[i] * input_scale;
         }
-        next.gemm(1.0, &after, dynamics.g(k), 0.0);
-        std::mem::swap(&mut after, &mut next);
+    };
+    match dynamics {
+        // One map: `r_k ∝ G^{N−1−k} H`, one matrix-vector product per sample.
+        Dynamics::Invariant(model) => {
+            let (mut effect, mut next) = (model.h.clone(), DVector::zeros(n));
+            for k in (0..horizon).rev() {
+                store(k, &effect);
+                next.gemv(1.0, &model.g, &effect, 0.0);
+                std::mem::swap(&mut effect, &mut next);
+            }
+        }
+        // Maps that vary: `r_k ∝ P_k H_k` with the product `P_k = G_{N−1} ⋯ G_{k+1}`.
+        _ => {
+            let (mut after, mut next) = (DMatrix::identity(n, n), DMatrix::zeros(n, n));
+            let mut effect = DVector::zeros(n);
+            for k in (0..horizon).rev() {
+                effect.gemv(1.0, &after, dynamics.h(k), 0.0);
+                store(k, &effect);
+                next.gemm(1.0, &after, dynamics.g(k), 0.0);
+                std::mem::swap(&mut after, &mut next);
+            }
+        }
     }
     let column = |k: usize| &columns[k * n..(k + 1) * n];
     let mut w = DMatrix::zeros(n, n);
@@ -132,6 +148,35 @@ mod tests {
             .map(|(a, b)| (a - b).abs())
             .fold(0.0, f64::max);
         assert!(change < 1e-3, "{change}");
+    }
+
+    #[test]
+    fn maps_that_vary_land_exactly_too() {
+        // A lift from 3 m to 1 m: each sample interval its own map.
+        use crate::crane::hoisting::StageMaps;
+        use crate::problem::{Crane, HoistMove, Limits, Problem};
+        let mut p = Problem::new(Crane::new(3.0, 9.8), 1.0, Limits::new(0.1, 2.0, 1.0), 0.05);
+        p.hoist = vec![HoistMove::new(1.0, 0.5, 0.5)];
+        let maps = StageMaps::of(&p);
+        let dynamics = Dynamics::Staged(&maps);
+        let n = 120;
+        let mut inputs: Vec<f64> = (0..n).map(|k| 0.2 * ((k as f64) * 0.13).cos()).collect();
+        let start = DVector::from_vec(vec![0.0, 0.0, 0.01, 0.0]);
+        let run = |inputs: &[f64]| {
+            inputs.iter().enumerate().fold(start.clone(), |q, (k, &u)| {
+                dynamics.g(k) * q + dynamics.h(k) * u
+            })
+        };
+        let target = run(&inputs) + DVector::from_vec(vec![2e-3, -1e-4, 2e-5, -1e-5]);
+        land(
+            dynamics,
+            &start,
+            &target,
+            &[1.0, 1.0, 0.1, 0.3],
+            1.0,
+            &mut inputs,
+        );
+        assert!((run(&inputs) - &target).amax() < 1e-12);
     }
 
     #[test]
