@@ -379,22 +379,6 @@ impl Problem {
         !self.hoist.is_empty()
     }
 
-    /// Refuses hoisting in `command`, which does not support it yet (`craneplan plan` does):
-    /// an invalid-input error on the first hoist move.
-    pub fn refuse_hoisting(&self, command: &str) -> Result<(), Error> {
-        match self.hoist.first() {
-            Some(first) => Err(Error::invalid(
-                "hoist[1].rope_length",
-                approx(first.rope_length),
-                format!(
-                    "{command} does not support [[hoist]] yet (craneplan plan does): it \
-                     measures the swing on a rope of fixed length (m)"
-                ),
-            )),
-            None => Ok(()),
-        }
-    }
-
     /// The model the limits call for: jerk-driven when `limits.jerk` is set.
     pub fn model_kind(&self) -> ModelKind {
         match self.limits.jerk {

@@ -244,23 +244,6 @@ fn bad_hoisting_is_refused_with_its_key() {
         assert_eq!(run.code, Some(2), "case {i}: {}", run.stderr);
         assert!(run.stderr.contains(expected), "case {i}: {}", run.stderr);
     }
-    // evaluate does not support hoisting yet and says so, with the file and the line (it reads
-    // the problem file before the recording, which need not exist).
-    let path = example_path("hoisting-lift");
-    let run = craneplan([
-        "evaluate",
-        path.to_str().unwrap(),
-        "--trajectory",
-        "run.csv",
-    ]);
-    assert_eq!(run.code, Some(2));
-    assert!(
-        run.stderr.contains(
-            "line 19: hoist[1].rope_length = 1.0: craneplan evaluate does not support [[hoist]] yet"
-        ),
-        "{}",
-        run.stderr
-    );
     std::fs::remove_dir_all(&dir).ok();
 }
 
@@ -424,4 +407,75 @@ fn compare_measures_every_method_on_the_varying_rope_with_the_sequential_way() {
         assert_eq!(s["satisfies"]["swing"], true);
         assert!(s["residual_swing"].as_f64().unwrap() < 1e-6, "{name}");
     }
+}
+
+#[test]
+fn evaluate_judges_the_plans_own_csv_on_the_varying_rope() {
+    // The plan's CSV read back (rope columns included): it passes at full efficiency, with
+    // the swing simulated on the varying rope when the recording leaves it out.
+    let dir = std::env::temp_dir().join(format!("craneplan-hoist-eval-{}", std::process::id()));
+    std::fs::create_dir_all(&dir).unwrap();
+    let problem = example_path("hoisting-lift-travel-lower");
+    let csv = craneplan(["plan", problem.to_str().unwrap(), "--format", "csv"]);
+    assert_eq!(csv.code, Some(0), "{}", csv.stderr);
+    let trolley_only: String = csv
+        .stdout
+        .lines()
+        .map(|line| {
+            let cells: Vec<&str> = line.split(',').collect();
+            [cells[0], cells[1], cells[2], cells[5]].join(",") + "\n"
+        })
+        .collect();
+    for (name, text, derived) in [
+        ("full.csv", csv.stdout.clone(), false),
+        ("trolley.csv", trolley_only, true),
+    ] {
+        let path = dir.join(name);
+        std::fs::write(&path, text).unwrap();
+        let run = craneplan([
+            "evaluate",
+            problem.to_str().unwrap(),
+            "--trajectory",
+            path.to_str().unwrap(),
+            "--format",
+            "json",
+        ]);
+        assert_eq!(run.code, Some(0), "{name}: {}", run.stderr);
+        let doc = json(&run.stdout);
+        assert_eq!(doc["passed"], true, "{name}");
+        assert_eq!(doc["efficiency"], 1.0, "{name}");
+        assert!(doc["residual_swing"].as_f64().unwrap() < 1e-6, "{name}");
+        assert!(
+            doc["max_swing"].as_f64().unwrap() <= 0.1 * (1.0 + 1e-6),
+            "{name}"
+        );
+        assert_eq!(
+            doc["notes"].as_array().unwrap().len(),
+            0,
+            "{name}: {}",
+            doc["notes"]
+        );
+        let derived_columns = doc["derived_columns"].to_string();
+        assert_eq!(derived_columns.contains("theta"), derived, "{name}");
+    }
+    // A rope column that is not the problem's rope is noted, not used.
+    let path = dir.join("other-rope.csv");
+    std::fs::write(&path, csv.stdout.replace(",3,0\n", ",3.5,0\n")).unwrap();
+    let run = craneplan([
+        "evaluate",
+        problem.to_str().unwrap(),
+        "--trajectory",
+        path.to_str().unwrap(),
+        "--format",
+        "json",
+    ]);
+    let doc = json(&run.stdout);
+    assert!(
+        doc["notes"][0].as_str().unwrap().starts_with(
+            "the recorded rope_length differs from the problem's rope by up to 5.00e-1 m"
+        ),
+        "{}",
+        doc["notes"]
+    );
+    std::fs::remove_dir_all(&dir).ok();
 }

@@ -220,8 +220,25 @@ impl Motion {
         out
     }
 
+    /// The swing `(θ, ω)` on the rope `profile` (gravity `g`) at each of `times` (increasing,
+    /// from 0), by [`Motion::swing_on_rope`] with its steps ending on them.
+    pub fn swing_at(&self, profile: &RopeProfile, gravity: f64, times: &[f64]) -> Vec<(f64, f64)> {
+        let last = times.last().copied().unwrap_or(0.0);
+        let swing = self.swing_on_rope(profile, gravity, last, times);
+        let mut next = 0;
+        times
+            .iter()
+            .map(|&t| {
+                while next + 1 < swing.len() && swing[next].0 < t - BOUNDARY_TOLERANCE {
+                    next += 1;
+                }
+                (swing[next].1, swing[next].2)
+            })
+            .collect()
+    }
+
     /// [`Motion::sample`] on the rope `profile` (gravity `g`): the trolley's columns exact,
-    /// the swing from [`Motion::swing_on_rope`], and the rope's length and rate.
+    /// the swing from [`Motion::swing_at`], and the rope's length and rate.
     pub fn sample_on_rope(
         &self,
         dt: f64,
@@ -232,17 +249,11 @@ impl Motion {
     ) -> Trajectory {
         // Any rope gives the trolley's own columns.
         let trolley = self.sample_single(dt, until, &Crane::new(1.0, gravity), with_jerk);
-        let grid = &trolley.t;
-        let last = *grid.last().unwrap_or(&0.0);
-        let swing = self.swing_on_rope(profile, gravity, last, grid);
-        let mut tr = trolley.clone().with_rope_columns();
-        let mut next = 0;
-        for (k, &t) in grid.iter().enumerate() {
-            while next + 1 < swing.len() && swing[next].0 < t - BOUNDARY_TOLERANCE {
-                next += 1;
-            }
-            (tr.theta[k], tr.omega[k]) = (swing[next].1, swing[next].2);
-            let (length, rate, _) = profile.at(t);
+        let swing = self.swing_at(profile, gravity, &trolley.t);
+        let mut tr = trolley.with_rope_columns();
+        for (k, (theta, omega)) in swing.into_iter().enumerate() {
+            (tr.theta[k], tr.omega[k]) = (theta, omega);
+            let (length, rate, _) = profile.at(tr.t[k]);
             tr.push_rope(length, rate);
         }
         tr

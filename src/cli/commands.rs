@@ -228,8 +228,7 @@ pub fn evaluate_recording(
     output: &OutputArgs,
     args: &PlanningArgs,
 ) -> Outcome {
-    let problem =
-        problem_file::load_checked(file, |p| p.refuse_hoisting("craneplan evaluate"))?.problem;
+    let problem = problem_file::load(file)?;
     options.validate()?;
     check_outputs(output)?;
     let recording = recording_file::load(run)?;

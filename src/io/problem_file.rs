@@ -34,33 +34,16 @@ pub fn load(path: &Path) -> Result<Problem, Error> {
 
 /// Reads and validates the problem in `path` and its simulation setup.
 pub fn load_with_setup(path: &Path) -> Result<ProblemFile, Error> {
-    load_checked(path, |_| Ok(()))
-}
-
-/// [`load_with_setup`], with `check` a command's own rule on the problem (what it does not
-/// support), whose error names the file and the line of its key like any other.
-pub fn load_checked(
-    path: &Path,
-    check: impl Fn(&Problem) -> Result<(), Error>,
-) -> Result<ProblemFile, Error> {
     let in_file = |error| Error::ProblemFile {
         path: path.to_path_buf(),
         error: Box::new(error),
     };
     let text = std::fs::read_to_string(path).map_err(|e| in_file(ProblemFileError::Read(e)))?;
-    parse_checked(&text, check).map_err(in_file)
+    parse(&text).map_err(in_file)
 }
 
 /// Parses and validates problem-file text.
 pub fn parse(text: &str) -> Result<ProblemFile, ProblemFileError> {
-    parse_checked(text, |_| Ok(()))
-}
-
-/// [`parse`], with `check` as in [`load_checked`].
-fn parse_checked(
-    text: &str,
-    check: impl Fn(&Problem) -> Result<(), Error>,
-) -> Result<ProblemFile, ProblemFileError> {
     let root = DeTable::parse(text).map_err(|e| syntax_error(text, &e))?;
     let written = check_schema(text, root.get_ref())?;
     let located = |e: toml::de::Error| ProblemFileError::Schema {
@@ -89,7 +72,6 @@ fn parse_checked(
     };
     problem.validate().map_err(in_place)?;
     setup.validate().map_err(in_place)?;
-    check(&problem).map_err(in_place)?;
     Ok(ProblemFile { problem, setup })
 }
 

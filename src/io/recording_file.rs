@@ -15,8 +15,11 @@
 //! | `omega` | swing rate | rad/s | central differences of `theta`, or simulated |
 //! | `a` | trolley acceleration | m/s² | forward differences of `v` |
 //! | `jerk` | trolley jerk | m/s³ | none: the acceleration is held over each row |
+//! | `rope_length`, `rope_rate` | the rope's length and rate | m, m/s | the problem's rope |
 //!
-//! craneplan's own CSV output (`t,x,v,theta,omega,a[,jerk]`) is such a file. The derivation
+//! The rope's columns are compared with the rope the problem prescribes (a note names the
+//! largest difference), never used in its place. craneplan's own CSV output
+//! (`t,x,v,theta,omega,a[,jerk][,rope_length,rope_rate]`) is such a file. The derivation
 //! rules are in [`crate::analysis::evaluate::derive`].
 //!
 //! # What is refused
@@ -147,11 +150,11 @@ fn parse(text: &str) -> Result<Table, RecordingError> {
             },
         });
     }
-    let mut by_name: [Option<Vec<f64>>; 7] = Default::default();
+    let mut by_name: [Option<Vec<f64>>; 9] = Default::default();
     for (&index, column) in names.iter().zip(values) {
         by_name[index] = Some(column);
     }
-    let [t, x, v, theta, omega, a, jerk] = by_name;
+    let [t, x, v, theta, omega, a, jerk, rope_length, rope_rate] = by_name;
     let columns = Columns {
         t: t.unwrap_or_default(),
         x: x.unwrap_or_default(),
@@ -160,6 +163,8 @@ fn parse(text: &str) -> Result<Table, RecordingError> {
         omega,
         a,
         jerk,
+        rope_length,
+        rope_rate,
     };
     Ok(Table {
         columns,

@@ -26,6 +26,12 @@
 //!   craneplan's jerk-model output). For a craneplan plan this reproduces its `theta` and
 //!   `omega` columns to rounding.
 //!
+//!   With hoisting (`[[hoist]]`) there is no closed form: the swing of
+//!   `l θ'' + 2 l' θ' + g θ = −a` on the problem's rope profile is integrated
+//!   ([`crate::analysis::motion::Motion::swing_on_rope`], RK4 with 256 steps per period of
+//!   the shortest rope, cut at every row and every breakpoint of the profile), the time
+//!   counted from the first row.
+//!
 //! * **both angles on the double pendulum** ([`double_pendulum_swing`]): each normal mode
 //!   ([`crate::crane::double_pendulum::Mode`]) is a single pendulum driven by the trolley, solved
 //!   the same way from rest, and the hook's and the payload's angles are their sums.
@@ -35,6 +41,7 @@
 //! ([`super::recording`]).
 
 use super::recording::Recording;
+use crate::analysis::motion::{Motion, Segment};
 use crate::crane::closed_form::{advance, CraneState};
 use crate::crane::double_pendulum::{superpose, DoublePendulum};
 use crate::problem::Problem;
@@ -84,6 +91,9 @@ pub fn forward_difference(t: &[f64], y: &[f64]) -> Vec<f64> {
 /// The swing angle and rate at every row of `recording` under its trolley acceleration, from
 /// `problem`'s start swing, on its crane (module docs).
 pub fn simulate_swing(recording: &Recording, problem: &Problem) -> (Vec<f64>, Vec<f64>) {
+    if problem.hoists() {
+        return hoisting_swing(recording, problem);
+    }
     let (l, g) = (problem.crane.rope_length, problem.crane.gravity);
     let r = recording;
     let n = r.len();
@@ -107,6 +117,35 @@ pub fn simulate_swing(recording: &Recording, problem: &Problem) -> (Vec<f64>, Ve
         }
     }
     (theta, omega)
+}
+
+/// [`simulate_swing`] on the hoisting rope: the recorded acceleration as a [`Motion`] (held,
+/// or linear with the recorded jerk, on each row), its swing integrated on the problem's rope
+/// profile ([`Motion::swing_at`]) with the time counted from the first row (module docs).
+fn hoisting_swing(r: &Recording, problem: &Problem) -> (Vec<f64>, Vec<f64>) {
+    let n = r.len();
+    let segments = (0..n.saturating_sub(1))
+        .map(|k| Segment {
+            duration: r.t[k + 1] - r.t[k],
+            acceleration: r.a[k],
+            jerk: r.jerk_at(k),
+        })
+        .collect();
+    let motion = Motion {
+        start: CraneState {
+            x: r.x[0],
+            v: r.v[0],
+            theta: problem.start.swing_angle,
+            omega: problem.start.swing_rate,
+            a: 0.0,
+        },
+        segments,
+    };
+    let times: Vec<f64> = r.t.iter().map(|t| t - r.t[0]).collect();
+    motion
+        .swing_at(&problem.rope_profile(), problem.crane.gravity, &times)
+        .into_iter()
+        .unzip()
 }
 
 /// The hook's and the payload's angles and rates `[θ1, ω1, θ2, ω2]` at every row of

@@ -46,7 +46,9 @@
 //! * **Maxima**: `max |θ|`, `max |v|`, `max |a|`, `max |jerk|` over the rows, whether or not a
 //!   limit applies.
 //! * **Residual swing**: the free-swing amplitude at the last row,
-//!   `√(θ² + (ω/w)²)`, `w = √(g/l)` (rad).
+//!   `√(θ² + (ω/w)²)`, `w = √(g/l)` (rad), with hoisting `l` the rope's length at the last
+//!   row (the hoist profile's time counted from the first row; the swing is simulated on the
+//!   varying rope when not recorded, [`mod@derive`]).
 //! * **The double pendulum** (`crane.rigging_length`): the hook's and the payload's angles are
 //!   simulated from the recorded trolley motion ([`derive::double_pendulum_swing`]) from rest
 //!   (a recorded `theta` is refused: the recording format has one angle, and on this crane
@@ -65,7 +67,7 @@ pub use recording::{Columns, Derived, Recording};
 use crate::analysis::metrics::jumps;
 use crate::crane::double_pendulum::DoublePendulum;
 use crate::error::Error;
-use crate::numbers::approx;
+use crate::numbers::{self, approx};
 use crate::planner::plan::{plan_with, Plan};
 use crate::planner::settings::PlanSettings;
 use crate::planner::verify::LIMIT_TOLERANCE;
@@ -196,7 +198,6 @@ pub fn evaluate(
 ) -> Result<Evaluation, Error> {
     problem.validate()?;
     double_pendulum_swing_not_recorded(problem, recording)?;
-    problem.refuse_hoisting("craneplan evaluate")?;
     options.validate()?;
     recording.check()?;
     let plan = plan_with(problem, settings)?;
@@ -213,7 +214,6 @@ pub fn evaluate_with_plan(
 ) -> Result<Evaluation, Error> {
     problem.validate()?;
     double_pendulum_swing_not_recorded(problem, recording)?;
-    problem.refuse_hoisting("craneplan evaluate")?;
     options.validate()?;
     recording.check()?;
     let double = DoublePendulum::of(&problem.crane);
@@ -337,12 +337,15 @@ pub fn evaluate_with_plan(
             d.free_swing_bound(&[theta1[n - 1], omega1[n - 1], theta2[n - 1], omega2[n - 1]])
         }
         _ => {
-            let w = problem.swing_frequency();
+            // On the rope as it is at the last row (hoisting: counted from the first row).
+            let length = problem.rope_profile().length(r.t[n - 1] - r.t[0]);
+            let w = (problem.crane.gravity / length).sqrt();
             r.theta[n - 1].hypot(r.omega[n - 1] / w)
         }
     };
 
     start_notes(problem, &r, options, &mut notes);
+    rope_notes(problem, &r, &mut notes);
     if lim.jerk.is_some() && max_jerk.is_none() && !r.piecewise_linear_acceleration() {
         notes.push(
             "the recording has no jerk column, so its acceleration is held over each row and \
@@ -429,6 +432,35 @@ fn double_pendulum_swing_not_recorded(
              evaluate it without theta and omega (m)",
         )),
         _ => Ok(()),
+    }
+}
+
+/// Differences larger than this (m, m/s) between a recorded rope column and the problem's
+/// rope are noted.
+pub const ROPE_TOLERANCE: f64 = 1e-6;
+
+/// Notes on recorded rope columns that differ from the rope the problem prescribes (the
+/// hoist profile, its time counted from the first row): the swing is judged on the problem's.
+fn rope_notes(problem: &Problem, r: &Recording, notes: &mut Vec<String>) {
+    let profile = problem.rope_profile();
+    for (name, unit, column, part) in [
+        ("rope_length", "m", &r.rope_length, 0),
+        ("rope_rate", "m/s", &r.rope_rate, 1),
+    ] {
+        let Some(values) = column else { continue };
+        let differences = values.iter().zip(&r.t).map(|(value, t)| {
+            let (l, rate, _) = profile.at(t - r.t[0]);
+            ((value - [l, rate][part]).abs(), *t)
+        });
+        let (worst, at) = differences.fold((0.0, r.t[0]), |m, d| if d.0 > m.0 { d } else { m });
+        if worst > ROPE_TOLERANCE {
+            notes.push(format!(
+                "the recorded {name} differs from the problem's rope by up to {} {unit} (at t = \
+                 {} s): the swing is judged on the problem's rope",
+                numbers::sci(worst, 3),
+                approx(at)
+            ));
+        }
     }
 }
 

@@ -16,7 +16,17 @@ use crate::error::{Error, RecordingError, RecordingErrorKind};
 use crate::problem::Problem;
 
 /// The columns a recording may have, in craneplan's output order.
-pub const KNOWN_COLUMNS: [&str; 7] = ["t", "x", "v", "theta", "omega", "a", "jerk"];
+pub const KNOWN_COLUMNS: [&str; 9] = [
+    "t",
+    "x",
+    "v",
+    "theta",
+    "omega",
+    "a",
+    "jerk",
+    "rope_length",
+    "rope_rate",
+];
 
 /// Fewest rows a recording may have: the derivations need one interval.
 pub const MIN_ROWS: usize = 2;
@@ -38,6 +48,11 @@ pub struct Columns {
     pub a: Option<Vec<f64>>,
     /// Trolley jerk (m/s³), entry `k` on `[t_k, t_(k+1))`.
     pub jerk: Option<Vec<f64>>,
+    /// The rope's length (m), as craneplan writes it with hoisting: compared with the
+    /// problem's rope, never used in its place.
+    pub rope_length: Option<Vec<f64>>,
+    /// The rope's rate (m/s), likewise.
+    pub rope_rate: Option<Vec<f64>>,
 }
 
 /// Which columns of a [`Recording`] were derived rather than recorded.
@@ -91,6 +106,10 @@ pub struct Recording {
     pub omega: Vec<f64>,
     /// Trolley jerk (m/s³) on `[t_k, t_(k+1))`, when recorded.
     pub jerk: Option<Vec<f64>>,
+    /// The rope's length (m), when recorded ([`Columns::rope_length`]).
+    pub rope_length: Option<Vec<f64>>,
+    /// The rope's rate (m/s), when recorded.
+    pub rope_rate: Option<Vec<f64>>,
     /// Which columns were derived.
     pub derived: Derived,
 }
@@ -137,6 +156,8 @@ impl Recording {
             theta,
             omega,
             jerk: c.jerk,
+            rope_length: c.rope_length,
+            rope_rate: c.rope_rate,
             derived,
         }
     }
@@ -186,6 +207,8 @@ impl Recording {
             omega: (!self.omega.is_empty() || !self.derived.theta).then(|| self.omega.clone()),
             a: Some(self.a.clone()),
             jerk: self.jerk.clone(),
+            rope_length: self.rope_length.clone(),
+            rope_rate: self.rope_rate.clone(),
         };
         check(&columns).map_err(in_code)
     }
@@ -208,7 +231,7 @@ fn check(c: &Columns) -> Result<(), RecordingErrorKind> {
             needed: MIN_ROWS,
         });
     }
-    let named: [(&'static str, Option<&Vec<f64>>); 7] = [
+    let named: [(&'static str, Option<&Vec<f64>>); 9] = [
         ("t", Some(&c.t)),
         ("x", Some(&c.x)),
         ("v", c.v.as_ref()),
@@ -216,6 +239,8 @@ fn check(c: &Columns) -> Result<(), RecordingErrorKind> {
         ("omega", c.omega.as_ref()),
         ("a", c.a.as_ref()),
         ("jerk", c.jerk.as_ref()),
+        ("rope_length", c.rope_length.as_ref()),
+        ("rope_rate", c.rope_rate.as_ref()),
     ];
     if c.omega.is_some() && c.theta.is_none() {
         return Err(RecordingErrorKind::OmegaWithoutTheta);
