@@ -144,9 +144,9 @@ fn problem(r: &mut Random, tiny: bool, double_pendulums: f64, hoisting: f64) -> 
     p
 }
 
-/// Gives `p` one or two hoist moves (what hoisting supports: a single pendulum, limits at the
-/// samples, the linear model), overlapping a move of about `duration` seconds, sampled within
-/// a quarter period of the shortest rope.
+/// Gives `p` one or two hoist moves (what hoisting supports: a single pendulum on the linear
+/// model), overlapping a move of about `duration` seconds, sampled within a quarter period of
+/// the shortest rope.
 fn hoist(r: &mut Random, p: &mut Problem, duration: f64) {
     let moves = 1 + usize::from(r.chance(0.3));
     for _ in 0..moves {
@@ -158,13 +158,18 @@ fn hoist(r: &mut Random, p: &mut Problem, duration: f64) {
         }
         p.hoist.push(m);
     }
-    p.planner.between_samples = false;
     p.planner.model = SwingModel::Linear;
     let quarter = std::f64::consts::FRAC_PI_2 / p.swing_frequency();
     let t = p.planner.sample_period.min(quarter);
-    let end = p.rope_profile().end_time();
+    let profile = p.rope_profile();
+    let end = profile.end_time();
     p.planner.sample_period = t;
     p.planner.max_duration = Some((p.max_duration() + end).min(40_000.0 * t));
+    // Between samples the rope must move far less than its length per sample.
+    let (rate, _) = profile.fastest();
+    if rate * t >= profile.shortest() - p.crane.gravity * t * t / 8.0 {
+        p.planner.between_samples = false;
+    }
 }
 
 /// Makes `p` a double pendulum (what it supports: a start with the swing at rest, limits at

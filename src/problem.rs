@@ -527,25 +527,41 @@ impl Problem {
                 self.crane.rigging_length.map(approx).unwrap_or_default(),
             ),
             (
-                "planner.between_samples",
-                self.planner.between_samples,
-                "true".to_string(),
-            ),
-            (
                 "planner.model",
                 self.planner.model == SwingModel::Nonlinear,
                 "\"nonlinear\"".to_string(),
             ),
         ];
-        match unsupported.into_iter().find(|u| u.1) {
-            Some((key, _, value)) => Err(Error::invalid(
+        if let Some((key, _, value)) = unsupported.into_iter().find(|u| u.1) {
+            return Err(Error::invalid(
                 key,
                 value,
                 "is not supported with [[hoist]] yet: hoisting plans a single pendulum on the \
-                 linearized model, with the limits at the samples",
-            )),
-            None => Ok(()),
+                 linearized model",
+            ));
         }
+        // Between samples the argument needs g T² < 8 (l_min − r T)
+        // (`planner::lp::intersample`): the rope moves far less than its length per sample.
+        let profile = self.rope_profile();
+        let t = self.planner.sample_period;
+        let (rate, _) = profile.fastest();
+        let room = profile.shortest() - self.crane.gravity * t * t / 8.0;
+        if self.planner.between_samples && rate * t >= room {
+            return Err(Error::invalid(
+                "planner.between_samples",
+                "true",
+                format!(
+                    "with [[hoist]] needs the rope to move less per sample than the shortest rope \
+                     {} m less g T^2/8: hoist speed {} m/s times planner.sample_period = {} s \
+                     must stay below {} m",
+                    approx(profile.shortest()),
+                    approx(rate),
+                    approx(t),
+                    approx(room),
+                ),
+            ));
+        }
+        Ok(())
     }
 
     fn validate_start(&self) -> Result<(), Error> {

@@ -147,21 +147,27 @@ fn a_short_move_arrives_when_the_hoist_ends_with_no_lp_below_it() {
 #[test]
 fn a_hoist_that_keeps_the_length_gives_the_fixed_ropes_answer() {
     // A "move" to the length the rope has runs the hoisting path (stage maps, landing,
-    // verification) on a rope that never moves: the fixed rope's N* and certificate.
-    let mut p = example("hoisting-lift");
-    p.hoist = vec![HoistMove::new(3.0, 0.5, 0.5)];
-    let mut fixed = p.clone();
-    fixed.hoist.clear();
-    for method in [Method::Fast, Method::Reference] {
-        let (a, b) = (
-            plan_by(&p, method).unwrap(),
-            plan_by(&fixed, method).unwrap(),
-        );
-        let (a, b) = (a.optimal().unwrap(), b.optimal().unwrap());
-        assert_eq!(a.certificate.samples, 406);
-        assert_eq!(a.certificate.samples, b.certificate.samples);
-        assert!(a.certificate.infeasibility.unwrap().farkas.proven);
-        assert!(a.trajectory.rope_length.is_some() && b.trajectory.rope_length.is_none());
+    // verification, and between samples the hoisting check points and margin) on a rope that
+    // never moves: the fixed rope's N* and certificate.
+    for between in [false, true] {
+        let mut p = example("hoisting-lift");
+        p.hoist = vec![HoistMove::new(3.0, 0.5, 0.5)];
+        p.planner.between_samples = between;
+        let mut fixed = p.clone();
+        fixed.hoist.clear();
+        for method in [Method::Fast, Method::Reference] {
+            let (a, b) = (
+                plan_by(&p, method).unwrap(),
+                plan_by(&fixed, method).unwrap(),
+            );
+            let (a, b) = (a.optimal().unwrap(), b.optimal().unwrap());
+            if !between {
+                assert_eq!(a.certificate.samples, 406);
+            }
+            assert_eq!(a.certificate.samples, b.certificate.samples, "{between}");
+            assert!(a.certificate.infeasibility.unwrap().farkas.proven);
+            assert!(a.trajectory.rope_length.is_some() && b.trajectory.rope_length.is_none());
+        }
     }
 }
 
@@ -209,8 +215,12 @@ fn bad_hoisting_is_refused_with_its_key() {
              shortest rope, hoist[1].rope_length = 0.001 m",
         ),
         (
-            base.replace("[planner]", "[planner]\nbetween_samples = true"),
-            "planner.between_samples = true: is not supported with [[hoist]] yet",
+            base.replace("[planner]", "[planner]\nbetween_samples = true")
+                .replace("sample_period = 0.02", "sample_period = 0.4")
+                .replace("velocity = 1.0\nacceleration = 1.0", "velocity = 3.0\nacceleration = 10.0"),
+            "planner.between_samples = true: with [[hoist]] needs the rope to move less per sample \
+             than the shortest rope 1 m less g T^2/8: hoist speed 3 m/s times \
+             planner.sample_period = 0.4 s must stay below 0.804 m",
         ),
         (
             base.replace("[planner]", "[planner]\nmodel = \"nonlinear\""),
@@ -247,6 +257,61 @@ fn bad_hoisting_is_refused_with_its_key() {
     std::fs::remove_dir_all(&dir).ok();
 }
 
+#[test]
+fn between_samples_the_limits_hold_on_the_varying_rope_on_both_methods() {
+    // The lift-travel-lower move in the jerk model with the limits held for all t: both
+    // methods agree and prove N*, and this test's own fine RK4 on the varying-rope equation
+    // finds the swing and the velocity within their limits between samples too.
+    let mut p = example("hoisting-lift-travel-lower");
+    p.limits.jerk = Some(2.0);
+    p.planner.between_samples = true;
+    let profile = p.rope_profile();
+    let mut samples = Vec::new();
+    for method in [Method::Fast, Method::Reference] {
+        let plan = plan_by(&p, method).unwrap();
+        let o = plan.optimal().expect("a plan");
+        samples.push(o.certificate.samples);
+        assert!(o.certificate.infeasibility.unwrap().farkas.proven);
+        let (t, steps) = (p.planner.sample_period, 400);
+        let h = t / steps as f64;
+        // [v, θ, ω, a] under the held jerk.
+        let mut y = [0.0f64; 4];
+        let (mut swing, mut speed) = (0.0f64, 0.0f64);
+        for (k, &jerk) in o.inputs.iter().enumerate() {
+            let f = |tau: f64, y: [f64; 4]| {
+                let (l, rate, _) = profile.at(tau);
+                [
+                    y[3],
+                    y[2],
+                    -(9.8 * y[1] + y[3] + 2.0 * rate * y[2]) / l,
+                    jerk,
+                ]
+            };
+            for i in 0..steps {
+                let tau = k as f64 * t + i as f64 * h;
+                let add =
+                    |y: [f64; 4], d: [f64; 4], c: f64| std::array::from_fn(|j| y[j] + c * d[j]);
+                let k1 = f(tau, y);
+                let k2 = f(tau + h / 2.0, add(y, k1, h / 2.0));
+                let k3 = f(tau + h / 2.0, add(y, k2, h / 2.0));
+                let k4 = f(tau + h, add(y, k3, h));
+                y = std::array::from_fn(|j| {
+                    y[j] + h / 6.0 * (k1[j] + 2.0 * k2[j] + 2.0 * k3[j] + k4[j])
+                });
+                swing = swing.max(y[1].abs());
+                speed = speed.max(y[0].abs());
+            }
+        }
+        assert!(swing <= 0.1 * (1.0 + 1e-6), "{method:?}: {swing}");
+        assert!(speed <= 2.0 * (1.0 + 1e-6), "{method:?}: {speed}");
+        assert!(
+            y.iter().all(|v| v.abs() < 1e-6),
+            "{method:?}: ends at {y:?}"
+        );
+    }
+    assert_eq!(samples[0], samples[1]);
+}
+
 fn any_hoisting_problem() -> impl Strategy<Value = Problem> {
     (
         (
@@ -257,13 +322,19 @@ fn any_hoisting_problem() -> impl Strategy<Value = Problem> {
             0.0f64..3.0,
         ),
         (0.5f64..12.0, 0.05f64..0.2, 0.5f64..2.0, 0.3f64..1.5),
-        (any::<bool>(), any::<bool>(), 0.5f64..3.0, 0.02f64..0.08),
+        (
+            any::<bool>(),
+            any::<bool>(),
+            0.5f64..3.0,
+            0.02f64..0.08,
+            0.0f64..1.0,
+        ),
     )
         .prop_map(
             |(
                 (l0, l1, hv, ha, start),
                 (target, swing, velocity, acceleration),
-                (jerk, overshoot, j, t),
+                (jerk, overshoot, j, t, between),
             )| {
                 let mut p = Problem::new(
                     Crane::new(l0, 9.81),
@@ -274,6 +345,7 @@ fn any_hoisting_problem() -> impl Strategy<Value = Problem> {
                 p.hoist = vec![HoistMove::new(l1, hv, ha).starting_at(start)];
                 p.limits.jerk = jerk.then_some(j);
                 p.planner.no_overshoot = overshoot;
+                p.planner.between_samples = between < 0.3;
                 p
             },
         )

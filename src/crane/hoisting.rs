@@ -107,6 +107,33 @@ impl StageMaps {
     }
 }
 
+/// The maps from the start of interval `k` of `problem` (on its rope `profile`) to each of
+/// `offsets` into it: the check points between samples
+/// ([`crate::planner::lp::intersample`]). Where the rope is still over the interval, the
+/// matrix exponential of that length.
+pub fn maps_into(
+    problem: &Problem,
+    profile: &RopeProfile,
+    k: usize,
+    offsets: &[f64],
+) -> Vec<DiscreteModel> {
+    let (kind, g) = (problem.model_kind(), problem.crane.gravity);
+    let t = problem.planner.sample_period;
+    let from = k as f64 * t;
+    let breakpoints = profile.breakpoints();
+    let still = profile.is_still(from, from + t);
+    offsets
+        .iter()
+        .map(|&tau| match still {
+            true => zero_order_hold(
+                &ContinuousModel::driven(kind, &Pendulum::single(profile.length(from), g)),
+                tau,
+            ),
+            false => moving(kind, profile, g, from, from + tau, &breakpoints),
+        })
+        .collect()
+}
+
 /// The map over `[from, to]` where the rope moves: the product of the transitions of the
 /// pieces between breakpoints (module docs).
 fn moving(

@@ -27,7 +27,8 @@
 //! A plan with hoisting (`[[hoist]]`) is re-simulated with the same integrator on
 //! `l θ'' + 2 l' θ' + g θ = −a` with the problem's rope length `l(t)` (the planner's maps come
 //! from Gauss–Legendre collocation of the transition matrix, [`crate::crane::hoisting`]),
-//! with the continuous maxima over the steps as below.
+//! with the continuous maxima over the steps as below (and, with `planner.between_samples`,
+//! C1 and C2 checked at every step).
 //!
 //! A plan for the double pendulum (`crane.rigging_length`) is re-simulated with the same
 //! integrator on the linearized equations as the problem states them, in their mass-matrix
@@ -545,12 +546,41 @@ fn verify_hoisting(
         return Err(VerificationFailure::NotFinite { time: tr.t[k] });
     }
     check_samples(problem, &tr, false)?;
+    if problem.planner.between_samples {
+        check_between_steps(problem, swing, speed)?;
+    }
     let terminal_error = check_arrival(problem, &tr)?;
     Ok(VerifiedPlan {
         verification: stepped_extremes(&tr, swing.0, speed.0, terminal_error),
         inputs,
         trajectory: tr,
     })
+}
+
+/// C1 and C2 at every integration step (`planner.between_samples`): the largest `|θ|` and
+/// `|v|` seen there, each with its time.
+fn check_between_steps(
+    problem: &Problem,
+    (swing, swing_at): (f64, f64),
+    (speed, speed_at): (f64, f64),
+) -> Result<(), VerificationFailure> {
+    let lim = &problem.limits;
+    for (limit, value, time, bound) in [
+        (Limit::Swing, swing, swing_at, lim.swing_angle),
+        (Limit::Velocity, speed, speed_at, lim.velocity),
+    ] {
+        if value > bound * (1.0 + LIMIT_TOLERANCE) {
+            return Err(VerificationFailure::Limit {
+                limit,
+                time,
+                value,
+                bound,
+                between_samples: true,
+                nonlinear: false,
+            });
+        }
+    }
+    Ok(())
 }
 
 /// C1-C4 and no overshoot at every sample.

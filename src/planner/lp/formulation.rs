@@ -229,9 +229,12 @@ impl HorizonLp {
         };
         this.add_dynamics(problem, dynamics);
         this.add_bounds(problem, intersample);
-        // The check points of a time-varying model are its caller's: the invariant model's
-        // would bound the linear crane's swing, not the linearization's.
-        if let (Some(checks), Dynamics::Invariant(_)) = (intersample, &dynamics) {
+        // The check points of a linearization are its caller's: the invariant model's would
+        // bound the linear crane's swing, not the linearization's. A hoisting rope's are in
+        // `intersample` ([`Intersample::hoisting`]).
+        if let (Some(checks), Dynamics::Invariant(_) | Dynamics::Staged(_)) =
+            (intersample, &dynamics)
+        {
             this.add_intersample_rows(problem, checks);
         }
         this.variable_bounds = this.a_priori_bounds(problem, dynamics);
@@ -359,30 +362,9 @@ impl HorizonLp {
         let x_bound = |k: usize| x_offset + k as f64 * dx;
         let blocks = layout.blocks;
         let omega_max = |k: usize| -> Vec<f64> {
-            let (g, h) = (dynamics.g(k), dynamics.h(k));
             let offset = dynamics.deviation_offset(k, &self.target);
-            let w = DMatrix::from_fn(blocks, blocks, |r, c| g[(layout.swing(r), layout.rate(c))]);
-            let rhs: Vec<f64> = (0..blocks)
-                .map(|r| {
-                    let row = layout.swing(r);
-                    let angles: f64 = (0..blocks).map(|c| g[(row, layout.swing(c))].abs()).sum();
-                    let acc = layout
-                        .acceleration()
-                        .map_or(0.0, |acc| g[(row, acc)].abs() * l.acceleration);
-                    l.swing_angle * (1.0 + angles)
-                        + g[(row, layout.position())].abs() * x_bound(k)
-                        + g[(row, layout.velocity())].abs() * l.velocity
-                        + acc
-                        + h[row].abs() * u_max
-                        + offset.as_ref().map_or(0.0, |d| d[row].abs())
-                })
-                .collect();
-            match w.try_inverse() {
-                Some(inverse) => (0..blocks)
-                    .map(|b| (0..blocks).map(|c| inverse[(b, c)].abs() * rhs[c]).sum())
-                    .collect(),
-                None => vec![f64::INFINITY; blocks],
-            }
+            let (g, h) = (dynamics.g(k), dynamics.h(k));
+            rate_bounds(problem, layout, g, h, offset.as_ref(), x_bound(k))
         };
         // The invariant model's rows, and so its rate bounds, are the same at every step
         // when the angles do not see the position (whose bound grows with k).
@@ -415,6 +397,51 @@ impl HorizonLp {
             }
         }
         bounds
+    }
+}
+
+/// Bounds on the rates `|ω_b|` at the sample a step with maps `g`, `h` (and constant `offset`
+/// in deviation coordinates) ends on, for every feasible point, with `x_bound` a bound on the
+/// position's deviation at the step's start: the swing rows give `W ω = θ_{k+1} − G_θθ θ_k −
+/// G_θx x_k − G_θv v_k − G_θa a_k − H_θ u_k − d_θ` with `W = G_θω`, so `|ω_b| ≤ Σ_c |W⁻¹|_bc
+/// r_c` ([`HorizonLp`]'s a-priori bounds); infinite when `W` cannot be inverted.
+pub(crate) fn rate_bounds(
+    problem: &Problem,
+    layout: StateLayout,
+    g: &DMatrix<f64>,
+    h: &DVector<f64>,
+    offset: Option<&DVector<f64>>,
+    x_bound: f64,
+) -> Vec<f64> {
+    let l = &problem.limits;
+    let blocks = layout.blocks;
+    let u_max = problem.input_limit();
+    let w = DMatrix::from_fn(blocks, blocks, |r, c| g[(layout.swing(r), layout.rate(c))]);
+    let rhs: Vec<f64> = (0..blocks)
+        .map(|r| {
+            let row = layout.swing(r);
+            let angles: f64 = (0..blocks).map(|c| g[(row, layout.swing(c))].abs()).sum();
+            let acc = layout
+                .acceleration()
+                .map_or(0.0, |acc| g[(row, acc)].abs() * l.acceleration);
+            // A position the angles do not see adds nothing, however far it may be.
+            let position = match g[(row, layout.position())] {
+                0.0 => 0.0,
+                gx => gx.abs() * x_bound,
+            };
+            l.swing_angle * (1.0 + angles)
+                + position
+                + g[(row, layout.velocity())].abs() * l.velocity
+                + acc
+                + h[row].abs() * u_max
+                + offset.map_or(0.0, |d| d[row].abs())
+        })
+        .collect();
+    match w.try_inverse() {
+        Some(inverse) => (0..blocks)
+            .map(|b| (0..blocks).map(|c| inverse[(b, c)].abs() * rhs[c]).sum())
+            .collect(),
+        None => vec![f64::INFINITY; blocks],
     }
 }
 

@@ -13,15 +13,25 @@
 //! * velocity (jerk model only; elsewhere `v` is linear between samples): `|v''| = |j| ≤ j_max`,
 //!   `c = v_max − j_max h²/8`.
 //!
+//! * swing with hoisting (`[[hoist]]`): `θ'' = −(g θ + a + 2 l' ω)/l`, so with `l ≥ l_min`,
+//!   `|l'| ≤ r` and `|ω|` bounded by `Ω_s` at the samples (the a-priori bound of the swing
+//!   rows, `formulation::rate_bounds`, over every stage map) and so by `Ω_s + F T/2`
+//!   between them, `F ≤ (g Θ + a_max + 2 r Ω_s)/(l_min − r T)` with `Θ` the peak. The same
+//!   argument as above with `c = θ_max − F(θ_max) h²/8` gives `(M − θ_max)(1 − g h²/(8 (l_min
+//!   − r T))) ≤ 0`, so `M ≤ θ_max` when `g T² < 8 (l_min − r T)`, which validation demands.
+//!   The check points of an interval where the rope moves are that interval's own maps to
+//!   `t_k + τ_i` ([`crate::crane::hoisting::maps_into`]).
+//!
 //! The acceleration is held or linear between samples, so C3 and C4 at the samples already
 //! hold everywhere. `M` is the least number of sub-intervals for which each margin is at most
 //! [`MARGIN_FRACTION`] of its limit, but at most [`MAX_SUBINTERVALS`] (with a larger margin)
 //! unless the margin would then exceed [`MAX_MARGIN_FRACTION`]; the cost in arrival time is
 //! what that margin costs.
 
-use super::formulation::{add_box, relaxation, start_state, target_state, HorizonLp};
+use super::formulation::{add_box, rate_bounds, relaxation, start_state, target_state, HorizonLp};
 use crate::crane::discretize::AffineStep;
 use crate::crane::discretize::{zero_order_hold, DiscreteModel};
+use crate::crane::hoisting::{maps_into, StageMaps};
 use crate::crane::model::{ContinuousModel, ModelKind, THETA, V};
 use crate::problem::Problem;
 use nalgebra::{DMatrix, DVector};
@@ -43,6 +53,9 @@ pub struct Intersample {
     pub subintervals: usize,
     /// The interior check points `τ_i = i T / M`, `i = 1 … M−1`, as ZOH models of length `τ_i`.
     pub points: Vec<DiscreteModel>,
+    /// With hoisting, the check points of each interval `k` while the rope moves (its own
+    /// maps to `t_k + τ_i`); `points` serve every later interval. Empty otherwise.
+    pub staged: Vec<Vec<DiscreteModel>>,
     /// Bound on `|θ|` at every check point (rad).
     pub swing_bound: f64,
     /// Bound on `|v|` at every check point (m/s).
@@ -52,10 +65,54 @@ pub struct Intersample {
 impl Intersample {
     /// The check points and bounds for `problem` on its `continuous` model.
     pub fn new(problem: &Problem, continuous: &ContinuousModel) -> Self {
-        let t = problem.planner.sample_period;
         let lim = &problem.limits;
         let w2 = problem.crane.gravity / problem.crane.rope_length;
         let swing_curvature = w2 * lim.swing_angle + lim.acceleration / problem.crane.rope_length;
+        Self::with_curvature(problem, continuous, swing_curvature)
+    }
+
+    /// The check points and bounds on the hoisting rope of `maps` (module docs): `points` on
+    /// the final rope, `staged` for every interval while it moves.
+    pub fn hoisting(problem: &Problem, maps: &StageMaps) -> Self {
+        let lim = &problem.limits;
+        let profile = problem.rope_profile();
+        let (g, t) = (problem.crane.gravity, problem.planner.sample_period);
+        let (rate, _) = profile.fastest();
+        let layout = maps.after.layout;
+        // Every horizon searched starts within this of the target.
+        let dx = t * lim.velocity
+            + t * t * lim.acceleration / 2.0
+            + t * t * t * lim.jerk.unwrap_or(0.0) / 6.0;
+        let x_bound = (problem.start.position - problem.target.position).abs()
+            + problem.max_samples() as f64 * dx;
+        let sample_rate = (0..=maps.stages.len())
+            .flat_map(|k| rate_bounds(problem, layout, maps.g(k), maps.h(k), None, x_bound))
+            .fold(0.0, f64::max);
+        let curvature = (g * lim.swing_angle + lim.acceleration + 2.0 * rate * sample_rate)
+            / (profile.shortest() - rate * t);
+        let continuous = ContinuousModel::crane(problem.model_kind(), profile.final_length(), g);
+        let mut checks = Self::with_curvature(problem, &continuous, curvature);
+        let offsets: Vec<f64> = checks.points.iter().map(|p| p.sample_period).collect();
+        checks.staged = (0..maps.stages.len())
+            .map(|k| maps_into(problem, &profile, k, &offsets))
+            .collect();
+        checks
+    }
+
+    /// The interior check points of interval `k`.
+    pub fn points_of(&self, k: usize) -> &[DiscreteModel] {
+        self.staged.get(k).unwrap_or(&self.points)
+    }
+
+    /// The check points and bounds for a bound `swing_curvature` on `|θ''|` at the swing
+    /// limit (module docs), on `continuous` for the points.
+    fn with_curvature(
+        problem: &Problem,
+        continuous: &ContinuousModel,
+        swing_curvature: f64,
+    ) -> Self {
+        let t = problem.planner.sample_period;
+        let lim = &problem.limits;
         let mut h_max = (8.0 * MARGIN_FRACTION * lim.swing_angle / swing_curvature).sqrt();
         let jerk = match continuous.kind() {
             ModelKind::Jerk => lim.jerk.unwrap_or(0.0),
@@ -75,6 +132,7 @@ impl Intersample {
             points: (1..m)
                 .map(|i| zero_order_hold(continuous, i as f64 * h))
                 .collect(),
+            staged: Vec::new(),
             swing_bound: lim.swing_angle - swing_curvature * h * h / 8.0,
             velocity_bound: lim.velocity - jerk * h * h / 8.0,
         }
@@ -86,7 +144,7 @@ impl HorizonLp {
     /// the velocity in the jerk model.
     pub(super) fn add_intersample_rows(&mut self, problem: &Problem, checks: &Intersample) {
         for k in 0..self.horizon {
-            for point in &checks.points {
+            for point in checks.points_of(k) {
                 self.add_check_point(problem, checks, k, &point.g, &point.h, None);
             }
         }

@@ -91,16 +91,17 @@ impl<'a> HorizonOracle<'a> {
     ) -> Self {
         let continuous = linear_model(problem);
         let model = zero_order_hold(&continuous, problem.planner.sample_period);
-        let intersample = problem
-            .planner
-            .between_samples
-            .then(|| Intersample::new(problem, &continuous));
+        let stages = problem.hoists().then(|| StageMaps::of(problem));
+        let intersample = problem.planner.between_samples.then(|| match &stages {
+            Some(maps) => Intersample::hoisting(problem, maps),
+            None => Intersample::new(problem, &continuous),
+        });
         HorizonOracle {
             problem,
             backends,
             work,
             size: SizeRule::of(problem, &model, intersample.as_ref()),
-            stages: problem.hoists().then(|| StageMaps::of(problem)),
+            stages,
             model,
             intersample,
         }
