@@ -498,10 +498,8 @@ fn evaluate_judges_the_plans_own_csv_on_the_varying_rope() {
             [cells[0], cells[1], cells[2], cells[5]].join(",") + "\n"
         })
         .collect();
-    for (name, text, derived) in [
-        ("full.csv", csv.stdout.clone(), false),
-        ("trolley.csv", trolley_only, true),
-    ] {
+    // `craneplan evaluate` on `text` written as `name`: its exit code and JSON report.
+    let evaluate = |name: &str, text: &str| {
         let path = dir.join(name);
         std::fs::write(&path, text).unwrap();
         let run = craneplan([
@@ -512,8 +510,14 @@ fn evaluate_judges_the_plans_own_csv_on_the_varying_rope() {
             "--format",
             "json",
         ]);
-        assert_eq!(run.code, Some(0), "{name}: {}", run.stderr);
-        let doc = json(&run.stdout);
+        (run.code, json(&run.stdout))
+    };
+    for (name, text, derived) in [
+        ("full.csv", csv.stdout.clone(), false),
+        ("trolley.csv", trolley_only, true),
+    ] {
+        let (code, doc) = evaluate(name, &text);
+        assert_eq!(code, Some(0), "{name}");
         assert_eq!(doc["passed"], true, "{name}");
         assert_eq!(doc["efficiency"], 1.0, "{name}");
         assert!(doc["residual_swing"].as_f64().unwrap() < 1e-6, "{name}");
@@ -531,17 +535,7 @@ fn evaluate_judges_the_plans_own_csv_on_the_varying_rope() {
         assert_eq!(derived_columns.contains("theta"), derived, "{name}");
     }
     // A rope column that is not the problem's rope is noted, not used.
-    let path = dir.join("other-rope.csv");
-    std::fs::write(&path, csv.stdout.replace(",3,0\n", ",3.5,0\n")).unwrap();
-    let run = craneplan([
-        "evaluate",
-        problem.to_str().unwrap(),
-        "--trajectory",
-        path.to_str().unwrap(),
-        "--format",
-        "json",
-    ]);
-    let doc = json(&run.stdout);
+    let (_, doc) = evaluate("other-rope.csv", &csv.stdout.replace(",3,0\n", ",3.5,0\n"));
     assert!(
         doc["notes"][0].as_str().unwrap().starts_with(
             "the recorded rope_length differs from the problem's rope by up to 5.00e-1 m"

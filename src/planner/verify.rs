@@ -404,13 +404,8 @@ fn verify_double(problem: &Problem, inputs: Vec<f64>) -> Result<VerifiedPlan, Ve
         unreachable!("a validated double pendulum has its rigging and both masses");
     };
     let parameters = [c.rope_length, l2, m1, m2, c.gravity];
-    let dt = problem.planner.sample_period;
-    let rate = problem.swing_frequency() * dt / NONLINEAR_STEP_RATE;
-    let steps = NONLINEAR_STEPS.max(rate.ceil() as usize);
-    let h = dt / steps as f64;
-    let kind = problem.model_kind();
     let s = &problem.start;
-    let mut y = [
+    let start = [
         s.position,
         s.velocity,
         s.swing_angle,
@@ -419,46 +414,18 @@ fn verify_double(problem: &Problem, inputs: Vec<f64>) -> Result<VerifiedPlan, Ve
         0.0,
         s.acceleration,
     ];
-    let (mut swing, mut speed) = ((0.0f64, 0.0), (0.0f64, 0.0));
     let rows = inputs.len() + 1;
-    let mut tr = Trajectory::with_capacity(rows, kind == ModelKind::Jerk).with_payload_columns();
-    for k in 0..rows {
-        let u = inputs.get(k).copied().unwrap_or(0.0);
-        let jerk = match kind {
-            ModelKind::Acceleration => {
-                y[6] = u;
-                0.0
-            }
-            ModelKind::Jerk => u,
-        };
-        let [x, v, theta, omega, theta2, omega2, a] = y;
-        let state = CraneState {
-            x,
-            v,
-            theta,
-            omega,
-            a,
-        };
-        tr.push(grid_time(k, dt), &state, jerk);
-        tr.push_payload(theta2, omega2);
-        if k == inputs.len() {
-            break;
-        }
-        for i in 0..steps {
-            y = three_eighths(0.0, y, h, |_, y| double_pendulum_rates(parameters, y, jerk));
-            let t = grid_time(k, dt) + (i + 1) as f64 * h;
-            let peak = y[2].abs().max(y[4].abs());
-            if peak > swing.0 {
-                swing = (peak, t);
-            }
-            if y[1].abs() > speed.0 {
-                speed = (y[1].abs(), t);
-            }
-        }
-    }
-    if let Some(k) = (0..tr.t.len()).find(|&k| !(tr.theta[k].is_finite() && tr.x[k].is_finite())) {
-        return Err(VerificationFailure::NotFinite { time: tr.t[k] });
-    }
+    let tr = Trajectory::with_capacity(rows, problem.model_kind() == ModelKind::Jerk)
+        .with_payload_columns();
+    let (tr, swing, speed) = stepped(
+        problem,
+        &inputs,
+        start,
+        tr,
+        |_, y, jerk| double_pendulum_rates(parameters, y, jerk),
+        |y| y[2].abs().max(y[4].abs()),
+        |tr, _, y| tr.push_payload(y[4], y[5]),
+    )?;
     check_samples(problem, &tr, false)?;
     let terminal_error = check_arrival(problem, &tr)?;
     Ok(VerifiedPlan {
@@ -477,50 +444,23 @@ fn verify_hoisting(
 ) -> Result<VerifiedPlan, VerificationFailure> {
     let profile = problem.rope_profile();
     let g = problem.crane.gravity;
-    let dt = problem.planner.sample_period;
-    let rate = problem.swing_frequency() * dt / NONLINEAR_STEP_RATE;
-    let steps = NONLINEAR_STEPS.max(rate.ceil() as usize);
-    let h = dt / steps as f64;
-    let kind = problem.model_kind();
     let s = &problem.start;
-    let mut y = [
+    let start = [
         s.position,
         s.velocity,
         s.swing_angle,
         s.swing_rate,
         s.acceleration,
     ];
-    let (mut swing, mut speed) = ((0.0f64, 0.0), (0.0f64, 0.0));
     let rows = inputs.len() + 1;
-    let mut tr = Trajectory::with_capacity(rows, kind == ModelKind::Jerk).with_rope_columns();
-    for k in 0..rows {
-        let u = inputs.get(k).copied().unwrap_or(0.0);
-        let jerk = match kind {
-            ModelKind::Acceleration => {
-                y[4] = u;
-                0.0
-            }
-            ModelKind::Jerk => u,
-        };
-        let [x, v, theta, omega, a] = y;
-        let t = grid_time(k, dt);
-        tr.push(
-            t,
-            &CraneState {
-                x,
-                v,
-                theta,
-                omega,
-                a,
-            },
-            jerk,
-        );
-        let (length, rope_rate, _) = profile.at(t);
-        tr.push_rope(length, rope_rate);
-        if k == inputs.len() {
-            break;
-        }
-        let rates = |tau: f64, y: [f64; 5]| {
+    let tr = Trajectory::with_capacity(rows, problem.model_kind() == ModelKind::Jerk)
+        .with_rope_columns();
+    let (tr, swing, speed) = stepped(
+        problem,
+        &inputs,
+        start,
+        tr,
+        |tau, y, jerk| {
             let [_, v, theta, omega, a] = y;
             let (l, l_rate, _) = profile.at(tau);
             [
@@ -530,21 +470,13 @@ fn verify_hoisting(
                 -(g * theta + a + 2.0 * l_rate * omega) / l,
                 jerk,
             ]
-        };
-        for i in 0..steps {
-            let tau = t + i as f64 * h;
-            y = three_eighths(tau, y, h, rates);
-            if y[2].abs() > swing.0 {
-                swing = (y[2].abs(), tau + h);
-            }
-            if y[1].abs() > speed.0 {
-                speed = (y[1].abs(), tau + h);
-            }
-        }
-    }
-    if let Some(k) = (0..tr.t.len()).find(|&k| !(tr.theta[k].is_finite() && tr.x[k].is_finite())) {
-        return Err(VerificationFailure::NotFinite { time: tr.t[k] });
-    }
+        },
+        |y| y[2].abs(),
+        |tr, t, _| {
+            let (length, rate, _) = profile.at(t);
+            tr.push_rope(length, rate);
+        },
+    )?;
     check_samples(problem, &tr, false)?;
     if problem.planner.between_samples {
         check_between_steps(problem, swing, speed)?;
@@ -555,6 +487,70 @@ fn verify_hoisting(
         inputs,
         trajectory: tr,
     })
+}
+
+/// A re-simulation of `inputs` from `start` by 3/8-rule steps of a state `y = [x, v, …, a]`
+/// (the acceleration last), [`NONLINEAR_STEPS`] per sample or more (`w h ≤`
+/// [`NONLINEAR_STEP_RATE`] for the fastest swing), into `tr`: `rates(t, y, jerk)` is the
+/// derivative, `swing(y)` the largest angle in `y`, `record` what a sample adds to the
+/// trajectory beyond the crane state. Returns the trajectory with the largest swing and speed
+/// seen at the steps, each with its time.
+#[allow(clippy::type_complexity)]
+fn stepped<const M: usize>(
+    problem: &Problem,
+    inputs: &[f64],
+    start: [f64; M],
+    mut tr: Trajectory,
+    rates: impl Fn(f64, [f64; M], f64) -> [f64; M],
+    swing_of: impl Fn(&[f64; M]) -> f64,
+    record: impl Fn(&mut Trajectory, f64, &[f64; M]),
+) -> Result<(Trajectory, (f64, f64), (f64, f64)), VerificationFailure> {
+    let dt = problem.planner.sample_period;
+    let rate = problem.swing_frequency() * dt / NONLINEAR_STEP_RATE;
+    let steps = NONLINEAR_STEPS.max(rate.ceil() as usize);
+    let h = dt / steps as f64;
+    let kind = problem.model_kind();
+    let acc = M - 1;
+    let mut y = start;
+    let (mut swing, mut speed) = ((0.0f64, 0.0), (0.0f64, 0.0));
+    for k in 0..=inputs.len() {
+        let u = inputs.get(k).copied().unwrap_or(0.0);
+        let jerk = match kind {
+            ModelKind::Acceleration => {
+                y[acc] = u;
+                0.0
+            }
+            ModelKind::Jerk => u,
+        };
+        let t = grid_time(k, dt);
+        let state = CraneState {
+            x: y[0],
+            v: y[1],
+            theta: y[2],
+            omega: y[3],
+            a: y[acc],
+        };
+        tr.push(t, &state, jerk);
+        record(&mut tr, t, &y);
+        if k == inputs.len() {
+            break;
+        }
+        for i in 0..steps {
+            let tau = t + i as f64 * h;
+            y = three_eighths(tau, y, h, |tau, y| rates(tau, y, jerk));
+            let peak = swing_of(&y);
+            if peak > swing.0 {
+                swing = (peak, tau + h);
+            }
+            if y[1].abs() > speed.0 {
+                speed = (y[1].abs(), tau + h);
+            }
+        }
+    }
+    if let Some(k) = (0..tr.t.len()).find(|&k| !(tr.theta[k].is_finite() && tr.x[k].is_finite())) {
+        return Err(VerificationFailure::NotFinite { time: tr.t[k] });
+    }
+    Ok((tr, swing, speed))
 }
 
 /// C1 and C2 at every integration step (`planner.between_samples`): the largest `|θ|` and
