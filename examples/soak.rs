@@ -227,8 +227,12 @@ fn check(p: &Problem, inputs: &[f64]) -> Option<String> {
     let nonlinear = p.planner.model == SwingModel::Nonlinear;
     let jerk_model = p.limits.jerk.is_some();
     let s = &p.start;
+    // The position is integrated from the start, `x − x0`: rounding then scales with the
+    // move, not with where it happens (a 100 nm move 10 m from the origin over half a million
+    // steps would otherwise lose 1e-11 m to rounding alone).
+    let target = p.target.position - s.position;
     let mut y = [
-        s.position,
+        0.0,
         s.velocity,
         s.swing_angle,
         s.swing_rate,
@@ -240,7 +244,7 @@ fn check(p: &Problem, inputs: &[f64]) -> Option<String> {
     let lim = &p.limits;
     let slack = 1e-5;
     let (mut swing, mut speed, mut acc) = (y[2].abs(), y[1].abs(), y[6].abs());
-    let mut x_travel = (y[0] - p.target.position).abs();
+    let mut x_travel = (y[0] - target).abs();
     let mut peaks = [0.0f64; 6];
     let between = p.planner.between_samples || nonlinear;
     // The rope's length and rate at `τ` (the problem's own profile: still without hoisting).
@@ -272,14 +276,12 @@ fn check(p: &Problem, inputs: &[f64]) -> Option<String> {
                 speed = speed.max(y[1].abs());
             }
         }
-        x_travel = x_travel.max((y[0] - p.target.position).abs());
+        x_travel = x_travel.max((y[0] - target).abs());
         peaks = std::array::from_fn(|i| peaks[i].max(y[i + 1].abs()));
-        // Positions are absolute: rounding alone is about 1e-12 of their size.
+        // The plan was made on absolute positions: its rounding is about 1e-12 of their size.
         let rounding = 1e-12 * (p.start.position.abs() + p.target.position.abs());
-        if p.planner.no_overshoot
-            && p.direction() * (y[0] - p.target.position) > 1e-5 * x_travel + rounding
-        {
-            return Some(format!("overshoots to x = {}", y[0]));
+        if p.planner.no_overshoot && p.direction() * (y[0] - target) > 1e-5 * x_travel + rounding {
+            return Some(format!("overshoots to x = {}", y[0] + s.position));
         }
     }
     acc = acc.max(if jerk_model { y[6].abs() } else { 0.0 });
@@ -293,7 +295,7 @@ fn check(p: &Problem, inputs: &[f64]) -> Option<String> {
     if over(acc, lim.acceleration) {
         return Some(format!("acceleration {acc} over {}", lim.acceleration));
     }
-    let miss = (y[0] - p.target.position).abs();
+    let miss = (y[0] - target).abs();
     let rounding = 1e-12 * (p.start.position.abs() + p.target.position.abs());
     if miss > 1e-5 * x_travel + rounding {
         return Some(format!(

@@ -545,3 +545,21 @@ fn evaluate_judges_the_plans_own_csv_on_the_varying_rope() {
     );
     std::fs::remove_dir_all(&dir).ok();
 }
+
+#[test]
+fn a_moving_and_swinging_start_plans_with_hoisting_on_both_methods() {
+    // Moving at 0.5 m/s with the payload swinging when the lift starts.
+    let mut p = example("hoisting-lift");
+    p.start.velocity = 0.5;
+    p.start.swing_angle = 0.03;
+    p.start.swing_rate = -0.05;
+    let mut samples = Vec::new();
+    for method in [Method::Fast, Method::Reference] {
+        let plan = plan_by(&p, method).unwrap();
+        let o = plan.optimal().expect("a plan");
+        assert!(o.certificate.infeasibility.unwrap().farkas.proven);
+        assert_eq!(o.trajectory.theta[0], 0.03);
+        samples.push(o.certificate.samples);
+    }
+    assert_eq!(samples, [373, 373]);
+}
