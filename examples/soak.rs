@@ -144,9 +144,8 @@ fn problem(r: &mut Random, tiny: bool, double_pendulums: f64, hoisting: f64) -> 
     p
 }
 
-/// Gives `p` one or two hoist moves (what hoisting supports: a single pendulum on the linear
-/// model), overlapping a move of about `duration` seconds, sampled within a quarter period of
-/// the shortest rope.
+/// Gives `p` one or two hoist moves (hoisting supports the single pendulum), overlapping a
+/// move of about `duration` seconds, sampled within a quarter period of the shortest rope.
 fn hoist(r: &mut Random, p: &mut Problem, duration: f64) {
     let moves = 1 + usize::from(r.chance(0.3));
     for _ in 0..moves {
@@ -158,17 +157,18 @@ fn hoist(r: &mut Random, p: &mut Problem, duration: f64) {
         }
         p.hoist.push(m);
     }
-    p.planner.model = SwingModel::Linear;
     let quarter = std::f64::consts::FRAC_PI_2 / p.swing_frequency();
     let t = p.planner.sample_period.min(quarter);
     let profile = p.rope_profile();
     let end = profile.end_time();
     p.planner.sample_period = t;
     p.planner.max_duration = Some((p.max_duration() + end).min(40_000.0 * t));
-    // Between samples the rope must move far less than its length per sample.
+    // Between samples (and on the nonlinear crane, which holds its limits there) the rope
+    // must move far less than its length per sample.
     let (rate, _) = profile.fastest();
     if rate * t >= profile.shortest() - p.crane.gravity * t * t / 8.0 {
         p.planner.between_samples = false;
+        p.planner.model = SwingModel::Linear;
     }
 }
 
@@ -186,7 +186,6 @@ fn double_pendulum(r: &mut Random, p: &mut Problem) {
     p.start.swing_angle = 0.0;
     p.start.swing_rate = 0.0;
     p.planner.between_samples = false;
-    p.planner.model = SwingModel::Linear;
     let quarter = std::f64::consts::FRAC_PI_2 / p.swing_frequency();
     let t = p.planner.sample_period.min(quarter);
     let cap = p.max_duration().min(40_000.0 * t);
@@ -196,7 +195,8 @@ fn double_pendulum(r: &mut Random, p: &mut Problem) {
 
 /// `[x, v, θ, ω, θ2, ω2, a]' = [v, a, ω, θ'', ω2, θ2'', j]`: on the linear crane
 /// `θ'' = −(g θ + a + 2 l' ω)/l` (eq. 2, with the hoisting rope's `rope = (l, l')`) and `θ2`
-/// unused, with `sin θ`, `cos θ` (eq. 1) on the nonlinear one; on the double pendulum the
+/// unused, with `sin θ`, `cos θ` (eq. 1, the same `l'` term) on the nonlinear one; on the
+/// double pendulum the
 /// linearized pair
 /// `(m1+m2) l1 θ'' + m2 l2 θ2'' = −(m1+m2)(a + g θ)`, `l1 θ'' + l2 θ2'' = −(a + g θ2)`.
 fn derivative(
@@ -214,7 +214,10 @@ fn derivative(
             let swing = (-(m1 + m2) * (a + g * theta) + m2 * (a + g * theta2)) / (m1 * l);
             (swing, (-(a + g * theta2) - l * swing) / l2)
         }
-        _ if nonlinear => (-(g * theta.sin() + theta.cos() * a) / l, 0.0),
+        _ if nonlinear => (
+            -(g * theta.sin() + theta.cos() * a + 2.0 * rate * omega) / l,
+            0.0,
+        ),
         _ => (-(g * theta + a + 2.0 * rate * omega) / l, 0.0),
     };
     [v, a, omega, swing, omega2, swing2, jerk]

@@ -520,36 +520,34 @@ impl Problem {
         if !self.hoists() {
             return Ok(());
         }
-        let unsupported = [
-            (
-                "crane.rigging_length",
-                self.crane.rigging_length.is_some(),
-                self.crane.rigging_length.map(approx).unwrap_or_default(),
-            ),
-            (
-                "planner.model",
-                self.planner.model == SwingModel::Nonlinear,
-                "\"nonlinear\"".to_string(),
-            ),
-        ];
+        let unsupported = [(
+            "crane.rigging_length",
+            self.crane.rigging_length.is_some(),
+            self.crane.rigging_length.map(approx).unwrap_or_default(),
+        )];
         if let Some((key, _, value)) = unsupported.into_iter().find(|u| u.1) {
             return Err(Error::invalid(
                 key,
                 value,
-                "is not supported with [[hoist]] yet: hoisting plans a single pendulum on the \
-                 linearized model",
+                "is not supported with [[hoist]] yet: hoisting plans a single pendulum",
             ));
         }
-        // Between samples the argument needs g T² < 8 (l_min − r T)
-        // (`planner::lp::intersample`): the rope moves far less than its length per sample.
+        // Between samples (which nonlinear plans always hold) the argument needs
+        // g T² < 8 (l_min − r T) (`planner::lp::intersample`): the rope moves far less than its
+        // length per sample.
         let profile = self.rope_profile();
         let t = self.planner.sample_period;
         let (rate, _) = profile.fastest();
         let room = profile.shortest() - self.crane.gravity * t * t / 8.0;
-        if self.planner.between_samples && rate * t >= room {
+        let between = self.planner.between_samples || self.planner.model == SwingModel::Nonlinear;
+        if between && rate * t >= room {
+            let (key, value) = match self.planner.between_samples {
+                true => ("planner.between_samples", "true"),
+                false => ("planner.model", "\"nonlinear\""),
+            };
             return Err(Error::invalid(
-                "planner.between_samples",
-                "true",
+                key,
+                value,
                 format!(
                     "with [[hoist]] needs the rope to move less per sample than the shortest rope \
                      {} m less g T^2/8: hoist speed {} m/s times planner.sample_period = {} s \

@@ -222,10 +222,7 @@ fn bad_hoisting_is_refused_with_its_key() {
              than the shortest rope 1 m less g T^2/8: hoist speed 3 m/s times \
              planner.sample_period = 0.4 s must stay below 0.804 m",
         ),
-        (
-            base.replace("[planner]", "[planner]\nmodel = \"nonlinear\""),
-            "planner.model = \"nonlinear\": is not supported with [[hoist]] yet",
-        ),
+
         (
             base.replace(
                 "gravity = 9.8",
@@ -562,4 +559,43 @@ fn a_moving_and_swinging_start_plans_with_hoisting_on_both_methods() {
         samples.push(o.certificate.samples);
     }
     assert_eq!(samples, [373, 373]);
+}
+
+#[test]
+fn on_the_nonlinear_crane_the_hoisting_plans_hold_and_leave_no_swing() {
+    // planner.model = "nonlinear": refined on eq. (1) with the rope's 2 l' omega term, the same
+    // N* on both methods, and the simulator (its own RK4 on eq. 1 with the varying rope) finds
+    // the limits kept and no swing left.
+    use craneplan::analysis::simulate::{simulate, SimulationOptions};
+    use craneplan::problem::SwingModel;
+    for (name, samples) in [("hoisting-lift", 392), ("hoisting-lift-travel-lower", 399)] {
+        let mut file = craneplan::io::problem_file::load_with_setup(&example_path(name)).unwrap();
+        file.problem.planner.model = SwingModel::Nonlinear;
+        for method in [Method::Fast, Method::Reference] {
+            let plan = plan_by(&file.problem, method).unwrap();
+            let o = plan.optimal().expect("a plan");
+            assert_eq!(o.certificate.samples, samples, "{name} {method:?}");
+            assert!(o.nonlinear.is_some());
+            assert!(o.trajectory.rope_length.is_some());
+        }
+        let outcome = simulate(
+            &file.problem,
+            &file.setup,
+            &SimulationOptions::default(),
+            &Default::default(),
+        )
+        .unwrap();
+        let sim = outcome.simulation.expect("a plan");
+        assert!(sim.passed, "{name}: {sim:?}");
+        assert!(sim.residual_swing < 1e-8, "{name}: {}", sim.residual_swing);
+    }
+    // Where the hoist's end binds, the refinement stops there too.
+    let mut p = example("hoisting-lift");
+    p.target.position = 1.0;
+    p.hoist[0].velocity = 0.2;
+    p.planner.model = SwingModel::Nonlinear;
+    let plan = plan_by(&p, Method::Fast).unwrap();
+    let o = plan.optimal().expect("a plan");
+    assert_eq!(o.certificate.samples, 520);
+    assert_eq!(o.certificate.hoist_end_samples, Some(520));
 }

@@ -3,8 +3,10 @@
 //!
 //! The state is `[x, v, θ, ω, a]` with `x' = v`, `v' = a`, `θ' = ω`,
 //! `ω' = −(g/l) sin θ − (cos θ / l) a`, and `a' = j` (constant `j` over a step; in the
-//! acceleration model `a` is the held input and `j = 0`). [`step_map`] linearizes one sample
-//! interval of this flow for the successive-linearization planner ([`crate::planner::refine`]).
+//! acceleration model `a` is the held input and `j = 0`). With hoisting the rope is the
+//! problem's `l(t)` and `ω' = −(g sin θ + cos θ a + 2 l' ω)/l` ([`crate::crane::hoisting`]
+//! derives it). [`step_map`] linearizes one sample interval of this flow for the
+//! successive-linearization planner ([`crate::planner::refine`]).
 
 use crate::crane::closed_form::CraneState;
 use crate::crane::discretize::AffineStep;
@@ -26,14 +28,17 @@ pub fn substeps(problem: &Problem) -> usize {
     SUBSTEPS.max(rate.ceil() as usize)
 }
 
-/// `[x, v, θ, ω, a]' = [v, a, ω, −(g/l) sin θ − (cos θ / l) a, j]`.
-fn rhs(y: &[f64; 5], jerk: f64, l: f64, g: f64) -> [f64; 5] {
+/// `[x, v, θ, ω, a]' = [v, a, ω, −(g sin θ + cos θ a + 2 l' ω)/l, j]` on a rope of length
+/// `l` changing at `l'` (`rope = (l, l')`; `l' = 0` without hoisting).
+fn rhs(y: &[f64; 5], jerk: f64, (l, rate): (f64, f64), g: f64) -> [f64; 5] {
     let [_, v, theta, omega, a] = *y;
     [
         v,
         a,
         omega,
-        -(g / l) * theta.sin() - theta.cos() / l * a,
+        // Written as before hoisting existed, the rope's term apart: a still rope (`l' = 0`)
+        // gives the fixed rope's numbers bit for bit.
+        -(g / l) * theta.sin() - theta.cos() / l * a - 2.0 * rate * omega / l,
         jerk,
     ]
 }
@@ -47,10 +52,22 @@ pub fn flow(
     l: f64,
     g: f64,
 ) -> CraneState {
+    flow_on_rope(state, jerk, duration, substeps, |_| (l, 0.0), g)
+}
+
+/// [`flow`] on a rope whose length and rate at time `τ` into the flow are `rope(τ)`.
+pub fn flow_on_rope(
+    state: CraneState,
+    jerk: f64,
+    duration: f64,
+    substeps: usize,
+    rope: impl Fn(f64) -> (f64, f64),
+    g: f64,
+) -> CraneState {
     let h = duration / substeps as f64;
     let mut y = [state.x, state.v, state.theta, state.omega, state.a];
     for i in 0..substeps {
-        y = rk4::step(|_, y| rhs(y, jerk, l, g), i as f64 * h, &y, h);
+        y = rk4::step(|tau, y| rhs(y, jerk, rope(tau), g), i as f64 * h, &y, h);
     }
     let [x, v, theta, omega, a] = y;
     CraneState {
@@ -87,14 +104,23 @@ fn to_vector(kind: ModelKind, s: &CraneState) -> DVector<f64> {
     }
 }
 
-/// One sample interval of the nonlinear flow as a map of the model's state and input.
-pub fn step(problem: &Problem, q: &DVector<f64>, u: f64, substeps: usize) -> DVector<f64> {
-    step_over(problem, q, u, problem.planner.sample_period, substeps)
+/// Sample interval `k` of the nonlinear flow as a map of the model's state and input.
+pub fn step(
+    problem: &Problem,
+    k: usize,
+    q: &DVector<f64>,
+    u: f64,
+    substeps: usize,
+) -> DVector<f64> {
+    let t = problem.planner.sample_period;
+    step_over(problem, k as f64 * t, q, u, t, substeps)
 }
 
-/// The nonlinear flow over `duration` with the input held, as a map of state and input.
+/// The nonlinear flow from time `from` over `duration` with the input held, as a map of state
+/// and input (on the problem's rope as it is then).
 fn step_over(
     problem: &Problem,
+    from: f64,
     q: &DVector<f64>,
     u: f64,
     duration: f64,
@@ -102,37 +128,50 @@ fn step_over(
 ) -> DVector<f64> {
     let kind = problem.model_kind();
     let (s, jerk) = with_input(kind, q, u);
-    let (l, g) = (problem.crane.rope_length, problem.crane.gravity);
-    to_vector(kind, &flow(s, jerk, duration, substeps, l, g))
+    let g = problem.crane.gravity;
+    let state = match problem.hoists() {
+        false => flow(s, jerk, duration, substeps, problem.crane.rope_length, g),
+        true => {
+            let profile = problem.rope_profile();
+            let rope = |tau: f64| {
+                let (l, rate, _) = profile.at(from + tau);
+                (l, rate)
+            };
+            flow_on_rope(s, jerk, duration, substeps, rope, g)
+        }
+    };
+    to_vector(kind, &state)
 }
 
-/// The affine map `q_{k+1} ≈ F(q̄, ū) + G (q − q̄) + H (u − ū)` of one interval about
+/// The affine map `q_{k+1} ≈ F(q̄, ū) + G (q − q̄) + H (u − ū)` of interval `k` about
 /// `(q̄, ū)`, with `G`, `H` from central differences of the RK4 flow (steps of `1e-7`).
-pub fn step_map(problem: &Problem, q_bar: &DVector<f64>, u_bar: f64) -> AffineStep {
+pub fn step_map(problem: &Problem, k: usize, q_bar: &DVector<f64>, u_bar: f64) -> AffineStep {
     let (t, substeps) = (problem.planner.sample_period, substeps(problem));
     let mut maps = linearize(q_bar, u_bar, |q, u| {
-        vec![step_over(problem, q, u, t, substeps)]
+        vec![step_over(problem, k as f64 * t, q, u, t, substeps)]
     });
     maps.swap_remove(0)
 }
 
-/// The maps of [`step_map`] from the start of the interval to each of its check points
+/// The maps of [`step_map`] from the start of interval `k` to each of its check points
 /// `τ_i = i T / M`, `i = 1 … M−1` (`M = subintervals`; the limits between samples), from one
 /// pass along it: each perturbed flow is integrated once, with `⌈S / M⌉` RK4 steps per
 /// sub-interval (`S` = [`substeps`]), and read at every check point.
 pub fn check_point_maps(
     problem: &Problem,
+    k: usize,
     q_bar: &DVector<f64>,
     u_bar: f64,
     subintervals: usize,
 ) -> Vec<AffineStep> {
-    let h = problem.planner.sample_period / subintervals as f64;
+    let t = problem.planner.sample_period;
+    let h = t / subintervals as f64;
     let steps = substeps(problem).div_ceil(subintervals).max(1);
     linearize(q_bar, u_bar, |q, u| {
         let mut q = q.clone();
         (1..subintervals)
-            .map(|_| {
-                q = step_over(problem, &q, u, h, steps);
+            .map(|i| {
+                q = step_over(problem, k as f64 * t + (i - 1) as f64 * h, &q, u, h, steps);
                 q.clone()
             })
             .collect()
@@ -217,7 +256,7 @@ mod tests {
             let continuous = ContinuousModel::crane(kind, 1.2, 9.8);
             let m = 5;
             let rest = DVector::zeros(kind.state_dim());
-            let maps = check_point_maps(&p, &rest, 0.0, m);
+            let maps = check_point_maps(&p, 0, &rest, 0.0, m);
             assert_eq!(maps.len(), m - 1);
             for (i, map) in maps.iter().enumerate() {
                 let tau = (i + 1) as f64 * 0.3 / m as f64;
@@ -229,10 +268,10 @@ mod tests {
             let mut wide = rest.clone();
             wide[2] = 0.8;
             wide[3] = -0.5;
-            let maps = check_point_maps(&p, &wide, 0.7, m);
+            let maps = check_point_maps(&p, 0, &wide, 0.7, m);
             for (i, map) in maps.iter().enumerate() {
                 let tau = (i + 1) as f64 * 0.3 / m as f64;
-                let there = step_over(&p, &wide, 0.7, tau, 400);
+                let there = step_over(&p, 0.0, &wide, 0.7, tau, 400);
                 let at = map.apply(&wide, 0.7);
                 assert!(
                     (&at - &there).amax() < 1e-9,

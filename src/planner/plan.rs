@@ -294,7 +294,9 @@ pub fn plan_with_backends(
                         limit_slack: refined.slack,
                         infeasible_samples: Some(refined.samples - 1),
                         infeasibility: refined.below,
-                        hoist_end_samples: None,
+                        hoist_end_samples: problem
+                            .hoists()
+                            .then(|| crate::planner::search::bounds::hoist_samples(problem)),
                     },
                     trajectory: refined.plan.trajectory,
                     verification: refined.plan.verification,

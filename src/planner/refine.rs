@@ -6,7 +6,9 @@
 //! linear time-varying model. The limits are held between samples as in
 //! [`crate::planner::lp::intersample`], with check points linearized the same way (the bound on `θ''`
 //! that sizes their margin holds for the nonlinear pendulum too: `|sin θ| ≤ |θ|`,
-//! `|cos θ| ≤ 1`). The horizon LP with these maps ([`Dynamics::Varying`]) gives new
+//! `|cos θ| ≤ 1`; with hoisting the margin of [`Intersample::hoisting_margins`], whose rate
+//! bound comes from the small-angle maps: there the step-by-step nonlinear verification is
+//! what proves the limits between samples). The horizon LP with these maps ([`Dynamics::Varying`]) gives new
 //! inputs, the nonlinear re-simulation of those inputs gives the next `q̄`, and so on until the
 //! inputs change by less than [`CONVERGED_CHANGE`] of the input limit, or until a feasible
 //! margin has settled (within [`SHORTFALL_SPREAD`]) and the inputs already pass
@@ -15,7 +17,8 @@
 //! nonlinear model; [`crate::planner::verify::verify_nonlinear`] checks that independently.
 //!
 //! The horizon starts at the small-angle minimum `N*`: up while the converged LP is
-//! infeasible, down one sample at a time while it is feasible. An infeasible horizon has
+//! infeasible, down one sample at a time while it is feasible (never below the end of the last
+//! hoist move). An infeasible horizon has
 //! settled when its shortfall has: it no longer changes, or it cycles and could not close
 //! before [`MAX_ITERATIONS`] at the rate it falls ([`SHORTFALL_WINDOW`]). The evidence for
 //! `N − 1` is the last linearization's LP: a Farkas certificate about that linearization, not
@@ -29,12 +32,14 @@
 //! horizon grows by [`STALL_GROWTH`] ([`RefineFailure::Stalled`]).
 
 use crate::crane::discretize::DiscreteModel;
+use crate::crane::hoisting::StageMaps;
 use crate::crane::model::ContinuousModel;
 use crate::crane::nonlinear::{check_point_maps, step_map};
 use crate::planner::lp::certificate;
 use crate::planner::lp::formulation::{start_state, Dynamics, SizeRule};
 use crate::planner::lp::intersample::Intersample;
 use crate::planner::lp::{HorizonLp, LpAnswer, LpBackend};
+use crate::planner::search::bounds::hoist_samples;
 use crate::planner::search::{
     unreachable, Attempt, AttemptProblem, FailureCause, Infeasibility, Purpose, RefineFailure,
     SearchFailure, Solve, Work,
@@ -127,12 +132,19 @@ pub fn refine(
     linear_inputs: &[f64],
 ) -> Result<Refined, SearchFailure> {
     let linear_samples = linear_inputs.len();
-    let continuous = ContinuousModel::crane(
-        problem.model_kind(),
-        problem.crane.rope_length,
-        problem.crane.gravity,
-    );
-    let checks = Intersample::new(problem, &continuous);
+    let checks = match problem.hoists() {
+        // The linear maps' rate bound stands in for the nonlinear crane's (the plan is
+        // verified on eq. 1 step by step, which is the proof).
+        true => Intersample::hoisting_margins(problem, &StageMaps::of(problem)),
+        false => {
+            let continuous = ContinuousModel::crane(
+                problem.model_kind(),
+                problem.crane.rope_length,
+                problem.crane.gravity,
+            );
+            Intersample::new(problem, &continuous)
+        }
+    };
     let mut lin = Linearizer {
         problem,
         model,
@@ -151,7 +163,8 @@ pub fn refine(
     let (inputs, slack) = loop {
         match lin.converge(inputs.clone())? {
             AtHorizon::Feasible { inputs: u, slack } => {
-                if below.is_some() || n == 1 {
+                // Below the end of the last hoist move no horizon is a plan, by the rule.
+                if below.is_some() || n == 1 || n <= hoist_samples(problem) {
                     break (u, slack);
                 }
                 match lin.converge(u[..n - 1].to_vec())? {
@@ -234,9 +247,9 @@ impl Linearizer<'_> {
         let mut q = start_state(problem);
         let mut steps = Vec::with_capacity(n);
         let mut points = Vec::with_capacity(n);
-        for &u in inputs {
-            let map = step_map(problem, &q, u);
-            points.push(check_point_maps(problem, &q, u, checks.subintervals));
+        for (k, &u) in inputs.iter().enumerate() {
+            let map = step_map(problem, k, &q, u);
+            points.push(check_point_maps(problem, k, &q, u, checks.subintervals));
             // At the linearization point the map is the flow itself (its constant makes it so).
             q = map.apply(&q, u);
             steps.push(map);

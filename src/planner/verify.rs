@@ -22,7 +22,8 @@
 //!
 //! A plan for the nonlinear crane (eq. 1) is checked by [`verify_nonlinear`] with an
 //! integrator of this module's own (Kutta's 3/8 rule, which shares no code with the
-//! planner's classical RK4 of [`crate::crane::rk4`]).
+//! planner's classical RK4 of [`crate::crane::rk4`]), on the hoisting rope `l(t)` with its
+//! `2 l' θ'` term when there is one.
 //!
 //! A plan with hoisting (`[[hoist]]`) is re-simulated with the same integrator on
 //! `l θ'' + 2 l' θ' + g θ = −a` with the problem's rope length `l(t)` (the planner's maps come
@@ -197,6 +198,10 @@ fn run(
     };
     let rows = inputs.len() + 1;
     let mut tr = Trajectory::with_capacity(rows, kind == ModelKind::Jerk);
+    let profile = problem.hoists().then(|| problem.rope_profile());
+    if profile.is_some() {
+        tr = tr.with_rope_columns();
+    }
     for k in 0..rows {
         let u = inputs.get(k).copied().unwrap_or(0.0);
         let jerk = match kind {
@@ -207,6 +212,10 @@ fn run(
             ModelKind::Jerk => u,
         };
         tr.push(grid_time(k, dt), &state, jerk);
+        if let Some(profile) = &profile {
+            let (length, rate, _) = profile.at(grid_time(k, dt));
+            tr.push_rope(length, rate);
+        }
         if k < inputs.len() {
             state = step(state, jerk);
         }
@@ -274,17 +283,23 @@ pub fn verify_nonlinear(
     problem: &Problem,
     inputs: Vec<f64>,
 ) -> Result<VerifiedPlan, VerificationFailure> {
-    let (l, g) = (problem.crane.rope_length, problem.crane.gravity);
+    let g = problem.crane.gravity;
     let dt = problem.planner.sample_period;
     let rate = problem.swing_frequency() * dt / NONLINEAR_STEP_RATE;
     let steps = NONLINEAR_STEPS.max(rate.ceil() as usize);
     let h = dt / steps as f64;
     let (mut swing, mut speed) = ((0.0f64, 0.0), (0.0f64, 0.0));
     let mut k = 0;
+    let profile = problem.rope_profile();
+    let rope = |t: f64| {
+        let (length, rate, _) = profile.at(t);
+        (length, rate)
+    };
     let tr = run(problem, &inputs, |mut state, jerk| {
         for i in 0..steps {
-            state = three_eighths_step(state, jerk, h, l, g);
-            let t = grid_time(k, dt) + (i + 1) as f64 * h;
+            let tau = grid_time(k, dt) + i as f64 * h;
+            state = three_eighths_step(state, jerk, (tau, h), rope, g);
+            let t = tau + h;
             if state.theta.abs() > swing.0 {
                 swing = (state.theta.abs(), t);
             }
@@ -368,13 +383,28 @@ fn three_eighths<const M: usize>(
     )
 }
 
-/// One 3/8-rule step of eq. (1), `[x, v, θ, ω, a]' = [v, a, ω, −(g sin θ + cos θ a)/l, j]`.
-fn three_eighths_step(s: CraneState, jerk: f64, h: f64, l: f64, g: f64) -> CraneState {
-    let f = |_, y: [f64; 5]| {
+/// One 3/8-rule step from time `tau` of eq. (1) on the rope `rope(t) = (l, l')`,
+/// `[x, v, θ, ω, a]' = [v, a, ω, −(g sin θ + cos θ a + 2 l' ω)/l, j]` (`l' = 0` without
+/// hoisting).
+fn three_eighths_step(
+    s: CraneState,
+    jerk: f64,
+    (tau, h): (f64, f64),
+    rope: impl Fn(f64) -> (f64, f64),
+    g: f64,
+) -> CraneState {
+    let f = |t, y: [f64; 5]| {
         let [_, v, theta, omega, a] = y;
-        [v, a, omega, -(g * theta.sin() + theta.cos() * a) / l, jerk]
+        let (l, rate) = rope(t);
+        [
+            v,
+            a,
+            omega,
+            -(g * theta.sin() + theta.cos() * a + 2.0 * rate * omega) / l,
+            jerk,
+        ]
     };
-    let [x, v, theta, omega, a] = three_eighths(0.0, [s.x, s.v, s.theta, s.omega, s.a], h, f);
+    let [x, v, theta, omega, a] = three_eighths(tau, [s.x, s.v, s.theta, s.omega, s.a], h, f);
     CraneState {
         x,
         v,

@@ -74,6 +74,18 @@ impl Intersample {
     /// The check points and bounds on the hoisting rope of `maps` (module docs): `points` on
     /// the final rope, `staged` for every interval while it moves.
     pub fn hoisting(problem: &Problem, maps: &StageMaps) -> Self {
+        let mut checks = Self::hoisting_margins(problem, maps);
+        let offsets: Vec<f64> = checks.points.iter().map(|p| p.sample_period).collect();
+        let profile = problem.rope_profile();
+        checks.staged = (0..maps.stages.len())
+            .map(|k| maps_into(problem, &profile, k, &offsets))
+            .collect();
+        checks
+    }
+
+    /// [`Intersample::hoisting`]'s subintervals and bounds, with `points` on the final rope
+    /// only (a caller with its own check points, the nonlinear refinement, needs no more).
+    pub fn hoisting_margins(problem: &Problem, maps: &StageMaps) -> Self {
         let lim = &problem.limits;
         let profile = problem.rope_profile();
         let (g, t) = (problem.crane.gravity, problem.planner.sample_period);
@@ -91,12 +103,7 @@ impl Intersample {
         let curvature = (g * lim.swing_angle + lim.acceleration + 2.0 * rate * sample_rate)
             / (profile.shortest() - rate * t);
         let continuous = ContinuousModel::crane(problem.model_kind(), profile.final_length(), g);
-        let mut checks = Self::with_curvature(problem, &continuous, curvature);
-        let offsets: Vec<f64> = checks.points.iter().map(|p| p.sample_period).collect();
-        checks.staged = (0..maps.stages.len())
-            .map(|k| maps_into(problem, &profile, k, &offsets))
-            .collect();
-        checks
+        Self::with_curvature(problem, &continuous, curvature)
     }
 
     /// The interior check points of interval `k`.
