@@ -337,6 +337,8 @@ struct Tally {
     reference_memory: Vec<f64>,
     failures: Vec<String>,
     explained: Vec<String>,
+    /// Cases the reference path failed on (the fast path's answer stands).
+    reference_failures: Vec<String>,
     bad: Vec<String>,
 }
 
@@ -396,6 +398,11 @@ impl Tally {
             self.explained
                 .iter()
                 .map(|e| format!("  disagreement with an unproven certificate: {e}")),
+        );
+        out.extend(
+            self.reference_failures
+                .iter()
+                .map(|e| format!("  reference solver failure: {e}")),
         );
         out.extend(self.bad.iter().map(|b| format!("  FAILED {b}")));
         out
@@ -631,6 +638,9 @@ fn main() {
                     }
                     if reference.status == "solver_failure" {
                         *tally.counts.entry("reference solver_failure").or_default() += 1;
+                        tally
+                            .reference_failures
+                            .push(format!("case {index}: {what}"));
                     }
                 }
                 Err(why) => report(format!("reference: {why}")),
