@@ -56,7 +56,8 @@ pub fn model_at(kind: ModelKind, profile: &RopeProfile, gravity: f64, t: f64) ->
 /// has ended, then the final length's.
 #[derive(Debug, Clone, PartialEq)]
 pub struct StageMaps {
-    /// `q_{k+1} = G_k q_k + H_k u_k` for `k < stages.len()` (the constants are 0).
+    /// `q_{k+1} = G_k q_k + H_k u_k` for `k < stages.len()` (the constants are 0), up to the
+    /// last hoist move's end or the horizon cap, whichever is first.
     pub stages: Vec<AffineStep>,
     /// The model at the final rope length, for every later interval.
     pub after: DiscreteModel,
@@ -75,7 +76,9 @@ impl StageMaps {
             )
         };
         let after = still(profile.final_length());
-        let count = (profile.end_time() / t).ceil() as usize;
+        // No horizon past the cap is ever built: a hoist that ends later needs no maps there
+        // (the lower bound already says no plan).
+        let count = ((profile.end_time() / t).ceil() as usize).min(problem.max_samples());
         let breakpoints = profile.breakpoints();
         let stages = (0..count)
             .map(|k| {
@@ -107,31 +110,44 @@ impl StageMaps {
     }
 }
 
-/// The maps from the start of interval `k` of `problem` (on its rope `profile`) to each of
-/// `offsets` into it: the check points between samples
+/// The maps from the start of interval `k` (of `sample_period` s, input model `kind`, gravity
+/// `g`) on the rope `profile` to each of `offsets` into it: the check points between samples
 /// ([`crate::planner::lp::intersample`]). Where the rope is still over the interval, the
 /// matrix exponential of that length.
 pub fn maps_into(
-    problem: &Problem,
+    (kind, g, sample_period): (ModelKind, f64, f64),
     profile: &RopeProfile,
     k: usize,
     offsets: &[f64],
 ) -> Vec<DiscreteModel> {
-    let (kind, g) = (problem.model_kind(), problem.crane.gravity);
-    let t = problem.planner.sample_period;
-    let from = k as f64 * t;
+    let from = k as f64 * sample_period;
+    if profile.is_still(from, from + sample_period) {
+        let model = ContinuousModel::driven(kind, &Pendulum::single(profile.length(from), g));
+        return offsets
+            .iter()
+            .map(|&tau| zero_order_hold(&model, tau))
+            .collect();
+    }
+    // From one check point to the next, each map the previous one continued:
+    // G(τ_i) = G(τ_i ← τ_{i−1}) G(τ_{i−1}), H(τ_i) = G(τ_i ← τ_{i−1}) H(τ_{i−1}) + H(τ_i ← τ_{i−1}).
     let breakpoints = profile.breakpoints();
-    let still = profile.is_still(from, from + t);
-    offsets
-        .iter()
-        .map(|&tau| match still {
-            true => zero_order_hold(
-                &ContinuousModel::driven(kind, &Pendulum::single(profile.length(from), g)),
-                tau,
-            ),
-            false => moving(kind, profile, g, from, from + tau, &breakpoints),
-        })
-        .collect()
+    let mut maps: Vec<DiscreteModel> = Vec::with_capacity(offsets.len());
+    let mut reached = 0.0;
+    for &tau in offsets {
+        let piece = moving(kind, profile, g, from + reached, from + tau, &breakpoints);
+        let map = match maps.last() {
+            None => piece,
+            Some(before) => DiscreteModel {
+                layout: piece.layout,
+                sample_period: tau,
+                g: &piece.g * &before.g,
+                h: &piece.g * &before.h + &piece.h,
+            },
+        };
+        maps.push(map);
+        reached = tau;
+    }
+    maps
 }
 
 /// The map over `[from, to]` where the rope moves: the product of the transitions of the
@@ -265,6 +281,33 @@ mod tests {
                 );
                 assert!(!profile.is_still(from, to), "k = {k} moves");
             }
+        }
+    }
+
+    #[test]
+    fn the_check_point_maps_chained_are_the_maps_to_each_check_point() {
+        // Interval 21 of the lift moves (across its breakpoint at 1 s for T = 0.05 s with a
+        // 1.02 s start): each chained map equals the direct map from the interval's start.
+        let p = problem(
+            ModelKind::Jerk,
+            vec![HoistMove::new(1.0, 0.5, 0.5).starting_at(0.02)],
+            0.05,
+        );
+        let profile = p.rope_profile();
+        let offsets = [0.01, 0.02, 0.035, 0.045];
+        let from = 20.0 * 0.05;
+        let chained = maps_into((ModelKind::Jerk, 9.8, 0.05), &profile, 20, &offsets);
+        for (map, &tau) in chained.iter().zip(&offsets) {
+            let direct = moving(
+                ModelKind::Jerk,
+                &profile,
+                9.8,
+                from,
+                from + tau,
+                &profile.breakpoints(),
+            );
+            assert!((&map.g - &direct.g).amax() < 1e-12, "G at {tau}");
+            assert!((&map.h - &direct.h).amax() < 1e-12, "H at {tau}");
         }
     }
 

@@ -33,8 +33,9 @@ use crate::crane::discretize::AffineStep;
 use crate::crane::discretize::{zero_order_hold, DiscreteModel};
 use crate::crane::hoisting::{maps_into, StageMaps};
 use crate::crane::model::{ContinuousModel, ModelKind, THETA, V};
-use crate::problem::Problem;
+use crate::problem::{Problem, RopeProfile};
 use nalgebra::{DMatrix, DVector};
+use std::sync::OnceLock;
 
 /// Largest margin, as a fraction of its limit, that the check points leave when at most
 /// [`MAX_SUBINTERVALS`] per interval suffice.
@@ -53,9 +54,9 @@ pub struct Intersample {
     pub subintervals: usize,
     /// The interior check points `τ_i = i T / M`, `i = 1 … M−1`, as ZOH models of length `τ_i`.
     pub points: Vec<DiscreteModel>,
-    /// With hoisting, the check points of each interval `k` while the rope moves (its own
-    /// maps to `t_k + τ_i`); `points` serve every later interval. Empty otherwise.
-    pub staged: Vec<Vec<DiscreteModel>>,
+    /// With hoisting, the check points of each interval while the rope moves (its own maps
+    /// to `t_k + τ_i`), made when an LP first needs them; `points` serve every later interval.
+    pub staged: Option<StagedChecks>,
     /// Bound on `|θ|` at every check point (rad).
     pub swing_bound: f64,
     /// Bound on `|v|` at every check point (m/s).
@@ -75,11 +76,14 @@ impl Intersample {
     /// the final rope, `staged` for every interval while it moves.
     pub fn hoisting(problem: &Problem, maps: &StageMaps) -> Self {
         let mut checks = Self::hoisting_margins(problem, maps);
-        let offsets: Vec<f64> = checks.points.iter().map(|p| p.sample_period).collect();
-        let profile = problem.rope_profile();
-        checks.staged = (0..maps.stages.len())
-            .map(|k| maps_into(problem, &profile, k, &offsets))
-            .collect();
+        checks.staged = Some(StagedChecks {
+            kind: problem.model_kind(),
+            gravity: problem.crane.gravity,
+            sample_period: problem.planner.sample_period,
+            profile: problem.rope_profile(),
+            offsets: checks.points.iter().map(|p| p.sample_period).collect(),
+            intervals: vec![OnceLock::new(); maps.stages.len()],
+        });
         checks
     }
 
@@ -108,7 +112,17 @@ impl Intersample {
 
     /// The interior check points of interval `k`.
     pub fn points_of(&self, k: usize) -> &[DiscreteModel] {
-        self.staged.get(k).unwrap_or(&self.points)
+        match &self.staged {
+            Some(staged) if k < staged.intervals.len() => staged.intervals[k].get_or_init(|| {
+                maps_into(
+                    (staged.kind, staged.gravity, staged.sample_period),
+                    &staged.profile,
+                    k,
+                    &staged.offsets,
+                )
+            }),
+            _ => &self.points,
+        }
     }
 
     /// The check points and bounds for a bound `swing_curvature` on `|θ''|` at the swing
@@ -139,11 +153,26 @@ impl Intersample {
             points: (1..m)
                 .map(|i| zero_order_hold(continuous, i as f64 * h))
                 .collect(),
-            staged: Vec::new(),
+            staged: None,
             swing_bound: lim.swing_angle - swing_curvature * h * h / 8.0,
             velocity_bound: lim.velocity - jerk * h * h / 8.0,
         }
     }
+}
+
+/// The check points of the intervals where a hoisting rope moves, each interval's made once,
+/// when the first LP that reaches it is built: their memory grows with the largest LP built,
+/// which the plan's size limit bounds, not with the hoist's length.
+#[derive(Debug, Clone, PartialEq)]
+pub struct StagedChecks {
+    kind: ModelKind,
+    gravity: f64,
+    sample_period: f64,
+    profile: RopeProfile,
+    /// The check points' offsets `τ_i` into an interval (s).
+    offsets: Vec<f64>,
+    /// Interval `k`'s maps to `t_k + τ_i`, once made.
+    intervals: Vec<OnceLock<Vec<DiscreteModel>>>,
 }
 
 impl HorizonLp {
