@@ -172,8 +172,8 @@ fn hoist(r: &mut Random, p: &mut Problem, duration: f64) {
     }
 }
 
-/// Makes `p` a double pendulum (what it supports: a start with the swing at rest, limits at
-/// the samples, the linear model), sampled within a quarter of its fast mode's period.
+/// Makes `p` a double pendulum (what it supports: a start with the swing at rest, the linear
+/// model), sampled within a quarter of its fast mode's period.
 fn double_pendulum(r: &mut Random, p: &mut Problem) {
     let (l1, g) = (p.crane.rope_length, p.crane.gravity);
     p.crane = Crane::double(
@@ -185,7 +185,7 @@ fn double_pendulum(r: &mut Random, p: &mut Problem) {
     );
     p.start.swing_angle = 0.0;
     p.start.swing_rate = 0.0;
-    p.planner.between_samples = false;
+    p.planner.model = SwingModel::Linear;
     let quarter = std::f64::consts::FRAC_PI_2 / p.swing_frequency();
     let t = p.planner.sample_period.min(quarter);
     let cap = p.max_duration().min(40_000.0 * t);

@@ -474,11 +474,6 @@ impl Problem {
                 approx(self.start.swing_rate),
             ),
             (
-                "planner.between_samples",
-                self.planner.between_samples,
-                "true".to_string(),
-            ),
-            (
                 "planner.model",
                 self.planner.model == SwingModel::Nonlinear,
                 "\"nonlinear\"".to_string(),
@@ -489,7 +484,7 @@ impl Problem {
                 key,
                 value,
                 "is not supported with crane.rigging_length (the double pendulum) yet: it plans \
-                 from a swing at rest, with the limits at the samples, on the linearized model",
+                 from a swing at rest, on the linearized model",
             )),
             None => Ok(()),
         }
@@ -793,13 +788,10 @@ mod tests {
             msg.starts_with("start.swing_angle = 0.01: is not supported with crane.rigging_length"),
             "{msg}"
         );
+        // Limits between samples are supported.
         let mut p = double();
         p.planner.between_samples = true;
-        let msg = p.validate().unwrap_err().to_string();
-        assert!(
-            msg.starts_with("planner.between_samples = true: is not supported"),
-            "{msg}"
-        );
+        assert!(p.validate().is_ok());
         let mut p = double();
         p.planner.model = SwingModel::Nonlinear;
         let msg = p.validate().unwrap_err().to_string();

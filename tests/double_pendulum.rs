@@ -517,3 +517,59 @@ proptest! {
         }
     }
 }
+
+#[test]
+fn between_samples_both_angles_hold_on_both_methods_in_12_05_s_and_12_55_s() {
+    // The case with the limits held for all t, in both input models: both methods
+    // agree and prove N*, and this test's own fine RK4 on the linearized double pendulum (the
+    // mass-matrix form, eliminated by hand) finds both angles within the limit between samples.
+    for jerk in [None, Some(1.0)] {
+        let mut p = common::example("double-pendulum");
+        p.limits.jerk = jerk;
+        p.planner.between_samples = true;
+        let (l1, l2, m1, m2, g) = (5.0, 1.5, 1.0, 4.0, p.crane.gravity);
+        let mut samples = Vec::new();
+        for method in [Method::Fast, Method::Reference] {
+            let plan = plan_by(&p, method).unwrap();
+            let o = plan.optimal().expect("a plan");
+            samples.push(o.certificate.samples);
+            assert!(o.certificate.infeasibility.unwrap().farkas.proven);
+            let (t, steps) = (p.planner.sample_period, 200);
+            let h = t / steps as f64;
+            // [θ1, ω1, θ2, ω2, a]
+            let mut y = [0.0f64; 5];
+            let mut peak = 0.0f64;
+            for &u in &o.inputs {
+                let (held, jerk_u) = match jerk {
+                    None => (Some(u), 0.0),
+                    Some(_) => (None, u),
+                };
+                if let Some(a) = held {
+                    y[4] = a;
+                }
+                let f = |y: [f64; 5]| {
+                    let [t1, w1, t2, w2, a] = y;
+                    // θ1'' from eliminating θ2'': m1 l1 θ1'' = −(m1+m2)(a + g θ1) + m2 (a + g θ2).
+                    let a1 = (-(m1 + m2) * (a + g * t1) + m2 * (a + g * t2)) / (m1 * l1);
+                    let a2 = (-(a + g * t2) - l1 * a1) / l2;
+                    [w1, a1, w2, a2, jerk_u]
+                };
+                for _ in 0..steps {
+                    let add =
+                        |y: [f64; 5], d: [f64; 5], c: f64| std::array::from_fn(|j| y[j] + c * d[j]);
+                    let k1 = f(y);
+                    let k2 = f(add(y, k1, h / 2.0));
+                    let k3 = f(add(y, k2, h / 2.0));
+                    let k4 = f(add(y, k3, h));
+                    y = std::array::from_fn(|j| {
+                        y[j] + h / 6.0 * (k1[j] + 2.0 * k2[j] + 2.0 * k3[j] + k4[j])
+                    });
+                    peak = peak.max(y[0].abs()).max(y[2].abs());
+                }
+            }
+            assert!(peak <= 0.1 * (1.0 + 1e-6), "{jerk:?} {method:?}: {peak}");
+        }
+        assert_eq!(samples[0], samples[1], "{jerk:?}");
+        assert_eq!(samples[0], if jerk.is_some() { 251 } else { 241 });
+    }
+}

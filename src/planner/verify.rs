@@ -42,7 +42,8 @@
 //!
 //! solved by Cramer's rule (determinant `m1 l1 l2`), with [`NONLINEAR_STEPS`] steps per sample
 //! or more (`w h ≤` [`NONLINEAR_STEP_RATE`] for the fastest mode `w`). Both angles are held
-//! to the swing limit, both end at rest, and the continuous maxima are taken over the steps.
+//! to the swing limit (at every step too with `planner.between_samples`), both end at rest,
+//! and the continuous maxima are taken over the steps.
 
 use crate::crane::closed_form::{self, advance, CraneState};
 use crate::crane::model::ModelKind;
@@ -457,6 +458,9 @@ fn verify_double(problem: &Problem, inputs: Vec<f64>) -> Result<VerifiedPlan, Ve
         |tr, _, y| tr.push_payload(y[4], y[5]),
     )?;
     check_samples(problem, &tr, false)?;
+    if problem.planner.between_samples {
+        check_between_steps(problem, swing, speed)?;
+    }
     let terminal_error = check_arrival(problem, &tr)?;
     Ok(VerifiedPlan {
         verification: stepped_extremes(&tr, swing.0, speed.0, terminal_error),

@@ -13,6 +13,11 @@
 //! * velocity (jerk model only; elsewhere `v` is linear between samples): `|v''| = |j| ≤ j_max`,
 //!   `c = v_max − j_max h²/8`.
 //!
+//! * both swings of the double pendulum: each angle's `θ_b''` is its rate row of the model,
+//!   `θ_b'' = Σ_c A_bc θ_c + B_b a`, so `|θ_b''| ≤ (Σ_c |A_bc|) Θ + |B_b| a_max` with `Θ` the
+//!   larger peak; with `c` from that bound at `θ_max` for every block, a peak `M` obeys
+//!   `(M − θ_max)(1 − (Σ_c |A_bc|) h²/8) ≤ 0`, and the check points are dense enough that
+//!   `(Σ_c |A_bc|) h²/8 ≤ 1/2`;
 //! * swing with hoisting (`[[hoist]]`): `θ'' = −(g θ + a + 2 l' ω)/l`, so with `l ≥ l_min`,
 //!   `|l'| ≤ r` and `|ω|` bounded by `Ω_s` at the samples (the a-priori bound of the swing
 //!   rows, `formulation::rate_bounds`, over every stage map) and so by `Ω_s + F T/2`
@@ -32,7 +37,7 @@ use super::formulation::{add_box, rate_bounds, relaxation, start_state, target_s
 use crate::crane::discretize::AffineStep;
 use crate::crane::discretize::{zero_order_hold, DiscreteModel};
 use crate::crane::hoisting::{maps_into, StageMaps};
-use crate::crane::model::{ContinuousModel, ModelKind, THETA, V};
+use crate::crane::model::{ContinuousModel, ModelKind};
 use crate::problem::{Problem, RopeProfile};
 use nalgebra::{DMatrix, DVector};
 use std::sync::OnceLock;
@@ -67,9 +72,37 @@ impl Intersample {
     /// The check points and bounds for `problem` on its `continuous` model.
     pub fn new(problem: &Problem, continuous: &ContinuousModel) -> Self {
         let lim = &problem.limits;
-        let w2 = problem.crane.gravity / problem.crane.rope_length;
-        let swing_curvature = w2 * lim.swing_angle + lim.acceleration / problem.crane.rope_length;
-        Self::with_curvature(problem, continuous, swing_curvature)
+        let layout = continuous.layout;
+        let swing_curvature = match layout.blocks {
+            1 => {
+                let w2 = problem.crane.gravity / problem.crane.rope_length;
+                w2 * lim.swing_angle + lim.acceleration / problem.crane.rope_length
+            }
+            // The double pendulum: each angle's θ'' is a row of the model (module docs).
+            _ => (0..layout.blocks)
+                .map(|b| {
+                    let row = layout.rate(b);
+                    let drive = match layout.acceleration() {
+                        Some(acc) => continuous.a[(row, acc)],
+                        None => continuous.b[row],
+                    };
+                    angle_coupling(continuous, b) * lim.swing_angle + drive.abs() * lim.acceleration
+                })
+                .fold(0.0, f64::max),
+        };
+        let coupling = (0..layout.blocks)
+            .map(|b| angle_coupling(continuous, b))
+            .fold(0.0, f64::max);
+        let mut checks = Self::with_curvature(problem, continuous, swing_curvature);
+        // The argument needs (Σ_c |A_bc|) h²/8 < 1: at most 1/2 here (on the single pendulum
+        // `w h ≤ π/2` already gives 0.31).
+        let widest = (4.0 / coupling).sqrt();
+        let h = problem.planner.sample_period / checks.subintervals as f64;
+        if h > widest {
+            let m = (problem.planner.sample_period / widest).ceil() as usize;
+            checks = Self::with_subintervals(problem, continuous, swing_curvature, m);
+        }
+        checks
     }
 
     /// The check points and bounds on the hoisting rope of `maps` (module docs): `points` on
@@ -147,6 +180,23 @@ impl Intersample {
         let needed = (t / h_max).ceil().max(1.0);
         let widest = (needed * (MARGIN_FRACTION / MAX_MARGIN_FRACTION).sqrt()).ceil();
         let m = needed.min(widest.max(MAX_SUBINTERVALS as f64)) as usize;
+        Self::with_subintervals(problem, continuous, swing_curvature, m)
+    }
+
+    /// The check points `i T / m` and the bounds they leave for the curvature bound
+    /// `swing_curvature` (module docs).
+    fn with_subintervals(
+        problem: &Problem,
+        continuous: &ContinuousModel,
+        swing_curvature: f64,
+        m: usize,
+    ) -> Self {
+        let t = problem.planner.sample_period;
+        let lim = &problem.limits;
+        let jerk = match continuous.kind() {
+            ModelKind::Jerk => lim.jerk.unwrap_or(0.0),
+            ModelKind::Acceleration => 0.0,
+        };
         let h = t / m as f64;
         Intersample {
             subintervals: m,
@@ -158,6 +208,14 @@ impl Intersample {
             velocity_bound: lim.velocity - jerk * h * h / 8.0,
         }
     }
+}
+
+/// `Σ_c |A_{ω_b θ_c}|`: how strongly the angles drive block `b`'s `θ''` in `continuous`.
+fn angle_coupling(continuous: &ContinuousModel, b: usize) -> f64 {
+    let layout = continuous.layout;
+    (0..layout.blocks)
+        .map(|c| continuous.a[(layout.rate(b), layout.swing(c))].abs())
+        .sum()
 }
 
 /// The check points of the intervals where a hoisting rope moves, each interval's made once,
@@ -212,9 +270,12 @@ impl HorizonLp {
         h: &DVector<f64>,
         offset: Option<&DVector<f64>>,
     ) {
-        let mut bounded = vec![(THETA, checks.swing_bound)];
+        let layout = self.layout;
+        let mut bounded: Vec<(usize, f64)> = (0..layout.blocks)
+            .map(|b| (layout.swing(b), checks.swing_bound))
+            .collect();
         if problem.model_kind() == ModelKind::Jerk {
-            bounded.push((V, checks.velocity_bound));
+            bounded.push((layout.velocity(), checks.velocity_bound));
         }
         let base = if k == 0 {
             start_state(problem)
