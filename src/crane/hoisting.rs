@@ -80,11 +80,17 @@ impl StageMaps {
         // (the lower bound already says no plan).
         let count = ((profile.end_time() / t).ceil() as usize).min(problem.max_samples());
         let breakpoints = profile.breakpoints();
+        // Still intervals in a row share their length: one exponential for all of them.
+        let mut held: Option<(f64, DiscreteModel)> = None;
         let stages = (0..count)
             .map(|k| {
                 let (from, to) = (k as f64 * t, (k + 1) as f64 * t);
                 let map = if profile.is_still(from, to) {
-                    still(profile.length(from))
+                    let length = profile.length(from);
+                    match &held {
+                        Some((l, map)) if *l == length => map.clone(),
+                        _ => held.insert((length, still(length))).1.clone(),
+                    }
                 } else {
                     moving(kind, &profile, g, from, to, &breakpoints)
                 };

@@ -12,7 +12,7 @@ use crate::crane::closed_form::CraneState;
 use crate::crane::discretize::AffineStep;
 use crate::crane::model::ModelKind;
 use crate::crane::rk4;
-use crate::problem::Problem;
+use crate::problem::{Problem, RopeProfile};
 use nalgebra::{DMatrix, DVector};
 
 /// Fewest RK4 steps per sample interval in planning.
@@ -104,22 +104,26 @@ fn to_vector(kind: ModelKind, s: &CraneState) -> DVector<f64> {
     }
 }
 
-/// Sample interval `k` of the nonlinear flow as a map of the model's state and input.
+/// Sample interval `k` of the nonlinear flow on the problem's rope `rope` as a map of the
+/// model's state and input.
 pub fn step(
     problem: &Problem,
+    rope: &RopeProfile,
     k: usize,
     q: &DVector<f64>,
     u: f64,
     substeps: usize,
 ) -> DVector<f64> {
     let t = problem.planner.sample_period;
-    step_over(problem, k as f64 * t, q, u, t, substeps)
+    step_over(problem, rope, k as f64 * t, q, u, t, substeps)
 }
 
 /// The nonlinear flow from time `from` over `duration` with the input held, as a map of state
-/// and input (on the problem's rope as it is then).
+/// and input, on `rope` (the problem's [`Problem::rope_profile`]: still without hoisting, and
+/// then the same numbers as [`flow`]).
 fn step_over(
     problem: &Problem,
+    rope: &RopeProfile,
     from: f64,
     q: &DVector<f64>,
     u: f64,
@@ -128,27 +132,26 @@ fn step_over(
 ) -> DVector<f64> {
     let kind = problem.model_kind();
     let (s, jerk) = with_input(kind, q, u);
-    let g = problem.crane.gravity;
-    let state = match problem.hoists() {
-        false => flow(s, jerk, duration, substeps, problem.crane.rope_length, g),
-        true => {
-            let profile = problem.rope_profile();
-            let rope = |tau: f64| {
-                let (l, rate, _) = profile.at(from + tau);
-                (l, rate)
-            };
-            flow_on_rope(s, jerk, duration, substeps, rope, g)
-        }
+    let at = |tau: f64| {
+        let (l, rate, _) = rope.at(from + tau);
+        (l, rate)
     };
+    let state = flow_on_rope(s, jerk, duration, substeps, at, problem.crane.gravity);
     to_vector(kind, &state)
 }
 
-/// The affine map `q_{k+1} ≈ F(q̄, ū) + G (q − q̄) + H (u − ū)` of interval `k` about
+/// The affine map `q_{k+1} ≈ F(q̄, ū) + G (q − q̄) + H (u − ū)` of interval `k` (on `rope`) about
 /// `(q̄, ū)`, with `G`, `H` from central differences of the RK4 flow (steps of `1e-7`).
-pub fn step_map(problem: &Problem, k: usize, q_bar: &DVector<f64>, u_bar: f64) -> AffineStep {
+pub fn step_map(
+    problem: &Problem,
+    rope: &RopeProfile,
+    k: usize,
+    q_bar: &DVector<f64>,
+    u_bar: f64,
+) -> AffineStep {
     let (t, substeps) = (problem.planner.sample_period, substeps(problem));
     let mut maps = linearize(q_bar, u_bar, |q, u| {
-        vec![step_over(problem, k as f64 * t, q, u, t, substeps)]
+        vec![step_over(problem, rope, k as f64 * t, q, u, t, substeps)]
     });
     maps.swap_remove(0)
 }
@@ -159,6 +162,7 @@ pub fn step_map(problem: &Problem, k: usize, q_bar: &DVector<f64>, u_bar: f64) -
 /// sub-interval (`S` = [`substeps`]), and read at every check point.
 pub fn check_point_maps(
     problem: &Problem,
+    rope: &RopeProfile,
     k: usize,
     q_bar: &DVector<f64>,
     u_bar: f64,
@@ -171,7 +175,8 @@ pub fn check_point_maps(
         let mut q = q.clone();
         (1..subintervals)
             .map(|i| {
-                q = step_over(problem, k as f64 * t + (i - 1) as f64 * h, &q, u, h, steps);
+                let from = k as f64 * t + (i - 1) as f64 * h;
+                q = step_over(problem, rope, from, &q, u, h, steps);
                 q.clone()
             })
             .collect()
@@ -256,7 +261,8 @@ mod tests {
             let continuous = ContinuousModel::crane(kind, 1.2, 9.8);
             let m = 5;
             let rest = DVector::zeros(kind.state_dim());
-            let maps = check_point_maps(&p, 0, &rest, 0.0, m);
+            let rope = p.rope_profile();
+            let maps = check_point_maps(&p, &rope, 0, &rest, 0.0, m);
             assert_eq!(maps.len(), m - 1);
             for (i, map) in maps.iter().enumerate() {
                 let tau = (i + 1) as f64 * 0.3 / m as f64;
@@ -268,10 +274,10 @@ mod tests {
             let mut wide = rest.clone();
             wide[2] = 0.8;
             wide[3] = -0.5;
-            let maps = check_point_maps(&p, 0, &wide, 0.7, m);
+            let maps = check_point_maps(&p, &rope, 0, &wide, 0.7, m);
             for (i, map) in maps.iter().enumerate() {
                 let tau = (i + 1) as f64 * 0.3 / m as f64;
-                let there = step_over(&p, 0.0, &wide, 0.7, tau, 400);
+                let there = step_over(&p, &rope, 0.0, &wide, 0.7, tau, 400);
                 let at = map.apply(&wide, 0.7);
                 assert!(
                     (&at - &there).amax() < 1e-9,

@@ -46,7 +46,7 @@ use crate::planner::search::{
 };
 use crate::planner::settings::Event;
 use crate::planner::verify::{verify_nonlinear, VerifiedPlan};
-use crate::problem::Problem;
+use crate::problem::{Problem, RopeProfile};
 use serde::Serialize;
 use std::time::Instant;
 
@@ -111,6 +111,8 @@ enum AtHorizon {
 /// budget.
 struct Linearizer<'a> {
     problem: &'a Problem,
+    /// The problem's rope (still without hoisting), made once for every flow.
+    rope: RopeProfile,
     model: &'a DiscreteModel,
     checks: Intersample,
     size: SizeRule,
@@ -147,6 +149,7 @@ pub fn refine(
     };
     let mut lin = Linearizer {
         problem,
+        rope: problem.rope_profile(),
         model,
         size: SizeRule::of(problem, model, Some(&checks)),
         checks,
@@ -248,8 +251,16 @@ impl Linearizer<'_> {
         let mut steps = Vec::with_capacity(n);
         let mut points = Vec::with_capacity(n);
         for (k, &u) in inputs.iter().enumerate() {
-            let map = step_map(problem, k, &q, u);
-            points.push(check_point_maps(problem, k, &q, u, checks.subintervals));
+            let map = step_map(problem, &self.rope, k, &q, u);
+            let subintervals = checks.subintervals;
+            points.push(check_point_maps(
+                problem,
+                &self.rope,
+                k,
+                &q,
+                u,
+                subintervals,
+            ));
             // At the linearization point the map is the flow itself (its constant makes it so).
             q = map.apply(&q, u);
             steps.push(map);

@@ -448,25 +448,15 @@ fn verify_double(problem: &Problem, inputs: Vec<f64>) -> Result<VerifiedPlan, Ve
     let rows = inputs.len() + 1;
     let tr = Trajectory::with_capacity(rows, problem.model_kind() == ModelKind::Jerk)
         .with_payload_columns();
-    let (tr, swing, speed) = stepped(
+    verify_stepped(
         problem,
-        &inputs,
+        inputs,
         start,
         tr,
         |_, y, jerk| double_pendulum_rates(parameters, y, jerk),
         |y| y[2].abs().max(y[4].abs()),
         |tr, _, y| tr.push_payload(y[4], y[5]),
-    )?;
-    check_samples(problem, &tr, false)?;
-    if problem.planner.between_samples {
-        check_between_steps(problem, swing, speed)?;
-    }
-    let terminal_error = check_arrival(problem, &tr)?;
-    Ok(VerifiedPlan {
-        verification: stepped_extremes(&tr, swing.0, speed.0, terminal_error),
-        inputs,
-        trajectory: tr,
-    })
+    )
 }
 
 /// Re-simulates `inputs` on the linearized crane with the rope length `l(t)` of the problem's
@@ -489,9 +479,9 @@ fn verify_hoisting(
     let rows = inputs.len() + 1;
     let tr = Trajectory::with_capacity(rows, problem.model_kind() == ModelKind::Jerk)
         .with_rope_columns();
-    let (tr, swing, speed) = stepped(
+    verify_stepped(
         problem,
-        &inputs,
+        inputs,
         start,
         tr,
         |tau, y, jerk| {
@@ -510,35 +500,25 @@ fn verify_hoisting(
             let (length, rate, _) = profile.at(t);
             tr.push_rope(length, rate);
         },
-    )?;
-    check_samples(problem, &tr, false)?;
-    if problem.planner.between_samples {
-        check_between_steps(problem, swing, speed)?;
-    }
-    let terminal_error = check_arrival(problem, &tr)?;
-    Ok(VerifiedPlan {
-        verification: stepped_extremes(&tr, swing.0, speed.0, terminal_error),
-        inputs,
-        trajectory: tr,
-    })
+    )
 }
 
-/// A re-simulation of `inputs` from `start` by 3/8-rule steps of a state `y = [x, v, …, a]`
-/// (the acceleration last), [`NONLINEAR_STEPS`] per sample or more (`w h ≤`
-/// [`NONLINEAR_STEP_RATE`] for the fastest swing), into `tr`: `rates(t, y, jerk)` is the
-/// derivative, `swing(y)` the largest angle in `y`, `record` what a sample adds to the
-/// trajectory beyond the crane state. Returns the trajectory with the largest swing and speed
-/// seen at the steps, each with its time.
-#[allow(clippy::type_complexity)]
-fn stepped<const M: usize>(
+/// Re-simulates `inputs` from `start` by 3/8-rule steps of a state `y = [x, v, …, a]` (the
+/// acceleration last), [`NONLINEAR_STEPS`] per sample or more (`w h ≤`
+/// [`NONLINEAR_STEP_RATE`] for the fastest swing), into `tr`, and checks it: every limit at
+/// the samples, C1 and C2 at every step with `planner.between_samples`, the arrival at rest.
+/// `rates(t, y, jerk)` is the derivative, `swing(y)` the largest angle in `y`, `record` what a
+/// sample adds to the trajectory beyond the crane state; the continuous maxima are taken over
+/// the steps.
+fn verify_stepped<const M: usize>(
     problem: &Problem,
-    inputs: &[f64],
+    inputs: Vec<f64>,
     start: [f64; M],
     mut tr: Trajectory,
     rates: impl Fn(f64, [f64; M], f64) -> [f64; M],
     swing_of: impl Fn(&[f64; M]) -> f64,
     record: impl Fn(&mut Trajectory, f64, &[f64; M]),
-) -> Result<(Trajectory, (f64, f64), (f64, f64)), VerificationFailure> {
+) -> Result<VerifiedPlan, VerificationFailure> {
     let dt = problem.planner.sample_period;
     let rate = problem.swing_frequency() * dt / NONLINEAR_STEP_RATE;
     let steps = NONLINEAR_STEPS.max(rate.ceil() as usize);
@@ -584,7 +564,16 @@ fn stepped<const M: usize>(
     if let Some(k) = (0..tr.t.len()).find(|&k| !(tr.theta[k].is_finite() && tr.x[k].is_finite())) {
         return Err(VerificationFailure::NotFinite { time: tr.t[k] });
     }
-    Ok((tr, swing, speed))
+    check_samples(problem, &tr, false)?;
+    if problem.planner.between_samples {
+        check_between_steps(problem, swing, speed)?;
+    }
+    let terminal_error = check_arrival(problem, &tr)?;
+    Ok(VerifiedPlan {
+        verification: stepped_extremes(&tr, swing.0, speed.0, terminal_error),
+        inputs,
+        trajectory: tr,
+    })
 }
 
 /// C1 and C2 at every integration step (`planner.between_samples`): the largest `|θ|` and
