@@ -22,7 +22,9 @@ use crate::schema::{self, DEFAULT_GRAVITY, DEFAULT_MAX_DURATION};
 use serde::{Deserialize, Serialize};
 
 mod hoist;
+mod robust;
 pub use hoist::{HoistMove, Piece, RopeProfile};
+pub use robust::Robust;
 
 /// Largest horizon (samples) the planner may be asked to consider:
 /// `max_duration / sample_period` must not exceed it. Every problem within it plans in
@@ -352,6 +354,9 @@ pub struct Problem {
     /// Hoist moves, in time order (`[[hoist]]`); empty: the rope keeps its length.
     #[serde(default, skip_serializing_if = "Vec::is_empty")]
     pub hoist: Vec<HoistMove>,
+    /// An uncertain rope length (`[robust]`); `None`: the rope length is known exactly.
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub robust: Option<Robust>,
 }
 
 impl Problem {
@@ -366,6 +371,7 @@ impl Problem {
             limits,
             planner: Planner::new(sample_period),
             hoist: Vec::new(),
+            robust: None,
         }
     }
 
@@ -396,10 +402,23 @@ impl Problem {
     /// fastest mode ([`Crane::fastest_mode`]); with hoisting, at the shortest rope length of
     /// the profile. It sets how fine the sampling must be.
     pub fn swing_frequency(&self) -> f64 {
-        match self.hoists() {
-            true => (self.crane.gravity / self.rope_profile().shortest()).sqrt(),
-            false => self.crane.fastest_mode(),
+        match (self.hoists(), &self.robust) {
+            (true, _) => (self.crane.gravity / self.rope_profile().shortest()).sqrt(),
+            (false, Some(r)) => (self.crane.gravity / r.rope_length_min).sqrt(),
+            (false, None) => self.crane.fastest_mode(),
         }
+    }
+
+    /// The rope lengths the planner's LP holds (m): `crane.rope_length` first, then
+    /// `robust.model_lengths`; only the first without `[robust]`.
+    pub fn model_lengths(&self) -> Vec<f64> {
+        std::iter::once(self.crane.rope_length)
+            .chain(
+                self.robust
+                    .iter()
+                    .flat_map(|r| r.model_lengths.iter().copied()),
+            )
+            .collect()
     }
 
     /// The cap on the arrival time searched (s): `planner.max_duration`, or by default
@@ -431,6 +450,7 @@ impl Problem {
         schema::check_serialized(self)?;
         self.validate_double_pendulum()?;
         self.validate_hoist()?;
+        self.validate_robust()?;
         self.validate_start()?;
         self.validate_sampling()
     }
@@ -557,6 +577,52 @@ impl Problem {
         Ok(())
     }
 
+    /// The range around the nominal length; what robust plans do not support yet is refused,
+    /// not ignored.
+    fn validate_robust(&self) -> Result<(), Error> {
+        let Some(robust) = &self.robust else {
+            return Ok(());
+        };
+        robust.validate(self.crane.rope_length, self.limits.swing_angle)?;
+        let unsupported = [
+            (
+                "crane.rigging_length",
+                self.crane.rigging_length.is_some(),
+                self.crane.rigging_length.map(approx).unwrap_or_default(),
+                "a robust plan holds a single pendulum",
+            ),
+            (
+                "hoist[1].rope_length",
+                self.hoists(),
+                self.hoist
+                    .first()
+                    .map(|h| approx(h.rope_length))
+                    .unwrap_or_default(),
+                "a robust plan holds a rope of constant length",
+            ),
+            (
+                "planner.model",
+                self.planner.model == SwingModel::Nonlinear,
+                "\"nonlinear\"".to_string(),
+                "a robust plan holds on the linearized pendulum",
+            ),
+            (
+                "planner.between_samples",
+                self.planner.between_samples,
+                "true".to_string(),
+                "a robust plan holds its limits at the samples",
+            ),
+        ];
+        match unsupported.into_iter().find(|u| u.1) {
+            Some((key, _, value, why)) => Err(Error::invalid(
+                key,
+                value,
+                format!("is not supported with [robust] yet: {why}"),
+            )),
+            None => Ok(()),
+        }
+    }
+
     fn validate_start(&self) -> Result<(), Error> {
         let (s, l) = (&self.start, &self.limits);
         within(
@@ -604,6 +670,14 @@ impl Problem {
             let profile = self.rope_profile();
             let shortest = profile.shortest();
             let rule = match self.crane.rigging_length {
+                None if self.robust.is_some() && !self.hoists() => format!(
+                    "must be at most a quarter of the pendulum period 2 pi sqrt(l/g) = {} s \
+                     of the shortest rope of the range, robust.rope_length_min = {} m, with \
+                     crane.gravity = {} m/s^2, i.e. <= {shown} s",
+                    significant(period, 4),
+                    approx(self.robust.as_ref().map_or(0.0, |r| r.rope_length_min)),
+                    approx(self.crane.gravity),
+                ),
                 None if shortest < self.crane.rope_length => {
                     let i = self
                         .hoist

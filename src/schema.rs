@@ -359,6 +359,39 @@ pub const SCHEMA: &[Table] = &[
         ],
     },
     Table {
+        name: "robust",
+        required: false,
+        simulation_only: false,
+        repeated: false,
+        keys: &[
+            number(
+                "rope_length_min",
+                true,
+                "m",
+                Range::Positive,
+                "0.96",
+                "m, <= crane.rope_length: the shortest true rope length",
+            ),
+            number(
+                "rope_length_max",
+                true,
+                "m",
+                Range::Positive,
+                "1.44",
+                "m, >= crane.rope_length: the longest true rope length",
+            ),
+            number(
+                "residual_swing",
+                true,
+                "rad",
+                Range::Positive,
+                "0.004",
+                "rad, <= limits.swing_angle: the largest residual swing amplitude at arrival \
+                 for every length in the range",
+            ),
+        ],
+    },
+    Table {
         name: "controller",
         required: false,
         simulation_only: true,

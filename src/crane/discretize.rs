@@ -84,6 +84,7 @@ mod tests {
             layout: StateLayout {
                 kind: ModelKind::Acceleration,
                 blocks: 0,
+                free_blocks: 0,
             },
             a: DMatrix::from_row_slice(2, 2, &[0.0, 1.0, 0.0, 0.0]),
             b: DVector::from_vec(vec![0.0, 1.0]),

@@ -9,7 +9,10 @@
 //!
 //! With `M = 1` it is the paper's `[x, v, θ, ω, (a)]` index for index
 //! ([`crate::crane::model::X`] … [`crate::crane::model::ACC`]). The double pendulum
-//! ([`crate::crane::double_pendulum`]) has `M = 2`: the hook, then the payload.
+//! ([`crate::crane::double_pendulum`]) has `M = 2`: the hook, then the payload. A robust
+//! plan (`[robust]`) has one block per model rope length, the nominal first; the others are
+//! not held at rest at arrival ([`StateLayout::free_at_arrival`]) but inside the residual
+//! swing (`planner::lp::formulation`).
 
 use crate::crane::model::{ModelKind, OMEGA, THETA, V, X};
 
@@ -20,12 +23,19 @@ pub struct StateLayout {
     pub kind: ModelKind,
     /// Number of `(θ, ω)` blocks, at least 1.
     pub blocks: usize,
+    /// How many of the blocks, the last ones, are not held at rest at arrival (the robust
+    /// model lengths besides the nominal); 0 for every other model.
+    pub free_blocks: usize,
 }
 
 impl StateLayout {
     /// The paper's single pendulum.
     pub fn single(kind: ModelKind) -> Self {
-        StateLayout { kind, blocks: 1 }
+        StateLayout {
+            kind,
+            blocks: 1,
+            free_blocks: 0,
+        }
     }
 
     /// `blocks ≥ 1` pendulum blocks.
@@ -37,7 +47,27 @@ impl StateLayout {
             blocks >= 1,
             "a state layout needs at least one pendulum block"
         );
-        StateLayout { kind, blocks }
+        StateLayout {
+            kind,
+            blocks,
+            free_blocks: 0,
+        }
+    }
+
+    /// `blocks ≥ 1` uncoupled blocks of one pendulum at several rope lengths, the nominal
+    /// first: every block after the first is free at arrival.
+    pub fn robust(kind: ModelKind, blocks: usize) -> Self {
+        StateLayout {
+            free_blocks: blocks - 1,
+            ..Self::new(kind, blocks)
+        }
+    }
+
+    /// The state components not held at the target at arrival: the angles and rates of the
+    /// last [`StateLayout::free_blocks`] blocks (empty for every model but the robust one).
+    pub fn free_at_arrival(&self) -> std::ops::Range<usize> {
+        let first = self.blocks - self.free_blocks;
+        THETA + 2 * first..THETA + 2 * self.blocks
     }
 
     /// The trolley position `x` (m).

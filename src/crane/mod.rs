@@ -25,19 +25,27 @@ use model::{ContinuousModel, Pendulum};
 
 /// Where each quantity of `problem`'s state sits: one pendulum block, or two (the hook, then
 /// the payload) when `crane.rigging_length` is set.
+/// With `[robust]`, one block per model rope length ([`Problem::model_lengths`]), the
+/// nominal first and the others free at arrival.
 pub fn state_layout(problem: &Problem) -> StateLayout {
-    StateLayout::new(
-        problem.model_kind(),
-        1 + usize::from(problem.crane.is_double()),
-    )
+    let kind = problem.model_kind();
+    match problem.robust {
+        Some(_) => StateLayout::robust(kind, problem.model_lengths().len()),
+        None => StateLayout::new(kind, 1 + usize::from(problem.crane.is_double())),
+    }
 }
 
-/// The linearized crane of `problem`: the paper's single pendulum (eq. 9 or 43), or the double
-/// pendulum when `crane.rigging_length` is set, driven as `problem.model_kind()` says.
+/// The linearized crane of `problem`: the paper's single pendulum (eq. 9 or 43), the double
+/// pendulum when `crane.rigging_length` is set, or one pendulum per model rope length with
+/// `[robust]`, driven as `problem.model_kind()` says.
 pub fn linear_model(problem: &Problem) -> ContinuousModel {
-    let pendulum = match DoublePendulum::of(&problem.crane) {
-        Some(double) => double.pendulum(),
-        None => Pendulum::single(problem.crane.rope_length, problem.crane.gravity),
+    let g = problem.crane.gravity;
+    let pendulum = match (DoublePendulum::of(&problem.crane), &problem.robust) {
+        (Some(double), _) => double.pendulum(),
+        (None, Some(_)) => Pendulum::uncoupled(&problem.model_lengths(), g),
+        (None, None) => Pendulum::single(problem.crane.rope_length, g),
     };
-    ContinuousModel::driven(problem.model_kind(), &pendulum)
+    let mut model = ContinuousModel::driven(problem.model_kind(), &pendulum);
+    model.layout = state_layout(problem);
+    model
 }

@@ -47,6 +47,20 @@ impl Pendulum {
         }
     }
 
+    /// One uncoupled block per rope length of `lengths` (m), each eq. (2) with its own
+    /// length, all driven by the same `a`: `A_p` block-diagonal, `B_p` stacked.
+    pub fn uncoupled(lengths: &[f64], gravity: f64) -> Self {
+        let m = 2 * lengths.len();
+        let mut a = DMatrix::zeros(m, m);
+        let mut b = DVector::zeros(m);
+        for (i, &l) in lengths.iter().enumerate() {
+            let one = Pendulum::single(l, gravity);
+            a.view_mut((2 * i, 2 * i), (2, 2)).copy_from(&one.a);
+            b.rows_mut(2 * i, 2).copy_from(&one.b);
+        }
+        Pendulum { a, b }
+    }
+
     /// The number of `(θ, ω)` blocks `M`.
     pub fn blocks(&self) -> usize {
         self.a.nrows() / 2

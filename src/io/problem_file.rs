@@ -404,13 +404,30 @@ velocity = 0.5
 acceleration = 0.5
 ";
 
-    /// [`FULL`] on a single pendulum with [`HOIST`].
-    fn hoisting_full() -> String {
+    /// Every key of `[robust]` (a robust plan holds a single pendulum, unlike [`FULL`]'s).
+    const ROBUST: &str = "[robust]
+rope_length_min = 1.0
+rope_length_max = 1.4
+residual_swing = 0.004
+";
+
+    /// [`FULL`] on a single pendulum.
+    fn single_full() -> String {
         let single: Vec<&str> = FULL
             .lines()
             .filter(|l| !l.starts_with("rigging_length") && !l.starts_with("hook_mass"))
             .collect();
-        single.join("\n") + "\n" + HOIST
+        single.join("\n") + "\n"
+    }
+
+    /// [`FULL`] on a single pendulum with [`HOIST`].
+    fn hoisting_full() -> String {
+        single_full() + HOIST
+    }
+
+    /// [`FULL`] on a single pendulum with [`ROBUST`].
+    fn robust_full() -> String {
+        single_full() + ROBUST
     }
 
     #[test]
@@ -422,10 +439,16 @@ acceleration = 0.5
         assert_eq!(file.setup.controller.map(|c| c.kp), Some(100.0));
         let keys: usize = SCHEMA
             .iter()
-            .filter(|t| !t.repeated)
+            .filter(|t| !t.repeated && t.name != "robust")
             .map(|t| t.keys.len())
             .sum();
         assert_eq!(FULL.matches(" = ").count(), keys);
+        let robust = parse(&robust_full()).unwrap().problem.robust.unwrap();
+        assert_eq!(robust.rope_length_max, 1.4);
+        assert_eq!(
+            ROBUST.matches(" = ").count(),
+            schema::table("robust").unwrap().keys.len()
+        );
         let hoisting = parse(&hoisting_full()).unwrap().problem;
         assert_eq!(hoisting.hoist.len(), 2);
         assert_eq!(hoisting.hoist[0].start_time, Some(0.5));
@@ -454,12 +477,17 @@ acceleration = 0.5
         let toml::Value::Array(moves) = &hoisting["hoist"] else {
             panic!("hoist is not an array of tables");
         };
-        let hoist = [("hoist".to_string(), moves[0].clone())];
+        let robust = parse(&robust_full()).unwrap().problem;
+        let robust = toml::Table::try_from(&robust).unwrap();
+        let more = [
+            ("hoist".to_string(), moves[0].clone()),
+            ("robust".to_string(), robust["robust"].clone()),
+        ];
         let mut fields = 0;
         for (table, values) in problem
             .iter()
             .chain(&setup)
-            .chain(hoist.iter().map(|(k, v)| (k, v)))
+            .chain(more.iter().map(|(k, v)| (k, v)))
         {
             let toml::Value::Table(values) = values else {
                 panic!("{table} is not a table");
@@ -490,9 +518,10 @@ acceleration = 0.5
                 let mut table = "";
                 let mut line_number = 0;
                 // The first [[hoist]] table's keys, as hoist[1].
-                let source = match t.repeated {
-                    true => hoisting_full(),
-                    false => FULL.to_string(),
+                let source = match (t.repeated, t.name) {
+                    (true, _) => hoisting_full(),
+                    (false, "robust") => robust_full(),
+                    (false, _) => FULL.to_string(),
                 };
                 let mut seen = 0;
                 let text: Vec<String> = source

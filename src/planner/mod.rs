@@ -8,6 +8,7 @@
 pub mod lp;
 pub mod plan;
 pub mod refine;
+pub mod robust;
 pub mod search;
 pub mod settings;
 pub mod verify;

@@ -27,6 +27,7 @@ use crate::crane::trajectory::Trajectory;
 use crate::error::Error;
 use crate::planner::lp::{dynamics_only, ClarabelBackend, LpBackend, StructuredBackend};
 use crate::planner::refine::{refine, NonlinearReport};
+use crate::planner::robust::{self, RobustReport};
 use crate::planner::search::{
     minimum_horizon, Certificate, HorizonOracle, NoPlanEvidence, SearchFailure, SearchOutcome,
     Solve, Strategy, Work,
@@ -97,6 +98,8 @@ pub struct Optimal {
     pub inputs: Vec<f64>,
     /// What refining on the nonlinear crane cost (`planner.model = "nonlinear"` only).
     pub nonlinear: Option<NonlinearReport>,
+    /// The range of rope lengths the plan holds, proven (`[robust]` only).
+    pub robust: Option<RobustReport>,
 }
 
 /// Nothing arrives within the cap.
@@ -276,8 +279,14 @@ pub fn plan_with_backends(
         ));
     };
     let work = Work::new(settings);
-    let oracle = HorizonOracle::new(problem, backends, &work);
-    let outcome = match minimum_horizon(problem, &oracle, strategy) {
+    let (searched, robust) = match problem.robust {
+        Some(_) => robust::search(problem, backends, &work, strategy),
+        None => {
+            let oracle = HorizonOracle::new(problem, backends, &work);
+            (minimum_horizon(problem, &oracle, strategy), None)
+        }
+    };
+    let outcome = match searched {
         SearchOutcome::Found { certificate, plan }
             if problem.planner.model == SwingModel::Nonlinear && certificate.samples > 0 =>
         {
@@ -302,6 +311,7 @@ pub fn plan_with_backends(
                     verification: refined.plan.verification,
                     inputs: refined.plan.inputs,
                     nonlinear: Some(refined.report),
+                    robust: None,
                 })),
                 Err(failure) => Outcome::SolverFailure(failure),
             }
@@ -314,6 +324,7 @@ pub fn plan_with_backends(
                 verification: plan.verification,
                 inputs: plan.inputs,
                 nonlinear: None,
+                robust,
             }))
         }
         SearchOutcome::NoPlan {

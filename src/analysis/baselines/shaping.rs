@@ -65,7 +65,7 @@ pub fn shaped_motion(problem: &Problem, shaper: Shaper) -> Result<Motion, Unavai
     let rigid = rigid_body_motion(problem)?;
     let frequencies = match DoublePendulum::of(&problem.crane) {
         Some(double) => double.mode_frequencies().to_vec(),
-        None => vec![problem.swing_frequency()],
+        None => vec![problem.crane.fastest_mode()],
     };
     Ok(frequencies
         .into_iter()

@@ -16,7 +16,12 @@
 //!   `limit_shortfall`, `sign_only` and the `farkas` check; with hoisting
 //!   `hoist_end_samples`, the first sample after the last hoist move, and when that is `N*`
 //!   no LP evidence at `N* − 1`: the rule rules it out), `nonlinear` (when refined for
-//!   eq. 1), and `trajectory` (`t`, `x`, `v`, `theta`, `omega`, `theta2` and `omega2` on the
+//!   eq. 1), `robust` (with `[robust]`: `rope_length_min`, `rope_length_max`,
+//!   `residual_swing_limit`, `max_residual_swing` and `max_swing` (the proven bounds over the
+//!   range), `model_lengths` (the final LP's, the nominal first), `lower_bound_samples` and
+//!   `lower_bound_proven` (the relaxation's least horizon and whether its certificate one
+//!   below is proven), `evaluated_lengths`, and the sensitivity curve `lengths`,
+//!   `residual`), and `trajectory` (`t`, `x`, `v`, `theta`, `omega`, `theta2` and `omega2` on the
 //!   double pendulum, `a`, `jerk` in the jerk model, `rope_length` and `rope_rate` with
 //!   hoisting);
 //! * no plan: `message`, and `no_plan` (`max_samples`, `max_duration`, `evidence`) or
@@ -30,6 +35,7 @@
 use crate::crane::trajectory::Trajectory;
 use crate::planner::plan::{Outcome, Plan, Status};
 use crate::planner::refine::NonlinearReport;
+use crate::planner::robust::RobustReport;
 use crate::planner::search::{Infeasibility, NoPlanEvidence, Solve, Strategy};
 use crate::planner::verify::Verification;
 use crate::problem::Limits;
@@ -63,6 +69,8 @@ struct PlanJson<'a> {
     certificate: Option<CertificateJson<'a>>,
     #[serde(skip_serializing_if = "Option::is_none")]
     nonlinear: Option<&'a NonlinearReport>,
+    #[serde(skip_serializing_if = "Option::is_none")]
+    robust: Option<&'a RobustReport>,
     #[serde(skip_serializing_if = "Option::is_none")]
     message: Option<String>,
     #[serde(skip_serializing_if = "Option::is_none")]
@@ -125,6 +133,7 @@ pub fn plan_json(plan: &Plan, limits: &Limits) -> String {
             infeasible: c.infeasibility.as_ref(),
         }),
         nonlinear: optimal.and_then(|o| o.nonlinear.as_ref()),
+        robust: optimal.and_then(|o| o.robust.as_ref()),
         message: plan.message(),
         no_plan: match &plan.outcome {
             Outcome::Infeasible(no) => Some(NoPlanJson {

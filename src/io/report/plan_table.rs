@@ -59,6 +59,30 @@ fn summary(plan: &Plan, optimal: &Optimal, problem: &Problem) -> Vec<String> {
             approx(nl.extra_time)
         ));
     }
+    if let Some(r) = &optimal.robust {
+        let bound = match (r.lower_bound_samples, r.lower_bound_proven) {
+            (Some(n), true) => {
+                format!("no plan holding the range arrives in fewer than {n} samples (proven)")
+            }
+            (Some(n), false) => format!("the relaxation's least horizon is {n} samples (unproven)"),
+            (None, _) => "no lower bound (its search gave no answer)".to_string(),
+        };
+        lines.extend([
+            format!(
+                "  rope lengths      {} to {} m proven: residual swing <= {} deg (limit {} deg), \
+                 swing <= {} deg",
+                approx(r.rope_length_min),
+                approx(r.rope_length_max),
+                fixed(r.max_residual_swing.to_degrees(), 4),
+                fixed(r.residual_swing_limit.to_degrees(), 4),
+                fixed(r.max_swing.to_degrees(), 4),
+            ),
+            format!(
+                "  robust LP         {} model lengths, {bound}",
+                r.model_lengths.len()
+            ),
+        ]);
+    }
     let fallback = match stats.fallback_solves {
         0 => String::new(),
         n => format!(", {n} answered by a fallback backend"),

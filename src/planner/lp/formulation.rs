@@ -119,15 +119,22 @@ pub struct HorizonLp {
 }
 
 /// The initial state `q0` of `problem` in its layout ([`crate::crane::state_layout`]); the
-/// start's swing is the first block's (the others start at rest).
+/// start's swing is the first block's (the double pendulum's payload starts at rest), and
+/// every block's of a robust plan (the rope's angle is measured, whatever its length).
 pub fn start_state(problem: &Problem) -> DVector<f64> {
     let layout = crate::crane::state_layout(problem);
     let s = &problem.start;
     let mut q = DVector::zeros(layout.dim());
     q[layout.position()] = s.position;
     q[layout.velocity()] = s.velocity;
-    q[layout.swing(0)] = s.swing_angle;
-    q[layout.rate(0)] = s.swing_rate;
+    let swinging = match problem.robust {
+        Some(_) => layout.blocks,
+        None => 1,
+    };
+    for b in 0..swinging {
+        q[layout.swing(b)] = s.swing_angle;
+        q[layout.rate(b)] = s.swing_rate;
+    }
     if let Some(acc) = layout.acceleration() {
         q[acc] = s.acceleration;
     }
@@ -141,6 +148,11 @@ pub fn target_state(problem: &Problem) -> DVector<f64> {
     q[layout.position()] = problem.target.position;
     q
 }
+
+/// Sides of the polygon that holds a robust model length's residual swing
+/// ([`HorizonLp`]'s residual rows): 16 sides keep the circle of radius `ρ` inside and lose at
+/// most `1 − cos(π/16) ≈ 1.9 %` of the circle of radius `ρ / cos(π/16)` around them.
+pub const RESIDUAL_SIDES: usize = 16;
 
 /// The nonzeros of a problem's LP as a function of its horizon, known before the LP is built:
 /// every sample but the first and the last adds the same rows, so past the first few the
@@ -220,6 +232,10 @@ impl HorizonLp {
                 stages: Some(StageLayout {
                     horizon,
                     state_dim: n,
+                    free_at_arrival: {
+                        let free = layout.free_at_arrival();
+                        (free.start, free.end)
+                    },
                 }),
             },
             variable_bounds: Vec::new(),
@@ -229,6 +245,7 @@ impl HorizonLp {
         };
         this.add_dynamics(problem, dynamics);
         this.add_bounds(problem, intersample);
+        this.add_residual_rows(problem, dynamics);
         // The check points of a linearization are its caller's: the invariant model's would
         // bound the linear crane's swing, not the linearization's. A hoisting rope's are in
         // `intersample` ([`Intersample::hoisting`]).
@@ -290,6 +307,9 @@ impl HorizonLp {
             let (g, h) = (dynamics.g(k), dynamics.h(k));
             let offset = dynamics.deviation_offset(k, &self.target);
             for i in 0..n {
+                if k + 1 == horizon && self.layout.free_at_arrival().contains(&i) {
+                    continue;
+                }
                 let mut rhs = if k == 0 { deviation0[i] / s[i] } else { 0.0 };
                 if let Some(d) = &offset {
                     rhs += d[i] / s[i];
@@ -306,6 +326,53 @@ impl HorizonLp {
                 let u = self.input_index(k);
                 let coef = -h[i] * self.input_scale / s[i];
                 self.lp.equalities.add(row, u, coef);
+            }
+        }
+    }
+
+    /// The residual swing of every block free at arrival (a robust model length `l_m`):
+    /// its amplitude `√(θ_N² + (l_m/g) ω_N²)` at most `ρ = robust.residual_swing`, held by
+    /// the `K =` [`RESIDUAL_SIDES`] rows `cos φ_j θ_N + sin φ_j √(l_m/g) ω_N ≤ ρ`,
+    /// `φ_j = 2π j / K`: a polygon around the circle of radius `ρ` in `(θ, √(l/g) ω)`, inside
+    /// the circle of radius `ρ / cos(π/K)`. With `q_N = G_{N−1} q_{N−1} + H_{N−1} u_{N−1}`
+    /// each row sits on step `N − 1`; each is divided by `ρ` and relaxed by `t ρ` in the
+    /// margin LP, like a limit.
+    fn add_residual_rows(&mut self, problem: &Problem, dynamics: Dynamics) {
+        let (Some(robust), free) = (&problem.robust, self.layout.free_at_arrival()) else {
+            return;
+        };
+        if free.is_empty() {
+            return;
+        }
+        let (n, last) = (self.state_dim, self.horizon - 1);
+        let (g, h) = (dynamics.g(last), dynamics.h(last));
+        let lengths = problem.model_lengths();
+        // Each row divided by ρ, so that it is of order one like the scaled limit rows.
+        let rho = robust.residual_swing;
+        // At N = 1, q_{N−1} is the start: a constant, in the right-hand side.
+        let start = (last == 0).then(|| g * (start_state(problem) - &self.target));
+        let first_free = self.layout.blocks - self.layout.free_blocks;
+        for (block, length) in lengths.iter().enumerate().skip(first_free) {
+            let (theta, omega) = (self.layout.swing(block), self.layout.rate(block));
+            let stretch = (length / problem.crane.gravity).sqrt();
+            for j in 0..RESIDUAL_SIDES {
+                let phi = std::f64::consts::TAU * j as f64 / RESIDUAL_SIDES as f64;
+                let (c, d) = (phi.cos() / rho, phi.sin() * stretch / rho);
+                let constant = start.as_ref().map_or(0.0, |q| c * q[theta] + d * q[omega]);
+                let row = self.lp.inequalities.push_row(1.0 - constant);
+                for col_state in 0..n {
+                    let coef = c * g[(theta, col_state)] + d * g[(omega, col_state)];
+                    if let (Some(col), true) = (self.state_index(last, col_state), coef != 0.0) {
+                        self.lp
+                            .inequalities
+                            .add(row, col, coef * self.state_scale[col_state]);
+                    }
+                }
+                let coef = c * h[theta] + d * h[omega];
+                self.lp
+                    .inequalities
+                    .add(row, self.input_index(last), coef * self.input_scale);
+                self.lp.relaxation_weights.push(relaxation(1.0));
             }
         }
     }

@@ -25,8 +25,10 @@ use nalgebra::{DMatrix, DVector};
 pub const STEERABLE: f64 = 1e-13;
 
 /// Changes `inputs` so that `dynamics` (its maps `G_k`, `H_k`; the constants are not read)
-/// from `start` ends at `target` (module docs). Leaves them as they are when the horizon is
-/// too short to steer every state (`W` singular).
+/// from `start` ends at `target` (module docs) in every component outside `free` (the robust
+/// model lengths, which end inside their residual swing, not at rest: `δ`, `r_k` and `W` are
+/// restricted to the others). Leaves them as they are when the horizon is too short to steer
+/// every held state (`W` singular).
 pub fn land(
     dynamics: Dynamics,
     start: &DVector<f64>,
@@ -34,21 +36,23 @@ pub fn land(
     state_scale: &[f64],
     input_scale: f64,
     inputs: &mut [f64],
+    free: std::ops::Range<usize>,
 ) {
-    let n = start.len();
+    let held: Vec<usize> = (0..start.len()).filter(|i| !free.contains(i)).collect();
+    let (dim, n) = (start.len(), held.len());
     let horizon = inputs.len();
-    let unscale = DVector::from_iterator(n, state_scale.iter().map(|s| 1.0 / s));
+    let unscale = DVector::from_iterator(n, held.iter().map(|&i| 1.0 / state_scale[i]));
     // r_k for every k, one after the other in one buffer (no allocation per sample).
     let mut columns = vec![0.0; horizon * n];
     let mut store = |k: usize, effect: &DVector<f64>| {
-        for i in 0..n {
-            columns[k * n + i] = effect[i] * unscale[i] * input_scale;
+        for (c, &i) in held.iter().enumerate() {
+            columns[k * n + c] = effect[i] * unscale[c] * input_scale;
         }
     };
     match dynamics {
         // One map: `r_k ∝ G^{N−1−k} H`, one matrix-vector product per sample.
         Dynamics::Invariant(model) => {
-            let (mut effect, mut next) = (model.h.clone(), DVector::zeros(n));
+            let (mut effect, mut next) = (model.h.clone(), DVector::zeros(dim));
             for k in (0..horizon).rev() {
                 store(k, &effect);
                 next.gemv(1.0, &model.g, &effect, 0.0);
@@ -57,8 +61,8 @@ pub fn land(
         }
         // Maps that vary: `r_k ∝ P_k H_k` with the product `P_k = G_{N−1} ⋯ G_{k+1}`.
         _ => {
-            let (mut after, mut next) = (DMatrix::identity(n, n), DMatrix::zeros(n, n));
-            let mut effect = DVector::zeros(n);
+            let (mut after, mut next) = (DMatrix::identity(dim, dim), DMatrix::zeros(dim, dim));
+            let mut effect = DVector::zeros(dim);
             for k in (0..horizon).rev() {
                 effect.gemv(1.0, &after, dynamics.h(k), 0.0);
                 store(k, &effect);
@@ -83,7 +87,7 @@ pub fn land(
         return;
     }
     // Two passes: the second removes what rounding left of the first.
-    let (mut q, mut stepped) = (DVector::zeros(n), DVector::zeros(n));
+    let (mut q, mut stepped) = (DVector::zeros(dim), DVector::zeros(dim));
     for _ in 0..2 {
         q.copy_from(start);
         for (k, &u) in inputs.iter().enumerate() {
@@ -91,7 +95,12 @@ pub fn land(
             stepped.axpy(u, dynamics.h(k), 1.0);
             std::mem::swap(&mut q, &mut stepped);
         }
-        let miss = (&q - target).component_mul(&unscale);
+        let miss = DVector::from_iterator(
+            n,
+            held.iter()
+                .zip(unscale.iter())
+                .map(|(&i, u)| (q[i] - target[i]) * u),
+        );
         if miss.amax() == 0.0 || !miss.iter().all(|m| m.is_finite()) {
             return;
         }
@@ -136,6 +145,7 @@ mod tests {
             &scales,
             1.0,
             &mut inputs,
+            0..0,
         );
         let mut q = start.clone();
         for &u in &inputs {
@@ -175,6 +185,7 @@ mod tests {
             &[1.0, 1.0, 0.1, 0.3],
             1.0,
             &mut inputs,
+            0..0,
         );
         assert!((run(&inputs) - &target).amax() < 1e-12);
     }
@@ -195,6 +206,7 @@ mod tests {
             &[1.0; 4],
             1.0,
             &mut inputs,
+            0..0,
         );
         assert_eq!(inputs, vec![0.5, -0.5]);
     }

@@ -129,13 +129,42 @@ impl FeasibilityLp {
 /// time as `u_0, q_1, u_1, …, q_{N−1}, u_{N−1}` (`q_k ∈ ℝⁿ`), equality row `k n + i` the
 /// dynamics `q_{k+1,i} − (G_k q_k + H_k u_k)_i = c_{k,i}` (with coefficient 1 on
 /// `q_{k+1,i}`, absent for `k = N − 1` where `q_N` is the constant target), and every
-/// inequality row within one stage `(q_k, u_k)`.
+/// inequality row within one stage `(q_k, u_k)`. The components `free_at_arrival` of `q_N`
+/// are not held at the target: step `N − 1` has no rows for them (its rows are those of the
+/// other components, in order), and rows on `q_N` are written on `(q_{N−1}, u_{N−1})`.
 #[derive(Debug, Clone, Copy, PartialEq, Eq)]
 pub struct StageLayout {
     /// Horizon `N` (samples).
     pub horizon: usize,
     /// State dimension `n`.
     pub state_dim: usize,
+    /// The components `start .. end` of `q_N` that are free (`0 .. 0`: none).
+    pub free_at_arrival: (usize, usize),
+}
+
+impl StageLayout {
+    /// Whether component `i` of `q_N` is free.
+    pub fn free(&self, i: usize) -> bool {
+        (self.free_at_arrival.0..self.free_at_arrival.1).contains(&i)
+    }
+
+    /// The number of dynamics rows: `N n` less the free components.
+    pub fn dynamics_rows(&self) -> usize {
+        self.horizon * self.state_dim - (self.free_at_arrival.1 - self.free_at_arrival.0)
+    }
+
+    /// Step `k` and component `i` of dynamics row `r`.
+    pub fn dynamics_row(&self, r: usize) -> (usize, usize) {
+        let n = self.state_dim;
+        let (k, i) = (r / n, r % n);
+        let (start, end) = self.free_at_arrival;
+        if k + 1 < self.horizon || i < start {
+            (k, i)
+        } else {
+            // In the last step the free components have no rows.
+            (self.horizon - 1, i + (end - start))
+        }
+    }
 }
 
 /// Why an LP's rows do not have the structure its [`StageLayout`] claims.

@@ -36,6 +36,16 @@ pub enum FailureCause {
     },
     /// The nonlinear refinement gave no plan.
     Refinement(RefineFailure),
+    /// A robust plan's range of rope lengths could not be proven
+    /// ([`crate::planner::robust`]).
+    RobustUnproven {
+        /// The lengths the last LP held.
+        model_lengths: usize,
+        /// The largest bound found on the swing over the range (rad).
+        max_swing: f64,
+        /// The largest bound found on the residual swing (rad).
+        max_residual: f64,
+    },
 }
 
 /// One backend's try at a horizon that gave nothing usable.
@@ -137,6 +147,17 @@ impl fmt::Display for FailureCause {
                  fewer rows per sample (planner.between_samples = false) make it smaller"
             ),
             FailureCause::Refinement(r) => write!(f, "nonlinear refinement: {r}"),
+            FailureCause::RobustUnproven {
+                model_lengths,
+                max_swing,
+                max_residual,
+            } => write!(
+                f,
+                "the range of rope lengths is not proven with {model_lengths} model lengths \
+                 (bounds found: swing {} rad, residual swing {} rad)",
+                crate::numbers::sci(*max_swing, 3),
+                crate::numbers::sci(*max_residual, 3)
+            ),
         }
     }
 }

@@ -136,7 +136,8 @@ impl<'a> HorizonOracle<'a> {
         let lp = self.build(samples)?;
         let mut attempts = Vec::new();
         let mut unproven = None;
-        if samples <= lp.state_dim {
+        // The dynamics alone decide only when every component of q_N is held.
+        if samples <= lp.state_dim && lp.layout.free_at_arrival().is_empty() {
             if let Some(decided) = self.dynamics_only(&lp)? {
                 return Ok(decided);
             }
@@ -318,6 +319,7 @@ impl<'a> HorizonOracle<'a> {
                     &lp.state_scale,
                     lp.input_scale,
                     &mut inputs,
+                    lp.layout.free_at_arrival(),
                 );
                 match verify(self.problem, inputs) {
                     Ok(plan) => Checked::Feasible(Box::new(plan), -margin),

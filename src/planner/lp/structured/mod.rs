@@ -610,9 +610,10 @@ where
             z: self.lp.flatten(&self.y),
             dual: FarkasCertificate {
                 y_eq: self
-                    .nu
+                    .lp
+                    .dynamics_multipliers(&self.nu)
                     .iter()
-                    .flat_map(|v| v.iter().map(|x| x / c))
+                    .map(|x| x / c)
                     .collect(),
                 y_le: self
                     .lp

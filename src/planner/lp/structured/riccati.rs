@@ -216,6 +216,14 @@ where
                 schur[(i + 1, j + 1)] = m_rho[(i, j)];
             }
         }
+        // A free component of ζ_N has no condition: its row and column are 0 (its rows of
+        // A_{N−1}, B_{N−1} are), and the pinned 1 makes its multiplier 0.
+        let (start, end) = lp.free_at_arrival;
+        for i in start..end {
+            schur.row_mut(i + 1).fill(0.0);
+            schur.column_mut(i + 1).fill(0.0);
+            schur[(i + 1, i + 1)] = 1.0;
+        }
         for i in 0..=n {
             let d = schur[(i, i)].abs().sqrt();
             self.schur_scale[i] = if d > 0.0 && d.is_finite() { d } else { 1.0 };
@@ -410,6 +418,7 @@ mod tests {
             weight: Vec::new(),
             stage_start: vec![0],
             order: Vec::new(),
+            free_at_arrival: (0, 0),
         };
         for _ in 0..horizon {
             for _ in 0..5 {

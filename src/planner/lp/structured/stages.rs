@@ -98,6 +98,9 @@ where
     pub stage_start: Vec<usize>,
     /// The LP's index of each row.
     pub order: Vec<usize>,
+    /// The components of `ζ_N` not held at 0 (`start .. end`; [`StageLayout`]): `A_{N−1}`,
+    /// `B_{N−1}` and `c_{N−1}` are 0 in their rows, and their terminal multipliers are 0.
+    pub free_at_arrival: (usize, usize),
 }
 
 /// `(stage, local coordinate)` of variable `g`.
@@ -133,7 +136,7 @@ where
             });
         }
         let eq = &lp.equalities;
-        if eq.len() != horizon * n {
+        if eq.len() != layout.dynamics_rows() {
             return Err(StageFormError::DynamicsRows {
                 rows: eq.len(),
                 horizon,
@@ -142,11 +145,13 @@ where
         }
         let mut a = vec![zeros_matrix(dim); horizon];
         let mut b = vec![zeros(dim); horizon];
-        let c = (0..horizon)
-            .map(|k| Vector::from_fn_generic(dim, U1, |i, _| eq.rhs[k * n + i]))
-            .collect();
+        let mut c = vec![zeros(dim); horizon];
+        for (r, &rhs) in eq.rhs.iter().enumerate() {
+            let (k, i) = layout.dynamics_row(r);
+            c[k][i] = rhs;
+        }
         for ((&r, &g), &v) in eq.row.iter().zip(&eq.col).zip(&eq.val) {
-            let (k, i) = (r / n, r % n);
+            let (k, i) = layout.dynamics_row(r);
             match locate(g, n) {
                 (s, j) if s == k + 1 && j == i && v == 1.0 => {}
                 (s, j) if s == k && j < n => a[k][(i, j)] = -v,
@@ -200,6 +205,7 @@ where
             weight: order.iter().map(|&r| lp.relaxation_weights[r]).collect(),
             stage_start,
             order,
+            free_at_arrival: layout.free_at_arrival,
         })
     }
 
@@ -257,6 +263,22 @@ where
                 out.u += a.u * alpha;
             }
         }
+    }
+
+    /// The multipliers of the LP's dynamics rows from the stage multipliers `ν_k` (the free
+    /// components of the last step have no rows).
+    pub fn dynamics_multipliers(&self, nu: &[Vector<D>]) -> Vec<f64> {
+        let (start, end) = self.free_at_arrival;
+        let last = self.horizon - 1;
+        nu.iter()
+            .enumerate()
+            .flat_map(|(k, v)| {
+                v.iter()
+                    .enumerate()
+                    .filter(move |(i, _)| k < last || !(start..end).contains(i))
+                    .map(|(_, x)| *x)
+            })
+            .collect()
     }
 
     /// Values over the LP's rows from values over the stored rows.

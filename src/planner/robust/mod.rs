@@ -1,0 +1,172 @@
+//! Robust plans: every rope length of `[robust]`'s range, held by an exchange method and
+//! proven over the whole range.
+//!
+//! The LP can hold finitely many lengths: one uncoupled pendulum block per model length, all
+//! driven by the same trolley (`crane::linear_model`), the nominal block at rest at arrival
+//! and every other one inside its residual-swing polygon (`planner::lp::formulation`). The
+//! exchange method starts from the nominal length and the range's ends, plans the minimum
+//! time, checks the plan on the whole range ([`interval`]), and adds the worst length it
+//! finds, until the range is proven or [`MAX_MODEL_LENGTHS`] lengths are held.
+//!
+//! The planning LP holds the limits with room, [`MODEL_MARGIN`] less than the limits (and the
+//! residual polygon inside the circle of that radius), so that the proof between the model
+//! lengths, which needs the grid values a little below the limits, can succeed. The LP on
+//! the same lengths with the limits themselves and the polygon around the residual circle
+//! is a relaxation of the range's problem: its least horizon is a lower bound on any plan's
+//! that holds the range (`robust.lower_bound_samples`), with its Farkas certificate.
+
+pub mod interval;
+
+use crate::planner::lp::formulation::RESIDUAL_SIDES;
+use crate::planner::lp::LpBackend;
+use crate::planner::search::{
+    minimum_horizon, FailureCause, HorizonOracle, SearchFailure, SearchOutcome, Strategy, Work,
+};
+use crate::problem::Problem;
+use interval::IntervalCheck;
+use serde::Serialize;
+
+/// The most rope lengths one LP holds (the nominal included).
+pub const MAX_MODEL_LENGTHS: usize = 12;
+/// The planning LP holds the swing limit and the residual swing this fraction below the
+/// limits at its model lengths (module docs).
+pub const MODEL_MARGIN: f64 = 0.01;
+/// Rope lengths of the reported sensitivity curve (`robust.lengths`, `robust.residual`).
+pub const CURVE_POINTS: usize = 101;
+
+/// What a robust plan holds, and how it is proven; serialized as the JSON report's `robust`
+/// object, field for field.
+#[derive(Debug, Clone, PartialEq, Serialize)]
+#[non_exhaustive]
+pub struct RobustReport {
+    /// The shortest true length (m).
+    pub rope_length_min: f64,
+    /// The longest true length (m).
+    pub rope_length_max: f64,
+    /// The residual swing allowed (rad).
+    pub residual_swing_limit: f64,
+    /// The proven bound on the residual swing amplitude over the range (rad).
+    pub max_residual_swing: f64,
+    /// The proven bound on the swing at the samples over the range (rad).
+    pub max_swing: f64,
+    /// The lengths of the final LP (m), the nominal first.
+    pub model_lengths: Vec<f64>,
+    /// The least horizon of the relaxation on the final lengths: no plan holding the range
+    /// arrives sooner (samples); `None` when that search gave no answer.
+    pub lower_bound_samples: Option<usize>,
+    /// Whether the relaxation's infeasibility one sample below is proven (Farkas).
+    pub lower_bound_proven: bool,
+    /// Lengths evaluated by the proof.
+    pub evaluated_lengths: usize,
+    /// [`CURVE_POINTS`] lengths across the range (m).
+    pub lengths: Vec<f64>,
+    /// The residual amplitude at each of `lengths` (rad).
+    pub residual: Vec<f64>,
+}
+
+/// The robust search's answer: the plan's search outcome and, with a plan, its report.
+pub(crate) fn search(
+    problem: &Problem,
+    backends: &[&dyn LpBackend],
+    work: &Work,
+    strategy: Strategy,
+) -> (SearchOutcome, Option<RobustReport>) {
+    let robust = problem.robust.as_ref().expect("a robust problem");
+    let mut lengths = problem.model_lengths();
+    for end in [robust.rope_length_min, robust.rope_length_max] {
+        if !lengths.contains(&end) {
+            lengths.push(end);
+        }
+    }
+    loop {
+        let planned = with_lengths(problem, &lengths, true);
+        let oracle = HorizonOracle::new(&planned, backends, work);
+        let (certificate, plan) = match minimum_horizon(&planned, &oracle, strategy) {
+            SearchOutcome::Found { certificate, plan } => (certificate, plan),
+            other => return (other, None),
+        };
+        let check = interval::check(problem, &plan.inputs);
+        if check.proven {
+            let report = report(
+                problem,
+                backends,
+                work,
+                strategy,
+                &lengths,
+                &plan.inputs,
+                &check,
+            );
+            return (SearchOutcome::Found { certificate, plan }, Some(report));
+        }
+        let held = |l: f64| lengths.iter().any(|m| (m - l).abs() <= 1e-9 * l);
+        match check.worst_length {
+            Some(l) if lengths.len() < MAX_MODEL_LENGTHS && !held(l) => lengths.push(l),
+            _ => {
+                let failure = SearchFailure {
+                    samples: certificate.samples,
+                    cause: FailureCause::RobustUnproven {
+                        model_lengths: lengths.len(),
+                        max_swing: check.max_swing,
+                        max_residual: check.max_residual,
+                    },
+                };
+                return (SearchOutcome::Failed(failure), None);
+            }
+        }
+    }
+}
+
+/// `problem` with the LP's model lengths `lengths` (the nominal first); `margin`: the
+/// planning LP's limits ([`MODEL_MARGIN`] below, the polygon inside the residual circle),
+/// otherwise the relaxation's (the limits, the polygon around the circle).
+fn with_lengths(problem: &Problem, lengths: &[f64], margin: bool) -> Problem {
+    let mut p = problem.clone();
+    let robust = p.robust.as_mut().expect("a robust problem");
+    robust.model_lengths = lengths[1..].to_vec();
+    if margin {
+        let inside = (std::f64::consts::PI / RESIDUAL_SIDES as f64).cos();
+        robust.residual_swing *= inside * (1.0 - MODEL_MARGIN);
+        p.limits.swing_angle *= 1.0 - MODEL_MARGIN;
+    }
+    p
+}
+
+fn report(
+    problem: &Problem,
+    backends: &[&dyn LpBackend],
+    work: &Work,
+    strategy: Strategy,
+    lengths: &[f64],
+    inputs: &[f64],
+    check: &IntervalCheck,
+) -> RobustReport {
+    let robust = problem.robust.as_ref().expect("a robust problem");
+    let relaxed = with_lengths(problem, lengths, false);
+    let oracle = HorizonOracle::new(&relaxed, backends, work);
+    let (lower_bound_samples, lower_bound_proven) =
+        match minimum_horizon(&relaxed, &oracle, strategy) {
+            SearchOutcome::Found { certificate, .. } => (
+                Some(certificate.samples),
+                certificate.samples == 0
+                    || certificate.infeasibility.is_some_and(|i| i.farkas.proven),
+            ),
+            _ => (None, false),
+        };
+    let (lo, hi) = (robust.rope_length_min, robust.rope_length_max);
+    let curve: Vec<f64> = (0..CURVE_POINTS)
+        .map(|i| lo + (hi - lo) * i as f64 / (CURVE_POINTS - 1) as f64)
+        .collect();
+    RobustReport {
+        rope_length_min: lo,
+        rope_length_max: hi,
+        residual_swing_limit: robust.residual_swing,
+        max_residual_swing: check.max_residual,
+        max_swing: check.max_swing,
+        model_lengths: lengths.to_vec(),
+        lower_bound_samples,
+        lower_bound_proven,
+        evaluated_lengths: check.evaluated,
+        residual: interval::residuals(problem, inputs, &curve),
+        lengths: curve,
+    }
+}

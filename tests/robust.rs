@@ -1,0 +1,326 @@
+//! Robust plans (`[robust]`): the example on both methods, the range checked by an independent
+//! integration at many more lengths than the proof evaluates, the nominal plan's fragility that
+//! motivates it, the jerk model, the refusals, and random problems.
+
+mod common;
+
+use common::{craneplan, example, example_path, json};
+use craneplan::planner::robust::interval;
+use craneplan::problem::{Crane, Limits, Robust};
+use craneplan::{plan_by, Method, Problem, Status};
+use proptest::prelude::*;
+use serde_json::Value;
+
+fn column(doc: &Value, name: &str) -> Vec<f64> {
+    doc["trajectory"][name]
+        .as_array()
+        .unwrap_or_else(|| panic!("no column {name}"))
+        .iter()
+        .map(|v| v.as_f64().unwrap())
+        .collect()
+}
+
+/// The largest swing at the samples and the residual amplitude at arrival of the linearized
+/// pendulum of length `l` under the trolley acceleration `a(t)`, piecewise linear between the
+/// samples `t_k = k T` with values `acc[k]` at their start and slopes `jerk[k]` (0 in the
+/// acceleration model), from the swing `start`: RK4 with 64 steps per sample, in this test,
+/// sharing nothing with the planner or its proof.
+fn integrate(acc: &[f64], jerk: &[f64], t: f64, l: f64, start: (f64, f64)) -> (f64, f64) {
+    let g = 9.8;
+    let (mut th, mut om) = start;
+    let mut largest = th.abs();
+    let h = t / 64.0;
+    let f = |th: f64, a: f64| -(g / l) * th - a / l;
+    for k in 0..acc.len() - 1 {
+        for s in 0..64 {
+            let a0 = acc[k] + jerk[k] * s as f64 * h;
+            let (am, a1) = (a0 + jerk[k] * h / 2.0, a0 + jerk[k] * h);
+            let k1 = (om, f(th, a0));
+            let k2 = (om + h / 2.0 * k1.1, f(th + h / 2.0 * k1.0, am));
+            let k3 = (om + h / 2.0 * k2.1, f(th + h / 2.0 * k2.0, am));
+            let k4 = (om + h * k3.1, f(th + h * k3.0, a1));
+            th += h / 6.0 * (k1.0 + 2.0 * k2.0 + 2.0 * k3.0 + k4.0);
+            om += h / 6.0 * (k1.1 + 2.0 * k2.1 + 2.0 * k3.1 + k4.1);
+        }
+        largest = largest.max(th.abs());
+    }
+    (largest, th.hypot(om * (l / g).sqrt()))
+}
+
+/// The JSON plan's acceleration and jerk columns as `integrate` reads them: in the
+/// acceleration model `a[k]` is held over sample `k`; in the jerk model `a` is the state and
+/// `jerk[k]` is held.
+fn drive(doc: &Value) -> (Vec<f64>, Vec<f64>) {
+    let acc = column(doc, "a");
+    let jerk = match doc["trajectory"].get("jerk") {
+        Some(_) => column(doc, "jerk"),
+        None => vec![0.0; acc.len()],
+    };
+    (acc, jerk)
+}
+
+#[test]
+fn the_papers_move_holds_every_rope_length_from_0_96_to_1_44_m_in_8_20_s() {
+    let path = example_path("robust-rope");
+    let run = |method: &str| {
+        let run = craneplan([
+            "plan",
+            path.to_str().unwrap(),
+            "--method",
+            method,
+            "--format",
+            "json",
+        ]);
+        assert_eq!(run.code, Some(0), "{}", run.stderr);
+        json(&run.stdout)
+    };
+    let (fast, reference) = (run("fast"), run("reference"));
+    for doc in [&fast, &reference] {
+        assert_eq!(doc["samples"], 410);
+        assert!((doc["arrival_time"].as_f64().unwrap() - 8.2).abs() < 1e-9);
+        assert_eq!(doc["certificate"]["farkas"]["proven"], true);
+        assert_eq!(doc["infeasible_samples"], 409);
+        let r = &doc["robust"];
+        assert_eq!(r["rope_length_min"], 0.96);
+        assert_eq!(r["rope_length_max"], 1.44);
+        assert_eq!(r["residual_swing_limit"], 0.004);
+        assert_eq!(r["lower_bound_samples"], 408);
+        assert_eq!(r["lower_bound_proven"], true);
+        assert!(r["max_residual_swing"].as_f64().unwrap() <= 0.004);
+        assert!(r["max_swing"].as_f64().unwrap() <= 0.1);
+        let lengths = r["model_lengths"].as_array().unwrap();
+        assert_eq!(lengths[0], 1.2);
+        assert!(lengths.len() >= 3 && lengths.len() <= 6, "{lengths:?}");
+        assert_eq!(r["lengths"].as_array().unwrap().len(), 101);
+        assert_eq!(r["residual"].as_array().unwrap().len(), 101);
+        // Within 2 % of the lower bound, as the issue asks.
+        let bound = r["lower_bound_samples"].as_f64().unwrap();
+        assert!(doc["samples"].as_f64().unwrap() <= 1.02 * bound);
+        // The nominal length arrives at rest.
+        let theta = column(doc, "theta");
+        assert!(theta.last().unwrap().abs() < 1e-9);
+    }
+    // 1001 lengths across the range, integrated independently: every one within both limits.
+    let (acc, jerk) = drive(&fast);
+    for i in 0..=1000 {
+        let l = 0.96 + 0.48 * i as f64 / 1000.0;
+        let (swing, residual) = integrate(&acc, &jerk, 0.02, l, (0.0, 0.0));
+        assert!(swing <= 0.1 * (1.0 + 1e-9), "l = {l}: swing {swing}");
+        assert!(
+            residual <= 0.004 * (1.0 + 1e-6),
+            "l = {l}: residual {residual}"
+        );
+    }
+    // The report's curve is what the integration finds.
+    let curve = &fast["robust"];
+    for i in [0, 17, 50, 83, 100] {
+        let l = curve["lengths"][i].as_f64().unwrap();
+        let reported = curve["residual"][i].as_f64().unwrap();
+        let (_, residual) = integrate(&acc, &jerk, 0.02, l, (0.0, 0.0));
+        assert!(
+            (reported - residual).abs() < 1e-9,
+            "l = {l}: {reported} vs {residual}"
+        );
+    }
+}
+
+#[test]
+fn the_nominal_plan_leaves_more_than_the_swing_limit_on_a_rope_20_percent_shorter() {
+    // The issue's motivation: the minimum-time plan for 1.2 m exactly leaves a residual swing
+    // amplitude of 0.115 rad on a rope 20 % shorter (more than the 0.1 rad swing limit) and
+    // 0.043 rad on one 20 % longer (the issue quotes about 0.12 rad for both).
+    let mut p = example("robust-rope");
+    p.robust = None;
+    let plan = plan_by(&p, Method::Fast).unwrap();
+    let inputs = &plan.optimal().unwrap().inputs;
+    let mut robust = example("robust-rope");
+    robust.robust.as_mut().unwrap().residual_swing = 0.1;
+    let ends = interval::residuals(&robust, inputs, &[0.96, 1.44]);
+    assert!((ends[0] - 0.115).abs() < 5e-4, "{ends:?}");
+    assert!((ends[1] - 0.043).abs() < 5e-4, "{ends:?}");
+    // And the proof refuses it: the check finds a length breaking the residual limit.
+    let check = interval::check(&example("robust-rope"), inputs);
+    assert!(!check.proven);
+    assert!(check.grid_max.1 > 0.1, "{check:?}");
+    assert!(check.worst_length.is_some());
+}
+
+#[test]
+fn the_jerk_model_holds_the_range_too() {
+    let mut p = example("robust-rope");
+    p.limits.jerk = Some(2.0);
+    let fast = plan_by(&p, Method::Fast).unwrap();
+    let reference = plan_by(&p, Method::Reference).unwrap();
+    let (f, r) = (fast.optimal().unwrap(), reference.optimal().unwrap());
+    assert_eq!(f.certificate.samples, r.certificate.samples);
+    for o in [f, r] {
+        let report = o.robust.as_ref().unwrap();
+        assert!(report.max_residual_swing <= 0.004 && report.max_swing <= 0.1);
+        assert!(o.certificate.infeasibility.unwrap().farkas.proven);
+        let bound = report.lower_bound_samples.unwrap();
+        assert!(
+            bound <= o.certificate.samples && o.certificate.samples as f64 <= 1.02 * bound as f64
+        );
+    }
+}
+
+#[test]
+fn a_swinging_start_swings_every_model_length() {
+    // The measured angle and rate are the rope's, whatever its length: every model block
+    // starts with them (a plan that started the others at rest fails the proof).
+    let mut p = example("robust-rope");
+    p.start.swing_angle = 0.05;
+    p.start.swing_rate = -0.1;
+    let plan = plan_by(&p, Method::Fast).unwrap();
+    assert_eq!(plan.status(), Status::Optimal, "{:?}", plan.message());
+    let o = plan.optimal().unwrap();
+    let report = o.robust.as_ref().unwrap();
+    assert!(report.max_residual_swing <= 0.004);
+    let tr = &o.trajectory;
+    let acc = &tr.a;
+    let jerk = vec![0.0; acc.len()];
+    for l in [0.96, 1.1, 1.3, 1.44] {
+        let (swing, residual) = integrate(acc, &jerk, 0.02, l, (0.05, -0.1));
+        assert!(
+            swing <= 0.1 * (1.0 + 1e-9) && residual <= 0.004 * (1.0 + 1e-6),
+            "l = {l}"
+        );
+    }
+}
+
+#[test]
+fn bad_ranges_and_unsupported_combinations_are_refused_with_the_key() {
+    type Change = Box<dyn Fn(&mut Problem)>;
+    let cases: Vec<(&str, Change)> = vec![
+        (
+            "robust.rope_length_min = 1.3: must be at most crane.rope_length = 1.2 m",
+            Box::new(|p| p.robust.as_mut().unwrap().rope_length_min = 1.3),
+        ),
+        (
+            "robust.rope_length_max = 1.1: must be at least crane.rope_length = 1.2 m",
+            Box::new(|p| p.robust.as_mut().unwrap().rope_length_max = 1.1),
+        ),
+        (
+            "robust.residual_swing = 0.2: must be at most limits.swing_angle = 0.1 rad",
+            Box::new(|p| p.robust.as_mut().unwrap().residual_swing = 0.2),
+        ),
+        (
+            "planner.model = \"nonlinear\": is not supported with [robust] yet",
+            Box::new(|p| p.planner.model = craneplan::problem::SwingModel::Nonlinear),
+        ),
+        (
+            "planner.between_samples = true: is not supported with [robust] yet",
+            Box::new(|p| p.planner.between_samples = true),
+        ),
+        (
+            "hoist[1].rope_length = 1: is not supported with [robust] yet",
+            Box::new(|p| p.hoist = vec![craneplan::problem::HoistMove::new(1.0, 0.5, 0.5)]),
+        ),
+        (
+            "planner.sample_period = 0.5: must be at most a quarter of the pendulum period",
+            Box::new(|p| p.planner.sample_period = 0.5),
+        ),
+    ];
+    for (expected, change) in cases {
+        let mut p = example("robust-rope");
+        change(&mut p);
+        let message = p.validate().unwrap_err().to_string();
+        assert!(
+            message.contains(expected),
+            "{message}\n  expected: {expected}"
+        );
+    }
+    let mut p = example("double-pendulum");
+    p.robust = Some(Robust::new(4.0, 6.0, 0.01));
+    let message = p.validate().unwrap_err().to_string();
+    assert!(
+        message.contains("crane.rigging_length = 1.5: is not supported with [robust] yet"),
+        "{message}"
+    );
+    // The sample period's rule names the shortest rope of the range.
+    let mut p = example("robust-rope");
+    p.planner.sample_period = 0.5;
+    let message = p.validate().unwrap_err().to_string();
+    assert!(
+        message.contains("robust.rope_length_min = 0.96 m"),
+        "{message}"
+    );
+    // In a file: the line and the exit code 2.
+    let text = std::fs::read_to_string(example_path("robust-rope"))
+        .unwrap()
+        .replace("rope_length_min = 0.96", "rope_length_min = 1.5");
+    let file = std::env::temp_dir().join(format!("craneplan-robust-{}.toml", std::process::id()));
+    std::fs::write(&file, text).unwrap();
+    let run = craneplan(["plan", file.to_str().unwrap()]);
+    std::fs::remove_file(&file).ok();
+    assert_eq!(run.code, Some(2));
+    assert!(
+        run.stderr
+            .contains("robust.rope_length_min = 1.5: must be at most crane.rope_length"),
+        "{}",
+        run.stderr
+    );
+}
+
+fn any_robust_problem() -> impl Strategy<Value = Problem> {
+    (
+        0.5f64..3.0,
+        0.5f64..6.0,
+        0.05f64..0.25,
+        0.05f64..0.25,
+        0.003f64..0.03,
+        any::<bool>(),
+        -0.02f64..0.02,
+    )
+        .prop_map(|(l, distance, below, above, residual, jerk, swing)| {
+            let mut p = Problem::new(
+                Crane::new(l, 9.8),
+                distance,
+                Limits::new(0.1, 1.5, 1.0),
+                0.05,
+            );
+            let shortest = l * (1.0 - below);
+            // A quarter of the shortest rope's period, at most.
+            let quarter = 0.25 * 2.0 * std::f64::consts::PI * (shortest / 9.8).sqrt();
+            p.planner.sample_period = p.planner.sample_period.min(0.9 * quarter);
+            if jerk {
+                p.limits.jerk = Some(2.0);
+            }
+            p.start.swing_angle = swing;
+            p.robust = Some(Robust::new(shortest, l * (1.0 + above), residual));
+            p
+        })
+}
+
+proptest! {
+    #![proptest_config(ProptestConfig { cases: 8, ..ProptestConfig::default() })]
+
+    #[test]
+    fn random_robust_problems_get_the_same_proven_minimum_on_both_methods(p in any_robust_problem()) {
+        prop_assert!(p.validate().is_ok(), "{:?}", p.validate());
+        let fast = plan_by(&p, Method::Fast).unwrap();
+        let reference = plan_by(&p, Method::Reference).unwrap();
+        prop_assert_eq!(fast.status(), Status::Optimal, "{:?}", fast.message());
+        prop_assert_eq!(reference.status(), Status::Optimal, "{:?}", reference.message());
+        let (f, r) = (fast.optimal().unwrap(), reference.optimal().unwrap());
+        prop_assert_eq!(f.certificate.samples, r.certificate.samples);
+        let range = p.robust.as_ref().unwrap();
+        let t = p.planner.sample_period;
+        for o in [f, r] {
+            prop_assert!(o.certificate.infeasibility.unwrap().farkas.proven);
+            let report = o.robust.as_ref().unwrap();
+            prop_assert!(report.max_residual_swing <= range.residual_swing);
+            prop_assert!(report.max_swing <= p.limits.swing_angle);
+            let bound = report.lower_bound_samples.unwrap();
+            prop_assert!(bound <= o.certificate.samples);
+            // The independent integration at the range's ends and middle.
+            let tr = &o.trajectory;
+            let jerk = tr.jerk.clone().unwrap_or_else(|| vec![0.0; tr.a.len()]);
+            for l in [range.rope_length_min, p.crane.rope_length, range.rope_length_max] {
+                let (swing, residual) = integrate(&tr.a, &jerk, t, l, (p.start.swing_angle, 0.0));
+                prop_assert!(swing <= p.limits.swing_angle * (1.0 + 1e-9), "l = {}: {}", l, swing);
+                prop_assert!(residual <= range.residual_swing * (1.0 + 1e-6), "l = {}: {}", l, residual);
+            }
+        }
+    }
+}
