@@ -1,8 +1,10 @@
 //! Whole-plan time (search, every LP, verification) on the paper's cases, the fast path
 //! against the straightforward one (Clarabel on every LP, plain bisection) in the same run.
 //! Also the double pendulum against the single pendulum of the same rope, and hoisting
-//! against the same move on a fixed rope.
-//! Run: `cargo bench --bench plan` (`-- double-pendulum` or `-- hoisting` for that group alone).
+//! against the same move on a fixed rope, and robust plans (`[robust]`) against the nominal
+//! plan, with the exchange method's own lengths and with 5 and 9 model lengths given.
+//! Run: `cargo bench --bench plan` (`-- double-pendulum`, `-- hoisting` or `-- robust` for that
+//! group alone).
 
 #[path = "../tests/common/mod.rs"]
 mod common;
@@ -67,11 +69,45 @@ fn hoisting(c: &mut Criterion) {
     group.finish();
 }
 
+/// The robust example (`examples/robust-rope.toml`, the whole plan: the exchange method, the
+/// proof, the lower bound's search and the nominal plan for the sensitivity curve) against
+/// the nominal plan of the same move, and with `m` model lengths given evenly across the
+/// range (the exchange then starts from them), all on the fast path.
+fn robust(c: &mut Criterion) {
+    let mut group = c.benchmark_group("robust");
+    group
+        .sample_size(10)
+        .warm_up_time(Duration::from_secs(1))
+        .measurement_time(Duration::from_secs(5));
+    let robust = common::example("robust-rope");
+    let mut nominal = robust.clone();
+    nominal.robust = None;
+    let mut problems = vec![
+        ("nominal".to_string(), nominal),
+        ("exchange".to_string(), robust.clone()),
+    ];
+    for m in [5, 9] {
+        let mut given = robust.clone();
+        let range = given.robust.as_mut().expect("robust");
+        let (lo, hi) = (range.rope_length_min, range.rope_length_max);
+        range.model_lengths = (0..m - 1)
+            .map(|i| lo + (hi - lo) * i as f64 / (m - 2) as f64)
+            .collect();
+        problems.push((format!("given-{m}"), given));
+    }
+    for (name, problem) in &problems {
+        group.bench_function(name.as_str(), |b| {
+            b.iter(|| plan_by(problem, Method::Fast).expect("valid"))
+        });
+    }
+    group.finish();
+}
+
 criterion_group! {
     name = benches;
     // No HTML plots: criterion draws them with plotters, whose text here is the embedded font
     // that only craneplan's plot module registers.
     config = Criterion::default().without_plots();
-    targets = paper_cases, double_pendulum, hoisting
+    targets = paper_cases, double_pendulum, hoisting, robust
 }
 criterion_main!(benches);

@@ -33,6 +33,7 @@ fn figure<'a>(series: &'a [Series<'a>], limits: &'a Limits) -> Figure<'a> {
         series,
         limits,
         target: None,
+        sensitivity: None,
     }
 }
 
@@ -47,6 +48,7 @@ fn problem_figure<'a>(
         series,
         limits: &problem.limits,
         target: Some(problem.target.position),
+        sensitivity: None,
     }
 }
 
@@ -425,6 +427,7 @@ fn the_header_holds_the_title_line_and_the_legend() {
             series: &series,
             limits: &limits,
             target: None,
+            sensitivity: None,
         },
     );
     let all = texts(&svg);
@@ -453,6 +456,7 @@ fn the_target_is_a_dotted_line_on_the_x_panel() {
         "none.svg",
         &Figure {
             target: None,
+            sensitivity: None,
             ..problem_figure("without", &series, &problem)
         },
     );

@@ -90,7 +90,7 @@ fn the_papers_move_holds_every_rope_length_from_0_96_to_1_44_m_in_8_20_s() {
         assert!(r["max_swing"].as_f64().unwrap() <= 0.1);
         let lengths = r["model_lengths"].as_array().unwrap();
         assert_eq!(lengths[0], 1.2);
-        assert!(lengths.len() >= 3 && lengths.len() <= 6, "{lengths:?}");
+        assert_eq!(lengths.len(), 4, "{lengths:?}");
         assert_eq!(r["lengths"].as_array().unwrap().len(), 101);
         assert_eq!(r["residual"].as_array().unwrap().len(), 101);
         // Within 2 % of the lower bound, as the issue asks.
@@ -322,5 +322,117 @@ proptest! {
                 prop_assert!(residual <= range.residual_swing * (1.0 + 1e-6), "l = {}: {}", l, residual);
             }
         }
+    }
+}
+
+#[test]
+fn compare_measures_every_method_across_the_range_with_the_ei_shaper() {
+    use craneplan::analysis::baselines::rigid_body::rigid_body_motion;
+    use craneplan::analysis::baselines::shaping::{shaped_motion, Shaper};
+    use craneplan::analysis::compare::compare;
+    use craneplan::analysis::metrics::measure;
+    let p = example("robust-rope");
+    let c = compare(&p, &Default::default()).unwrap();
+    let names: Vec<&str> = c.methods.iter().map(|m| m.name).collect();
+    assert_eq!(names, ["mttp", "nominal", "bang-bang", "zv", "zvd", "ei"]);
+    let worst = |name: &str| {
+        let m = c.methods.iter().find(|m| m.name == name).unwrap();
+        let r = m.range.as_ref().unwrap();
+        assert_eq!(r.lengths.len(), 101);
+        (m.metrics.arrival_time, r.worst_residual_swing)
+    };
+    // The robust plan holds the residual on this grid too (measured in closed form by the
+    // metrics, not by the planner); the nominal plan does not, by far.
+    let (robust_time, robust_worst) = worst("mttp");
+    assert!((robust_time - 8.2).abs() < 1e-9);
+    assert!(robust_worst <= 0.004 * (1.0 + 1e-9), "{robust_worst}");
+    let (nominal_time, nominal_worst) = worst("nominal");
+    assert!((nominal_time - 7.68).abs() < 1e-9);
+    assert!(nominal_worst > 0.1, "{nominal_worst}");
+    // ZVD: 9.20 s, as the issue quotes.
+    let (zvd_time, _) = worst("zvd");
+    assert!((zvd_time - 9.1987).abs() < 1e-3, "{zvd_time}");
+    // EI with V = residual_swing / (a_max / g) leaves V of the unshaped residual at the
+    // nominal length.
+    let v = 0.004 / (1.0 / 9.8);
+    let unshaped = measure(&rigid_body_motion(&p).unwrap(), &p.crane).residual_swing;
+    let ei = measure(&shaped_motion(&p, Shaper::Ei(v)).unwrap(), &p.crane).residual_swing;
+    assert!(unshaped > 1e-3, "{unshaped}");
+    assert!(
+        (ei - v * unshaped).abs() < 1e-9 * unshaped,
+        "{ei} vs {}",
+        v * unshaped
+    );
+    let (_, ei_worst) = worst("ei");
+    let ei_run = c.methods.iter().find(|m| m.name == "ei").unwrap();
+    assert!((ei_run.metrics.residual_swing - ei).abs() < 1e-12);
+    assert!(ei_worst >= ei);
+    // The README's table: arrival, worst residual and worst swing over the range (rad).
+    let table = [
+        ("mttp", 8.2, 0.0040, 0.099),
+        ("nominal", 7.68, 0.115, 0.214),
+        ("zv", 8.10, 0.0074, 0.116),
+        ("zvd", 9.20, 0.00091, 0.103),
+        ("ei", 9.20, 0.0035, 0.099),
+    ];
+    for (name, arrival, residual, swing) in table {
+        let m = c.methods.iter().find(|m| m.name == name).unwrap();
+        let r = m.range.as_ref().unwrap();
+        let near = |value: f64, quoted: f64| {
+            (value - quoted).abs() <= 0.5 * 10f64.powi(quoted.log10().floor() as i32 - 1)
+        };
+        assert!(
+            near(m.metrics.arrival_time, arrival),
+            "{name}: {}",
+            m.metrics.arrival_time
+        );
+        assert!(
+            near(r.worst_residual_swing, residual),
+            "{name}: {}",
+            r.worst_residual_swing
+        );
+        assert!(near(r.worst_swing, swing), "{name}: {}", r.worst_swing);
+    }
+    // The JSON and the CSV carry it.
+    let path = example_path("robust-rope");
+    let run = craneplan(["compare", path.to_str().unwrap(), "--format", "json"]);
+    assert_eq!(run.code, Some(0), "{}", run.stderr);
+    let doc = json(&run.stdout);
+    assert_eq!(
+        doc["methods"][0]["range"]["residual"]
+            .as_array()
+            .unwrap()
+            .len(),
+        101
+    );
+    let run = craneplan(["compare", path.to_str().unwrap(), "--format", "csv"]);
+    assert!(run
+        .stdout
+        .lines()
+        .next()
+        .unwrap()
+        .ends_with(",worst_residual_swing,worst_swing"));
+}
+
+#[test]
+fn the_plot_draws_the_sensitivity_curve_of_both_plans() {
+    let path = example_path("robust-rope");
+    let out = std::env::temp_dir().join(format!("craneplan-robust-{}.svg", std::process::id()));
+    let run = craneplan([
+        "plan",
+        path.to_str().unwrap(),
+        "--plot",
+        out.to_str().unwrap(),
+    ]);
+    assert_eq!(run.code, Some(0), "{}", run.stderr);
+    let svg = std::fs::read_to_string(&out).unwrap();
+    std::fs::remove_file(&out).ok();
+    for text in [
+        "rope length [m]",
+        "residual [deg]",
+        "nominal plan",
+        "minimum-time plan",
+    ] {
+        assert!(svg.contains(text), "no {text}");
     }
 }

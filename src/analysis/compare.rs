@@ -7,6 +7,15 @@
 //! then the lowering, the trolley standing still while the rope moves), each measured on the
 //! varying rope it moves under ([`crate::analysis::metrics::measure_on_rope`]); the input
 //! shapers, tuned to one rope length, are left out with a note.
+//!
+//! With an uncertain rope length (`[robust]`) the methods are the robust minimum-time plan,
+//! the nominal one (planned for `crane.rope_length` alone), bang-bang, ZV, ZVD and the EI
+//! shaper, all tuned to the nominal length, each measured on the nominal rope and, on
+//! [`RANGE_POINTS`] lengths across the range, for its worst residual swing and swing
+//! ([`RangeMetrics`]: a grid, not a proof; the robust plan's proof is in its plan report).
+//! The EI shaper's vibration tolerance is `V = residual_swing / (a_max / g)`: the residual
+//! allowed as a fraction of the swing amplitude one acceleration step of `a_max` excites
+//! (at most [`EI_MAX_TOLERANCE`]).
 
 use crate::analysis::baselines::bang_bang::bang_bang_motion;
 use crate::analysis::baselines::shaping::{shaped_motion, Shaper};
@@ -36,6 +45,48 @@ pub struct MethodRun {
     pub metrics: Metrics,
     /// Which limits it keeps.
     pub satisfies: Satisfies,
+    /// With `[robust]`: what it does over the range of rope lengths.
+    pub range: Option<RangeMetrics>,
+}
+
+/// A method measured across a range of rope lengths.
+#[derive(Debug, Clone, PartialEq)]
+pub struct RangeMetrics {
+    /// The largest residual swing amplitude over the lengths (rad).
+    pub worst_residual_swing: f64,
+    /// The largest `max |θ(t)|` over the lengths (rad).
+    pub worst_swing: f64,
+    /// The lengths (m), [`RANGE_POINTS`] of them evenly across the range.
+    pub lengths: Vec<f64>,
+    /// The residual swing amplitude at each (rad): the sensitivity curve.
+    pub residual: Vec<f64>,
+}
+
+/// Rope lengths a method is measured on across a `[robust]` range.
+pub const RANGE_POINTS: usize = 101;
+/// The largest vibration tolerance `V` the EI shaper is given.
+pub const EI_MAX_TOLERANCE: f64 = 0.5;
+
+/// `motion` measured on every length of `problem.robust`'s range ([`RANGE_POINTS`]).
+fn measure_range(motion: &Motion, problem: &Problem) -> Option<RangeMetrics> {
+    let robust = problem.robust.as_ref()?;
+    let (lo, hi) = (robust.rope_length_min, robust.rope_length_max);
+    let lengths: Vec<f64> = (0..RANGE_POINTS)
+        .map(|i| lo + (hi - lo) * i as f64 / (RANGE_POINTS - 1) as f64)
+        .collect();
+    let measured: Vec<Metrics> = lengths
+        .iter()
+        .map(|&l| measure(motion, &Crane::new(l, problem.crane.gravity)))
+        .collect();
+    Some(RangeMetrics {
+        worst_residual_swing: measured
+            .iter()
+            .map(|m| m.residual_swing)
+            .fold(0.0, f64::max),
+        worst_swing: measured.iter().map(|m| m.max_swing).fold(0.0, f64::max),
+        residual: measured.iter().map(|m| m.residual_swing).collect(),
+        lengths,
+    })
 }
 
 /// The comparison: the methods that apply to the problem, and why any is missing.
@@ -60,6 +111,8 @@ pub fn label(name: &str) -> &'static str {
         "zvd-zvd" => "two-mode ZVD shaper",
         "single-pendulum" => "single-pendulum plan",
         "sequential" => "hoist, travel, hoist",
+        "nominal" => "nominal plan",
+        "ei" => "EI shaper",
         _ => "method",
     }
 }
@@ -81,15 +134,22 @@ pub fn compare(problem: &Problem, settings: &PlanSettings) -> Result<Comparison,
             mttp.message().unwrap_or_else(|| "no plan".into()),
         )),
     };
+    // The baselines plan and shape for the nominal rope; the robust plan is `mttp`.
+    let nominal = {
+        let mut p = problem.clone();
+        p.robust = None;
+        p
+    };
     let double = problem.crane.is_double();
     let shaper_name = |s: Shaper| if double { s.two_mode_name() } else { s.name() };
     // With hoisting every method but the sequential way moves on the problem's rope.
     let rope = problem.hoists().then(|| problem.rope_profile());
     let on_rope = |motion: Result<Motion, Unavailable>| motion.map(|m| (m, rope.clone()));
-    let mut candidates: Vec<(&'static str, MethodMotion)> = vec![
-        ("mttp", on_rope(mttp_motion)),
-        ("bang-bang", on_rope(bang_bang_motion(problem, settings))),
-    ];
+    let mut candidates: Vec<(&'static str, MethodMotion)> = vec![("mttp", on_rope(mttp_motion))];
+    if problem.robust.is_some() {
+        candidates.push(("nominal", on_rope(planned_motion(&nominal, settings))));
+    }
+    candidates.push(("bang-bang", on_rope(bang_bang_motion(&nominal, settings))));
     if problem.hoists() {
         candidates.push(("sequential", sequential_motion(problem, settings)));
     } else {
@@ -101,6 +161,11 @@ pub fn compare(problem: &Problem, settings: &PlanSettings) -> Result<Comparison,
             shaper_name(Shaper::Zvd),
             on_rope(shaped_motion(problem, Shaper::Zvd)),
         ));
+        if let Some(robust) = &problem.robust {
+            let step = problem.limits.acceleration / problem.crane.gravity;
+            let tolerance = (robust.residual_swing / step).min(EI_MAX_TOLERANCE);
+            candidates.push(("ei", on_rope(shaped_motion(problem, Shaper::Ei(tolerance)))));
+        }
     }
     if let Some(rigging) = problem.crane.rigging_length {
         candidates.push((
@@ -116,6 +181,7 @@ pub fn compare(problem: &Problem, settings: &PlanSettings) -> Result<Comparison,
                     None => measure(&motion, &problem.crane),
                 };
                 let satisfies = metrics.satisfies(&problem.limits);
+                let range = measure_range(&motion, problem);
                 comparison.methods.push(MethodRun {
                     name,
                     label: label(name),
@@ -123,6 +189,7 @@ pub fn compare(problem: &Problem, settings: &PlanSettings) -> Result<Comparison,
                     rope,
                     metrics,
                     satisfies,
+                    range,
                 });
             }
             Err(why) => comparison.notes.push(format!("{name} left out: {why}")),
@@ -147,6 +214,16 @@ pub fn compare(problem: &Problem, settings: &PlanSettings) -> Result<Comparison,
             crate::numbers::approx(problem.crane.rope_length + rigging),
         ));
     }
+    if let Some(robust) = &problem.robust {
+        comparison.notes.push(format!(
+            "with [robust] each method is measured on the nominal rope and on {RANGE_POINTS} \
+             lengths from {} to {} m (the worst residual and swing over them, a grid); the \
+             minimum-time plan is the robust one, the nominal plan ignores the range; the \
+             shapers are tuned to the nominal length, EI with V = residual_swing / (a_max / g)",
+            crate::numbers::approx(robust.rope_length_min),
+            crate::numbers::approx(robust.rope_length_max),
+        ));
+    }
     if problem.planner.model == SwingModel::Nonlinear {
         comparison.notes.push(
             "every method is measured on the small-angle model (eq. 2); the minimum-time plan \
@@ -155,6 +232,17 @@ pub fn compare(problem: &Problem, settings: &PlanSettings) -> Result<Comparison,
         );
     }
     Ok(comparison)
+}
+
+/// The minimum-time plan of `problem` as a motion.
+fn planned_motion(problem: &Problem, settings: &PlanSettings) -> Result<Motion, Unavailable> {
+    let plan = plan_with(problem, settings).map_err(|e| Unavailable::NoPlan(e.to_string()))?;
+    match plan.optimal() {
+        Some(optimal) => Ok(Motion::from_trajectory(&optimal.trajectory)),
+        None => Err(Unavailable::NoPlan(
+            plan.message().unwrap_or_else(|| "no plan".into()),
+        )),
+    }
 }
 
 /// The minimum-time plan for the single pendulum of the whole length `l1 + l2` (the hook
@@ -167,13 +255,7 @@ fn single_pendulum_motion(
 ) -> Result<Motion, Unavailable> {
     let mut single = problem.clone();
     single.crane = Crane::new(problem.crane.rope_length + rigging, problem.crane.gravity);
-    let plan = plan_with(&single, settings).map_err(|e| Unavailable::NoPlan(e.to_string()))?;
-    match plan.optimal() {
-        Some(optimal) => Ok(Motion::from_trajectory(&optimal.trajectory)),
-        None => Err(Unavailable::NoPlan(
-            plan.message().unwrap_or_else(|| "no plan".into()),
-        )),
-    }
+    planned_motion(&single, settings)
 }
 
 /// The sequential way: the hoist moves that shorten the rope first (one after the other from

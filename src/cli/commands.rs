@@ -9,7 +9,7 @@ use craneplan::analysis::compare::{compare, label};
 use craneplan::analysis::evaluate::{self, EvaluateOptions, Recording};
 use craneplan::analysis::simulate::{self, ControllerKind, SimulationOptions};
 use craneplan::crane::double_pendulum::DoublePendulum;
-use craneplan::io::plot::{self, Figure, Series, Stroke};
+use craneplan::io::plot::{self, Figure, Sensitivity, Series, Stroke};
 use craneplan::io::report::{comparison, csv, evaluation, plan_json, plan_table, simulation};
 use craneplan::io::{problem_file, recording_file, write};
 use craneplan::numbers::approx;
@@ -139,11 +139,24 @@ pub fn plan(file: &Path, format: Format, output: &OutputArgs, args: &PlanningArg
         .map(|tr| Series::solid(label("mttp"), tr))
         .into_iter()
         .collect();
+    let robust = plan.optimal().and_then(|o| o.robust.as_ref());
+    let mut curves = Vec::new();
+    if let Some(r) = robust {
+        curves.push((label("mttp"), &r.lengths[..], &r.residual[..]));
+        if let Some(nominal) = &r.nominal_residual {
+            curves.push((label("nominal"), &r.lengths[..], &nominal[..]));
+        }
+    }
+    let sensitivity = robust.map(|r| Sensitivity {
+        curves: &curves,
+        limit: r.residual_swing_limit,
+    });
     let figure = plan.trajectory().map(|_| Figure {
         title: &title,
         series: &series,
         limits: &problem.limits,
         target: Some(problem.target.position),
+        sensitivity: sensitivity.as_ref(),
     });
     draw(output, figure)?;
     let text = match (format, plan.trajectory()) {
@@ -197,11 +210,24 @@ pub fn compare_methods(
         ),
         None => format!("{}: every method; no minimum-time plan", file.display()),
     };
+    let curves: Vec<(&str, &[f64], &[f64])> = result
+        .methods
+        .iter()
+        .filter_map(|m| {
+            let r = m.range.as_ref()?;
+            Some((label(m.name), &r.lengths[..], &r.residual[..]))
+        })
+        .collect();
+    let sensitivity = problem.robust.as_ref().map(|r| Sensitivity {
+        curves: &curves,
+        limit: r.residual_swing,
+    });
     let figure = (!series.is_empty()).then(|| Figure {
         title: &title,
         series: &series,
         limits: &problem.limits,
         target: Some(problem.target.position),
+        sensitivity: sensitivity.as_ref().filter(|_| !curves.is_empty()),
     });
     draw(output, figure)?;
     let text = match format {
@@ -265,6 +291,7 @@ pub fn evaluate_recording(
         series: &series,
         limits: &problem.limits,
         target: Some(problem.target.position),
+        sensitivity: None,
     };
     draw(output, Some(figure))?;
     let report = match format {
@@ -362,6 +389,7 @@ pub fn simulate_plan(
         series: &series,
         limits: &loaded.problem.limits,
         target: Some(loaded.problem.target.position),
+        sensitivity: None,
     };
     draw(output, Some(figure))?;
     let text = match format {

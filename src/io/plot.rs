@@ -77,6 +77,19 @@ pub struct Figure<'a> {
     pub limits: &'a Limits,
     /// The target position (m), drawn dotted on the `x` panel.
     pub target: Option<f64>,
+    /// A last panel of residual swing against rope length, when given.
+    pub sensitivity: Option<&'a Sensitivity<'a>>,
+}
+
+/// The sensitivity panel: the residual swing amplitude against the true rope length, as
+/// input-shaping papers draw it, for one or more named curves (each in the colour of the
+/// series of its name, or a colour of its own), with the residual allowed dashed.
+#[derive(Debug, Clone, Copy)]
+pub struct Sensitivity<'a> {
+    /// The curves: name, lengths (m), residual amplitudes (rad).
+    pub curves: &'a [(&'a str, &'a [f64], &'a [f64])],
+    /// The residual swing allowed (rad), drawn dashed.
+    pub limit: f64,
 }
 
 /// Width of the figure (pixels; SVG user units).
@@ -136,7 +149,7 @@ pub fn plot(path: &Path, figure: &Figure) -> Result<(), Error> {
     let format = Format::of(path)?;
     register_font().map_err(|e| output_error(path, e))?;
     let panels = panels(figure.series, figure.limits, figure.target);
-    let size = size_of(panels.len());
+    let size = size_of(panels.len(), figure.sensitivity.is_some());
     match format {
         Format::Svg => {
             let mut svg = String::new();
@@ -156,12 +169,28 @@ pub fn plot(path: &Path, figure: &Figure) -> Result<(), Error> {
 /// [`WIDTH`] by `HEADER_HEIGHT + panels * PANEL_HEIGHT + AXIS_HEIGHT`, with 4 panels, or 5
 /// with the jerk panel.
 pub fn image_size(series: &[Series], limits: &Limits) -> (u32, u32) {
-    size_of(panels(series, limits, None).len())
+    size_of(panels(series, limits, None).len(), false)
 }
 
-fn size_of(panels: usize) -> (u32, u32) {
-    let height = HEADER_HEIGHT + panels as u32 * PANEL_HEIGHT + AXIS_HEIGHT;
+/// The figure's size with `panels` time panels and, when `sensitivity`, a sensitivity panel
+/// below them with an axis of its own.
+fn size_of(panels: usize, sensitivity: bool) -> (u32, u32) {
+    let panels = panels + usize::from(sensitivity);
+    let axes = 1 + u32::from(sensitivity);
+    let height = HEADER_HEIGHT + panels as u32 * PANEL_HEIGHT + axes * AXIS_HEIGHT;
     (WIDTH, height)
+}
+
+/// The legend's names: the series', then the sensitivity curves' not among them; a curve is
+/// drawn in the colour of its name's place.
+fn names<'a>(figure: &Figure<'a>) -> Vec<&'a str> {
+    let mut names: Vec<&str> = figure.series.iter().map(|s| s.name).collect();
+    for (name, _, _) in figure.sensitivity.map_or(&[][..], |s| s.curves) {
+        if !names.contains(name) {
+            names.push(name);
+        }
+    }
+    names
 }
 
 /// Checks that `path` names a format [`plot`] can write (`.svg` or `.png`), so that a
@@ -395,7 +424,7 @@ fn draw<DB: DrawingBackend>(
             &style,
         ))
         .map_err(|e| e.to_string())?;
-    draw_legend(&legend, series).map_err(|e| e.to_string())?;
+    draw_legend(&legend, figure).map_err(|e| e.to_string())?;
 
     let times = extent(series.iter().flat_map(|s| s.trajectory.t.iter().copied()));
     let (t0, t1) = match times {
@@ -413,7 +442,14 @@ fn draw<DB: DrawingBackend>(
         })
         .collect();
 
-    let mut rest = body;
+    let (mut rest, sensitivity) = match figure.sensitivity {
+        Some(s) => {
+            let height = body.dim_in_pixel().1 - PANEL_HEIGHT - AXIS_HEIGHT;
+            let (times, below) = body.split_vertically(height);
+            (times, Some((below, s)))
+        }
+        None => (body, None),
+    };
     for (index, (panel, curves)) in panels.iter().zip(&curves).enumerate() {
         let last = index + 1 == panels.len();
         let (area, below) = if last {
@@ -425,6 +461,70 @@ fn draw<DB: DrawingBackend>(
         let strokes: Vec<Stroke> = series.iter().map(|s| s.stroke).collect();
         draw_panel(&area, panel, curves, &strokes, (t0, t1), last).map_err(|e| e.to_string())?;
     }
+    if let Some((area, s)) = sensitivity {
+        draw_sensitivity(&area, s, &names(figure)).map_err(|e| e.to_string())?;
+    }
+    Ok(())
+}
+
+/// The sensitivity panel (see [`Sensitivity`]), residuals in degrees.
+fn draw_sensitivity<DB: DrawingBackend>(
+    area: &DrawingArea<DB, Shift>,
+    s: &Sensitivity,
+    names: &[&str],
+) -> DrawResult<DB> {
+    let lengths = extent(s.curves.iter().flat_map(|c| c.1.iter().copied()));
+    let (l0, l1) = match lengths {
+        Some((lo, hi)) if hi > lo => (lo, hi),
+        Some((lo, _)) => (lo - 0.5, lo + 0.5),
+        None => (0.0, 1.0),
+    };
+    let limit = s.limit.to_degrees();
+    let top = extent(
+        s.curves
+            .iter()
+            .flat_map(|c| c.2.iter().map(|r| r.to_degrees())),
+    )
+    .map_or(limit, |(_, hi)| hi.max(limit));
+    let (y0, y1) = padded((0.0, top), 0.08);
+    let mut chart = ChartBuilder::on(area)
+        .margin_top(PANEL_GAP)
+        .margin_bottom(PANEL_GAP / 2)
+        .margin_right(RIGHT_MARGIN)
+        .x_label_area_size(AXIS_HEIGHT)
+        .y_label_area_size(Y_LABEL_AREA)
+        .build_cartesian_2d(l0..l1, y0.max(0.0)..y1)?;
+    chart
+        .configure_mesh()
+        .light_line_style(TRANSPARENT)
+        .bold_line_style(GRID_COLOR)
+        .axis_style(BLACK.mix(0.8))
+        .label_style((FONT, LABEL_SIZE).into_font())
+        .axis_desc_style((FONT, DESC_SIZE).into_font())
+        .x_labels(12)
+        .y_labels(5)
+        .x_label_formatter(&tick)
+        .y_label_formatter(&tick)
+        .y_desc("residual [deg]")
+        .x_desc("rope length [m]")
+        .draw()?;
+    chart.draw_series(DashedLineSeries::new(
+        vec![(l0, limit), (l1, limit)],
+        DASH,
+        DASH_GAP,
+        LIMIT_COLOR.stroke_width(LINE_WIDTH),
+    ))?;
+    for (name, lengths, residual) in s.curves {
+        let index = names.iter().position(|n| n == name).unwrap_or(0);
+        let points = lengths
+            .iter()
+            .zip(residual.iter())
+            .map(|(&l, &r)| (l, r.to_degrees()));
+        chart.draw_series(LineSeries::new(
+            points,
+            colour(index).stroke_width(LINE_WIDTH),
+        ))?;
+    }
     Ok(())
 }
 
@@ -432,16 +532,40 @@ type DrawResult<DB> = Result<(), DrawingAreaErrorKind<<DB as DrawingBackend>::Er
 
 fn draw_legend<DB: DrawingBackend>(
     area: &DrawingArea<DB, Shift>,
-    series: &[Series],
+    figure: &Figure,
 ) -> DrawResult<DB> {
+    let series = figure.series;
     let font = (FONT, LEGEND_SIZE).into_font();
     let style = TextStyle::from(font.clone()).pos(Pos::new(HPos::Left, VPos::Center));
-    let y = (HEADER_HEIGHT - TITLE_HEIGHT) as i32 / 2;
     let swatch = 34;
-    let mut x = Y_LABEL_AREA as i32 + 4;
-    let entry = |x: &mut i32, name: &str, stroke: Stroke, colour: RGBColor| {
-        let from = (*x, y);
-        let to = (*x + swatch, y);
+    let left = Y_LABEL_AREA as i32 + 4;
+    let mut entries: Vec<(&str, Stroke, RGBColor)> = series
+        .iter()
+        .enumerate()
+        .map(|(index, s)| (s.name, s.stroke, colour(index)))
+        .collect();
+    for (index, name) in names(figure).iter().enumerate().skip(series.len()) {
+        entries.push((name, Stroke::Solid, colour(index)));
+    }
+    entries.push(("limits", Stroke::Dashed, LIMIT_COLOR));
+    // Room for a wider substitute font in SVG viewers without Noto Sans.
+    let mut widths = Vec::with_capacity(entries.len());
+    for (name, _, _) in &entries {
+        let (w, _) = area.estimate_text_size(name, &style)?;
+        widths.push(swatch + 6 + (1.15 * w as f64) as i32 + 28);
+    }
+    // One row, or two when they do not fit the width.
+    let right = (WIDTH - RIGHT_MARGIN) as i32;
+    let band = (HEADER_HEIGHT - TITLE_HEIGHT) as i32;
+    let two_rows = left + widths.iter().sum::<i32>() - 28 > right;
+    let mut y = if two_rows { band / 4 } else { band / 2 };
+    let mut x = left;
+    for ((name, stroke, colour), width) in entries.into_iter().zip(widths) {
+        if two_rows && x > left && x + width - 28 > right {
+            (x, y) = (left, 3 * band / 4);
+        }
+        let from = (x, y);
+        let to = (x + swatch, y);
         match stroke {
             Stroke::Dashed => area.draw(&DashedPathElement::new(
                 vec![from, to],
@@ -454,16 +578,10 @@ fn draw_legend<DB: DrawingBackend>(
                 colour.stroke_width(LINE_WIDTH + 1),
             ))?,
         }
-        area.draw(&Text::new(name.to_string(), (*x + swatch + 6, y), &style))?;
-        // Room for a wider substitute font in SVG viewers without Noto Sans.
-        let (w, _) = area.estimate_text_size(name, &style)?;
-        *x += swatch + 6 + (1.15 * w as f64) as i32 + 28;
-        Ok(())
-    };
-    for (index, s) in series.iter().enumerate() {
-        entry(&mut x, s.name, s.stroke, colour(index))?;
+        area.draw(&Text::new(name.to_string(), (x + swatch + 6, y), &style))?;
+        x += width;
     }
-    entry(&mut x, "limits", Stroke::Dashed, LIMIT_COLOR)
+    Ok(())
 }
 
 fn draw_panel<DB: DrawingBackend>(

@@ -3,7 +3,10 @@
 //!
 //! * ZV: amplitudes `1/2, 1/2` at `0, π/w`;
 //! * ZVD: `1/4, 1/2, 1/4` at `0, π/w, 2π/w` (zero vibration and zero derivative: robust to
-//!   rope-length errors).
+//!   rope-length errors);
+//! * EI (extra insensitive, Singhose, Seering, Singer 1994): `(1+V)/4, (1−V)/2, (1+V)/4` at
+//!   `0, π/w, 2π/w`, which leaves the fraction `V` of the unshaped vibration at `w` itself
+//!   and in exchange keeps it below `V` over a wider band of frequencies than ZVD.
 //!
 //! The shaped acceleration is `a_s(t) = Σ A_i a(t − τ_i)` with `Σ A_i = 1`, `A_i > 0`. The
 //! displacement is unchanged, and as a convex combination of shifted copies `|v|`, `|a|` and
@@ -24,13 +27,16 @@ use crate::crane::double_pendulum::DoublePendulum;
 use crate::problem::Problem;
 
 /// A shaper: impulses `(time, amplitude)` for a pendulum of natural frequency `w` (rad/s).
-#[derive(Debug, Clone, Copy, PartialEq, Eq)]
+#[derive(Debug, Clone, Copy, PartialEq)]
 #[non_exhaustive]
 pub enum Shaper {
     /// Zero vibration.
     Zv,
     /// Zero vibration and derivative.
     Zvd,
+    /// Extra insensitive, with the vibration tolerance `V` in `(0, 1)`: the fraction of the
+    /// unshaped vibration it may leave.
+    Ei(f64),
 }
 
 impl Shaper {
@@ -39,6 +45,7 @@ impl Shaper {
         match self {
             Shaper::Zv => "zv",
             Shaper::Zvd => "zvd",
+            Shaper::Ei(_) => "ei",
         }
     }
 
@@ -47,6 +54,7 @@ impl Shaper {
         match self {
             Shaper::Zv => "zv-zv",
             Shaper::Zvd => "zvd-zvd",
+            Shaper::Ei(_) => "ei-ei",
         }
     }
 
@@ -56,6 +64,11 @@ impl Shaper {
         match self {
             Shaper::Zv => vec![(0.0, 0.5), (half, 0.5)],
             Shaper::Zvd => vec![(0.0, 0.25), (half, 0.5), (2.0 * half, 0.25)],
+            Shaper::Ei(v) => vec![
+                (0.0, (1.0 + v) / 4.0),
+                (half, (1.0 - v) / 2.0),
+                (2.0 * half, (1.0 + v) / 4.0),
+            ],
         }
     }
 }

@@ -346,6 +346,16 @@ pub fn evaluate_with_plan(
 
     start_notes(problem, &r, options, &mut notes);
     rope_notes(problem, &r, &mut notes);
+    if let Some(robust) = &problem.robust {
+        notes.push(format!(
+            "with [robust] the recording is judged on crane.rope_length = {} m, not over the \
+             range {} to {} m; minimum_time is the least time of a plan that holds the whole \
+             range",
+            approx(problem.crane.rope_length),
+            approx(robust.rope_length_min),
+            approx(robust.rope_length_max),
+        ));
+    }
     if lim.jerk.is_some() && max_jerk.is_none() && !r.piecewise_linear_acceleration() {
         notes.push(
             "the recording has no jerk column, so its acceleration is held over each row and \

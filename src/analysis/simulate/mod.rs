@@ -514,6 +514,16 @@ pub fn simulate_trajectory(
     let planned_arrival_time = crate::numbers::grid_time(reference.samples(), period);
     let plant = Plant::of(crane, &setup.masses, model);
     let mut notes = Vec::new();
+    if let Some(robust) = &problem.robust {
+        notes.push(format!(
+            "with [robust] the plan holds every rope length from {} to {} m; it is simulated on \
+             crane.rope_length = {} m (set crane.rope_length to another length of the range to \
+             simulate that one)",
+            crate::numbers::approx(robust.rope_length_min),
+            crate::numbers::approx(robust.rope_length_max),
+            crate::numbers::approx(l),
+        ));
+    }
 
     let (gains, disturbance) = match options.controller {
         ControllerKind::OpenLoop => {

@@ -1,6 +1,9 @@
 //! The comparison as JSON (`{"craneplan_version", "methods": [...], "notes": [...]}`, field
 //! names an interface), as CSV (one row per method, the same fields, SI units and radians),
-//! and as a table like the paper's Tables I and II (angles in degrees).
+//! and as a table like the paper's Tables I and II (angles in degrees). With `[robust]` each
+//! method has `range` (`worst_residual_swing`, `worst_swing`, and the sensitivity curve
+//! `lengths`, `residual`) in the JSON, two more CSV columns (`worst_residual_swing`,
+//! `worst_swing`) and one more table column.
 
 use crate::analysis::compare::Comparison;
 use crate::analysis::metrics::Satisfies;
@@ -8,7 +11,7 @@ use crate::numbers::{exact, fixed, sci};
 use serde::Serialize;
 
 #[derive(Serialize)]
-struct MethodJson {
+struct MethodJson<'a> {
     name: &'static str,
     label: &'static str,
     arrival_time: f64,
@@ -19,16 +22,26 @@ struct MethodJson {
     max_jerk: Option<f64>,
     residual_swing: f64,
     satisfies: Satisfies,
+    #[serde(skip_serializing_if = "Option::is_none")]
+    range: Option<RangeJson<'a>>,
 }
 
 #[derive(Serialize)]
-struct ComparisonJson {
+struct RangeJson<'a> {
+    worst_residual_swing: f64,
+    worst_swing: f64,
+    lengths: &'a [f64],
+    residual: &'a [f64],
+}
+
+#[derive(Serialize)]
+struct ComparisonJson<'a> {
     craneplan_version: &'static str,
-    methods: Vec<MethodJson>,
+    methods: Vec<MethodJson<'a>>,
     notes: Vec<String>,
 }
 
-fn methods(c: &Comparison) -> Vec<MethodJson> {
+fn methods(c: &Comparison) -> Vec<MethodJson<'_>> {
     c.methods
         .iter()
         .map(|m| MethodJson {
@@ -41,6 +54,12 @@ fn methods(c: &Comparison) -> Vec<MethodJson> {
             max_jerk: m.metrics.max_jerk,
             residual_swing: m.metrics.residual_swing,
             satisfies: m.satisfies,
+            range: m.range.as_ref().map(|r| RangeJson {
+                worst_residual_swing: r.worst_residual_swing,
+                worst_swing: r.worst_swing,
+                lengths: &r.lengths,
+                residual: &r.residual,
+            }),
         })
         .collect()
 }
@@ -56,16 +75,22 @@ pub fn comparison_json(c: &Comparison) -> String {
 }
 
 /// One row per method: `name,arrival_time,max_swing,max_velocity,max_acceleration,max_jerk,
-/// residual_swing,swing_ok,velocity_ok,acceleration_ok,jerk_ok`; an unbounded jerk is an empty
-/// cell. The notes are left out (they are in the JSON and the table).
+/// residual_swing,swing_ok,velocity_ok,acceleration_ok,jerk_ok` (and
+/// `worst_residual_swing,worst_swing` with `[robust]`); an unbounded jerk is an empty cell.
+/// The notes are left out (they are in the JSON and the table).
 pub fn comparison_csv(c: &Comparison) -> String {
+    let ranged = c.methods.iter().any(|m| m.range.is_some());
     let mut out = String::from(
         "name,arrival_time,max_swing,max_velocity,max_acceleration,max_jerk,residual_swing,\
-         swing_ok,velocity_ok,acceleration_ok,jerk_ok\n",
+         swing_ok,velocity_ok,acceleration_ok,jerk_ok",
     );
+    if ranged {
+        out += ",worst_residual_swing,worst_swing";
+    }
+    out.push('\n');
     for m in methods(c) {
         let s = m.satisfies;
-        let cells = [
+        let mut cells = vec![
             m.name.to_string(),
             exact(m.arrival_time),
             exact(m.max_swing),
@@ -78,16 +103,24 @@ pub fn comparison_csv(c: &Comparison) -> String {
             s.acceleration.to_string(),
             s.jerk.to_string(),
         ];
+        if ranged {
+            cells.extend(match &m.range {
+                Some(r) => [exact(r.worst_residual_swing), exact(r.worst_swing)],
+                None => [String::new(), String::new()],
+            });
+        }
         out += &cells.join(",");
         out.push('\n');
     }
     out
 }
 
-/// One row per method: arrival, extremes, residual swing, and C1-C4.
+/// One row per method: arrival, extremes, residual swing, and C1-C4 (and the worst residual
+/// over the range with `[robust]`).
 pub fn comparison_table(c: &Comparison) -> String {
+    let ranged = c.methods.iter().any(|m| m.range.is_some());
     let mut out = format!(
-        "{:<18} {:>11} {:>13} {:>12} {:>13} {:>13} {:>14}  C1  C2  C3  C4\n",
+        "{:<18} {:>11} {:>13} {:>12} {:>13} {:>13} {:>14}  C1  C2  C3  C4",
         "method",
         "arrival [s]",
         "max|θ| [deg]",
@@ -96,13 +129,17 @@ pub fn comparison_table(c: &Comparison) -> String {
         "max|j| [m/s³]",
         "residual [deg]"
     );
+    if ranged {
+        out += "  worst residual over the range [deg]";
+    }
+    out.push('\n');
     let mark = |ok: bool| if ok { "yes" } else { "no" };
     for m in &c.methods {
         let x = &m.metrics;
         let jerk = x.max_jerk.map_or("unbounded".to_string(), |j| fixed(j, 4));
         let s = &m.satisfies;
         out += &format!(
-            "{:<18} {:>11} {:>13} {:>12} {:>13} {:>13} {:>14} {:>3} {:>3} {:>3} {:>3}\n",
+            "{:<18} {:>11} {:>13} {:>12} {:>13} {:>13} {:>14} {:>3} {:>3} {:>3} {:>3}",
             m.label,
             fixed(x.arrival_time, 4),
             fixed(x.max_swing.to_degrees(), 4),
@@ -115,6 +152,10 @@ pub fn comparison_table(c: &Comparison) -> String {
             mark(s.acceleration),
             mark(s.jerk)
         );
+        if let Some(r) = &m.range {
+            out += &format!("  {:>34}", sci(r.worst_residual_swing.to_degrees(), 3));
+        }
+        out.push('\n');
     }
     for note in &c.notes {
         out += &format!("note: {note}\n");

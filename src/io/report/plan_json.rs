@@ -21,7 +21,8 @@
 //!   range), `model_lengths` (the final LP's, the nominal first), `lower_bound_samples` and
 //!   `lower_bound_proven` (the relaxation's least horizon and whether its certificate one
 //!   below is proven), `evaluated_lengths`, and the sensitivity curve `lengths`,
-//!   `residual`), and `trajectory` (`t`, `x`, `v`, `theta`, `omega`, `theta2` and `omega2` on the
+//!   `residual`, with `nominal_residual` the nominal plan's at the same lengths), and
+//!   `trajectory` (`t`, `x`, `v`, `theta`, `omega`, `theta2` and `omega2` on the
 //!   double pendulum, `a`, `jerk` in the jerk model, `rope_length` and `rope_rate` with
 //!   hoisting);
 //! * no plan: `message`, and `no_plan` (`max_samples`, `max_duration`, `evidence`) or

@@ -62,6 +62,9 @@ pub struct RobustReport {
     pub lengths: Vec<f64>,
     /// The residual amplitude at each of `lengths` (rad).
     pub residual: Vec<f64>,
+    /// The same for the nominal minimum-time plan (planned for `crane.rope_length` alone, the
+    /// sensitivity a plan without `[robust]` has); `None` when it gave no plan.
+    pub nominal_residual: Option<Vec<f64>>,
 }
 
 /// The robust search's answer: the plan's search outcome and, with a plan, its report.
@@ -152,6 +155,13 @@ fn report(
             ),
             _ => (None, false),
         };
+    let mut nominal = problem.clone();
+    nominal.robust = None;
+    let oracle = HorizonOracle::new(&nominal, backends, work);
+    let nominal_inputs = match minimum_horizon(&nominal, &oracle, strategy) {
+        SearchOutcome::Found { plan, .. } => Some(plan.inputs),
+        _ => None,
+    };
     let (lo, hi) = (robust.rope_length_min, robust.rope_length_max);
     let curve: Vec<f64> = (0..CURVE_POINTS)
         .map(|i| lo + (hi - lo) * i as f64 / (CURVE_POINTS - 1) as f64)
@@ -167,6 +177,7 @@ fn report(
         lower_bound_proven,
         evaluated_lengths: check.evaluated,
         residual: interval::residuals(problem, inputs, &curve),
+        nominal_residual: nominal_inputs.map(|u| interval::residuals(problem, &u, &curve)),
         lengths: curve,
     }
 }

@@ -133,6 +133,10 @@ fn solve(lp: &FeasibilityLp, goal: Goal, context: &SolveContext) -> LpAnswer {
         5 => solve_stages::<Const<5>>(lp, layout, goal, context),
         6 => solve_stages::<Const<6>>(lp, layout, goal, context),
         7 => solve_stages::<Const<7>>(lp, layout, goal, context),
+        8 => solve_stages::<Const<8>>(lp, layout, goal, context),
+        9 => solve_stages::<Const<9>>(lp, layout, goal, context),
+        10 => solve_stages::<Const<10>>(lp, layout, goal, context),
+        11 => solve_stages::<Const<11>>(lp, layout, goal, context),
         _ => solve_stages::<Dyn>(lp, layout, goal, context),
     }
 }

@@ -393,7 +393,7 @@ mod tests {
 
     /// A small random step problem of state dimension `dim`: stage Hessians `Σ σ a aᵀ`
     /// over random rows.
-    fn problem<D: Dim>(dim: D, horizon: usize, seed: u64) -> Problem<D>
+    fn problem<D: Dim>(dim: D, horizon: usize, seed: u64, free: (usize, usize)) -> Problem<D>
     where
         DefaultAllocator: Space<D>,
     {
@@ -418,8 +418,14 @@ mod tests {
             weight: Vec::new(),
             stage_start: vec![0],
             order: Vec::new(),
-            free_at_arrival: (0, 0),
+            free_at_arrival: free,
         };
+        // The free components of ζ_N have no rows in the last step (as `StageLp::read` leaves
+        // them).
+        for i in free.0..free.1 {
+            lp.a[horizon - 1].row_mut(i).fill(0.0);
+            lp.b[horizon - 1][i] = 0.0;
+        }
         for _ in 0..horizon {
             for _ in 0..5 {
                 lp.coef.push(Stage {
@@ -443,7 +449,8 @@ mod tests {
                 u: rnd.next(),
             })
             .collect();
-        let e = (0..horizon).map(|_| vector(&mut rnd)).collect();
+        let mut e: Vec<Vector<D>> = (0..horizon).map(|_| vector(&mut rnd)).collect();
+        e[horizon - 1].rows_mut(free.0, free.1 - free.0).fill(0.0);
         (lp, hess, g, rnd.next(), e)
     }
 
@@ -453,8 +460,22 @@ mod tests {
     where
         DefaultAllocator: Space<D>,
     {
+        kkt_residual_free(dim, horizon, seed, (0, 0))
+    }
+
+    /// [`kkt_residual`] with the components `free` of `ζ_N` free: the dense system has no
+    /// rows for them (an identity row keeps its size, and its multiplier must be 0).
+    fn kkt_residual_free<D: Dim>(
+        dim: D,
+        horizon: usize,
+        seed: u64,
+        free: (usize, usize),
+    ) -> (f64, Vec<f64>)
+    where
+        DefaultAllocator: Space<D>,
+    {
         let n = dim.value();
-        let (lp, hess, g, g_t, e) = problem(dim, horizon, seed);
+        let (lp, hess, g, g_t, e) = problem(dim, horizon, seed, free);
         let mut factor = Factor::new(&lp);
         assert!(factor.factor(&lp, &hess));
         let mut step = Step::new(&lp);
@@ -485,6 +506,10 @@ mod tests {
             }
             for (i, &offset) in e[k].iter().enumerate() {
                 let row = nv + 1 + k * n + i;
+                if k + 1 == horizon && (free.0..free.1).contains(&i) {
+                    kkt[(row, row)] = 1.0;
+                    continue;
+                }
                 let mut put = |col: usize, v: f64| {
                     kkt[(row, col)] = v;
                     kkt[(col, row)] = v;
@@ -549,6 +574,25 @@ mod tests {
             assert!(
                 worst < 1e-12,
                 "n = {n}, horizon {horizon}: relative residual {worst:e}"
+            );
+        }
+    }
+
+    #[test]
+    fn the_riccati_step_solves_the_kkt_system_with_a_partly_free_terminal_state() {
+        // A robust LP's ζ_N: the drive and the nominal block held, the other blocks free.
+        for (n, free, horizon, seed) in [(6, (4, 6), 8, 9), (9, (4, 8), 12, 10), (5, (2, 4), 6, 11)]
+        {
+            let (worst, values) = kkt_residual_free(Dyn(n), horizon, seed, free);
+            assert!(
+                worst < 1e-12,
+                "n = {n}, free {free:?}: relative residual {worst:e}"
+            );
+            // ν_{N−1} of a free component is 0.
+            let nu_last = &values[values.len() - n..];
+            assert!(
+                nu_last[free.0..free.1].iter().all(|v| *v == 0.0),
+                "{nu_last:?}"
             );
         }
     }
