@@ -1,11 +1,14 @@
 //! A seeded soak over random problems of every kind the planner accepts: moving and swinging
 //! starts, both input models, no_overshoot, between_samples, the nonlinear crane, the double
-//! pendulum (a hook that swings too), hoisting while travelling, moves from a nanometre to a
-//! hundred metres and limits at the edges of the documented range.
+//! pendulum (a hook that swings too), hoisting while travelling, an uncertain rope length
+//! (`[robust]`), moves from a nanometre to a hundred metres and limits at the edges of the
+//! documented range.
 //!
 //! Every case is planned on the fast path. Every plan is re-simulated by this program's own
 //! integrator (classical RK4 at 256 steps per sample, written here, sharing nothing with the
-//! planner) and checked against every limit and the arrival at rest. Every
+//! planner) and checked against every limit and the arrival at rest; a robust plan also at
+//! five lengths across its range (RK4 at 64 steps per sample: the swing at the samples and the
+//! residual swing at arrival). Every
 //! `--reference-every`-th case (with a cap of at most 10 000 samples) is also planned on the
 //! reference path, which must give the same status and `N*` (a
 //! difference where one side's certificate is unproven is counted apart: the verified plan
@@ -17,7 +20,7 @@
 //! 1 otherwise; 2 on a bad option.
 
 use clap::Parser;
-use craneplan::problem::{Crane, HoistMove, Limits, Problem, SwingModel};
+use craneplan::problem::{Crane, HoistMove, Limits, Problem, Robust, SwingModel};
 use craneplan::{Method, Outcome, Plan};
 use std::alloc::{GlobalAlloc, Layout, System};
 use std::sync::atomic::{AtomicUsize, Ordering};
@@ -81,7 +84,7 @@ impl Random {
 
 /// A random valid problem; its horizon stays in the thousands of samples (hundreds for the
 /// nonlinear crane) so that a soak of 100 000 cases ends in hours.
-fn problem(r: &mut Random, tiny: bool, double_pendulums: f64, hoisting: f64) -> Problem {
+fn problem(r: &mut Random, tiny: bool, kinds: Kinds) -> Problem {
     let l = r.log(0.2, 20.0);
     let g = if r.chance(0.9) {
         9.81
@@ -136,12 +139,86 @@ fn problem(r: &mut Random, tiny: bool, double_pendulums: f64, hoisting: f64) -> 
     }
     p.planner.max_duration = Some((50.0 * duration).clamp(5.0 * t, 40_000.0 * t));
     // Drawn last, so that the other kinds keep the cases of earlier soaks.
-    if r.chance(double_pendulums) {
+    if r.chance(kinds.double_pendulums) {
         double_pendulum(r, &mut p);
-    } else if r.chance(hoisting) {
+    } else if r.chance(kinds.hoisting) {
         hoist(r, &mut p, duration);
+    } else if r.chance(kinds.robust) {
+        robust(r, &mut p);
     }
     p
+}
+
+/// The fractions of the special kinds of case.
+#[derive(Debug, Clone, Copy)]
+struct Kinds {
+    double_pendulums: f64,
+    hoisting: f64,
+    robust: f64,
+}
+
+/// Gives `p` an uncertain rope length (what `[robust]` supports: the linear model, the limits
+/// at the samples), sampled within a quarter period of the shortest rope of the range.
+fn robust(r: &mut Random, p: &mut Problem) {
+    let l = p.crane.rope_length;
+    let range = Robust::new(
+        l * (1.0 - r.uniform(0.0, 0.3)),
+        l * (1.0 + r.uniform(0.0, 0.3)),
+        p.limits.swing_angle * r.log(0.01, 1.0),
+    );
+    p.planner.model = SwingModel::Linear;
+    p.planner.between_samples = false;
+    let quarter = std::f64::consts::FRAC_PI_2 / (p.crane.gravity / range.rope_length_min).sqrt();
+    let t = p.planner.sample_period.min(quarter);
+    p.planner.max_duration = Some(p.max_duration().min(40_000.0 * t));
+    p.planner.sample_period = t;
+    p.robust = Some(range);
+}
+
+/// With `[robust]`: the linearized pendulum at five lengths across the range (its ends, its
+/// quarters), integrated by RK4 from the plan's trolley acceleration, against the swing limit
+/// at the samples and the residual swing at arrival.
+fn check_range(p: &Problem, inputs: &[f64]) -> Option<String> {
+    const STEPS: usize = 64;
+    let range = p.robust.as_ref()?;
+    let (t, g) = (p.planner.sample_period, p.crane.gravity);
+    let jerk_model = p.limits.jerk.is_some();
+    let slack = 1e-5;
+    for i in 0..5 {
+        let l = range.rope_length_min
+            + (range.rope_length_max - range.rope_length_min) * i as f64 / 4.0;
+        let (mut th, mut om) = (p.start.swing_angle, p.start.swing_rate);
+        let mut a = p.start.acceleration;
+        let h = t / STEPS as f64;
+        let f = |th: f64, a: f64| -(g * th + a) / l;
+        for &u in inputs {
+            let j = if jerk_model { u } else { 0.0 };
+            if !jerk_model {
+                a = u;
+            }
+            for _ in 0..STEPS {
+                let (am, a1) = (a + j * h / 2.0, a + j * h);
+                let k1 = (om, f(th, a));
+                let k2 = (om + h / 2.0 * k1.1, f(th + h / 2.0 * k1.0, am));
+                let k3 = (om + h / 2.0 * k2.1, f(th + h / 2.0 * k2.0, am));
+                let k4 = (om + h * k3.1, f(th + h * k3.0, a1));
+                th += h / 6.0 * (k1.0 + 2.0 * k2.0 + 2.0 * k3.0 + k4.0);
+                om += h / 6.0 * (k1.1 + 2.0 * k2.1 + 2.0 * k3.1 + k4.1);
+                a = a1;
+            }
+            if th.abs() > p.limits.swing_angle * (1.0 + slack) + 1e-12 {
+                return Some(format!("on the rope of {l} m the swing reaches {th}"));
+            }
+        }
+        let residual = th.hypot(om * (l / g).sqrt());
+        if residual > range.residual_swing * (1.0 + slack) + 1e-12 {
+            return Some(format!(
+                "on the rope of {l} m the residual swing is {residual}, over {}",
+                range.residual_swing
+            ));
+        }
+    }
+    None
 }
 
 /// Gives `p` one or two hoist moves (hoisting supports the single pendulum), overlapping a
@@ -508,12 +585,17 @@ struct Options {
     /// The fraction of the other cases given hoist moves (0 to 1).
     #[arg(long, value_name = "P", default_value_t = HOISTING, value_parser = fraction)]
     hoisting: f64,
+    /// The fraction of the cases left given an uncertain rope length (`[robust]`, 0 to 1).
+    #[arg(long, value_name = "P", default_value_t = ROBUST, value_parser = fraction)]
+    robust: f64,
 }
 
 /// The default `--double-pendulums`.
 const DOUBLE_PENDULUMS: f64 = 0.15;
 /// The default `--hoisting`.
 const HOISTING: f64 = 0.15;
+/// The default `--robust`.
+const ROBUST: f64 = 0.15;
 
 fn fraction(text: &str) -> Result<f64, String> {
     match text.parse::<f64>() {
@@ -533,7 +615,13 @@ fn main() {
         dump,
         double_pendulums,
         hoisting,
+        robust,
     } = Options::parse();
+    let kinds = Kinds {
+        double_pendulums,
+        hoisting,
+        robust,
+    };
     if let Some(dir) = &save {
         if let Err(e) = std::fs::create_dir_all(dir) {
             eprintln!("soak: --save {}: {e}", dir.display());
@@ -544,7 +632,7 @@ fn main() {
         let mut r = Random(seed.wrapping_mul(1_000_003).wrapping_add(index));
         print!(
             "{}",
-            toml::to_string(&problem(&mut r, tiny, double_pendulums, hoisting)).unwrap_or_default()
+            toml::to_string(&problem(&mut r, tiny, kinds)).unwrap_or_default()
         );
         return;
     }
@@ -558,7 +646,7 @@ fn main() {
             tally.eprint();
         }
         let mut r = Random(seed.wrapping_mul(1_000_003).wrapping_add(index as u64));
-        let p = problem(&mut r, tiny, double_pendulums, hoisting);
+        let p = problem(&mut r, tiny, kinds);
         let mut report = |what: String| {
             if let Some(dir) = &save {
                 save_case(&dir.join(format!("case-{seed}-{index}.toml")), &p);
@@ -601,7 +689,8 @@ fn main() {
                 fast.message.clone().unwrap_or_default()
             ));
         }
-        if let Some(why) = inputs.and_then(|u| check(&p, &u)) {
+        let checked = inputs.and_then(|u| check(&p, &u).or_else(|| check_range(&p, &u)));
+        if let Some(why) = checked {
             report(format!("independent check: {why}"));
         }
         let small = p.max_samples() <= REFERENCE_SAMPLES;

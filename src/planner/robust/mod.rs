@@ -28,6 +28,11 @@ use serde::Serialize;
 
 /// The most rope lengths one LP holds (the nominal included).
 pub const MAX_MODEL_LENGTHS: usize = 12;
+/// The most work `N n³` (samples times the cube of the state dimension: the Riccati step's
+/// cost) an exchange step may add a length for. The paper's case at its 50 000-sample cap in
+/// the jerk model is `6.25e6`; past this bound a robust LP's interior-point method takes tens
+/// of seconds, and the exchange stops with the lengths it has.
+pub const MAX_STEP_WORK: f64 = 2e7;
 /// The planning LP holds the swing limit and the residual swing this fraction below the
 /// limits at its model lengths (module docs).
 pub const MODEL_MARGIN: f64 = 0.01;
@@ -102,13 +107,19 @@ pub(crate) fn search(
             return (SearchOutcome::Found { certificate, plan }, Some(report));
         }
         let held = |l: f64| lengths.iter().any(|m| (m - l).abs() <= 1e-9 * l);
+        // The state dimension with one more length.
+        let n = planned.model_kind().state_dim() + 2 * lengths.len();
+        let work = certificate.samples as f64 * (n as f64).powi(3);
         match check.worst_length {
-            Some(l) if lengths.len() < MAX_MODEL_LENGTHS && !held(l) => lengths.push(l),
+            Some(l) if lengths.len() < MAX_MODEL_LENGTHS && work <= MAX_STEP_WORK && !held(l) => {
+                lengths.push(l)
+            }
             _ => {
                 let failure = SearchFailure {
                     samples: certificate.samples,
                     cause: FailureCause::RobustUnproven {
                         model_lengths: lengths.len(),
+                        work_bound: work > MAX_STEP_WORK,
                         max_swing: check.max_swing,
                         max_residual: check.max_residual,
                     },

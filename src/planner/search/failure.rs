@@ -41,6 +41,10 @@ pub enum FailureCause {
     RobustUnproven {
         /// The lengths the last LP held.
         model_lengths: usize,
+        /// Whether another length would pass [`crate::planner::robust::MAX_STEP_WORK`] (else
+        /// [`crate::planner::robust::MAX_MODEL_LENGTHS`] is reached or the worst length is
+        /// already held).
+        work_bound: bool,
         /// The largest bound found on the swing over the range (rad).
         max_swing: f64,
         /// The largest bound found on the residual swing (rad).
@@ -149,14 +153,22 @@ impl fmt::Display for FailureCause {
             FailureCause::Refinement(r) => write!(f, "nonlinear refinement: {r}"),
             FailureCause::RobustUnproven {
                 model_lengths,
+                work_bound,
                 max_swing,
                 max_residual,
             } => write!(
                 f,
                 "the range of rope lengths is not proven with {model_lengths} model lengths \
-                 (bounds found: swing {} rad, residual swing {} rad)",
+                 (bounds found: swing {} rad, residual swing {} rad){}",
                 crate::numbers::sci(*max_swing, 3),
-                crate::numbers::sci(*max_residual, 3)
+                crate::numbers::sci(*max_residual, 3),
+                match work_bound {
+                    true =>
+                        "; one more length would pass the work bound of N n^3 = 2e7: a \
+                             narrower range, a larger residual_swing or a longer sample period \
+                             needs fewer",
+                    false => "",
+                }
             ),
         }
     }
