@@ -193,15 +193,33 @@ where
                 p_t = &hess.h[k].x + a.tr_mul(&p_t) + &h_ux * kappa_t;
                 // Joseph form: a sum of positive semidefinite terms, so rounding cannot make
                 // P indefinite when the weights σ span many orders of magnitude.
-                let mut closed = a.clone();
-                closed.ger(1.0, b, &gain, 1.0);
                 let mut stage = hess.q[k].clone();
                 stage.ger(1.0, &hess.s[k], &gain, 1.0);
                 stage.ger(1.0, &gain, &hess.s[k], 1.0);
                 stage.ger(hess.r[k], &gain, &gain, 1.0);
-                let next = stage + closed.tr_mul(&(&p * &closed));
+                let next = match &lp.a_pattern {
+                    // With `closed = A + b gᵀ`: `P closed = P A + (P b) gᵀ` and
+                    // `closedᵀ C = Aᵀ C + g (bᵀ C)`, the products with `A` through its nonzeros
+                    // (the same congruence, in O(n²) for a sparse A).
+                    Some(pattern) => {
+                        let mut c = times_sparse(&p, a, pattern);
+                        c.ger(1.0, &pb, &gain, 1.0);
+                        let mut next = sparse_tr_times(a, pattern, &c);
+                        next.ger(1.0, &gain, &c.tr_mul(b), 1.0);
+                        let mut turned = sparse_tr_times(a, pattern, &phi);
+                        turned.ger(1.0, &gain, &phi.tr_mul(b), 1.0);
+                        phi = turned;
+                        stage + next
+                    }
+                    None => {
+                        let mut closed = a.clone();
+                        closed.ger(1.0, b, &gain, 1.0);
+                        let next = stage + closed.tr_mul(&(&p * &closed));
+                        phi = closed.tr_mul(&phi);
+                        next
+                    }
+                };
                 p = (&next + next.transpose()) * 0.5;
-                phi = closed.tr_mul(&phi);
             }
             self.h_ux[k] = h_ux;
             self.h_uu[k] = h_uu;
@@ -349,6 +367,40 @@ where
     }
 }
 
+/// `m A` through the nonzeros `pattern` of `A`.
+fn times_sparse<D: Dim>(m: &Matrix<D>, a: &Matrix<D>, pattern: &[(usize, usize)]) -> Matrix<D>
+where
+    DefaultAllocator: Space<D>,
+{
+    let (rows, cols) = m.shape_generic();
+    let mut out = Matrix::<D>::zeros_generic(rows, cols);
+    for &(i, j) in pattern {
+        let v = a[(i, j)];
+        if v != 0.0 {
+            out.column_mut(j).axpy(v, &m.column(i), 1.0);
+        }
+    }
+    out
+}
+
+/// `Aᵀ m` through the nonzeros `pattern` of `A`.
+fn sparse_tr_times<D: Dim>(a: &Matrix<D>, pattern: &[(usize, usize)], m: &Matrix<D>) -> Matrix<D>
+where
+    DefaultAllocator: Space<D>,
+{
+    let (rows, cols) = m.shape_generic();
+    let mut out = Matrix::<D>::zeros_generic(rows, cols);
+    for &(i, j) in pattern {
+        let v = a[(i, j)];
+        if v != 0.0 {
+            for c in 0..out.ncols() {
+                out[(j, c)] += v * m[(i, c)];
+            }
+        }
+    }
+    out
+}
+
 /// Scratch space for [`Factor::solve`].
 pub(super) struct Work<D: Dim>
 where
@@ -419,6 +471,7 @@ mod tests {
             stage_start: vec![0],
             order: Vec::new(),
             free_at_arrival: free,
+            a_pattern: None,
         };
         // The free components of ζ_N have no rows in the last step (as `StageLp::read` leaves
         // them).
@@ -474,8 +527,24 @@ mod tests {
     where
         DefaultAllocator: Space<D>,
     {
-        let n = dim.value();
         let (lp, hess, g, g_t, e) = problem(dim, horizon, seed, free);
+        kkt_residual_of(lp, hess, g, g_t, e, free)
+    }
+
+    /// The relative KKT residual of the Riccati step for the step problem given.
+    fn kkt_residual_of<D: Dim>(
+        lp: StageLp<D>,
+        hess: Hessian<D>,
+        g: Vec<Stage<D>>,
+        g_t: f64,
+        e: Vec<Vector<D>>,
+        free: (usize, usize),
+    ) -> (f64, Vec<f64>)
+    where
+        DefaultAllocator: Space<D>,
+    {
+        let n = lp.n();
+        let horizon = lp.horizon;
         let mut factor = Factor::new(&lp);
         assert!(factor.factor(&lp, &hess));
         let mut step = Step::new(&lp);
@@ -595,6 +664,40 @@ mod tests {
                 "{nu_last:?}"
             );
         }
+    }
+
+    #[test]
+    fn the_sparse_products_give_the_dense_step() {
+        // A robust LP's A: a drive block and uncoupled 2×2 blocks (about 2 nonzeros per
+        // column), at n = 10 with the last 4 components free; the step through the nonzeros
+        // equals the dense one and solves the KKT system.
+        let (n, horizon, free) = (10, 14, (6, 10));
+        let (mut lp, hess, g, g_t, e) = problem(Dyn(n), horizon, 12, free);
+        for (k, a) in lp.a.iter_mut().enumerate() {
+            let keep = |i: usize, j: usize| i == j || (i / 2 == j / 2) || (i == 0 && j == 1);
+            for i in 0..n {
+                for j in 0..n {
+                    if !keep(i, j) || (k + 1 == horizon && (free.0..free.1).contains(&i)) {
+                        a[(i, j)] = 0.0;
+                    }
+                }
+            }
+        }
+        let dense = kkt_residual_of(lp.clone(), hess.clone(), g.clone(), g_t, e.clone(), free);
+        lp.a_pattern = super::super::stages::sparse_pattern(&lp.a, n);
+        assert!(lp.a_pattern.is_some());
+        let sparse = kkt_residual_of(lp, hess, g, g_t, e, free);
+        assert!(sparse.0 < 1e-12, "relative residual {:e}", sparse.0);
+        assert!(dense.0 < 1e-12, "relative residual {:e}", dense.0);
+        let worst = dense
+            .1
+            .iter()
+            .zip(&sparse.1)
+            .map(|(d, s)| (d - s).abs() / d.abs().max(1.0))
+            .fold(0.0, f64::max);
+        // Both are backward stable; they differ by what the system's conditioning makes of
+        // rounding (a random sparse A steers the state poorly: 2e-6 here).
+        assert!(worst < 1e-5, "largest relative difference {worst:e}");
     }
 
     #[test]

@@ -101,6 +101,29 @@ where
     /// The components of `ζ_N` not held at 0 (`start .. end`; [`StageLayout`]): `A_{N−1}`,
     /// `B_{N−1}` and `c_{N−1}` are 0 in their rows, and their terminal multipliers are 0.
     pub free_at_arrival: (usize, usize),
+    /// The entries `(i, j)` where any `A_k` is nonzero, when they are few enough for the
+    /// Riccati step to use them ([`sparse_pattern`]); `None`: the products are dense.
+    pub a_pattern: Option<Vec<(usize, usize)>>,
+}
+
+/// The state dimension from which the Riccati step multiplies by `A_k` through its nonzeros:
+/// below it the fixed-size dense products are faster.
+pub(super) const SPARSE_FROM: usize = 8;
+
+/// The union of the nonzeros of `a`, when the dimension is at least [`SPARSE_FROM`] and they
+/// fill at most a third of the matrix (a robust LP's blocks: about three per column).
+pub(super) fn sparse_pattern<D: Dim>(a: &[Matrix<D>], n: usize) -> Option<Vec<(usize, usize)>>
+where
+    DefaultAllocator: Space<D>,
+{
+    if n < SPARSE_FROM {
+        return None;
+    }
+    let pattern: Vec<(usize, usize)> = (0..n)
+        .flat_map(|j| (0..n).map(move |i| (i, j)))
+        .filter(|&(i, j)| a.iter().any(|m| m[(i, j)] != 0.0))
+        .collect();
+    (3 * pattern.len() <= n * n).then_some(pattern)
 }
 
 /// `(stage, local coordinate)` of variable `g`.
@@ -193,7 +216,6 @@ where
         Ok(StageLp {
             dim,
             horizon,
-            a,
             b,
             c,
             coef: order.iter().map(|&r| coef[r].clone()).collect(),
@@ -206,6 +228,8 @@ where
             stage_start,
             order,
             free_at_arrival: layout.free_at_arrival,
+            a_pattern: sparse_pattern(&a, n),
+            a,
         })
     }
 
