@@ -436,3 +436,56 @@ fn the_plot_draws_the_sensitivity_curve_of_both_plans() {
         assert!(svg.contains(text), "no {text}");
     }
 }
+
+#[test]
+fn a_range_the_bounds_cannot_prove_is_a_solver_failure_that_says_so() {
+    // A case of the soak (seed 41, case 17): a residual of 1.3 % of the swing limit over
+    // +-20 % at a coarse sample period. The exchange reaches its 12 lengths without a proof;
+    // the plan ends (in seconds) with a solver failure naming the lengths and the bounds, exit 1.
+    let text = "[crane]
+rope_length = 0.4668221970715561
+gravity = 9.81
+[start]
+position = -6.59767115863223
+velocity = -0.10692819295309285
+swing_angle = 0.002263835605870565
+swing_rate = 0.013950539980424372
+[target]
+position = -10.613417883899816
+[limits]
+swing_angle = 0.016700026257390976
+velocity = 0.28865337472696334
+acceleration = 0.1364877365554955
+[planner]
+sample_period = 0.0960478678848511
+max_duration = 1602.6870123409492
+[robust]
+rope_length_min = 0.37632823983711233
+rope_length_max = 0.5604317091118947
+residual_swing = 0.00021631861041347187
+";
+    let file = std::env::temp_dir().join(format!("craneplan-unproven-{}.toml", std::process::id()));
+    std::fs::write(&file, text).unwrap();
+    let run = craneplan(["plan", file.to_str().unwrap()]);
+    let p = craneplan::io::problem_file::load(&file).unwrap();
+    std::fs::remove_file(&file).ok();
+    assert_eq!(run.code, Some(1), "{}", run.stderr);
+    assert!(
+        run.stderr
+            .contains("the range of rope lengths is not proven with 12 model lengths"),
+        "{}",
+        run.stderr
+    );
+    let plan = plan_by(&p, Method::Fast).unwrap();
+    assert_eq!(plan.status(), Status::SolverFailure);
+    match &plan.outcome {
+        craneplan::Outcome::SolverFailure(f) => assert!(matches!(
+            f.cause,
+            craneplan::planner::search::FailureCause::RobustUnproven {
+                model_lengths: 12,
+                ..
+            }
+        )),
+        other => panic!("{other:?}"),
+    }
+}
