@@ -68,14 +68,7 @@ fn run_nonlinear(a: &[f64], dt: f64, [l1, l2, m1, m2, g]: [f64; 5]) -> (f64, f64
     let mut peak = 0.0f64;
     for &acc in a {
         for _ in 0..steps {
-            let add = |y: [f64; 4], k: [f64; 4], c: f64| std::array::from_fn(|i| y[i] + c * k[i]);
-            let k1 = rates(y, acc);
-            let k2 = rates(add(y, k1, h / 2.0), acc);
-            let k3 = rates(add(y, k2, h / 2.0), acc);
-            let k4 = rates(add(y, k3, h), acc);
-            y = std::array::from_fn(|i| {
-                y[i] + h / 6.0 * (k1[i] + 2.0 * k2[i] + 2.0 * k3[i] + k4[i])
-            });
+            y = common::rk4_step(|_, y| rates(y, acc), 0.0, y, h);
             peak = peak.max(y[0].abs()).max(y[2].abs());
         }
     }
@@ -555,15 +548,7 @@ fn between_samples_both_angles_hold_on_both_methods_in_12_05_s_and_12_55_s() {
                     [w1, a1, w2, a2, jerk_u]
                 };
                 for _ in 0..steps {
-                    let add =
-                        |y: [f64; 5], d: [f64; 5], c: f64| std::array::from_fn(|j| y[j] + c * d[j]);
-                    let k1 = f(y);
-                    let k2 = f(add(y, k1, h / 2.0));
-                    let k3 = f(add(y, k2, h / 2.0));
-                    let k4 = f(add(y, k3, h));
-                    y = std::array::from_fn(|j| {
-                        y[j] + h / 6.0 * (k1[j] + 2.0 * k2[j] + 2.0 * k3[j] + k4[j])
-                    });
+                    y = common::rk4_step(|_, y| f(y), 0.0, y, h);
                     peak = peak.max(y[0].abs()).max(y[2].abs());
                 }
             }

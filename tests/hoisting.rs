@@ -286,15 +286,7 @@ fn between_samples_the_limits_hold_on_the_varying_rope_on_both_methods() {
             };
             for i in 0..steps {
                 let tau = k as f64 * t + i as f64 * h;
-                let add =
-                    |y: [f64; 4], d: [f64; 4], c: f64| std::array::from_fn(|j| y[j] + c * d[j]);
-                let k1 = f(tau, y);
-                let k2 = f(tau + h / 2.0, add(y, k1, h / 2.0));
-                let k3 = f(tau + h / 2.0, add(y, k2, h / 2.0));
-                let k4 = f(tau + h, add(y, k3, h));
-                y = std::array::from_fn(|j| {
-                    y[j] + h / 6.0 * (k1[j] + 2.0 * k2[j] + 2.0 * k3[j] + k4[j])
-                });
+                y = common::rk4_step(f, tau, y, h);
                 swing = swing.max(y[1].abs());
                 speed = speed.max(y[0].abs());
             }

@@ -4,7 +4,7 @@
 
 mod common;
 
-use common::{craneplan, example, example_path, json};
+use common::{craneplan, example, example_path, json, rk4_step};
 use craneplan::planner::robust::interval;
 use craneplan::problem::{Crane, Limits, Robust};
 use craneplan::{plan_by, Method, Problem, Status};
@@ -27,24 +27,18 @@ fn column(doc: &Value, name: &str) -> Vec<f64> {
 /// sharing nothing with the planner or its proof.
 fn integrate(acc: &[f64], jerk: &[f64], t: f64, l: f64, start: (f64, f64)) -> (f64, f64) {
     let g = 9.8;
-    let (mut th, mut om) = start;
-    let mut largest = th.abs();
+    let mut y = [start.0, start.1];
+    let mut largest = y[0].abs();
     let h = t / 64.0;
-    let f = |th: f64, a: f64| -(g / l) * th - a / l;
     for k in 0..acc.len() - 1 {
+        // τ from the start of sample k.
+        let f = |tau: f64, [th, om]: [f64; 2]| [om, -(g / l) * th - (acc[k] + jerk[k] * tau) / l];
         for s in 0..64 {
-            let a0 = acc[k] + jerk[k] * s as f64 * h;
-            let (am, a1) = (a0 + jerk[k] * h / 2.0, a0 + jerk[k] * h);
-            let k1 = (om, f(th, a0));
-            let k2 = (om + h / 2.0 * k1.1, f(th + h / 2.0 * k1.0, am));
-            let k3 = (om + h / 2.0 * k2.1, f(th + h / 2.0 * k2.0, am));
-            let k4 = (om + h * k3.1, f(th + h * k3.0, a1));
-            th += h / 6.0 * (k1.0 + 2.0 * k2.0 + 2.0 * k3.0 + k4.0);
-            om += h / 6.0 * (k1.1 + 2.0 * k2.1 + 2.0 * k3.1 + k4.1);
+            y = rk4_step(f, s as f64 * h, y, h);
         }
-        largest = largest.max(th.abs());
+        largest = largest.max(y[0].abs());
     }
-    (largest, th.hypot(om * (l / g).sqrt()))
+    (largest, y[0].hypot(y[1] * (l / g).sqrt()))
 }
 
 /// The JSON plan's acceleration and jerk columns as `integrate` reads them: in the

@@ -62,18 +62,15 @@ pub struct RangeMetrics {
     pub residual: Vec<f64>,
 }
 
-/// Rope lengths a method is measured on across a `[robust]` range.
-pub const RANGE_POINTS: usize = 101;
+/// Rope lengths a method is measured on across a `[robust]` range: those of the robust
+/// plan's own sensitivity curve.
+pub const RANGE_POINTS: usize = crate::planner::robust::CURVE_POINTS;
 /// The largest vibration tolerance `V` the EI shaper is given.
 pub const EI_MAX_TOLERANCE: f64 = 0.5;
 
 /// `motion` measured on every length of `problem.robust`'s range ([`RANGE_POINTS`]).
 fn measure_range(motion: &Motion, problem: &Problem) -> Option<RangeMetrics> {
-    let robust = problem.robust.as_ref()?;
-    let (lo, hi) = (robust.rope_length_min, robust.rope_length_max);
-    let lengths: Vec<f64> = (0..RANGE_POINTS)
-        .map(|i| lo + (hi - lo) * i as f64 / (RANGE_POINTS - 1) as f64)
-        .collect();
+    let lengths = problem.robust.as_ref()?.lengths(RANGE_POINTS);
     let measured: Vec<Metrics> = lengths
         .iter()
         .map(|&l| measure(motion, &Crane::new(l, problem.crane.gravity)))

@@ -29,8 +29,8 @@ use model::{ContinuousModel, Pendulum};
 /// nominal first and the others free at arrival.
 pub fn state_layout(problem: &Problem) -> StateLayout {
     let kind = problem.model_kind();
-    match problem.robust {
-        Some(_) => StateLayout::robust(kind, problem.model_lengths().len()),
+    match &problem.robust {
+        Some(robust) => StateLayout::robust(kind, 1 + robust.model_lengths.len()),
         None => StateLayout::new(kind, 1 + usize::from(problem.crane.is_double())),
     }
 }

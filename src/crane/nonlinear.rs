@@ -149,9 +149,9 @@ pub fn step_map(
     q_bar: &DVector<f64>,
     u_bar: f64,
 ) -> AffineStep {
-    let (t, substeps) = (problem.planner.sample_period, substeps(problem));
+    let substeps = substeps(problem);
     let mut maps = linearize(q_bar, u_bar, |q, u| {
-        vec![step_over(problem, rope, k as f64 * t, q, u, t, substeps)]
+        vec![step(problem, rope, k, q, u, substeps)]
     });
     maps.swap_remove(0)
 }

@@ -28,6 +28,8 @@ use crate::crane::trajectory::Trajectory;
 use crate::error::Error;
 use crate::io::write::{write_atomic, write_atomic_with};
 use crate::problem::Limits;
+use plotters::chart::MeshStyle;
+use plotters::coord::types::RangedCoordf64;
 use plotters::coord::Shift;
 use plotters::element::DashedPathElement;
 use plotters::prelude::*;
@@ -467,6 +469,21 @@ fn draw<DB: DrawingBackend>(
     Ok(())
 }
 
+/// Every panel's grid, axes, fonts, label counts and plain-decimal ticks.
+fn house_style<'m, 'a, 'b, DB: DrawingBackend>(
+    mesh: &'m mut MeshStyle<'a, 'b, RangedCoordf64, RangedCoordf64, DB>,
+) -> &'m mut MeshStyle<'a, 'b, RangedCoordf64, RangedCoordf64, DB> {
+    mesh.light_line_style(TRANSPARENT)
+        .bold_line_style(GRID_COLOR)
+        .axis_style(BLACK.mix(0.8))
+        .label_style((FONT, LABEL_SIZE).into_font())
+        .axis_desc_style((FONT, DESC_SIZE).into_font())
+        .x_labels(12)
+        .y_labels(5)
+        .x_label_formatter(&tick)
+        .y_label_formatter(&tick)
+}
+
 /// The sensitivity panel (see [`Sensitivity`]), residuals in degrees.
 fn draw_sensitivity<DB: DrawingBackend>(
     area: &DrawingArea<DB, Shift>,
@@ -494,17 +511,8 @@ fn draw_sensitivity<DB: DrawingBackend>(
         .x_label_area_size(AXIS_HEIGHT)
         .y_label_area_size(Y_LABEL_AREA)
         .build_cartesian_2d(l0..l1, y0.max(0.0)..y1)?;
-    chart
-        .configure_mesh()
-        .light_line_style(TRANSPARENT)
-        .bold_line_style(GRID_COLOR)
-        .axis_style(BLACK.mix(0.8))
-        .label_style((FONT, LABEL_SIZE).into_font())
-        .axis_desc_style((FONT, DESC_SIZE).into_font())
-        .x_labels(12)
-        .y_labels(5)
-        .x_label_formatter(&tick)
-        .y_label_formatter(&tick)
+    let mut mesh = chart.configure_mesh();
+    house_style(&mut mesh)
         .y_desc("residual [deg]")
         .x_desc("rope length [m]")
         .draw()?;
@@ -606,8 +614,6 @@ fn draw_panel<DB: DrawingBackend>(
     };
     let (y0, y1) = padded(with_limits.unwrap_or((-1.0, 1.0)), 0.08);
 
-    let label_font = (FONT, LABEL_SIZE).into_font();
-    let desc_font = (FONT, DESC_SIZE).into_font();
     let mut chart = ChartBuilder::on(area)
         .margin_top(PANEL_GAP / 2)
         .margin_bottom(PANEL_GAP / 2)
@@ -617,16 +623,7 @@ fn draw_panel<DB: DrawingBackend>(
         .build_cartesian_2d(t0..t1, y0..y1)?;
 
     let mut mesh = chart.configure_mesh();
-    mesh.light_line_style(TRANSPARENT)
-        .bold_line_style(GRID_COLOR)
-        .axis_style(BLACK.mix(0.8))
-        .label_style(label_font)
-        .axis_desc_style(desc_font)
-        .x_labels(12)
-        .y_labels(5)
-        .x_label_formatter(&tick)
-        .y_label_formatter(&tick)
-        .y_desc(panel.quantity.label());
+    house_style(&mut mesh).y_desc(panel.quantity.label());
     if last {
         mesh.x_desc("time [s]");
     }

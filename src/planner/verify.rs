@@ -237,27 +237,7 @@ pub fn verify(problem: &Problem, inputs: Vec<f64>) -> Result<VerifiedPlan, Verif
     let terminal_error = check_arrival(problem, &tr)?;
     let (max_swing_continuous, max_velocity_continuous) = continuous_maxima(problem, &tr);
     if problem.planner.between_samples {
-        let lim = &problem.limits;
-        for (limit, value, bound) in [
-            (Limit::Swing, max_swing_continuous.0, lim.swing_angle),
-            (Limit::Velocity, max_velocity_continuous.0, lim.velocity),
-        ] {
-            if value > bound * (1.0 + LIMIT_TOLERANCE) {
-                let time = if limit == Limit::Swing {
-                    max_swing_continuous.1
-                } else {
-                    max_velocity_continuous.1
-                };
-                return Err(VerificationFailure::Limit {
-                    limit,
-                    time,
-                    value,
-                    bound,
-                    between_samples: true,
-                    nonlinear: false,
-                });
-            }
-        }
+        check_between_steps(problem, max_swing_continuous, max_velocity_continuous)?;
     }
     let verification = Verification {
         max_swing: Trajectory::max_abs(&tr.theta),

@@ -40,6 +40,14 @@ impl Robust {
         }
     }
 
+    /// `points ≥ 2` lengths (m) evenly across the range, its ends included.
+    pub fn lengths(&self, points: usize) -> Vec<f64> {
+        let (lo, hi) = (self.rope_length_min, self.rope_length_max);
+        (0..points)
+            .map(|i| lo + (hi - lo) * i as f64 / (points - 1) as f64)
+            .collect()
+    }
+
     /// The rules across keys: the nominal length inside the range, the residual swing within
     /// the swing limit, the model lengths inside the range.
     pub(crate) fn validate(&self, rope_length: f64, swing_limit: f64) -> Result<(), Error> {

@@ -38,6 +38,22 @@ pub fn optimal(problem: &Problem) -> (Plan, Optimal) {
     (plan, optimal)
 }
 
+/// One classical RK4 step of `y' = f(t, y)` from `(t, y)` over `h`: the tests' own
+/// integrator, sharing nothing with the planner's.
+pub fn rk4_step<const N: usize>(
+    f: impl Fn(f64, [f64; N]) -> [f64; N],
+    t: f64,
+    y: [f64; N],
+    h: f64,
+) -> [f64; N] {
+    let add = |y: [f64; N], d: [f64; N], c: f64| std::array::from_fn(|i| y[i] + c * d[i]);
+    let k1 = f(t, y);
+    let k2 = f(t + h / 2.0, add(y, k1, h / 2.0));
+    let k3 = f(t + h / 2.0, add(y, k2, h / 2.0));
+    let k4 = f(t + h, add(y, k3, h));
+    std::array::from_fn(|i| y[i] + h / 6.0 * (k1[i] + 2.0 * k2[i] + 2.0 * k3[i] + k4[i]))
+}
+
 /// One run of the binary.
 pub struct Run {
     /// Its exit code (`None` when killed).

@@ -81,8 +81,9 @@ pub(crate) fn search(
 ) -> (SearchOutcome, Option<RobustReport>) {
     let robust = problem.robust.as_ref().expect("a robust problem");
     let mut lengths = problem.model_lengths();
+    let held = |lengths: &[f64], l: f64| lengths.iter().any(|m| (m - l).abs() <= 1e-9 * l);
     for end in [robust.rope_length_min, robust.rope_length_max] {
-        if !lengths.contains(&end) {
+        if !held(&lengths, end) {
             lengths.push(end);
         }
     }
@@ -106,12 +107,15 @@ pub(crate) fn search(
             );
             return (SearchOutcome::Found { certificate, plan }, Some(report));
         }
-        let held = |l: f64| lengths.iter().any(|m| (m - l).abs() <= 1e-9 * l);
         // The state dimension with one more length.
         let n = planned.model_kind().state_dim() + 2 * lengths.len();
         let work = certificate.samples as f64 * (n as f64).powi(3);
         match check.worst_length {
-            Some(l) if lengths.len() < MAX_MODEL_LENGTHS && work <= MAX_STEP_WORK && !held(l) => {
+            Some(l)
+                if lengths.len() < MAX_MODEL_LENGTHS
+                    && work <= MAX_STEP_WORK
+                    && !held(&lengths, l) =>
+            {
                 lengths.push(l)
             }
             _ => {
@@ -173,13 +177,10 @@ fn report(
         SearchOutcome::Found { plan, .. } => Some(plan.inputs),
         _ => None,
     };
-    let (lo, hi) = (robust.rope_length_min, robust.rope_length_max);
-    let curve: Vec<f64> = (0..CURVE_POINTS)
-        .map(|i| lo + (hi - lo) * i as f64 / (CURVE_POINTS - 1) as f64)
-        .collect();
+    let curve = robust.lengths(CURVE_POINTS);
     RobustReport {
-        rope_length_min: lo,
-        rope_length_max: hi,
+        rope_length_min: robust.rope_length_min,
+        rope_length_max: robust.rope_length_max,
         residual_swing_limit: robust.residual_swing,
         max_residual_swing: check.max_residual,
         max_swing: check.max_swing,

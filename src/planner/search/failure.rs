@@ -163,11 +163,13 @@ impl fmt::Display for FailureCause {
                 crate::numbers::sci(*max_swing, 3),
                 crate::numbers::sci(*max_residual, 3),
                 match work_bound {
-                    true =>
-                        "; one more length would pass the work bound of N n^3 = 2e7: a \
-                             narrower range, a larger residual_swing or a longer sample period \
-                             needs fewer",
-                    false => "",
+                    true => format!(
+                        "; one more length would pass the work bound of N n^3 = {}: a \
+                         narrower range, a larger residual_swing or a longer sample period \
+                         needs fewer",
+                        crate::numbers::sci(crate::planner::robust::MAX_STEP_WORK, 1)
+                    ),
+                    false => String::new(),
                 }
             ),
         }
