@@ -492,13 +492,8 @@ proptest! {
 
     #[test]
     fn random_double_pendulums_get_the_same_proven_minimum_on_both_methods(p in any_double_pendulum()) {
-        prop_assert!(p.validate().is_ok(), "{:?}", p.validate());
-        let fast = plan_by(&p, Method::Fast).unwrap();
-        let reference = plan_by(&p, Method::Reference).unwrap();
-        prop_assert_eq!(fast.status(), Status::Optimal, "{:?}", fast.message());
-        prop_assert_eq!(reference.status(), Status::Optimal, "{:?}", reference.message());
-        let (f, r) = (fast.optimal().unwrap(), reference.optimal().unwrap());
-        prop_assert_eq!(f.certificate.samples, r.certificate.samples);
+        let (f, r) = common::on_both_methods(&p)?;
+        let (f, r) = (&f, &r);
         for o in [f, r] {
             if o.certificate.samples > 1 {
                 prop_assert!(o.certificate.infeasibility.unwrap().farkas.proven);

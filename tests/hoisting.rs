@@ -345,13 +345,8 @@ proptest! {
 
     #[test]
     fn random_hoisting_problems_get_the_same_proven_minimum_on_both_methods(p in any_hoisting_problem()) {
-        prop_assert!(p.validate().is_ok(), "{:?}", p.validate());
-        let fast = plan_by(&p, Method::Fast).unwrap();
-        let reference = plan_by(&p, Method::Reference).unwrap();
-        prop_assert_eq!(fast.status(), Status::Optimal, "{:?}", fast.message());
-        prop_assert_eq!(reference.status(), Status::Optimal, "{:?}", reference.message());
-        let (f, r) = (fast.optimal().unwrap(), reference.optimal().unwrap());
-        prop_assert_eq!(f.certificate.samples, r.certificate.samples);
+        let (f, r) = common::on_both_methods(&p)?;
+        let (f, r) = (&f, &r);
         let end = p.rope_profile().end_time();
         for o in [f, r] {
             let n = o.certificate.samples;

@@ -54,6 +54,28 @@ pub fn rk4_step<const N: usize>(
     std::array::from_fn(|i| y[i] + h / 6.0 * (k1[i] + 2.0 * k2[i] + 2.0 * k3[i] + k4[i]))
 }
 
+/// `problem` (which must be valid) planned on both methods, which must both find a plan with
+/// the same `N*`; for property tests.
+pub fn on_both_methods(
+    problem: &Problem,
+) -> Result<(Optimal, Optimal), proptest::test_runner::TestCaseError> {
+    use craneplan::{plan_by, Method, Status};
+    use proptest::{prop_assert, prop_assert_eq};
+    prop_assert!(problem.validate().is_ok(), "{:?}", problem.validate());
+    let fast = plan_by(problem, Method::Fast).unwrap();
+    let reference = plan_by(problem, Method::Reference).unwrap();
+    prop_assert_eq!(fast.status(), Status::Optimal, "{:?}", fast.message());
+    prop_assert_eq!(
+        reference.status(),
+        Status::Optimal,
+        "{:?}",
+        reference.message()
+    );
+    let (f, r) = (fast.optimal().unwrap(), reference.optimal().unwrap());
+    prop_assert_eq!(f.certificate.samples, r.certificate.samples);
+    Ok((f.clone(), r.clone()))
+}
+
 /// One run of the binary.
 pub struct Run {
     /// Its exit code (`None` when killed).
