@@ -146,6 +146,35 @@ pub enum ProblemFileError {
     },
 }
 
+impl ProblemFileError {
+    /// The same error without its place: for a problem given as a tree of tables, whose
+    /// TOML text (and so its line numbers) the user never saw.
+    pub fn without_location(self) -> Self {
+        match self {
+            ProblemFileError::Syntax {
+                message, excerpt, ..
+            } => ProblemFileError::Syntax {
+                location: None,
+                message,
+                excerpt,
+            },
+            ProblemFileError::Schema { message, .. } => ProblemFileError::Schema {
+                location: None,
+                message,
+            },
+            ProblemFileError::Value {
+                key, value, rule, ..
+            } => ProblemFileError::Value {
+                location: None,
+                key,
+                value,
+                rule,
+            },
+            read @ ProblemFileError::Read(_) => read,
+        }
+    }
+}
+
 /// What is wrong with a recorded motion, and at which line of its file.
 #[derive(Debug, Clone, PartialEq, thiserror::Error)]
 #[error("{}{kind}", .line.map(|l| format!("line {l}: ")).unwrap_or_default())]

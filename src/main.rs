@@ -46,6 +46,12 @@ fn main() -> ExitCode {
             output,
             planning,
         } => commands::simulate_plan(&file, controller, format, &output, &planning),
+        Command::Batch {
+            source,
+            jobs,
+            output,
+            planning,
+        } => commands::batch(&source, jobs, output.as_deref(), &planning),
     };
     match result {
         Ok(code) => code,

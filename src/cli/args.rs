@@ -88,6 +88,24 @@ pub enum Command {
         #[command(flatten)]
         planning: PlanningArgs,
     },
+    /// Plan every problem of a folder (its *.toml files, in name order) or of a JSON-lines
+    /// file (one problem per line, its tables and keys as a JSON object), several at once,
+    /// and write one JSON line per problem: {"name", "exit_code", "plan"} or {"name",
+    /// "exit_code", "error"}. A problem that cannot be read or planned does not stop the
+    /// others. Exits 0 when every problem has a plan, 1 otherwise.
+    Batch {
+        /// A folder of problem files, or a JSON-lines file.
+        source: PathBuf,
+        /// How many problems to plan at once (default: one per core).
+        #[arg(long, value_name = "N")]
+        jobs: Option<usize>,
+        /// Write the lines to this file instead of standard output (`-` is standard output);
+        /// a file is replaced whole or not at all.
+        #[arg(long, value_name = "PATH")]
+        output: Option<PathBuf>,
+        #[command(flatten)]
+        planning: PlanningArgs,
+    },
 }
 
 fn problem_file_help() -> String {

@@ -11,9 +11,10 @@ use craneplan::analysis::simulate::{self, ControllerKind, SimulationOptions};
 use craneplan::crane::double_pendulum::DoublePendulum;
 use craneplan::io::plot::{self, Figure, Sensitivity, Series, Stroke};
 use craneplan::io::report::{comparison, csv, evaluation, plan_json, plan_table, simulation};
-use craneplan::io::{problem_file, recording_file, write};
+use craneplan::io::{batch as batch_io, problem_file, recording_file, write};
 use craneplan::numbers::approx;
 use craneplan::{Error, Method, PlanSettings, Problem, Trajectory};
+use rayon::prelude::*;
 use std::path::Path;
 use std::process::ExitCode;
 use std::time::Duration;
@@ -399,4 +400,72 @@ pub fn simulate_plan(
     };
     emit(&text, output)?;
     Ok(exit(sim.passed))
+}
+
+/// `craneplan batch`: the answers are planned `jobs` at a time, in chunks, and written in the
+/// source's order as each chunk ends, so memory stays bounded by a chunk whatever the size
+/// of the batch.
+pub fn batch(
+    source: &Path,
+    jobs: Option<usize>,
+    output: Option<&Path>,
+    args: &PlanningArgs,
+) -> Outcome {
+    let jobs = match jobs {
+        Some(0) => {
+            return Err(Error::invalid_option("--jobs", 0, "must be at least 1").into());
+        }
+        Some(n) => n,
+        None => std::thread::available_parallelism().map_or(1, |n| n.get()),
+    };
+    let mut settings = settings(args)?;
+    if !args.verbose {
+        settings.observer = None;
+    }
+    let items = batch_io::read(source)?;
+    let pool = rayon::ThreadPoolBuilder::new()
+        .num_threads(jobs)
+        .build()
+        .map_err(|e| Error::invalid_option("--jobs", jobs, format!("no threads: {e}")))?;
+    let bar = progress::batch_bar(items.len());
+    let mut all_planned = true;
+    let mut write_all = |out: &mut dyn std::io::Write| -> std::io::Result<()> {
+        for chunk in items.chunks(4 * jobs) {
+            let answers: Vec<batch_io::Answer> = pool.install(|| {
+                chunk
+                    .par_iter()
+                    .map(|item| {
+                        let answer = batch_io::answer(item, &settings);
+                        bar.inc(1);
+                        answer
+                    })
+                    .collect()
+            });
+            for answer in answers {
+                all_planned &= answer.exit_code == 0;
+                writeln!(out, "{}", answer.line)?;
+            }
+        }
+        out.flush()
+    };
+    let path = output.unwrap_or(Path::new("-"));
+    let failed = |source| Error::Output {
+        path: path.to_path_buf(),
+        source,
+    };
+    let written = if path == Path::new("-") {
+        match write_all(&mut std::io::stdout().lock()) {
+            Err(e) if e.kind() == std::io::ErrorKind::BrokenPipe => Ok(()),
+            result => result.map_err(failed),
+        }
+    } else {
+        write::write_atomic_with(path, ".jsonl", |tmp| {
+            let file = std::fs::File::create(tmp).map_err(failed)?;
+            let mut out = std::io::BufWriter::new(file);
+            write_all(&mut out).map_err(failed)
+        })
+    };
+    bar.finish_and_clear();
+    written?;
+    Ok(exit(all_planned))
 }

@@ -29,6 +29,19 @@ pub fn observer(verbose: bool) -> Option<Arc<dyn Observer>> {
     }))
 }
 
+/// A bar counting the problems of a batch on a terminal (hidden elsewhere).
+pub fn batch_bar(problems: usize) -> ProgressBar {
+    if !std::io::stderr().is_terminal() {
+        return ProgressBar::hidden();
+    }
+    let bar = ProgressBar::new(problems as u64);
+    bar.set_style(
+        ProgressStyle::with_template("{bar:40} {pos}/{len} problems, {elapsed}, {eta} left")
+            .unwrap_or_else(|_| ProgressStyle::default_bar()),
+    );
+    bar
+}
+
 /// One line per event.
 struct Verbose;
 

@@ -1,8 +1,10 @@
 //! What talks to people and files: problem files ([`problem_file`]), reports for people and
-//! programs ([`report`]), plots ([`plot`]) and whole-or-nothing writes ([`mod@write`]).
+//! programs ([`report`]), plots ([`plot`]), whole-or-nothing writes ([`mod@write`]) and many problems at once
+//! ([`batch`]).
 //!
 //! It is the top layer of the library: it imports everything below and nothing imports it.
 
+pub mod batch;
 pub mod plot;
 pub mod problem_file;
 pub mod recording_file;

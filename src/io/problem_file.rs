@@ -75,6 +75,85 @@ pub fn parse(text: &str) -> Result<ProblemFile, ProblemFileError> {
     Ok(ProblemFile { problem, setup })
 }
 
+/// Reads and validates a problem given as a tree of tables: a JSON object whose members are
+/// the file's tables (objects; `hoist` an array of objects) and keys, as Python hands over a
+/// nested dict or a JSON-lines batch holds one. The tree is written as TOML text and read as
+/// a file is, so the schema, the rules and the messages are the file's, without the line
+/// numbers a tree does not have.
+pub fn from_tree(tree: &serde_json::Value) -> Result<ProblemFile, ProblemFileError> {
+    let schema_error = |message: String| ProblemFileError::Schema {
+        location: None,
+        message,
+    };
+    if !tree.is_object() {
+        return Err(schema_error(format!(
+            "a problem must be a table of tables ({{\"crane\": {{...}}, ...}}), not {}",
+            json_kind(tree)
+        )));
+    }
+    if let Some(key) = null_key(tree, "") {
+        return Err(schema_error(format!(
+            "{key} is null: leave a key out to take its default"
+        )));
+    }
+    let text = toml::to_string(tree).map_err(|e| schema_error(e.to_string()))?;
+    parse(&text).map_err(ProblemFileError::without_location)
+}
+
+/// The tables and keys of `file` as a tree ([`from_tree`] reads it back to the same plan):
+/// every value the planner and the simulation read, defaults included.
+pub fn to_tree(file: &ProblemFile) -> serde_json::Value {
+    let mut tree = serde_json::to_value(&file.problem).unwrap_or_default();
+    let setup = serde_json::to_value(file.setup).unwrap_or_default();
+    merge(&mut tree, setup);
+    tree
+}
+
+/// Adds the members of `from` to `into`, table by table; a key both have keeps `into`'s.
+fn merge(into: &mut serde_json::Value, from: serde_json::Value) {
+    if let (serde_json::Value::Object(into), serde_json::Value::Object(from)) = (into, from) {
+        for (key, value) in from {
+            match into.get_mut(&key) {
+                Some(existing) => merge(existing, value),
+                None => {
+                    into.insert(key, value);
+                }
+            }
+        }
+    }
+}
+
+/// The dotted name of the first null in `tree`, which TOML cannot write.
+fn null_key(tree: &serde_json::Value, prefix: &str) -> Option<String> {
+    match tree {
+        serde_json::Value::Null => Some(prefix.to_string()),
+        serde_json::Value::Object(members) => members.iter().find_map(|(key, value)| {
+            let dotted = match prefix {
+                "" => key.clone(),
+                _ => format!("{prefix}.{key}"),
+            };
+            null_key(value, &dotted)
+        }),
+        serde_json::Value::Array(items) => items
+            .iter()
+            .enumerate()
+            .find_map(|(i, item)| null_key(item, &format!("{prefix}[{}]", i + 1))),
+        _ => None,
+    }
+}
+
+/// `"a string"`, `"an array"`: what a JSON value is, for messages.
+fn json_kind(value: &serde_json::Value) -> &'static str {
+    match value {
+        serde_json::Value::Null => "null",
+        serde_json::Value::Bool(_) => "a boolean",
+        serde_json::Value::Number(_) => "a number",
+        serde_json::Value::String(_) => "a string",
+        serde_json::Value::Array(_) => "an array",
+        serde_json::Value::Object(_) => "a table",
+    }
+}
+
 /// A TOML syntax error with its place and the offending line quoted (shortened).
 fn syntax_error(text: &str, e: &toml::de::Error) -> ProblemFileError {
     let at = e.span().map(|span| location(text, span.start));

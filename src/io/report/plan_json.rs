@@ -107,10 +107,23 @@ struct FailureJson {
 
 /// The plan as pretty-printed JSON with a trailing newline.
 pub fn plan_json(plan: &Plan, limits: &Limits) -> String {
+    // Only maps with non-string keys fail to serialize, and the document has none.
+    let mut text =
+        serde_json::to_string_pretty(&document(plan, limits)).expect("the plan serializes");
+    text.push('\n');
+    text
+}
+
+/// The same document as [`plan_json`] on one line, without a newline (for JSON lines).
+pub fn plan_json_line(plan: &Plan, limits: &Limits) -> String {
+    serde_json::to_string(&document(plan, limits)).expect("the plan serializes")
+}
+
+fn document<'a>(plan: &'a Plan, limits: &'a Limits) -> PlanJson<'a> {
     let stats = &plan.stats;
     let optimal = plan.optimal();
     let cert = optimal.map(|o| &o.certificate);
-    let doc = PlanJson {
+    PlanJson {
         craneplan_version: crate::VERSION,
         status: plan.status(),
         model: stats.model.name(),
@@ -153,9 +166,5 @@ pub fn plan_json(plan: &Plan, limits: &Limits) -> String {
         },
         solves: &stats.solves,
         trajectory: optimal.map(|o| &o.trajectory),
-    };
-    // Only maps with non-string keys fail to serialize, and the document has none.
-    let mut text = serde_json::to_string_pretty(&doc).expect("the plan serializes");
-    text.push('\n');
-    text
+    }
 }

@@ -1,0 +1,256 @@
+//! `craneplan._native`: craneplan for Python (PyO3).
+//!
+//! Every answer crosses into Python as the JSON text the command line writes
+//! (`craneplan plan --format json`, and likewise `compare`, `evaluate`, `simulate`), so a
+//! report's `to_dict()` equals the command line's number for number by construction; the
+//! package around this module (`python/craneplan/`) turns that text into objects and numpy
+//! arrays. Planning runs with the interpreter released (`Python::detach`), so a thread pool
+//! plans several moves at once. Bad input raises `ProblemError` (a `ValueError`) with the
+//! command line's message; "no plan" is an answer, not an exception.
+
+use craneplan::analysis::evaluate::{self as judge, Columns, EvaluateOptions, Recording};
+use craneplan::analysis::simulate::{self as simulation_run, ControllerKind, SimulationOptions};
+use craneplan::io::problem_file::{self, ProblemFile};
+use craneplan::io::recording_file;
+use craneplan::io::report::{comparison, evaluation, plan_json, simulation};
+use craneplan::{Error, Method, PlanSettings};
+use pyo3::create_exception;
+use pyo3::exceptions::{PyOSError, PyValueError};
+use pyo3::prelude::*;
+use std::collections::HashMap;
+use std::path::PathBuf;
+use std::time::Duration;
+
+create_exception!(
+    craneplan,
+    ProblemError,
+    PyValueError,
+    "A problem, an option or a recording craneplan cannot use; the message is the command line's."
+);
+
+/// craneplan's error as a Python exception: bad input is a `ProblemError`, a failed write an
+/// `OSError`.
+fn raised(e: Error) -> PyErr {
+    if e.is_invalid_input() {
+        ProblemError::new_err(e.to_string())
+    } else {
+        PyOSError::new_err(e.to_string())
+    }
+}
+
+/// A planning problem: the crane, the start, the target, the limits, the planner's settings
+/// and what only simulation reads (masses, friction, gains, a disturbance).
+#[pyclass(frozen, module = "craneplan._native")]
+struct Problem {
+    file: ProblemFile,
+}
+
+#[pymethods]
+impl Problem {
+    /// Reads and validates the problem file (TOML) at `path`.
+    #[staticmethod]
+    fn from_toml(path: PathBuf) -> PyResult<Self> {
+        let file = problem_file::load_with_setup(&path).map_err(raised)?;
+        Ok(Problem { file })
+    }
+
+    /// Reads and validates a problem given as JSON text: the file's tables and keys, nested.
+    #[staticmethod]
+    fn from_json(text: &str) -> PyResult<Self> {
+        let in_tree = |error| {
+            raised(Error::ProblemFile {
+                path: PathBuf::from("problem"),
+                error: Box::new(error),
+            })
+        };
+        let tree: serde_json::Value = serde_json::from_str(text).map_err(|e| {
+            ProblemError::new_err(format!("problem: not a JSON table of tables: {e}"))
+        })?;
+        let file = problem_file::from_tree(&tree).map_err(in_tree)?;
+        Ok(Problem { file })
+    }
+
+    /// The problem's tables and keys as JSON text, defaults included.
+    fn to_json(&self) -> String {
+        problem_file::to_tree(&self.file).to_string()
+    }
+
+    fn __repr__(&self) -> String {
+        let p = &self.file.problem;
+        format!(
+            "Problem(rope_length={} m, from {} m to {} m, sample_period={} s)",
+            p.crane.rope_length, p.start.position, p.target.position, p.planner.sample_period
+        )
+    }
+}
+
+/// The planning settings of `method` ("fast" or "reference") and an optional time limit (s).
+fn settings(method: &str, time_limit: Option<f64>) -> PyResult<PlanSettings> {
+    let method = match method {
+        "fast" => Method::Fast,
+        "reference" => Method::Reference,
+        other => {
+            return Err(ProblemError::new_err(format!(
+                "method = \"{other}\": must be \"fast\" or \"reference\""
+            )))
+        }
+    };
+    let mut settings = PlanSettings::with_method(method);
+    settings.time_limit = match time_limit {
+        None => None,
+        Some(s) if s.is_finite() && s > 0.0 => Some(Duration::from_secs_f64(s)),
+        Some(s) => {
+            return Err(ProblemError::new_err(format!(
+                "time_limit = {s}: must be a finite number of seconds > 0"
+            )))
+        }
+    };
+    Ok(settings)
+}
+
+/// Plans `problem`; returns the JSON of `craneplan plan --format json`.
+#[pyfunction]
+#[pyo3(signature = (problem, method = "fast", time_limit = None))]
+fn plan(
+    py: Python<'_>,
+    problem: &Problem,
+    method: &str,
+    time_limit: Option<f64>,
+) -> PyResult<String> {
+    let settings = settings(method, time_limit)?;
+    let p = &problem.file.problem;
+    let plan = py
+        .detach(|| craneplan::plan_with(p, &settings))
+        .map_err(raised)?;
+    Ok(plan_json::plan_json(&plan, &p.limits))
+}
+
+/// Compares the plan with the baselines; returns the JSON of `craneplan compare --format json`.
+#[pyfunction]
+#[pyo3(signature = (problem, method = "fast", time_limit = None))]
+fn compare(
+    py: Python<'_>,
+    problem: &Problem,
+    method: &str,
+    time_limit: Option<f64>,
+) -> PyResult<String> {
+    let settings = settings(method, time_limit)?;
+    let p = &problem.file.problem;
+    let result = py
+        .detach(|| craneplan::analysis::compare::compare(p, &settings))
+        .map_err(raised)?;
+    Ok(comparison::comparison_json(&result))
+}
+
+/// The recording of a CSV file or of columns (name to values, the CSV's column names).
+fn recording(
+    csv: Option<PathBuf>,
+    columns: Option<HashMap<String, Vec<f64>>>,
+) -> PyResult<Recording> {
+    match (csv, columns) {
+        (Some(path), None) => recording_file::load(&path).map_err(raised),
+        (None, Some(mut named)) => {
+            let mut take = |name: &str| named.remove(name);
+            let missing = |name: &str| {
+                ProblemError::new_err(format!("trajectory: the column {name} is required"))
+            };
+            let columns = Columns {
+                t: take("t").ok_or_else(|| missing("t"))?,
+                x: take("x").ok_or_else(|| missing("x"))?,
+                v: take("v"),
+                theta: take("theta"),
+                omega: take("omega"),
+                a: take("a"),
+                jerk: take("jerk"),
+                rope_length: take("rope_length"),
+                rope_rate: take("rope_rate"),
+            };
+            if let Some(unknown) = named.keys().min() {
+                return Err(ProblemError::new_err(format!(
+                    "trajectory: unknown column {unknown}: the columns are t, x, v, theta, \
+                     omega, a, jerk, rope_length, rope_rate"
+                )));
+            }
+            Recording::new(columns).map_err(raised)
+        }
+        _ => Err(ProblemError::new_err(
+            "trajectory: give either a CSV path or columns, not both",
+        )),
+    }
+}
+
+/// Judges a recorded motion against the problem; returns the JSON of
+/// `craneplan evaluate --format json`.
+#[pyfunction]
+#[pyo3(signature = (problem, csv = None, columns = None, position_tolerance = judge::DEFAULT_POSITION_TOLERANCE, velocity_tolerance = judge::DEFAULT_VELOCITY_TOLERANCE, method = "fast", time_limit = None))]
+#[allow(clippy::too_many_arguments)]
+fn evaluate(
+    py: Python<'_>,
+    problem: &Problem,
+    csv: Option<PathBuf>,
+    columns: Option<HashMap<String, Vec<f64>>>,
+    position_tolerance: f64,
+    velocity_tolerance: f64,
+    method: &str,
+    time_limit: Option<f64>,
+) -> PyResult<String> {
+    let settings = settings(method, time_limit)?;
+    let recording = recording(csv, columns)?;
+    let options = EvaluateOptions {
+        position_tolerance,
+        velocity_tolerance,
+    };
+    let p = &problem.file.problem;
+    let verdict = py
+        .detach(|| judge::evaluate(p, &recording, &options, &settings))
+        .map_err(raised)?;
+    Ok(evaluation::evaluation_json(&verdict))
+}
+
+/// Plans, then simulates the plan on the nonlinear crane; returns the JSON of
+/// `craneplan simulate --format json`.
+#[pyfunction]
+#[pyo3(signature = (problem, controller = "open_loop", method = "fast", time_limit = None))]
+fn simulate(
+    py: Python<'_>,
+    problem: &Problem,
+    controller: &str,
+    method: &str,
+    time_limit: Option<f64>,
+) -> PyResult<String> {
+    let settings = settings(method, time_limit)?;
+    let controller = match controller {
+        "open_loop" => ControllerKind::OpenLoop,
+        "pd" => ControllerKind::Pd,
+        other => {
+            return Err(ProblemError::new_err(format!(
+                "controller = \"{other}\": must be \"open_loop\" or \"pd\""
+            )))
+        }
+    };
+    let options = SimulationOptions {
+        controller,
+        ..SimulationOptions::default()
+    };
+    let file = &problem.file;
+    let outcome = py
+        .detach(|| simulation_run::simulate(&file.problem, &file.setup, &options, &settings))
+        .map_err(raised)?;
+    Ok(match &outcome.simulation {
+        Some(sim) => simulation::simulation_json(sim),
+        None => simulation::no_plan_json(&outcome.plan),
+    })
+}
+
+/// The extension module.
+#[pymodule]
+fn _native(m: &Bound<'_, PyModule>) -> PyResult<()> {
+    m.add("ProblemError", m.py().get_type::<ProblemError>())?;
+    m.add("__version__", craneplan::VERSION)?;
+    m.add_class::<Problem>()?;
+    m.add_function(wrap_pyfunction!(plan, m)?)?;
+    m.add_function(wrap_pyfunction!(compare, m)?)?;
+    m.add_function(wrap_pyfunction!(evaluate, m)?)?;
+    m.add_function(wrap_pyfunction!(simulate, m)?)?;
+    Ok(())
+}
