@@ -51,9 +51,55 @@ typedef struct CraneplanPlan CraneplanPlan;
 // A planning problem, read and validated (opaque).
 typedef struct CraneplanProblem CraneplanProblem;
 
+// A single-pendulum problem as a C struct: the problem file's keys, `table_key` for
+// `table.key`, in the file's units (m, s, rad). A number that is NaN is not given: the
+// file's default applies, and a required one (`crane_rope_length`, `target_position`,
+// `limits_swing_angle`, `limits_velocity`, `limits_acceleration`, `planner_sample_period`)
+// is reported missing. Start from `craneplan_fields_default()`. Hoisting, `[robust]`, the
+// double pendulum and the simulation's masses are read from TOML text only.
+typedef struct CraneplanFields {
+  // `crane.rope_length` (m).
+  double crane_rope_length;
+  // `crane.gravity` (m/s²).
+  double crane_gravity;
+  // `start.position` (m).
+  double start_position;
+  // `start.velocity` (m/s).
+  double start_velocity;
+  // `start.swing_angle` (rad).
+  double start_swing_angle;
+  // `start.swing_rate` (rad/s).
+  double start_swing_rate;
+  // `start.acceleration` (m/s², the jerk model).
+  double start_acceleration;
+  // `target.position` (m).
+  double target_position;
+  // `limits.swing_angle` (rad).
+  double limits_swing_angle;
+  // `limits.velocity` (m/s).
+  double limits_velocity;
+  // `limits.acceleration` (m/s²).
+  double limits_acceleration;
+  // `limits.jerk` (m/s³); given, the plan is in the jerk model.
+  double limits_jerk;
+  // `planner.sample_period` (s).
+  double planner_sample_period;
+  // `planner.max_duration` (s).
+  double planner_max_duration;
+  // `planner.model = "nonlinear"` when true, `"linear"` when false.
+  bool planner_nonlinear;
+  // `planner.between_samples`.
+  bool planner_between_samples;
+  // `planner.no_overshoot`.
+  bool planner_no_overshoot;
+} CraneplanFields;
+
 #ifdef __cplusplus
 extern "C" {
 #endif // __cplusplus
+
+// Fields with nothing given: every number NaN, every switch false.
+struct CraneplanFields craneplan_fields_default(void);
 
 // The version of craneplan, e.g. `"0.1.0"` (static; do not free).
 const char *craneplan_version(void);
@@ -79,13 +125,24 @@ enum CraneplanResult craneplan_problem_from_toml(const char *toml,
                                                  struct CraneplanProblem **out,
                                                  char **error);
 
+// Reads and validates a problem given as `fields` into `*out`, with the rules and messages of
+// a problem file (naming "problem" and the key, without a line).
+//
+// # Safety
+// `fields` points to a `CraneplanFields`; `out` and `error` as in
+// `craneplan_problem_from_file`.
+enum CraneplanResult craneplan_problem_from_fields(const struct CraneplanFields *fields,
+                                                   struct CraneplanProblem **out,
+                                                   char **error);
+
 // Frees a problem (NULL is allowed).
 //
 // # Safety
 // `problem` is NULL or was made by this library and not yet freed.
 void craneplan_problem_free(struct CraneplanProblem *problem);
 
-// Plans `problem` with `method` (`CRANEPLAN_METHOD_FAST` or `CRANEPLAN_METHOD_REFERENCE`)
+// Plans `problem` with `method_number` (`CRANEPLAN_METHOD_FAST` or
+// `CRANEPLAN_METHOD_REFERENCE`)
 // into `*out`.
 //
 // Returns `CRANEPLAN_RESULT_OK` with a minimum-time plan, `CRANEPLAN_RESULT_NO_PLAN` with a
@@ -96,9 +153,24 @@ void craneplan_problem_free(struct CraneplanProblem *problem);
 // `problem` was made by this library and not freed; `out` points to a writable
 // `CraneplanPlan *`; `error` is NULL or points to a writable `char *`.
 enum CraneplanResult craneplan_plan(const struct CraneplanProblem *problem,
-                                    uint32_t method,
+                                    uint32_t method_number,
                                     struct CraneplanPlan **out,
                                     char **error);
+
+// Compares the minimum-time plan of `problem` with bang-bang control and input shaping, as
+// `craneplan compare --format json` does, into `*json` (free it with
+// `craneplan_string_free`).
+//
+// Returns `CRANEPLAN_RESULT_OK`, `CRANEPLAN_RESULT_NO_PLAN` when there is no minimum-time
+// plan (`*json` still set), or `CRANEPLAN_RESULT_INVALID_INPUT` with `*json` NULL.
+//
+// # Safety
+// `problem` was made by this library and not freed; `json` points to a writable `char *`;
+// `error` is NULL or points to a writable `char *`.
+enum CraneplanResult craneplan_compare(const struct CraneplanProblem *problem,
+                                       uint32_t method_number,
+                                       char **json,
+                                       char **error);
 
 // How planning ended (`CRANEPLAN_STATUS_SOLVER_FAILURE` for NULL).
 //

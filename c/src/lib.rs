@@ -9,7 +9,9 @@
 //! `CraneplanResult::InternalError`. Problems and plans are immutable once made, so any
 //! thread may read them, and planning on several threads at once is safe.
 
+use craneplan::error::ProblemFileError;
 use craneplan::io::problem_file::{self, ProblemFile};
+use craneplan::io::report::comparison::comparison_json;
 use craneplan::io::report::plan_json::plan_json;
 use craneplan::problem::Limits;
 use craneplan::{Error, Method, Plan, PlanSettings, Status};
@@ -50,6 +52,111 @@ pub enum CraneplanStatus {
 pub const CRANEPLAN_METHOD_FAST: u32 = 0;
 /// The reference method (Clarabel on every LP, plain bisection): slower, the cross-check.
 pub const CRANEPLAN_METHOD_REFERENCE: u32 = 1;
+
+/// A single-pendulum problem as a C struct: the problem file's keys, `table_key` for
+/// `table.key`, in the file's units (m, s, rad). A number that is NaN is not given: the
+/// file's default applies, and a required one (`crane_rope_length`, `target_position`,
+/// `limits_swing_angle`, `limits_velocity`, `limits_acceleration`, `planner_sample_period`)
+/// is reported missing. Start from `craneplan_fields_default()`. Hoisting, `[robust]`, the
+/// double pendulum and the simulation's masses are read from TOML text only.
+#[repr(C)]
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct CraneplanFields {
+    /// `crane.rope_length` (m).
+    pub crane_rope_length: f64,
+    /// `crane.gravity` (m/s²).
+    pub crane_gravity: f64,
+    /// `start.position` (m).
+    pub start_position: f64,
+    /// `start.velocity` (m/s).
+    pub start_velocity: f64,
+    /// `start.swing_angle` (rad).
+    pub start_swing_angle: f64,
+    /// `start.swing_rate` (rad/s).
+    pub start_swing_rate: f64,
+    /// `start.acceleration` (m/s², the jerk model).
+    pub start_acceleration: f64,
+    /// `target.position` (m).
+    pub target_position: f64,
+    /// `limits.swing_angle` (rad).
+    pub limits_swing_angle: f64,
+    /// `limits.velocity` (m/s).
+    pub limits_velocity: f64,
+    /// `limits.acceleration` (m/s²).
+    pub limits_acceleration: f64,
+    /// `limits.jerk` (m/s³); given, the plan is in the jerk model.
+    pub limits_jerk: f64,
+    /// `planner.sample_period` (s).
+    pub planner_sample_period: f64,
+    /// `planner.max_duration` (s).
+    pub planner_max_duration: f64,
+    /// `planner.model = "nonlinear"` when true, `"linear"` when false.
+    pub planner_nonlinear: bool,
+    /// `planner.between_samples`.
+    pub planner_between_samples: bool,
+    /// `planner.no_overshoot`.
+    pub planner_no_overshoot: bool,
+}
+
+impl CraneplanFields {
+    /// The problem's tables and keys, NaN numbers left out.
+    fn tree(&self) -> serde_json::Value {
+        let numbers = [
+            ("crane", "rope_length", self.crane_rope_length),
+            ("crane", "gravity", self.crane_gravity),
+            ("start", "position", self.start_position),
+            ("start", "velocity", self.start_velocity),
+            ("start", "swing_angle", self.start_swing_angle),
+            ("start", "swing_rate", self.start_swing_rate),
+            ("start", "acceleration", self.start_acceleration),
+            ("target", "position", self.target_position),
+            ("limits", "swing_angle", self.limits_swing_angle),
+            ("limits", "velocity", self.limits_velocity),
+            ("limits", "acceleration", self.limits_acceleration),
+            ("limits", "jerk", self.limits_jerk),
+            ("planner", "sample_period", self.planner_sample_period),
+            ("planner", "max_duration", self.planner_max_duration),
+        ];
+        let mut tree = serde_json::json!({
+            "planner": {
+                "model": if self.planner_nonlinear { "nonlinear" } else { "linear" },
+                "between_samples": self.planner_between_samples,
+                "no_overshoot": self.planner_no_overshoot,
+            }
+        });
+        for (table, key, value) in numbers.into_iter().filter(|(.., v)| !v.is_nan()) {
+            // JSON has no infinity: write it as the largest float, which the range rule
+            // refuses as it would `inf`.
+            let finite = value.clamp(f64::MIN, f64::MAX);
+            tree[table][key] = serde_json::json!(finite);
+        }
+        tree
+    }
+}
+
+/// Fields with nothing given: every number NaN, every switch false.
+#[no_mangle]
+pub extern "C" fn craneplan_fields_default() -> CraneplanFields {
+    CraneplanFields {
+        crane_rope_length: f64::NAN,
+        crane_gravity: f64::NAN,
+        start_position: f64::NAN,
+        start_velocity: f64::NAN,
+        start_swing_angle: f64::NAN,
+        start_swing_rate: f64::NAN,
+        start_acceleration: f64::NAN,
+        target_position: f64::NAN,
+        limits_swing_angle: f64::NAN,
+        limits_velocity: f64::NAN,
+        limits_acceleration: f64::NAN,
+        limits_jerk: f64::NAN,
+        planner_sample_period: f64::NAN,
+        planner_max_duration: f64::NAN,
+        planner_nonlinear: false,
+        planner_between_samples: false,
+        planner_no_overshoot: false,
+    }
+}
 
 /// A planning problem, read and validated (opaque).
 pub struct CraneplanProblem {
@@ -182,14 +289,35 @@ pub unsafe extern "C" fn craneplan_problem_from_toml(
     read_problem(out, error, || {
         // SAFETY: the caller's contract.
         let toml = unsafe { text(toml, "craneplan: the problem's TOML text") }?;
-        problem_file::parse(toml).map_err(|e| {
-            Error::ProblemFile {
-                path: PathBuf::from("problem"),
-                error: Box::new(e),
-            }
-            .to_string()
-        })
+        problem_file::parse(toml).map_err(|e| in_problem(e).to_string())
     })
+}
+
+/// Reads and validates a problem given as `fields` into `*out`, with the rules and messages of
+/// a problem file (naming "problem" and the key, without a line).
+///
+/// # Safety
+/// `fields` points to a `CraneplanFields`; `out` and `error` as in
+/// `craneplan_problem_from_file`.
+#[no_mangle]
+pub unsafe extern "C" fn craneplan_problem_from_fields(
+    fields: *const CraneplanFields,
+    out: *mut *mut CraneplanProblem,
+    error: *mut *mut c_char,
+) -> CraneplanResult {
+    read_problem(out, error, || {
+        // SAFETY: the caller's contract: null or a valid struct.
+        let fields = unsafe { fields.as_ref() }.ok_or("craneplan: the fields are NULL")?;
+        problem_file::from_tree(&fields.tree()).map_err(|e| in_problem(e).to_string())
+    })
+}
+
+/// An error of a problem given as text or fields, named "problem".
+fn in_problem(error: ProblemFileError) -> Error {
+    Error::ProblemFile {
+        path: PathBuf::from("problem"),
+        error: Box::new(error),
+    }
 }
 
 /// Frees a problem (NULL is allowed).
@@ -204,7 +332,8 @@ pub unsafe extern "C" fn craneplan_problem_free(problem: *mut CraneplanProblem) 
     }
 }
 
-/// Plans `problem` with `method` (`CRANEPLAN_METHOD_FAST` or `CRANEPLAN_METHOD_REFERENCE`)
+/// Plans `problem` with `method_number` (`CRANEPLAN_METHOD_FAST` or
+/// `CRANEPLAN_METHOD_REFERENCE`)
 /// into `*out`.
 ///
 /// Returns `CRANEPLAN_RESULT_OK` with a minimum-time plan, `CRANEPLAN_RESULT_NO_PLAN` with a
@@ -217,7 +346,7 @@ pub unsafe extern "C" fn craneplan_problem_free(problem: *mut CraneplanProblem) 
 #[no_mangle]
 pub unsafe extern "C" fn craneplan_plan(
     problem: *const CraneplanProblem,
-    method: u32,
+    method_number: u32,
     out: *mut *mut CraneplanPlan,
     error: *mut *mut c_char,
 ) -> CraneplanResult {
@@ -233,18 +362,8 @@ pub unsafe extern "C" fn craneplan_plan(
         let Some(problem) = (unsafe { problem.as_ref() }) else {
             return Err("craneplan: the problem is NULL".into());
         };
-        let method = match method {
-            CRANEPLAN_METHOD_FAST => Method::Fast,
-            CRANEPLAN_METHOD_REFERENCE => Method::Reference,
-            other => {
-                return Err(format!(
-                    "craneplan: method = {other}: must be CRANEPLAN_METHOD_FAST (0) or \
-                     CRANEPLAN_METHOD_REFERENCE (1)"
-                ))
-            }
-        };
         let p = &problem.file.problem;
-        let plan = craneplan::plan_with(p, &PlanSettings::with_method(method))
+        let plan = craneplan::plan_with(p, &PlanSettings::with_method(method(method_number)?))
             .map_err(|e| e.to_string())?;
         let result = match plan.status() {
             Status::Optimal => CraneplanResult::Ok,
@@ -257,6 +376,59 @@ pub unsafe extern "C" fn craneplan_plan(
         // SAFETY: checked not null above.
         unsafe { *out = plan };
         Ok(result)
+    })
+}
+
+/// The method of a `CRANEPLAN_METHOD_*` number.
+fn method(number: u32) -> Result<Method, String> {
+    match number {
+        CRANEPLAN_METHOD_FAST => Ok(Method::Fast),
+        CRANEPLAN_METHOD_REFERENCE => Ok(Method::Reference),
+        other => Err(format!(
+            "craneplan: method = {other}: must be CRANEPLAN_METHOD_FAST (0) or \
+             CRANEPLAN_METHOD_REFERENCE (1)"
+        )),
+    }
+}
+
+/// Compares the minimum-time plan of `problem` with bang-bang control and input shaping, as
+/// `craneplan compare --format json` does, into `*json` (free it with
+/// `craneplan_string_free`).
+///
+/// Returns `CRANEPLAN_RESULT_OK`, `CRANEPLAN_RESULT_NO_PLAN` when there is no minimum-time
+/// plan (`*json` still set), or `CRANEPLAN_RESULT_INVALID_INPUT` with `*json` NULL.
+///
+/// # Safety
+/// `problem` was made by this library and not freed; `json` points to a writable `char *`;
+/// `error` is NULL or points to a writable `char *`.
+#[no_mangle]
+pub unsafe extern "C" fn craneplan_compare(
+    problem: *const CraneplanProblem,
+    method_number: u32,
+    json: *mut *mut c_char,
+    error: *mut *mut c_char,
+) -> CraneplanResult {
+    if !json.is_null() {
+        // SAFETY: the caller passes null or a pointer to a writable `char *`.
+        unsafe { *json = ptr::null_mut() };
+    }
+    guarded(error, || {
+        if json.is_null() {
+            return Err("craneplan: the report's destination (json) is NULL".into());
+        }
+        // SAFETY: the caller's contract: null or a live problem.
+        let problem = unsafe { problem.as_ref() }.ok_or("craneplan: the problem is NULL")?;
+        let settings = PlanSettings::with_method(method(method_number)?);
+        let comparison = craneplan::analysis::compare::compare(&problem.file.problem, &settings)
+            .map_err(|e| e.to_string())?;
+        let planned = comparison.methods.iter().any(|m| m.name == "mttp");
+        let text = CString::new(comparison_json(&comparison)).map_err(|e| e.to_string())?;
+        // SAFETY: checked not null above.
+        unsafe { *json = text.into_raw() };
+        Ok(match planned {
+            true => CraneplanResult::Ok,
+            false => CraneplanResult::NoPlan,
+        })
     })
 }
 

@@ -171,3 +171,83 @@ fn several_threads_plan_one_problem_at_once() {
     assert_eq!(version, craneplan::VERSION);
     unsafe { craneplan_problem_free(problem) };
 }
+
+#[test]
+fn a_problem_from_fields_plans_as_its_file_does_and_names_a_bad_key() {
+    let mut fields = craneplan_fields_default();
+    fields.crane_rope_length = 1.2;
+    fields.crane_gravity = 9.8;
+    fields.target_position = 10.0;
+    fields.limits_swing_angle = 0.1;
+    fields.limits_velocity = 2.0;
+    fields.limits_acceleration = 1.0;
+    fields.planner_sample_period = 0.02;
+    let mut problem = ptr::null_mut();
+    let mut error = ptr::null_mut();
+    let result = unsafe { craneplan_problem_from_fields(&fields, &mut problem, &mut error) };
+    assert_eq!((result, take(error)), (CraneplanResult::Ok, None));
+    let (result, p, _) = plan(problem, CRANEPLAN_METHOD_FAST);
+    assert_eq!(result, CraneplanResult::Ok);
+    unsafe {
+        assert_eq!(craneplan_plan_samples(p), 384);
+        assert!(craneplan_plan_certified(p));
+        craneplan_plan_free(p);
+        craneplan_problem_free(problem);
+    }
+    // The jerk model, by giving its limit.
+    fields.limits_jerk = 2.0;
+    let result = unsafe { craneplan_problem_from_fields(&fields, &mut problem, ptr::null_mut()) };
+    assert_eq!(result, CraneplanResult::Ok);
+    let (_, p, _) = plan(problem, CRANEPLAN_METHOD_FAST);
+    unsafe {
+        assert_eq!(craneplan_plan_samples(p), 410);
+        craneplan_plan_free(p);
+        craneplan_problem_free(problem);
+    }
+    for (change, message) in [
+        (
+            (|f: &mut CraneplanFields| f.limits_velocity = -2.0) as fn(&mut CraneplanFields),
+            "problem: limits.velocity = -2.0: must be > 0 (m/s)",
+        ),
+        (
+            |f| f.crane_rope_length = f64::NAN,
+            "problem: missing key crane.rope_length",
+        ),
+        (
+            |f| f.limits_velocity = f64::INFINITY,
+            "problem: limits.velocity = ",
+        ),
+    ] {
+        let mut bad = fields;
+        change(&mut bad);
+        let mut error = ptr::null_mut();
+        let result = unsafe { craneplan_problem_from_fields(&bad, &mut problem, &mut error) };
+        assert_eq!(result, CraneplanResult::InvalidInput);
+        assert!(problem.is_null());
+        let error = take(error).unwrap();
+        assert!(error.starts_with(message), "{error}");
+    }
+}
+
+#[test]
+fn compare_gives_the_command_lines_report() {
+    let (_, problem, _) = read(PAPER);
+    let mut json = ptr::null_mut();
+    let mut error = ptr::null_mut();
+    let result =
+        unsafe { craneplan_compare(problem, CRANEPLAN_METHOD_FAST, &mut json, &mut error) };
+    assert_eq!((result, take(error)), (CraneplanResult::Ok, None));
+    let doc: serde_json::Value = serde_json::from_str(&take(json).unwrap()).unwrap();
+    let names: Vec<&str> = doc["methods"]
+        .as_array()
+        .unwrap()
+        .iter()
+        .map(|m| m["name"].as_str().unwrap())
+        .collect();
+    assert_eq!(names, ["mttp", "bang-bang", "zv", "zvd"]);
+    assert_eq!(doc["methods"][0]["arrival_time"], 7.68);
+    let result = unsafe { craneplan_compare(problem, 9, &mut json, ptr::null_mut()) };
+    assert_eq!(result, CraneplanResult::InvalidInput);
+    assert!(json.is_null());
+    unsafe { craneplan_problem_free(problem) };
+}
