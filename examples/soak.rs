@@ -522,7 +522,10 @@ fn run(p: &Problem, method: Method) -> Result<(Case, Option<Vec<f64>>), String> 
     let (samples, proven) = match &plan.outcome {
         Outcome::Optimal(o) => (
             Some(o.certificate.samples),
-            o.certificate.infeasibility.map(|i| i.farkas.proven),
+            o.certificate
+                .infeasibility
+                .as_ref()
+                .map(|i| i.farkas.proven),
         ),
         _ => (None, None),
     };

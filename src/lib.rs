@@ -42,7 +42,9 @@ pub mod schema;
 pub use crane::model::ModelKind;
 pub use crane::trajectory::Trajectory;
 pub use error::Error;
-pub use planner::plan::{plan, plan_by, plan_with, Optimal, Outcome, Plan, Stats, Status};
+pub use planner::plan::{
+    decide_horizon, plan, plan_by, plan_with, HorizonAnswer, Optimal, Outcome, Plan, Stats, Status,
+};
 pub use planner::settings::{Method, PlanSettings};
 pub use problem::Problem;
 

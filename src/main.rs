@@ -14,9 +14,10 @@ fn main() -> ExitCode {
         Command::Plan {
             file,
             format,
+            sensitivity,
             output,
             planning,
-        } => commands::plan(&file, format, &output, &planning),
+        } => commands::plan(&file, format, sensitivity, &output, &planning),
         Command::Compare {
             file,
             format,

@@ -357,6 +357,25 @@ pub struct Problem {
     /// An uncertain rope length (`[robust]`); `None`: the rope length is known exactly.
     #[serde(default, skip_serializing_if = "Option::is_none")]
     pub robust: Option<Robust>,
+    /// A time the move must take at most (`[requirement]`); `None`: only plan it.
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub requirement: Option<Requirement>,
+}
+
+/// A time the move must take at most: `plan` answers whether it can, and when not, by how
+/// much every limit would have to loosen (`analysis::requirement`).
+#[derive(Debug, Clone, Copy, PartialEq, Serialize, Deserialize)]
+#[non_exhaustive]
+pub struct Requirement {
+    /// The required arrival time (s), > 0.
+    pub arrival_time: f64,
+}
+
+impl Requirement {
+    /// Arrive within `arrival_time` (s).
+    pub fn new(arrival_time: f64) -> Self {
+        Requirement { arrival_time }
+    }
 }
 
 impl Problem {
@@ -372,6 +391,7 @@ impl Problem {
             planner: Planner::new(sample_period),
             hoist: Vec::new(),
             robust: None,
+            requirement: None,
         }
     }
 
@@ -451,8 +471,34 @@ impl Problem {
         self.validate_double_pendulum()?;
         self.validate_hoist()?;
         self.validate_robust()?;
+        self.validate_requirement()?;
         self.validate_start()?;
         self.validate_sampling()
+    }
+
+    /// What the requirement check does not support yet is refused, not ignored.
+    fn validate_requirement(&self) -> Result<(), Error> {
+        let Some(r) = &self.requirement else {
+            return Ok(());
+        };
+        let unsupported = [
+            (self.robust.is_some(), "[robust]"),
+            (
+                self.planner.model == SwingModel::Nonlinear,
+                "planner.model = \"nonlinear\"",
+            ),
+        ];
+        match unsupported.iter().find(|(used, _)| *used) {
+            Some((_, what)) => Err(Error::invalid(
+                "requirement.arrival_time",
+                approx(r.arrival_time),
+                format!(
+                    "is not supported with {what} yet: the shortfall is computed on the \
+                     linearized single-rope LP (s)"
+                ),
+            )),
+            None => Ok(()),
+        }
     }
 
     /// `rigging_length` needs both masses; the masses alone make no double pendulum; what

@@ -392,6 +392,21 @@ pub const SCHEMA: &[Table] = &[
         ],
     },
     Table {
+        name: "requirement",
+        required: false,
+        simulation_only: false,
+        repeated: false,
+        keys: &[number(
+            "arrival_time",
+            true,
+            "s",
+            Range::Positive,
+            "7.5",
+            "s: the move must arrive within this time; plan answers whether it can (exit 1 \
+             when not), and by how much every limit would have to loosen",
+        )],
+    },
+    Table {
         name: "controller",
         required: false,
         simulation_only: true,

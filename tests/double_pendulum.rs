@@ -149,7 +149,15 @@ fn jerk_model_soak_cases_start_their_search_at_the_jerk_limited_bound() {
     assert_eq!(plan.status(), Status::Optimal, "{:?}", plan.message());
     let optimal = plan.optimal().unwrap();
     assert_eq!(optimal.certificate.samples, 774);
-    assert!(optimal.certificate.infeasibility.unwrap().farkas.proven);
+    assert!(
+        optimal
+            .certificate
+            .infeasibility
+            .as_ref()
+            .unwrap()
+            .farkas
+            .proven
+    );
     let moving = craneplan::io::problem_file::parse(SOAK_21_1968)
         .unwrap()
         .problem;
@@ -496,7 +504,7 @@ proptest! {
         let (f, r) = (&f, &r);
         for o in [f, r] {
             if o.certificate.samples > 1 {
-                prop_assert!(o.certificate.infeasibility.unwrap().farkas.proven);
+                prop_assert!(o.certificate.infeasibility.as_ref().unwrap().farkas.proven);
             }
             let tr = &o.trajectory;
             let payload = tr.theta2.as_deref().expect("the payload's column");
@@ -521,7 +529,7 @@ fn between_samples_both_angles_hold_on_both_methods_in_12_05_s_and_12_55_s() {
             let plan = plan_by(&p, method).unwrap();
             let o = plan.optimal().expect("a plan");
             samples.push(o.certificate.samples);
-            assert!(o.certificate.infeasibility.unwrap().farkas.proven);
+            assert!(o.certificate.infeasibility.as_ref().unwrap().farkas.proven);
             let (t, steps) = (p.planner.sample_period, 200);
             let h = t / steps as f64;
             // [θ1, ω1, θ2, ω2, a]

@@ -190,6 +190,7 @@ fn short_horizons_are_decided_by_the_dynamics_alone() {
     let below = with_both
         .certificate
         .infeasibility
+        .as_ref()
         .expect("N = 3 has evidence");
     assert!(below.farkas.proven, "{below:?}");
     assert_eq!(below.limit_shortfall, None);

@@ -165,7 +165,7 @@ fn a_hoist_that_keeps_the_length_gives_the_fixed_ropes_answer() {
                 assert_eq!(a.certificate.samples, 406);
             }
             assert_eq!(a.certificate.samples, b.certificate.samples, "{between}");
-            assert!(a.certificate.infeasibility.unwrap().farkas.proven);
+            assert!(a.certificate.infeasibility.as_ref().unwrap().farkas.proven);
             assert!(a.trajectory.rope_length.is_some() && b.trajectory.rope_length.is_none());
         }
     }
@@ -268,7 +268,7 @@ fn between_samples_the_limits_hold_on_the_varying_rope_on_both_methods() {
         let plan = plan_by(&p, method).unwrap();
         let o = plan.optimal().expect("a plan");
         samples.push(o.certificate.samples);
-        assert!(o.certificate.infeasibility.unwrap().farkas.proven);
+        assert!(o.certificate.infeasibility.as_ref().unwrap().farkas.proven);
         let (t, steps) = (p.planner.sample_period, 400);
         let h = t / steps as f64;
         // [v, θ, ω, a] under the held jerk.
@@ -351,7 +351,7 @@ proptest! {
         for o in [f, r] {
             let n = o.certificate.samples;
             prop_assert!(n as f64 * p.planner.sample_period >= end * (1.0 - 1e-12));
-            match o.certificate.infeasibility {
+            match &o.certificate.infeasibility {
                 Some(evidence) => prop_assert!(evidence.farkas.proven),
                 None => prop_assert_eq!(o.certificate.hoist_end_samples, Some(n)),
             }
@@ -541,7 +541,7 @@ fn a_moving_and_swinging_start_plans_with_hoisting_on_both_methods() {
     for method in [Method::Fast, Method::Reference] {
         let plan = plan_by(&p, method).unwrap();
         let o = plan.optimal().expect("a plan");
-        assert!(o.certificate.infeasibility.unwrap().farkas.proven);
+        assert!(o.certificate.infeasibility.as_ref().unwrap().farkas.proven);
         assert_eq!(o.trajectory.theta[0], 0.03);
         samples.push(o.certificate.samples);
     }

@@ -15,7 +15,10 @@ fn check_optimal<'a>(p: &Problem, result: &'a Plan) -> &'a Optimal {
     let optimal = result.optimal().expect("an optimal plan");
     let cert = &optimal.certificate;
     assert_eq!(cert.infeasible_samples, Some(cert.samples - 1));
-    let check = cert.infeasibility.expect("N*-1 >= 1 has an LP certificate");
+    let check = cert
+        .infeasibility
+        .as_ref()
+        .expect("N*-1 >= 1 has an LP certificate");
     assert!(check.farkas.proven, "Farkas check of N*-1: {check:?}");
     // Below as many samples as the model has states no limit matters (the dynamics alone
     // cannot arrive): no shortfall then, a positive one otherwise.

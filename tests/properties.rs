@@ -211,9 +211,9 @@ fn assert_plans_on_both_methods(p: &Problem, samples: usize) {
         let optimal = result
             .optimal()
             .unwrap_or_else(|| panic!("{method:?}: {:?}", result.message()));
-        let cert = optimal.certificate;
+        let cert = &optimal.certificate;
         assert_eq!(cert.samples, samples, "{method:?}");
-        let below = cert.infeasibility.expect("an LP at N* - 1");
+        let below = cert.infeasibility.as_ref().expect("an LP at N* - 1");
         assert!(below.farkas.proven, "{method:?}: {below:?}");
         let tr = &optimal.trajectory;
         let miss = (tr.x[tr.samples()] - p.target.position).abs();
@@ -311,13 +311,13 @@ proptest! {
             return Ok(());
         }
         let optimal = result.optimal().unwrap();
-        let cert = optimal.certificate;
+        let cert = &optimal.certificate;
         let tr = &optimal.trajectory;
         // N* is at least the rigid-body bound and N* - 1 is shown infeasible.
         prop_assert!(cert.samples >= lower_bound_samples(&p));
         prop_assert_eq!(cert.infeasible_samples, Some(cert.samples - 1));
         if cert.samples > 1 {
-            let check = cert.infeasibility.expect("an LP at N* - 1");
+            let check = cert.infeasibility.as_ref().expect("an LP at N* - 1");
             prop_assert!(check.farkas.proven, "{:?}", check);
         }
         // Limits at every sample, checked here on the returned trajectory.
@@ -378,9 +378,9 @@ proptest! {
         prop_assume!(reference.status() != Status::SolverFailure, "{:?}", reference.message());
         prop_assert_eq!(fast.status(), reference.status(), "{:?} / {:?}", fast.message(), reference.message());
         if let (Some(f), Some(r)) = (fast.optimal(), reference.optimal()) {
-            let (f, r) = (f.certificate, r.certificate);
+            let (f, r) = (&f.certificate, &r.certificate);
             prop_assert_eq!(f.samples, r.samples);
-            let proven = |c: craneplan::planner::search::Certificate| c.infeasibility.is_none_or(|i| i.farkas.proven);
+            let proven = |c: &craneplan::planner::search::Certificate| c.infeasibility.as_ref().is_none_or(|i| i.farkas.proven);
             prop_assert!(proven(f) && proven(r), "{:?} / {:?}", f, r);
         }
     }

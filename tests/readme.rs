@@ -371,3 +371,38 @@ fn the_nonlinear_table_is_the_code_s() {
     }
     check("nonlinear", now);
 }
+
+#[test]
+fn the_why_not_faster_lines_are_the_code_s() {
+    // The paper's case with `[requirement] arrival_time = 7.5`, and its `--sensitivity`.
+    let dir = tempfile::tempdir().unwrap();
+    let text = std::fs::read_to_string(example_path("paper-simulation")).unwrap();
+    let path = dir.path().join("paper-simulation-in-7.5s.toml");
+    let required = "[requirement]\narrival_time = 7.5\n\n[planner]";
+    std::fs::write(&path, text.replacen("[planner]", required, 1)).unwrap();
+    let run = craneplan(["plan", path.to_str().unwrap()]);
+    assert_eq!(
+        run.code,
+        Some(1),
+        "the requirement is missed: {}",
+        run.stderr
+    );
+    let mut now = String::from("```text\n");
+    for line in run.stdout.lines().filter(|l| {
+        [
+            "  arrival time",
+            "  certificate",
+            "  set by",
+            "  requirement",
+            "  shortfall",
+            "  1 % looser",
+        ]
+        .iter()
+        .any(|p| l.starts_with(p))
+    }) {
+        now += line;
+        now += "\n";
+    }
+    now += "```\n";
+    check("why-not-faster", now);
+}

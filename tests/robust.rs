@@ -150,7 +150,7 @@ fn the_jerk_model_holds_the_range_too() {
     for o in [f, r] {
         let report = o.robust.as_ref().unwrap();
         assert!(report.max_residual_swing <= 0.004 && report.max_swing <= 0.1);
-        assert!(o.certificate.infeasibility.unwrap().farkas.proven);
+        assert!(o.certificate.infeasibility.as_ref().unwrap().farkas.proven);
         let bound = report.lower_bound_samples.unwrap();
         assert!(
             bound <= o.certificate.samples && o.certificate.samples as f64 <= 1.02 * bound as f64
@@ -296,7 +296,7 @@ proptest! {
         let range = p.robust.as_ref().unwrap();
         let t = p.planner.sample_period;
         for o in [f, r] {
-            prop_assert!(o.certificate.infeasibility.unwrap().farkas.proven);
+            prop_assert!(o.certificate.infeasibility.as_ref().unwrap().farkas.proven);
             let report = o.robust.as_ref().unwrap();
             prop_assert!(report.max_residual_swing <= range.residual_swing);
             prop_assert!(report.max_swing <= p.limits.swing_angle);

@@ -122,7 +122,7 @@ fn proven_samples(plan: &Plan) -> usize {
         .unwrap_or_else(|| panic!("not optimal: {:?}", plan.message()));
     let cert = &optimal.certificate;
     assert_eq!(cert.infeasible_samples, Some(cert.samples - 1));
-    let below = cert.infeasibility.expect("an LP at N* - 1");
+    let below = cert.infeasibility.as_ref().expect("an LP at N* - 1");
     assert!(below.farkas.proven, "{below:?}");
     cert.samples
 }

@@ -9,10 +9,11 @@
 //! `CraneplanResult::InternalError`. Problems and plans are immutable once made, so any
 //! thread may read them, and planning on several threads at once is safe.
 
+use craneplan::analysis::requirement::{self, RequirementCheck};
 use craneplan::error::ProblemFileError;
 use craneplan::io::problem_file::{self, ProblemFile};
 use craneplan::io::report::comparison::comparison_json;
-use craneplan::io::report::plan_json::plan_json;
+use craneplan::io::report::plan_json::{plan_json_with, Answers};
 use craneplan::problem::Limits;
 use craneplan::{Error, Method, Plan, PlanSettings, Status};
 use std::ffi::{c_char, CStr, CString};
@@ -167,6 +168,7 @@ pub struct CraneplanProblem {
 pub struct CraneplanPlan {
     plan: Plan,
     limits: Limits,
+    requirement: Option<RequirementCheck>,
 }
 
 /// Hands `message` to C through `error` (when not null).
@@ -363,8 +365,9 @@ pub unsafe extern "C" fn craneplan_plan(
             return Err("craneplan: the problem is NULL".into());
         };
         let p = &problem.file.problem;
-        let plan = craneplan::plan_with(p, &PlanSettings::with_method(method(method_number)?))
-            .map_err(|e| e.to_string())?;
+        let settings = PlanSettings::with_method(method(method_number)?);
+        let plan = craneplan::plan_with(p, &settings).map_err(|e| e.to_string())?;
+        let requirement = requirement::check(p, &settings, &plan).map_err(|e| e.to_string())?;
         let result = match plan.status() {
             Status::Optimal => CraneplanResult::Ok,
             _ => CraneplanResult::NoPlan,
@@ -372,6 +375,7 @@ pub unsafe extern "C" fn craneplan_plan(
         let plan = Box::into_raw(Box::new(CraneplanPlan {
             plan,
             limits: p.limits,
+            requirement,
         }));
         // SAFETY: checked not null above.
         unsafe { *out = plan };
@@ -559,7 +563,11 @@ pub unsafe extern "C" fn craneplan_plan_json(plan: *const CraneplanPlan) -> *mut
     let json = catch_unwind(AssertUnwindSafe(|| {
         // SAFETY: the caller's contract.
         let p = unsafe { plan_ref(plan) }?;
-        CString::new(plan_json(&p.plan, &p.limits)).ok()
+        let answers = Answers {
+            requirement: p.requirement.as_ref(),
+            sensitivity: None,
+        };
+        CString::new(plan_json_with(&p.plan, &p.limits, answers)).ok()
     }));
     json.ok()
         .flatten()

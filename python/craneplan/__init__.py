@@ -153,6 +153,25 @@ class Plan(_Report):
         return copy.deepcopy(self._doc.get("certificate"))
 
     @property
+    def binding(self) -> list:
+        """Which limits set the time, from the certificate at N* - 1: one dict per limit
+        (``limit``, ``share``, ``first_time``, ``last_time``, ``peak_time``), largest
+        share first; the shares sum to 1."""
+        return copy.deepcopy(self._doc.get("binding", []))
+
+    @property
+    def sensitivity(self) -> Optional[Dict[str, Optional[float]]]:
+        """With ``sensitivity=True``: the arrival time's change (s) with each limit 1 %
+        looser."""
+        return copy.deepcopy(self._doc.get("sensitivity"))
+
+    @property
+    def requirement(self) -> Optional[Dict[str, Any]]:
+        """With a ``requirement`` table: whether the move arrives within its time, and when
+        not, the shortfall, the binding limits and the sensitivities."""
+        return copy.deepcopy(self._doc.get("requirement"))
+
+    @property
     def message(self) -> Optional[str]:
         """Why there is no plan, when there is none."""
         return self._doc.get("message")
@@ -240,12 +259,15 @@ def plan(
     problem: Union[Problem, PathLike, Mapping[str, Any]],
     method: str = "fast",
     time_limit: Optional[float] = None,
+    sensitivity: bool = False,
 ) -> Plan:
     """Plans the minimum-time move of ``problem`` (a :class:`Problem`, a path to a problem
     file or a dict of its tables). ``method`` is ``"fast"`` (structured interior point,
     secant search) or ``"reference"`` (Clarabel, bisection); ``time_limit`` (s) gives up
-    after that long, with status ``"solver_failure"``."""
-    return Plan(_native.plan(_problem(problem), method, time_limit))
+    after that long, with status ``"solver_failure"``. With ``sensitivity``, the plan also
+    says what loosening each limit by 1 % would save (``plan.sensitivity``); a problem with
+    a ``requirement`` table is checked against it (``plan.requirement``)."""
+    return Plan(_native.plan(_problem(problem), method, time_limit, sensitivity))
 
 
 def compare(

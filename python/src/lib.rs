@@ -10,8 +10,10 @@
 
 use craneplan::analysis::evaluate::{self as judge, Columns, EvaluateOptions, Recording};
 use craneplan::analysis::simulate::{self as simulation_run, ControllerKind, SimulationOptions};
+use craneplan::analysis::{requirement, sensitivity as limit_costs};
 use craneplan::io::problem_file::{self, ProblemFile};
 use craneplan::io::recording_file;
+use craneplan::io::report::plan_json::Answers;
 use craneplan::io::report::{comparison, evaluation, plan_json, simulation};
 use craneplan::{Error, Method, PlanSettings};
 use pyo3::create_exception;
@@ -108,21 +110,33 @@ fn settings(method: &str, time_limit: Option<f64>) -> PyResult<PlanSettings> {
     Ok(settings)
 }
 
-/// Plans `problem`; returns the JSON of `craneplan plan --format json`.
+/// Plans `problem`; returns the JSON of `craneplan plan --format json` (with
+/// `--sensitivity` when `sensitivity`), the requirement check included.
 #[pyfunction]
-#[pyo3(signature = (problem, method = "fast", time_limit = None))]
+#[pyo3(signature = (problem, method = "fast", time_limit = None, sensitivity = false))]
 fn plan(
     py: Python<'_>,
     problem: &Problem,
     method: &str,
     time_limit: Option<f64>,
+    sensitivity: bool,
 ) -> PyResult<String> {
     let settings = settings(method, time_limit)?;
     let p = &problem.file.problem;
-    let plan = py
-        .detach(|| craneplan::plan_with(p, &settings))
-        .map_err(raised)?;
-    Ok(plan_json::plan_json(&plan, &p.limits))
+    py.detach(|| {
+        let plan = craneplan::plan_with(p, &settings)?;
+        let checked = requirement::check(p, &settings, &plan)?;
+        let savings = match sensitivity {
+            true => Some(limit_costs::sensitivity(p, &settings, &plan)?),
+            false => None,
+        };
+        let answers = Answers {
+            requirement: checked.as_ref(),
+            sensitivity: savings.as_ref(),
+        };
+        Ok(plan_json::plan_json_with(&plan, &p.limits, answers))
+    })
+    .map_err(raised)
 }
 
 /// Compares the plan with the baselines; returns the JSON of `craneplan compare --format json`.

@@ -226,3 +226,22 @@ def test_docstrings_everywhere():
         if callable(item):
             assert item.__doc__, name
     assert not math.isnan(craneplan.plan(PAPER).arrival_time)
+
+
+def test_binding_sensitivity_and_requirement_are_the_command_lines(cli, tmp_path):
+    _, expected = cli_json(cli, "plan", PAPER, "--sensitivity")
+    plan = craneplan.plan(PAPER, sensitivity=True)
+    assert without_timing(plan.to_dict()) == without_timing(expected)
+    assert plan.sensitivity["swing"] == -0.02
+    assert sum(b["share"] for b in plan.binding) == pytest.approx(1.0, abs=1e-12)
+    assert plan.requirement is None
+
+    path = tmp_path / "in-7.5-s.toml"
+    path.write_text(PAPER.read_text().replace("[planner]", "[requirement]\narrival_time = 7.5\n\n[planner]", 1))
+    code, expected = cli_json(cli, "plan", path)
+    assert code == 1
+    plan = craneplan.plan(path)
+    assert without_timing(plan.to_dict()) == without_timing(expected)
+    assert plan.status == "optimal"
+    assert plan.requirement["met"] is False and plan.requirement["proven"] is True
+    assert 0.03 < plan.requirement["shortfall"] < 0.06

@@ -1,7 +1,8 @@
 //! Rooms beside the planner that use it: continuous motions ([`motion`]) and their exact
 //! extremes ([`metrics`]), the methods in use today ([`baselines`]) and the comparison with
 //! them ([`compare`]), judging recorded motions ([`evaluate`]), and the plan on the nonlinear
-//! crane, open loop or under PD control ([`simulate`]).
+//! crane, open loop or under PD control ([`simulate`]); what each limit costs
+//! ([`sensitivity`]) and whether a required time can be met ([`requirement`]).
 //!
 //! They import the planner and the physics; the planner never imports them.
 
@@ -10,6 +11,8 @@ pub mod compare;
 pub mod evaluate;
 pub mod metrics;
 pub mod motion;
+pub mod requirement;
+pub mod sensitivity;
 pub mod simulate;
 
 /// Arrival tolerance on the position (m) of `evaluate` (its default) and `simulate`: 1 mm.

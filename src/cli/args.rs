@@ -27,6 +27,10 @@ pub enum Command {
         /// Output format.
         #[arg(long, value_enum, default_value_t = Format::Table)]
         format: Format,
+        /// Also plan with each limit 1 % looser, and report the time each would save
+        /// (`sensitivity` in the JSON, in s).
+        #[arg(long)]
+        sensitivity: bool,
         #[command(flatten)]
         output: OutputArgs,
         #[command(flatten)]

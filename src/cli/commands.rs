@@ -8,8 +8,10 @@ use super::progress;
 use craneplan::analysis::compare::{compare, label};
 use craneplan::analysis::evaluate::{self, EvaluateOptions, Recording};
 use craneplan::analysis::simulate::{self, ControllerKind, SimulationOptions};
+use craneplan::analysis::{requirement, sensitivity};
 use craneplan::crane::double_pendulum::DoublePendulum;
 use craneplan::io::plot::{self, Figure, Sensitivity, Series, Stroke};
+use craneplan::io::report::plan_json::Answers;
 use craneplan::io::report::{comparison, csv, evaluation, plan_json, plan_table, simulation};
 use craneplan::io::{batch as batch_io, problem_file, recording_file, write};
 use craneplan::numbers::approx;
@@ -120,12 +122,26 @@ fn no_plan(file: &Path, message: Option<String>) {
 }
 
 /// `craneplan plan`.
-pub fn plan(file: &Path, format: Format, output: &OutputArgs, args: &PlanningArgs) -> Outcome {
+pub fn plan(
+    file: &Path,
+    format: Format,
+    with_sensitivity: bool,
+    output: &OutputArgs,
+    args: &PlanningArgs,
+) -> Outcome {
     let problem = problem_file::load(file)?;
     check_outputs(output)?;
-    let plan = {
-        let settings = settings(args)?;
-        craneplan::plan_with(&problem, &settings)?
+    let settings = settings(args)?;
+    let plan = craneplan::plan_with(&problem, &settings)?;
+    let requirement = requirement::check(&problem, &settings, &plan)?;
+    let sensitivity = match with_sensitivity {
+        true => Some(sensitivity::sensitivity(&problem, &settings, &plan)?),
+        false => None,
+    };
+    drop(settings);
+    let answers = Answers {
+        requirement: requirement.as_ref(),
+        sensitivity: sensitivity.as_ref(),
     };
     let title = match plan.arrival_time() {
         Some(t) => format!(
@@ -161,9 +177,11 @@ pub fn plan(file: &Path, format: Format, output: &OutputArgs, args: &PlanningArg
     });
     draw(output, figure)?;
     let text = match (format, plan.trajectory()) {
-        (Format::Json, _) => plan_json::plan_json(&plan, &problem.limits),
+        (Format::Json, _) => plan_json::plan_json_with(&plan, &problem.limits, answers),
         (Format::Csv, Some(tr)) => csv::trajectory_csv(tr),
-        (Format::Table, _) | (Format::Csv, None) => plan_table::plan_table(&plan, &problem),
+        (Format::Table, _) | (Format::Csv, None) => {
+            plan_table::plan_table(&plan, &problem, answers)
+        }
     };
     let optimal = plan.optimal().is_some();
     if !optimal {
@@ -173,7 +191,15 @@ pub fn plan(file: &Path, format: Format, output: &OutputArgs, args: &PlanningArg
         }
     }
     emit(&text, output)?;
-    Ok(exit(optimal))
+    let met = requirement.as_ref().is_none_or(|r| r.met);
+    if let (Some(r), false) = (&requirement, met) {
+        eprintln!(
+            "craneplan: {}: the move cannot arrive within requirement.arrival_time = {} s",
+            file.display(),
+            approx(r.arrival_time)
+        );
+    }
+    Ok(exit(optimal && met))
 }
 
 /// `craneplan compare`.

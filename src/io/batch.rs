@@ -11,11 +11,12 @@
 //! ```
 //!
 //! `exit_code` is what `craneplan plan` exits with on that problem alone: 0 a plan, 1 no plan
-//! (`plan.status` says which), 2 a problem that cannot be read.
+//! (`plan.status` says which) or a `[requirement]` not met, 2 a problem that cannot be read.
 
+use crate::analysis::requirement;
 use crate::error::{shortened, Error, ProblemFileError};
 use crate::io::problem_file::{self, SHOWN_CHARACTERS};
-use crate::io::report::plan_json::plan_json_line;
+use crate::io::report::plan_json::{plan_json_line, Answers};
 use crate::planner::settings::PlanSettings;
 use crate::problem::Problem;
 use std::path::{Path, PathBuf};
@@ -105,8 +106,21 @@ pub fn answer(item: &Item, settings: &PlanSettings) -> Answer {
     };
     match crate::plan_with(problem, settings) {
         Ok(plan) => {
-            let exit_code = if plan.optimal().is_some() { 0 } else { 1 };
-            let json = plan_json_line(&plan, &problem.limits);
+            let requirement = match requirement::check(problem, settings, &plan) {
+                Ok(requirement) => requirement,
+                Err(e) => return error(&e, 2),
+            };
+            let met = requirement.as_ref().is_none_or(|r| r.met);
+            let exit_code = if plan.optimal().is_some() && met {
+                0
+            } else {
+                1
+            };
+            let answers = Answers {
+                requirement: requirement.as_ref(),
+                sensitivity: None,
+            };
+            let json = plan_json_line(&plan, &problem.limits, answers);
             Answer {
                 exit_code,
                 line: format!("{{\"name\":{name},\"exit_code\":{exit_code},\"plan\":{json}}}"),

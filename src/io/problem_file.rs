@@ -468,6 +468,8 @@ kind = "impulse"
 time = 2.0
 force = 5.0
 duration = 0.05
+[requirement]
+arrival_time = 20.0
 "#;
 
     /// Every key of `[[hoist]]`, twice (hoisting does not combine with the double pendulum
@@ -504,9 +506,12 @@ residual_swing = 0.004
         single_full() + HOIST
     }
 
-    /// [`FULL`] on a single pendulum with [`ROBUST`].
+    /// [`FULL`] on a single pendulum with [`ROBUST`] (and no `[requirement]`, which a robust
+    /// plan does not answer yet).
     fn robust_full() -> String {
-        single_full() + ROBUST
+        let text = single_full();
+        let without = text.split("[requirement]").next().unwrap_or_default();
+        without.to_string() + ROBUST
     }
 
     #[test]

@@ -29,8 +29,8 @@ use crate::planner::lp::{dynamics_only, ClarabelBackend, LpBackend, StructuredBa
 use crate::planner::refine::{refine, NonlinearReport};
 use crate::planner::robust::{self, RobustReport};
 use crate::planner::search::{
-    minimum_horizon, Certificate, HorizonOracle, NoPlanEvidence, SearchFailure, SearchOutcome,
-    Solve, Strategy, Work,
+    minimum_horizon, Certificate, HorizonOracle, Infeasibility, NoPlanEvidence, Precision, Probe,
+    SearchFailure, SearchOutcome, Solve, Strategy, Work,
 };
 use crate::planner::settings::{Method, PlanSettings};
 use crate::planner::verify::Verification;
@@ -103,7 +103,7 @@ pub struct Optimal {
 }
 
 /// Nothing arrives within the cap.
-#[derive(Debug, Clone, Copy, PartialEq)]
+#[derive(Debug, Clone, PartialEq)]
 #[non_exhaustive]
 pub struct NoPlan {
     /// The cap searched (samples).
@@ -239,24 +239,77 @@ pub fn plan_by(problem: &Problem, method: Method) -> Result<Plan, Error> {
 
 /// Plans `problem` with `settings`. Errors only for an invalid problem or settings.
 pub fn plan_with(problem: &Problem, settings: &PlanSettings) -> Result<Plan, Error> {
+    with_method(settings, |backends, strategy| {
+        plan_with_backends(problem, backends, strategy, settings)
+    })
+}
+
+/// Runs `run` with the backends and the search strategy of `settings.method`.
+fn with_method<R>(
+    settings: &PlanSettings,
+    run: impl FnOnce(&[&dyn LpBackend], Strategy) -> R,
+) -> R {
     let structured = StructuredBackend;
     let clarabel = ClarabelBackend::default();
     let tight = ClarabelBackend::tight();
     match settings.method {
-        Method::Fast => plan_with_backends(
-            problem,
+        Method::Fast => run(
             &[
                 &structured,
                 &clarabel.up_to(FALLBACK_SIZE).within(FALLBACK_SECONDS),
                 &tight.up_to(TIGHT_FALLBACK_SIZE).within(FALLBACK_SECONDS),
             ],
             Strategy::Secant,
-            settings,
         ),
-        Method::Reference => {
-            plan_with_backends(problem, &[&clarabel, &tight], Strategy::Bisection, settings)
-        }
+        Method::Reference => run(&[&clarabel, &tight], Strategy::Bisection),
     }
+}
+
+/// What the margin LP of one horizon says ([`decide_horizon`]).
+#[derive(Debug, Clone, PartialEq)]
+#[non_exhaustive]
+pub enum HorizonAnswer {
+    /// A plan of this many samples exists (verified): every limit holds with `slack` (a
+    /// fraction) to spare.
+    Feasible {
+        /// `−t*`.
+        slack: f64,
+    },
+    /// No plan of this many samples: the shortfall `t*`, the certificate's check and the
+    /// limits it blames.
+    Infeasible(Infeasibility),
+}
+
+/// Decides whether `problem` can arrive in exactly `samples ≥ 1` samples, solving its margin
+/// LP to the optimum (not only its sign) on `settings`' method, with every answer checked as
+/// the search checks it. For problems of one rope model (not `[robust]`, not nonlinear: the
+/// LP is the linearized crane's). Errors for an invalid problem or settings;
+/// `Ok(Err(failure))` when no backend answers.
+pub fn decide_horizon(
+    problem: &Problem,
+    settings: &PlanSettings,
+    samples: usize,
+) -> Result<Result<HorizonAnswer, SearchFailure>, Error> {
+    problem.validate()?;
+    settings.validate()?;
+    if samples == 0 || problem.robust.is_some() || problem.planner.model == SwingModel::Nonlinear {
+        return Err(Error::invalid_option(
+            "samples",
+            samples,
+            "a horizon is decided for at least one sample, on a problem without [robust] on \
+             the linearized crane",
+        ));
+    }
+    Ok(with_method(settings, |backends, _| {
+        let work = Work::new(settings);
+        let oracle = HorizonOracle::new(problem, backends, &work);
+        oracle
+            .probe(samples, Precision::Margin)
+            .map(|probe| match probe {
+                Probe::Feasible { slack, .. } => HorizonAnswer::Feasible { slack },
+                Probe::Infeasible(evidence) => HorizonAnswer::Infeasible(evidence),
+            })
+    }))
 }
 
 /// Plans `problem` asking `backends` in order for every LP (the next one answers what the one

@@ -377,6 +377,7 @@ impl Linearizer<'_> {
                         limit_shortfall: None,
                         farkas: check,
                         sign_only: false,
+                        binding: lp.binding(&cert.y_le, self.problem.planner.sample_period),
                     }));
                 }
                 LpAnswer::Failed(why) => {
@@ -440,6 +441,7 @@ impl Linearizer<'_> {
                     limit_shortfall: Some(margin),
                     farkas,
                     sign_only: false,
+                    binding: lp.binding(&dual.y_le, self.problem.planner.sample_period),
                 }));
             }
         }

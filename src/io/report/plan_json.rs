@@ -33,7 +33,10 @@
 //! plan's own and its shortfall a lower bound on `t*` (`sign_only: true`), proven by the same
 //! certificate.
 
+use crate::analysis::requirement::RequirementCheck;
+use crate::analysis::sensitivity::Sensitivity;
 use crate::crane::trajectory::Trajectory;
+use crate::planner::lp::binding::Binding;
 use crate::planner::plan::{Outcome, Plan, Status};
 use crate::planner::refine::NonlinearReport;
 use crate::planner::robust::RobustReport;
@@ -68,6 +71,12 @@ struct PlanJson<'a> {
     verification: Option<&'a Verification>,
     #[serde(skip_serializing_if = "Option::is_none")]
     certificate: Option<CertificateJson<'a>>,
+    #[serde(skip_serializing_if = "Option::is_none")]
+    binding: Option<&'a Binding>,
+    #[serde(skip_serializing_if = "Option::is_none")]
+    sensitivity: Option<&'a Sensitivity>,
+    #[serde(skip_serializing_if = "Option::is_none")]
+    requirement: Option<&'a RequirementCheck>,
     #[serde(skip_serializing_if = "Option::is_none")]
     nonlinear: Option<&'a NonlinearReport>,
     #[serde(skip_serializing_if = "Option::is_none")]
@@ -105,21 +114,36 @@ struct FailureJson {
     cause: String,
 }
 
+/// What a plan's report may answer besides the plan: the requirement check and the
+/// sensitivities (`requirement` and `sensitivity` in the JSON).
+#[derive(Debug, Clone, Copy, Default)]
+pub struct Answers<'a> {
+    /// `[requirement]`'s answer.
+    pub requirement: Option<&'a RequirementCheck>,
+    /// `--sensitivity`'s answer.
+    pub sensitivity: Option<&'a Sensitivity>,
+}
+
 /// The plan as pretty-printed JSON with a trailing newline.
 pub fn plan_json(plan: &Plan, limits: &Limits) -> String {
+    plan_json_with(plan, limits, Answers::default())
+}
+
+/// [`plan_json`] with `answers`.
+pub fn plan_json_with(plan: &Plan, limits: &Limits, answers: Answers) -> String {
+    let doc = document(plan, limits, answers);
     // Only maps with non-string keys fail to serialize, and the document has none.
-    let mut text =
-        serde_json::to_string_pretty(&document(plan, limits)).expect("the plan serializes");
+    let mut text = serde_json::to_string_pretty(&doc).expect("the plan serializes");
     text.push('\n');
     text
 }
 
-/// The same document as [`plan_json`] on one line, without a newline (for JSON lines).
-pub fn plan_json_line(plan: &Plan, limits: &Limits) -> String {
-    serde_json::to_string(&document(plan, limits)).expect("the plan serializes")
+/// The same document as [`plan_json_with`] on one line, without a newline (for JSON lines).
+pub fn plan_json_line(plan: &Plan, limits: &Limits, answers: Answers) -> String {
+    serde_json::to_string(&document(plan, limits, answers)).expect("the plan serializes")
 }
 
-fn document<'a>(plan: &'a Plan, limits: &'a Limits) -> PlanJson<'a> {
+fn document<'a>(plan: &'a Plan, limits: &'a Limits, answers: Answers<'a>) -> PlanJson<'a> {
     let stats = &plan.stats;
     let optimal = plan.optimal();
     let cert = optimal.map(|o| &o.certificate);
@@ -146,6 +170,11 @@ fn document<'a>(plan: &'a Plan, limits: &'a Limits) -> PlanJson<'a> {
             hoist_end_samples: c.hoist_end_samples,
             infeasible: c.infeasibility.as_ref(),
         }),
+        binding: cert
+            .and_then(|c| c.infeasibility.as_ref())
+            .and_then(|i| i.binding.as_ref()),
+        sensitivity: answers.sensitivity,
+        requirement: answers.requirement,
         nonlinear: optimal.and_then(|o| o.nonlinear.as_ref()),
         robust: optimal.and_then(|o| o.robust.as_ref()),
         message: plan.message(),

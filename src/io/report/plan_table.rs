@@ -2,8 +2,11 @@
 //! (angles in degrees, labelled; everything else SI). Numbers print as [`crate::numbers`]
 //! says: fixed decimals per column, no negative zero.
 
+use crate::analysis::sensitivity::Sensitivity;
 use crate::crane::trajectory::Trajectory;
+use crate::io::report::plan_json::Answers;
 use crate::numbers::{approx, fixed, sci};
+use crate::planner::lp::binding::Binding;
 use crate::planner::plan::{Optimal, Plan};
 use crate::planner::search::Certificate;
 use crate::problem::Problem;
@@ -11,13 +14,20 @@ use crate::problem::Problem;
 /// Number of trajectory rows shown, about.
 const TABLE_ROWS: usize = 20;
 
-/// The plan as a text report for a person.
-pub fn plan_table(plan: &Plan, problem: &Problem) -> String {
+/// The plan as a text report for a person, with what `answers` adds (the requirement check
+/// and the sensitivities).
+pub fn plan_table(plan: &Plan, problem: &Problem, answers: Answers) -> String {
+    let questions = answer_lines(answers);
     let Some(optimal) = plan.optimal() else {
         let msg = plan.message().unwrap_or_else(|| "no plan".into());
-        return format!("status: {}\n{msg}\n", plan.status().name());
+        let mut text = format!("status: {}\n{msg}\n", plan.status().name());
+        for line in questions {
+            text += &(line + "\n");
+        }
+        return text;
     };
     let mut lines = summary(plan, optimal, problem);
+    lines.extend(questions);
     lines.push(String::new());
     lines.extend(rows(&optimal.trajectory));
     lines.join("\n") + "\n"
@@ -45,11 +55,12 @@ fn summary(plan: &Plan, optimal: &Optimal, problem: &Problem) -> Vec<String> {
             approx(t)
         ),
         certificate_line(cert),
-        format!(
-            "  limit slack       {} %  (every limit holds with this margin)",
-            fixed(100.0 * cert.limit_slack, 4)
-        ),
     ];
+    lines.extend(binding_line(cert));
+    lines.extend([format!(
+        "  limit slack       {} %  (every limit holds with this margin)",
+        fixed(100.0 * cert.limit_slack, 4)
+    )]);
     if let Some(nl) = &optimal.nonlinear {
         lines.push(format!(
             "  nonlinear         refined for eq. (1) in {} linearizations: {} samples on the \
@@ -157,6 +168,84 @@ fn certificate_line(cert: &Certificate) -> String {
             "  certificate       {n} samples cannot reach the target at any limits ({proof})"
         ),
     }
+}
+
+/// "set by  velocity 62 %, swing 31 %, acceleration 7 %", from the certificate at N* − 1;
+/// nothing without one.
+fn binding_line(cert: &Certificate) -> Option<String> {
+    let binding = cert.infeasibility.as_ref()?.binding.as_ref()?;
+    Some(format!("  set by            {}", shares(binding)))
+}
+
+/// "velocity 62 %, swing 31 %, acceleration 7 %".
+fn shares(binding: &Binding) -> String {
+    let parts: Vec<String> = binding
+        .shares()
+        .map(|s| format!("{} {} %", s.limit.name(), fixed(100.0 * s.share, 0)))
+        .collect();
+    parts.join(", ")
+}
+
+/// "velocity -0.04 s, swing -0.02 s, acceleration 0 s".
+fn savings(sensitivity: &Sensitivity) -> String {
+    let parts: Vec<String> = sensitivity
+        .savings
+        .iter()
+        .map(|s| match s.change {
+            Some(dt) => format!("{} {} s", s.limit.name(), approx(dt)),
+            None => format!("{} (no plan)", s.limit.name()),
+        })
+        .collect();
+    parts.join(", ")
+}
+
+/// The lines of the requirement check and the sensitivities.
+fn answer_lines(answers: Answers) -> Vec<String> {
+    let mut lines = Vec::new();
+    if let Some(r) = answers.requirement {
+        let within = format!(
+            "arrive within {} s ({} samples)",
+            approx(r.arrival_time),
+            r.samples
+        );
+        lines.push(match (r.met, r.spare_time) {
+            (true, Some(spare)) => {
+                format!(
+                    "  requirement       {within}: met, {} s to spare",
+                    approx(spare)
+                )
+            }
+            (true, None) => format!("  requirement       {within}: met"),
+            (false, _) => format!("  requirement       {within}: NOT met"),
+        });
+        if !r.met {
+            let proof = match r.proven {
+                Some(true) => "proven",
+                _ => "not proven",
+            };
+            lines.push(match (r.shortfall, &r.failure) {
+                (_, Some(why)) => format!("  shortfall         not decided: {why}"),
+                (Some(Some(s)), _) => format!(
+                    "  shortfall         every limit would have to be {} % looser ({proof})",
+                    fixed(100.0 * s, 4)
+                ),
+                _ => format!(
+                    "  shortfall         the target cannot be reached in so few samples at \
+                     any limits ({proof})"
+                ),
+            });
+            if let Some(binding) = &r.binding {
+                lines.push(format!("  set by            {}", shares(binding)));
+            }
+        }
+        if let Some(sensitivity) = &r.sensitivity {
+            lines.push(format!("  1 % looser saves  {}", savings(sensitivity)));
+        }
+    }
+    if let Some(sensitivity) = answers.sensitivity {
+        lines.push(format!("  1 % looser saves  {}", savings(sensitivity)));
+    }
+    lines
 }
 
 fn rows(tr: &Trajectory) -> Vec<String> {

@@ -29,6 +29,7 @@
 //! states are 1e-7 of the limits: a solver tolerance of 1e-8 on the limits' scale would
 //! admit plans that miss the target by more than the move).
 
+use super::binding::{Binding, Limit, RowLimit};
 use super::intersample::Intersample;
 use super::{FeasibilityLp, SparseRows, StageLayout};
 use crate::crane::discretize::{AffineStep, DiscreteModel};
@@ -116,6 +117,8 @@ pub struct HorizonLp {
     pub input_scale: f64,
     /// The target state `q_f`.
     target: DVector<f64>,
+    /// What each inequality row holds, and at which sample ([`RowLimit`]).
+    pub row_limits: Vec<RowLimit>,
 }
 
 /// The initial state `q0` of `problem` in its layout ([`crate::crane::state_layout`]); the
@@ -242,6 +245,7 @@ impl HorizonLp {
             state_scale: scales.state,
             input_scale: scales.input,
             target: target_state(problem),
+            row_limits: Vec::with_capacity(limit_rows),
         };
         this.add_dynamics(problem, dynamics);
         this.add_bounds(problem, intersample);
@@ -255,7 +259,20 @@ impl HorizonLp {
             this.add_intersample_rows(problem, checks);
         }
         this.variable_bounds = this.a_priori_bounds(problem, dynamics);
+        debug_assert_eq!(this.row_limits.len(), this.lp.inequalities.len());
         this
+    }
+
+    /// Which limits a certificate's inequality multipliers `y_le` blame, at sample period
+    /// `period` (s) ([`Binding::of`]).
+    pub fn binding(&self, y_le: &[f64], period: f64) -> Option<Binding> {
+        Binding::of(&self.row_limits, &self.lp.relaxation_weights, y_le, period)
+    }
+
+    /// Marks the inequality rows added since the last mark as holding `limit` at `sample`.
+    pub(super) fn mark(&mut self, limit: Limit, sample: usize) {
+        let rows = self.lp.inequalities.len();
+        self.row_limits.resize(rows, RowLimit { limit, sample });
     }
 
     /// Adds `|u_k − center_k| ≤ radius` for every input (not relaxed by the margin).
@@ -268,6 +285,7 @@ impl HorizonLp {
                 self.lp.inequalities.add(row, col, sign);
                 self.lp.relaxation_weights.push(0.0);
             }
+            self.mark(Limit::TrustRegion, k);
         }
     }
 
@@ -375,6 +393,7 @@ impl HorizonLp {
                 self.lp.relaxation_weights.push(relaxation(1.0));
             }
         }
+        self.mark(Limit::ResidualSwing, self.horizon);
     }
 
     fn add_bounds(&mut self, problem: &Problem, intersample: Option<&Intersample>) {
@@ -384,13 +403,18 @@ impl HorizonLp {
             None => (limits.velocity, limits.swing_angle),
         };
         let layout = self.layout;
-        let mut bounded = vec![(layout.velocity(), velocity)];
-        bounded.extend((0..layout.blocks).map(|b| (layout.swing(b), swing)));
-        bounded.extend(layout.acceleration().map(|acc| (acc, limits.acceleration)));
+        let mut bounded = vec![(layout.velocity(), velocity, Limit::Velocity)];
+        bounded.extend((0..layout.blocks).map(|b| (layout.swing(b), swing, Limit::Swing)));
+        bounded.extend(
+            layout
+                .acceleration()
+                .map(|acc| (acc, limits.acceleration, Limit::Acceleration)),
+        );
         for k in 1..self.horizon {
-            for &(i, bound) in &bounded {
+            for &(i, bound, limit) in &bounded {
                 let col = self.state_index(k, i).expect("k in 1..N");
                 add_box(&mut self.lp, col, bound / self.state_scale[i]);
+                self.mark(limit, k);
             }
             if problem.planner.no_overshoot {
                 // s (x_k − x_f) ≤ 0, in deviation variables.
@@ -399,12 +423,18 @@ impl HorizonLp {
                 let row = self.lp.inequalities.push_row(0.0);
                 self.lp.inequalities.add(row, col, problem.direction());
                 self.lp.relaxation_weights.push(1.0);
+                self.mark(Limit::NoOvershoot, k);
             }
         }
+        let input = match layout.kind {
+            ModelKind::Acceleration => Limit::Acceleration,
+            ModelKind::Jerk => Limit::Jerk,
+        };
         for k in 0..self.horizon {
             let col = self.input_index(k);
             let bound = problem.input_limit() / self.input_scale;
             add_box(&mut self.lp, col, bound);
+            self.mark(input, k);
         }
     }
 

@@ -33,6 +33,7 @@
 //! unless the margin would then exceed [`MAX_MARGIN_FRACTION`]; the cost in arrival time is
 //! what that margin costs.
 
+use super::binding::Limit;
 use super::formulation::{add_box, rate_bounds, relaxation, start_state, target_state, HorizonLp};
 use crate::crane::discretize::AffineStep;
 use crate::crane::discretize::{zero_order_hold, DiscreteModel};
@@ -271,11 +272,11 @@ impl HorizonLp {
         offset: Option<&DVector<f64>>,
     ) {
         let layout = self.layout;
-        let mut bounded: Vec<(usize, f64)> = (0..layout.blocks)
-            .map(|b| (layout.swing(b), checks.swing_bound))
+        let mut bounded: Vec<(usize, f64, Limit)> = (0..layout.blocks)
+            .map(|b| (layout.swing(b), checks.swing_bound, Limit::Swing))
             .collect();
         if problem.model_kind() == ModelKind::Jerk {
-            bounded.push((layout.velocity(), checks.velocity_bound));
+            bounded.push((layout.velocity(), checks.velocity_bound, Limit::Velocity));
         }
         let base = if k == 0 {
             start_state(problem)
@@ -283,7 +284,7 @@ impl HorizonLp {
             target_state(problem)
         };
         let s = self.state_scale.clone();
-        for (c, bound) in bounded {
+        for (c, bound, limit) in bounded {
             let constant = (g.row(c) * &base)[0] + offset.map_or(0.0, |o| o[c]);
             let mut terms = Vec::with_capacity(self.state_dim + 1);
             for j in 0..self.state_dim {
@@ -293,6 +294,7 @@ impl HorizonLp {
             }
             terms.push((self.input_index(k), h[c] * self.input_scale / s[c]));
             self.add_two_sided(&terms, constant / s[c], bound / s[c]);
+            self.mark(limit, k);
         }
     }
 

@@ -13,6 +13,7 @@
 //! on pure feasibility LPs. The original LP is feasible iff `t* ≤ 0`; when `t* > 0` the dual
 //! solution `y` (with `Aᵀy = 0` on the `z` columns and `bᵀy = −t*`) is a Farkas certificate.
 
+pub mod binding;
 pub mod certificate;
 pub mod clarabel_backend;
 mod costate;

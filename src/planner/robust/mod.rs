@@ -166,7 +166,10 @@ fn report(
             SearchOutcome::Found { certificate, .. } => (
                 Some(certificate.samples),
                 certificate.samples == 0
-                    || certificate.infeasibility.is_some_and(|i| i.farkas.proven),
+                    || certificate
+                        .infeasibility
+                        .as_ref()
+                        .is_some_and(|i| i.farkas.proven),
             ),
             _ => (None, false),
         };

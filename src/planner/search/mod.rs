@@ -53,7 +53,7 @@ pub const MAX_PASSED_OVER: usize = 8;
 pub const MAX_PASSED_OVER_IN_A_ROW: usize = 2;
 
 /// The evidence that `samples` is the minimum.
-#[derive(Debug, Clone, Copy, PartialEq, Serialize)]
+#[derive(Debug, Clone, PartialEq, Serialize)]
 pub struct Certificate {
     /// `N*`: the LP at this horizon is feasible and its plan verifies.
     pub samples: usize,
@@ -72,7 +72,7 @@ pub struct Certificate {
 }
 
 /// Why nothing arrives within the cap.
-#[derive(Debug, Clone, Copy, PartialEq, Serialize)]
+#[derive(Debug, Clone, PartialEq, Serialize)]
 #[serde(tag = "kind", rename_all = "snake_case")]
 #[non_exhaustive]
 pub enum NoPlanEvidence {

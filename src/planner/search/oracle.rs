@@ -6,6 +6,7 @@ use super::work::{Purpose, Solve, Work};
 use crate::crane::discretize::{zero_order_hold, DiscreteModel};
 use crate::crane::hoisting::StageMaps;
 use crate::crane::linear_model;
+use crate::planner::lp::binding::Binding;
 use crate::planner::lp::certificate::{self, InfeasibilityCheck};
 use crate::planner::lp::dynamics_only;
 use crate::planner::lp::formulation::Dynamics;
@@ -44,7 +45,7 @@ pub enum Probe {
 }
 
 /// The evidence that a horizon is infeasible.
-#[derive(Debug, Clone, Copy, PartialEq, Serialize)]
+#[derive(Debug, Clone, PartialEq, Serialize)]
 pub struct Infeasibility {
     /// `t* > 0`: the relative relaxation of every limit that would make the horizon feasible
     /// (a lower bound on it when solved for the sign only); `None` when
@@ -54,6 +55,10 @@ pub struct Infeasibility {
     pub farkas: InfeasibilityCheck,
     /// Solved for the sign only: `limit_shortfall` is a lower bound.
     pub sign_only: bool,
+    /// The certificate's multipliers by limit: which limits set the time
+    /// ([`crate::planner::lp::binding`]); `None` when the dynamics alone are the reason.
+    #[serde(skip)]
+    pub binding: Option<Binding>,
 }
 
 /// Builds, solves and checks feasibility LPs for one problem.
@@ -330,11 +335,13 @@ impl<'a> HorizonOracle<'a> {
                 limit_shortfall: Some(margin),
                 farkas: best_check(lp, &dual),
                 sign_only,
+                binding: lp.binding(&dual.y_le, self.problem.planner.sample_period),
             }),
             LpAnswer::Infeasible(cert) => Checked::Infeasible(Infeasibility {
                 limit_shortfall: None,
                 farkas: best_check(lp, &cert),
                 sign_only: false,
+                binding: lp.binding(&cert.y_le, self.problem.planner.sample_period),
             }),
             LpAnswer::Failed(why) => Checked::Unusable(AttemptProblem::Failed(why)),
         }
@@ -352,6 +359,7 @@ pub(crate) fn unreachable(lp: &HorizonLp) -> Option<Infeasibility> {
             limit_shortfall: None,
             farkas,
             sign_only: false,
+            binding: None,
         })
 }
 

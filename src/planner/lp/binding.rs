@@ -1,0 +1,201 @@
+//! Why a horizon cannot work, limit by limit: the multipliers of a Farkas certificate grouped
+//! by the limit of their rows.
+//!
+//! In the margin LP `min t  s.t.  A_eq z = b_eq,  A_le z ≤ b_le + t w` (see [`super`]) the
+//! dual's `t` column reads `Σ_r w_r y_r = 1`: the products `s_r = w_r y_r ≥ 0` split one
+//! whole among the inequality rows. Since `∂t*/∂b_r = −y_r`, and loosening a limit by the
+//! fraction `ε` moves the bound of each of its rows by `ε w_r` (a row's weight is its bound),
+//! `s_r` is how much loosening row `r`'s limit lowers the shortfall `t*`: the share of a limit,
+//! `Σ_{r of the limit} s_r`, says how much of the reason the limit is. (A certificate without
+//! the margin's `t` column is scaled to `Σ s_r = 1` the same way.) A limit binds at the
+//! samples whose `s_r` is at least [`BINDING_FRACTION`] of its largest.
+//!
+//! The shares are those of the certificate craneplan proved. Where several limits can each
+//! explain the infeasibility, another certificate may split the whole differently.
+
+use crate::numbers::grid_time;
+use serde::ser::Serializer;
+use serde::Serialize;
+
+/// The limit an inequality row of the LP holds.
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Serialize)]
+#[serde(rename_all = "snake_case")]
+#[non_exhaustive]
+pub enum Limit {
+    /// `|θ| ≤ θ_max`, at a sample or between samples, of any pendulum block.
+    Swing,
+    /// `|v| ≤ v_max`.
+    Velocity,
+    /// `|a| ≤ a_max`: the input of the acceleration model, a state of the jerk model.
+    Acceleration,
+    /// `|j| ≤ j_max`: the input of the jerk model.
+    Jerk,
+    /// No overshoot of the target.
+    NoOvershoot,
+    /// The residual swing amplitude at arrival of a robust plan's model lengths.
+    ResidualSwing,
+    /// A trust region of the nonlinear refinement (weight 0: never a share).
+    TrustRegion,
+}
+
+impl Limit {
+    /// Every limit that can take a share, in report order.
+    const SHARED: [Limit; 6] = [
+        Limit::Swing,
+        Limit::Velocity,
+        Limit::Acceleration,
+        Limit::Jerk,
+        Limit::NoOvershoot,
+        Limit::ResidualSwing,
+    ];
+
+    /// Its name in reports: `"swing"`, `"velocity"`, …
+    pub fn name(self) -> &'static str {
+        match self {
+            Limit::Swing => "swing",
+            Limit::Velocity => "velocity",
+            Limit::Acceleration => "acceleration",
+            Limit::Jerk => "jerk",
+            Limit::NoOvershoot => "no_overshoot",
+            Limit::ResidualSwing => "residual_swing",
+            Limit::TrustRegion => "trust_region",
+        }
+    }
+}
+
+/// What an inequality row holds, and at which sample (`k` of the state `q_k`, or of the input
+/// `u_k` held on `[k T, (k + 1) T)`).
+#[derive(Debug, Clone, Copy, PartialEq, Eq)]
+pub struct RowLimit {
+    /// The limit.
+    pub limit: Limit,
+    /// The sample.
+    pub sample: usize,
+}
+
+/// A samples' multiplier below this fraction of its limit's largest does not count as
+/// binding there.
+pub const BINDING_FRACTION: f64 = 0.01;
+
+/// One limit's part in a certificate.
+#[derive(Debug, Clone, Copy, PartialEq, Serialize)]
+pub struct Share {
+    /// The limit.
+    pub limit: Limit,
+    /// Its share of the whole, in `(0, 1]`.
+    pub share: f64,
+    /// The first time it binds (s).
+    pub first_time: f64,
+    /// The last time it binds (s).
+    pub last_time: f64,
+    /// When it binds most (s).
+    pub peak_time: f64,
+}
+
+/// The shares of every limit that takes one, largest first (their shares sum to 1).
+#[derive(Debug, Clone, PartialEq)]
+pub struct Binding {
+    shares: Vec<Share>,
+}
+
+impl Binding {
+    /// The shares of the rows `rows` (one per inequality row), with weights `weights` and
+    /// multipliers `y_le` (clipped at 0), at sample period `period` (s); `None` when no
+    /// weighted row has a multiplier (the dynamics alone are the reason).
+    pub fn of(rows: &[RowLimit], weights: &[f64], y_le: &[f64], period: f64) -> Option<Self> {
+        let part = |r: usize| weights[r] * y_le[r].max(0.0);
+        let whole: f64 = (0..rows.len()).map(part).sum();
+        if !(whole > 0.0 && whole.is_finite()) {
+            return None;
+        }
+        let mut shares = Vec::with_capacity(Limit::SHARED.len());
+        for limit in Limit::SHARED {
+            let mine: Vec<(usize, f64)> = (0..rows.len())
+                .filter(|&r| rows[r].limit == limit)
+                .map(|r| (rows[r].sample, part(r)))
+                .filter(|&(_, s)| s > 0.0)
+                .collect();
+            let total: f64 = mine.iter().map(|&(_, s)| s).sum();
+            let Some(&(peak, largest)) = mine.iter().max_by(|a, b| a.1.total_cmp(&b.1)) else {
+                continue;
+            };
+            let binding = mine
+                .iter()
+                .filter(|&&(_, s)| s >= BINDING_FRACTION * largest);
+            let first = binding.clone().map(|&(k, _)| k).min().unwrap_or(peak);
+            let last = binding.map(|&(k, _)| k).max().unwrap_or(peak);
+            shares.push(Share {
+                limit,
+                share: total / whole,
+                first_time: grid_time(first, period),
+                last_time: grid_time(last, period),
+                peak_time: grid_time(peak, period),
+            });
+        }
+        shares.sort_by(|a, b| b.share.total_cmp(&a.share));
+        Some(Binding { shares })
+    }
+
+    /// The shares, largest first.
+    pub fn shares(&self) -> impl Iterator<Item = &Share> {
+        self.shares.iter()
+    }
+}
+
+impl Serialize for Binding {
+    fn serialize<S: Serializer>(&self, serializer: S) -> Result<S::Ok, S::Error> {
+        self.shares.serialize(serializer)
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    fn row(limit: Limit, sample: usize) -> RowLimit {
+        RowLimit { limit, sample }
+    }
+
+    #[test]
+    fn shares_are_the_weighted_multipliers_of_each_limit_and_sum_to_one() {
+        let rows = [
+            row(Limit::Velocity, 1),
+            row(Limit::Velocity, 2),
+            row(Limit::Swing, 3),
+            row(Limit::Swing, 5),
+            row(Limit::TrustRegion, 1),
+            row(Limit::Acceleration, 0),
+        ];
+        let weights = [2.0, 2.0, 1.0, 1.0, 0.0, 1.0];
+        let y = [0.1, 0.2, 0.3, 0.001, 5.0, -0.4];
+        let binding = Binding::of(&rows, &weights, &y, 0.5).unwrap();
+        let shares: Vec<_> = binding.shares().collect();
+        // s = 0.2, 0.4 (velocity: 0.6), 0.3, 0.001 (swing: 0.301); acceleration clipped to 0.
+        assert_eq!(shares.len(), 2);
+        let whole = 0.901;
+        assert_eq!(shares[0].limit, Limit::Velocity);
+        assert!((shares[0].share - 0.6 / whole).abs() < 1e-15);
+        assert_eq!(
+            (
+                shares[0].first_time,
+                shares[0].last_time,
+                shares[0].peak_time
+            ),
+            (0.5, 1.0, 1.0)
+        );
+        assert_eq!(shares[1].limit, Limit::Swing);
+        // The multiplier at sample 5 is under 1 % of the peak: the swing binds at 1.5 s only.
+        assert_eq!((shares[1].first_time, shares[1].last_time), (1.5, 1.5));
+        let sum: f64 = binding.shares().map(|s| s.share).sum();
+        assert!((sum - 1.0).abs() < 1e-15);
+        let json = serde_json::to_value(&binding).unwrap();
+        assert_eq!(json[0]["limit"], "velocity");
+        assert_eq!(json.as_array().unwrap().len(), 2);
+    }
+
+    #[test]
+    fn no_weighted_multiplier_is_no_binding() {
+        let rows = [row(Limit::Swing, 1), row(Limit::TrustRegion, 1)];
+        assert!(Binding::of(&rows, &[1.0, 0.0], &[0.0, 3.0], 0.1).is_none());
+    }
+}
