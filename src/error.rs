@@ -225,6 +225,13 @@ pub enum RecordingErrorKind {
          simulated from the trolley motion"
     )]
     OmegaWithoutTheta,
+    /// `theta2` without `theta`, or `omega2` without `theta2`.
+    #[error(
+        "column theta2 (the payload's angle) needs theta (the hook's), and omega2 needs \
+         theta2: give them together, or leave them all out to have both angles simulated \
+         from the trolley motion"
+    )]
+    PayloadWithoutHook,
     /// A row has the wrong number of cells.
     #[error("{cells} cells, but the header names {columns} columns ({names})")]
     CellCount {

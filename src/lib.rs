@@ -15,8 +15,10 @@
 //!   and the verified answer ([`planner::plan`]).
 //! * [`analysis`]: rooms beside the planner that use it: continuous motions and their exact
 //!   extremes, the baselines (bang-bang, ZV/ZVD input shaping), the comparison, judging
-//!   recorded motions, and simulating a plan on the nonlinear crane.
-//! * [`io`]: problem files, reports (table, JSON, CSV), plots and whole-or-nothing writes.
+//!   recorded motions, simulating a plan on the nonlinear crane, what each limit costs and
+//!   whether a required time can be met.
+//! * [`io`]: problem files, reports (table, JSON, CSV), plots, whole-or-nothing writes and
+//!   batches of problems.
 //!
 //! [`problem`] (the planning problem), [`schema`] (the problem-file format, defined once),
 //! [`numbers`] (how numbers print) and [`error`] are used by every layer.

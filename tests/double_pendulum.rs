@@ -452,22 +452,113 @@ fn a_rigging_without_its_masses_and_the_commands_that_cannot_model_it_yet_are_re
         "{}",
         run.stderr
     );
-    // A recorded angle could be either the hook's or the payload's.
+    // A recorded angle alone could be either the hook's or the payload's; theta2 needs
+    // theta, and a single pendulum has no theta2.
     let recording = dir.path().join("run.csv");
-    std::fs::write(&recording, "t,x,theta\n0,0,0\n1,1,0\n").unwrap();
+    for (crane, csv, message) in [
+        (
+            "double-pendulum",
+            "t,x,theta\n0,0,0\n1,1,0\n",
+            "a recorded theta (the hook's angle) needs theta2 (the payload's) too",
+        ),
+        (
+            "double-pendulum",
+            "t,x,theta2\n0,0,0\n1,1,0\n",
+            "column theta2 (the payload's angle) needs theta (the hook's)",
+        ),
+        (
+            "paper-simulation",
+            "t,x,theta,theta2\n0,0,0,0\n1,1,0,0\n",
+            "column theta2 (the payload's angle) needs theta (the hook's)",
+        ),
+    ] {
+        std::fs::write(&recording, csv).unwrap();
+        let run = craneplan([
+            "evaluate".as_ref(),
+            example_path(crane).as_os_str(),
+            "--trajectory".as_ref(),
+            recording.as_os_str(),
+        ]);
+        assert_eq!(run.code, Some(2), "{}", run.stderr);
+        assert!(
+            run.stderr.contains(message),
+            "{crane} {csv:?}: {}",
+            run.stderr
+        );
+    }
+}
+
+#[test]
+fn evaluate_judges_the_recorded_angles_of_a_double_pendulum_as_craneplan_writes_them() {
+    // The plan's own CSV (t, x, v, theta, omega, theta2, omega2, a) passes at 100 %; the
+    // payload's recorded angle, scaled past the limit, breaks it: the recorded angles are
+    // the ones judged, not a simulation of the trolley's motion.
+    let dir = tempfile::tempdir().unwrap();
+    let file = example_path("double-pendulum");
     let run = craneplan([
-        "evaluate".as_ref(),
-        example_path("double-pendulum").as_os_str(),
-        "--trajectory".as_ref(),
-        recording.as_os_str(),
+        "plan".as_ref(),
+        file.as_os_str(),
+        "--format".as_ref(),
+        "csv".as_ref(),
     ]);
-    assert_eq!(run.code, Some(2), "{}", run.stderr);
+    assert_eq!(run.code, Some(0), "{}", run.stderr);
+    assert!(run
+        .stdout
+        .starts_with("t,x,v,theta,omega,theta2,omega2,a\n"));
+    let evaluate = |csv: &str| {
+        let path = dir.path().join("run.csv");
+        std::fs::write(&path, csv).unwrap();
+        let run = craneplan([
+            "evaluate".as_ref(),
+            file.as_os_str(),
+            "--trajectory".as_ref(),
+            path.as_os_str(),
+            "--format".as_ref(),
+            "json".as_ref(),
+        ]);
+        (json(&run.stdout), run.code)
+    };
+    let (own, code) = evaluate(&run.stdout);
+    assert_eq!(code, Some(0), "{own}");
+    assert_eq!(own["efficiency"], 1.0);
+    assert_eq!(own["derived_columns"].as_array().unwrap().len(), 0, "{own}");
+    let plan = cli_json("plan", &file, &[], 0);
+    let planned = plan["verification"]["max_swing"].as_f64().unwrap();
     assert!(
-        run.stderr
-            .contains("evaluate simulates both angles of the double pendulum"),
-        "{}",
-        run.stderr
+        (own["max_swing"].as_f64().unwrap() - planned).abs() < 1e-12,
+        "{own}"
     );
+    // theta2 (column 5) and omega2 (column 6) twice as large.
+    let doubled: String = run
+        .stdout
+        .lines()
+        .enumerate()
+        .map(|(i, line)| {
+            let mut cells: Vec<String> = line.split(',').map(String::from).collect();
+            if i > 0 {
+                for c in [5, 6] {
+                    cells[c] = (2.0 * cells[c].parse::<f64>().unwrap()).to_string();
+                }
+            }
+            cells.join(",") + "\n"
+        })
+        .collect();
+    let (broken, code) = evaluate(&doubled);
+    assert_eq!(code, Some(1), "{broken}");
+    assert_eq!(broken["violations"][0]["limit"], "swing");
+    assert!(broken["max_swing"].as_f64().unwrap() > 0.15, "{broken}");
+    // Without omega2 it is derived from theta2.
+    let no_rate: String = run
+        .stdout
+        .lines()
+        .map(|line| {
+            let cells: Vec<&str> = line.split(',').collect();
+            [&cells[..6], &cells[7..]].concat().join(",") + "\n"
+        })
+        .collect();
+    let (derived, code) = evaluate(&no_rate);
+    assert_eq!(code, Some(0), "{derived}");
+    assert_eq!(derived["derived_columns"], serde_json::json!(["omega2"]));
 }
 
 fn any_double_pendulum() -> impl Strategy<Value = Problem> {

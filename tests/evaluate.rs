@@ -1053,7 +1053,7 @@ fn an_unknown_column_gets_the_nearest_name() {
     );
     assert_eq!(
         csv_error("\nt,x,Velocity\n0,0,0\n1,1,0\n"),
-        "line 2: unknown column Velocity (known columns: t, x, v, theta, omega, a, jerk, rope_length, rope_rate)"
+        "line 2: unknown column Velocity (known columns: t, x, v, theta, omega, theta2, omega2, a, jerk, rope_length, rope_rate)"
     );
 }
 

@@ -174,6 +174,8 @@ fn recording(
                 v: take("v"),
                 theta: take("theta"),
                 omega: take("omega"),
+                theta2: take("theta2"),
+                omega2: take("omega2"),
                 a: take("a"),
                 jerk: take("jerk"),
                 rope_length: take("rope_length"),
@@ -182,7 +184,7 @@ fn recording(
             if let Some(unknown) = named.keys().min() {
                 return Err(ProblemError::new_err(format!(
                     "trajectory: unknown column {unknown}: the columns are t, x, v, theta, \
-                     omega, a, jerk, rope_length, rope_rate"
+                     omega, theta2, omega2, a, jerk, rope_length, rope_rate"
                 )));
             }
             Recording::new(columns).map_err(raised)

@@ -52,7 +52,8 @@ pub enum Command {
         #[command(flatten)]
         planning: PlanningArgs,
     },
-    /// Judge a recorded motion (CSV with columns t,x and optionally v,a,theta,omega,jerk)
+    /// Judge a recorded motion (CSV with columns t,x and optionally v,a,theta,omega,jerk, and
+    /// theta2,omega2 on the double pendulum)
     /// against the problem's limits and its minimum time. Exits 0 when the recording arrives
     /// and keeps every limit, 1 otherwise.
     Evaluate {

@@ -334,6 +334,10 @@ pub fn evaluate_recording(
 fn recorded_trajectory(recording: &Recording, problem: &Problem) -> Trajectory {
     let mut r = recording.clone();
     let (theta2, omega2) = match DoublePendulum::of(&problem.crane) {
+        Some(_) if r.payload.is_some() => {
+            let (theta2, omega2) = r.payload.clone().unzip();
+            (theta2, omega2)
+        }
         Some(double) => {
             let [theta, omega, theta2, omega2] =
                 evaluate::derive::double_pendulum_swing(&r, problem, &double);

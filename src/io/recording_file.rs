@@ -13,13 +13,15 @@
 //! | `v` | trolley velocity | m/s | central differences of `x` |
 //! | `theta` | swing angle | rad | simulated from the trolley motion (with `omega`) |
 //! | `omega` | swing rate | rad/s | central differences of `theta`, or simulated |
+//! | `theta2` | the payload's angle on the double pendulum (`theta` is the hook's) | rad | simulated with `theta` |
+//! | `omega2` | its rate | rad/s | central differences of `theta2`, or simulated |
 //! | `a` | trolley acceleration | m/s² | forward differences of `v` |
 //! | `jerk` | trolley jerk | m/s³ | none: the acceleration is held over each row |
 //! | `rope_length`, `rope_rate` | the rope's length and rate | m, m/s | the problem's rope |
 //!
 //! The rope's columns are compared with the rope the problem prescribes (a note names the
 //! largest difference), never used in its place. craneplan's own CSV output
-//! (`t,x,v,theta,omega,a[,jerk][,rope_length,rope_rate]`) is such a file. The derivation
+//! (`t,x,v,theta,omega[,theta2,omega2],a[,jerk][,rope_length,rope_rate]`) is such a file. The derivation
 //! rules are in [`crate::analysis::evaluate::derive`].
 //!
 //! # What is refused
@@ -27,7 +29,8 @@
 //! Each with the 1-based line number of the file (the header is where column errors are):
 //!
 //! * an unknown column (with the nearest known name), a repeated or unnamed column, no `t` or
-//!   no `x` column, `omega` without `theta`, and a first row of numbers instead of names;
+//!   no `x` column, `omega` without `theta`, `theta2` without `theta` or `omega2` without
+//!   `theta2`, and a first row of numbers instead of names;
 //! * a row with more or fewer cells than the header has columns;
 //! * an empty cell, a cell that is not a number, NaN, and an infinite value;
 //! * a row whose `t` is not after the previous row's (rows must be in time order);
@@ -150,17 +153,19 @@ fn parse(text: &str) -> Result<Table, RecordingError> {
             },
         });
     }
-    let mut by_name: [Option<Vec<f64>>; 9] = Default::default();
+    let mut by_name: [Option<Vec<f64>>; 11] = Default::default();
     for (&index, column) in names.iter().zip(values) {
         by_name[index] = Some(column);
     }
-    let [t, x, v, theta, omega, a, jerk, rope_length, rope_rate] = by_name;
+    let [t, x, v, theta, omega, theta2, omega2, a, jerk, rope_length, rope_rate] = by_name;
     let columns = Columns {
         t: t.unwrap_or_default(),
         x: x.unwrap_or_default(),
         v,
         theta,
         omega,
+        theta2,
+        omega2,
         a,
         jerk,
         rope_length,

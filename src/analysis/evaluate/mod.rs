@@ -49,10 +49,13 @@
 //!   `√(θ² + (ω/w)²)`, `w = √(g/l)` (rad), with hoisting `l` the rope's length at the last
 //!   row (the hoist profile's time counted from the first row; the swing is simulated on the
 //!   varying rope when not recorded, [`mod@derive`]).
-//! * **The double pendulum** (`crane.rigging_length`): the hook's and the payload's angles are
-//!   simulated from the recorded trolley motion ([`derive::double_pendulum_swing`]) from rest
-//!   (a recorded `theta` is refused: the recording format has one angle, and on this crane
-//!   it could be either); C1 is checked on both, `θ` in a violation is the angle with the
+//! * **The double pendulum** (`crane.rigging_length`): the hook's and the payload's angles
+//!   are the recorded `theta` (the hook's) and `theta2` (the payload's), with `omega` and
+//!   `omega2` (from the angles by differences when not recorded), as craneplan's own CSV
+//!   writes them; when neither angle is recorded both are simulated from the recorded trolley
+//!   motion ([`derive::double_pendulum_swing`]) from rest (a `theta` without `theta2` is
+//!   refused: it could be either angle, and `theta2` on a single pendulum is refused too);
+//!   C1 is checked on both, `θ` in a violation is the angle with the
 //!   larger magnitude at that row, `max_swing` is over both, and the residual swing is the
 //!   largest angle the free swing left at the last row reaches
 //!   ([`crate::crane::double_pendulum::DoublePendulum::free_swing_bound`]).
@@ -280,11 +283,17 @@ pub fn evaluate_with_plan(
         }
         values[k].abs()
     };
-    // On the double pendulum both angles are the simulated ones; each row judged by the
-    // larger.
-    let both = double
-        .as_ref()
-        .map(|d| derive::double_pendulum_swing(&r, problem, d));
+    // On the double pendulum both angles are the recorded ones, or else the simulated ones;
+    // each row judged by the larger.
+    let both = double.as_ref().map(|d| match &r.payload {
+        Some((theta2, omega2)) => [
+            r.theta.clone(),
+            r.omega.clone(),
+            theta2.clone(),
+            omega2.clone(),
+        ],
+        None => derive::double_pendulum_swing(&r, problem, d),
+    });
     let swing: Cow<[f64]> = match &both {
         Some([theta1, _, theta2, _]) => theta1
             .iter()
@@ -433,14 +442,21 @@ fn double_pendulum_swing_not_recorded(
     problem: &Problem,
     recording: &Recording,
 ) -> Result<(), Error> {
-    match problem.crane.rigging_length {
-        Some(rigging) if !recording.derived.theta => Err(Error::invalid(
+    match (problem.crane.rigging_length, &recording.payload) {
+        (Some(rigging), None) if !recording.derived.theta => Err(Error::invalid(
             "crane.rigging_length",
             approx(rigging),
-            "evaluate simulates both angles of the double pendulum from the recorded trolley \
-             motion; the recording's theta column could be the hook's or the payload's: \
-             evaluate it without theta and omega (m)",
+            "on the double pendulum a recorded theta (the hook's angle) needs theta2 (the \
+             payload's) too, as craneplan writes them; or leave out theta and omega to have \
+             both angles simulated from the trolley motion (m)",
         )),
+        (None, Some(_)) => Err(Error::Recording {
+            path: None,
+            error: Box::new(crate::error::RecordingError {
+                line: None,
+                kind: crate::error::RecordingErrorKind::PayloadWithoutHook,
+            }),
+        }),
         _ => Ok(()),
     }
 }

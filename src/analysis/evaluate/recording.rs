@@ -16,12 +16,14 @@ use crate::error::{Error, RecordingError, RecordingErrorKind};
 use crate::problem::Problem;
 
 /// The columns a recording may have, in craneplan's output order.
-pub const KNOWN_COLUMNS: [&str; 9] = [
+pub const KNOWN_COLUMNS: [&str; 11] = [
     "t",
     "x",
     "v",
     "theta",
     "omega",
+    "theta2",
+    "omega2",
     "a",
     "jerk",
     "rope_length",
@@ -44,6 +46,11 @@ pub struct Columns {
     pub theta: Option<Vec<f64>>,
     /// Swing rate (rad/s); only with `theta`.
     pub omega: Option<Vec<f64>>,
+    /// The payload's angle on the double pendulum (rad; `theta` is then the hook's), as
+    /// craneplan writes it; only with `theta`.
+    pub theta2: Option<Vec<f64>>,
+    /// The payload's rate (rad/s); only with `theta2`.
+    pub omega2: Option<Vec<f64>>,
     /// Trolley acceleration (m/s²), entry `k` on `[t_k, t_(k+1))`.
     pub a: Option<Vec<f64>>,
     /// Trolley jerk (m/s³), entry `k` on `[t_k, t_(k+1))`.
@@ -64,6 +71,8 @@ pub struct Derived {
     pub theta: bool,
     /// `omega` simulated with `theta`, or from `theta` by differences.
     pub omega: bool,
+    /// `omega2` from `theta2` by differences.
+    pub omega2: bool,
     /// `a` from `v`.
     pub a: bool,
 }
@@ -75,6 +84,7 @@ impl Derived {
             ("v", self.v),
             ("theta", self.theta),
             ("omega", self.omega),
+            ("omega2", self.omega2),
             ("a", self.a),
         ]
         .into_iter()
@@ -104,6 +114,9 @@ pub struct Recording {
     pub theta: Vec<f64>,
     /// Swing rate (rad/s).
     pub omega: Vec<f64>,
+    /// The payload's angle and rate on the double pendulum (rad, rad/s), when recorded
+    /// (`omega2` from `theta2` by differences when only `theta2` was).
+    pub payload: Option<(Vec<f64>, Vec<f64>)>,
     /// Trolley jerk (m/s³) on `[t_k, t_(k+1))`, when recorded.
     pub jerk: Option<Vec<f64>>,
     /// The rope's length (m), when recorded ([`Columns::rope_length`]).
@@ -148,6 +161,13 @@ impl Recording {
                 (Vec::new(), Vec::new())
             }
         };
+        let payload = c.theta2.map(|theta2| {
+            let omega2 = c.omega2.unwrap_or_else(|| {
+                derived.omega2 = true;
+                derive::central_difference(&c.t, &theta2)
+            });
+            (theta2, omega2)
+        });
         Recording {
             t: c.t,
             x: c.x,
@@ -155,6 +175,7 @@ impl Recording {
             a,
             theta,
             omega,
+            payload,
             jerk: c.jerk,
             rope_length: c.rope_length,
             rope_rate: c.rope_rate,
@@ -205,6 +226,8 @@ impl Recording {
             v: Some(self.v.clone()),
             theta: (!self.theta.is_empty() || !self.derived.theta).then(|| self.theta.clone()),
             omega: (!self.omega.is_empty() || !self.derived.theta).then(|| self.omega.clone()),
+            theta2: self.payload.as_ref().map(|p| p.0.clone()),
+            omega2: self.payload.as_ref().map(|p| p.1.clone()),
             a: Some(self.a.clone()),
             jerk: self.jerk.clone(),
             rope_length: self.rope_length.clone(),
@@ -231,12 +254,14 @@ fn check(c: &Columns) -> Result<(), RecordingErrorKind> {
             needed: MIN_ROWS,
         });
     }
-    let named: [(&'static str, Option<&Vec<f64>>); 9] = [
+    let named: [(&'static str, Option<&Vec<f64>>); 11] = [
         ("t", Some(&c.t)),
         ("x", Some(&c.x)),
         ("v", c.v.as_ref()),
         ("theta", c.theta.as_ref()),
         ("omega", c.omega.as_ref()),
+        ("theta2", c.theta2.as_ref()),
+        ("omega2", c.omega2.as_ref()),
         ("a", c.a.as_ref()),
         ("jerk", c.jerk.as_ref()),
         ("rope_length", c.rope_length.as_ref()),
@@ -244,6 +269,9 @@ fn check(c: &Columns) -> Result<(), RecordingErrorKind> {
     ];
     if c.omega.is_some() && c.theta.is_none() {
         return Err(RecordingErrorKind::OmegaWithoutTheta);
+    }
+    if (c.theta2.is_some() && c.theta.is_none()) || (c.omega2.is_some() && c.theta2.is_none()) {
+        return Err(RecordingErrorKind::PayloadWithoutHook);
     }
     for (column, values) in named {
         let Some(values) = values else { continue };

@@ -2,7 +2,8 @@
 //!
 //! An LP here is "find `z` with `A_eq z = b_eq` and `A_le z ≤ b_le`" (paper eq. 33-39, with
 //! no objective). [`formulation`] builds it for the crane; a [`LpBackend`] answers it;
-//! [`certificate`] checks a claimed infeasibility independently.
+//! [`certificate`] checks a claimed infeasibility independently; [`binding`] reads a
+//! certificate's multipliers as the share of each limit in the reason.
 //!
 //! Backends answer it through the *margin* LP
 //! `min t  s.t.  A_eq z = b_eq,  A_le z ≤ b_le + t w`, with `w ≥ 0` a weight per inequality
