@@ -437,21 +437,6 @@ fn a_rigging_without_its_masses_and_the_commands_that_cannot_model_it_yet_are_re
         "{}",
         run.stderr
     );
-    let run = craneplan([
-        "simulate".as_ref(),
-        example_path("double-pendulum").as_os_str(),
-        "--controller".as_ref(),
-        "pd".as_ref(),
-    ]);
-    assert_eq!(run.code, Some(2), "{}", run.stderr);
-    assert!(
-        run.stderr.contains(
-            "crane.rigging_length = 1.5: simulate --controller pd does not support the double \
-             pendulum yet"
-        ),
-        "{}",
-        run.stderr
-    );
     // A recorded angle alone could be either the hook's or the payload's; theta2 needs
     // theta, and a single pendulum has no theta2.
     let recording = dir.path().join("run.csv");
@@ -486,6 +471,81 @@ fn a_rigging_without_its_masses_and_the_commands_that_cannot_model_it_yet_are_re
             run.stderr
         );
     }
+}
+
+#[test]
+fn pd_control_of_the_double_pendulum_tracks_the_plan_and_rejects_a_push() {
+    use craneplan::analysis::simulate::{simulate_trajectory, ControllerKind, SimulationOptions};
+    use craneplan::io::problem_file::load_with_setup;
+    use craneplan::problem::SwingModel;
+    let file = load_with_setup(&example_path("double-pendulum")).unwrap();
+    let plan = plan_by(&file.problem, Method::Fast).unwrap();
+    let tr = plan.trajectory().unwrap();
+    // On the linearized double pendulum the force-driven crane under PD with its
+    // feedforward is the planner's own model: both angles at every sample as planned (the
+    // plan's exact discretization against RK4 on the 3x3 mass matrix).
+    let options = SimulationOptions {
+        controller: ControllerKind::Pd,
+        pendulum: SwingModel::Linear,
+        ..SimulationOptions::default()
+    };
+    let sim = simulate_trajectory(&file.problem, &file.setup, tr, &options).unwrap();
+    let run = &sim.trajectory.run;
+    let differs = |planned: &[f64], simulated: &[f64]| {
+        planned
+            .iter()
+            .zip(simulated)
+            .map(|(a, b)| (a - b).abs())
+            .fold(0.0, f64::max)
+    };
+    assert!(differs(&tr.theta, &run.theta) < 1e-8);
+    assert!(differs(tr.theta2.as_ref().unwrap(), run.theta2.as_ref().unwrap()) < 1e-8);
+    assert!(sim.max_tracking_error < 1e-9, "{}", sim.max_tracking_error);
+    assert!(sim.residual_swing < 1e-8 && sim.passed);
+    // The nonlinear crane under PD, pushed by 20 N for 0.05 s at t = 2 s: the controller
+    // pulls the trolley back to the plan, and it arrives; the push leaves the swing the
+    // controller does not see.
+    let text = std::fs::read_to_string(example_path("double-pendulum")).unwrap()
+        + "\n[disturbance]\nkind = \"impulse\"\ntime = 2.0\nforce = 20.0\nduration = 0.05\n";
+    let dir = tempfile::tempdir().unwrap();
+    let path = dir.path().join("pushed.toml");
+    std::fs::write(&path, text).unwrap();
+    let mut doc = cli_json("simulate", &path, &["--controller", "pd"], 1);
+    let trajectory = doc["trajectory"].take();
+    // The push moves the trolley off the plan by millimetres; the controller's answer breaks
+    // the acceleration limit (exit 1), and it is back on the plan before the end.
+    let error = doc["max_tracking_error"].as_f64().unwrap();
+    assert!(error > 1e-4 && error < 0.05, "{doc}");
+    assert_eq!(doc["limits_kept"]["acceleration"], false, "{doc}");
+    assert!(
+        doc["final_position_error"].as_f64().unwrap().abs() < 1e-6,
+        "{doc}"
+    );
+    // PD does not look at the swing: the push leaves more of it than the plan alone does.
+    let plain = cli_json(
+        "simulate",
+        &example_path("double-pendulum"),
+        &["--controller", "pd"],
+        0,
+    );
+    let (pushed, alone) = (
+        doc["residual_swing"].as_f64().unwrap(),
+        plain["residual_swing"].as_f64().unwrap(),
+    );
+    // The README's figures: 6.3e-4 rad and a tracking error of 4e-13 m unpushed, 5.4 mm
+    // pushed, and the residual about doubled.
+    assert!((6.25e-4..6.4e-4).contains(&alone), "{alone}");
+    assert!(
+        plain["max_tracking_error"].as_f64().unwrap() < 1e-12,
+        "{plain}"
+    );
+    assert!((5e-3..6e-3).contains(&error), "{error}");
+    assert!(
+        (1.8..2.3).contains(&(pushed / alone)),
+        "{pushed} vs {alone}"
+    );
+    let rows = trajectory["t"].as_array().unwrap().len();
+    assert_eq!(trajectory["theta2"].as_array().unwrap().len(), rows);
 }
 
 #[test]

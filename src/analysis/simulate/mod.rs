@@ -60,14 +60,15 @@
 //! not judged: under PD the trolley's acceleration follows from the force, and open loop it
 //! is the plan's.
 //!
-//! **The double pendulum** (`crane.rigging_length`) is simulated open loop: the trolley
-//! follows the plan and the hook and payload angles `[θ1, ω1, θ2, ω2]` are integrated on the
-//! nonlinear double pendulum ([`DoublePendulum::angular_accelerations`], or its linearization
-//! with [`SwingModel::Linear`]); `max_swing` is over both angles, the step and the settle
-//! window use the fast and the slow mode, and `residual_swing` is the largest angle the free
-//! swing left at the end reaches on the linearized modes
-//! ([`DoublePendulum::free_swing_bound`]). PD control of the double pendulum is not built
-//! yet and is refused.
+//! **The double pendulum** (`crane.rigging_length`): open loop the trolley follows the plan
+//! and the hook and payload angles `[θ1, ω1, θ2, ω2]` are integrated on the nonlinear double
+//! pendulum ([`DoublePendulum::angular_accelerations`], or its linearization with
+//! [`SwingModel::Linear`]); under PD the force drives the trolley and both masses together
+//! ([`double_plant`]: a 3×3 mass matrix), with the feedforward of the same plant and default
+//! gains for the whole mass `M + m1 + m2` on the length `l1 + l2`. `max_swing` is over both
+//! angles, the step and the settle window use the fast and the slow mode, and
+//! `residual_swing` is the largest angle the free swing left at the end reaches on the
+//! linearized modes ([`DoublePendulum::free_swing_bound`]).
 //!
 //! **Hoisting** (`[[hoist]]`): the rope length `l(t)`, `l'`, `l''` of the problem's profile
 //! enter both models ([`dynamics`]: the pendulum's `2 l' θ'` and the trolley's `l''` and `l'`
@@ -77,6 +78,7 @@
 //! (then at rest).
 
 pub mod controller;
+pub mod double_plant;
 pub mod dynamics;
 pub mod measure;
 pub mod reference;
@@ -96,6 +98,7 @@ use crate::planner::settings::PlanSettings;
 use crate::planner::verify::LIMIT_TOLERANCE;
 use crate::problem::{Limits, Problem, RopeProfile, SwingModel};
 use controller::{DisturbanceForce, Pd};
+use double_plant::DoublePlant;
 use dynamics::Plant;
 use measure::{hermite_peak, Arrival};
 use reference::{Reference, Setpoint};
@@ -251,7 +254,6 @@ pub fn simulate(
     settings: &PlanSettings,
 ) -> Result<Outcome, Error> {
     problem.validate()?;
-    double_pendulum_open_loop_only(problem, options)?;
     setup.validate()?;
     options.validate()?;
     let plan = plan_with(problem, settings)?;
@@ -260,22 +262,6 @@ pub fn simulate(
         None => None,
     };
     Ok(Outcome { plan, simulation })
-}
-
-/// Refuses PD control of a double pendulum, which is not built yet.
-fn double_pendulum_open_loop_only(
-    problem: &Problem,
-    options: &SimulationOptions,
-) -> Result<(), Error> {
-    match (problem.crane.rigging_length, options.controller) {
-        (Some(rigging), ControllerKind::Pd) => Err(Error::invalid(
-            "crane.rigging_length",
-            numbers::approx(rigging),
-            "simulate --controller pd does not support the double pendulum yet (open loop \
-             does): the force-driven trolley carries a single pendulum (m)",
-        )),
-        _ => Ok(()),
-    }
 }
 
 impl SimulationOptions {
@@ -497,7 +483,6 @@ pub fn simulate_trajectory(
     options: &SimulationOptions,
 ) -> Result<Simulation, Error> {
     problem.validate()?;
-    double_pendulum_open_loop_only(problem, options)?;
     setup.validate()?;
     options.validate()?;
     let crane = &problem.crane;
@@ -535,10 +520,21 @@ pub fn simulate_trajectory(
             }
             (None, DisturbanceForce(None))
         }
-        ControllerKind::Pd => (
-            Some(controller::gains(&plant, setup.controller)),
-            DisturbanceForce(setup.disturbance),
-        ),
+        ControllerKind::Pd => {
+            // A double pendulum's default gains are for the whole mass on the whole length.
+            let for_gains = match &double {
+                Some(d) => Plant {
+                    payload_mass: d.hook_mass + d.payload_mass,
+                    rope_length: d.rope_length + d.rigging_length,
+                    ..plant
+                },
+                None => plant,
+            };
+            (
+                Some(controller::gains(&for_gains, setup.controller)),
+                DisturbanceForce(setup.disturbance),
+            )
+        }
     };
     // The fastest swing sets the step, the slowest the settle window.
     let (swing_rate, slowest) = match &double {
@@ -620,7 +616,49 @@ pub fn simulate_trajectory(
             };
             integrate([th0, om0], grid, &disturbance, rhs, observe, &mut rec)
         }
-        (Some(gains), _) => {
+        (Some(gains), Some(d)) => {
+            let double_plant = DoublePlant {
+                trolley_mass: plant.trolley_mass,
+                friction: plant.friction,
+                pendulum: *d,
+                model,
+            };
+            let accelerations = |k: usize, tau: f64, y: &[f64; 6], f_dist: f64| {
+                let sp = reference.at(k, tau);
+                let swing = [y[2], y[3], y[4], y[5]];
+                let feedforward = double_plant.force_for(sp.a, y[1], &swing);
+                let force = feedforward + gains.kp * (sp.x - y[0]) + gains.kd * (sp.v - y[1]);
+                (sp, double_plant.accelerations(y[1], &swing, force + f_dist))
+            };
+            let rhs = |k: usize, tau: f64, y: &[f64; 6], f_dist: f64| {
+                let (_, (xa, [alpha1, alpha2])) = accelerations(k, tau, y, f_dist);
+                [y[1], xa, y[3], alpha1, y[5], alpha2]
+            };
+            let observe = |k: usize, tau: f64, y: &[f64; 6], f_dist: f64| {
+                let (sp, (xa, _)) = accelerations(k, tau, y, f_dist);
+                Observed {
+                    x: y[0],
+                    v: y[1],
+                    theta: y[2],
+                    omega: y[3],
+                    theta2: y[4],
+                    omega2: y[5],
+                    a: xa,
+                    x_ref: sp.x,
+                }
+            };
+            let payload = |column: &Option<Vec<f64>>| column.as_ref().map_or(0.0, |c| c[0]);
+            let start = [
+                s0.0,
+                s0.1,
+                th0,
+                om0,
+                payload(&trajectory.theta2),
+                payload(&trajectory.omega2),
+            ];
+            integrate(start, grid, &disturbance, rhs, observe, &mut rec)
+        }
+        (Some(gains), None) => {
             let accelerations = |k: usize, tau: f64, y: &[f64; 4], f_dist: f64| {
                 let sp = reference.at(k, tau);
                 // The feedforward knows the rope as it is at the instant.
