@@ -249,8 +249,8 @@ fn hoist(r: &mut Random, p: &mut Problem, duration: f64) {
     }
 }
 
-/// Makes `p` a double pendulum (what it supports: a start with the swing at rest, the linear
-/// model), sampled within a quarter of its fast mode's period.
+/// Makes `p` a double pendulum (on the linear model), the payload swinging at the start
+/// when the hook does, sampled within a quarter of its fast mode's period.
 fn double_pendulum(r: &mut Random, p: &mut Problem) {
     let (l1, g) = (p.crane.rope_length, p.crane.gravity);
     p.crane = Crane::double(
@@ -260,8 +260,11 @@ fn double_pendulum(r: &mut Random, p: &mut Problem) {
         r.log(0.1, 50.0),
         g,
     );
-    p.start.swing_angle = 0.0;
-    p.start.swing_rate = 0.0;
+    if p.start.swing_angle != 0.0 || p.start.swing_rate != 0.0 {
+        let w = p.swing_frequency();
+        p.start.swing_angle2 = r.uniform(-0.9, 0.9) * p.limits.swing_angle;
+        p.start.swing_rate2 = r.uniform(-0.5, 0.5) * p.limits.swing_angle * w;
+    }
     p.planner.model = SwingModel::Linear;
     let quarter = std::f64::consts::FRAC_PI_2 / p.swing_frequency();
     let t = p.planner.sample_period.min(quarter);
@@ -316,8 +319,8 @@ fn check(p: &Problem, inputs: &[f64]) -> Option<String> {
         s.velocity,
         s.swing_angle,
         s.swing_rate,
-        0.0,
-        0.0,
+        s.swing_angle2,
+        s.swing_rate2,
         s.acceleration,
     ];
     let h = t / STEPS as f64;

@@ -165,6 +165,11 @@ pub struct Start {
     pub swing_angle: f64,
     /// Swing rate `ω0` (rad/s).
     pub swing_rate: f64,
+    /// The payload's angle `θ2(0)` (rad) on the double pendulum (`swing_angle` is then the
+    /// hook's); 0 on a single pendulum.
+    pub swing_angle2: f64,
+    /// The payload's rate `ω2(0)` (rad/s) on the double pendulum; 0 on a single pendulum.
+    pub swing_rate2: f64,
     /// Trolley acceleration `a0` (m/s²); jerk-driven model only.
     pub acceleration: f64,
 }
@@ -176,6 +181,8 @@ impl Start {
             self.velocity,
             self.swing_angle,
             self.swing_rate,
+            self.swing_angle2,
+            self.swing_rate2,
             self.acceleration,
         ]
         .iter()
@@ -506,6 +513,21 @@ impl Problem {
     fn validate_double_pendulum(&self) -> Result<(), Error> {
         let c = &self.crane;
         let Some(rigging) = c.rigging_length else {
+            let payload = [
+                ("start.swing_angle2", self.start.swing_angle2, "rad"),
+                ("start.swing_rate2", self.start.swing_rate2, "rad/s"),
+            ];
+            if let Some((key, value, unit)) = payload.into_iter().find(|p| p.1 != 0.0) {
+                return Err(Error::invalid(
+                    key,
+                    approx(value),
+                    format!(
+                        "is read only with crane.rigging_length (the payload's swing on the \
+                         double pendulum); a single pendulum's swing is start.swing_angle and \
+                         start.swing_rate ({unit})"
+                    ),
+                ));
+            }
             return match c.hook_mass {
                 Some(m) => Err(Error::invalid(
                     "crane.hook_mass",
@@ -528,31 +550,14 @@ impl Problem {
                 ));
             }
         }
-        let unsupported = [
-            (
-                "start.swing_angle",
-                self.start.swing_angle != 0.0,
-                approx(self.start.swing_angle),
-            ),
-            (
-                "start.swing_rate",
-                self.start.swing_rate != 0.0,
-                approx(self.start.swing_rate),
-            ),
-            (
+        match self.planner.model {
+            SwingModel::Nonlinear => Err(Error::invalid(
                 "planner.model",
-                self.planner.model == SwingModel::Nonlinear,
-                "\"nonlinear\"".to_string(),
-            ),
-        ];
-        match unsupported.into_iter().find(|u| u.1) {
-            Some((key, _, value)) => Err(Error::invalid(
-                key,
-                value,
+                "\"nonlinear\"",
                 "is not supported with crane.rigging_length (the double pendulum) yet: it plans \
-                 from a swing at rest, on the linearized model",
+                 on the linearized model",
             )),
-            None => Ok(()),
+            SwingModel::Linear => Ok(()),
         }
     }
 
@@ -681,6 +686,13 @@ impl Problem {
         within(
             "start.swing_angle",
             s.swing_angle,
+            "limits.swing_angle",
+            l.swing_angle,
+            "rad",
+        )?;
+        within(
+            "start.swing_angle2",
+            s.swing_angle2,
             "limits.swing_angle",
             l.swing_angle,
             "rad",
@@ -901,11 +913,28 @@ mod tests {
         let mut p = paper_simulation();
         p.crane.payload_mass = Some(1.0);
         assert!(p.validate().is_ok());
+        // Both blocks may start swinging, each angle within the limit; a single pendulum
+        // has no payload block.
         let mut p = double();
-        p.start.swing_angle = 0.01;
+        (
+            p.start.swing_angle,
+            p.start.swing_angle2,
+            p.start.swing_rate2,
+        ) = (0.01, -0.02, 0.1);
+        assert!(p.validate().is_ok());
+        p.start.swing_angle2 = 0.2;
         let msg = p.validate().unwrap_err().to_string();
         assert!(
-            msg.starts_with("start.swing_angle = 0.01: is not supported with crane.rigging_length"),
+            msg.starts_with(
+                "start.swing_angle2 = 0.2: the start already breaks limits.swing_angle"
+            ),
+            "{msg}"
+        );
+        let mut p = paper_simulation();
+        p.start.swing_rate2 = 0.1;
+        let msg = p.validate().unwrap_err().to_string();
+        assert!(
+            msg.starts_with("start.swing_rate2 = 0.1: is read only with crane.rigging_length"),
             "{msg}"
         );
         // Limits between samples are supported.

@@ -221,6 +221,23 @@ pub const SCHEMA: &[Table] = &[
                 "rad/s; default 0",
             ),
             number(
+                "swing_angle2",
+                false,
+                "rad",
+                Range::Any,
+                "0.0",
+                "rad, |theta2_0| <= limits.swing_angle: the payload's angle on the double \
+                 pendulum (swing_angle is then the hook's); default 0",
+            ),
+            number(
+                "swing_rate2",
+                false,
+                "rad/s",
+                Range::Any,
+                "0.0",
+                "rad/s: the payload's rate on the double pendulum; default 0",
+            ),
+            number(
                 "acceleration",
                 false,
                 "m/s^2",

@@ -646,6 +646,55 @@ fn any_double_pendulum() -> impl Strategy<Value = Problem> {
         )
 }
 
+/// [`any_double_pendulum`] with both blocks swinging at the start, the free swing they would
+/// make alone at most half the limit (so that a plan exists), and the trolley moving.
+fn any_swinging_double_pendulum() -> impl Strategy<Value = Problem> {
+    (
+        any_double_pendulum(),
+        (
+            -1.0f64..1.0,
+            -1.0f64..1.0,
+            -1.0f64..1.0,
+            -1.0f64..1.0,
+            -0.5f64..0.5,
+        ),
+    )
+        .prop_map(|(mut p, (t1, w1, t2, w2, v))| {
+            use craneplan::crane::double_pendulum::DoublePendulum;
+            let double = DoublePendulum::of(&p.crane).unwrap();
+            let w = p.swing_frequency();
+            let swing = [t1, w1 * w, t2, w2 * w];
+            let scale = 0.5 * p.limits.swing_angle / double.free_swing_bound(&swing).max(1e-12);
+            let s = &mut p.start;
+            (s.swing_angle, s.swing_rate) = (swing[0] * scale, swing[1] * scale);
+            (s.swing_angle2, s.swing_rate2) = (swing[2] * scale, swing[3] * scale);
+            s.velocity = v * p.limits.velocity;
+            p.planner.no_overshoot = false;
+            p
+        })
+}
+
+proptest! {
+    #![proptest_config(ProptestConfig { cases: 6, ..ProptestConfig::default() })]
+
+    #[test]
+    fn random_swinging_double_pendulums_get_the_same_proven_minimum_and_start_as_given(
+        p in any_swinging_double_pendulum()
+    ) {
+        let (f, r) = common::on_both_methods(&p)?;
+        for o in [&f, &r] {
+            if o.certificate.samples > 1 {
+                prop_assert!(o.certificate.infeasibility.as_ref().unwrap().farkas.proven);
+            }
+            let tr = &o.trajectory;
+            let payload = tr.theta2.as_deref().expect("the payload's column");
+            prop_assert_eq!((tr.theta[0], payload[0]), (p.start.swing_angle, p.start.swing_angle2));
+            prop_assert!(max_abs(payload) <= p.limits.swing_angle * (1.0 + 1e-6));
+            prop_assert!(max_abs(&tr.theta) <= p.limits.swing_angle * (1.0 + 1e-6));
+        }
+    }
+}
+
 proptest! {
     #![proptest_config(ProptestConfig { cases: 12, ..ProptestConfig::default() })]
 
@@ -711,4 +760,63 @@ fn between_samples_both_angles_hold_on_both_methods_in_12_05_s_and_12_55_s() {
         assert_eq!(samples[0], samples[1], "{jerk:?}");
         assert_eq!(samples[0], if jerk.is_some() { 251 } else { 241 });
     }
+}
+
+#[test]
+fn a_swinging_start_plans_on_both_methods_and_the_evaluation_of_its_trolley_motion_agrees() {
+    // Both blocks swinging and the trolley moving at the start: both methods find the same
+    // proven minimum, the plan starts where the file says, and evaluating its trolley
+    // columns alone (both angles simulated from the start's swing, mode by mode) finds the
+    // plan's own arrival and no residual swing.
+    let text = std::fs::read_to_string(example_path("double-pendulum")).unwrap().replacen(
+        "[target]",
+        "[start]\nswing_angle = 0.02\nswing_angle2 = 0.03\nswing_rate2 = -0.02\nvelocity = 0.3\n\n[target]",
+        1,
+    );
+    let dir = tempfile::tempdir().unwrap();
+    let path = dir.path().join("swinging.toml");
+    std::fs::write(&path, &text).unwrap();
+    let fast = cli_json("plan", &path, &[], 0);
+    let reference = cli_json("plan", &path, &["--method", "reference"], 0);
+    assert_eq!(fast["samples"], reference["samples"]);
+    assert_eq!(fast["samples"], 233, "from rest it is 241");
+    for doc in [&fast, &reference] {
+        assert_eq!(doc["certificate"]["farkas"]["proven"], true);
+    }
+    let tr = &fast["trajectory"];
+    assert_eq!(
+        (tr["theta"][0].as_f64(), tr["theta2"][0].as_f64()),
+        (Some(0.02), Some(0.03))
+    );
+    assert_eq!(
+        (tr["omega2"][0].as_f64(), tr["v"][0].as_f64()),
+        (Some(-0.02), Some(0.3))
+    );
+    let columns = ["t", "x", "v", "a"].map(|c| column(&fast, c));
+    let csv: String = std::iter::once("t,x,v,a\n".to_string())
+        .chain((0..columns[0].len()).map(|k| {
+            format!(
+                "{},{},{},{}\n",
+                columns[0][k], columns[1][k], columns[2][k], columns[3][k]
+            )
+        }))
+        .collect();
+    let recording = dir.path().join("trolley.csv");
+    std::fs::write(&recording, csv).unwrap();
+    let verdict = cli_json(
+        "evaluate",
+        &path,
+        &["--trajectory", recording.to_str().unwrap()],
+        0,
+    );
+    assert_eq!(verdict["efficiency"], 1.0, "{verdict}");
+    assert!(
+        verdict["residual_swing"].as_f64().unwrap() < 1e-9,
+        "{verdict}"
+    );
+    let planned = fast["verification"]["max_swing"].as_f64().unwrap();
+    assert!(
+        (verdict["max_swing"].as_f64().unwrap() - planned).abs() < 1e-9,
+        "{verdict}"
+    );
 }

@@ -242,6 +242,7 @@ fn a_plan_run_faster_breaks_the_limits_it_was_planned_against() {
     // The swing, independently: the motion's own sampling.
     let motion = Motion {
         start: CraneState::default(),
+        payload: (0.0, 0.0),
         segments: a[..a.len() - 1]
             .iter()
             .map(|&acceleration| Segment {
@@ -327,6 +328,7 @@ fn a_bang_bang_move_reports_each_broken_limit_at_its_worst() {
     };
     let motion = Motion {
         start: CraneState::default(),
+        payload: (0.0, 0.0),
         segments: vec![seg(1.25), seg(0.0), seg(-1.25)],
     };
     let tr = motion.sample(dt, 7.0, &p.crane, false);
@@ -518,6 +520,7 @@ fn passing_the_target_is_an_overshoot_when_the_problem_forbids_it() {
     };
     let motion = Motion {
         start: CraneState::default(),
+        payload: (0.0, 0.0),
         segments: vec![
             seg(2.0, 1.25),
             seg(2.25, 0.0),

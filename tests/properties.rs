@@ -89,6 +89,7 @@ fn feasible_problem() -> impl Strategy<Value = Problem> {
                     swing_angle: st.1 * swing,
                     swing_rate: st.2 * swing * w,
                     acceleration: if jerk.is_some() { st.3 * a_max } else { 0.0 },
+                    ..Start::default()
                 };
                 p.planner.no_overshoot = no_overshoot && st.0 == 0.0;
                 p.planner.max_duration = Some(200.0);

@@ -308,6 +308,7 @@ fn sequential_motion(problem: &Problem, settings: &PlanSettings) -> MethodMotion
     segments.extend(travel.segments);
     let motion = Motion {
         start: travel.start,
+        payload: travel.payload,
         segments,
     };
     Ok((

@@ -13,7 +13,8 @@
 //! amplitude `√(θ² + (l/g) ω²)` there, on the final rope.
 //!
 //! On the double pendulum each normal mode is a single pendulum driven by the trolley
-//! ([`crate::crane::double_pendulum::Mode`]), so each mode is exact in closed form too; the
+//! ([`crate::crane::double_pendulum::Mode`]) starting with its share of both blocks' swing
+//! ([`Motion::payload`] holds the payload's), so each mode is exact in closed form too; the
 //! angles are sums of the two modes, and their largest values over a segment are taken on a
 //! grid of [`GRID_PER_PERIOD`] points per period of the fast mode (at least
 //! [`GRID_PER_SEGMENT`] per segment). The residual swing is the largest angle the free swing
@@ -150,7 +151,14 @@ fn measure_double(motion: &Motion, double: &DoublePendulum) -> Metrics {
     let mut m = measure_trolley(motion);
     let modes = double.modes();
     let cranes = modes.map(|mode| mode.single_pendulum());
-    let starts = cranes.clone().map(|c| motion.segment_starts(&c));
+    // Each mode starts with its share of both blocks' swing.
+    let (s, (theta2, omega2)) = (motion.start, motion.payload);
+    let shares = double.modal_coordinates(&[s.theta, s.omega, theta2, omega2]);
+    let starts: [Vec<CraneState>; 2] = std::array::from_fn(|i| {
+        let mut mode = motion.clone();
+        (mode.start.theta, mode.start.omega) = shares[i];
+        mode.segment_starts(&cranes[i])
+    });
     let fast = modes[1].frequency;
     for (k, seg) in motion.segments.iter().enumerate() {
         let per_period = seg.duration * fast / (2.0 * std::f64::consts::PI) * GRID_PER_PERIOD;
@@ -236,6 +244,7 @@ mod tests {
         ];
         let motion = Motion {
             start: CraneState::default(),
+            payload: (0.0, 0.0),
             segments: segs,
         };
         let m = measure(&motion, &crane());
@@ -268,6 +277,7 @@ mod tests {
         ];
         let motion = Motion {
             start: CraneState::default(),
+            payload: (0.0, 0.0),
             segments: segs,
         };
         let m = measure(&motion, &crane());

@@ -42,6 +42,9 @@ pub struct Motion {
     /// State at `t = 0`; its `a` is the acceleration just before `t = 0`, from which the
     /// first segment may jump.
     pub start: CraneState,
+    /// The payload's angle and rate `(θ2, ω2)` at `t = 0` on a double pendulum (`start`'s
+    /// swing is then the hook's); `(0, 0)` on a single pendulum.
+    pub payload: (f64, f64),
     /// The segments, in time order.
     pub segments: Vec<Segment>,
 }
@@ -65,7 +68,12 @@ impl Motion {
                 jerk: tr.jerk.as_ref().map_or(0.0, |j| j[k]),
             })
             .collect();
-        Motion { start, segments }
+        let first = |column: &Option<Vec<f64>>| column.as_ref().map_or(0.0, |c| c[0]);
+        Motion {
+            start,
+            payload: (first(&tr.theta2), first(&tr.omega2)),
+            segments,
+        }
     }
 
     /// Total length of the segments (s): when the trolley comes to rest.
@@ -293,6 +301,7 @@ mod tests {
         // Sampling the motion of a sampled trajectory on its own grid gives it back.
         let motion = Motion {
             start: CraneState::default(),
+            payload: (0.0, 0.0),
             segments: vec![
                 Segment {
                     duration: 0.3,
@@ -321,6 +330,7 @@ mod tests {
     fn after_the_motion_the_trolley_rests_and_the_payload_swings_freely() {
         let motion = Motion {
             start: CraneState::default(),
+            payload: (0.0, 0.0),
             segments: vec![Segment {
                 duration: 0.5,
                 acceleration: 1.0,

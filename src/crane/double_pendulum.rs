@@ -175,6 +175,18 @@ impl DoublePendulum {
     /// arbitrarily close to when the frequencies are incommensurate.
     pub fn free_swing_bound(&self, swing: &Swing) -> f64 {
         let modes = self.modes();
+        let coordinates = self.modal_coordinates(swing);
+        let amplitudes = std::array::from_fn(|i| {
+            let (eta, rate) = coordinates[i];
+            eta.hypot(rate / modes[i].frequency)
+        });
+        free_swing_of_modes(&modes, amplitudes)
+    }
+
+    /// `swing` split into the modes: `(η_i, η_i')` with `η = S⁻¹ θ`, `η' = S⁻¹ ω` (`S` the
+    /// mode shapes as columns), so that [`superpose`] gives the angles back.
+    pub fn modal_coordinates(&self, swing: &Swing) -> [(f64, f64); 2] {
+        let modes = self.modes();
         let [t1, w1, t2, w2] = *swing;
         let (a, b, c, d) = (
             modes[0].shape[0],
@@ -185,8 +197,7 @@ impl DoublePendulum {
         let det = a * d - b * c;
         let split = |x1: f64, x2: f64| [(d * x1 - b * x2) / det, (a * x2 - c * x1) / det];
         let (eta, rate) = (split(t1, t2), split(w1, w2));
-        let amplitudes = std::array::from_fn(|i| eta[i].hypot(rate[i] / modes[i].frequency));
-        free_swing_of_modes(&modes, amplitudes)
+        [(eta[0], rate[0]), (eta[1], rate[1])]
     }
 
     /// `[θ1'', θ2'']` of the nonlinear double pendulum (module docs) at `swing` with the

@@ -446,6 +446,8 @@ position = 0.0
 velocity = 0.0
 swing_angle = 0.0
 swing_rate = 0.0
+swing_angle2 = 0.0
+swing_rate2 = 0.0
 acceleration = 0.0
 [target]
 position = 10
@@ -666,7 +668,7 @@ residual_swing = 0.004
     fn a_range_error_names_its_line() {
         let text = FULL.replace("swing_angle = 0.1", "swing_angle = -0.1");
         let msg = parse(&text).unwrap_err().to_string();
-        assert_eq!(msg, "line 19: limits.swing_angle = -0.1: must be > 0 (rad)");
+        assert_eq!(msg, "line 21: limits.swing_angle = -0.1: must be > 0 (rad)");
     }
 }
 

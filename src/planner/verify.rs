@@ -421,8 +421,8 @@ fn verify_double(problem: &Problem, inputs: Vec<f64>) -> Result<VerifiedPlan, Ve
         s.velocity,
         s.swing_angle,
         s.swing_rate,
-        0.0,
-        0.0,
+        s.swing_angle2,
+        s.swing_rate2,
         s.acceleration,
     ];
     let rows = inputs.len() + 1;

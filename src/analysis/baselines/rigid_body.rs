@@ -39,7 +39,11 @@ pub fn rigid_body_motion(problem: &Problem) -> Result<Motion, Unavailable> {
         x: s.position,
         ..CraneState::default()
     };
-    Ok(Motion { start, segments })
+    Ok(Motion {
+        start,
+        payload: (0.0, 0.0),
+        segments,
+    })
 }
 
 fn segment(duration: f64, acceleration: f64, jerk: f64) -> Segment {
@@ -108,6 +112,7 @@ mod tests {
     fn end(segments: &[Segment]) -> CraneState {
         let motion = Motion {
             start: CraneState::default(),
+            payload: (0.0, 0.0),
             segments: segments
                 .iter()
                 .copied()
@@ -140,6 +145,7 @@ mod tests {
             );
             let motion = Motion {
                 start: CraneState::default(),
+                payload: (0.0, 0.0),
                 segments: segs.into_iter().filter(|s| s.duration > 0.0).collect(),
             };
             let m = measure(&motion, &crane());

@@ -117,6 +117,7 @@ pub fn convolve(motion: &Motion, impulses: &[(f64, f64)]) -> Motion {
         .collect();
     Motion {
         start: motion.start,
+        payload: motion.payload,
         segments,
     }
 }

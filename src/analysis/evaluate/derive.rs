@@ -34,7 +34,8 @@
 //!
 //! * **both angles on the double pendulum** ([`double_pendulum_swing`]): each normal mode
 //!   ([`crate::crane::double_pendulum::Mode`]) is a single pendulum driven by the trolley, solved
-//!   the same way from rest, and the hook's and the payload's angles are their sums.
+//!   the same way from its share of the start's swing (both blocks split into the modes), and
+//!   the hook's and the payload's angles are their sums.
 //!
 //! The jerk is never derived: without a `jerk` column the acceleration is held over each
 //! row, so its jerk is 0 inside the rows and unbounded where it jumps between them
@@ -139,6 +140,8 @@ fn hoisting_swing(r: &Recording, problem: &Problem) -> (Vec<f64>, Vec<f64>) {
             omega: problem.start.swing_rate,
             a: 0.0,
         },
+        // A single pendulum's (each mode of a double pendulum is one).
+        payload: (0.0, 0.0),
         segments,
     };
     let times: Vec<f64> = r.t.iter().map(|t| t - r.t[0]).collect();
@@ -149,18 +152,22 @@ fn hoisting_swing(r: &Recording, problem: &Problem) -> (Vec<f64>, Vec<f64>) {
 }
 
 /// The hook's and the payload's angles and rates `[θ1, ω1, θ2, ω2]` at every row of
-/// `recording` under its trolley motion, on `double` from rest (module docs).
+/// `recording` under its trolley motion, on `double` from the problem's start swing (both
+/// blocks; module docs).
 pub fn double_pendulum_swing(
     recording: &Recording,
     problem: &Problem,
     double: &DoublePendulum,
 ) -> [Vec<f64>; 4] {
     let modes = double.modes();
-    let runs = modes.map(|mode| {
+    let s = &problem.start;
+    let start =
+        double.modal_coordinates(&[s.swing_angle, s.swing_rate, s.swing_angle2, s.swing_rate2]);
+    let runs = std::array::from_fn::<_, 2, _>(|i| {
         let mut single = problem.clone();
-        single.crane = mode.single_pendulum();
-        single.start.swing_angle = 0.0;
-        single.start.swing_rate = 0.0;
+        single.crane = modes[i].single_pendulum();
+        (single.start.swing_angle, single.start.swing_rate) = start[i];
+        (single.start.swing_angle2, single.start.swing_rate2) = (0.0, 0.0);
         simulate_swing(recording, &single)
     });
     let sum = |block: usize, rate: bool| -> Vec<f64> {

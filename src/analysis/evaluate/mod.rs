@@ -53,7 +53,7 @@
 //!   are the recorded `theta` (the hook's) and `theta2` (the payload's), with `omega` and
 //!   `omega2` (from the angles by differences when not recorded), as craneplan's own CSV
 //!   writes them; when neither angle is recorded both are simulated from the recorded trolley
-//!   motion ([`derive::double_pendulum_swing`]) from rest (a `theta` without `theta2` is
+//!   motion ([`derive::double_pendulum_swing`]) from the start's swing (a `theta` without `theta2` is
 //!   refused: it could be either angle, and `theta2` on a single pendulum is refused too);
 //!   C1 is checked on both, `θ` in a violation is the angle with the
 //!   larger magnitude at that row, `max_swing` is over both, and the residual swing is the

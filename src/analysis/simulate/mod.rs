@@ -598,7 +598,13 @@ pub fn simulate_trajectory(
             let observe = |k: usize, tau: f64, y: &[f64; 4], _: f64| {
                 Observed::open_loop(reference.at(k, tau), *y)
             };
-            let start = [th0, om0, 0.0, 0.0];
+            let payload = |column: &Option<Vec<f64>>| column.as_ref().map_or(0.0, |c| c[0]);
+            let start = [
+                th0,
+                om0,
+                payload(&trajectory.theta2),
+                payload(&trajectory.omega2),
+            ];
             integrate(start, grid, &disturbance, rhs, observe, &mut rec)
         }
         (None, None) => {

@@ -103,6 +103,7 @@ mod tests {
                 a: 0.5,
                 ..Default::default()
             },
+            payload: (0.0, 0.0),
             segments: vec![
                 Segment {
                     duration: 0.1,

@@ -138,6 +138,11 @@ pub fn start_state(problem: &Problem) -> DVector<f64> {
         q[layout.swing(b)] = s.swing_angle;
         q[layout.rate(b)] = s.swing_rate;
     }
+    if problem.crane.is_double() {
+        // The payload's block.
+        q[layout.swing(1)] = s.swing_angle2;
+        q[layout.rate(1)] = s.swing_rate2;
+    }
     if let Some(acc) = layout.acceleration() {
         q[acc] = s.acceleration;
     }
@@ -607,6 +612,7 @@ impl Scales {
         let v = (v_peak * t_e / t_e.max(shortest)).max(s.velocity.abs());
         let theta = (a / (g + l / (tau * tau)))
             .max(s.swing_angle.abs())
+            .max(s.swing_angle2.abs())
             .max(s.swing_rate.abs() / w);
         let omega = (theta * w.max(1.0 / tau)).max(s.swing_rate.abs());
         let x = length.max(v * tau / SCALE_SPAN);

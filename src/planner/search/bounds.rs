@@ -137,20 +137,24 @@ pub fn swing_between_samples(problem: &Problem) -> f64 {
     } else {
         f64::INFINITY
     };
-    theta.max(problem.start.swing_angle.abs())
+    let s = &problem.start;
+    theta.max(s.swing_angle.abs()).max(s.swing_angle2.abs())
 }
 
 /// Minimum time (s) for the payload: on the linear model the payload's position
 /// `p = x + l θ` obeys `p'' = x'' + l θ'' = −g θ`, so `|p''| ≤ g Θ` with Θ from
 /// [`swing_between_samples`] (on the double pendulum `p = x + l1 θ1 + l2 θ2` and
-/// `p'' = −g θ2`, the second equation, and the start's swing is at rest). It starts at `p0 = x0 + l θ0` with `p0' = v0 + l ω0` and ends at
-/// rest at `x_f`, so the double integrator's time with that acceleration limit alone bounds
-/// the arrival time from below.
+/// `p'' = −g θ2`, the second equation). It starts at `p0 = x0 + l θ0` with
+/// `p0' = v0 + l ω0` (on the double pendulum `x0 + l1 θ1 + l2 θ2` and `v0 + l1 ω1 + l2 ω2`)
+/// and ends at rest at `x_f`, so the double integrator's time with that acceleration limit
+/// alone bounds the arrival time from below.
 pub fn payload_time(problem: &Problem) -> f64 {
     let (l, g) = (problem.crane.rope_length, problem.crane.gravity);
     let s = &problem.start;
-    let d = problem.target.position - (s.position + l * s.swing_angle);
-    let v0 = s.velocity + l * s.swing_rate;
+    let l2 = problem.crane.rigging_length.unwrap_or(0.0);
+    let p0 = s.position + l * s.swing_angle + l2 * s.swing_angle2;
+    let d = problem.target.position - p0;
+    let v0 = s.velocity + l * s.swing_rate + l2 * s.swing_rate2;
     rigid_body_time(d, v0, f64::INFINITY, g * swing_between_samples(problem))
 }
 
