@@ -232,8 +232,8 @@ impl Limits {
     }
 }
 
-/// One limit a motion can break: C1-C4, or the no-overshoot rule. Serialized as its
-/// [`Limit::name`].
+/// One limit a motion can break: C1-C4, the no-overshoot rule, or a robust plan's residual
+/// swing. Serialized as its [`Limit::name`].
 #[derive(Debug, Clone, Copy, PartialEq, Eq, Serialize)]
 #[serde(rename_all = "snake_case")]
 #[non_exhaustive]
@@ -248,10 +248,13 @@ pub enum Limit {
     Jerk,
     /// `planner.no_overshoot`: never pass the target (m).
     Overshoot,
+    /// `robust.residual_swing`: the residual swing amplitude at arrival of every rope length
+    /// of the range (rad).
+    ResidualSwing,
 }
 
 impl Limit {
-    /// `swing`, `velocity`, `acceleration`, `jerk` or `overshoot`.
+    /// `swing`, `velocity`, `acceleration`, `jerk`, `overshoot` or `residual_swing`.
     pub fn name(self) -> &'static str {
         match self {
             Limit::Swing => "swing",
@@ -259,6 +262,7 @@ impl Limit {
             Limit::Acceleration => "acceleration",
             Limit::Jerk => "jerk",
             Limit::Overshoot => "overshoot",
+            Limit::ResidualSwing => "residual_swing",
         }
     }
 
@@ -270,6 +274,7 @@ impl Limit {
             Limit::Acceleration => "acceleration (C3)",
             Limit::Jerk => "jerk (C4)",
             Limit::Overshoot => "overshoot",
+            Limit::ResidualSwing => "residual swing",
         }
     }
 
@@ -281,6 +286,7 @@ impl Limit {
             Limit::Acceleration => "m/s^2",
             Limit::Jerk => "m/s^3",
             Limit::Overshoot => "m",
+            Limit::ResidualSwing => "rad",
         }
     }
 }

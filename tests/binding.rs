@@ -6,7 +6,7 @@ mod common;
 use common::{craneplan, example, example_path, json};
 use craneplan::analysis::requirement;
 use craneplan::analysis::sensitivity::sensitivity;
-use craneplan::planner::lp::binding::Limit;
+use craneplan::problem::Limit;
 use craneplan::problem::Requirement;
 use craneplan::{decide_horizon, plan_with, HorizonAnswer, Method, PlanSettings};
 use tempfile::TempDir;

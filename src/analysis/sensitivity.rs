@@ -6,9 +6,9 @@
 
 use crate::error::Error;
 use crate::numbers::grid_time;
-use crate::planner::lp::binding::Limit;
 use crate::planner::plan::{plan_with, Plan};
 use crate::planner::settings::PlanSettings;
+use crate::problem::Limit;
 use crate::problem::Problem;
 use rayon::prelude::*;
 use serde::ser::{SerializeMap, Serializer};

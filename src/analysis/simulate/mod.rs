@@ -580,6 +580,9 @@ pub fn simulate_trajectory(
     let mut rec = Recorder::new(target, samples + 1, double.is_some(), hoisting);
     let s0 = (trajectory.x[0], trajectory.v[0]);
     let (th0, om0) = (trajectory.theta[0], trajectory.omega[0]);
+    // The payload's start on the double pendulum (0 on a single pendulum).
+    let first = |column: &Option<Vec<f64>>| column.as_ref().map_or(0.0, |c| c[0]);
+    let (th20, om20) = (first(&trajectory.theta2), first(&trajectory.omega2));
 
     let last = match (&gains, &double) {
         (None, Some(d)) => {
@@ -598,13 +601,7 @@ pub fn simulate_trajectory(
             let observe = |k: usize, tau: f64, y: &[f64; 4], _: f64| {
                 Observed::open_loop(reference.at(k, tau), *y)
             };
-            let payload = |column: &Option<Vec<f64>>| column.as_ref().map_or(0.0, |c| c[0]);
-            let start = [
-                th0,
-                om0,
-                payload(&trajectory.theta2),
-                payload(&trajectory.omega2),
-            ];
+            let start = [th0, om0, th20, om20];
             integrate(start, grid, &disturbance, rhs, observe, &mut rec)
         }
         (None, None) => {
@@ -653,15 +650,7 @@ pub fn simulate_trajectory(
                     x_ref: sp.x,
                 }
             };
-            let payload = |column: &Option<Vec<f64>>| column.as_ref().map_or(0.0, |c| c[0]);
-            let start = [
-                s0.0,
-                s0.1,
-                th0,
-                om0,
-                payload(&trajectory.theta2),
-                payload(&trajectory.omega2),
-            ];
+            let start = [s0.0, s0.1, th0, om0, th20, om20];
             integrate(start, grid, &disturbance, rhs, observe, &mut rec)
         }
         (Some(gains), None) => {

@@ -14,61 +14,27 @@
 //! explain the infeasibility, another certificate may split the whole differently.
 
 use crate::numbers::grid_time;
+use crate::problem::Limit;
 use serde::ser::Serializer;
 use serde::Serialize;
 
-/// The limit an inequality row of the LP holds.
-#[derive(Debug, Clone, Copy, PartialEq, Eq, Serialize)]
-#[serde(rename_all = "snake_case")]
-#[non_exhaustive]
-pub enum Limit {
-    /// `|θ| ≤ θ_max`, at a sample or between samples, of any pendulum block.
-    Swing,
-    /// `|v| ≤ v_max`.
-    Velocity,
-    /// `|a| ≤ a_max`: the input of the acceleration model, a state of the jerk model.
-    Acceleration,
-    /// `|j| ≤ j_max`: the input of the jerk model.
-    Jerk,
-    /// No overshoot of the target.
-    NoOvershoot,
-    /// The residual swing amplitude at arrival of a robust plan's model lengths.
-    ResidualSwing,
-    /// A trust region of the nonlinear refinement (weight 0: never a share).
-    TrustRegion,
-}
-
-impl Limit {
-    /// Every limit that can take a share, in report order.
-    const SHARED: [Limit; 6] = [
-        Limit::Swing,
-        Limit::Velocity,
-        Limit::Acceleration,
-        Limit::Jerk,
-        Limit::NoOvershoot,
-        Limit::ResidualSwing,
-    ];
-
-    /// Its name in reports: `"swing"`, `"velocity"`, …
-    pub fn name(self) -> &'static str {
-        match self {
-            Limit::Swing => "swing",
-            Limit::Velocity => "velocity",
-            Limit::Acceleration => "acceleration",
-            Limit::Jerk => "jerk",
-            Limit::NoOvershoot => "no_overshoot",
-            Limit::ResidualSwing => "residual_swing",
-            Limit::TrustRegion => "trust_region",
-        }
-    }
-}
+/// The limits that take a share, in report order.
+const SHARED: [Limit; 6] = [
+    Limit::Swing,
+    Limit::Velocity,
+    Limit::Acceleration,
+    Limit::Jerk,
+    Limit::Overshoot,
+    Limit::ResidualSwing,
+];
 
 /// What an inequality row holds, and at which sample (`k` of the state `q_k`, or of the input
 /// `u_k` held on `[k T, (k + 1) T)`).
 #[derive(Debug, Clone, Copy, PartialEq, Eq)]
 pub struct RowLimit {
-    /// The limit.
-    pub limit: Limit,
+    /// The limit; `None` for a row that holds none (the nonlinear refinement's trust region,
+    /// whose weight is 0).
+    pub limit: Option<Limit>,
     /// The sample.
     pub sample: usize,
 }
@@ -108,10 +74,10 @@ impl Binding {
         if !(whole > 0.0 && whole.is_finite()) {
             return None;
         }
-        let mut shares = Vec::with_capacity(Limit::SHARED.len());
-        for limit in Limit::SHARED {
+        let mut shares = Vec::with_capacity(SHARED.len());
+        for limit in SHARED {
             let mine: Vec<(usize, f64)> = (0..rows.len())
-                .filter(|&r| rows[r].limit == limit)
+                .filter(|&r| rows[r].limit == Some(limit))
                 .map(|r| (rows[r].sample, part(r)))
                 .filter(|&(_, s)| s > 0.0)
                 .collect();
@@ -153,7 +119,10 @@ mod tests {
     use super::*;
 
     fn row(limit: Limit, sample: usize) -> RowLimit {
-        RowLimit { limit, sample }
+        RowLimit {
+            limit: Some(limit),
+            sample,
+        }
     }
 
     #[test]
@@ -163,7 +132,10 @@ mod tests {
             row(Limit::Velocity, 2),
             row(Limit::Swing, 3),
             row(Limit::Swing, 5),
-            row(Limit::TrustRegion, 1),
+            RowLimit {
+                limit: None,
+                sample: 1,
+            },
             row(Limit::Acceleration, 0),
         ];
         let weights = [2.0, 2.0, 1.0, 1.0, 0.0, 1.0];
@@ -195,7 +167,11 @@ mod tests {
 
     #[test]
     fn no_weighted_multiplier_is_no_binding() {
-        let rows = [row(Limit::Swing, 1), row(Limit::TrustRegion, 1)];
+        let none = RowLimit {
+            limit: None,
+            sample: 1,
+        };
+        let rows = [row(Limit::Swing, 1), none];
         assert!(Binding::of(&rows, &[1.0, 0.0], &[0.0, 3.0], 0.1).is_none());
     }
 }

@@ -29,7 +29,7 @@
 //! states are 1e-7 of the limits: a solver tolerance of 1e-8 on the limits' scale would
 //! admit plans that miss the target by more than the move).
 
-use super::binding::{Binding, Limit, RowLimit};
+use super::binding::{Binding, RowLimit};
 use super::intersample::Intersample;
 use super::{FeasibilityLp, SparseRows, StageLayout};
 use crate::crane::discretize::{AffineStep, DiscreteModel};
@@ -37,6 +37,7 @@ use crate::crane::hoisting::StageMaps;
 use crate::crane::layout::StateLayout;
 use crate::crane::model::ModelKind;
 use crate::planner::search::bounds::rigid_body_time;
+use crate::problem::Limit;
 use crate::problem::Problem;
 use nalgebra::{DMatrix, DVector};
 
@@ -274,8 +275,10 @@ impl HorizonLp {
         Binding::of(&self.row_limits, &self.lp.relaxation_weights, y_le, period)
     }
 
-    /// Marks the inequality rows added since the last mark as holding `limit` at `sample`.
-    pub(super) fn mark(&mut self, limit: Limit, sample: usize) {
+    /// Marks the inequality rows added since the last mark as holding `limit` (`None`: no
+    /// limit) at `sample`.
+    pub(super) fn mark(&mut self, limit: impl Into<Option<Limit>>, sample: usize) {
+        let limit = limit.into();
         let rows = self.lp.inequalities.len();
         self.row_limits.resize(rows, RowLimit { limit, sample });
     }
@@ -290,7 +293,7 @@ impl HorizonLp {
                 self.lp.inequalities.add(row, col, sign);
                 self.lp.relaxation_weights.push(0.0);
             }
-            self.mark(Limit::TrustRegion, k);
+            self.mark(None, k);
         }
     }
 
@@ -428,7 +431,7 @@ impl HorizonLp {
                 let row = self.lp.inequalities.push_row(0.0);
                 self.lp.inequalities.add(row, col, problem.direction());
                 self.lp.relaxation_weights.push(1.0);
-                self.mark(Limit::NoOvershoot, k);
+                self.mark(Limit::Overshoot, k);
             }
         }
         let input = match layout.kind {

@@ -33,12 +33,12 @@
 //! unless the margin would then exceed [`MAX_MARGIN_FRACTION`]; the cost in arrival time is
 //! what that margin costs.
 
-use super::binding::Limit;
 use super::formulation::{add_box, rate_bounds, relaxation, start_state, target_state, HorizonLp};
 use crate::crane::discretize::AffineStep;
 use crate::crane::discretize::{zero_order_hold, DiscreteModel};
 use crate::crane::hoisting::{maps_into, StageMaps};
 use crate::crane::model::{ContinuousModel, ModelKind};
+use crate::problem::Limit;
 use crate::problem::{Problem, RopeProfile};
 use nalgebra::{DMatrix, DVector};
 use std::sync::OnceLock;
