@@ -155,9 +155,9 @@ fn measure_double(motion: &Motion, double: &DoublePendulum) -> Metrics {
     let (s, (theta2, omega2)) = (motion.start, motion.payload);
     let shares = double.modal_coordinates(&[s.theta, s.omega, theta2, omega2]);
     let starts: [Vec<CraneState>; 2] = std::array::from_fn(|i| {
-        let mut mode = motion.clone();
-        (mode.start.theta, mode.start.omega) = shares[i];
-        mode.segment_starts(&cranes[i])
+        let (theta, omega) = shares[i];
+        let start = CraneState { theta, omega, ..s };
+        motion.segment_starts_from(start, &cranes[i])
     });
     let fast = modes[1].frequency;
     for (k, seg) in motion.segments.iter().enumerate() {

@@ -84,8 +84,14 @@ impl Motion {
     /// The state at the start of each segment, and after the last one (`segments.len() + 1`
     /// entries).
     pub fn segment_starts(&self, crane: &Crane) -> Vec<CraneState> {
+        self.segment_starts_from(self.start, crane)
+    }
+
+    /// [`Motion::segment_starts`] from `start` instead of the motion's own (a mode of the
+    /// double pendulum starts with its share of the swing).
+    pub fn segment_starts_from(&self, start: CraneState, crane: &Crane) -> Vec<CraneState> {
         let mut states = Vec::with_capacity(self.segments.len() + 1);
-        let mut s = self.start;
+        let mut s = start;
         for seg in &self.segments {
             s.a = seg.acceleration;
             states.push(s);

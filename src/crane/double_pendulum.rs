@@ -230,7 +230,8 @@ impl DoublePendulum {
         kinetic + potential
     }
 
-    fn parameters(&self) -> (f64, f64, f64, f64, f64) {
+    /// `(l1, l2, m1, m2, g)`.
+    pub fn parameters(&self) -> (f64, f64, f64, f64, f64) {
         (
             self.rope_length,
             self.rigging_length,

@@ -55,14 +55,7 @@ impl DoublePlant {
     /// The mass matrix and right-hand side of the module's system at trolley velocity `v`
     /// under the force `force` (N).
     fn system(&self, v: f64, swing: &Swing, force: f64) -> (Matrix3<f64>, Vector3<f64>) {
-        let p = &self.pendulum;
-        let (l1, l2, m1, m2, g) = (
-            p.rope_length,
-            p.rigging_length,
-            p.hook_mass,
-            p.payload_mass,
-            p.gravity,
-        );
+        let (l1, l2, m1, m2, g) = self.pendulum.parameters();
         let [s1, c1, s2, c2, s12, c12, w1sq, w2sq] = terms(self.model, swing);
         let (m12, big) = (m1 + m2, self.trolley_mass + m1 + m2);
         #[rustfmt::skip]
@@ -108,14 +101,7 @@ impl DoublePlant {
     /// zero hanging straight down. Its rate is the power `(F − f v) v` the force and the
     /// friction put in (the test of [`DoublePlant::accelerations`]).
     pub fn energy(&self, v: f64, swing: &Swing) -> f64 {
-        let p = &self.pendulum;
-        let (l1, l2, m1, m2, g) = (
-            p.rope_length,
-            p.rigging_length,
-            p.hook_mass,
-            p.payload_mass,
-            p.gravity,
-        );
+        let (l1, l2, m1, m2, g) = self.pendulum.parameters();
         let [t1, w1, t2, w2] = *swing;
         // Horizontal and vertical velocities of the hook and the payload.
         let (hx, hy) = (v + l1 * t1.cos() * w1, l1 * t1.sin() * w1);

@@ -74,30 +74,44 @@ impl Binding {
         if !(whole > 0.0 && whole.is_finite()) {
             return None;
         }
-        let mut shares = Vec::with_capacity(SHARED.len());
-        for limit in SHARED {
-            let mine: Vec<(usize, f64)> = (0..rows.len())
-                .filter(|&r| rows[r].limit == Some(limit))
-                .map(|r| (rows[r].sample, part(r)))
-                .filter(|&(_, s)| s > 0.0)
-                .collect();
-            let total: f64 = mine.iter().map(|&(_, s)| s).sum();
-            let Some(&(peak, largest)) = mine.iter().max_by(|a, b| a.1.total_cmp(&b.1)) else {
+        // Per shared limit, in one pass: its total, and its largest part with its sample.
+        let slot = |row: &RowLimit| SHARED.iter().position(|&l| row.limit == Some(l));
+        let mut sums = [(0.0, 0, 0.0); SHARED.len()];
+        for (r, row) in rows.iter().enumerate() {
+            let (Some(i), s) = (slot(row), part(r)) else {
                 continue;
             };
-            let binding = mine
-                .iter()
-                .filter(|&&(_, s)| s >= BINDING_FRACTION * largest);
-            let first = binding.clone().map(|&(k, _)| k).min().unwrap_or(peak);
-            let last = binding.map(|&(k, _)| k).max().unwrap_or(peak);
-            shares.push(Share {
-                limit,
-                share: total / whole,
-                first_time: grid_time(first, period),
-                last_time: grid_time(last, period),
-                peak_time: grid_time(peak, period),
-            });
+            if s > 0.0 {
+                let (total, peak, largest) = &mut sums[i];
+                *total += s;
+                if s >= *largest {
+                    (*peak, *largest) = (row.sample, s);
+                }
+            }
         }
+        // Where each binds: its parts of at least BINDING_FRACTION of its largest.
+        let mut spans = [(usize::MAX, 0); SHARED.len()];
+        for (r, row) in rows.iter().enumerate() {
+            if let Some(i) = slot(row) {
+                if part(r) > 0.0 && part(r) >= BINDING_FRACTION * sums[i].2 {
+                    let (first, last) = &mut spans[i];
+                    (*first, *last) = ((*first).min(row.sample), (*last).max(row.sample));
+                }
+            }
+        }
+        let mut shares: Vec<Share> = (0..SHARED.len())
+            .filter(|&i| sums[i].2 > 0.0)
+            .map(|i| {
+                let ((total, peak, _), (first, last)) = (sums[i], spans[i]);
+                Share {
+                    limit: SHARED[i],
+                    share: total / whole,
+                    first_time: grid_time(first, period),
+                    last_time: grid_time(last, period),
+                    peak_time: grid_time(peak, period),
+                }
+            })
+            .collect();
         shares.sort_by(|a, b| b.share.total_cmp(&a.share));
         Some(Binding { shares })
     }
