@@ -20,7 +20,7 @@
 //! 1 otherwise; 2 on a bad option.
 
 use clap::Parser;
-use craneplan::problem::{Crane, HoistMove, Limits, Problem, Robust, SwingModel};
+use craneplan::problem::{Crane, HoistMove, Limits, Problem, Robust, SwingModel, Target};
 use craneplan::{Method, Outcome, Plan};
 use std::alloc::{GlobalAlloc, Layout, System};
 use std::sync::atomic::{AtomicUsize, Ordering};
@@ -121,7 +121,7 @@ fn problem(r: &mut Random, tiny: bool, kinds: Kinds) -> Problem {
         .min(quarter);
     let mut p = Problem::new(Crane::new(l, g), target, limits, t);
     p.start.position = r.uniform(-10.0, 10.0);
-    p.target.position += p.start.position;
+    p.target.position = p.target.position.map(|x| x + p.start.position);
     if r.chance(0.4) {
         p.start.velocity = r.uniform(-0.9, 0.9) * limits.velocity;
         p.start.swing_angle = r.uniform(-0.9, 0.9) * limits.swing_angle;
@@ -146,7 +146,29 @@ fn problem(r: &mut Random, tiny: bool, kinds: Kinds) -> Problem {
     } else if r.chance(kinds.robust) {
         robust(r, &mut p);
     }
+    // Drawn after the others for the same reason; not with what a velocity target refuses.
+    let plain = !p.planner.no_overshoot && p.robust.is_none() && !nonlinear;
+    if r.chance(kinds.velocity_targets) && plain {
+        velocity_target(r, &mut p);
+    }
     p
+}
+
+/// Makes `p` a joystick move: to a velocity within the limit (a third of them at full speed,
+/// where the velocity limit has no slack at arrival), anywhere.
+fn velocity_target(r: &mut Random, p: &mut Problem) {
+    let v_max = p.limits.velocity;
+    let v_f = if r.chance(0.33) {
+        v_max
+    } else {
+        r.uniform(-1.0, 1.0) * v_max
+    };
+    p.target = Target::moving_at(v_f);
+    // About |Δv| / a plus a few periods to settle a swinging start.
+    let period = std::f64::consts::TAU / p.swing_frequency();
+    let duration = (v_f - p.start.velocity).abs() / p.limits.acceleration + 4.0 * period;
+    let t = p.planner.sample_period;
+    p.planner.max_duration = Some((20.0 * duration).clamp(5.0 * t, 40_000.0 * t));
 }
 
 /// The fractions of the special kinds of case.
@@ -155,6 +177,7 @@ struct Kinds {
     double_pendulums: f64,
     hoisting: f64,
     robust: f64,
+    velocity_targets: f64,
 }
 
 /// Gives `p` an uncertain rope length (what `[robust]` supports: the linear model, the limits
@@ -313,7 +336,9 @@ fn check(p: &Problem, inputs: &[f64]) -> Option<String> {
     // The position is integrated from the start, `x − x0`: rounding then scales with the
     // move, not with where it happens (a 100 nm move 10 m from the origin over half a million
     // steps would otherwise lose 1e-11 m to rounding alone).
-    let target = p.target.position - s.position;
+    // A velocity target's position is free: `target` is then never compared.
+    let target = p.reference_position() - s.position;
+    let v_f = p.target.end_velocity();
     let mut y = [
         0.0,
         s.velocity,
@@ -360,9 +385,11 @@ fn check(p: &Problem, inputs: &[f64]) -> Option<String> {
             }
         }
         x_travel = x_travel.max((y[0] - target).abs());
-        peaks = std::array::from_fn(|i| peaks[i].max(y[i + 1].abs()));
+        // How far each component gets from its end value (v_f for the velocity).
+        let end_value = |i: usize| if i == 0 { v_f } else { 0.0 };
+        peaks = std::array::from_fn(|i| peaks[i].max((y[i + 1] - end_value(i)).abs()));
         // The plan was made on absolute positions: its rounding is about 1e-12 of their size.
-        let rounding = 1e-12 * (p.start.position.abs() + p.target.position.abs());
+        let rounding = 1e-12 * (p.start.position.abs() + p.reference_position().abs());
         if p.planner.no_overshoot && p.direction() * (y[0] - target) > 1e-5 * x_travel + rounding {
             return Some(format!("overshoots to x = {}", y[0] + s.position));
         }
@@ -379,8 +406,8 @@ fn check(p: &Problem, inputs: &[f64]) -> Option<String> {
         return Some(format!("acceleration {acc} over {}", lim.acceleration));
     }
     let miss = (y[0] - target).abs();
-    let rounding = 1e-12 * (p.start.position.abs() + p.target.position.abs());
-    if miss > 1e-5 * x_travel + rounding {
+    let rounding = 1e-12 * (p.start.position.abs() + p.reference_position().abs());
+    if p.target.position.is_some() && miss > 1e-5 * x_travel + rounding {
         return Some(format!(
             "ends {miss} m from the target (travel {x_travel} m)"
         ));
@@ -389,7 +416,11 @@ fn check(p: &Problem, inputs: &[f64]) -> Option<String> {
         .iter()
         .enumerate()
     {
-        let end = if i == 5 && !jerk_model { 0.0 } else { y[i + 1] };
+        let end = match i {
+            0 => y[1] - v_f,
+            5 if !jerk_model => 0.0,
+            _ => y[i + 1],
+        };
         if end.abs() > 1e-5 * peaks[i] + 1e-12 {
             return Some(format!("ends with {name} = {end} (peak {})", peaks[i]));
         }
@@ -594,6 +625,10 @@ struct Options {
     /// The fraction of the cases left given an uncertain rope length (`[robust]`, 0 to 1).
     #[arg(long, value_name = "P", default_value_t = ROBUST, value_parser = fraction)]
     robust: f64,
+    /// The fraction of the cases (but robust, nonlinear and no-overshoot ones) given a
+    /// velocity target instead of a position (0 to 1).
+    #[arg(long, value_name = "P", default_value_t = VELOCITY_TARGETS, value_parser = fraction)]
+    velocity_targets: f64,
 }
 
 /// The default `--double-pendulums`.
@@ -602,6 +637,8 @@ const DOUBLE_PENDULUMS: f64 = 0.15;
 const HOISTING: f64 = 0.15;
 /// The default `--robust`.
 const ROBUST: f64 = 0.15;
+/// The default `--velocity-targets`.
+const VELOCITY_TARGETS: f64 = 0.15;
 
 fn fraction(text: &str) -> Result<f64, String> {
     match text.parse::<f64>() {
@@ -622,11 +659,13 @@ fn main() {
         double_pendulums,
         hoisting,
         robust,
+        velocity_targets,
     } = Options::parse();
     let kinds = Kinds {
         double_pendulums,
         hoisting,
         robust,
+        velocity_targets,
     };
     if let Some(dir) = &save {
         if let Err(e) = std::fs::create_dir_all(dir) {
@@ -671,12 +710,19 @@ fn main() {
         *tally.counts.entry(fast.status).or_default() += 1;
         if verbose {
             eprintln!(
-                "case {index}: {} {:?} in {:.1} ms, {} kB ({} m, {} model, T = {} s)",
+                "case {index}: {} {:?} in {:.1} ms, {} kB ({}, {} model, T = {} s)",
                 fast.status,
                 fast.samples,
                 fast.seconds * 1e3,
                 fast.bytes / 1024,
-                craneplan::numbers::approx(p.target.position - p.start.position),
+                match p.target.position {
+                    Some(x_f) =>
+                        format!("{} m", craneplan::numbers::approx(x_f - p.start.position)),
+                    None => format!(
+                        "to {} m/s",
+                        craneplan::numbers::approx(p.target.end_velocity())
+                    ),
+                },
                 p.model_kind().name(),
                 p.planner.sample_period
             );

@@ -190,11 +190,46 @@ impl Start {
     }
 }
 
-/// The target: the crane ends at `position` at rest, with no swing.
+/// The target: exactly one of `position` (the crane ends there at rest, with no swing) and
+/// `velocity` (the joystick: the crane ends moving at that speed, with no swing and, in the
+/// jerk model, no acceleration; where it is then is free).
 #[derive(Debug, Clone, Copy, PartialEq, Serialize, Deserialize)]
 pub struct Target {
     /// Target trolley position `x_f` (m).
-    pub position: f64,
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub position: Option<f64>,
+    /// Target trolley velocity `v_f` (m/s), `|v_f| ≤ v_max`.
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub velocity: Option<f64>,
+}
+
+impl Target {
+    /// End at rest at `position` (m).
+    pub fn at(position: f64) -> Self {
+        Target {
+            position: Some(position),
+            velocity: None,
+        }
+    }
+
+    /// End moving at `velocity` (m/s), wherever that is.
+    pub fn moving_at(velocity: f64) -> Self {
+        Target {
+            position: None,
+            velocity: Some(velocity),
+        }
+    }
+
+    /// Whether the move ends at a commanded velocity (the position free) rather than at rest
+    /// at a position.
+    pub fn is_velocity(&self) -> bool {
+        self.position.is_none()
+    }
+
+    /// The velocity the move ends at (m/s): `v_f`, or 0 at a position.
+    pub fn end_velocity(&self) -> f64 {
+        self.velocity.unwrap_or(0.0)
+    }
 }
 
 /// Bounds C1-C4 of the paper, eq. (16)-(18) and (44).
@@ -399,7 +434,7 @@ impl Problem {
         Problem {
             crane,
             start: Start::default(),
-            target: Target { position: target },
+            target: Target::at(target),
             limits,
             planner: Planner::new(sample_period),
             hoist: Vec::new(),
@@ -469,24 +504,97 @@ impl Problem {
         samples.floor().min(usize::MAX as f64) as usize
     }
 
-    /// Direction of the move: +1 when `x_f ≥ x0`, -1 otherwise.
+    /// Direction of the move: +1 when `x_f ≥ x0` (for a velocity target `v_f ≥ v0`), -1
+    /// otherwise.
     pub fn direction(&self) -> f64 {
-        if self.target.position >= self.start.position {
+        let ahead = match self.target.position {
+            Some(x_f) => x_f >= self.start.position,
+            None => self.target.end_velocity() >= self.start.velocity,
+        };
+        if ahead {
             1.0
         } else {
             -1.0
         }
     }
 
+    /// Where the move's deviations are measured from (m): the target position, or the
+    /// start's for a velocity target (whose end position is free).
+    pub fn reference_position(&self) -> f64 {
+        self.target.position.unwrap_or(self.start.position)
+    }
+
     /// Checks every rule on values, ranges and the start state.
     pub fn validate(&self) -> Result<(), Error> {
         schema::check_serialized(self)?;
+        self.validate_target()?;
         self.validate_double_pendulum()?;
         self.validate_hoist()?;
         self.validate_robust()?;
         self.validate_requirement()?;
         self.validate_start()?;
         self.validate_sampling()
+    }
+
+    /// Exactly one of `target.position` and `target.velocity`; a commanded velocity within
+    /// the velocity limit, and nothing that needs a position to arrive at; what a velocity
+    /// target does not support yet is refused, not ignored.
+    fn validate_target(&self) -> Result<(), Error> {
+        let t = &self.target;
+        let v_f = match (t.position, t.velocity) {
+            (Some(_), None) => return Ok(()),
+            (None, Some(v_f)) => v_f,
+            (Some(_), Some(v_f)) => {
+                return Err(Error::invalid(
+                    "target.velocity",
+                    approx(v_f),
+                    "cannot be given with target.position: a target is a position to end at \
+                     rest (m) or a velocity to end moving at (m/s), not both",
+                ))
+            }
+            (None, None) => {
+                return Err(Error::invalid(
+                    "target",
+                    "{}",
+                    "needs one of target.position (m: end there at rest) and target.velocity \
+                     (m/s: end moving at that speed)",
+                ))
+            }
+        };
+        if v_f.abs() > self.limits.velocity {
+            let limit = approx(self.limits.velocity);
+            return Err(Error::invalid(
+                "target.velocity",
+                approx(v_f),
+                format!(
+                    "must be within limits.velocity = {limit}: |target.velocity| <= {limit} (m/s)"
+                ),
+            ));
+        }
+        let unsupported = [
+            (
+                self.planner.no_overshoot,
+                "planner.no_overshoot: there is no position to overshoot",
+            ),
+            (
+                self.robust.is_some(),
+                "[robust] yet: the robust rope lengths' residual swing and the free position \
+                 at arrival are not one LP yet",
+            ),
+            (
+                self.planner.model == SwingModel::Nonlinear,
+                "planner.model = \"nonlinear\" yet",
+            ),
+            (self.requirement.is_some(), "[requirement] yet"),
+        ];
+        match unsupported.iter().find(|(used, _)| *used) {
+            Some((_, what)) => Err(Error::invalid(
+                "target.velocity",
+                approx(v_f),
+                format!("is not supported with {what} (m/s)"),
+            )),
+            None => Ok(()),
+        }
     }
 
     /// What the requirement check does not support yet is refused, not ignored.
@@ -870,7 +978,7 @@ mod tests {
     #[test]
     fn every_value_out_of_range_is_refused_by_its_key() {
         let mut p = paper_simulation();
-        p.target.position = 5e6;
+        p.target.position = Some(5e6);
         let msg = p.validate().unwrap_err().to_string();
         assert_eq!(
             msg,

@@ -125,6 +125,10 @@ const fn flag(name: &'static str, example: &'static str, doc: &'static str) -> K
     }
 }
 
+/// Keys that stand instead of another of their table, `(table, key, instead of)`: a file has
+/// exactly one of each pair ([`reference_toml`] shows the alternative commented out).
+pub const ALTERNATIVE_KEYS: [(&str, &str, &str); 1] = [("target", "velocity", "position")];
+
 /// The keys of `[crane]` that only closed-loop simulation reads (`payload_mass` too, unless
 /// the crane is a double pendulum).
 pub const SIMULATION_CRANE_KEYS: [&str; 3] = ["trolley_mass", "payload_mass", "friction"];
@@ -252,14 +256,25 @@ pub const SCHEMA: &[Table] = &[
         required: true,
         simulation_only: false,
         repeated: false,
-        keys: &[number(
-            "position",
-            true,
-            "m",
-            Range::Any,
-            "10.0",
-            "m; the crane ends there at rest, no swing",
-        )],
+        keys: &[
+            number(
+                "position",
+                false,
+                "m",
+                Range::Any,
+                "10.0",
+                "m; the crane ends there at rest, no swing; exactly one of position and velocity",
+            ),
+            number(
+                "velocity",
+                false,
+                "m/s",
+                Range::Any,
+                "1.0",
+                "m/s, |v_f| <= limits.velocity; the joystick: the crane ends moving at this speed \
+                 with no swing (and no acceleration), anywhere; instead of position",
+            ),
+        ],
     },
     Table {
         name: "limits",
@@ -591,7 +606,11 @@ pub fn reference_toml() -> String {
         out += &header;
         out.push('\n');
         for k in t.keys {
-            let line = format!("{} = {}", k.name, k.example);
+            let alternative = ALTERNATIVE_KEYS
+                .iter()
+                .any(|&(table, key, _)| table == t.name && key == k.name);
+            let comment = if alternative { "# " } else { "" };
+            let line = format!("{comment}{} = {}", k.name, k.example);
             let required = if k.required && !t.required && !t.simulation_only {
                 "required in the table; "
             } else {

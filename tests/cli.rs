@@ -360,7 +360,7 @@ fn a_missing_required_key_is_named_with_its_table_and_unit() {
         ),
         (
             "position = 10.0\n",
-            "missing key target.position (m) in [target]",
+            "missing key target.position (m) or target.velocity (m/s) in [target]",
         ),
         (
             "swing_angle = 0.1\n",

@@ -160,7 +160,7 @@ fn positions_alone_still_arrive_at_the_same_time() {
     let mut csv = csv;
     let end = *tr.t.last().unwrap();
     for k in 1..=10 {
-        csv += &format!("{},{}\n", end + k as f64 * 0.1, p.target.position);
+        csv += &format!("{},{}\n", end + k as f64 * 0.1, p.target.position.unwrap());
     }
     let ev = judge(&p, &plan, &read_csv(&csv).unwrap());
     let arrival = ev.arrival_time.expect("arrives");
@@ -437,7 +437,7 @@ fn held_acceleration(a: &[f64]) -> Evaluation {
     let n = a.len();
     let rec = Recording::new(Columns {
         t: (0..n).map(|k| k as f64).collect(),
-        x: vec![p.target.position; n],
+        x: vec![p.target.position.unwrap(); n],
         v: Some(vec![0.0; n]),
         theta: Some(vec![0.0; n]),
         omega: Some(vec![0.0; n]),

@@ -169,7 +169,7 @@ fn short_horizons_are_decided_by_the_dynamics_alone() {
     // No LP backend is asked there: the dynamics alone are decided exactly, with a checked
     // certificate, whatever the backends.
     let mut p = p;
-    p.target.position = 1e-9;
+    p.target.position = Some(1e-9);
     let settings = PlanSettings::default();
     let clarabel = ClarabelBackend::default();
     let both = plan_with_backends(

@@ -130,7 +130,7 @@ fn a_short_move_arrives_when_the_hoist_ends_with_no_lp_below_it() {
     // 1 m of travel under a lift of 10.4 s: the arrival is the hoist's end, N* − 1 ruled out
     // by the rule (no Farkas certificate needed), on both methods.
     let mut p = example("hoisting-lift");
-    p.target.position = 1.0;
+    p.target.position = Some(1.0);
     p.hoist[0].velocity = 0.2;
     let end = p.hoist[0].duration(3.0);
     assert!((end - 10.4).abs() < 1e-12);
@@ -578,7 +578,7 @@ fn on_the_nonlinear_crane_the_hoisting_plans_hold_and_leave_no_swing() {
     }
     // Where the hoist's end binds, the refinement stops there too.
     let mut p = example("hoisting-lift");
-    p.target.position = 1.0;
+    p.target.position = Some(1.0);
     p.hoist[0].velocity = 0.2;
     p.planner.model = SwingModel::Nonlinear;
     let plan = plan_by(&p, Method::Fast).unwrap();

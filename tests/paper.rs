@@ -30,8 +30,8 @@ fn check_optimal<'a>(p: &Problem, result: &'a Plan) -> &'a Optimal {
     let tr = &optimal.trajectory;
     assert_eq!(tr.samples(), cert.samples);
     let last = tr.samples();
-    let d = (p.target.position - p.start.position).abs();
-    let miss = (tr.x[last] - p.target.position).abs();
+    let d = (p.target.position.unwrap() - p.start.position).abs();
+    let miss = (tr.x[last] - p.target.position.unwrap()).abs();
     assert!(miss < 1e-6, "{miss}");
     // The arrival error is small relative to the move too, however small the move.
     assert!(miss <= 1e-6 * d, "missed a {d} m move by {miss} m");
@@ -137,7 +137,7 @@ fn no_overshoot_and_negative_moves() {
     let (_, forward) = optimal(&example_at("paper-simulation", 0.1));
     let mut mirrored = example_at("paper-simulation", 0.1);
     mirrored.start.position = 10.0;
-    mirrored.target.position = 0.0;
+    mirrored.target.position = Some(0.0);
     let (_, back) = optimal(&mirrored);
     assert_eq!(samples(&back), samples(&forward));
     let mut fenced = mirrored.clone();
@@ -181,7 +181,7 @@ fn between_samples_keeps_every_limit_in_continuous_time_at_no_cost_in_samples() 
 fn a_nanometre_move_in_the_acceleration_model_takes_the_4_samples_exact_arithmetic_needs() {
     // Four states to steer from rest to rest: no fewer than 4 samples, whatever the move.
     let mut p = example_at("paper-simulation", 0.1);
-    p.target.position = 1e-9;
+    p.target.position = Some(1e-9);
     assert_eq!(samples_on_both_methods(&p), 4);
 }
 
@@ -189,7 +189,7 @@ fn a_nanometre_move_in_the_acceleration_model_takes_the_4_samples_exact_arithmet
 fn a_tenth_of_a_micrometre_move_in_the_jerk_model_takes_the_5_samples_exact_arithmetic_needs() {
     // Five states (the acceleration is one): no fewer than 5 samples, whatever the move.
     let mut p = example_at("paper-simulation-jerk", 0.1);
-    p.target.position = 1e-7;
+    p.target.position = Some(1e-7);
     assert_eq!(samples_on_both_methods(&p), 5);
 }
 

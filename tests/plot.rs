@@ -47,7 +47,7 @@ fn problem_figure<'a>(
         title,
         series,
         limits: &problem.limits,
-        target: Some(problem.target.position),
+        target: problem.target.position,
         sensitivity: None,
     }
 }

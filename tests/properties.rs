@@ -114,11 +114,11 @@ fn tiny_move_problem() -> impl Strategy<Value = Problem> {
                 position: p.start.position,
                 ..Start::default()
             };
-            p.target.position = if backwards {
+            p.target.position = Some(if backwards {
                 p.start.position - d
             } else {
                 p.start.position + d
-            };
+            });
             p.planner.no_overshoot = no_overshoot;
             p
         })
@@ -131,7 +131,7 @@ fn any_problem() -> impl Strategy<Value = Problem> {
 
 /// The length of the move `|x_f − x_0|` (m).
 fn move_length(p: &Problem) -> f64 {
-    (p.target.position - p.start.position).abs()
+    (p.target.position.unwrap() - p.start.position).abs()
 }
 
 /// Whether `p` is a move far smaller than its limits, from rest ([`tiny_move_problem`]).
@@ -217,7 +217,7 @@ fn assert_plans_on_both_methods(p: &Problem, samples: usize) {
         let below = cert.infeasibility.as_ref().expect("an LP at N* - 1");
         assert!(below.farkas.proven, "{method:?}: {below:?}");
         let tr = &optimal.trajectory;
-        let miss = (tr.x[tr.samples()] - p.target.position).abs();
+        let miss = (tr.x[tr.samples()] - p.target.position.unwrap()).abs();
         assert!(
             miss <= 1e-6 * d,
             "{method:?}: missed a {d} m move by {miss} m"
@@ -337,8 +337,8 @@ proptest! {
             prop_assert!(ver.max_velocity_continuous <= p.limits.velocity * (1.0 + 1e-6), "{:?}", ver);
         }
         if p.planner.no_overshoot {
-            let s = (p.target.position - p.start.position).signum();
-            prop_assert!(tr.x.iter().all(|x| s * (x - p.target.position) <= 1e-6));
+            let s = (p.target.position.unwrap() - p.start.position).signum();
+            prop_assert!(tr.x.iter().all(|x| s * (x - p.target.position.unwrap()) <= 1e-6));
         }
         // An independent RK4 integration of the continuous model under the held inputs
         // reproduces the trajectory and ends at rest at the target.
@@ -352,18 +352,18 @@ proptest! {
             }
         }
         let end = sim.last().unwrap();
-        prop_assert!((end[0] - p.target.position).abs() < 1e-6);
+        prop_assert!((end[0] - p.target.position.unwrap()).abs() < 1e-6);
         prop_assert!(end[1].abs() < 1e-6 && end[2].abs() < 1e-6 && end[3].abs() < 1e-6);
         if is_tiny(&p) {
             // The arrival is exact relative to the move, not only to the 1e-6 m above: the
             // returned plan and the independent integration both end within 1e-6 of the move
             // (plus the rounding of positions of the size of x_0 and x_f, 1e-12 of them).
             let d = move_length(&p);
-            let allowed = 1e-6 * d + 1e-12 * (p.start.position.abs() + p.target.position.abs());
+            let allowed = 1e-6 * d + 1e-12 * (p.start.position.abs() + p.target.position.unwrap().abs());
             let last = tr.samples();
-            let miss = (tr.x[last] - p.target.position).abs();
+            let miss = (tr.x[last] - p.target.position.unwrap()).abs();
             prop_assert!(miss <= allowed, "plan misses a {} m move by {} m", d, miss);
-            let miss = (end[0] - p.target.position).abs();
+            let miss = (end[0] - p.target.position.unwrap()).abs();
             prop_assert!(miss <= allowed, "RK4 misses a {} m move by {} m", d, miss);
         }
     }

@@ -406,3 +406,26 @@ fn the_why_not_faster_lines_are_the_code_s() {
     now += "```\n";
     check("why-not-faster", now);
 }
+
+#[test]
+fn the_joystick_lines_and_comparison_are_the_code_s() {
+    let file = example_path("joystick");
+    let file = file.to_str().unwrap();
+    let plan = craneplan(["plan", file]);
+    assert_eq!(plan.code, Some(0), "{}", plan.stderr);
+    let compare = craneplan(["compare", file]);
+    assert_eq!(compare.code, Some(0), "{}", compare.stderr);
+    let mut now = String::from("```text\n");
+    for line in plan.stdout.lines().filter(|l| {
+        ["  arrival time", "  certificate", "  set by"]
+            .iter()
+            .any(|p| l.starts_with(p))
+    }) {
+        now += line;
+        now += "\n";
+    }
+    now += "\n";
+    now += &compare.stdout;
+    now += "```\n";
+    check("joystick", now);
+}

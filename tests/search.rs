@@ -340,7 +340,7 @@ fn a_target_out_of_reach_within_the_cap_is_no_plan_not_an_error() {
 #[test]
 fn already_at_the_target_is_a_zero_sample_plan() {
     let mut p = paper_case_coarse();
-    p.target.position = p.start.position;
+    p.target.position = Some(p.start.position);
     let result = plan_on(&p, &[&ClarabelBackend::default()]);
     assert_eq!(result.status(), Status::Optimal, "{:?}", result.message());
     let optimal = result.optimal().unwrap();
@@ -353,7 +353,7 @@ fn already_at_the_target_is_a_zero_sample_plan() {
 fn already_at_the_target_away_from_the_origin_is_a_zero_sample_plan() {
     let mut p = paper_case_coarse();
     p.start.position = 5.0;
-    p.target.position = 5.0;
+    p.target.position = Some(5.0);
     let result = plan_on(&p, &[&ClarabelBackend::default()]);
     assert_eq!(result.status(), Status::Optimal, "{:?}", result.message());
     let optimal = result.optimal().unwrap();

@@ -53,9 +53,9 @@ typedef struct CraneplanProblem CraneplanProblem;
 
 // A single-pendulum problem as a C struct: the problem file's keys, `table_key` for
 // `table.key`, in the file's units (m, s, rad). A number that is NaN is not given: the
-// file's default applies, and a required one (`crane_rope_length`, `target_position`,
-// `limits_swing_angle`, `limits_velocity`, `limits_acceleration`, `planner_sample_period`)
-// is reported missing. Start from `craneplan_fields_default()`. Hoisting, `[robust]`, the
+// file's default applies, and a required one (`crane_rope_length`, `limits_swing_angle`,
+// `limits_velocity`, `limits_acceleration`, `planner_sample_period`, and exactly one of
+// `target_position` and `target_velocity`) is reported missing. Start from `craneplan_fields_default()`. Hoisting, `[robust]`, the
 // double pendulum and the simulation's masses are read from TOML text only.
 typedef struct CraneplanFields {
   // `crane.rope_length` (m).
@@ -74,6 +74,8 @@ typedef struct CraneplanFields {
   double start_acceleration;
   // `target.position` (m).
   double target_position;
+  // `target.velocity` (m/s): the joystick, instead of `target_position`.
+  double target_velocity;
   // `limits.swing_angle` (rad).
   double limits_swing_angle;
   // `limits.velocity` (m/s).

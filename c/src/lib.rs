@@ -56,9 +56,9 @@ pub const CRANEPLAN_METHOD_REFERENCE: u32 = 1;
 
 /// A single-pendulum problem as a C struct: the problem file's keys, `table_key` for
 /// `table.key`, in the file's units (m, s, rad). A number that is NaN is not given: the
-/// file's default applies, and a required one (`crane_rope_length`, `target_position`,
-/// `limits_swing_angle`, `limits_velocity`, `limits_acceleration`, `planner_sample_period`)
-/// is reported missing. Start from `craneplan_fields_default()`. Hoisting, `[robust]`, the
+/// file's default applies, and a required one (`crane_rope_length`, `limits_swing_angle`,
+/// `limits_velocity`, `limits_acceleration`, `planner_sample_period`, and exactly one of
+/// `target_position` and `target_velocity`) is reported missing. Start from `craneplan_fields_default()`. Hoisting, `[robust]`, the
 /// double pendulum and the simulation's masses are read from TOML text only.
 #[repr(C)]
 #[derive(Debug, Clone, Copy, PartialEq)]
@@ -79,6 +79,8 @@ pub struct CraneplanFields {
     pub start_acceleration: f64,
     /// `target.position` (m).
     pub target_position: f64,
+    /// `target.velocity` (m/s): the joystick, instead of `target_position`.
+    pub target_velocity: f64,
     /// `limits.swing_angle` (rad).
     pub limits_swing_angle: f64,
     /// `limits.velocity` (m/s).
@@ -111,6 +113,7 @@ impl CraneplanFields {
             ("start", "swing_rate", self.start_swing_rate),
             ("start", "acceleration", self.start_acceleration),
             ("target", "position", self.target_position),
+            ("target", "velocity", self.target_velocity),
             ("limits", "swing_angle", self.limits_swing_angle),
             ("limits", "velocity", self.limits_velocity),
             ("limits", "acceleration", self.limits_acceleration),
@@ -147,6 +150,7 @@ pub extern "C" fn craneplan_fields_default() -> CraneplanFields {
         start_swing_rate: f64::NAN,
         start_acceleration: f64::NAN,
         target_position: f64::NAN,
+        target_velocity: f64::NAN,
         limits_swing_angle: f64::NAN,
         limits_velocity: f64::NAN,
         limits_acceleration: f64::NAN,

@@ -79,9 +79,17 @@ impl Problem {
 
     fn __repr__(&self) -> String {
         let p = &self.file.problem;
+        let target = match (p.target.position, p.target.velocity) {
+            (Some(x_f), _) => format!("from {} m to {} m", p.start.position, x_f),
+            (None, v_f) => format!(
+                "from {} m/s to {} m/s",
+                p.start.velocity,
+                v_f.unwrap_or(0.0)
+            ),
+        };
         format!(
-            "Problem(rope_length={} m, from {} m to {} m, sample_period={} s)",
-            p.crane.rope_length, p.start.position, p.target.position, p.planner.sample_period
+            "Problem(rope_length={} m, {target}, sample_period={} s)",
+            p.crane.rope_length, p.planner.sample_period
         )
     }
 }

@@ -172,7 +172,7 @@ pub fn plan(
         title: &title,
         series: &series,
         limits: &problem.limits,
-        target: Some(problem.target.position),
+        target: problem.target.position,
         sensitivity: sensitivity.as_ref(),
     });
     draw(output, figure)?;
@@ -253,7 +253,7 @@ pub fn compare_methods(
         title: &title,
         series: &series,
         limits: &problem.limits,
-        target: Some(problem.target.position),
+        target: problem.target.position,
         sensitivity: sensitivity.as_ref().filter(|_| !curves.is_empty()),
     });
     draw(output, figure)?;
@@ -317,7 +317,7 @@ pub fn evaluate_recording(
         title: &title,
         series: &series,
         limits: &problem.limits,
-        target: Some(problem.target.position),
+        target: problem.target.position,
         sensitivity: None,
     };
     draw(output, Some(figure))?;
@@ -419,7 +419,7 @@ pub fn simulate_plan(
         title: &title,
         series: &series,
         limits: &loaded.problem.limits,
-        target: Some(loaded.problem.target.position),
+        target: loaded.problem.target.position,
         sensitivity: None,
     };
     draw(output, Some(figure))?;

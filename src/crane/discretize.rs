@@ -85,6 +85,7 @@ mod tests {
                 kind: ModelKind::Acceleration,
                 blocks: 0,
                 free_blocks: 0,
+                free_position: false,
             },
             a: DMatrix::from_row_slice(2, 2, &[0.0, 1.0, 0.0, 0.0]),
             b: DVector::from_vec(vec![0.0, 1.0]),

@@ -26,6 +26,9 @@ pub struct StateLayout {
     /// How many of the blocks, the last ones, are not held at rest at arrival (the robust
     /// model lengths besides the nominal); 0 for every other model.
     pub free_blocks: usize,
+    /// Whether the position is free at arrival (a velocity target: the move ends at a speed,
+    /// wherever that is); never together with free blocks.
+    pub free_position: bool,
 }
 
 impl StateLayout {
@@ -35,6 +38,7 @@ impl StateLayout {
             kind,
             blocks: 1,
             free_blocks: 0,
+            free_position: false,
         }
     }
 
@@ -51,6 +55,7 @@ impl StateLayout {
             kind,
             blocks,
             free_blocks: 0,
+            free_position: false,
         }
     }
 
@@ -63,9 +68,14 @@ impl StateLayout {
         }
     }
 
-    /// The state components not held at the target at arrival: the angles and rates of the
-    /// last [`StateLayout::free_blocks`] blocks (empty for every model but the robust one).
+    /// The state components not held at the target at arrival: the position for a velocity
+    /// target ([`StateLayout::free_position`]), else the angles and rates of the last
+    /// [`StateLayout::free_blocks`] blocks (empty for every model but the robust one).
     pub fn free_at_arrival(&self) -> std::ops::Range<usize> {
+        if self.free_position {
+            debug_assert_eq!(self.free_blocks, 0, "one free range at arrival");
+            return X..X + 1;
+        }
         let first = self.blocks - self.free_blocks;
         THETA + 2 * first..THETA + 2 * self.blocks
     }

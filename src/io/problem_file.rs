@@ -373,6 +373,27 @@ fn check_required_keys(
             });
         }
     }
+    let has = |name: &str| table.iter().any(|(k, _)| k.get_ref().as_ref() == name);
+    let unit = |name: &str| match spec.keys.iter().find(|k| k.name == name).map(|k| k.kind) {
+        Some(Kind::Number { unit, .. }) => format!(" ({unit})"),
+        _ => String::new(),
+    };
+    for &(_, key, instead) in schema::ALTERNATIVE_KEYS
+        .iter()
+        .filter(|(table, ..)| *table == spec.name)
+    {
+        if !has(key) && !has(instead) {
+            return Err(ProblemFileError::Schema {
+                location: None,
+                message: format!(
+                    "missing key {shown_name}.{instead}{} or {shown_name}.{key}{} in \
+                     [{shown_name}]: give exactly one",
+                    unit(instead),
+                    unit(key)
+                ),
+            });
+        }
+    }
     Ok(())
 }
 
@@ -516,19 +537,32 @@ residual_swing = 0.004
         without.to_string() + ROBUST
     }
 
+    /// [`FULL`] with a velocity target instead of a position (and no `[requirement]`, which a
+    /// velocity target does not answer yet).
+    fn velocity_full() -> String {
+        let text = FULL.replace("[target]\nposition = 10\n", "[target]\nvelocity = 1.5\n");
+        text.split("[requirement]")
+            .next()
+            .unwrap_or_default()
+            .to_string()
+    }
+
     #[test]
     fn every_schema_key_is_accepted() {
         // Guards the schema against drifting from the serde structs.
         let file = parse(FULL).unwrap();
         assert_eq!(file.problem.limits.jerk, Some(2.0));
-        assert_eq!(file.problem.target.position, 10.0);
+        assert_eq!(file.problem.target.position, Some(10.0));
         assert_eq!(file.setup.controller.map(|c| c.kp), Some(100.0));
         let keys: usize = SCHEMA
             .iter()
             .filter(|t| !t.repeated && t.name != "robust")
             .map(|t| t.keys.len())
             .sum();
-        assert_eq!(FULL.matches(" = ").count(), keys);
+        // One of target.position and target.velocity.
+        assert_eq!(FULL.matches(" = ").count(), keys - 1);
+        let joystick = parse(&velocity_full()).unwrap().problem;
+        assert_eq!(joystick.target, crate::problem::Target::moving_at(1.5));
         let robust = parse(&robust_full()).unwrap().problem.robust.unwrap();
         assert_eq!(robust.rope_length_max, 1.4);
         assert_eq!(
@@ -604,10 +638,11 @@ residual_swing = 0.004
                 let mut table = "";
                 let mut line_number = 0;
                 // The first [[hoist]] table's keys, as hoist[1].
-                let source = match (t.repeated, t.name) {
-                    (true, _) => hoisting_full(),
-                    (false, "robust") => robust_full(),
-                    (false, _) => FULL.to_string(),
+                let source = match (t.repeated, t.name, k.name) {
+                    (true, ..) => hoisting_full(),
+                    (false, "robust", _) => robust_full(),
+                    (false, "target", "velocity") => velocity_full(),
+                    (false, ..) => FULL.to_string(),
                 };
                 let mut seen = 0;
                 let text: Vec<String> = source

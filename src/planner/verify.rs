@@ -613,8 +613,8 @@ fn check_samples(
             });
         }
     }
-    if problem.planner.no_overshoot {
-        let (s, xf) = (problem.direction(), problem.target.position);
+    if let (true, Some(xf)) = (problem.planner.no_overshoot, problem.target.position) {
+        let s = problem.direction();
         let allowed = arrival_tolerances(problem, tr)[0].3;
         if let Some(k) = tr.x.iter().position(|x| s * (x - xf) > allowed) {
             return Err(VerificationFailure::Overshoot {
@@ -671,32 +671,48 @@ fn continuous_maxima(problem: &Problem, tr: &Trajectory) -> ((f64, f64), (f64, f
 }
 
 /// Each component of the final state that must be at rest: its name, its error, its unit,
-/// its tolerance and its scale (module docs), `x − x_f` first.
+/// its tolerance and its scale (module docs), `x − x_f` first (absent for a velocity target,
+/// whose end position is free, and whose velocity error is `v − v_f`).
 fn arrival_tolerances(
     problem: &Problem,
     tr: &Trajectory,
 ) -> Vec<(&'static str, f64, &'static str, f64, f64)> {
-    let xf = problem.target.position;
     let lim = &problem.limits;
     let last = tr.t.len() - 1;
-    let travel = tr.x.iter().fold(0.0f64, |m, x| m.max((x - xf).abs()));
     let rate_floor = lim.swing_angle * problem.swing_frequency();
+    let excursion =
+        |values: &[f64], end: f64| values.iter().fold(0.0f64, |m, x| m.max((x - end).abs()));
     // (name, column, its final value's deviation, unit, floor, excursion)
-    let mut components = vec![
-        (
-            "x - x_f",
-            tr.x[last] - xf,
-            "m",
-            problem.start.position.abs() + xf.abs(),
-            travel,
-        ),
-        (
-            "v",
-            tr.v[last],
-            "m/s",
-            lim.velocity,
-            Trajectory::max_abs(&tr.v),
-        ),
+    let mut components = Vec::new();
+    match (problem.target.position, problem.target.velocity) {
+        (Some(xf), _) => {
+            components.push((
+                "x - x_f",
+                tr.x[last] - xf,
+                "m",
+                problem.start.position.abs() + xf.abs(),
+                excursion(&tr.x, xf),
+            ));
+            components.push((
+                "v",
+                tr.v[last],
+                "m/s",
+                lim.velocity,
+                Trajectory::max_abs(&tr.v),
+            ));
+        }
+        (None, v_f) => {
+            let v_f = v_f.unwrap_or(0.0);
+            components.push((
+                "v - v_f",
+                tr.v[last] - v_f,
+                "m/s",
+                lim.velocity,
+                excursion(&tr.v, v_f),
+            ));
+        }
+    }
+    components.extend([
         (
             "theta",
             tr.theta[last],
@@ -711,7 +727,7 @@ fn arrival_tolerances(
             rate_floor,
             Trajectory::max_abs(&tr.omega),
         ),
-    ];
+    ]);
     if let (Some(theta2), Some(omega2)) = (&tr.theta2, &tr.omega2) {
         components.push((
             "theta2",

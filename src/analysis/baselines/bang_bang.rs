@@ -27,8 +27,12 @@ pub fn bang_bang_motion(problem: &Problem, settings: &PlanSettings) -> Result<Mo
     relaxed.planner.no_overshoot = false;
     relaxed.planner.between_samples = false;
     relaxed.planner.model = SwingModel::Linear;
-    let distance = (problem.target.position - s.position).abs();
-    let mut velocity = 4.0 * (s.velocity.abs() + (l.acceleration * distance).sqrt());
+    let distance = problem
+        .target
+        .position
+        .map_or(0.0, |x_f| (x_f - s.position).abs());
+    let end = problem.target.end_velocity().abs();
+    let mut velocity = 4.0 * (s.velocity.abs() + end + (l.acceleration * distance).sqrt());
     let mut swing =
         (s.swing_angle.abs() + 4.0 * l.acceleration / problem.crane.gravity).min(MAX_RELAXED_SWING);
     for _ in 0..4 {

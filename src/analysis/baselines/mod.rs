@@ -17,6 +17,9 @@ pub enum Unavailable {
     /// The method is defined for a start at rest only.
     #[error("needs a start at rest with no swing")]
     NeedsStartAtRest,
+    /// The method is defined for a start with no swing and no acceleration only.
+    #[error("needs a start with no swing and no acceleration")]
+    NeedsSteadyStart,
     /// Bang-bang control swings past the small-angle model even with the swing limit lifted.
     #[error("the bang-bang move swings beyond the small-angle model")]
     SwingsBeyondModel,

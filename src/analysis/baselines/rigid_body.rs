@@ -7,24 +7,44 @@
 //!   `a_p/j_max` around a constant-acceleration phase), covering `v_p t_acc / 2`; the move
 //!   cruises at `v_p = v_max` if `v_max t_acc(v_max) ≤ d`, otherwise `v_p` solves
 //!   `v_p t_acc(v_p) = d` (increasing in `v_p`, found by bisection).
+//! * A velocity target `v_f` (from a start with no swing and no acceleration): the ramp of
+//!   the velocity change `Δv = v_f − v_0` alone, `a = ±a_max` for `|Δv|/a_max`; with a jerk
+//!   limit its S-curve half, `t_acc(|Δv|)` as above.
 
 use super::Unavailable;
 use crate::analysis::motion::{Motion, Segment};
 use crate::crane::closed_form::CraneState;
-use crate::problem::Problem;
+use crate::problem::{Problem, Start};
 
-/// The rigid-body profile for `problem`, from its start at rest.
+/// The rigid-body profile for `problem`, from its start at rest (for a velocity target,
+/// from a start with no swing and no acceleration).
 pub fn rigid_body_motion(problem: &Problem) -> Result<Motion, Unavailable> {
     let s = &problem.start;
-    if !s.is_at_rest() {
-        return Err(Unavailable::NeedsStartAtRest);
-    }
-    let d = problem.target.position - s.position;
-    let sign = d.signum();
     let l = &problem.limits;
-    let segments = match l.jerk {
-        None => trapezoid(d.abs(), l.velocity, l.acceleration),
-        Some(j) => s_curve(d.abs(), l.velocity, l.acceleration, j),
+    let (sign, segments) = match problem.target.position {
+        Some(x_f) => {
+            if !s.is_at_rest() {
+                return Err(Unavailable::NeedsStartAtRest);
+            }
+            let d = x_f - s.position;
+            let segments = match l.jerk {
+                None => trapezoid(d.abs(), l.velocity, l.acceleration),
+                Some(j) => s_curve(d.abs(), l.velocity, l.acceleration, j),
+            };
+            (d.signum(), segments)
+        }
+        None => {
+            let still = Start {
+                position: s.position,
+                velocity: 0.0,
+                ..*s
+            };
+            if !still.is_at_rest() {
+                return Err(Unavailable::NeedsSteadyStart);
+            }
+            let dv = problem.target.end_velocity() - s.velocity;
+            (dv.signum(), ramp(dv.abs(), l.acceleration, l.jerk))
+        }
     };
     let segments = segments
         .into_iter()
@@ -37,6 +57,7 @@ pub fn rigid_body_motion(problem: &Problem) -> Result<Motion, Unavailable> {
         .collect();
     let start = CraneState {
         x: s.position,
+        v: s.velocity,
         ..CraneState::default()
     };
     Ok(Motion {
@@ -51,6 +72,23 @@ fn segment(duration: f64, acceleration: f64, jerk: f64) -> Segment {
         duration,
         acceleration,
         jerk,
+    }
+}
+
+/// The velocity change `dv ≥ 0` at `a_max` (and `j_max`): the first half of a trapezoid or an
+/// S-curve.
+fn ramp(dv: f64, a_max: f64, j_max: Option<f64>) -> Vec<Segment> {
+    match j_max {
+        None => vec![segment(dv / a_max, a_max, 0.0)],
+        Some(j) => {
+            let a_p = a_max.min((dv * j).sqrt());
+            let (t_jerk, t_const) = (a_p / j, dv / a_p - a_p / j);
+            vec![
+                segment(t_jerk, 0.0, j),
+                segment(t_const.max(0.0), a_p, 0.0),
+                segment(t_jerk, a_p, -j),
+            ]
+        }
     }
 }
 

@@ -231,25 +231,35 @@ pub fn evaluate_with_plan(
     let n = r.len();
     let mut notes = Vec::new();
 
+    // A velocity target arrives at its speed, anywhere.
     let xf = problem.target.position;
+    let v_f = problem.target.end_velocity();
     let arrived = (0..n)
         .rev()
         .take_while(|&k| {
-            (r.x[k] - xf).abs() <= options.position_tolerance
-                && r.v[k].abs() <= options.velocity_tolerance
+            xf.is_none_or(|xf| (r.x[k] - xf).abs() <= options.position_tolerance)
+                && (r.v[k] - v_f).abs() <= options.velocity_tolerance
         })
         .last();
     let arrival_time = arrived.map(|k| r.t[k] - r.t[0]);
     if arrived.is_none() {
-        notes.push(format!(
-            "no arrival: at the last row (t = {} s) x - x_f = {} m and v = {} m/s, \
-             tolerances {} m and {} m/s",
-            approx(r.t[n - 1]),
-            approx(r.x[n - 1] - xf),
-            approx(r.v[n - 1]),
-            approx(options.position_tolerance),
-            approx(options.velocity_tolerance)
-        ));
+        notes.push(match xf {
+            Some(xf) => format!(
+                "no arrival: at the last row (t = {} s) x - x_f = {} m and v = {} m/s, \
+                 tolerances {} m and {} m/s",
+                approx(r.t[n - 1]),
+                approx(r.x[n - 1] - xf),
+                approx(r.v[n - 1]),
+                approx(options.position_tolerance),
+                approx(options.velocity_tolerance)
+            ),
+            None => format!(
+                "no arrival: at the last row (t = {} s) v - v_f = {} m/s, tolerance {} m/s",
+                approx(r.t[n - 1]),
+                approx(r.v[n - 1] - v_f),
+                approx(options.velocity_tolerance)
+            ),
+        });
     }
 
     let minimum_time = match plan.arrival_time() {
@@ -327,7 +337,7 @@ pub fn evaluate_with_plan(
             ))
         }
     };
-    if problem.planner.no_overshoot {
+    if let (true, Some(xf)) = (problem.planner.no_overshoot, xf) {
         let s = problem.direction();
         let past: Vec<f64> = r.x.iter().map(|x| s * (x - xf)).collect();
         let k = (0..n).fold(0, |best, k| if past[k] > past[best] { k } else { best });

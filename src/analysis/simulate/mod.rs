@@ -485,6 +485,14 @@ pub fn simulate_trajectory(
     problem.validate()?;
     setup.validate()?;
     options.validate()?;
+    if let Some(v_f) = problem.target.velocity {
+        return Err(Error::invalid(
+            "target.velocity",
+            crate::numbers::approx(v_f),
+            "is not supported by simulate yet: the closed loop settles on a position to arrive \
+             at (m/s)",
+        ));
+    }
     let crane = &problem.crane;
     let double = DoublePendulum::of(crane);
     let (l, g) = (crane.rope_length, crane.gravity);
@@ -576,7 +584,7 @@ pub fn simulate_trajectory(
         steps,
     };
     let end_time = crate::numbers::grid_time(samples, period);
-    let target = problem.target.position;
+    let target = problem.reference_position();
     let mut rec = Recorder::new(target, samples + 1, double.is_some(), hoisting);
     let s0 = (trajectory.x[0], trajectory.v[0]);
     let (th0, om0) = (trajectory.theta[0], trajectory.omega[0]);

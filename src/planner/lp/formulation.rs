@@ -2,7 +2,8 @@
 //!
 //! Variables are the inputs `u_0 … u_{N-1}` and the free states `q_1 … q_{N-1}`, interleaved
 //! in time (`u_0, q_1, u_1, q_2, …, u_{N-1}`), so the constraint matrix is banded; `q_0` is the
-//! start and `q_N` the target at rest, both constants. Rows:
+//! start and `q_N` the target at rest (or moving at the target velocity), both constants.
+//! Rows:
 //!
 //! * dynamics, eq. (10): `q_{k+1} − G q_k − H u_k = 0` for `k = 0 … N−1`;
 //! * C1, C2 (and C3 on the acceleration state of the jerk model): `|θ_k| ≤ θ_max` for the
@@ -20,10 +21,17 @@
 //! Writing the states as variables (instead of substituting eq. 12) keeps the matrix sparse:
 //! `O(N)` nonzeros instead of `O(N²)`.
 //!
-//! The variables are scaled deviations from the target, `ζ_{k,i} = (q_{k,i} − q_{f,i}) / s_i`
-//! and `ζ_{u,k} = u_k / s_u`, with `s` the natural size of each quantity in this move
-//! ([`Scales`]), and each dynamics row is divided by `s_i`. Since `G q_f = q_f`, the
-//! deviations obey the same eq. (10). Every variable is then of order one, which the
+//! The variables are scaled deviations from the origin `q_o` (rest at the target position,
+//! [`origin_state`]), `ζ_{k,i} = (q_{k,i} − q_{o,i}) / s_i` and `ζ_{u,k} = u_k / s_u`, with
+//! `s` the natural size of each quantity in this move ([`Scales`]), and each dynamics row is
+//! divided by `s_i`. Since `G q_o = q_o`, the deviations obey the same eq. (10).
+//!
+//! A velocity target (the joystick) ends at `q_f = q_o + v_f e_v` instead, moving: the last
+//! step's rows hold `ζ_N = (q_f − q_o) / s`, a constant in their right-hand side, and the
+//! position is free at arrival (it has no row there and no limit anywhere, so it takes what
+//! the motion gives). The origin is then at the start's position. Holding `q_f` one more
+//! sample with zero input keeps it (the pendulum hangs still under a trolley at constant
+//! speed), so feasibility stays monotone in `N` and the search carries over. Every variable is then of order one, which the
 //! interior-point method needs on fine sample periods (at `T = 0.005 s` the jerk enters `x`
 //! through `T³/6 ≈ 2e-8`) and on moves far smaller than the limits (a 1e-7 m move, whose
 //! states are 1e-7 of the limits: a solver tolerance of 1e-8 on the limits' scale would
@@ -116,8 +124,11 @@ pub struct HorizonLp {
     pub state_scale: Vec<f64>,
     /// Scale `s_u` of the input.
     pub input_scale: f64,
-    /// The target state `q_f`.
-    target: DVector<f64>,
+    /// The origin `q_o` of the deviation coordinates ([`origin_state`]).
+    origin: DVector<f64>,
+    /// The scaled deviation `(q_f − q_o) / s` of the state the move ends in
+    /// ([`target_state`]): nonzero only in the velocity, for a velocity target.
+    arrival: DVector<f64>,
     /// What each inequality row holds, and at which sample ([`RowLimit`]).
     pub row_limits: Vec<RowLimit>,
 }
@@ -150,11 +161,24 @@ pub fn start_state(problem: &Problem) -> DVector<f64> {
     q
 }
 
-/// The target state `q_f`: at `x_f`, at rest, no swing.
-pub fn target_state(problem: &Problem) -> DVector<f64> {
+/// The origin `q_o` of the LP's deviation coordinates: at rest with no swing at
+/// [`Problem::reference_position`] (the target position, or the start's for a velocity
+/// target). It is an equilibrium of the linear models, `G q_o = q_o`.
+pub fn origin_state(problem: &Problem) -> DVector<f64> {
     let layout = crate::crane::state_layout(problem);
     let mut q = DVector::zeros(layout.dim());
-    q[layout.position()] = problem.target.position;
+    q[layout.position()] = problem.reference_position();
+    q
+}
+
+/// The state `q_f` the move ends in: `q_o` moving at the target velocity `v_f` (0 for a
+/// position target), no swing, no acceleration. For a velocity target the position of
+/// `q_f` is free at arrival ([`StateLayout::free_at_arrival`]) and its value here, the
+/// start's, is never held.
+pub fn target_state(problem: &Problem) -> DVector<f64> {
+    let layout = crate::crane::state_layout(problem);
+    let mut q = origin_state(problem);
+    q[layout.velocity()] = problem.target.end_velocity();
     q
 }
 
@@ -223,7 +247,10 @@ impl HorizonLp {
     ) -> Self {
         let model = dynamics.model();
         assert!(horizon >= 1, "a horizon has at least one sample");
-        let layout = model.layout;
+        let layout = StateLayout {
+            free_position: problem.target.is_velocity(),
+            ..model.layout
+        };
         let n = layout.dim();
         debug_assert_eq!(n, model.g.nrows());
         // Room for the rows of the limits at the samples; check points may add more.
@@ -250,8 +277,13 @@ impl HorizonLp {
             variable_bounds: Vec::new(),
             state_scale: scales.state,
             input_scale: scales.input,
-            target: target_state(problem),
+            origin: origin_state(problem),
+            arrival: DVector::zeros(n),
             row_limits: Vec::with_capacity(limit_rows),
+        };
+        this.arrival = {
+            let q_f = target_state(problem);
+            DVector::from_fn(n, |i, _| this.encode_state(i, q_f[i]))
         };
         this.add_dynamics(problem, dynamics);
         this.add_bounds(problem, intersample);
@@ -322,21 +354,25 @@ impl HorizonLp {
 
     /// The variable value `ζ_{k,i}` that encodes state value `q_i` (inverse of the scaling).
     pub fn encode_state(&self, i: usize, q_i: f64) -> f64 {
-        (q_i - self.target[i]) / self.state_scale[i]
+        (q_i - self.origin[i]) / self.state_scale[i]
     }
 
     fn add_dynamics(&mut self, problem: &Problem, dynamics: Dynamics) {
         let (n, horizon) = (self.state_dim, self.horizon);
         let s = self.state_scale.clone();
-        let deviation0 = dynamics.g(0) * (start_state(problem) - &self.target);
+        let deviation0 = dynamics.g(0) * (start_state(problem) - &self.origin);
         for k in 0..horizon {
             let (g, h) = (dynamics.g(k), dynamics.h(k));
-            let offset = dynamics.deviation_offset(k, &self.target);
+            let offset = dynamics.deviation_offset(k, &self.origin);
             for i in 0..n {
                 if k + 1 == horizon && self.layout.free_at_arrival().contains(&i) {
                     continue;
                 }
                 let mut rhs = if k == 0 { deviation0[i] / s[i] } else { 0.0 };
+                if k + 1 == horizon {
+                    // The row on the constant ζ_N: `−G ζ_{N−1} − H u_{N−1} = −ζ_N`.
+                    rhs -= self.arrival[i];
+                }
                 if let Some(d) = &offset {
                     rhs += d[i] / s[i];
                 }
@@ -376,7 +412,7 @@ impl HorizonLp {
         // Each row divided by ρ, so that it is of order one like the scaled limit rows.
         let rho = robust.residual_swing;
         // At N = 1, q_{N−1} is the start: a constant, in the right-hand side.
-        let start = (last == 0).then(|| g * (start_state(problem) - &self.target));
+        let start = (last == 0).then(|| g * (start_state(problem) - &self.origin));
         let first_free = self.layout.blocks - self.layout.free_blocks;
         for (block, length) in lengths.iter().enumerate().skip(first_free) {
             let (theta, omega) = (self.layout.swing(block), self.layout.rate(block));
@@ -463,11 +499,11 @@ impl HorizonLp {
         let u_max = problem.input_limit();
         let j_max = l.jerk.unwrap_or(0.0);
         let dx = t * l.velocity + t * t * l.acceleration / 2.0 + t * t * t * j_max / 6.0;
-        let x_offset = (problem.start.position - problem.target.position).abs();
+        let x_offset = (problem.start.position - problem.reference_position()).abs();
         let x_bound = |k: usize| x_offset + k as f64 * dx;
         let blocks = layout.blocks;
         let omega_max = |k: usize| -> Vec<f64> {
-            let offset = dynamics.deviation_offset(k, &self.target);
+            let offset = dynamics.deviation_offset(k, &self.origin);
             let (g, h) = (dynamics.g(k), dynamics.h(k));
             rate_bounds(problem, layout, g, h, offset.as_ref(), x_bound(k))
         };
@@ -570,7 +606,9 @@ pub(crate) fn rate_bounds(
 /// held only at the samples, it lets a plan use accelerations far beyond `g θ_max` within
 /// one sample.
 /// Each scale is `K = `[`SCALE_SPAN`] times its size, but never above its limit (`θ_max w`
-/// for `ω`) and never below [`SCALE_FLOOR`] of it; the position's is the move's length. On the paper's cases every scale is the
+/// for `ω`) and never below [`SCALE_FLOOR`] of it; the position's is the move's length.
+/// For a velocity target (the change `Δv = v_f − v_0`) `t_rb = |Δv| / a_max`, `a = a_max
+/// t_rb / τ`, `v = max(|v_f|, |v_0|)` and `L = v τ + a τ² / 2`, the distance on the way. On the paper's cases every scale is the
 /// limit. Every pendulum block gets the same `θ` and `ω` scales, with `w` the fastest mode
 /// ([`Problem::swing_frequency`]). The scaling changes the LP's conditioning, not its
 /// feasible set.
@@ -600,19 +638,40 @@ impl Scales {
         let (l, g) = (problem.crane.rope_length, problem.crane.gravity);
         let w = problem.swing_frequency();
         let t = problem.planner.sample_period;
-        let d = problem.target.position - s.position;
-        let length = d.abs();
         let shortest = n as f64 * t;
-        let t_rb = rigid_body_time(d, s.velocity, lim.velocity, lim.acceleration);
-        let tau = t_rb.max(shortest);
-        let ratio = t_rb / tau;
-        let a_e = lim.acceleration.min(g * lim.swing_angle);
-        let t_e = rigid_body_time(d, s.velocity, lim.velocity, a_e);
-        let v_peak = lim.velocity.min((a_e * length).sqrt());
-        let a = (lim.acceleration * ratio * ratio)
+        let (a_move, v_move, tau, length) = match problem.target.position {
+            Some(x_f) => {
+                let d = x_f - s.position;
+                let length = d.abs();
+                let t_rb = rigid_body_time(d, s.velocity, lim.velocity, lim.acceleration);
+                let tau = t_rb.max(shortest);
+                let ratio = t_rb / tau;
+                let a_e = lim.acceleration.min(g * lim.swing_angle);
+                let t_e = rigid_body_time(d, s.velocity, lim.velocity, a_e);
+                let v_peak = lim.velocity.min((a_e * length).sqrt());
+                let v = v_peak * t_e / t_e.max(shortest);
+                (lim.acceleration * ratio * ratio, v, tau, length)
+            }
+            None => {
+                // A velocity change `Δv` at `a_max` takes `|Δv| / a_max`; the position
+                // travels `v τ + a τ² / 2` on the way.
+                let v_f = problem.target.end_velocity();
+                let t_rb = (v_f - s.velocity).abs() / lim.acceleration;
+                let tau = t_rb.max(shortest);
+                let a = lim.acceleration * t_rb / tau;
+                let v = v_f.abs();
+                (
+                    a,
+                    v,
+                    tau,
+                    v.max(s.velocity.abs()) * tau + a * tau * tau / 2.0,
+                )
+            }
+        };
+        let a = a_move
             .max(s.acceleration.abs())
             .max(g * s.swing_angle.abs() + l * w * s.swing_rate.abs());
-        let v = (v_peak * t_e / t_e.max(shortest)).max(s.velocity.abs());
+        let v = v_move.max(s.velocity.abs());
         let theta = (a / (g + l / (tau * tau)))
             .max(s.swing_angle.abs())
             .max(s.swing_angle2.abs())
@@ -631,7 +690,7 @@ impl Scales {
                 limit
             }
         };
-        let positions = s.position.abs().max(problem.target.position.abs());
+        let positions = s.position.abs().max(problem.reference_position().abs());
         let mut state = vec![0.0; n];
         state[layout.position()] = x.max(POSITION_FLOOR * positions).max(f64::MIN_POSITIVE);
         state[layout.velocity()] = scaled(v, lim.velocity);
@@ -823,7 +882,7 @@ mod scale_tests {
     #[test]
     fn a_tiny_move_is_scaled_by_its_length() {
         let mut p = paper_simulation();
-        p.target.position = 1e-7;
+        p.target.position = Some(1e-7);
         p.planner.sample_period = 0.1;
         let s = Scales::of(&p, StateLayout::single(ModelKind::Acceleration));
         assert_eq!(s.state[0], 1e-7);
@@ -835,7 +894,7 @@ mod scale_tests {
             assert!(*scale < 1e-4 * limit, "{scale} vs {limit}");
         }
         let mut q = p.clone();
-        q.target.position = 2e-7;
+        q.target.position = Some(2e-7);
         let twice = Scales::of(&q, StateLayout::single(ModelKind::Acceleration));
         for (a, b) in s.state.iter().zip(&twice.state) {
             assert!((b / a - 2.0).abs() < 1e-9, "{a} {b}");

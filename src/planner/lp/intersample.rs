@@ -33,7 +33,7 @@
 //! unless the margin would then exceed [`MAX_MARGIN_FRACTION`]; the cost in arrival time is
 //! what that margin costs.
 
-use super::formulation::{add_box, rate_bounds, relaxation, start_state, target_state, HorizonLp};
+use super::formulation::{add_box, origin_state, rate_bounds, relaxation, start_state, HorizonLp};
 use crate::crane::discretize::AffineStep;
 use crate::crane::discretize::{zero_order_hold, DiscreteModel};
 use crate::crane::hoisting::{maps_into, StageMaps};
@@ -133,7 +133,7 @@ impl Intersample {
         let dx = t * lim.velocity
             + t * t * lim.acceleration / 2.0
             + t * t * t * lim.jerk.unwrap_or(0.0) / 6.0;
-        let x_bound = (problem.start.position - problem.target.position).abs()
+        let x_bound = (problem.start.position - problem.reference_position()).abs()
             + problem.max_samples() as f64 * dx;
         let sample_rate = (0..=maps.stages.len())
             .flat_map(|k| rate_bounds(problem, layout, maps.g(k), maps.h(k), None, x_bound))
@@ -261,7 +261,7 @@ impl HorizonLp {
     }
 
     /// `|e_cᵀ (G q_k + H u_k + c)| ≤ bound` for the bounded components, in the LP's scaled
-    /// deviation variables: `q_k = q_f + S ζ_k` (for `k ≥ 1`; `q_0` is the start).
+    /// deviation variables: `q_k = q_o + S ζ_k` (for `k ≥ 1`; `q_0` is the start).
     fn add_check_point(
         &mut self,
         problem: &Problem,
@@ -281,7 +281,7 @@ impl HorizonLp {
         let base = if k == 0 {
             start_state(problem)
         } else {
-            target_state(problem)
+            origin_state(problem)
         };
         let s = self.state_scale.clone();
         for (c, bound, limit) in bounded {

@@ -8,7 +8,9 @@
 //! The swing is ignored, so the double integrator's minimum time `t_rb` bounds the arrival
 //! time from below: `N* ≥ ⌈t_rb / T⌉`. In the jerk model `|j| ≤ j_max` too: from rest the
 //! bound is the S-curve's time ([`jerk_limited_time`]); from a moving start it is at least
-//! `|a0| / j_max`, the time the acceleration needs to come back to 0.
+//! `|a0| / j_max`, the time the acceleration needs to come back to 0. A velocity target
+//! (`v_f` instead of `x_f`) needs at least the time of the velocity change alone
+//! ([`velocity_change_time`]).
 //!
 //! With hoisting the move may not arrive before the last hoist move has ended
 //! ([`hoist_samples`]): a bound by the problem's rule, not by physics.
@@ -87,6 +89,21 @@ pub fn jerk_limited_time(d: f64, v_max: f64, a_max: f64, j_max: f64) -> f64 {
     2.0 * ramp(peak)
 }
 
+/// Minimum time (s) to change the velocity by `dv` with `|a| ≤ a_max` and, when given,
+/// `|j| ≤ j_max`, starting at acceleration `a0` and ending at 0 (a velocity target):
+/// `|dv| / a_max` without a jerk limit. With one, from `a0 = 0` the ramp `|dv|/a_max +
+/// a_max/j_max` when `|dv| ≥ a_max²/j_max` (the acceleration limit is reached), else
+/// `2 √(|dv|/j_max)`; from `a0 ≠ 0` at least `max(|dv|/a_max, |a0|/j_max)`.
+pub fn velocity_change_time(dv: f64, a_max: f64, j_max: Option<f64>, a0: f64) -> f64 {
+    let dv = dv.abs();
+    match j_max {
+        None => dv / a_max,
+        Some(j) if a0 == 0.0 && dv >= a_max * a_max / j => dv / a_max + a_max / j,
+        Some(j) if a0 == 0.0 => 2.0 * (dv / j).sqrt(),
+        Some(j) => (dv / a_max).max(a0.abs() / j),
+    }
+}
+
 /// Which argument gives a [`LowerBound`].
 #[derive(Debug, Clone, Copy, PartialEq, Eq, Serialize)]
 #[serde(rename_all = "snake_case")]
@@ -147,15 +164,19 @@ pub fn swing_between_samples(problem: &Problem) -> f64 {
 /// `p'' = −g θ2`, the second equation). It starts at `p0 = x0 + l θ0` with
 /// `p0' = v0 + l ω0` (on the double pendulum `x0 + l1 θ1 + l2 θ2` and `v0 + l1 ω1 + l2 ω2`)
 /// and ends at rest at `x_f`, so the double integrator's time with that acceleration limit
-/// alone bounds the arrival time from below.
+/// alone bounds the arrival time from below. For a velocity target it ends moving at `v_f`,
+/// which takes at least `|v_f − p0'| / (g Θ)`.
 pub fn payload_time(problem: &Problem) -> f64 {
     let (l, g) = (problem.crane.rope_length, problem.crane.gravity);
     let s = &problem.start;
     let l2 = problem.crane.rigging_length.unwrap_or(0.0);
     let p0 = s.position + l * s.swing_angle + l2 * s.swing_angle2;
-    let d = problem.target.position - p0;
     let v0 = s.velocity + l * s.swing_rate + l2 * s.swing_rate2;
-    rigid_body_time(d, v0, f64::INFINITY, g * swing_between_samples(problem))
+    let a_max = g * swing_between_samples(problem);
+    match problem.target.position {
+        Some(x_f) => rigid_body_time(x_f - p0, v0, f64::INFINITY, a_max),
+        None => velocity_change_time(problem.target.end_velocity() - v0, a_max, None, 0.0),
+    }
 }
 
 /// The least horizon (samples) not ruled out by [`rigid_body_time`] or [`payload_time`],
@@ -167,7 +188,6 @@ pub fn lower_bound(problem: &Problem) -> LowerBound {
         ModelKind::Acceleration => l.velocity,
         ModelKind::Jerk => l.velocity + l.jerk.unwrap_or(0.0) * t * t / 8.0,
     };
-    let d = problem.target.position - problem.start.position;
     let samples = |seconds: f64| {
         // Rounding must never raise the bound: shave a relative 1e-9 before the ceiling.
         let n = (seconds / t * (1.0 - 1e-9)).ceil();
@@ -178,6 +198,14 @@ pub fn lower_bound(problem: &Problem) -> LowerBound {
         }
     };
     let s = &problem.start;
+    let d = match problem.target.position {
+        Some(x_f) => x_f - s.position,
+        None => {
+            let dv = problem.target.end_velocity() - s.velocity;
+            let seconds = velocity_change_time(dv, l.acceleration, l.jerk, s.acceleration);
+            return lower_bound_beside(problem, samples(seconds), samples);
+        }
+    };
     let seconds = match l.jerk {
         // From rest the jerk limit binds too: the S-curve.
         Some(j_max) if s.velocity == 0.0 && s.acceleration == 0.0 => {
@@ -189,8 +217,18 @@ pub fn lower_bound(problem: &Problem) -> LowerBound {
         }
         None => rigid_body_time(d, s.velocity, v_max, l.acceleration),
     };
+    lower_bound_beside(problem, samples(seconds), samples)
+}
+
+/// The larger of the rigid-body bound (`rigid` samples) and the payload's or the last hoist
+/// move's.
+fn lower_bound_beside(
+    problem: &Problem,
+    rigid: usize,
+    samples: impl Fn(f64) -> usize,
+) -> LowerBound {
     let rigid = LowerBound {
-        samples: samples(seconds),
+        samples: rigid,
         kind: BoundKind::RigidBody,
     };
     // The payload's bound assumes a rope of fixed length (its acceleration is −g θ only
@@ -257,7 +295,7 @@ mod tests {
         // little above 1e-5 rad between samples, so it needs about 2 sqrt(1000 / 1.07e-4)
         // ≈ 6100 s, ten times the 600 s cap.
         let mut p = crate::problem::paper_simulation();
-        p.target.position = 1000.0;
+        p.target.position = Some(1000.0);
         p.limits.swing_angle = 1e-5;
         p.planner.sample_period = 0.003;
         let t = payload_time(&p);

@@ -1,7 +1,8 @@
 //! Search over the horizon: the least `N` whose feasibility LP has a solution (Algorithm 1).
 //!
 //! Feasibility is monotone in `N`: a plan that arrives in `N` samples arrives in `N + 1` by
-//! holding the target at rest one more sample (`G q_f = q_f`, zero input). So the least
+//! holding the target at rest one more sample (`G q_f = q_f`, zero input; for a velocity
+//! target `G q_f` differs from `q_f` only in the position, which is free). So the least
 //! feasible `N*` is found by bracketing and bisection:
 //!
 //! 1. `lo = N_rb − 1` is infeasible, with `N_rb` the rigid-body bound ([`bounds`]);

@@ -92,10 +92,24 @@ impl Secant {
     /// The model, calibrated by one LP on a coarse grid when the horizon is long (solved by
     /// `oracle`'s first backend, counted in its budget).
     pub fn new(problem: &Problem, oracle: &HorizonOracle) -> Result<Self, SearchFailure> {
-        let length = (problem.target.position - problem.start.position).abs();
         let t = problem.planner.sample_period;
+        // A velocity target's margin grows by about `a_max T / |Δv|` a sample, as a
+        // position's by `v_max T / L` at cruise; a swinging start at `v_f` itself needs about
+        // one pendulum period, the change `a_max 2π/w` takes.
+        let (length, cruise_rate) = match problem.target.position {
+            Some(x_f) => {
+                let length = (x_f - problem.start.position).abs();
+                (length, problem.limits.velocity * t / length)
+            }
+            None => {
+                let a_max = problem.limits.acceleration;
+                let period = std::f64::consts::TAU / problem.swing_frequency();
+                let dv = problem.target.end_velocity() - problem.start.velocity;
+                (0.0, a_max * t / dv.abs().max(a_max * period))
+            }
+        };
         let mut this = Secant {
-            cruise_rate: problem.limits.velocity * t / length,
+            cruise_rate,
             length,
             v_max: problem.limits.velocity,
             period: t,
@@ -103,7 +117,7 @@ impl Secant {
             probed: Vec::new(),
             misses: 0,
             before: (0, false),
-            from_rest: problem.start.is_at_rest(),
+            from_rest: problem.start.is_at_rest() && !problem.target.is_velocity(),
             blind: false,
             step: 1,
             calibration_points: 0,
