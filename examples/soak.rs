@@ -147,7 +147,7 @@ fn problem(r: &mut Random, tiny: bool, kinds: Kinds) -> Problem {
         robust(r, &mut p);
     }
     // Drawn after the others for the same reason; not with what a velocity target refuses.
-    let plain = !p.planner.no_overshoot && p.robust.is_none() && !nonlinear;
+    let plain = !p.planner.no_overshoot && !nonlinear;
     if r.chance(kinds.velocity_targets) && plain {
         velocity_target(r, &mut p);
     }

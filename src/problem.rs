@@ -571,22 +571,10 @@ impl Problem {
                 ),
             ));
         }
-        let unsupported = [
-            (
-                self.planner.no_overshoot,
-                "planner.no_overshoot: there is no position to overshoot",
-            ),
-            (
-                self.robust.is_some(),
-                "[robust] yet: the robust rope lengths' residual swing and the free position \
-                 at arrival are not one LP yet",
-            ),
-            (
-                self.planner.model == SwingModel::Nonlinear,
-                "planner.model = \"nonlinear\" yet",
-            ),
-            (self.requirement.is_some(), "[requirement] yet"),
-        ];
+        let unsupported = [(
+            self.planner.no_overshoot,
+            "planner.no_overshoot: there is no position to overshoot",
+        )];
         match unsupported.iter().find(|(used, _)| *used) {
             Some((_, what)) => Err(Error::invalid(
                 "target.velocity",

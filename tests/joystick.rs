@@ -97,6 +97,15 @@ fn dense_lp_feasible(p: &Problem, n: usize) -> bool {
 /// The plan's inputs re-simulated with RK4 on `θ'' = −(g θ + a)/l` (100 steps a sample):
 /// the largest `|θ|`, `|v|` at the samples and the final `(v, θ, ω)`.
 fn resimulate(p: &Problem, inputs: &[f64]) -> (f64, f64, [f64; 3]) {
+    resimulate_on(p, inputs, |theta, a, g| g * theta + a)
+}
+
+/// [`resimulate`] on `l θ'' = −pull(θ, a, g)`.
+fn resimulate_on(
+    p: &Problem,
+    inputs: &[f64],
+    pull: impl Fn(f64, f64, f64) -> f64,
+) -> (f64, f64, [f64; 3]) {
     let (g, l, t) = (
         p.crane.gravity,
         p.crane.rope_length,
@@ -108,7 +117,7 @@ fn resimulate(p: &Problem, inputs: &[f64]) -> (f64, f64, [f64; 3]) {
     const STEPS: usize = 100;
     for &a in inputs {
         for step in 0..STEPS {
-            let f = |_: f64, y: [f64; 3]| [a, y[2], -(g * y[1] + a) / l];
+            let f = |_: f64, y: [f64; 3]| [a, y[2], -pull(y[1], a, g) / l];
             y = rk4_step(f, step as f64, y, t / STEPS as f64);
         }
         swing = swing.max(y[1].abs());
@@ -255,11 +264,6 @@ fn a_target_is_a_position_or_a_velocity_and_a_velocity_refuses_what_needs_a_posi
             Some("line"),
             "target.velocity = 1.0: is not supported with planner.no_overshoot",
         ),
-        (
-            text + "[robust]\nrope_length_min = 4.5\nrope_length_max = 5.5\nresidual_swing = 0.01\n",
-            Some("line"),
-            "target.velocity = 1.0: is not supported with [robust]",
-        ),
     ];
     for (i, (file, _, message)) in cases.iter().enumerate() {
         let path = dir.path().join(format!("case-{i}.toml"));
@@ -272,15 +276,135 @@ fn a_target_is_a_position_or_a_velocity_and_a_velocity_refuses_what_needs_a_posi
         assert_eq!(run.code, Some(2), "{file}\n{}", run.stderr);
         assert!(run.stderr.contains(message), "{}", run.stderr);
     }
-    // simulate needs a position to settle on (yet).
-    let run = craneplan(["simulate", example_path("joystick").to_str().unwrap()]);
-    assert_eq!(run.code, Some(2), "{}", run.stderr);
+}
+
+#[test]
+fn simulated_and_recorded_joystick_moves_arrive_when_they_hold_the_speed() {
+    let file = example_path("joystick");
+    let file = file.to_str().unwrap();
+    // The PD-tracked plan on the force-driven nonlinear crane reaches 1 m/s and holds it.
+    let run = craneplan(["simulate", file, "--controller", "pd", "--format", "json"]);
+    assert_eq!(run.code, Some(0), "{}", run.stderr);
+    let sim = json(&run.stdout);
+    assert_eq!(sim["target"], serde_json::Value::Null);
+    assert_eq!(sim["target_velocity"], 1.0);
+    assert_eq!(sim["final_position_error"], serde_json::Value::Null);
+    assert!((sim["final_velocity"].as_f64().unwrap() - 1.0).abs() < 1e-6);
+    let arrival = sim["arrival_time"].as_f64().unwrap();
+    assert!((arrival - 3.2).abs() < 0.05, "{arrival}");
+    // The plan's own CSV, evaluated, arrives at 3.20 s: 100 % of the minimum.
+    let dir = tempfile::tempdir().unwrap();
+    let csv = dir.path().join("plan.csv");
+    let plan = craneplan(["plan", file, "--format", "csv"]);
+    std::fs::write(&csv, &plan.stdout).unwrap();
+    let evaluate = |csv: &std::path::Path| {
+        craneplan([
+            "evaluate",
+            file,
+            "--trajectory",
+            csv.to_str().unwrap(),
+            "--format",
+            "json",
+        ])
+    };
+    let run = evaluate(&csv);
+    assert_eq!(run.code, Some(0), "{}", run.stderr);
+    let ev = json(&run.stdout);
     assert!(
-        run.stderr
-            .contains("target.velocity = 1: is not supported by simulate yet"),
-        "{}",
-        run.stderr
+        (ev["arrival_time"].as_f64().unwrap() - 3.2).abs() < 1e-9,
+        "{ev}"
     );
+    // The same motion at half the speed (t, x, v only) never arrives at 1 m/s.
+    let mut half = String::from("t,x,v\n");
+    for line in plan.stdout.lines().skip(1) {
+        let cells: Vec<f64> = line.split(',').map(|c| c.parse().unwrap()).collect();
+        half += &format!("{},{},{}\n", cells[0], cells[1] / 2.0, cells[2] / 2.0);
+    }
+    std::fs::write(&csv, half).unwrap();
+    let run = evaluate(&csv);
+    assert_eq!(run.code, Some(1), "{}", run.stderr);
+    assert_eq!(json(&run.stdout)["arrival_time"], serde_json::Value::Null);
+}
+
+#[test]
+fn on_the_nonlinear_pendulum_a_hard_command_ends_at_the_speed_with_no_swing() {
+    // 3 m/s at 3 m/s² on a 2 m rope with 0.3 rad allowed: angles where sin θ ≠ θ.
+    let mut p = example("joystick");
+    p.crane.rope_length = 2.0;
+    p.limits = Limits::new(0.3, 3.0, 3.0);
+    p.target = Target::moving_at(3.0);
+    p.planner.sample_period = 0.02;
+    p.planner.model = craneplan::problem::SwingModel::Nonlinear;
+    let (_, plan) = optimal(&p);
+    // Re-simulated on eq. (1), θ'' = −(g sin θ + a cos θ)/l.
+    let (swing, speed, end) = resimulate_on(&p, &plan.inputs, |theta, a, g| {
+        g * theta.sin() + a * theta.cos()
+    });
+    assert!(swing <= 0.3 * (1.0 + 1e-6), "{swing}");
+    assert!(speed <= 3.0 * (1.0 + 1e-9), "{speed}");
+    assert!((end[0] - 3.0).abs() < 1e-9, "{end:?}");
+    let residual = (end[1].powi(2) + 2.0 / 9.81 * end[2].powi(2)).sqrt();
+    assert!(residual < 1e-5, "residual swing {residual} rad");
+    // The small-angle plan, re-simulated on eq. (1), leaves a swing.
+    let mut linear = p.clone();
+    linear.planner.model = craneplan::problem::SwingModel::Linear;
+    let (_, small) = optimal(&linear);
+    let (_, _, end) = resimulate_on(&linear, &small.inputs, |theta, a, g| {
+        g * theta.sin() + a * theta.cos()
+    });
+    let left = (end[1].powi(2) + 2.0 / 9.81 * end[2].powi(2)).sqrt();
+    assert!(
+        left > 100.0 * residual.max(1e-7),
+        "the small-angle plan leaves {left} rad"
+    );
+}
+
+#[test]
+fn a_required_time_is_answered_with_the_shortfall_of_the_speed_change() {
+    let dir = tempfile::tempdir().unwrap();
+    let text = std::fs::read_to_string(example_path("joystick")).unwrap();
+    for (required, code, expected) in [(3.0, 1, "NOT met"), (3.5, 0, "met, 0.3 s to spare")] {
+        let path = dir.path().join(format!("in-{required}.toml"));
+        let with = format!("[requirement]\narrival_time = {required}\n[planner]\n");
+        std::fs::write(&path, text.replace("[planner]\n", &with)).unwrap();
+        let run = craneplan(["plan", path.to_str().unwrap()]);
+        assert_eq!(run.code, Some(code), "{}", run.stderr);
+        assert!(run.stdout.contains(expected), "{}", run.stdout);
+    }
+}
+
+#[test]
+fn a_rope_known_to_20_percent_reaches_full_speed_with_little_swing_on_every_length() {
+    let mut p = example("joystick");
+    p.robust = Some(craneplan::problem::Robust::new(4.0, 6.0, 0.004));
+    let (_, plan) = optimal(&p);
+    assert!(
+        plan.certificate
+            .infeasibility
+            .as_ref()
+            .unwrap()
+            .farkas
+            .proven
+    );
+    let seconds = plan.certificate.samples as f64 * 0.05;
+    // Slower than the nominal plan's 3.20 s, faster than the ZVD ramp's 2 + 2π √(l/g).
+    let zvd = 2.0 + std::f64::consts::TAU * (5.0f64 / 9.81).sqrt();
+    assert!(seconds > 3.2 && seconds < zvd, "{seconds} s");
+    // On every true length of the range the inputs, re-simulated, end at 1 m/s with at most
+    // the residual swing amplitude √(θ² + (l/g) ω²) and within the swing limit.
+    for i in 0..=20 {
+        let mut true_rope = example("joystick");
+        true_rope.crane.rope_length = 4.0 + 2.0 * i as f64 / 20.0;
+        let (swing, _, end) = resimulate(&true_rope, &plan.inputs);
+        let l = true_rope.crane.rope_length;
+        let residual = (end[1].powi(2) + l / 9.81 * end[2].powi(2)).sqrt();
+        assert!(
+            residual <= 0.004 * (1.0 + 1e-4),
+            "l = {l}: residual {residual}"
+        );
+        assert!(swing <= 0.1 * (1.0 + 1e-6), "l = {l}: swing {swing}");
+        assert!((end[0] - 1.0).abs() < 1e-9);
+    }
 }
 
 /// Random velocity targets on the paper's kind of crane: rope, limits, a start moving and

@@ -429,3 +429,38 @@ fn the_joystick_lines_and_comparison_are_the_code_s() {
     now += "```\n";
     check("joystick", now);
 }
+
+#[test]
+fn the_robust_joystick_lines_are_the_code_s() {
+    let dir = tempfile::tempdir().unwrap();
+    let text = std::fs::read_to_string(example_path("joystick")).unwrap();
+    let path = dir.path().join("joystick-robust.toml");
+    let robust =
+        "\n[robust]\nrope_length_min = 4.0\nrope_length_max = 6.0\nresidual_swing = 0.004\n";
+    std::fs::write(&path, text + robust).unwrap();
+    let file = path.to_str().unwrap();
+    let plan = craneplan(["plan", file]);
+    assert_eq!(plan.code, Some(0), "{}", plan.stderr);
+    let compare = craneplan(["compare", file]);
+    assert_eq!(compare.code, Some(0), "{}", compare.stderr);
+    let mut now = String::from("```text\n");
+    for line in plan.stdout.lines().filter(|l| {
+        ["  arrival time", "  rope lengths"]
+            .iter()
+            .any(|p| l.starts_with(p))
+    }) {
+        now += line;
+        now += "\n";
+    }
+    now += "\n";
+    for line in compare.stdout.lines().filter(|l| {
+        ["method", "minimum-time plan", "ZVD shaper"]
+            .iter()
+            .any(|p| l.starts_with(p))
+    }) {
+        now += line;
+        now += "\n";
+    }
+    now += "```\n";
+    check("joystick-robust", now);
+}

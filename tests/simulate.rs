@@ -363,7 +363,7 @@ fn an_impulse_is_rejected_as_the_closed_form_error_dynamics_say() {
         (arrival - quiet.arrival_time.unwrap()).abs() < 0.02,
         "{arrival}"
     );
-    assert!(sim.final_position_error.abs() < 1e-9);
+    assert!(sim.final_position_error.unwrap().abs() < 1e-9);
 }
 
 #[test]
@@ -378,15 +378,16 @@ fn a_step_force_leaves_the_steady_error_force_over_kp() {
         let sim = run(&problem, &setup, pd());
         let kp = sim.gains.unwrap().kp;
         let expected = force / kp;
-        let rel = (sim.final_position_error / expected - 1.0).abs();
+        let rel = (sim.final_position_error.unwrap() / expected - 1.0).abs();
         eprintln!(
             "step {force} N: steady error {} m, F/kp {expected} m, arrival {:?}",
-            sim.final_position_error, sim.arrival_time
+            sim.final_position_error.unwrap(),
+            sim.arrival_time
         );
         assert!(
             rel < 1e-6,
             "{force} N: steady error {} m vs F/kp = {expected} m",
-            sim.final_position_error
+            sim.final_position_error.unwrap()
         );
         assert!(sim.final_velocity.abs() < 1e-9);
         assert!(sim.max_tracking_error >= expected.abs() * (1.0 - 1e-6));
@@ -408,7 +409,7 @@ fn a_step_force_leaves_the_steady_error_force_over_kp() {
     let (late, late_setup) = with_disturbance(DisturbanceKind::Step, 9.0, 2.0, 0.05);
     let sim = run(&late, &late_setup, pd());
     assert!(sim.end_time >= 9.0 + sim.settle_window);
-    assert!((sim.final_position_error * sim.gains.unwrap().kp / 2.0 - 1.0).abs() < 1e-6);
+    assert!((sim.final_position_error.unwrap() * sim.gains.unwrap().kp / 2.0 - 1.0).abs() < 1e-6);
     // Open loop, the trolley follows the plan whatever pushes it; a note says so.
     let open = run(&late, &late_setup, open_loop());
     assert!(

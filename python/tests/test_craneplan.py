@@ -245,3 +245,21 @@ def test_binding_sensitivity_and_requirement_are_the_command_lines(cli, tmp_path
     assert plan.status == "optimal"
     assert plan.requirement["met"] is False and plan.requirement["proven"] is True
     assert 0.03 < plan.requirement["shortfall"] < 0.06
+
+
+def test_a_velocity_target_ends_at_the_speed_with_the_swing_at_rest():
+    tables = paper_tables()
+    tables["target"] = {"velocity": 2.0}
+    problem = craneplan.Problem.from_dict(tables)
+    assert problem.to_dict()["target"] == {"velocity": 2.0}
+    assert "m/s" in repr(problem)
+    plan = craneplan.plan(problem)
+    assert plan.status == "optimal"
+    assert plan.certificate["farkas"]["proven"]
+    tr = plan.trajectory
+    assert tr["v"][-1] == pytest.approx(2.0, abs=1e-9)
+    assert abs(tr["theta"][-1]) < 1e-9 and abs(tr["omega"][-1]) < 1e-9
+    # Not both kinds of target at once.
+    tables["target"]["position"] = 10.0
+    with pytest.raises(craneplan.ProblemError, match="cannot be given with target.position"):
+        craneplan.Problem.from_dict(tables)

@@ -16,6 +16,53 @@
 
 use crate::crane::model::{ModelKind, OMEGA, THETA, V, X};
 
+/// A set of state components (indices below [`Components::CAPACITY`]), as a bit mask.
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Default)]
+pub struct Components(u64);
+
+impl Components {
+    /// The largest index a set can hold, plus one. A state has at most `2 + 2 M + 1`
+    /// components, `M ≤ 13` blocks (the robust plan's lengths).
+    pub const CAPACITY: usize = 64;
+
+    /// No component.
+    pub fn none() -> Self {
+        Components(0)
+    }
+
+    /// The components `range`.
+    pub fn range(range: std::ops::Range<usize>) -> Self {
+        range.fold(Self::none(), Self::with)
+    }
+
+    /// This set and component `i`.
+    ///
+    /// # Panics
+    /// When `i` is not below [`Components::CAPACITY`].
+    pub fn with(self, i: usize) -> Self {
+        assert!(
+            i < Self::CAPACITY,
+            "component {i} beyond the set's capacity"
+        );
+        Components(self.0 | 1 << i)
+    }
+
+    /// Whether component `i` is in the set.
+    pub fn contains(&self, i: usize) -> bool {
+        i < Self::CAPACITY && self.0 >> i & 1 == 1
+    }
+
+    /// How many components the set holds.
+    pub fn len(&self) -> usize {
+        self.0.count_ones() as usize
+    }
+
+    /// Whether the set is empty.
+    pub fn is_empty(&self) -> bool {
+        self.0 == 0
+    }
+}
+
 /// The indices of a state vector with `blocks` pendulum blocks.
 #[derive(Debug, Clone, Copy, PartialEq, Eq)]
 pub struct StateLayout {
@@ -27,7 +74,7 @@ pub struct StateLayout {
     /// model lengths besides the nominal); 0 for every other model.
     pub free_blocks: usize,
     /// Whether the position is free at arrival (a velocity target: the move ends at a speed,
-    /// wherever that is); never together with free blocks.
+    /// wherever that is).
     pub free_position: bool,
 }
 
@@ -69,15 +116,15 @@ impl StateLayout {
     }
 
     /// The state components not held at the target at arrival: the position for a velocity
-    /// target ([`StateLayout::free_position`]), else the angles and rates of the last
+    /// target ([`StateLayout::free_position`]) and the angles and rates of the last
     /// [`StateLayout::free_blocks`] blocks (empty for every model but the robust one).
-    pub fn free_at_arrival(&self) -> std::ops::Range<usize> {
-        if self.free_position {
-            debug_assert_eq!(self.free_blocks, 0, "one free range at arrival");
-            return X..X + 1;
-        }
+    pub fn free_at_arrival(&self) -> Components {
         let first = self.blocks - self.free_blocks;
-        THETA + 2 * first..THETA + 2 * self.blocks
+        let blocks = Components::range(THETA + 2 * first..THETA + 2 * self.blocks);
+        match self.free_position {
+            true => blocks.with(X),
+            false => blocks,
+        }
     }
 
     /// The trolley position `x` (m).

@@ -152,6 +152,8 @@ pub struct Context {
     pub rows: usize,
     /// First and last `t` (s).
     pub span: (f64, f64),
+    /// The velocity target `v_f` (m/s), when the move ends at a speed (its position free).
+    pub target_velocity: Option<f64>,
 }
 
 /// The verdict on a recording. The JSON field names are an interface (see
@@ -417,6 +419,7 @@ pub fn evaluate_with_plan(
             sample_period: problem.planner.sample_period,
             rows: n,
             span: (r.t[0], r.t[n - 1]),
+            target_velocity: problem.target.velocity,
         },
     })
 }

@@ -96,7 +96,7 @@ use crate::numbers;
 use crate::planner::plan::{plan_with, Plan};
 use crate::planner::settings::PlanSettings;
 use crate::planner::verify::LIMIT_TOLERANCE;
-use crate::problem::{Limits, Problem, RopeProfile, SwingModel};
+use crate::problem::{Limits, Problem, RopeProfile, SwingModel, Target};
 use controller::{DisturbanceForce, Pd};
 use double_plant::DoublePlant;
 use dynamics::Plant;
@@ -176,8 +176,8 @@ pub struct Simulation {
     pub limits_kept: LimitsKept,
     /// It keeps every limit and arrives.
     pub passed: bool,
-    /// `x − x_f` at the end of the window (m).
-    pub final_position_error: f64,
+    /// `x − x_f` at the end of the window (m); `None` for a velocity target.
+    pub final_position_error: Option<f64>,
     /// `v` at the end of the window (m/s).
     pub final_velocity: f64,
     /// The PD gains used (`None` open loop).
@@ -198,8 +198,11 @@ pub struct Simulation {
     pub position_tolerance: f64,
     /// Arrival tolerance on the velocity (m/s).
     pub velocity_tolerance: f64,
-    /// The problem's target `x_f` (m).
-    pub target: f64,
+    /// The problem's target `x_f` (m); `None` for a velocity target.
+    pub target: Option<f64>,
+    /// The problem's target velocity `v_f` (m/s), for a velocity target.
+    #[serde(skip_serializing_if = "Option::is_none")]
+    pub target_velocity: Option<f64>,
     /// The problem's limits (the plan keeps them on the linear model).
     pub limits: Limits,
     /// Remarks on the run.
@@ -327,7 +330,10 @@ struct Grid {
 
 /// What the run measures as it goes.
 struct Recorder<'a> {
-    target: f64,
+    /// `x_f`, or `None` for a velocity target.
+    target: Option<f64>,
+    /// `v_f`: 0, or the velocity target.
+    end_velocity: f64,
     /// The rope's profile, recorded at every sample, with hoisting.
     hoisting: Option<&'a RopeProfile>,
     max_swing: f64,
@@ -340,13 +346,19 @@ struct Recorder<'a> {
 }
 
 impl<'a> Recorder<'a> {
-    fn new(target: f64, capacity: usize, double: bool, hoisting: Option<&'a RopeProfile>) -> Self {
+    fn new(
+        target: &Target,
+        capacity: usize,
+        double: bool,
+        hoisting: Option<&'a RopeProfile>,
+    ) -> Self {
         let mut run = Trajectory::with_capacity(capacity, false);
         if hoisting.is_some() {
             run = run.with_rope_columns();
         }
         Recorder {
-            target,
+            target: target.position,
+            end_velocity: target.end_velocity(),
             hoisting,
             max_swing: 0.0,
             max_tracking_error: 0.0,
@@ -376,8 +388,10 @@ impl<'a> Recorder<'a> {
         self.max_tracking_error = self.max_tracking_error.max((o.x - o.x_ref).abs());
         self.max_velocity = self.max_velocity.max(o.v.abs());
         self.max_acceleration = self.max_acceleration.max(o.a.abs());
-        let arrived =
-            (o.x - self.target).abs() <= POSITION_TOLERANCE && o.v.abs() <= VELOCITY_TOLERANCE;
+        let arrived = self
+            .target
+            .is_none_or(|x_f| (o.x - x_f).abs() <= POSITION_TOLERANCE)
+            && (o.v - self.end_velocity).abs() <= VELOCITY_TOLERANCE;
         self.arrival.record(t, arrived);
         self.last = Some(*o);
     }
@@ -466,7 +480,12 @@ fn at_rest_after(trajectory: &Trajectory, period: f64, until: f64) -> Trajectory
     let length = tr.rope_length.as_ref().map(|l| l[last]);
     let count = (until / period - 1e-9).ceil().max(0.0) as usize + 1;
     for k in tr.t.len()..count {
-        tr.push(crate::numbers::grid_time(k, period), &rest, 0.0);
+        // A velocity target's end keeps its speed.
+        let held = CraneState {
+            x: rest.x + rest.v * (k - last) as f64 * period,
+            ..rest
+        };
+        tr.push(crate::numbers::grid_time(k, period), &held, 0.0);
         if let Some(length) = length {
             tr.push_rope(length, 0.0);
         }
@@ -485,14 +504,6 @@ pub fn simulate_trajectory(
     problem.validate()?;
     setup.validate()?;
     options.validate()?;
-    if let Some(v_f) = problem.target.velocity {
-        return Err(Error::invalid(
-            "target.velocity",
-            crate::numbers::approx(v_f),
-            "is not supported by simulate yet: the closed loop settles on a position to arrive \
-             at (m/s)",
-        ));
-    }
     let crane = &problem.crane;
     let double = DoublePendulum::of(crane);
     let (l, g) = (crane.rope_length, crane.gravity);
@@ -584,8 +595,7 @@ pub fn simulate_trajectory(
         steps,
     };
     let end_time = crate::numbers::grid_time(samples, period);
-    let target = problem.reference_position();
-    let mut rec = Recorder::new(target, samples + 1, double.is_some(), hoisting);
+    let mut rec = Recorder::new(&problem.target, samples + 1, double.is_some(), hoisting);
     let s0 = (trajectory.x[0], trajectory.v[0]);
     let (th0, om0) = (trajectory.theta[0], trajectory.omega[0]);
     // The payload's start on the double pendulum (0 on a single pendulum).
@@ -701,9 +711,11 @@ pub fn simulate_trajectory(
         }
     };
 
-    if last.v.abs() > VELOCITY_TOLERANCE || last.a.abs() > 1e-6 {
+    // Under a trolley at constant speed the pendulum swings as under one at rest.
+    let v_f = problem.target.end_velocity();
+    if (last.v - v_f).abs() > VELOCITY_TOLERANCE || last.a.abs() > 1e-6 {
         notes.push(format!(
-            "the trolley is still moving at the end (v = {} m/s, a = {} m/s^2): the \
+            "the trolley is still changing speed at the end (v = {} m/s, a = {} m/s^2): the \
              residual swing is not that of a free swing",
             numbers::sci(last.v, 4),
             numbers::sci(last.a, 4)
@@ -741,7 +753,7 @@ pub fn simulate_trajectory(
         max_acceleration: rec.max_acceleration,
         limits_kept,
         passed: limits_kept.all() && rec.arrival.time().is_some(),
-        final_position_error: last.x - target,
+        final_position_error: problem.target.position.map(|x_f| last.x - x_f),
         final_velocity: last.v,
         gains,
         disturbance: disturbance.0,
@@ -752,7 +764,8 @@ pub fn simulate_trajectory(
         end_time,
         position_tolerance: POSITION_TOLERANCE,
         velocity_tolerance: VELOCITY_TOLERANCE,
-        target,
+        target: problem.target.position,
+        target_velocity: problem.target.velocity,
         limits: problem.limits,
         notes,
         trajectory: rec.samples,

@@ -40,11 +40,18 @@ pub fn evaluation_table(ev: &Evaluation) -> String {
         [] => "none".to_string(),
         names => names.join(", "),
     };
-    let tolerances = format!(
-        "{} m of the target and {} m/s of rest",
-        approx(ev.position_tolerance),
-        approx(ev.velocity_tolerance)
-    );
+    let tolerances = match cx.target_velocity {
+        None => format!(
+            "{} m of the target and {} m/s of rest",
+            approx(ev.position_tolerance),
+            approx(ev.velocity_tolerance)
+        ),
+        Some(v_f) => format!(
+            "{} m/s of the target velocity {} m/s",
+            approx(ev.velocity_tolerance),
+            approx(v_f)
+        ),
+    };
     let mut lines = vec![
         format!(
             "craneplan: evaluation of a recorded motion ({} rows, t = {} to {} s; derived: {derived})",

@@ -5,11 +5,12 @@
 //! `pendulum` (`nonlinear` or `linear`), `planned_arrival_time`, `arrival_time` (`null` when
 //! the trolley is not within the tolerances at the end), `max_swing`, `residual_swing`,
 //! `max_tracking_error`, `max_velocity`, `max_acceleration`, `limits_kept` (`{swing,
-//! velocity, acceleration}`), `final_position_error`, `final_velocity`, `gains` (`{kp, kd,
+//! velocity, acceleration}`), `final_position_error` (`null` for a velocity target),
+//! `final_velocity`, `gains` (`{kp, kd,
 //! source}` with `source` `problem` or `default`; `null` open loop), `disturbance` (as in the
 //! problem file, `null` when none is applied), `sample_period`, `step`, `steps_per_sample`,
-//! `settle_window`, `end_time`, `position_tolerance`, `velocity_tolerance`, `target`,
-//! `limits`, `notes`, and `trajectory` with equal-length arrays
+//! `settle_window`, `end_time`, `position_tolerance`, `velocity_tolerance`, `target`
+//! (`null` for a velocity target, which adds `target_velocity`), `limits`, `notes`, and `trajectory` with equal-length arrays
 //! `t, x, v, theta, omega, a, x_ref` at the plan's sample instants. SI units, radians.
 //! Without a plan the document is `{craneplan_version, status, message}`.
 //!
@@ -104,11 +105,18 @@ pub fn simulation_table(sim: &Simulation) -> String {
         (SwingModel::Nonlinear, true) => "nonlinear double pendulum",
         (SwingModel::Linear, true) => "linearized double pendulum",
     };
-    let tolerances = format!(
-        "{} m of the target and {} m/s of rest",
-        approx(sim.position_tolerance),
-        approx(sim.velocity_tolerance)
-    );
+    let tolerances = match sim.target_velocity {
+        None => format!(
+            "{} m of the target and {} m/s of rest",
+            approx(sim.position_tolerance),
+            approx(sim.velocity_tolerance)
+        ),
+        Some(v_f) => format!(
+            "{} m/s of the target velocity {} m/s",
+            approx(sim.velocity_tolerance),
+            approx(v_f)
+        ),
+    };
     let lim = &sim.limits;
     let kept = &sim.limits_kept;
     let broken: Vec<&str> = [
@@ -172,11 +180,17 @@ pub fn simulation_table(sim: &Simulation) -> String {
             "  max tracking err. {} m  (max |x - x_d|)",
             sci(sim.max_tracking_error, 3)
         ),
-        format!(
-            "  at the end        x - x_f = {} m, v = {} m/s",
-            sci(sim.final_position_error, 3),
-            sci(sim.final_velocity, 3)
-        ),
+        match (sim.final_position_error, sim.target_velocity) {
+            (Some(error), _) => format!(
+                "  at the end        x - x_f = {} m, v = {} m/s",
+                sci(error, 3),
+                sci(sim.final_velocity, 3)
+            ),
+            (None, v_f) => format!(
+                "  at the end        v - v_f = {} m/s",
+                sci(sim.final_velocity - v_f.unwrap_or(0.0), 3)
+            ),
+        },
     ];
     if let Some(d) = &sim.disturbance {
         let kind = match d.kind {

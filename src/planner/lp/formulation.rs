@@ -268,10 +268,7 @@ impl HorizonLp {
                 stages: Some(StageLayout {
                     horizon,
                     state_dim: n,
-                    free_at_arrival: {
-                        let free = layout.free_at_arrival();
-                        (free.start, free.end)
-                    },
+                    free_at_arrival: layout.free_at_arrival(),
                 }),
             },
             variable_bounds: Vec::new(),
@@ -365,7 +362,7 @@ impl HorizonLp {
             let (g, h) = (dynamics.g(k), dynamics.h(k));
             let offset = dynamics.deviation_offset(k, &self.origin);
             for i in 0..n {
-                if k + 1 == horizon && self.layout.free_at_arrival().contains(&i) {
+                if k + 1 == horizon && self.layout.free_at_arrival().contains(i) {
                     continue;
                 }
                 let mut rhs = if k == 0 { deviation0[i] / s[i] } else { 0.0 };
@@ -400,10 +397,10 @@ impl HorizonLp {
     /// each row sits on step `N − 1`; each is divided by `ρ` and relaxed by `t ρ` in the
     /// margin LP, like a limit.
     fn add_residual_rows(&mut self, problem: &Problem, dynamics: Dynamics) {
-        let (Some(robust), free) = (&problem.robust, self.layout.free_at_arrival()) else {
+        let Some(robust) = &problem.robust else {
             return;
         };
-        if free.is_empty() {
+        if self.layout.free_blocks == 0 {
             return;
         }
         let (n, last) = (self.state_dim, self.horizon - 1);

@@ -19,6 +19,7 @@
 //! verification ([`crate::planner::verify`]).
 
 use super::formulation::Dynamics;
+use crate::crane::layout::Components;
 use nalgebra::{DMatrix, DVector};
 
 /// `W` counts as singular when its singular values span more than `1 / STEERABLE`.
@@ -36,9 +37,9 @@ pub fn land(
     state_scale: &[f64],
     input_scale: f64,
     inputs: &mut [f64],
-    free: std::ops::Range<usize>,
+    free: Components,
 ) {
-    let held: Vec<usize> = (0..start.len()).filter(|i| !free.contains(i)).collect();
+    let held: Vec<usize> = (0..start.len()).filter(|&i| !free.contains(i)).collect();
     let (dim, n) = (start.len(), held.len());
     let horizon = inputs.len();
     let unscale = DVector::from_iterator(n, held.iter().map(|&i| 1.0 / state_scale[i]));
@@ -145,7 +146,7 @@ mod tests {
             &scales,
             1.0,
             &mut inputs,
-            0..0,
+            Components::none(),
         );
         let mut q = start.clone();
         for &u in &inputs {
@@ -185,7 +186,7 @@ mod tests {
             &[1.0, 1.0, 0.1, 0.3],
             1.0,
             &mut inputs,
-            0..0,
+            Components::none(),
         );
         assert!((run(&inputs) - &target).amax() < 1e-12);
     }
@@ -206,7 +207,7 @@ mod tests {
             &[1.0; 4],
             1.0,
             &mut inputs,
-            0..0,
+            Components::none(),
         );
         assert_eq!(inputs, vec![0.5, -0.5]);
     }

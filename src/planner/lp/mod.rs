@@ -24,6 +24,7 @@ pub mod intersample;
 pub(crate) mod landing;
 pub mod structured;
 
+use crate::crane::layout::Components;
 use crate::planner::settings::Observer;
 pub use clarabel_backend::ClarabelBackend;
 pub use formulation::HorizonLp;
@@ -140,32 +141,32 @@ pub struct StageLayout {
     pub horizon: usize,
     /// State dimension `n`.
     pub state_dim: usize,
-    /// The components `start .. end` of `q_N` that are free (`0 .. 0`: none).
-    pub free_at_arrival: (usize, usize),
+    /// The components of `q_N` that are free.
+    pub free_at_arrival: Components,
 }
 
 impl StageLayout {
     /// Whether component `i` of `q_N` is free.
     pub fn free(&self, i: usize) -> bool {
-        (self.free_at_arrival.0..self.free_at_arrival.1).contains(&i)
+        self.free_at_arrival.contains(i)
     }
 
     /// The number of dynamics rows: `N n` less the free components.
     pub fn dynamics_rows(&self) -> usize {
-        self.horizon * self.state_dim - (self.free_at_arrival.1 - self.free_at_arrival.0)
+        self.horizon * self.state_dim - self.free_at_arrival.len()
     }
 
     /// Step `k` and component `i` of dynamics row `r`.
     pub fn dynamics_row(&self, r: usize) -> (usize, usize) {
         let n = self.state_dim;
-        let (k, i) = (r / n, r % n);
-        let (start, end) = self.free_at_arrival;
-        if k + 1 < self.horizon || i < start {
-            (k, i)
-        } else {
-            // In the last step the free components have no rows.
-            (self.horizon - 1, i + (end - start))
+        let last = (self.horizon - 1) * n;
+        if r < last {
+            return (r / n, r % n);
         }
+        // In the last step the free components have no rows: row `last + j` is the `j`-th
+        // held component.
+        let held = (0..n).filter(|&i| !self.free(i)).nth(r - last);
+        (self.horizon - 1, held.unwrap_or(n + r - last))
     }
 }
 

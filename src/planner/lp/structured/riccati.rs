@@ -236,8 +236,7 @@ where
         }
         // A free component of ζ_N has no condition: its row and column are 0 (its rows of
         // A_{N−1}, B_{N−1} are), and the pinned 1 makes its multiplier 0.
-        let (start, end) = lp.free_at_arrival;
-        for i in start..end {
+        for i in (0..n).filter(|&i| lp.free_at_arrival.contains(i)) {
             schur.row_mut(i + 1).fill(0.0);
             schur.column_mut(i + 1).fill(0.0);
             schur[(i + 1, i + 1)] = 1.0;
@@ -427,6 +426,7 @@ where
 #[cfg(test)]
 mod tests {
     use super::*;
+    use crate::crane::layout::Components;
     use nalgebra::{Const, DMatrix, U1};
 
     /// Deterministic numbers in (−1, 1).
@@ -445,7 +445,7 @@ mod tests {
 
     /// A small random step problem of state dimension `dim`: stage Hessians `Σ σ a aᵀ`
     /// over random rows.
-    fn problem<D: Dim>(dim: D, horizon: usize, seed: u64, free: (usize, usize)) -> Problem<D>
+    fn problem<D: Dim>(dim: D, horizon: usize, seed: u64, free: Components) -> Problem<D>
     where
         DefaultAllocator: Space<D>,
     {
@@ -475,7 +475,7 @@ mod tests {
         };
         // The free components of ζ_N have no rows in the last step (as `StageLp::read` leaves
         // them).
-        for i in free.0..free.1 {
+        for i in (0..dim.value()).filter(|&i| free.contains(i)) {
             lp.a[horizon - 1].row_mut(i).fill(0.0);
             lp.b[horizon - 1][i] = 0.0;
         }
@@ -503,7 +503,9 @@ mod tests {
             })
             .collect();
         let mut e: Vec<Vector<D>> = (0..horizon).map(|_| vector(&mut rnd)).collect();
-        e[horizon - 1].rows_mut(free.0, free.1 - free.0).fill(0.0);
+        for i in (0..dim.value()).filter(|&i| free.contains(i)) {
+            e[horizon - 1][i] = 0.0;
+        }
         (lp, hess, g, rnd.next(), e)
     }
 
@@ -513,7 +515,7 @@ mod tests {
     where
         DefaultAllocator: Space<D>,
     {
-        kkt_residual_free(dim, horizon, seed, (0, 0))
+        kkt_residual_free(dim, horizon, seed, Components::none())
     }
 
     /// [`kkt_residual`] with the components `free` of `ζ_N` free: the dense system has no
@@ -522,7 +524,7 @@ mod tests {
         dim: D,
         horizon: usize,
         seed: u64,
-        free: (usize, usize),
+        free: Components,
     ) -> (f64, Vec<f64>)
     where
         DefaultAllocator: Space<D>,
@@ -538,7 +540,7 @@ mod tests {
         g: Vec<Stage<D>>,
         g_t: f64,
         e: Vec<Vector<D>>,
-        free: (usize, usize),
+        free: Components,
     ) -> (f64, Vec<f64>)
     where
         DefaultAllocator: Space<D>,
@@ -575,7 +577,7 @@ mod tests {
             }
             for (i, &offset) in e[k].iter().enumerate() {
                 let row = nv + 1 + k * n + i;
-                if k + 1 == horizon && (free.0..free.1).contains(&i) {
+                if k + 1 == horizon && free.contains(i) {
                     kkt[(row, row)] = 1.0;
                     continue;
                 }
@@ -649,9 +651,16 @@ mod tests {
 
     #[test]
     fn the_riccati_step_solves_the_kkt_system_with_a_partly_free_terminal_state() {
-        // A robust LP's ζ_N: the drive and the nominal block held, the other blocks free.
-        for (n, free, horizon, seed) in [(6, (4, 6), 8, 9), (9, (4, 8), 12, 10), (5, (2, 4), 6, 11)]
-        {
+        // A robust LP's ζ_N: the drive and the nominal block held, the other blocks free;
+        // with a velocity target the position free too.
+        let blocks = |r: std::ops::Range<usize>| Components::range(r);
+        for (n, free, horizon, seed) in [
+            (6, blocks(4..6), 8, 9),
+            (9, blocks(4..8), 12, 10),
+            (5, blocks(2..4), 6, 11),
+            (6, blocks(0..1), 8, 12),
+            (9, blocks(4..8).with(0), 12, 13),
+        ] {
             let (worst, values) = kkt_residual_free(Dyn(n), horizon, seed, free);
             assert!(
                 worst < 1e-12,
@@ -660,7 +669,9 @@ mod tests {
             // ν_{N−1} of a free component is 0.
             let nu_last = &values[values.len() - n..];
             assert!(
-                nu_last[free.0..free.1].iter().all(|v| *v == 0.0),
+                (0..n)
+                    .filter(|&i| free.contains(i))
+                    .all(|i| nu_last[i] == 0.0),
                 "{nu_last:?}"
             );
         }
@@ -671,13 +682,13 @@ mod tests {
         // A robust LP's A: a drive block and uncoupled 2×2 blocks (about 2 nonzeros per
         // column), at n = 10 with the last 4 components free; the step through the nonzeros
         // equals the dense one and solves the KKT system.
-        let (n, horizon, free) = (10, 14, (6, 10));
+        let (n, horizon, free) = (10, 14, Components::range(6..10));
         let (mut lp, hess, g, g_t, e) = problem(Dyn(n), horizon, 12, free);
         for (k, a) in lp.a.iter_mut().enumerate() {
             let keep = |i: usize, j: usize| i == j || (i / 2 == j / 2) || (i == 0 && j == 1);
             for i in 0..n {
                 for j in 0..n {
-                    if !keep(i, j) || (k + 1 == horizon && (free.0..free.1).contains(&i)) {
+                    if !keep(i, j) || (k + 1 == horizon && free.contains(i)) {
                         a[(i, j)] = 0.0;
                     }
                 }

@@ -13,6 +13,7 @@
 //! for every other size (one heap allocation per temporary, little against the `O(n³)`
 //! work of a stage at the sizes that need it).
 
+use crate::crane::layout::Components;
 use crate::planner::lp::{FeasibilityLp, StageFormError, StageLayout};
 use nalgebra::allocator::Allocator;
 use nalgebra::{DefaultAllocator, Dim, OMatrix, OVector, U1};
@@ -98,9 +99,9 @@ where
     pub stage_start: Vec<usize>,
     /// The LP's index of each row.
     pub order: Vec<usize>,
-    /// The components of `ζ_N` not held at 0 (`start .. end`; [`StageLayout`]): `A_{N−1}`,
-    /// `B_{N−1}` and `c_{N−1}` are 0 in their rows, and their terminal multipliers are 0.
-    pub free_at_arrival: (usize, usize),
+    /// The components of `ζ_N` not held at 0 ([`StageLayout`]): `A_{N−1}`, `B_{N−1}` and
+    /// `c_{N−1}` are 0 in their rows, and their terminal multipliers are 0.
+    pub free_at_arrival: Components,
     /// The entries `(i, j)` where any `A_k` is nonzero, when they are few enough for the
     /// Riccati step to use them ([`sparse_pattern`]); `None`: the products are dense.
     pub a_pattern: Option<Vec<(usize, usize)>>,
@@ -292,14 +293,14 @@ where
     /// The multipliers of the LP's dynamics rows from the stage multipliers `ν_k` (the free
     /// components of the last step have no rows).
     pub fn dynamics_multipliers(&self, nu: &[Vector<D>]) -> Vec<f64> {
-        let (start, end) = self.free_at_arrival;
+        let free = self.free_at_arrival;
         let last = self.horizon - 1;
         nu.iter()
             .enumerate()
             .flat_map(|(k, v)| {
                 v.iter()
                     .enumerate()
-                    .filter(move |(i, _)| k < last || !(start..end).contains(i))
+                    .filter(move |(i, _)| k < last || !free.contains(*i))
                     .map(|(_, x)| *x)
             })
             .collect()
