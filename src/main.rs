@@ -43,10 +43,17 @@ fn main() -> ExitCode {
         Command::Simulate {
             file,
             controller,
+            replan_period,
             format,
             output,
             planning,
-        } => commands::simulate_plan(&file, controller, format, &output, &planning),
+        } => commands::simulate_plan(
+            &file,
+            (controller, replan_period),
+            format,
+            &output,
+            &planning,
+        ),
         Command::Batch {
             source,
             jobs,

@@ -173,7 +173,7 @@ pub const SCHEMA: &[Table] = &[
                 "kg",
                 Range::Positive,
                 "7.0",
-                "kg; default 7; simulate --controller pd only",
+                "kg; default 7; simulate --controller pd or replan only",
             ),
             number(
                 "payload_mass",
@@ -181,7 +181,7 @@ pub const SCHEMA: &[Table] = &[
                 "kg",
                 Range::Positive,
                 "1.0",
-                "kg; required with rigging_length; else default 1, simulate --controller pd only",
+                "kg; required with rigging_length; else default 1, simulate --controller pd or replan only",
             ),
             number(
                 "friction",
@@ -189,7 +189,7 @@ pub const SCHEMA: &[Table] = &[
                 "N s/m",
                 Range::NonNegative,
                 "5.0",
-                "N s/m, >= 0; default 5; simulate --controller pd only",
+                "N s/m, >= 0; default 5; simulate --controller pd or replan only",
             ),
         ],
     },
@@ -457,9 +457,11 @@ pub const SCHEMA: &[Table] = &[
             Key {
                 name: "kind",
                 required: true,
-                kind: Kind::Choice(&["impulse", "step"]),
+                kind: Kind::Choice(&["impulse", "step", "gust"]),
                 example: "\"impulse\"",
-                doc: "\"impulse\" (a pulse) or \"step\" (a constant force from `time` on)",
+                doc: "\"impulse\" (a pulse on the trolley), \"step\" (a constant force on the \
+                      trolley from `time` on) or \"gust\" (a pulse on the payload, horizontal, \
+                      where wind acts)",
             },
             number("time", true, "s", Range::NonNegative, "2.0", "s, >= 0"),
             number("force", true, "N", Range::Any, "20.0", "N"),
@@ -469,7 +471,7 @@ pub const SCHEMA: &[Table] = &[
                 "s",
                 Range::Positive,
                 "0.05",
-                "s, impulse only; default 0.05",
+                "s, impulse and gust only; default 0.05",
             ),
         ],
     },
@@ -595,7 +597,7 @@ pub fn reference_toml() -> String {
             false => format!("[{}]", t.name),
         };
         let note = match (t.required, t.simulation_only, t.repeated) {
-            (_, true, _) => "optional; simulate --controller pd only",
+            (_, true, _) => "optional; simulate --controller pd or replan only",
             (false, false, true) => "optional; any number, in time order, not overlapping",
             (false, false, false) => "optional",
             (true, false, _) => "",

@@ -464,3 +464,64 @@ fn the_robust_joystick_lines_are_the_code_s() {
     now += "```\n";
     check("joystick-robust", now);
 }
+
+#[test]
+fn the_replanning_table_is_the_code_s() {
+    let dir = tempfile::tempdir().unwrap();
+    let text = std::fs::read_to_string(example_path("paper-simulation")).unwrap();
+    let mut now = String::from(
+        "| disturbance | controller | arrival (s) | max \\|θ\\| (rad) | residual swing (rad) | replans | relaxed |\n\
+         | --- | --- | --- | --- | --- | --- | --- |\n",
+    );
+    for (name, table) in [
+        (
+            "impulse on the trolley, 20 N for 0.05 s",
+            "kind = \"impulse\"\ntime = 2.0\nforce = 20.0\nduration = 0.05\n",
+        ),
+        (
+            "gust on the payload, 0.5 N for 0.5 s",
+            "kind = \"gust\"\ntime = 2.0\nforce = 0.5\nduration = 0.5\n",
+        ),
+    ] {
+        let path = dir.path().join("disturbed.toml");
+        std::fs::write(&path, format!("{text}\n[disturbance]\n{table}")).unwrap();
+        for controller in ["pd", "replan"] {
+            let file = path.to_str().unwrap();
+            let run = craneplan([
+                "simulate",
+                file,
+                "--controller",
+                controller,
+                "--format",
+                "json",
+            ]);
+            let sim = json(&run.stdout);
+            let relaxed = sim["notes"]
+                .as_array()
+                .unwrap()
+                .iter()
+                .filter_map(|n| {
+                    n.as_str()?
+                        .split(" replans were made within")
+                        .next()?
+                        .parse::<usize>()
+                        .ok()
+                })
+                .next();
+            now += &format!(
+                "| {name} | {controller} | {} | {} | {} | {} | {} |\n",
+                fixed(number(&sim, &["arrival_time"]), 3),
+                fixed(number(&sim, &["max_swing"]), 6),
+                sci(number(&sim, &["residual_swing"]), 2),
+                sim["replans"]
+                    .as_u64()
+                    .map_or("-".to_string(), |n| n.to_string()),
+                match controller {
+                    "pd" => "-".to_string(),
+                    _ => relaxed.unwrap_or(0).to_string(),
+                },
+            );
+        }
+    }
+    check("replan", now);
+}

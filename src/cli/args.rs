@@ -85,6 +85,10 @@ pub enum Command {
         /// How the trolley follows the plan.
         #[arg(long, value_enum, default_value_t = Controller::OpenLoop)]
         controller: Controller,
+        /// With --controller replan: replan every this many seconds, a whole number of sample
+        /// periods (default: every sample).
+        #[arg(long, value_name = "S")]
+        replan_period: Option<f64>,
         /// Output format.
         #[arg(long, value_enum, default_value_t = Format::Table)]
         format: Format,
@@ -160,6 +164,9 @@ pub enum Controller {
     OpenLoop,
     /// PD tracking of the planned position and velocity, with computed-torque feedforward.
     Pd,
+    /// PD tracking of a plan made again from the simulated (measured) state every
+    /// --replan-period.
+    Replan,
 }
 
 /// Output format of a report that holds a table of numbers.

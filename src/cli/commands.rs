@@ -367,7 +367,7 @@ fn recorded_trajectory(recording: &Recording, problem: &Problem) -> Trajectory {
 /// `craneplan simulate`.
 pub fn simulate_plan(
     file: &Path,
-    controller: Controller,
+    (controller, replan_period): (Controller, Option<f64>),
     format: Format,
     output: &OutputArgs,
     args: &PlanningArgs,
@@ -378,7 +378,9 @@ pub fn simulate_plan(
         controller: match controller {
             Controller::OpenLoop => ControllerKind::OpenLoop,
             Controller::Pd => ControllerKind::Pd,
+            Controller::Replan => ControllerKind::Replan,
         },
+        replan_period,
         ..SimulationOptions::default()
     };
     let outcome = {
@@ -412,6 +414,7 @@ pub fn simulate_plan(
         match controller {
             Controller::OpenLoop => "open loop",
             Controller::Pd => "PD control",
+            Controller::Replan => "PD control, replanning",
         },
         if sim.passed { "passed" } else { "failed" }
     );

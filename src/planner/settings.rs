@@ -150,6 +150,11 @@ pub struct PlanSettings {
     pub max_lp_size: usize,
     /// Receives progress events; default `None`.
     pub observer: Option<Arc<dyn Observer>>,
+    /// A horizon likely to be `N*` (samples), such as a replanner's previous plan shifted by
+    /// the samples since it began: the search decides it and the one below it first (both for
+    /// their sign, on two threads), and when they bracket `N*` it is done in those two LPs.
+    /// A wrong hint costs those two LPs and changes no answer. Default `None`.
+    pub horizon_hint: Option<usize>,
 }
 
 impl Default for PlanSettings {
@@ -161,6 +166,7 @@ impl Default for PlanSettings {
             max_fallback_size: DEFAULT_MAX_FALLBACK_SIZE,
             max_lp_size: DEFAULT_MAX_LP_SIZE,
             observer: None,
+            horizon_hint: None,
         }
     }
 }
@@ -174,6 +180,7 @@ impl std::fmt::Debug for PlanSettings {
             .field("max_fallback_size", &self.max_fallback_size)
             .field("max_lp_size", &self.max_lp_size)
             .field("observer", &self.observer.as_ref().map(|_| "set"))
+            .field("horizon_hint", &self.horizon_hint)
             .finish()
     }
 }

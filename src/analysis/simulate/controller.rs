@@ -21,8 +21,9 @@
 //! [`DEFAULT_BANDWIDTH_RATIO`] times the pendulum frequency `w = √(g/l)`:
 //! `kp = (M + m) ωc²`, `kd = 2 (M + m) ωc`.
 //!
-//! **Disturbance** ([`DisturbanceForce`]): `F_dist = force` on `[time, time + duration)` for an
-//! impulse, on `[time, ∞)` for a step, 0 otherwise.
+//! **Disturbance** ([`DisturbanceForce`]): on the trolley `F_dist = force` on
+//! `[time, time + duration)` for an impulse, on `[time, ∞)` for a step, 0 otherwise; on the
+//! payload, horizontally, `F_p = force` on `[time, time + duration)` for a gust.
 
 use super::dynamics::Plant;
 use super::reference::Setpoint;
@@ -42,6 +43,9 @@ pub enum ControllerKind {
     OpenLoop,
     /// A force-driven trolley under PD control with computed-torque feedforward.
     Pd,
+    /// The PD-driven trolley of [`ControllerKind::Pd`] tracking a plan made again from the
+    /// measured state every replanning period ([`crate::planner::replan::Replanner`]).
+    Replan,
 }
 
 impl ControllerKind {
@@ -50,6 +54,7 @@ impl ControllerKind {
         match self {
             ControllerKind::OpenLoop => "open-loop",
             ControllerKind::Pd => "pd",
+            ControllerKind::Replan => "replan",
         }
     }
 }
@@ -134,11 +139,26 @@ impl Pd {
 pub struct DisturbanceForce(pub Option<Disturbance>);
 
 impl DisturbanceForce {
-    /// `F_dist(t)` (N), the value just after `t`.
+    /// `F_dist(t)` (N) on the trolley, the value just after `t`.
     pub fn at(&self, t: f64) -> f64 {
         match self.0 {
             Some(d)
                 if t >= d.time && (d.kind == DisturbanceKind::Step || t < d.time + d.duration) =>
+            {
+                match d.kind {
+                    DisturbanceKind::Gust => 0.0,
+                    _ => d.force,
+                }
+            }
+            _ => 0.0,
+        }
+    }
+
+    /// `F_p(t)` (N) on the payload, horizontal, the value just after `t`.
+    pub fn payload_at(&self, t: f64) -> f64 {
+        match self.0 {
+            Some(d)
+                if d.kind == DisturbanceKind::Gust && t >= d.time && t < d.time + d.duration =>
             {
                 d.force
             }
@@ -149,8 +169,8 @@ impl DisturbanceForce {
     /// The instants where the force jumps.
     pub fn switches(&self) -> Vec<f64> {
         match self.0 {
-            Some(d) if d.kind == DisturbanceKind::Impulse => vec![d.time, d.time + d.duration],
-            Some(d) => vec![d.time],
+            Some(d) if d.kind == DisturbanceKind::Step => vec![d.time],
+            Some(d) => vec![d.time, d.time + d.duration],
             None => Vec::new(),
         }
     }

@@ -39,6 +39,10 @@
 //!
 //! with the same determinant; [`Plant::on_rope`] sets `l`, `l'`, `l''` at an instant.
 //!
+//! **A force on the payload** `F_p`, horizontal (a gust of wind), does the virtual work
+//! `F_p δ(x + l sin θ)`: it adds `F_p` to the trolley's row and `F_p cos θ / m` to the
+//! pendulum's ([`Plant::accelerations_pushed`]).
+//!
 //! [`SwingModel::Linear`] substitutes the small-angle pendulum of the planner (eq. 2):
 //! `sin θ → θ`, `cos θ → 1`, and the second-order term `θ'² sin θ → 0`. It exists to check the
 //! integrator against the planner's exact solution.
@@ -178,6 +182,19 @@ impl Plant {
     /// `(x'', θ'')` under the force `force` (N) in the state `(v, θ, ω)`: the solution of the
     /// 2×2 system in the module's documentation, by Cramer's rule.
     pub fn accelerations(&self, v: f64, theta: f64, omega: f64, force: f64) -> (f64, f64) {
+        self.accelerations_pushed(v, theta, omega, force, 0.0)
+    }
+
+    /// [`Plant::accelerations`] with the force `payload_force` (N) on the payload too,
+    /// horizontal (module docs).
+    pub fn accelerations_pushed(
+        &self,
+        v: f64,
+        theta: f64,
+        omega: f64,
+        force: f64,
+        payload_force: f64,
+    ) -> (f64, f64) {
         let (big_m, m, l, g) = (
             self.trolley_mass,
             self.payload_mass,
@@ -188,10 +205,10 @@ impl Plant {
         let (rate, rope_acc) = (self.rope_rate, self.rope_acceleration);
         // [[a11, a12], [a21, a22]] [x'', θ''] = [b1, b2]
         let (a11, a12, a21, a22) = (big_m + m, m * l * c, c, l);
-        let b1 = force - self.friction * v + m * l * centripetal
+        let b1 = force + payload_force - self.friction * v + m * l * centripetal
             - m * rope_acc * s
             - 2.0 * m * rate * omega * c;
-        let b2 = -g * s - 2.0 * rate * omega;
+        let b2 = -g * s - 2.0 * rate * omega + payload_force * c / m;
         let det = a11 * a22 - a12 * a21;
         ((b1 * a22 - a12 * b2) / det, (a11 * b2 - a21 * b1) / det)
     }

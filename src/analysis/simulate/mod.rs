@@ -94,6 +94,7 @@ use crate::crane::trajectory::Trajectory;
 use crate::error::Error;
 use crate::numbers;
 use crate::planner::plan::{plan_with, Plan};
+use crate::planner::replan::{Measured, ReplanStatus, Replanner};
 use crate::planner::settings::PlanSettings;
 use crate::planner::verify::LIMIT_TOLERANCE;
 use crate::problem::{Limits, Problem, RopeProfile, SwingModel, Target};
@@ -119,7 +120,7 @@ pub const VELOCITY_TOLERANCE: f64 = crate::analysis::ARRIVAL_VELOCITY_TOLERANCE;
 pub const MAX_STEPS: usize = 50_000_000;
 
 /// How to simulate. The default: open loop, nonlinear pendulum, [`steps_per_sample`]'s step.
-#[derive(Debug, Clone, Copy, PartialEq, Eq)]
+#[derive(Debug, Clone, Copy, PartialEq)]
 pub struct SimulationOptions {
     /// Open loop or PD.
     pub controller: ControllerKind,
@@ -128,6 +129,9 @@ pub struct SimulationOptions {
     pub pendulum: SwingModel,
     /// Integration steps per sample period, instead of [`steps_per_sample`]'s choice.
     pub steps_per_sample: Option<usize>,
+    /// With [`ControllerKind::Replan`], how often to replan (s): a whole number of sample
+    /// periods; `None`: every sample.
+    pub replan_period: Option<f64>,
 }
 
 impl Default for SimulationOptions {
@@ -136,6 +140,7 @@ impl Default for SimulationOptions {
             controller: ControllerKind::OpenLoop,
             pendulum: SwingModel::Nonlinear,
             steps_per_sample: None,
+            replan_period: None,
         }
     }
 }
@@ -153,8 +158,14 @@ pub struct SimulatedTrajectory {
 /// The result of a simulation. Field names are the JSON interface; SI units, radians.
 #[derive(Debug, Clone, PartialEq, Serialize)]
 pub struct Simulation {
-    /// `open-loop` or `pd`.
+    /// `open-loop`, `pd` or `replan`.
     pub controller: ControllerKind,
+    /// With replanning, the replans made (the first plan included); absent otherwise.
+    #[serde(skip_serializing_if = "Option::is_none")]
+    pub replans: Option<usize>,
+    /// With replanning, the wall time of one replan (ms).
+    #[serde(skip_serializing_if = "Option::is_none")]
+    pub replan_time_ms: Option<Spread>,
     /// `nonlinear` or `linear`.
     pub pendulum: SwingModel,
     /// `N* T` of the plan (s).
@@ -261,7 +272,7 @@ pub fn simulate(
     options.validate()?;
     let plan = plan_with(problem, settings)?;
     let simulation = match plan.trajectory() {
-        Some(tr) => Some(simulate_trajectory(problem, setup, tr, options)?),
+        Some(tr) => Some(run(problem, setup, tr, options, Some(settings))?),
         None => None,
     };
     Ok(Outcome { plan, simulation })
@@ -288,6 +299,45 @@ pub fn steps_per_sample(sample_period: f64, fastest_rate: f64) -> usize {
     let by_step = (sample_period / MAX_STEP * shrink).ceil();
     let by_rate = (sample_period * fastest_rate / STEP_RATE * shrink).ceil();
     by_step.max(by_rate).max(1.0) as usize
+}
+
+/// How a quantity spread over its values: the median, the 99th percentile (nearest rank)
+/// and the largest.
+#[derive(Debug, Clone, Copy, PartialEq, Serialize)]
+pub struct Spread {
+    /// The median.
+    pub median: f64,
+    /// The 99th percentile.
+    pub p99: f64,
+    /// The largest.
+    pub max: f64,
+}
+
+impl Spread {
+    /// The spread of `values` (at least one).
+    fn of(values: &[f64]) -> Option<Self> {
+        let mut sorted = values.to_vec();
+        sorted.sort_by(f64::total_cmp);
+        let rank =
+            |q: f64| sorted[((q * sorted.len() as f64).ceil() as usize).clamp(1, sorted.len()) - 1];
+        (!sorted.is_empty()).then(|| Spread {
+            median: rank(0.5),
+            p99: rank(0.99),
+            max: sorted[sorted.len() - 1],
+        })
+    }
+}
+
+/// What a replanning run did, replan by replan.
+#[derive(Debug, Default)]
+struct ReplanLog {
+    /// Each replan's wall time (ms).
+    times_ms: Vec<f64>,
+    /// Replans within loosened limits.
+    relaxed: usize,
+    /// Replans that kept the previous plan, and the first one's reason.
+    kept: usize,
+    first_kept: Option<String>,
 }
 
 /// The full state and input of the crane at one instant, as the run observes it.
@@ -414,26 +464,47 @@ impl<'a> Recorder<'a> {
     }
 }
 
-/// Integrates `y' = rhs(k, τ, y, F_dist)` over the grid, `τ` the time into sample interval `k`,
-/// with steps split at the disturbance's switches, recording `observe(k, τ, y, F_dist)` at the
-/// end of every step and at every sample instant.
+/// The disturbance forces over one integration piece (N): on the trolley and, horizontal, on
+/// the payload.
+#[derive(Debug, Clone, Copy, PartialEq, Default)]
+struct Push {
+    trolley: f64,
+    payload: f64,
+}
+
+impl DisturbanceForce {
+    /// Both forces just after `t`.
+    fn push_at(&self, t: f64) -> Push {
+        Push {
+            trolley: self.at(t),
+            payload: self.payload_at(t),
+        }
+    }
+}
+
+/// Integrates `y' = rhs(k, τ, y, push)` over the grid, `τ` the time into sample interval `k`,
+/// with steps split at the disturbance's switches, recording `observe(k, τ, y, push)` at the
+/// end of every step and at every sample instant. `at_sample(k, y)` runs at the start of
+/// every interval `k`, before it is integrated (where a replanning controller replans).
 fn integrate<const N: usize>(
     y0: [f64; N],
     grid: Grid,
     disturbance: &DisturbanceForce,
-    rhs: impl Fn(usize, f64, &[f64; N], f64) -> [f64; N],
-    observe: impl Fn(usize, f64, &[f64; N], f64) -> Observed,
+    rhs: impl Fn(usize, f64, &[f64; N], Push) -> [f64; N],
+    observe: impl Fn(usize, f64, &[f64; N], Push) -> Observed,
+    mut at_sample: impl FnMut(usize, &[f64; N]),
     rec: &mut Recorder,
 ) -> Observed {
     let (period, n) = (grid.period, grid.steps);
     let h = period / n as f64;
     let switches = disturbance.switches();
     let mut y = y0;
-    let first = observe(0, 0.0, &y, disturbance.at(0.0));
+    let first = observe(0, 0.0, &y, disturbance.push_at(0.0));
     rec.step(0.0, 0.0, &first);
     rec.sample(0.0, &first);
     let mut cuts = Vec::with_capacity(2 + switches.len());
     for k in 0..grid.samples {
+        at_sample(k, &y);
         let t_k = k as f64 * period;
         for i in 0..n {
             let tau0 = i as f64 * h;
@@ -454,15 +525,36 @@ fn integrate<const N: usize>(
             cuts.push(tau1);
             for piece in cuts.windows(2) {
                 let (a, b) = (piece[0], piece[1]);
-                let force = disturbance.at(t_k + 0.5 * (a + b));
+                let force = disturbance.push_at(t_k + 0.5 * (a + b));
                 y = crate::crane::rk4::step(|tau, y| rhs(k, tau, y, force), a, &y, b - a);
                 rec.step(t_k + b, b - a, &observe(k, b, &y, force));
             }
         }
         let t = crate::numbers::grid_time(k + 1, period);
-        rec.sample(t, &observe(k + 1, 0.0, &y, disturbance.at(t)));
+        rec.sample(t, &observe(k + 1, 0.0, &y, disturbance.push_at(t)));
     }
     rec.last.unwrap_or(first)
+}
+
+/// The samples between replans: `period` (s) in sample periods `sample_period`, a whole number
+/// of them, at least 1; every sample when `None`.
+fn replan_samples(period: Option<f64>, sample_period: f64) -> Result<usize, Error> {
+    let Some(p) = period else {
+        return Ok(1);
+    };
+    let ratio = p / sample_period;
+    let whole = ratio.round();
+    if p.is_finite() && whole >= 1.0 && (ratio - whole).abs() <= 1e-9 * ratio && whole < 1e9 {
+        return Ok(whole as usize);
+    }
+    Err(Error::invalid_option(
+        "--replan-period",
+        format!("{} s", numbers::approx(p)),
+        format!(
+            "must be a whole number of sample periods, at least one: planner.sample_period = {} s",
+            numbers::approx(sample_period)
+        ),
+    ))
 }
 
 /// `trajectory` (sampled every `period`) and then, to `until`, the rest it arrives at: the last
@@ -500,6 +592,17 @@ pub fn simulate_trajectory(
     setup: &Setup,
     trajectory: &Trajectory,
     options: &SimulationOptions,
+) -> Result<Simulation, Error> {
+    run(problem, setup, trajectory, options, None)
+}
+
+/// [`simulate_trajectory`], replanning with `settings` when the controller replans.
+fn run(
+    problem: &Problem,
+    setup: &Setup,
+    trajectory: &Trajectory,
+    options: &SimulationOptions,
+    settings: Option<&PlanSettings>,
 ) -> Result<Simulation, Error> {
     problem.validate()?;
     setup.validate()?;
@@ -539,7 +642,7 @@ pub fn simulate_trajectory(
             }
             (None, DisturbanceForce(None))
         }
-        ControllerKind::Pd => {
+        ControllerKind::Pd | ControllerKind::Replan => {
             // A double pendulum's default gains are for the whole mass on the whole length.
             let for_gains = match &double {
                 Some(d) => Plant {
@@ -602,10 +705,51 @@ pub fn simulate_trajectory(
     let first = |column: &Option<Vec<f64>>| column.as_ref().map_or(0.0, |c| c[0]);
     let (th20, om20) = (first(&trajectory.theta2), first(&trajectory.omega2));
 
+    let mut log = ReplanLog::default();
+    let mut replanning = match options.controller {
+        ControllerKind::Replan => {
+            if double.is_some() || problem.hoists() {
+                return Err(Error::invalid_option(
+                    "--controller",
+                    "replan",
+                    "replans a single rope of fixed length yet: not with crane.rigging_length \
+                     or [[hoist]]",
+                ));
+            }
+            let Some(settings) = settings else {
+                return Err(Error::invalid_option(
+                    "SimulationOptions::controller",
+                    "replan",
+                    "replans with the planner's settings: use simulate, which plans",
+                ));
+            };
+            let every = replan_samples(options.replan_period, period)?;
+            Some((Replanner::new(problem, settings)?, every))
+        }
+        _ => match options.replan_period {
+            Some(p) => {
+                return Err(Error::invalid_option(
+                    "--replan-period",
+                    format!("{} s", numbers::approx(p)),
+                    "needs --controller replan",
+                ))
+            }
+            None => None,
+        },
+    };
+    if let (Some(d), Some(_)) = (&setup.disturbance, &double) {
+        if d.kind == DisturbanceKind::Gust {
+            return Err(Error::invalid(
+                "disturbance.kind",
+                "\"gust\"",
+                "acts on a single pendulum's payload yet, not on the double pendulum's",
+            ));
+        }
+    }
     let last = match (&gains, &double) {
         (None, Some(d)) => {
             let linear = d.pendulum();
-            let rhs = |k: usize, tau: f64, y: &[f64; 4], _: f64| {
+            let rhs = |k: usize, tau: f64, y: &[f64; 4], _: Push| {
                 let a = reference.at(k, tau).a;
                 let [alpha1, alpha2] = match model {
                     SwingModel::Nonlinear => d.angular_accelerations(y, a),
@@ -616,14 +760,14 @@ pub fn simulate_trajectory(
                 };
                 [y[1], alpha1, y[3], alpha2]
             };
-            let observe = |k: usize, tau: f64, y: &[f64; 4], _: f64| {
+            let observe = |k: usize, tau: f64, y: &[f64; 4], _: Push| {
                 Observed::open_loop(reference.at(k, tau), *y)
             };
             let start = [th0, om0, th20, om20];
-            integrate(start, grid, &disturbance, rhs, observe, &mut rec)
+            integrate(start, grid, &disturbance, rhs, observe, |_, _| {}, &mut rec)
         }
         (None, None) => {
-            let rhs = |k: usize, tau: f64, y: &[f64; 2], _: f64| {
+            let rhs = |k: usize, tau: f64, y: &[f64; 2], _: Push| {
                 let a = reference.at(k, tau).a;
                 let (length, rate, _) = rope_at(k, tau);
                 let rope = (length, rate);
@@ -632,10 +776,18 @@ pub fn simulate_trajectory(
                     dynamics::hoisted_swing_acceleration(model, rope, g, y[0], y[1], a),
                 ]
             };
-            let observe = |k: usize, tau: f64, y: &[f64; 2], _: f64| {
+            let observe = |k: usize, tau: f64, y: &[f64; 2], _: Push| {
                 Observed::open_loop(reference.at(k, tau), [y[0], y[1], 0.0, 0.0])
             };
-            integrate([th0, om0], grid, &disturbance, rhs, observe, &mut rec)
+            integrate(
+                [th0, om0],
+                grid,
+                &disturbance,
+                rhs,
+                observe,
+                |_, _| {},
+                &mut rec,
+            )
         }
         (Some(gains), Some(d)) => {
             let double_plant = DoublePlant {
@@ -644,19 +796,22 @@ pub fn simulate_trajectory(
                 pendulum: *d,
                 model,
             };
-            let accelerations = |k: usize, tau: f64, y: &[f64; 6], f_dist: f64| {
+            let accelerations = |k: usize, tau: f64, y: &[f64; 6], push: Push| {
                 let sp = reference.at(k, tau);
                 let swing = [y[2], y[3], y[4], y[5]];
                 let feedforward = double_plant.force_for(sp.a, y[1], &swing);
                 let force = feedforward + gains.kp * (sp.x - y[0]) + gains.kd * (sp.v - y[1]);
-                (sp, double_plant.accelerations(y[1], &swing, force + f_dist))
+                (
+                    sp,
+                    double_plant.accelerations(y[1], &swing, force + push.trolley),
+                )
             };
-            let rhs = |k: usize, tau: f64, y: &[f64; 6], f_dist: f64| {
-                let (_, (xa, [alpha1, alpha2])) = accelerations(k, tau, y, f_dist);
+            let rhs = |k: usize, tau: f64, y: &[f64; 6], push: Push| {
+                let (_, (xa, [alpha1, alpha2])) = accelerations(k, tau, y, push);
                 [y[1], xa, y[3], alpha1, y[5], alpha2]
             };
-            let observe = |k: usize, tau: f64, y: &[f64; 6], f_dist: f64| {
-                let (sp, (xa, _)) = accelerations(k, tau, y, f_dist);
+            let observe = |k: usize, tau: f64, y: &[f64; 6], push: Push| {
+                let (sp, (xa, _)) = accelerations(k, tau, y, push);
                 Observed {
                     x: y[0],
                     v: y[1],
@@ -669,26 +824,64 @@ pub fn simulate_trajectory(
                 }
             };
             let start = [s0.0, s0.1, th0, om0, th20, om20];
-            integrate(start, grid, &disturbance, rhs, observe, &mut rec)
+            integrate(start, grid, &disturbance, rhs, observe, |_, _| {}, &mut rec)
         }
         (Some(gains), None) => {
-            let accelerations = |k: usize, tau: f64, y: &[f64; 4], f_dist: f64| {
-                let sp = reference.at(k, tau);
+            // The plan followed and the sample it began at: the first plan from 0, then each
+            // replan's from where it was made.
+            let following = std::cell::RefCell::new((reference.clone(), 0usize));
+            let setpoint = |k: usize, tau: f64| {
+                let f = following.borrow();
+                f.0.at(k.saturating_sub(f.1), tau)
+            };
+            let every = replanning.as_ref().map_or(usize::MAX, |(_, every)| *every);
+            let at_sample = |k: usize, y: &[f64; 4]| {
+                let Some((replanner, _)) = replanning.as_mut() else {
+                    return;
+                };
+                if !k.is_multiple_of(every) {
+                    return;
+                }
+                let measured = Measured {
+                    position: y[0],
+                    velocity: y[1],
+                    swing_angle: y[2],
+                    swing_rate: y[3],
+                    acceleration: setpoint(k, 0.0).a,
+                };
+                let answer = replanner.replan(&measured);
+                log.times_ms.push(answer.solve_time.as_secs_f64() * 1e3);
+                match answer.status {
+                    ReplanStatus::Planned | ReplanStatus::AtTarget => {}
+                    ReplanStatus::Relaxed { .. } => log.relaxed += 1,
+                    ReplanStatus::Kept { reason } => {
+                        log.kept += 1;
+                        log.first_kept.get_or_insert(reason);
+                        return;
+                    }
+                }
+                if let Some(plan) = replanner.plan() {
+                    *following.borrow_mut() = (Reference::new(plan, period, crane), k);
+                }
+            };
+            let accelerations = |k: usize, tau: f64, y: &[f64; 4], push: Push| {
+                let sp = setpoint(k, tau);
                 // The feedforward knows the rope as it is at the instant.
                 let plant = plant.on_rope(rope_at(k, tau));
                 let pd = Pd {
                     plant,
                     gains: *gains,
                 };
-                let force = pd.force(&sp, y[0], y[1], y[2], y[3]) + f_dist;
-                (sp, plant.accelerations(y[1], y[2], y[3], force))
+                let force = pd.force(&sp, y[0], y[1], y[2], y[3]) + push.trolley;
+                let pushed = plant.accelerations_pushed(y[1], y[2], y[3], force, push.payload);
+                (sp, pushed)
             };
-            let rhs = |k: usize, tau: f64, y: &[f64; 4], f_dist: f64| {
-                let (_, (xa, tha)) = accelerations(k, tau, y, f_dist);
+            let rhs = |k: usize, tau: f64, y: &[f64; 4], push: Push| {
+                let (_, (xa, tha)) = accelerations(k, tau, y, push);
                 [y[1], xa, y[3], tha]
             };
-            let observe = |k: usize, tau: f64, y: &[f64; 4], f_dist: f64| {
-                let (sp, (xa, _)) = accelerations(k, tau, y, f_dist);
+            let observe = |k: usize, tau: f64, y: &[f64; 4], push: Push| {
+                let (sp, (xa, _)) = accelerations(k, tau, y, push);
                 Observed {
                     x: y[0],
                     v: y[1],
@@ -706,6 +899,7 @@ pub fn simulate_trajectory(
                 &disturbance,
                 rhs,
                 observe,
+                at_sample,
                 &mut rec,
             )
         }
@@ -738,8 +932,23 @@ pub fn simulate_trajectory(
             trajectory.jerk.is_some(),
         ),
     };
+    let replans = replanning.as_ref().map(|_| log.times_ms.len());
+    if log.relaxed > 0 {
+        notes.push(format!(
+            "{} replans were made within limits loosened to what the measured state broke",
+            log.relaxed
+        ));
+    }
+    if let Some(reason) = &log.first_kept {
+        notes.push(format!(
+            "{} replans kept the plan they had; the first because: {reason}",
+            log.kept
+        ));
+    }
     Ok(Simulation {
         controller: options.controller,
+        replans,
+        replan_time_ms: replans.and_then(|_| Spread::of(&log.times_ms)),
         pendulum: model,
         planned_arrival_time,
         arrival_time: rec.arrival.time(),

@@ -67,13 +67,14 @@ pub struct ControllerGains {
 /// A force on the trolley that the plan does not know about, for closed-loop simulation.
 #[derive(Debug, Clone, Copy, PartialEq, Serialize, Deserialize)]
 pub struct Disturbance {
-    /// `impulse` (a short pulse) or `step` (a constant force from `time` on, like wind).
+    /// `impulse` (a short pulse on the trolley), `step` (a constant force on the trolley from
+    /// `time` on) or `gust` (a pulse on the payload, horizontal: where wind acts).
     pub kind: DisturbanceKind,
     /// When it starts (s), ≥ 0.
     pub time: f64,
     /// Its force (N).
     pub force: f64,
-    /// Length of an impulse's pulse (s), > 0; ignored for a step.
+    /// Length of an impulse's or a gust's pulse (s), > 0; ignored for a step.
     #[serde(default = "default_pulse")]
     pub duration: f64,
 }
@@ -91,6 +92,8 @@ pub enum DisturbanceKind {
     Impulse,
     /// `force` from `time` on.
     Step,
+    /// `force` on the payload, horizontally, for `duration` seconds.
+    Gust,
 }
 
 #[cfg(test)]

@@ -137,6 +137,16 @@ pub fn simulation_table(sim: &Simulation) -> String {
         format!("craneplan: simulation of the plan ({pendulum})"),
         format!("  verdict           {verdict}"),
         format!("  controller        {controller}"),
+    ];
+    if let (Some(replans), Some(spread)) = (sim.replans, sim.replan_time_ms) {
+        lines.push(format!(
+            "  replans           {replans}, each {} ms median, {} ms p99, {} ms max",
+            fixed(spread.median, 3),
+            fixed(spread.p99, 3),
+            fixed(spread.max, 3)
+        ));
+    }
+    lines.extend([
         format!(
             "  planned arrival   {} s  ({} samples of {} s)",
             fixed(sim.planned_arrival_time, 4),
@@ -191,7 +201,7 @@ pub fn simulation_table(sim: &Simulation) -> String {
                 sci(sim.final_velocity - v_f.unwrap_or(0.0), 3)
             ),
         },
-    ];
+    ]);
     if let Some(d) = &sim.disturbance {
         let kind = match d.kind {
             DisturbanceKind::Impulse => {
@@ -202,6 +212,11 @@ pub fn simulation_table(sim: &Simulation) -> String {
                 )
             }
             DisturbanceKind::Step => format!("step of {} N", approx(d.force)),
+            DisturbanceKind::Gust => format!(
+                "gust of {} N on the payload for {} s",
+                approx(d.force),
+                approx(d.duration)
+            ),
         };
         lines.push(format!(
             "  disturbance       {kind} from t = {} s",

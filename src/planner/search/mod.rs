@@ -13,6 +13,10 @@
 //!    `N* − 1` infeasible by an LP whose Farkas certificate is checked ([`crate::planner::lp::certificate`]).
 //!    If `N* − 1` was only known infeasible from the bound, its LP is solved now.
 //!
+//! With a horizon hint ([`crate::PlanSettings::horizon_hint`], a replanner's previous plan
+//! shifted) the hint and the horizon below it are decided first, both for their sign; when
+//! they bracket `N*` nothing else is solved.
+//!
 //! Every "feasible" answer is re-simulated and checked ([`crate::planner::verify`]) before the search
 //! uses it.
 //!
@@ -182,11 +186,34 @@ fn search(
         hi: None,
         floor,
     };
+    let mut passed = PassedOver::default();
+    // A hint and the horizon below it, at once: when they bracket N*, the search is done
+    // (before the secant's calibration LP, which it then does not need).
+    let hint = oracle.work().settings().horizon_hint;
+    let mut hinted = None;
+    if let Some(at) = hint.filter(|&n| n > bracket.lo + 1 && n <= max_samples) {
+        let [above, below] = oracle.probe_pair((at, at - 1), Precision::Sign);
+        if let (Some(above), Some(below)) = (passed.answer(above)?, passed.answer(below)?) {
+            hinted = Some((at, above, below));
+        }
+    }
+    let decided = matches!(
+        &hinted,
+        Some((_, Probe::Feasible { .. }, Probe::Infeasible(_)))
+    );
     let mut next = match strategy {
         Strategy::Bisection => Next::Bisection(Gallop::new(lower.samples)),
+        Strategy::Secant if decided => Next::Bisection(Gallop::new(lower.samples)),
         Strategy::Secant => Next::Secant(secant::Secant::new(problem, oracle)?),
     };
-    let mut passed = PassedOver::default();
+    if let Some((at, above, below)) = hinted {
+        if let Next::Secant(secant) = &mut next {
+            secant.record(at - 1, &below, Precision::Sign, false, false);
+            secant.record(at, &above, Precision::Sign, true, true);
+        }
+        bracket.record(at - 1, below);
+        bracket.record(at, above);
+    }
     let hi = loop {
         if bracket.hi_samples() == bracket.lo + 1 {
             // Make sure N* − 1 has an LP's evidence, not only the bound's (unless the rope

@@ -1,0 +1,457 @@
+//! Replanning in the loop: a [`Replanner`] is made once for a crane, its limits and its
+//! target, then asked every cycle for the next set-point, from the state measured then.
+//!
+//! Each replan is a minimum-time plan from the measured state `(x, v, θ, ω)` (and the
+//! current acceleration `a` in the jerk model, so that the new plan starts where the trolley
+//! is: the jerk limit holds across the join), certified and verified as every plan is. It is
+//! warm-started from the plan it replaces: that plan, shifted by the `m` samples since it
+//! began, arrives in `N − m` samples from where the crane should be now, so the search
+//! decides `N − m` and `N − m − 1` first ([`PlanSettings::horizon_hint`]); when the crane is
+//! where the old plan said, those two LPs are the whole search.
+//!
+//! Between replans ([`Replanner::follow`]) the set-points come from the plan being followed.
+//! A replan that does not answer in time (a deadline, [`Replanner::with_deadline`]) or at
+//! all keeps the plan it has and says so ([`ReplanStatus::Kept`]).
+//!
+//! A measured state outside the limits (a gust pushed the swing past its limit, an operator
+//! drove faster than the limit) has no plan within them: the replanner loosens each limit the
+//! state breaks to the measured value plus [`RELAXATION_ROOM`]. A state within the limits
+//! may still have no plan within them (the swing at its limit and growing): then the margin
+//! LP at the previous plan's remaining horizon, solved to its optimum, says by how much every
+//! limit must loosen, `t*`, and the replanner plans within limits `1 + t* (1 +`
+//! [`RELAXATION_ROOM`]`)` times the full ones. Either way it says which limits it loosened
+//! ([`ReplanStatus::Relaxed`]), and the next replan is held to the full limits again.
+//!
+//! A measured state at the target already ([`AT_TARGET`]) is held, not planned: the plan
+//! would be a move of the size of rounding ([`ReplanStatus::AtTarget`]).
+//!
+//! A replan searches at most [`CAP_FACTOR`] times the previous plan's remaining horizon,
+//! plus [`CAP_PERIODS`] pendulum periods (never more than the problem's own cap): in the
+//! loop a plan much slower than the one it replaces is no answer, and proving that none
+//! exists up to the problem's cap would cost the cycle.
+
+use crate::crane::trajectory::Trajectory;
+use crate::error::Error;
+use crate::planner::plan::{decide_horizon, plan_with, HorizonAnswer, Plan};
+use crate::planner::settings::PlanSettings;
+use crate::problem::{Limits, Problem, Target};
+use std::time::{Duration, Instant};
+
+/// How far above a broken limit the measured value the relaxed limit is (relative).
+pub const RELAXATION_ROOM: f64 = 0.01;
+/// A replan's cap on the horizon, in remaining horizons of the plan it replaces (module
+/// docs).
+pub const CAP_FACTOR: f64 = 2.0;
+/// A measured state is at the target when each component is within this fraction of its
+/// scale of the target's: the velocity of `v_max`, the angle of `θ_max`, the rate of
+/// `θ_max w`, the acceleration of `a_max`, the position of `max(1 m, |x_f|)`.
+pub const AT_TARGET: f64 = 1e-9;
+/// A replan's cap on the horizon, beyond [`CAP_FACTOR`], in pendulum periods.
+pub const CAP_PERIODS: f64 = 2.0;
+
+/// The crane's state measured at a replanning instant (SI units, radians).
+#[derive(Debug, Clone, Copy, PartialEq, Default)]
+pub struct Measured {
+    /// Trolley position `x` (m).
+    pub position: f64,
+    /// Trolley velocity `v` (m/s).
+    pub velocity: f64,
+    /// Rope angle `θ` (rad).
+    pub swing_angle: f64,
+    /// Rope angle rate `ω` (rad/s).
+    pub swing_rate: f64,
+    /// Trolley acceleration `a` (m/s²): the jerk model starts its plan from it; the
+    /// acceleration model ignores it.
+    pub acceleration: f64,
+}
+
+/// What the trolley should do over the next sample: the plan's state at its end and the
+/// input held until then.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct Setpoint {
+    /// `x` at the end of the next sample (m).
+    pub position: f64,
+    /// `v` at the end of the next sample (m/s).
+    pub velocity: f64,
+    /// The model's input over the next sample: the acceleration (m/s²), or the jerk (m/s³)
+    /// in the jerk model.
+    pub input: f64,
+}
+
+/// How a replan went.
+#[derive(Debug, Clone, PartialEq)]
+#[non_exhaustive]
+pub enum ReplanStatus {
+    /// A new minimum-time plan from the measured state, within the limits.
+    Planned,
+    /// The measured state is the target's ([`AT_TARGET`]): it is held.
+    AtTarget,
+    /// A new plan within limits loosened to what the measured state breaks.
+    Relaxed {
+        /// Which limits were loosened, each with the value used (`limits.swing_angle`, ...).
+        loosened: Vec<(&'static str, f64)>,
+    },
+    /// No new plan (the deadline passed, or no plan exists): the previous plan goes on.
+    Kept {
+        /// Why.
+        reason: String,
+    },
+}
+
+/// One cycle's answer.
+#[derive(Debug, Clone, PartialEq)]
+pub struct Replan {
+    /// How it went.
+    pub status: ReplanStatus,
+    /// The next set-point; `None` when there is no plan to follow at all.
+    pub setpoint: Option<Setpoint>,
+    /// The samples left in the plan being followed, after this cycle.
+    pub remaining_samples: usize,
+    /// The LPs this replan solved.
+    pub lp_solves: usize,
+    /// Its wall time.
+    pub solve_time: Duration,
+}
+
+/// The plan being followed and how far along it is.
+#[derive(Debug, Clone)]
+struct Followed {
+    trajectory: Trajectory,
+    inputs: Vec<f64>,
+    /// The samples of it already handed out.
+    done: usize,
+    /// `T` (s).
+    period: f64,
+}
+
+impl Followed {
+    /// The set-point of sample `done`, and one sample further along; after the plan's end its
+    /// final state held with zero input (at rest, or moving on at a velocity target's speed).
+    fn next(&mut self) -> Setpoint {
+        let k = self.done;
+        let n = self.trajectory.samples();
+        self.done += 1;
+        match self.inputs.get(k) {
+            Some(&input) => Setpoint {
+                position: self.trajectory.x[k + 1],
+                velocity: self.trajectory.v[k + 1],
+                input,
+            },
+            None => {
+                let (x, v) = (self.trajectory.x[n], self.trajectory.v[n]);
+                Setpoint {
+                    position: x + v * (k + 1 - n) as f64 * self.period,
+                    velocity: v,
+                    input: 0.0,
+                }
+            }
+        }
+    }
+
+    fn remaining(&self) -> usize {
+        self.inputs.len().saturating_sub(self.done)
+    }
+}
+
+/// A planner for one crane, called every cycle (module docs).
+#[derive(Debug, Clone)]
+pub struct Replanner {
+    problem: Problem,
+    settings: PlanSettings,
+    followed: Option<Followed>,
+}
+
+impl Replanner {
+    /// A replanner for `problem`'s crane, limits, target and planner settings (its start is
+    /// replaced by each measured state), planning with `settings`. Errors for an invalid
+    /// problem or settings.
+    pub fn new(problem: &Problem, settings: &PlanSettings) -> Result<Self, Error> {
+        problem.validate()?;
+        settings.validate()?;
+        Ok(Replanner {
+            problem: problem.clone(),
+            settings: settings.clone(),
+            followed: None,
+        })
+    }
+
+    /// Gives up a replan after `deadline` and keeps the previous plan.
+    pub fn with_deadline(mut self, deadline: Duration) -> Self {
+        self.settings.time_limit = Some(deadline);
+        self
+    }
+
+    /// A new target for the next replans. Errors (and keeps the old one) when the problem
+    /// with it is invalid.
+    pub fn set_target(&mut self, target: Target) -> Result<(), Error> {
+        let mut changed = self.problem.clone();
+        changed.target = target;
+        changed.start = Default::default();
+        changed.validate()?;
+        self.problem.target = target;
+        Ok(())
+    }
+
+    /// New limits for the next replans. Errors (and keeps the old ones) when the problem with
+    /// them is invalid.
+    pub fn set_limits(&mut self, limits: Limits) -> Result<(), Error> {
+        let mut changed = self.problem.clone();
+        changed.limits = limits;
+        changed.start = Default::default();
+        changed.validate()?;
+        self.problem.limits = limits;
+        Ok(())
+    }
+
+    /// The plan being followed, from its start, if any.
+    pub fn plan(&self) -> Option<&Trajectory> {
+        self.followed.as_ref().map(|f| &f.trajectory)
+    }
+
+    /// The samples of the plan being followed already handed out.
+    pub fn progress(&self) -> usize {
+        self.followed.as_ref().map_or(0, |f| f.done)
+    }
+
+    /// The next set-point of the plan being followed, without replanning.
+    pub fn follow(&mut self) -> Option<Setpoint> {
+        self.followed.as_mut().map(Followed::next)
+    }
+
+    /// Whether `measured` is the target's state ([`AT_TARGET`]).
+    fn at_target(&self, m: &Measured) -> bool {
+        let p = &self.problem;
+        let l = &p.limits;
+        let near = |value: f64, scale: f64| value.abs() <= AT_TARGET * scale;
+        let position = p
+            .target
+            .position
+            .is_none_or(|x_f| near(m.position - x_f, x_f.abs().max(1.0)));
+        let acceleration = p.limits.jerk.is_none() || near(m.acceleration, l.acceleration);
+        position
+            && acceleration
+            && near(m.velocity - p.target.end_velocity(), l.velocity)
+            && near(m.swing_angle, l.swing_angle)
+            && near(m.swing_rate, l.swing_angle * p.swing_frequency())
+    }
+
+    /// Plans from `measured` (module docs) and returns the next set-point.
+    pub fn replan(&mut self, measured: &Measured) -> Replan {
+        let started = Instant::now();
+        if self.at_target(measured) {
+            let mut held = Trajectory::with_capacity(1, self.problem.limits.jerk.is_some());
+            let state = crate::crane::closed_form::CraneState {
+                x: measured.position,
+                v: measured.velocity,
+                ..Default::default()
+            };
+            held.push(0.0, &state, 0.0);
+            self.followed = Some(Followed {
+                trajectory: held,
+                inputs: Vec::new(),
+                done: 0,
+                period: self.problem.planner.sample_period,
+            });
+            return Replan {
+                status: ReplanStatus::AtTarget,
+                setpoint: self.follow(),
+                remaining_samples: 0,
+                lp_solves: 0,
+                solve_time: started.elapsed(),
+            };
+        }
+        let mut problem = self.problem.clone();
+        let s = &mut problem.start;
+        s.position = measured.position;
+        s.velocity = measured.velocity;
+        s.swing_angle = measured.swing_angle;
+        s.swing_rate = measured.swing_rate;
+        s.acceleration = match problem.limits.jerk {
+            Some(_) => measured.acceleration,
+            None => 0.0,
+        };
+        let mut loosened = relax_to_start(&mut problem);
+        let mut settings = self.settings.clone();
+        let hint = self.followed.as_ref().map(Followed::remaining);
+        settings.horizon_hint = hint;
+        if let Some(n) = hint {
+            let t = problem.planner.sample_period;
+            let period = std::f64::consts::TAU / problem.swing_frequency();
+            let cap = CAP_FACTOR * n as f64 * t + CAP_PERIODS * period;
+            problem.planner.max_duration = Some(cap.min(problem.max_duration()));
+        }
+        let mut planned = plan_with(&problem, &settings);
+        let mut lp_solves = planned.as_ref().map_or(0, |p| p.stats.lp_solves);
+        let no_plan = |planned: &Result<Plan, Error>| matches!(planned, Ok(plan) if plan.status() == crate::planner::plan::Status::Infeasible);
+        if let (true, Some(n)) = (no_plan(&planned), hint.filter(|&n| n > 0)) {
+            if let Some((relaxed, shortfall)) = relax_by_shortfall(&problem, &settings, n) {
+                lp_solves += 1;
+                planned = plan_with(&relaxed, &settings);
+                lp_solves += planned.as_ref().map_or(0, |p| p.stats.lp_solves);
+                loosened = vec![("every limit", 1.0 + shortfall)];
+            }
+        }
+        let status = match planned {
+            Ok(plan) => match plan.optimal() {
+                Some(optimal) => {
+                    self.followed = Some(Followed {
+                        trajectory: optimal.trajectory.clone(),
+                        inputs: optimal.inputs.clone(),
+                        done: 0,
+                        period: problem.planner.sample_period,
+                    });
+                    match loosened.is_empty() {
+                        true => ReplanStatus::Planned,
+                        false => ReplanStatus::Relaxed { loosened },
+                    }
+                }
+                None => ReplanStatus::Kept {
+                    reason: plan.message().unwrap_or_else(|| "no plan".to_string()),
+                },
+            },
+            Err(e) => ReplanStatus::Kept {
+                reason: e.to_string(),
+            },
+        };
+        let setpoint = self.follow();
+        Replan {
+            status,
+            setpoint,
+            remaining_samples: self.followed.as_ref().map_or(0, Followed::remaining),
+            lp_solves,
+            solve_time: started.elapsed(),
+        }
+    }
+}
+
+/// `problem` with every limit loosened by the shortfall `t*` of its margin LP at `samples`
+/// (module docs), and `t* (1 + RELAXATION_ROOM)`; `None` when that LP gives none.
+fn relax_by_shortfall(
+    problem: &Problem,
+    settings: &PlanSettings,
+    samples: usize,
+) -> Option<(Problem, f64)> {
+    let answer = decide_horizon(problem, settings, samples).ok()?.ok()?;
+    let HorizonAnswer::Infeasible(evidence) = answer else {
+        return None;
+    };
+    let shortfall = evidence.limit_shortfall? * (1.0 + RELAXATION_ROOM);
+    let scale = 1.0 + shortfall;
+    let mut relaxed = problem.clone();
+    let l = &mut relaxed.limits;
+    l.swing_angle = (l.swing_angle * scale).min(1.5);
+    l.velocity *= scale;
+    l.acceleration *= scale;
+    l.jerk = l.jerk.map(|j| j * scale);
+    relaxed.planner.max_duration = Some(samples as f64 * problem.planner.sample_period);
+    Some((relaxed, shortfall))
+}
+
+/// Loosens every limit `problem`'s start breaks to the start's value plus
+/// [`RELAXATION_ROOM`]; returns the limits loosened, with their new values.
+fn relax_to_start(problem: &mut Problem) -> Vec<(&'static str, f64)> {
+    let s = problem.start;
+    let l = &mut problem.limits;
+    let mut loosened = Vec::new();
+    let swing = s.swing_angle.abs().max(s.swing_angle2.abs());
+    // The swing limit stays below π/2 (the schema's rule).
+    let widen = |value: f64| value * (1.0 + RELAXATION_ROOM);
+    if swing > l.swing_angle {
+        l.swing_angle = widen(swing).min(1.5);
+        loosened.push(("limits.swing_angle", l.swing_angle));
+    }
+    let speed = s.velocity.abs().max(problem.target.end_velocity().abs());
+    if speed > l.velocity {
+        l.velocity = widen(speed);
+        loosened.push(("limits.velocity", l.velocity));
+    }
+    if l.jerk.is_some() && s.acceleration.abs() > l.acceleration {
+        l.acceleration = widen(s.acceleration.abs());
+        loosened.push(("limits.acceleration", l.acceleration));
+    }
+    loosened
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use crate::problem::paper_simulation;
+
+    fn at_start(p: &Problem) -> Measured {
+        Measured {
+            position: p.start.position,
+            ..Measured::default()
+        }
+    }
+
+    #[test]
+    fn a_crane_where_the_plan_said_is_replanned_in_the_two_lps_of_the_hint() {
+        let p = paper_simulation();
+        let mut r = Replanner::new(&p, &PlanSettings::default()).unwrap();
+        let first = r.replan(&at_start(&p));
+        assert_eq!(first.status, ReplanStatus::Planned);
+        assert_eq!(first.remaining_samples, 383);
+        // Ten samples on, exactly where the plan said: N* is the rest of the plan.
+        for _ in 0..9 {
+            r.follow();
+        }
+        let tr = r.plan().unwrap().clone();
+        let k = r.progress();
+        assert_eq!(k, 10);
+        let there = Measured {
+            position: tr.x[k],
+            velocity: tr.v[k],
+            swing_angle: tr.theta[k],
+            swing_rate: tr.omega[k],
+            acceleration: 0.0,
+        };
+        let again = r.replan(&there);
+        assert_eq!(again.status, ReplanStatus::Planned);
+        assert_eq!(again.remaining_samples + 1, 384 - 10);
+        assert_eq!(again.lp_solves, 2, "the hint and the one below it");
+    }
+
+    #[test]
+    fn a_state_beyond_the_swing_limit_is_planned_within_the_loosened_limit() {
+        let p = paper_simulation();
+        let mut r = Replanner::new(&p, &PlanSettings::default()).unwrap();
+        let pushed = Measured {
+            swing_angle: 0.12,
+            ..at_start(&p)
+        };
+        let answer = r.replan(&pushed);
+        match &answer.status {
+            ReplanStatus::Relaxed { loosened } => {
+                assert_eq!(loosened.len(), 1);
+                assert_eq!(loosened[0].0, "limits.swing_angle");
+                assert!((loosened[0].1 - 0.1212).abs() < 1e-12);
+            }
+            other => panic!("{other:?}"),
+        }
+        // Back within the limits, the full limits hold again.
+        let calm = r.replan(&at_start(&p));
+        assert_eq!(calm.status, ReplanStatus::Planned);
+    }
+
+    #[test]
+    fn a_deadline_that_passes_keeps_the_previous_plan() {
+        let p = paper_simulation();
+        let mut r = Replanner::new(&p, &PlanSettings::default()).unwrap();
+        r.replan(&at_start(&p));
+        let before = r.plan().unwrap().clone();
+        let mut late = r.with_deadline(Duration::from_nanos(1));
+        let answer = late.replan(&Measured {
+            position: 0.5,
+            ..Measured::default()
+        });
+        assert!(
+            matches!(answer.status, ReplanStatus::Kept { .. }),
+            "{answer:?}"
+        );
+        assert_eq!(late.plan(), Some(&before));
+        // The previous plan's second sample: one was handed out before.
+        let sp = answer.setpoint.unwrap();
+        assert_eq!(sp.position, before.x[2]);
+        assert_eq!(answer.remaining_samples, 384 - 2);
+    }
+}

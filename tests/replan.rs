@@ -1,0 +1,154 @@
+//! Replanning from the measured state: the replanner's join, and `simulate --controller
+//! replan` against PD tracking of the one plan, on the paper's case disturbed on the trolley
+//! and on the payload.
+
+mod common;
+
+use common::{craneplan, example, example_path, json};
+use craneplan::planner::replan::{Measured, ReplanStatus, Replanner};
+use craneplan::PlanSettings;
+use serde_json::Value;
+
+/// The paper's simulation case with `disturbance` (a `[disturbance]` table's lines) in a
+/// file of `dir`.
+fn disturbed(dir: &std::path::Path, name: &str, disturbance: &str) -> String {
+    let text = std::fs::read_to_string(example_path("paper-simulation")).unwrap();
+    let path = dir.join(format!("{name}.toml"));
+    std::fs::write(&path, format!("{text}\n[disturbance]\n{disturbance}")).unwrap();
+    path.to_str().unwrap().to_string()
+}
+
+fn simulated(file: &str, extra: &[&str]) -> Value {
+    let mut args = vec!["simulate", file, "--format", "json"];
+    args.extend_from_slice(extra);
+    let run = craneplan(args);
+    assert!(run.code == Some(0) || run.code == Some(1), "{}", run.stderr);
+    json(&run.stdout)
+}
+
+fn number(doc: &Value, key: &str) -> f64 {
+    doc[key]
+        .as_f64()
+        .unwrap_or_else(|| panic!("no {key} in {doc}"))
+}
+
+#[test]
+fn replanning_ends_a_trolley_impulse_and_a_payload_gust_with_no_residual_swing() {
+    let dir = tempfile::tempdir().unwrap();
+    let cases = [
+        (
+            "impulse",
+            "kind = \"impulse\"\ntime = 2.0\nforce = 20.0\nduration = 0.05\n",
+        ),
+        (
+            "gust",
+            "kind = \"gust\"\ntime = 2.0\nforce = 0.5\nduration = 0.5\n",
+        ),
+    ];
+    for (name, table) in cases {
+        let file = disturbed(dir.path(), name, table);
+        let pd = simulated(&file, &["--controller", "pd"]);
+        let replan = simulated(&file, &["--controller", "replan"]);
+        let (pd_left, left) = (
+            number(&pd, "residual_swing"),
+            number(&replan, "residual_swing"),
+        );
+        match name {
+            // PD does not look at the swing: the impulse's swing stays (the 6.1e-4).
+            "impulse" => assert!((pd_left - 6.1e-4).abs() < 0.2e-4, "{pd_left}"),
+            // A gust swings the payload itself: far more is left.
+            _ => assert!(pd_left > 1e-2, "{pd_left}"),
+        }
+        assert!(left < 1e-4, "{name}: replanning leaves {left} rad");
+        // It arrives, a little later than planned.
+        let late = number(&replan, "arrival_time") - number(&replan, "planned_arrival_time");
+        assert!(late > 0.0 && late < 0.2, "{name}: {late} s later");
+        // Every sample of the 14.28 s run, the first plan included.
+        assert_eq!(replan["replans"], 714);
+        let spread = &replan["replan_time_ms"];
+        assert!(number(spread, "median") <= number(spread, "p99"));
+        assert!(number(spread, "p99") <= number(spread, "max"));
+        assert!(pd.get("replans").is_none(), "PD does not replan");
+    }
+}
+
+#[test]
+fn the_replan_period_is_a_whole_number_of_samples_and_only_for_replanning() {
+    let dir = tempfile::tempdir().unwrap();
+    let file = disturbed(
+        dir.path(),
+        "impulse",
+        "kind = \"impulse\"\ntime = 2.0\nforce = 20.0\n",
+    );
+    let every = simulated(&file, &["--controller", "replan", "--replan-period", "0.1"]);
+    assert_eq!(every["replans"], 143, "every 5 samples of 714");
+    assert!(number(&every, "residual_swing") < 1e-4);
+    for (args, message) in [
+        (
+            vec!["--controller", "replan", "--replan-period", "0.03"],
+            "--replan-period = 0.03 s: must be a whole number of sample periods",
+        ),
+        (
+            vec!["--controller", "pd", "--replan-period", "0.1"],
+            "--replan-period = 0.1 s: needs --controller replan",
+        ),
+    ] {
+        let mut all = vec!["simulate", file.as_str()];
+        all.extend(args);
+        let run = craneplan(all);
+        assert_eq!(run.code, Some(2), "{}", run.stderr);
+        assert!(run.stderr.contains(message), "{}", run.stderr);
+    }
+}
+
+#[test]
+fn a_new_plan_starts_where_the_trolley_is_and_keeps_the_jerk_limit_across_the_join() {
+    let p = example("paper-simulation-jerk");
+    let j_max = p.limits.jerk.unwrap();
+    let mut r = Replanner::new(&p, &PlanSettings::default()).unwrap();
+    r.replan(&Measured::default());
+    for _ in 0..49 {
+        r.follow();
+    }
+    let old = r.plan().unwrap().clone();
+    let k = r.progress();
+    // Off the plan: the swing pushed, mid-acceleration.
+    let measured = Measured {
+        position: old.x[k],
+        velocity: old.v[k],
+        swing_angle: old.theta[k] + 0.01,
+        swing_rate: old.omega[k],
+        acceleration: old.a[k],
+    };
+    assert!(measured.acceleration.abs() > 0.1, "mid-acceleration");
+    let answer = r.replan(&measured);
+    assert_eq!(answer.status, ReplanStatus::Planned);
+    let new = r.plan().unwrap();
+    // The join: the new plan begins at the measured state, its acceleration included.
+    assert_eq!(new.x[0], measured.position);
+    assert_eq!(new.v[0], measured.velocity);
+    assert_eq!(new.a[0], measured.acceleration);
+    assert_eq!(new.theta[0], measured.swing_angle);
+    // The jerk across the join is the new plan's first input, within the limit.
+    let first = answer.setpoint.unwrap().input;
+    assert!(first.abs() <= j_max * (1.0 + 1e-9), "{first}");
+    let jerks = new.jerk.as_ref().unwrap();
+    assert!(jerks.iter().all(|j| j.abs() <= j_max * (1.0 + 1e-6)));
+}
+
+#[test]
+fn a_velocity_command_is_replanned_too() {
+    // The joystick: the speed is reached and held while the crane replans every sample.
+    let run = craneplan([
+        "simulate",
+        example_path("joystick").to_str().unwrap(),
+        "--controller",
+        "replan",
+        "--format",
+        "json",
+    ]);
+    assert_eq!(run.code, Some(0), "{}", run.stderr);
+    let sim = json(&run.stdout);
+    assert!((number(&sim, "final_velocity") - 1.0).abs() < 1e-6);
+    assert!(number(&sim, "residual_swing") < 1e-4);
+}
