@@ -326,8 +326,13 @@ def simulate(
     controller: str = "open_loop",
     method: str = "fast",
     time_limit: Optional[float] = None,
+    replan_period: Optional[float] = None,
 ) -> Simulation:
     """Plans, then simulates the plan on the nonlinear crane (eq. 1): ``"open_loop"`` (the
-    trolley moves as planned) or ``"pd"`` (a force-driven trolley under PD control, with the
-    masses, friction, gains and disturbance of the problem)."""
-    return Simulation(_native.simulate(_problem(problem), controller, method, time_limit))
+    trolley moves as planned), ``"pd"`` (a force-driven trolley under PD control, with the
+    masses, friction, gains and disturbance of the problem) or ``"replan"`` (the same trolley
+    tracking a plan made again from the simulated state every ``replan_period`` seconds,
+    default every sample)."""
+    return Simulation(
+        _native.simulate(_problem(problem), controller, method, time_limit, replan_period)
+    )

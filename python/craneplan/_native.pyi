@@ -37,4 +37,5 @@ def simulate(
     controller: str = "open_loop",
     method: str = "fast",
     time_limit: Optional[float] = None,
+    replan_period: Optional[float] = None,
 ) -> str: ...

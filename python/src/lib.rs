@@ -234,26 +234,29 @@ fn evaluate(
 /// Plans, then simulates the plan on the nonlinear crane; returns the JSON of
 /// `craneplan simulate --format json`.
 #[pyfunction]
-#[pyo3(signature = (problem, controller = "open_loop", method = "fast", time_limit = None))]
+#[pyo3(signature = (problem, controller = "open_loop", method = "fast", time_limit = None, replan_period = None))]
 fn simulate(
     py: Python<'_>,
     problem: &Problem,
     controller: &str,
     method: &str,
     time_limit: Option<f64>,
+    replan_period: Option<f64>,
 ) -> PyResult<String> {
     let settings = settings(method, time_limit)?;
     let controller = match controller {
         "open_loop" => ControllerKind::OpenLoop,
         "pd" => ControllerKind::Pd,
+        "replan" => ControllerKind::Replan,
         other => {
             return Err(ProblemError::new_err(format!(
-                "controller = \"{other}\": must be \"open_loop\" or \"pd\""
+                "controller = \"{other}\": must be \"open_loop\", \"pd\" or \"replan\""
             )))
         }
     };
     let options = SimulationOptions {
         controller,
+        replan_period,
         ..SimulationOptions::default()
     };
     let file = &problem.file;

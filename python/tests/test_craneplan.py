@@ -263,3 +263,17 @@ def test_a_velocity_target_ends_at_the_speed_with_the_swing_at_rest():
     tables["target"]["position"] = 10.0
     with pytest.raises(craneplan.ProblemError, match="cannot be given with target.position"):
         craneplan.Problem.from_dict(tables)
+
+
+def test_replanning_is_the_command_lines_and_removes_a_gusts_swing(cli):
+    tables = paper_tables(
+        disturbance={"kind": "gust", "time": 2.0, "force": 0.5, "duration": 0.5}
+    )
+    problem = craneplan.Problem.from_dict(tables)
+    replanned = craneplan.simulate(problem, controller="replan", replan_period=0.1).to_dict()
+    tracked = craneplan.simulate(problem, controller="pd").to_dict()
+    assert replanned["replans"] == 143
+    assert replanned["residual_swing"] < 1e-4 < tracked["residual_swing"]
+    assert set(replanned["replan_time_ms"]) == {"median", "p99", "max"}
+    with pytest.raises(craneplan.ProblemError, match="replan_period|--replan-period"):
+        craneplan.simulate(problem, controller="pd", replan_period=0.1)
