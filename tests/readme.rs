@@ -57,6 +57,14 @@ fn check(name: &str, now: String) {
     );
 }
 
+/// The lines of `text` that start with one of `prefixes`, each with its newline.
+fn lines_starting(text: &str, prefixes: &[&str]) -> String {
+    text.lines()
+        .filter(|l| prefixes.iter().any(|p| l.starts_with(p)))
+        .map(|l| format!("{l}\n"))
+        .collect()
+}
+
 fn percent(value: f64) -> String {
     format!("{} %", significant(100.0 * value, 2))
 }
@@ -388,21 +396,17 @@ fn the_why_not_faster_lines_are_the_code_s() {
         run.stderr
     );
     let mut now = String::from("```text\n");
-    for line in run.stdout.lines().filter(|l| {
-        [
+    now += &lines_starting(
+        &run.stdout,
+        &[
             "  arrival time",
             "  certificate",
             "  set by",
             "  requirement",
             "  shortfall",
             "  1 % looser",
-        ]
-        .iter()
-        .any(|p| l.starts_with(p))
-    }) {
-        now += line;
-        now += "\n";
-    }
+        ],
+    );
     now += "```\n";
     check("why-not-faster", now);
 }
@@ -416,14 +420,10 @@ fn the_joystick_lines_and_comparison_are_the_code_s() {
     let compare = craneplan(["compare", file]);
     assert_eq!(compare.code, Some(0), "{}", compare.stderr);
     let mut now = String::from("```text\n");
-    for line in plan.stdout.lines().filter(|l| {
-        ["  arrival time", "  certificate", "  set by"]
-            .iter()
-            .any(|p| l.starts_with(p))
-    }) {
-        now += line;
-        now += "\n";
-    }
+    now += &lines_starting(
+        &plan.stdout,
+        &["  arrival time", "  certificate", "  set by"],
+    );
     now += "\n";
     now += &compare.stdout;
     now += "```\n";
@@ -444,23 +444,12 @@ fn the_robust_joystick_lines_are_the_code_s() {
     let compare = craneplan(["compare", file]);
     assert_eq!(compare.code, Some(0), "{}", compare.stderr);
     let mut now = String::from("```text\n");
-    for line in plan.stdout.lines().filter(|l| {
-        ["  arrival time", "  rope lengths"]
-            .iter()
-            .any(|p| l.starts_with(p))
-    }) {
-        now += line;
-        now += "\n";
-    }
+    now += &lines_starting(&plan.stdout, &["  arrival time", "  rope lengths"]);
     now += "\n";
-    for line in compare.stdout.lines().filter(|l| {
-        ["method", "minimum-time plan", "ZVD shaper"]
-            .iter()
-            .any(|p| l.starts_with(p))
-    }) {
-        now += line;
-        now += "\n";
-    }
+    now += &lines_starting(
+        &compare.stdout,
+        &["method", "minimum-time plan", "ZVD shaper"],
+    );
     now += "```\n";
     check("joystick-robust", now);
 }

@@ -184,22 +184,23 @@ impl Replanner {
     /// A new target for the next replans. Errors (and keeps the old one) when the problem
     /// with it is invalid.
     pub fn set_target(&mut self, target: Target) -> Result<(), Error> {
-        let mut changed = self.problem.clone();
-        changed.target = target;
-        changed.start = Default::default();
-        changed.validate()?;
-        self.problem.target = target;
-        Ok(())
+        self.change(|p| p.target = target)
     }
 
     /// New limits for the next replans. Errors (and keeps the old ones) when the problem with
     /// them is invalid.
     pub fn set_limits(&mut self, limits: Limits) -> Result<(), Error> {
+        self.change(|p| p.limits = limits)
+    }
+
+    /// Applies `change` to the problem when the result, from rest, is valid.
+    fn change(&mut self, change: impl FnOnce(&mut Problem)) -> Result<(), Error> {
         let mut changed = self.problem.clone();
-        changed.limits = limits;
-        changed.start = Default::default();
+        change(&mut changed);
+        let start = std::mem::take(&mut changed.start);
         changed.validate()?;
-        self.problem.limits = limits;
+        changed.start = start;
+        self.problem = changed;
         Ok(())
     }
 
@@ -431,6 +432,29 @@ mod tests {
         // Back within the limits, the full limits hold again.
         let calm = r.replan(&at_start(&p));
         assert_eq!(calm.status, ReplanStatus::Planned);
+    }
+
+    #[test]
+    fn a_new_target_or_new_limits_apply_from_the_next_replan_and_bad_ones_are_refused() {
+        let p = paper_simulation();
+        let mut r = Replanner::new(&p, &PlanSettings::default()).unwrap();
+        r.replan(&at_start(&p));
+        assert!(
+            r.set_target(Target::moving_at(3.0)).is_err(),
+            "above the 2 m/s limit"
+        );
+        r.set_target(Target::at(5.0)).unwrap();
+        r.replan(&at_start(&p));
+        let tr = r.plan().unwrap();
+        assert!((tr.x[tr.samples()] - 5.0).abs() < 1e-9);
+        let mut slower = p.limits;
+        slower.velocity = 1.0;
+        r.set_limits(slower).unwrap();
+        r.replan(&at_start(&p));
+        assert!(r.plan().unwrap().v.iter().all(|v| v.abs() <= 1.0 + 1e-9));
+        let mut broken = p.limits;
+        broken.acceleration = -1.0;
+        assert!(r.set_limits(broken).is_err());
     }
 
     #[test]
