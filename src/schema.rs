@@ -449,6 +449,39 @@ pub const SCHEMA: &[Table] = &[
         ],
     },
     Table {
+        name: "noise",
+        required: false,
+        simulation_only: true,
+        repeated: false,
+        keys: &[
+            number(
+                "swing_angle",
+                false,
+                "rad",
+                Range::NonNegative,
+                "0.0005",
+                "rad, >= 0: standard deviation of the measured swing angle's error (Gaussian, \
+                 every sample); replan only; default 0",
+            ),
+            number(
+                "swing_rate",
+                false,
+                "rad/s",
+                Range::NonNegative,
+                "0.0",
+                "rad/s, >= 0: the same for the measured swing rate; default 0",
+            ),
+            number(
+                "seed",
+                false,
+                "a whole number",
+                Range::NonNegative,
+                "1",
+                "a whole number; the same seed gives the same errors; default 0",
+            ),
+        ],
+    },
+    Table {
         name: "disturbance",
         required: false,
         simulation_only: true,

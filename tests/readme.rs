@@ -471,6 +471,10 @@ fn the_replanning_table_is_the_code_s() {
             "gust on the payload, 0.5 N for 0.5 s",
             "kind = \"gust\"\ntime = 2.0\nforce = 0.5\nduration = 0.5\n",
         ),
+        (
+            "the gust, the swing measured to 0.5 mrad (seed 1)",
+            "kind = \"gust\"\ntime = 2.0\nforce = 0.5\nduration = 0.5\n\n[noise]\nswing_angle = 0.0005\nseed = 1\n",
+        ),
     ] {
         let path = dir.path().join("disturbed.toml");
         std::fs::write(&path, format!("{text}\n[disturbance]\n{table}")).unwrap();

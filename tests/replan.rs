@@ -152,3 +152,85 @@ fn a_velocity_command_is_replanned_too() {
     assert!((number(&sim, "final_velocity") - 1.0).abs() < 1e-6);
     assert!(number(&sim, "residual_swing") < 1e-4);
 }
+
+#[test]
+fn a_noisy_swing_is_replanned_only_off_the_plan_and_the_run_still_arrives_nearly_at_rest() {
+    let dir = tempfile::tempdir().unwrap();
+    let gust = "kind = \"gust\"\ntime = 2.0\nforce = 0.5\nduration = 0.5\n";
+    let file = disturbed(
+        dir.path(),
+        "noisy",
+        &format!("{gust}\n[noise]\nswing_angle = 0.0005\nseed = 1\n"),
+    );
+    let replan = simulated(&file, &["--controller", "replan"]);
+    let pd = simulated(&file, &["--controller", "pd"]);
+    // The swing is measured to 0.5 mrad: what is left is of that size, a hundredth of PD's.
+    let left = number(&replan, "residual_swing");
+    assert!(left < 4.0 * 0.0005, "{left}");
+    assert!(left * 50.0 < number(&pd, "residual_swing"));
+    assert!(replan["arrival_time"].is_number(), "it arrives");
+    // Most instants follow the plan: the noise alone is within 3 standard deviations.
+    let replans = replan["replans"].as_u64().unwrap();
+    assert!(replans < 100, "{replans} replans of 714 instants");
+    let notes = replan["notes"].to_string();
+    assert!(
+        notes.contains("replanning instants followed the plan"),
+        "{notes}"
+    );
+    assert!(pd["notes"].to_string().contains("[noise] is ignored"));
+    // The same seed, the same run; another seed, another.
+    let again = simulated(&file, &["--controller", "replan"]);
+    assert_eq!(again["trajectory"], replan["trajectory"]);
+    let other = disturbed(
+        dir.path(),
+        "other",
+        &format!("{gust}\n[noise]\nswing_angle = 0.0005\nseed = 2\n"),
+    );
+    assert_ne!(
+        simulated(&other, &["--controller", "replan"])["trajectory"],
+        replan["trajectory"]
+    );
+    // A seed is a whole number.
+    let bad = disturbed(dir.path(), "bad", &format!("{gust}\n[noise]\nseed = 1.5\n"));
+    let run = craneplan(["simulate", bad.as_str(), "--controller", "replan"]);
+    assert_eq!(run.code, Some(2));
+    assert!(
+        run.stderr
+            .contains("noise.seed = 1.5: must be a whole number from 0 to 1e6"),
+        "{}",
+        run.stderr
+    );
+}
+
+#[test]
+fn within_its_thresholds_the_replanner_follows_the_plan_and_beyond_them_it_replans() {
+    let p = example("paper-simulation");
+    let thresholds = craneplan::planner::replan::Thresholds {
+        position: f64::INFINITY,
+        velocity: f64::INFINITY,
+        swing_angle: 1e-3,
+        swing_rate: 1e-2,
+    };
+    let mut r = Replanner::new(&p, &PlanSettings::default())
+        .unwrap()
+        .with_thresholds(thresholds);
+    assert_eq!(r.replan(&Measured::default()).status, ReplanStatus::Planned);
+    let tr = r.plan().unwrap().clone();
+    let at = |k: usize, extra: f64| Measured {
+        position: tr.x[k],
+        velocity: tr.v[k],
+        swing_angle: tr.theta[k] + extra,
+        swing_rate: tr.omega[k],
+        acceleration: 0.0,
+    };
+    let near = r.replan(&at(1, 0.9e-3));
+    assert_eq!(near.status, ReplanStatus::Followed);
+    assert_eq!(
+        near.setpoint.unwrap().position,
+        tr.x[2],
+        "the plan's next set-point"
+    );
+    let far = r.replan(&at(2, 1.1e-3));
+    assert_eq!(far.status, ReplanStatus::Planned);
+    assert_eq!(r.plan().unwrap().theta[0], tr.theta[2] + 1.1e-3);
+}

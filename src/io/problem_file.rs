@@ -491,6 +491,10 @@ kind = "impulse"
 time = 2.0
 force = 5.0
 duration = 0.05
+[noise]
+swing_angle = 0.0005
+swing_rate = 0.0
+seed = 1
 [requirement]
 arrival_time = 20.0
 "#;

@@ -22,6 +22,12 @@
 //! [`RELAXATION_ROOM`]`)` times the full ones. Either way it says which limits it loosened
 //! ([`ReplanStatus::Relaxed`]), and the next replan is held to the full limits again.
 //!
+//! With thresholds ([`Replanner::with_thresholds`]) a replan is made only when the measured
+//! state is farther from where the plan being followed says the crane is now than a
+//! threshold in some component; otherwise the plan is followed ([`ReplanStatus::Followed`]).
+//! A noisy measurement needs them: replanning the minimum time from every noisy sample
+//! answers the noise, every sample, with a new move.
+//!
 //! A measured state at the target already ([`AT_TARGET`]) is held, not planned: the plan
 //! would be a move of the size of rounding ([`ReplanStatus::AtTarget`]).
 //!
@@ -86,6 +92,8 @@ pub enum ReplanStatus {
     Planned,
     /// The measured state is the target's ([`AT_TARGET`]): it is held.
     AtTarget,
+    /// The measured state is within the thresholds of the plan's: it is followed.
+    Followed,
     /// A new plan within limits loosened to what the measured state breaks.
     Relaxed {
         /// Which limits were loosened, each with the value used (`limits.swing_angle`, ...).
@@ -111,6 +119,20 @@ pub struct Replan {
     pub lp_solves: usize,
     /// Its wall time.
     pub solve_time: Duration,
+}
+
+/// How far the measured state may be from the plan's before a replan is made (SI units,
+/// radians; `f64::INFINITY`: never for that component).
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct Thresholds {
+    /// Position (m).
+    pub position: f64,
+    /// Velocity (m/s).
+    pub velocity: f64,
+    /// Swing angle (rad).
+    pub swing_angle: f64,
+    /// Swing rate (rad/s).
+    pub swing_rate: f64,
 }
 
 /// The plan being followed and how far along it is.
@@ -159,6 +181,7 @@ pub struct Replanner {
     problem: Problem,
     settings: PlanSettings,
     followed: Option<Followed>,
+    thresholds: Option<Thresholds>,
 }
 
 impl Replanner {
@@ -172,6 +195,7 @@ impl Replanner {
             problem: problem.clone(),
             settings: settings.clone(),
             followed: None,
+            thresholds: None,
         })
     }
 
@@ -179,6 +203,27 @@ impl Replanner {
     pub fn with_deadline(mut self, deadline: Duration) -> Self {
         self.settings.time_limit = Some(deadline);
         self
+    }
+
+    /// Replans only when the measured state is farther than `thresholds` from the plan's
+    /// (module docs); without, every call replans.
+    pub fn with_thresholds(mut self, thresholds: Thresholds) -> Self {
+        self.thresholds = Some(thresholds);
+        self
+    }
+
+    /// Whether `m` is within the thresholds of where the plan followed is now.
+    fn on_plan(&self, m: &Measured) -> bool {
+        let (Some(t), Some(f)) = (&self.thresholds, &self.followed) else {
+            return false;
+        };
+        let tr = &f.trajectory;
+        let k = f.done.min(tr.samples());
+        let ahead = (f.done - k) as f64 * f.period;
+        (m.position - (tr.x[k] + tr.v[k] * ahead)).abs() <= t.position
+            && (m.velocity - tr.v[k]).abs() <= t.velocity
+            && (m.swing_angle - tr.theta[k]).abs() <= t.swing_angle
+            && (m.swing_rate - tr.omega[k]).abs() <= t.swing_rate
     }
 
     /// A new target for the next replans. Errors (and keeps the old one) when the problem
@@ -239,6 +284,15 @@ impl Replanner {
     /// Plans from `measured` (module docs) and returns the next set-point.
     pub fn replan(&mut self, measured: &Measured) -> Replan {
         let started = Instant::now();
+        if self.on_plan(measured) {
+            return Replan {
+                status: ReplanStatus::Followed,
+                setpoint: self.follow(),
+                remaining_samples: self.followed.as_ref().map_or(0, Followed::remaining),
+                lp_solves: 0,
+                solve_time: started.elapsed(),
+            };
+        }
         if self.at_target(measured) {
             let mut held = Trajectory::with_capacity(1, self.problem.limits.jerk.is_some());
             let state = crate::crane::closed_form::CraneState {

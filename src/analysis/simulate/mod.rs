@@ -94,7 +94,7 @@ use crate::crane::trajectory::Trajectory;
 use crate::error::Error;
 use crate::numbers;
 use crate::planner::plan::{plan_with, Plan};
-use crate::planner::replan::{Measured, ReplanStatus, Replanner};
+use crate::planner::replan::{Measured, ReplanStatus, Replanner, Thresholds};
 use crate::planner::settings::PlanSettings;
 use crate::planner::verify::LIMIT_TOLERANCE;
 use crate::problem::{Limits, Problem, RopeProfile, SwingModel, Target};
@@ -301,6 +301,10 @@ pub fn steps_per_sample(sample_period: f64, fastest_rate: f64) -> usize {
     by_step.max(by_rate).max(1.0) as usize
 }
 
+/// With `[noise]`, a replan is made when the measured swing is off the plan by more than this
+/// many standard deviations ([`crate::planner::replan::Thresholds`]).
+pub const NOISE_THRESHOLD: f64 = 3.0;
+
 /// How a quantity spread over its values: the median, the 99th percentile (nearest rank)
 /// and the largest.
 #[derive(Debug, Clone, Copy, PartialEq, Serialize)]
@@ -337,6 +341,8 @@ struct ReplanLog {
     relaxed: usize,
     /// Replans that kept the previous plan, and the first one's reason.
     kept: usize,
+    /// Replans skipped: the measured state was within the noise's thresholds of the plan.
+    followed: usize,
     first_kept: Option<String>,
 }
 
@@ -536,6 +542,13 @@ fn integrate<const N: usize>(
     rec.last.unwrap_or(first)
 }
 
+/// A standard normal draw from `rng` (Box–Muller: `√(−2 ln u₁) cos(2π u₂)`, `u₁` in `(0, 1]`).
+fn standard_normal(rng: &mut impl rand::RngExt) -> f64 {
+    let u1: f64 = 1.0 - rng.random::<f64>();
+    let u2 = rng.random::<f64>();
+    (-2.0 * u1.ln()).sqrt() * (std::f64::consts::TAU * u2).cos()
+}
+
 /// The samples between replans: `period` (s) in sample periods `sample_period`, a whole number
 /// of them, at least 1; every sample when `None`.
 fn replan_samples(period: Option<f64>, sample_period: f64) -> Result<usize, Error> {
@@ -724,7 +737,22 @@ fn run(
                 ));
             };
             let every = replan_samples(options.replan_period, period)?;
-            Some((Replanner::new(problem, settings)?, every))
+            let replanner = Replanner::new(problem, settings)?;
+            // A noisy swing is replanned from only when it is off the plan by more than
+            // NOISE_THRESHOLD standard deviations.
+            let replanner = match setup.noise {
+                Some(noise) => replanner.with_thresholds(Thresholds {
+                    position: f64::INFINITY,
+                    velocity: f64::INFINITY,
+                    swing_angle: NOISE_THRESHOLD * noise.swing_angle,
+                    // At least the angle's at the pendulum's frequency: the plan's rate
+                    // is off the crane's by the model's own error too.
+                    swing_rate: NOISE_THRESHOLD
+                        * noise.swing_rate.max(noise.swing_angle * (g / l).sqrt()),
+                }),
+                None => replanner,
+            };
+            Some((replanner, every))
         }
         _ => match options.replan_period {
             Some(p) => {
@@ -737,6 +765,17 @@ fn run(
             None => None,
         },
     };
+    // The measured swing's errors, drawn at every replan.
+    let mut errors = setup.noise.map(|noise| {
+        (
+            noise,
+            // A whole number from 0 to 1e6 (Setup::validate).
+            <rand::rngs::StdRng as rand::SeedableRng>::seed_from_u64(noise.seed as u64),
+        )
+    });
+    if setup.noise.is_some() && replanning.is_none() {
+        notes.push("[noise] is ignored: only --controller replan measures the swing".to_string());
+    }
     if let (Some(d), Some(_)) = (&setup.disturbance, &double) {
         if d.kind == DisturbanceKind::Gust {
             return Err(Error::invalid(
@@ -842,17 +881,28 @@ fn run(
                 if !k.is_multiple_of(every) {
                     return;
                 }
+                let (angle_error, rate_error) = match &mut errors {
+                    Some((noise, rng)) => (
+                        noise.swing_angle * standard_normal(rng),
+                        noise.swing_rate * standard_normal(rng),
+                    ),
+                    None => (0.0, 0.0),
+                };
                 let measured = Measured {
                     position: y[0],
                     velocity: y[1],
-                    swing_angle: y[2],
-                    swing_rate: y[3],
+                    swing_angle: y[2] + angle_error,
+                    swing_rate: y[3] + rate_error,
                     acceleration: setpoint(k, 0.0).a,
                 };
                 let answer = replanner.replan(&measured);
+                if answer.status == ReplanStatus::Followed {
+                    log.followed += 1;
+                    return;
+                }
                 log.times_ms.push(answer.solve_time.as_secs_f64() * 1e3);
                 match answer.status {
-                    ReplanStatus::Planned | ReplanStatus::AtTarget => {}
+                    ReplanStatus::Planned | ReplanStatus::AtTarget | ReplanStatus::Followed => {}
                     ReplanStatus::Relaxed { .. } => log.relaxed += 1,
                     ReplanStatus::Kept { reason } => {
                         log.kept += 1;
@@ -933,6 +983,15 @@ fn run(
         ),
     };
     let replans = replanning.as_ref().map(|_| log.times_ms.len());
+    if log.followed > 0 {
+        notes.push(format!(
+            "{} of {} replanning instants followed the plan: the measured swing was within {} \
+             standard deviations of the noise of it",
+            log.followed,
+            log.followed + log.times_ms.len(),
+            NOISE_THRESHOLD
+        ));
+    }
     if log.relaxed > 0 {
         notes.push(format!(
             "{} replans were made within limits loosened to what the measured state broke",

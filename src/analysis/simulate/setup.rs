@@ -1,7 +1,8 @@
 //! What only closed-loop simulation reads: the trolley's and payload's masses, the friction on
-//! the rail, the PD gains and a disturbance force. The problem file holds them as
-//! `crane.trolley_mass`, `crane.payload_mass`, `crane.friction`, `[controller]` and
-//! `[disturbance]` ([`crate::schema`]); the planner never reads them.
+//! the rail, the PD gains, a disturbance force and the errors of the measured swing. The
+//! problem file holds them as `crane.trolley_mass`, `crane.payload_mass`, `crane.friction`,
+//! `[controller]`, `[disturbance]` and `[noise]` ([`crate::schema`]); the planner never reads
+//! them.
 //!
 //! The mass defaults model a laboratory testbed of the paper's size (sec. V-B).
 
@@ -24,12 +25,36 @@ pub struct Setup {
     /// A force the plan does not know about.
     #[serde(default, skip_serializing_if = "Option::is_none")]
     pub disturbance: Option<Disturbance>,
+    /// Errors of the measured swing, which a replanning controller plans from.
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub noise: Option<Noise>,
+}
+
+/// Gaussian errors of the measured swing, drawn every sample from a seeded generator.
+#[derive(Debug, Clone, Copy, PartialEq, Default, Serialize, Deserialize)]
+#[serde(default)]
+pub struct Noise {
+    /// Standard deviation of the angle's error (rad), ≥ 0.
+    pub swing_angle: f64,
+    /// Standard deviation of the rate's error (rad/s), ≥ 0.
+    pub swing_rate: f64,
+    /// The generator's seed, a whole number from 0 to 1e6: the same seed gives the same
+    /// errors.
+    pub seed: f64,
 }
 
 impl Setup {
     /// Checks every value against its range ([`crate::schema`]).
     pub fn validate(&self) -> Result<(), Error> {
-        schema::check_serialized(self)
+        schema::check_serialized(self)?;
+        match self.noise {
+            Some(n) if n.seed.fract() != 0.0 => Err(Error::invalid(
+                "noise.seed",
+                crate::numbers::approx(n.seed),
+                "must be a whole number from 0 to 1e6",
+            )),
+            _ => Ok(()),
+        }
     }
 }
 
