@@ -76,8 +76,9 @@ pub enum Command {
         #[command(flatten)]
         planning: PlanningArgs,
     },
-    /// Plan, then simulate the plan on the nonlinear crane (eq. 1) with RK4: open loop, or a
-    /// force-driven trolley under PD control with feedforward. Exits 0 when the simulated
+    /// Plan, then simulate the plan on the nonlinear crane (eq. 1) with RK4: open loop, a
+    /// force-driven trolley under PD control with feedforward, or that trolley tracking a plan
+    /// made again from the simulated state every --replan-period. Exits 0 when the simulated
     /// crane arrives and keeps every limit, 1 otherwise.
     Simulate {
         /// The problem file.
