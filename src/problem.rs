@@ -537,8 +537,7 @@ impl Problem {
     }
 
     /// Exactly one of `target.position` and `target.velocity`; a commanded velocity within
-    /// the velocity limit, and nothing that needs a position to arrive at; what a velocity
-    /// target does not support yet is refused, not ignored.
+    /// the velocity limit, and nothing that needs a position to arrive at (no overshoot).
     fn validate_target(&self) -> Result<(), Error> {
         let t = &self.target;
         let v_f = match (t.position, t.velocity) {
@@ -571,17 +570,14 @@ impl Problem {
                 ),
             ));
         }
-        let unsupported = [(
-            self.planner.no_overshoot,
-            "planner.no_overshoot: there is no position to overshoot",
-        )];
-        match unsupported.iter().find(|(used, _)| *used) {
-            Some((_, what)) => Err(Error::invalid(
+        match self.planner.no_overshoot {
+            true => Err(Error::invalid(
                 "target.velocity",
                 approx(v_f),
-                format!("is not supported with {what} (m/s)"),
+                "is not supported with planner.no_overshoot: there is no position to overshoot \
+                 (m/s)",
             )),
-            None => Ok(()),
+            false => Ok(()),
         }
     }
 

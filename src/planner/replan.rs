@@ -38,13 +38,15 @@
 
 use crate::crane::trajectory::Trajectory;
 use crate::error::Error;
-use crate::planner::plan::{decide_horizon, plan_with, HorizonAnswer, Plan};
+use crate::planner::plan::{decide_horizon, plan_with, HorizonAnswer, Status};
 use crate::planner::settings::PlanSettings;
 use crate::problem::{Limits, Problem, Target};
 use std::time::{Duration, Instant};
 
 /// How far above a broken limit the measured value the relaxed limit is (relative).
 pub const RELAXATION_ROOM: f64 = 0.01;
+/// The most a relaxed swing limit becomes (rad): below π/2, as the schema's rule wants.
+pub const MAX_RELAXED_SWING: f64 = 1.5;
 /// A replan's cap on the horizon, in remaining horizons of the plan it replaces (module
 /// docs).
 pub const CAP_FACTOR: f64 = 2.0;
@@ -337,8 +339,8 @@ impl Replanner {
         }
         let mut planned = plan_with(&problem, &settings);
         let mut lp_solves = planned.as_ref().map_or(0, |p| p.stats.lp_solves);
-        let no_plan = |planned: &Result<Plan, Error>| matches!(planned, Ok(plan) if plan.status() == crate::planner::plan::Status::Infeasible);
-        if let (true, Some(n)) = (no_plan(&planned), hint.filter(|&n| n > 0)) {
+        let no_plan = matches!(&planned, Ok(plan) if plan.status() == Status::Infeasible);
+        if let (true, Some(n)) = (no_plan, hint.filter(|&n| n > 0)) {
             if let Some((relaxed, shortfall)) = relax_by_shortfall(&problem, &settings, n) {
                 lp_solves += 1;
                 planned = plan_with(&relaxed, &settings);
@@ -394,7 +396,7 @@ fn relax_by_shortfall(
     let scale = 1.0 + shortfall;
     let mut relaxed = problem.clone();
     let l = &mut relaxed.limits;
-    l.swing_angle = (l.swing_angle * scale).min(1.5);
+    l.swing_angle = (l.swing_angle * scale).min(MAX_RELAXED_SWING);
     l.velocity *= scale;
     l.acceleration *= scale;
     l.jerk = l.jerk.map(|j| j * scale);
@@ -409,10 +411,9 @@ fn relax_to_start(problem: &mut Problem) -> Vec<(&'static str, f64)> {
     let l = &mut problem.limits;
     let mut loosened = Vec::new();
     let swing = s.swing_angle.abs().max(s.swing_angle2.abs());
-    // The swing limit stays below π/2 (the schema's rule).
     let widen = |value: f64| value * (1.0 + RELAXATION_ROOM);
     if swing > l.swing_angle {
-        l.swing_angle = widen(swing).min(1.5);
+        l.swing_angle = widen(swing).min(MAX_RELAXED_SWING);
         loosened.push(("limits.swing_angle", l.swing_angle));
     }
     let speed = s.velocity.abs().max(problem.target.end_velocity().abs());

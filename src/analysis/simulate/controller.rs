@@ -134,6 +134,15 @@ impl Pd {
     }
 }
 
+/// The disturbance forces at one instant (N): on the trolley and, horizontal, on the payload.
+#[derive(Debug, Clone, Copy, PartialEq, Default)]
+pub struct Push {
+    /// On the trolley.
+    pub trolley: f64,
+    /// On the payload, horizontal.
+    pub payload: f64,
+}
+
 /// The disturbance force over time.
 #[derive(Debug, Clone, Copy, PartialEq, Default)]
 pub struct DisturbanceForce(pub Option<Disturbance>);
@@ -163,6 +172,14 @@ impl DisturbanceForce {
                 d.force
             }
             _ => 0.0,
+        }
+    }
+
+    /// Both forces just after `t`.
+    pub fn push_at(&self, t: f64) -> Push {
+        Push {
+            trolley: self.at(t),
+            payload: self.payload_at(t),
         }
     }
 

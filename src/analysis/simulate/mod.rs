@@ -98,7 +98,7 @@ use crate::planner::replan::{Measured, ReplanStatus, Replanner, Thresholds};
 use crate::planner::settings::PlanSettings;
 use crate::planner::verify::LIMIT_TOLERANCE;
 use crate::problem::{Limits, Problem, RopeProfile, SwingModel, Target};
-use controller::{DisturbanceForce, Pd};
+use controller::{DisturbanceForce, Pd, Push};
 use double_plant::DoublePlant;
 use dynamics::Plant;
 use measure::{hermite_peak, Arrival};
@@ -467,24 +467,6 @@ impl<'a> Recorder<'a> {
             self.samples.run.push_rope(length, rate);
         }
         self.samples.x_ref.push(o.x_ref);
-    }
-}
-
-/// The disturbance forces over one integration piece (N): on the trolley and, horizontal, on
-/// the payload.
-#[derive(Debug, Clone, Copy, PartialEq, Default)]
-struct Push {
-    trolley: f64,
-    payload: f64,
-}
-
-impl DisturbanceForce {
-    /// Both forces just after `t`.
-    fn push_at(&self, t: f64) -> Push {
-        Push {
-            trolley: self.at(t),
-            payload: self.payload_at(t),
-        }
     }
 }
 
@@ -902,13 +884,13 @@ fn run(
                 }
                 log.times_ms.push(answer.solve_time.as_secs_f64() * 1e3);
                 match answer.status {
-                    ReplanStatus::Planned | ReplanStatus::AtTarget | ReplanStatus::Followed => {}
                     ReplanStatus::Relaxed { .. } => log.relaxed += 1,
                     ReplanStatus::Kept { reason } => {
                         log.kept += 1;
                         log.first_kept.get_or_insert(reason);
                         return;
                     }
+                    _ => {}
                 }
                 if let Some(plan) = replanner.plan() {
                     *following.borrow_mut() = (Reference::new(plan, period, crane), k);

@@ -198,37 +198,25 @@ pub fn lower_bound(problem: &Problem) -> LowerBound {
         }
     };
     let s = &problem.start;
-    let d = match problem.target.position {
-        Some(x_f) => x_f - s.position,
-        None => {
+    let seconds = match (problem.target.position, l.jerk) {
+        // A velocity target: the velocity change alone.
+        (None, _) => {
             let dv = problem.target.end_velocity() - s.velocity;
-            let seconds = velocity_change_time(dv, l.acceleration, l.jerk, s.acceleration);
-            return lower_bound_beside(problem, samples(seconds), samples);
+            velocity_change_time(dv, l.acceleration, l.jerk, s.acceleration)
         }
-    };
-    let seconds = match l.jerk {
         // From rest the jerk limit binds too: the S-curve.
-        Some(j_max) if s.velocity == 0.0 && s.acceleration == 0.0 => {
-            jerk_limited_time(d.abs(), v_max, l.acceleration, j_max)
+        (Some(x_f), Some(j_max)) if s.velocity == 0.0 && s.acceleration == 0.0 => {
+            jerk_limited_time((x_f - s.position).abs(), v_max, l.acceleration, j_max)
         }
         // Otherwise the acceleration must at least come back to 0 at |j| ≤ j_max.
-        Some(j_max) => {
-            rigid_body_time(d, s.velocity, v_max, l.acceleration).max(s.acceleration.abs() / j_max)
+        (Some(x_f), Some(j_max)) => {
+            rigid_body_time(x_f - s.position, s.velocity, v_max, l.acceleration)
+                .max(s.acceleration.abs() / j_max)
         }
-        None => rigid_body_time(d, s.velocity, v_max, l.acceleration),
+        (Some(x_f), None) => rigid_body_time(x_f - s.position, s.velocity, v_max, l.acceleration),
     };
-    lower_bound_beside(problem, samples(seconds), samples)
-}
-
-/// The larger of the rigid-body bound (`rigid` samples) and the payload's or the last hoist
-/// move's.
-fn lower_bound_beside(
-    problem: &Problem,
-    rigid: usize,
-    samples: impl Fn(f64) -> usize,
-) -> LowerBound {
     let rigid = LowerBound {
-        samples: rigid,
+        samples: samples(seconds),
         kind: BoundKind::RigidBody,
     };
     // The payload's bound assumes a rope of fixed length (its acceleration is −g θ only
