@@ -4,7 +4,7 @@
 mod cli;
 
 use clap::Parser;
-use cli::args::{Cli, Command};
+use cli::args::{Cli, Command, Controllers};
 use cli::commands;
 use craneplan::analysis::evaluate::EvaluateOptions;
 use std::process::ExitCode;
@@ -44,12 +44,17 @@ fn main() -> ExitCode {
             file,
             controller,
             replan_period,
+            versus,
             format,
             output,
             planning,
         } => commands::simulate_plan(
             &file,
-            (controller, replan_period),
+            Controllers {
+                controller,
+                versus,
+                replan_period,
+            },
             format,
             &output,
             &planning,

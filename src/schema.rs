@@ -36,6 +36,8 @@ pub const DEFAULT_PAYLOAD_MASS: f64 = 1.0;
 pub const DEFAULT_FRICTION: f64 = 5.0;
 /// Default length of an impulse disturbance (s).
 pub const DEFAULT_PULSE: f64 = 0.05;
+/// Default correlation time of the wind's turbulence (s).
+pub const DEFAULT_CORRELATION_TIME: f64 = 1.0;
 
 /// Where a number must lie, beyond being finite and at most [`MAX_MAGNITUDE`] in magnitude.
 #[derive(Debug, Clone, Copy, PartialEq, Eq)]
@@ -128,6 +130,10 @@ const fn flag(name: &'static str, example: &'static str, doc: &'static str) -> K
 /// Keys that stand instead of another of their table, `(table, key, instead of)`: a file has
 /// exactly one of each pair ([`reference_toml`] shows the alternative commented out).
 pub const ALTERNATIVE_KEYS: [(&str, &str, &str); 1] = [("target", "velocity", "position")];
+
+/// Keys of `[disturbance]` that only `kind = "wind"` takes ([`reference_toml`] shows them
+/// commented out, beside the impulse it shows).
+pub const WIND_KEYS: [&str; 3] = ["turbulence", "correlation_time", "seed"];
 
 /// The keys of `[crane]` that only closed-loop simulation reads (`payload_mass` too, unless
 /// the crane is a double pendulum).
@@ -490,21 +496,53 @@ pub const SCHEMA: &[Table] = &[
             Key {
                 name: "kind",
                 required: true,
-                kind: Kind::Choice(&["impulse", "step", "gust"]),
+                kind: Kind::Choice(&["impulse", "step", "gust", "wind"]),
                 example: "\"impulse\"",
                 doc: "\"impulse\" (a pulse on the trolley), \"step\" (a constant force on the \
-                      trolley from `time` on) or \"gust\" (a pulse on the payload, horizontal, \
-                      where wind acts)",
+                      trolley from `time` on), \"gust\" (a pulse on the payload, horizontal, \
+                      where wind acts) or \"wind\" (a gust with seeded turbulence)",
             },
             number("time", true, "s", Range::NonNegative, "2.0", "s, >= 0"),
-            number("force", true, "N", Range::Any, "20.0", "N"),
+            number(
+                "force",
+                true,
+                "N",
+                Range::Any,
+                "20.0",
+                "N; the wind's mean force",
+            ),
             number(
                 "duration",
                 false,
                 "s",
                 Range::Positive,
                 "0.05",
-                "s, impulse and gust only; default 0.05",
+                "s, impulse, gust and wind only; default 0.05",
+            ),
+            number(
+                "turbulence",
+                false,
+                "N",
+                Range::NonNegative,
+                "0.2",
+                "N, >= 0, wind only: standard deviation of the force about its mean; default 0",
+            ),
+            number(
+                "correlation_time",
+                false,
+                "s",
+                Range::Positive,
+                "1.0",
+                "s, wind only: how long the turbulence remembers (first-order, exact); \
+                 default 1",
+            ),
+            number(
+                "seed",
+                false,
+                "a whole number",
+                Range::NonNegative,
+                "1",
+                "a whole number, wind only; the same seed gives the same wind; default 0",
             ),
         ],
     },
@@ -644,7 +682,8 @@ pub fn reference_toml() -> String {
             let alternative = ALTERNATIVE_KEYS
                 .iter()
                 .any(|&(table, key, _)| table == t.name && key == k.name);
-            let comment = if alternative { "# " } else { "" };
+            let wind = t.name == "disturbance" && WIND_KEYS.contains(&k.name);
+            let comment = if alternative || wind { "# " } else { "" };
             let line = format!("{comment}{} = {}", k.name, k.example);
             let required = if k.required && !t.required && !t.simulation_only {
                 "required in the table; "

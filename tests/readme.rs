@@ -475,6 +475,10 @@ fn the_replanning_table_is_the_code_s() {
             "the gust, the swing measured to 0.5 mrad (seed 1)",
             "kind = \"gust\"\ntime = 2.0\nforce = 0.5\nduration = 0.5\n\n[noise]\nswing_angle = 0.0005\nseed = 1\n",
         ),
+        (
+            "wind on the payload, 0.3 N ± 0.2 N (τ 0.5 s, seed 1), 5 s from t = 1 s",
+            "kind = \"wind\"\ntime = 1.0\nduration = 5.0\nforce = 0.3\nturbulence = 0.2\ncorrelation_time = 0.5\nseed = 1\n",
+        ),
     ] {
         let path = dir.path().join("disturbed.toml");
         std::fs::write(&path, format!("{text}\n[disturbance]\n{table}")).unwrap();
@@ -517,4 +521,46 @@ fn the_replanning_table_is_the_code_s() {
         }
     }
     check("replan", now);
+}
+
+/// The README's replanning figure: the command it quotes draws exactly the picture it shows.
+#[test]
+fn the_replanning_figure_is_the_code_s() {
+    let command = "craneplan simulate examples/paper-simulation-gust.toml --controller replan \
+                   --versus pd --plot docs/replan-gust.png";
+    let readme =
+        std::fs::read_to_string(concat!(env!("CARGO_MANIFEST_DIR"), "/README.md")).unwrap();
+    assert!(readme.contains(command), "the README quotes: {command}");
+    assert!(readme.contains("![") && readme.contains("(docs/replan-gust.png)"));
+    let dir = tempfile::tempdir().unwrap();
+    let drawn = dir.path().join("replan-gust.png");
+    let run = craneplan([
+        "simulate",
+        // Relative, as the README has it: the title names the file as given (the tests run
+        // in the package's folder).
+        "examples/paper-simulation-gust.toml",
+        "--controller",
+        "replan",
+        "--versus",
+        "pd",
+        "--plot",
+        drawn.to_str().unwrap(),
+    ]);
+    assert!(
+        run.code == Some(1),
+        "the gust pushes the swing past its limit: {}",
+        run.stderr
+    );
+    let committed = concat!(env!("CARGO_MANIFEST_DIR"), "/docs/replan-gust.png");
+    let now = std::fs::read(&drawn).unwrap();
+    if std::env::var("README_BLESS").is_ok() {
+        std::fs::write(committed, &now).unwrap();
+        return;
+    }
+    let before = std::fs::read(committed).unwrap();
+    assert!(
+        before == now,
+        "docs/replan-gust.png differs from what the command draws now: bless it with \
+         README_BLESS=1"
+    );
 }

@@ -73,6 +73,137 @@ fn replanning_ends_a_trolley_impulse_and_a_payload_gust_with_no_residual_swing()
 }
 
 #[test]
+fn replanning_ends_a_seeded_random_wind_with_no_residual_swing_and_the_seed_fixes_the_wind() {
+    let dir = tempfile::tempdir().unwrap();
+    let wind = |seed: u32| {
+        format!(
+            "kind = \"wind\"\ntime = 1.0\nduration = 5.0\nforce = 0.3\nturbulence = 0.2\n\
+             correlation_time = 0.5\nseed = {seed}\n"
+        )
+    };
+    let file = disturbed(dir.path(), "wind", &wind(1));
+    let pd = simulated(&file, &["--controller", "pd"]);
+    let replan = simulated(&file, &["--controller", "replan"]);
+    let pd_left = number(&pd, "residual_swing");
+    let left = number(&replan, "residual_swing");
+    assert!(pd_left > 1e-2, "PD leaves the wind's swing: {pd_left}");
+    assert!(left < 1e-4, "replanning leaves {left} rad");
+    assert!(replan["arrival_time"].is_number(), "it arrives");
+    assert_eq!(replan["disturbance"]["kind"], "wind");
+    assert_eq!(replan["disturbance"]["seed"], 1.0);
+    // The same seed blows the same wind; another seed another.
+    let again = simulated(&file, &["--controller", "pd"]);
+    assert_eq!(number(&again, "max_swing"), number(&pd, "max_swing"));
+    let other = disturbed(dir.path(), "other", &wind(2));
+    let other = simulated(&other, &["--controller", "pd"]);
+    assert_ne!(number(&other, "max_swing"), number(&pd, "max_swing"));
+}
+
+#[test]
+fn versus_runs_the_same_plan_under_a_second_controller_and_reports_it() {
+    let file = example_path("paper-simulation-gust");
+    let file = file.to_str().unwrap();
+    let both = simulated(file, &["--controller", "replan", "--versus", "pd"]);
+    let pd = simulated(file, &["--controller", "pd"]);
+    let versus = &both["versus"];
+    assert_eq!(versus["controller"], "pd");
+    for key in ["max_swing", "residual_swing", "arrival_time"] {
+        assert_eq!(
+            versus[key], pd[key],
+            "{key}: the same run as --controller pd's"
+        );
+    }
+    assert_eq!(versus["passed"], pd["passed"]);
+    assert!(versus.get("replans").is_none());
+    assert_eq!(both["controller"], "replan");
+    // The period goes to the replanning run, whichever flag names it.
+    let reversed = simulated(
+        file,
+        &[
+            "--controller",
+            "pd",
+            "--versus",
+            "replan",
+            "--replan-period",
+            "0.1",
+        ],
+    );
+    assert_eq!(reversed["versus"]["replans"], 143);
+    assert!(reversed.get("replans").is_none());
+    let table = craneplan(["simulate", file, "--controller", "replan", "--versus", "pd"]);
+    assert!(
+        table
+            .stdout
+            .contains("  versus pd         failed, arrival 7.6790 s"),
+        "{}",
+        table.stdout
+    );
+    let same = craneplan(["simulate", file, "--controller", "pd", "--versus", "pd"]);
+    assert_eq!(same.code, Some(2));
+    assert!(
+        same.stderr
+            .contains("--versus = pd: is the --controller already"),
+        "{}",
+        same.stderr
+    );
+}
+
+#[test]
+fn a_wind_without_turbulence_is_a_gust() {
+    // The same force over the same time, integrated with the wind's cells as extra cuts.
+    let dir = tempfile::tempdir().unwrap();
+    let gust = disturbed(
+        dir.path(),
+        "gust",
+        "kind = \"gust\"\ntime = 2.0\nforce = 0.5\nduration = 0.5\n",
+    );
+    let wind = disturbed(
+        dir.path(),
+        "wind",
+        "kind = \"wind\"\ntime = 2.0\nforce = 0.5\nduration = 0.5\ncorrelation_time = 0.3\n",
+    );
+    let (gust, wind) = (
+        simulated(&gust, &["--controller", "pd"]),
+        simulated(&wind, &["--controller", "pd"]),
+    );
+    for key in ["max_swing", "residual_swing", "max_tracking_error"] {
+        let (g, w) = (number(&gust, key), number(&wind, key));
+        assert!((g - w).abs() <= 1e-9 * g.abs(), "{key}: gust {g}, wind {w}");
+    }
+}
+
+#[test]
+fn the_wind_keys_belong_to_the_wind_and_an_endless_wind_is_refused() {
+    let dir = tempfile::tempdir().unwrap();
+    let file = disturbed(
+        dir.path(),
+        "impulse",
+        "kind = \"impulse\"\ntime = 2.0\nforce = 20.0\nturbulence = 0.2\n",
+    );
+    let run = craneplan(["simulate", &file, "--controller", "pd"]);
+    assert_eq!(run.code, Some(2), "{}", run.stderr);
+    assert!(
+        run.stderr
+            .contains("disturbance.turbulence = 0.2: is a key of the wind only"),
+        "{}",
+        run.stderr
+    );
+    let file = disturbed(
+        dir.path(),
+        "endless",
+        "kind = \"wind\"\ntime = 0.0\nforce = 0.1\nduration = 1e6\ncorrelation_time = 0.01\n",
+    );
+    let run = craneplan(["simulate", &file, "--controller", "pd"]);
+    assert_eq!(run.code, Some(2), "{}", run.stderr);
+    assert!(
+        run.stderr
+            .contains("disturbance.correlation_time = 0.01: the wind would have"),
+        "{}",
+        run.stderr
+    );
+}
+
+#[test]
 fn the_replan_period_is_a_whole_number_of_samples_and_only_for_replanning() {
     let dir = tempfile::tempdir().unwrap();
     let file = disturbed(

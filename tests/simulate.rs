@@ -308,12 +308,7 @@ fn with_disturbance(
     duration: f64,
 ) -> (Problem, Setup) {
     let (problem, mut setup) = load("paper-experiment");
-    setup.disturbance = Some(Disturbance {
-        kind,
-        time,
-        force,
-        duration,
-    });
+    setup.disturbance = Some(Disturbance::new(kind, time, force, duration));
     (problem, setup)
 }
 

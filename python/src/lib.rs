@@ -264,7 +264,7 @@ fn simulate(
         .detach(|| simulation_run::simulate(&file.problem, &file.setup, &options, &settings))
         .map_err(raised)?;
     Ok(match &outcome.simulation {
-        Some(sim) => simulation::simulation_json(sim),
+        Some(sim) => simulation::simulation_json(sim, None),
         None => simulation::no_plan_json(&outcome.plan),
     })
 }

@@ -2,6 +2,7 @@
 
 use clap::{Args, Parser, Subcommand, ValueEnum};
 use craneplan::analysis::evaluate;
+use craneplan::analysis::simulate::ControllerKind;
 use std::path::PathBuf;
 
 /// Minimum-time trajectory planning for overhead cranes.
@@ -86,10 +87,14 @@ pub enum Command {
         /// How the trolley follows the plan.
         #[arg(long, value_enum, default_value_t = Controller::OpenLoop)]
         controller: Controller,
-        /// With --controller replan: replan every this many seconds, a whole number of sample
-        /// periods (default: every sample).
+        /// With --controller replan (or --versus replan): replan every this many seconds, a
+        /// whole number of sample periods (default: every sample).
         #[arg(long, value_name = "S")]
         replan_period: Option<f64>,
+        /// Also run the plan under this controller: the report adds its summary as
+        /// `versus`, and --plot draws both runs.
+        #[arg(long, value_enum, value_name = "CONTROLLER")]
+        versus: Option<Controller>,
         /// Output format.
         #[arg(long, value_enum, default_value_t = Format::Table)]
         format: Format,
@@ -158,8 +163,20 @@ pub struct PlanningArgs {
     pub verbose: bool,
 }
 
+/// `craneplan simulate`'s controllers: the one reported, the one it is run against, and the
+/// replanning period of either.
+#[derive(Clone, Copy)]
+pub struct Controllers {
+    /// --controller.
+    pub controller: Controller,
+    /// --versus.
+    pub versus: Option<Controller>,
+    /// --replan-period.
+    pub replan_period: Option<f64>,
+}
+
 /// How the trolley follows the plan in simulation.
-#[derive(Clone, Copy, ValueEnum)]
+#[derive(Clone, Copy, PartialEq, Eq, ValueEnum)]
 pub enum Controller {
     /// The trolley moves exactly as planned; only the swing is simulated.
     OpenLoop,
@@ -168,6 +185,26 @@ pub enum Controller {
     /// PD tracking of a plan made again from the simulated (measured) state every
     /// --replan-period.
     Replan,
+}
+
+impl Controller {
+    /// The simulation's controller.
+    pub fn kind(self) -> ControllerKind {
+        match self {
+            Controller::OpenLoop => ControllerKind::OpenLoop,
+            Controller::Pd => ControllerKind::Pd,
+            Controller::Replan => ControllerKind::Replan,
+        }
+    }
+
+    /// How a title names it.
+    pub fn title(self) -> &'static str {
+        match self {
+            Controller::OpenLoop => "open loop",
+            Controller::Pd => "PD control",
+            Controller::Replan => "PD control, replanning",
+        }
+    }
 }
 
 /// Output format of a report that holds a table of numbers.

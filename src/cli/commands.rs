@@ -3,11 +3,13 @@
 //! Exit codes: 0 success; 1 no plan, a failed operation, or (evaluate, simulate) a motion
 //! that breaks a limit or does not arrive; 2 invalid usage or input.
 
-use super::args::{Controller, Format, MethodArg, OutputArgs, PlanningArgs, ReportFormat};
+use super::args::{
+    Controller, Controllers, Format, MethodArg, OutputArgs, PlanningArgs, ReportFormat,
+};
 use super::progress;
 use craneplan::analysis::compare::{compare, label};
 use craneplan::analysis::evaluate::{self, EvaluateOptions, Recording};
-use craneplan::analysis::simulate::{self, ControllerKind, SimulationOptions};
+use craneplan::analysis::simulate::{self, SimulationOptions};
 use craneplan::analysis::{requirement, sensitivity};
 use craneplan::crane::double_pendulum::DoublePendulum;
 use craneplan::io::plot::{self, Figure, Sensitivity, Series, Stroke};
@@ -364,29 +366,40 @@ fn recorded_trajectory(recording: &Recording, problem: &Problem) -> Trajectory {
     }
 }
 
-/// `craneplan simulate`.
+/// `craneplan simulate`: the plan run under `--controller`, and under `--versus` too.
 pub fn simulate_plan(
     file: &Path,
-    (controller, replan_period): (Controller, Option<f64>),
+    controllers: Controllers,
     format: Format,
     output: &OutputArgs,
     args: &PlanningArgs,
 ) -> Outcome {
     let loaded = problem_file::load_with_setup(file)?;
     check_outputs(output)?;
-    let options = SimulationOptions {
-        controller: match controller {
-            Controller::OpenLoop => ControllerKind::OpenLoop,
-            Controller::Pd => ControllerKind::Pd,
-            Controller::Replan => ControllerKind::Replan,
-        },
+    let Controllers {
+        controller,
+        versus,
         replan_period,
+    } = controllers;
+    if versus == Some(controller) {
+        return Err(Error::invalid_option(
+            "--versus",
+            controller.kind().name(),
+            "is the --controller already: name another one",
+        )
+        .into());
+    }
+    // The period goes to the replanning run; without one, to --controller, which refuses it.
+    let options = |c: Controller| SimulationOptions {
+        controller: c.kind(),
+        replan_period: replan_period.filter(|_| {
+            c == Controller::Replan || (c == controller && versus != Some(Controller::Replan))
+        }),
         ..SimulationOptions::default()
     };
-    let outcome = {
-        let settings = settings(args)?;
-        simulate::simulate(&loaded.problem, &loaded.setup, &options, &settings)?
-    };
+    let settings = settings(args)?;
+    let (problem, setup) = (&loaded.problem, &loaded.setup);
+    let outcome = simulate::simulate(problem, setup, &options(controller), &settings)?;
     let Some(sim) = &outcome.simulation else {
         no_plan(file, outcome.plan.message());
         draw(output, None)?;
@@ -395,40 +408,66 @@ pub fn simulate_plan(
         }
         return Ok(exit(false));
     };
-    let series = [
+    let other = match versus {
+        Some(v) => simulate::simulate_plan(problem, setup, &outcome.plan, &options(v), &settings)?,
+        None => None,
+    };
+    // One run is "simulated"; two are named by their controllers.
+    let names = [controller, versus.unwrap_or(controller)].map(|c| match other {
+        Some(_) => format!("simulated ({})", c.kind().name()),
+        None => "simulated".to_string(),
+    });
+    let mut series = vec![
         Series::solid("plan", &sim.planned),
         Series {
-            name: "simulated",
+            name: &names[0],
             trajectory: sim.simulated(),
             stroke: Stroke::Dashed,
         },
     ];
+    if let Some(other) = &other {
+        series.push(Series {
+            name: &names[1],
+            trajectory: other.simulated(),
+            stroke: Stroke::Dashed,
+        });
+    }
     let arrival = outcome
         .plan
         .arrival_time()
         .map_or_else(String::new, |t| format!(" arriving at {} s", approx(t)));
-    let title = format!(
-        "{}: plan{arrival} and simulated run ({} pendulum, {}), {}",
-        file.display(),
-        sim.pendulum.name(),
-        match controller {
-            Controller::OpenLoop => "open loop",
-            Controller::Pd => "PD control",
-            Controller::Replan => "PD control, replanning",
-        },
-        if sim.passed { "passed" } else { "failed" }
-    );
+    let verdict = |passed: bool| if passed { "passed" } else { "failed" };
+    let runs = match (versus, &other) {
+        (Some(v), Some(other)) => format!(
+            "{} pendulum: {} {}, {} {}",
+            sim.pendulum.name(),
+            controller.kind().name(),
+            verdict(sim.passed),
+            v.kind().name(),
+            verdict(other.passed)
+        ),
+        _ => format!(
+            "simulated run ({} pendulum, {}), {}",
+            sim.pendulum.name(),
+            controller.title(),
+            verdict(sim.passed)
+        ),
+    };
+    let title = match other {
+        Some(_) => format!("{}: plan{arrival}; {runs}", file.display()),
+        None => format!("{}: plan{arrival} and {runs}", file.display()),
+    };
     let figure = Figure {
         title: &title,
         series: &series,
-        limits: &loaded.problem.limits,
-        target: loaded.problem.target.position,
+        limits: &problem.limits,
+        target: problem.target.position,
         sensitivity: None,
     };
     draw(output, Some(figure))?;
     let text = match format {
-        Format::Table => simulation::simulation_table(sim),
-        Format::Json => simulation::simulation_json(sim),
+        Format::Table => simulation::simulation_table(sim, other.as_ref()),
+        Format::Json => simulation::simulation_json(sim, other.as_ref()),
         Format::Csv => simulation::simulation_csv(sim),
     };
     emit(&text, output)?;

@@ -551,6 +551,14 @@ residual_swing = 0.004
             .to_string()
     }
 
+    /// [`FULL`] with the wind, and every key of it, as its disturbance.
+    fn wind_full() -> String {
+        FULL.replace(
+            "kind = \"impulse\"\n",
+            "kind = \"wind\"\nturbulence = 0.2\ncorrelation_time = 0.5\nseed = 3\n",
+        )
+    }
+
     #[test]
     fn every_schema_key_is_accepted() {
         // Guards the schema against drifting from the serde structs.
@@ -563,8 +571,16 @@ residual_swing = 0.004
             .filter(|t| !t.repeated && t.name != "robust")
             .map(|t| t.keys.len())
             .sum();
-        // One of target.position and target.velocity.
-        assert_eq!(FULL.matches(" = ").count(), keys - 1);
+        // One of target.position and target.velocity, and not the wind's keys.
+        assert_eq!(
+            FULL.matches(" = ").count(),
+            keys - 1 - schema::WIND_KEYS.len()
+        );
+        let wind = parse(&wind_full()).unwrap().setup.disturbance.unwrap();
+        assert_eq!(
+            (wind.turbulence, wind.correlation_time, wind.seed),
+            (Some(0.2), Some(0.5), Some(3.0))
+        );
         let joystick = parse(&velocity_full()).unwrap().problem;
         assert_eq!(joystick.target, crate::problem::Target::moving_at(1.5));
         let robust = parse(&robust_full()).unwrap().problem.robust.unwrap();
@@ -595,7 +611,7 @@ residual_swing = 0.004
         // missing from the schema (and so from the README's reference).
         let file = parse(FULL).unwrap();
         let problem = toml::Table::try_from(&file.problem).unwrap();
-        let setup = toml::Table::try_from(file.setup).unwrap();
+        let setup = toml::Table::try_from(parse(&wind_full()).unwrap().setup).unwrap();
         let hoisting = parse(&hoisting_full()).unwrap().problem;
         let hoisting = toml::Table::try_from(&hoisting).unwrap();
         let toml::Value::Array(moves) = &hoisting["hoist"] else {
@@ -646,6 +662,7 @@ residual_swing = 0.004
                     (true, ..) => hoisting_full(),
                     (false, "robust", _) => robust_full(),
                     (false, "target", "velocity") => velocity_full(),
+                    (false, "disturbance", key) if schema::WIND_KEYS.contains(&key) => wind_full(),
                     (false, ..) => FULL.to_string(),
                 };
                 let mut seen = 0;

@@ -23,11 +23,14 @@
 //!
 //! **Disturbance** ([`DisturbanceForce`]): on the trolley `F_dist = force` on
 //! `[time, time + duration)` for an impulse, on `[time, ∞)` for a step, 0 otherwise; on the
-//! payload, horizontally, `F_p = force` on `[time, time + duration)` for a gust.
+//! payload, horizontally, `F_p = force` on `[time, time + duration)` for a gust, and the
+//! seeded random force of [`super::wind`] there for the wind.
 
 use super::dynamics::Plant;
 use super::reference::Setpoint;
 use super::setup::{ControllerGains, Disturbance, DisturbanceKind};
+use super::wind::Wind;
+use crate::error::Error;
 use serde::Serialize;
 
 /// Default closed-loop bandwidth as a multiple of the pendulum frequency `√(g/l)`.
@@ -49,7 +52,7 @@ pub enum ControllerKind {
 }
 
 impl ControllerKind {
-    /// The name used in reports: `open-loop` or `pd`.
+    /// The name used in reports: `open-loop`, `pd` or `replan`.
     pub fn name(self) -> &'static str {
         match self {
             ControllerKind::OpenLoop => "open-loop",
@@ -144,33 +147,54 @@ pub struct Push {
 }
 
 /// The disturbance force over time.
-#[derive(Debug, Clone, Copy, PartialEq, Default)]
-pub struct DisturbanceForce(pub Option<Disturbance>);
+#[derive(Debug, Clone, PartialEq, Default)]
+pub struct DisturbanceForce {
+    disturbance: Option<Disturbance>,
+    /// The wind's cells, drawn once, for `kind = "wind"`.
+    wind: Option<Wind>,
+}
 
 impl DisturbanceForce {
+    /// The force of `disturbance` (none: no force). Errors for a wind of too many cells
+    /// ([`Wind::draw`]).
+    pub fn new(disturbance: Option<Disturbance>) -> Result<Self, Error> {
+        let wind = match disturbance {
+            Some(d) if d.kind == DisturbanceKind::Wind => Some(Wind::draw(&d)?),
+            _ => None,
+        };
+        Ok(DisturbanceForce { disturbance, wind })
+    }
+
+    /// The disturbance, if any.
+    pub fn disturbance(&self) -> Option<Disturbance> {
+        self.disturbance
+    }
+
+    /// Whether the force acts on the payload.
+    pub fn on_payload(&self) -> bool {
+        self.disturbance
+            .is_some_and(|d| matches!(d.kind, DisturbanceKind::Gust | DisturbanceKind::Wind))
+    }
+
+    /// Whether `t` is within the pulse of `d`.
+    fn within(d: &Disturbance, t: f64) -> bool {
+        t >= d.time && t < d.time + d.duration
+    }
+
     /// `F_dist(t)` (N) on the trolley, the value just after `t`.
     pub fn at(&self, t: f64) -> f64 {
-        match self.0 {
-            Some(d)
-                if t >= d.time && (d.kind == DisturbanceKind::Step || t < d.time + d.duration) =>
-            {
-                match d.kind {
-                    DisturbanceKind::Gust => 0.0,
-                    _ => d.force,
-                }
-            }
+        match self.disturbance {
+            Some(d) if d.kind == DisturbanceKind::Step && t >= d.time => d.force,
+            Some(d) if d.kind == DisturbanceKind::Impulse && Self::within(&d, t) => d.force,
             _ => 0.0,
         }
     }
 
     /// `F_p(t)` (N) on the payload, horizontal, the value just after `t`.
     pub fn payload_at(&self, t: f64) -> f64 {
-        match self.0 {
-            Some(d)
-                if d.kind == DisturbanceKind::Gust && t >= d.time && t < d.time + d.duration =>
-            {
-                d.force
-            }
+        match (&self.disturbance, &self.wind) {
+            (_, Some(wind)) => wind.at(t),
+            (Some(d), None) if d.kind == DisturbanceKind::Gust && Self::within(d, t) => d.force,
             _ => 0.0,
         }
     }
@@ -183,12 +207,13 @@ impl DisturbanceForce {
         }
     }
 
-    /// The instants where the force jumps.
+    /// The instants where the force jumps, in increasing order.
     pub fn switches(&self) -> Vec<f64> {
-        match self.0 {
-            Some(d) if d.kind == DisturbanceKind::Step => vec![d.time],
-            Some(d) => vec![d.time, d.time + d.duration],
-            None => Vec::new(),
+        match (&self.disturbance, &self.wind) {
+            (_, Some(wind)) => wind.switches().collect(),
+            (Some(d), None) if d.kind == DisturbanceKind::Step => vec![d.time],
+            (Some(d), None) => vec![d.time, d.time + d.duration],
+            (None, _) => Vec::new(),
         }
     }
 
@@ -241,21 +266,24 @@ mod tests {
 
     #[test]
     fn an_impulse_is_on_for_its_duration_and_a_step_stays() {
-        let mut d = Disturbance {
-            kind: DisturbanceKind::Impulse,
-            time: 1.0,
-            force: 3.0,
-            duration: 0.5,
-        };
-        let f = DisturbanceForce(Some(d));
+        let mut d = Disturbance::new(DisturbanceKind::Impulse, 1.0, 3.0, 0.5);
+        let f = DisturbanceForce::new(Some(d)).unwrap();
         assert_eq!(
             [f.at(0.99), f.at(1.0), f.at(1.49), f.at(1.5)],
             [0.0, 3.0, 3.0, 0.0]
         );
         assert_eq!(f.switches(), vec![1.0, 1.5]);
         d.kind = DisturbanceKind::Step;
-        let f = DisturbanceForce(Some(d));
+        let f = DisturbanceForce::new(Some(d)).unwrap();
         assert_eq!([f.at(0.99), f.at(1.0), f.at(100.0)], [0.0, 3.0, 3.0]);
         assert_eq!(f.last_switch(), 1.0);
+        assert_eq!(f.payload_at(1.2), 0.0);
+        d.kind = DisturbanceKind::Gust;
+        let f = DisturbanceForce::new(Some(d)).unwrap();
+        assert_eq!(
+            [f.at(1.2), f.payload_at(1.2), f.payload_at(1.5)],
+            [0.0, 3.0, 0.0]
+        );
+        assert!(f.on_payload());
     }
 }

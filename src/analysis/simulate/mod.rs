@@ -81,8 +81,10 @@ pub mod controller;
 pub mod double_plant;
 pub mod dynamics;
 pub mod measure;
+pub mod random;
 pub mod reference;
 pub mod setup;
+pub mod wind;
 
 pub use controller::{ControllerKind, GainSource, Gains};
 pub use setup::{ControllerGains, Disturbance, DisturbanceKind, Masses, Setup};
@@ -271,11 +273,23 @@ pub fn simulate(
     setup.validate()?;
     options.validate()?;
     let plan = plan_with(problem, settings)?;
-    let simulation = match plan.trajectory() {
-        Some(tr) => Some(run(problem, setup, tr, options, Some(settings))?),
-        None => None,
-    };
+    let simulation = simulate_plan(problem, setup, &plan, options, settings)?;
     Ok(Outcome { plan, simulation })
+}
+
+/// Simulates `plan`, made for `problem` (as [`simulate`] makes it), under `options`,
+/// replanning with `settings` when the controller replans: another run of the same plan,
+/// under another controller, say. `None` when the plan has no trajectory.
+pub fn simulate_plan(
+    problem: &Problem,
+    setup: &Setup,
+    plan: &Plan,
+    options: &SimulationOptions,
+    settings: &PlanSettings,
+) -> Result<Option<Simulation>, Error> {
+    plan.trajectory()
+        .map(|tr| run(problem, setup, tr, options, Some(settings)))
+        .transpose()
 }
 
 impl SimulationOptions {
@@ -504,12 +518,10 @@ fn integrate<const N: usize>(
             let margin = 1e-9 * h;
             cuts.clear();
             cuts.push(tau0);
-            cuts.extend(
-                switches
-                    .iter()
-                    .map(|s| s - t_k)
-                    .filter(|&tau| tau > tau0 + margin && tau < tau1 - margin),
-            );
+            // The switches are in increasing order: those within the step, found by bisection.
+            let first = switches.partition_point(|s| s - t_k <= tau0 + margin);
+            let inside = switches[first..].partition_point(|s| s - t_k < tau1 - margin);
+            cuts.extend(switches[first..first + inside].iter().map(|s| s - t_k));
             cuts.push(tau1);
             for piece in cuts.windows(2) {
                 let (a, b) = (piece[0], piece[1]);
@@ -522,13 +534,6 @@ fn integrate<const N: usize>(
         rec.sample(t, &observe(k + 1, 0.0, &y, disturbance.push_at(t)));
     }
     rec.last.unwrap_or(first)
-}
-
-/// A standard normal draw from `rng` (Box–Muller: `√(−2 ln u₁) cos(2π u₂)`, `u₁` in `(0, 1]`).
-fn standard_normal(rng: &mut impl rand::RngExt) -> f64 {
-    let u1: f64 = 1.0 - rng.random::<f64>();
-    let u2 = rng.random::<f64>();
-    (-2.0 * u1.ln()).sqrt() * (std::f64::consts::TAU * u2).cos()
 }
 
 /// The samples between replans: `period` (s) in sample periods `sample_period`, a whole number
@@ -635,7 +640,7 @@ fn run(
                         .to_string(),
                 );
             }
-            (None, DisturbanceForce(None))
+            (None, DisturbanceForce::default())
         }
         ControllerKind::Pd | ControllerKind::Replan => {
             // A double pendulum's default gains are for the whole mass on the whole length.
@@ -649,7 +654,7 @@ fn run(
             };
             (
                 Some(controller::gains(&for_gains, setup.controller)),
-                DisturbanceForce(setup.disturbance),
+                DisturbanceForce::new(setup.disturbance)?,
             )
         }
     };
@@ -741,7 +746,7 @@ fn run(
                 return Err(Error::invalid_option(
                     "--replan-period",
                     format!("{} s", numbers::approx(p)),
-                    "needs --controller replan",
+                    "needs --controller replan (or, in simulate, --versus replan)",
                 ))
             }
             None => None,
@@ -752,20 +757,22 @@ fn run(
         (
             noise,
             // A whole number from 0 to 1e6 (Setup::validate).
-            <rand::rngs::StdRng as rand::SeedableRng>::seed_from_u64(noise.seed as u64),
+            random::generator(noise.seed),
         )
     });
     if setup.noise.is_some() && replanning.is_none() {
         notes.push("[noise] is ignored: only --controller replan measures the swing".to_string());
     }
-    if let (Some(d), Some(_)) = (&setup.disturbance, &double) {
-        if d.kind == DisturbanceKind::Gust {
-            return Err(Error::invalid(
-                "disturbance.kind",
-                "\"gust\"",
-                "acts on a single pendulum's payload yet, not on the double pendulum's",
-            ));
-        }
+    if let (true, Some(_)) = (disturbance.on_payload(), &double) {
+        let kind = match setup.disturbance.map(|d| d.kind) {
+            Some(DisturbanceKind::Wind) => "\"wind\"",
+            _ => "\"gust\"",
+        };
+        return Err(Error::invalid(
+            "disturbance.kind",
+            kind,
+            "acts on a single pendulum's payload yet, not on the double pendulum's",
+        ));
     }
     let last = match (&gains, &double) {
         (None, Some(d)) => {
@@ -865,8 +872,8 @@ fn run(
                 }
                 let (angle_error, rate_error) = match &mut errors {
                     Some((noise, rng)) => (
-                        noise.swing_angle * standard_normal(rng),
-                        noise.swing_rate * standard_normal(rng),
+                        noise.swing_angle * random::standard_normal(rng),
+                        noise.swing_rate * random::standard_normal(rng),
                     ),
                     None => (0.0, 0.0),
                 };
@@ -1006,7 +1013,7 @@ fn run(
         final_position_error: problem.target.position.map(|x_f| last.x - x_f),
         final_velocity: last.v,
         gains,
-        disturbance: disturbance.0,
+        disturbance: disturbance.disturbance(),
         sample_period: period,
         step: period / steps as f64,
         steps_per_sample: steps,

@@ -12,6 +12,8 @@
 //! `settle_window`, `end_time`, `position_tolerance`, `velocity_tolerance`, `target`
 //! (`null` for a velocity target, which adds `target_velocity`), `limits`, `notes`, and `trajectory` with equal-length arrays
 //! `t, x, v, theta, omega, a, x_ref` at the plan's sample instants. SI units, radians.
+//! With `--versus` it adds `versus`: `{controller, passed, arrival_time, max_swing,
+//! residual_swing, replans}` of the same plan under the other controller.
 //! Without a plan the document is `{craneplan_version, status, message}`.
 //!
 //! The CSV is the run at the sample instants: `t,x,v,theta,omega,a,x_ref`.
@@ -20,6 +22,7 @@ use crate::analysis::simulate::{DisturbanceKind, GainSource, Simulation};
 use crate::numbers::{approx, exact, fixed, sci};
 use crate::planner::plan::{Plan, Status};
 use crate::problem::SwingModel;
+use crate::schema::DEFAULT_CORRELATION_TIME;
 use serde::Serialize;
 
 /// Number of trajectory rows shown in the table, about.
@@ -31,6 +34,33 @@ struct Document<'a> {
     status: Status,
     #[serde(flatten)]
     simulation: &'a Simulation,
+    #[serde(skip_serializing_if = "Option::is_none")]
+    versus: Option<Versus>,
+}
+
+/// The summary of a run of the same plan under another controller (`--versus`).
+#[derive(Serialize)]
+struct Versus {
+    controller: &'static str,
+    passed: bool,
+    arrival_time: Option<f64>,
+    max_swing: f64,
+    residual_swing: f64,
+    #[serde(skip_serializing_if = "Option::is_none")]
+    replans: Option<usize>,
+}
+
+impl Versus {
+    fn of(sim: &Simulation) -> Self {
+        Versus {
+            controller: sim.controller.name(),
+            passed: sim.passed,
+            arrival_time: sim.arrival_time,
+            max_swing: sim.max_swing,
+            residual_swing: sim.residual_swing,
+            replans: sim.replans,
+        }
+    }
 }
 
 #[derive(Serialize)]
@@ -40,12 +70,14 @@ struct NoPlan {
     message: String,
 }
 
-/// The simulation as pretty-printed JSON with a trailing newline.
-pub fn simulation_json(simulation: &Simulation) -> String {
+/// The simulation as pretty-printed JSON with a trailing newline, with the summary of
+/// `versus`, the same plan under another controller, when given.
+pub fn simulation_json(simulation: &Simulation, versus: Option<&Simulation>) -> String {
     let doc = Document {
         craneplan_version: crate::VERSION,
         status: Status::Optimal,
         simulation,
+        versus: versus.map(Versus::of),
     };
     let mut text = serde_json::to_string_pretty(&doc).expect("the simulation serializes");
     text.push('\n');
@@ -83,9 +115,10 @@ pub fn simulation_csv(sim: &Simulation) -> String {
     out
 }
 
-/// The simulation as a text report for a person: the summary, then the run at about 20
-/// sample instants. Angles in degrees, labelled.
-pub fn simulation_table(sim: &Simulation) -> String {
+/// The simulation as a text report for a person: the summary (with a line for `versus`, the
+/// same plan under another controller, when given), then the run at about 20 sample
+/// instants. Angles in degrees, labelled.
+pub fn simulation_table(sim: &Simulation, versus: Option<&Simulation>) -> String {
     let controller = match &sim.gains {
         Some(g) => format!(
             "pd, kp = {} N/m, kd = {} N s/m ({})",
@@ -217,6 +250,15 @@ pub fn simulation_table(sim: &Simulation) -> String {
                 approx(d.force),
                 approx(d.duration)
             ),
+            DisturbanceKind::Wind => format!(
+                "wind of {} N, turbulence {} N (correlation time {} s, seed {}), on the \
+                 payload for {} s",
+                approx(d.force),
+                approx(d.turbulence.unwrap_or(0.0)),
+                approx(d.correlation_time.unwrap_or(DEFAULT_CORRELATION_TIME)),
+                approx(d.seed.unwrap_or(0.0)),
+                approx(d.duration)
+            ),
         };
         lines.push(format!(
             "  disturbance       {kind} from t = {} s",
@@ -230,6 +272,18 @@ pub fn simulation_table(sim: &Simulation) -> String {
         fixed(sim.end_time, 4),
         fixed(sim.settle_window, 4)
     ));
+    if let Some(other) = versus {
+        lines.push(format!(
+            "  versus {:<10} {}, arrival {}, max |swing| {} rad, residual swing {} rad",
+            other.controller.name(),
+            if other.passed { "passed" } else { "failed" },
+            other
+                .arrival_time
+                .map_or("never".to_string(), |t| format!("{} s", fixed(t, 4))),
+            fixed(other.max_swing, 6),
+            sci(other.residual_swing, 3)
+        ));
+    }
     lines.extend(sim.notes.iter().map(|n| format!("  note              {n}")));
     lines.push(String::new());
     lines.extend(rows(sim));
