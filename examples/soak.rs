@@ -180,8 +180,8 @@ struct Kinds {
     velocity_targets: f64,
 }
 
-/// Gives `p` an uncertain rope length (what `[robust]` supports: the linear model, the limits
-/// at the samples), sampled within a quarter period of the shortest rope of the range.
+/// Gives `p` an uncertain rope length (what `[robust]` supports: the linear model), sampled
+/// within a quarter period of the shortest rope of the range.
 fn robust(r: &mut Random, p: &mut Problem) {
     let l = p.crane.rope_length;
     let range = Robust::new(
@@ -190,7 +190,6 @@ fn robust(r: &mut Random, p: &mut Problem) {
         p.limits.swing_angle * r.log(0.01, 1.0),
     );
     p.planner.model = SwingModel::Linear;
-    p.planner.between_samples = false;
     let quarter = std::f64::consts::FRAC_PI_2 / (p.crane.gravity / range.rope_length_min).sqrt();
     let t = p.planner.sample_period.min(quarter);
     p.planner.max_duration = Some(p.max_duration().min(40_000.0 * t));
@@ -200,7 +199,7 @@ fn robust(r: &mut Random, p: &mut Problem) {
 
 /// With `[robust]`: the linearized pendulum at five lengths across the range (its ends, its
 /// quarters), integrated by RK4 from the plan's trolley acceleration, against the swing limit
-/// at the samples and the residual swing at arrival.
+/// at the samples (at every step with `between_samples`) and the residual swing at arrival.
 fn check_range(p: &Problem, inputs: &[f64]) -> Option<String> {
     const STEPS: usize = 64;
     let range = p.robust.as_ref()?;
@@ -212,6 +211,7 @@ fn check_range(p: &Problem, inputs: &[f64]) -> Option<String> {
             + (range.rope_length_max - range.rope_length_min) * i as f64 / 4.0;
         let (mut th, mut om) = (p.start.swing_angle, p.start.swing_rate);
         let mut a = p.start.acceleration;
+        let mut peak = 0.0f64;
         let h = t / STEPS as f64;
         let f = |th: f64, a: f64| -(g * th + a) / l;
         for &u in inputs {
@@ -228,9 +228,13 @@ fn check_range(p: &Problem, inputs: &[f64]) -> Option<String> {
                 th += h / 6.0 * (k1.0 + 2.0 * k2.0 + 2.0 * k3.0 + k4.0);
                 om += h / 6.0 * (k1.1 + 2.0 * k2.1 + 2.0 * k3.1 + k4.1);
                 a = a1;
+                peak = peak.max(th.abs());
             }
-            if th.abs() > p.limits.swing_angle * (1.0 + slack) + 1e-12 {
-                return Some(format!("on the rope of {l} m the swing reaches {th}"));
+            if !p.planner.between_samples {
+                peak = th.abs();
+            }
+            if peak > p.limits.swing_angle * (1.0 + slack) + 1e-12 {
+                return Some(format!("on the rope of {l} m the swing reaches {peak}"));
             }
         }
         let residual = th.hypot(om * (l / g).sqrt());

@@ -755,12 +755,6 @@ impl Problem {
                 "\"nonlinear\"".to_string(),
                 "a robust plan holds on the linearized pendulum",
             ),
-            (
-                "planner.between_samples",
-                self.planner.between_samples,
-                "true".to_string(),
-                "a robust plan holds its limits at the samples",
-            ),
         ];
         match unsupported.into_iter().find(|u| u.1) {
             Some((key, _, value, why)) => Err(Error::invalid(

@@ -26,19 +26,33 @@ fn column(doc: &Value, name: &str) -> Vec<f64> {
 /// acceleration model), from the swing `start`: RK4 with 64 steps per sample, in this test,
 /// sharing nothing with the planner or its proof.
 fn integrate(acc: &[f64], jerk: &[f64], t: f64, l: f64, start: (f64, f64)) -> (f64, f64) {
+    let (largest, residual, _) = integrate_everywhere(acc, jerk, t, l, start);
+    (largest, residual)
+}
+
+/// [`integrate`], and the largest swing at every one of its RK4 steps too (64 per sample).
+fn integrate_everywhere(
+    acc: &[f64],
+    jerk: &[f64],
+    t: f64,
+    l: f64,
+    start: (f64, f64),
+) -> (f64, f64, f64) {
     let g = 9.8;
     let mut y = [start.0, start.1];
     let mut largest = y[0].abs();
+    let mut everywhere = largest;
     let h = t / 64.0;
     for k in 0..acc.len() - 1 {
         // τ from the start of sample k.
         let f = |tau: f64, [th, om]: [f64; 2]| [om, -(g / l) * th - (acc[k] + jerk[k] * tau) / l];
         for s in 0..64 {
             y = rk4_step(f, s as f64 * h, y, h);
+            everywhere = everywhere.max(y[0].abs());
         }
         largest = largest.max(y[0].abs());
     }
-    (largest, y[0].hypot(y[1] * (l / g).sqrt()))
+    (largest, y[0].hypot(y[1] * (l / g).sqrt()), everywhere)
 }
 
 /// The JSON plan's acceleration and jerk columns as `integrate` reads them: in the
@@ -115,6 +129,63 @@ fn the_papers_move_holds_every_rope_length_from_0_96_to_1_44_m_in_8_20_s() {
             (reported - residual).abs() < 1e-9,
             "l = {l}: {reported} vs {residual}"
         );
+    }
+}
+
+#[test]
+fn between_samples_every_length_of_the_range_holds_the_swing_at_every_instant() {
+    // The example with planner.between_samples, on both methods and both input models.
+    let dir = tempfile::tempdir().unwrap();
+    let text = std::fs::read_to_string(example_path("robust-rope")).unwrap();
+    let between = text.replace(
+        "sample_period = 0.02     # s",
+        "sample_period = 0.02\nbetween_samples = true",
+    );
+    assert_ne!(between, text);
+    let jerk = between.replace(
+        "acceleration = 1.0       # m/s^2",
+        "acceleration = 1.0\njerk = 2.0",
+    );
+    assert_ne!(jerk, between);
+    for (name, text, samples) in [("acceleration", &between, 410), ("jerk", &jerk, 434)] {
+        let path = dir.path().join(format!("{name}.toml"));
+        std::fs::write(&path, text).unwrap();
+        let mut plans = Vec::new();
+        for method in ["fast", "reference"] {
+            let run = craneplan([
+                "plan",
+                path.to_str().unwrap(),
+                "--method",
+                method,
+                "--format",
+                "json",
+            ]);
+            assert_eq!(run.code, Some(0), "{name} {method}: {}", run.stderr);
+            let doc = json(&run.stdout);
+            assert_eq!(doc["samples"], samples, "{name} {method}");
+            assert_eq!(doc["certificate"]["farkas"]["proven"], true);
+            let r = &doc["robust"];
+            assert!(r["max_swing"].as_f64().unwrap() <= 0.1, "{name} {method}");
+            assert!(r["max_residual_swing"].as_f64().unwrap() <= 0.004);
+            // The relaxation holds the limits at the samples: its bound is that one's.
+            assert!(r["lower_bound_samples"].as_u64().unwrap() <= samples);
+            plans.push(doc);
+        }
+        // 401 lengths across the range, integrated independently with 64 steps per sample:
+        // the swing stays within its limit at every step, not only at the samples.
+        let (acc, jerk) = drive(&plans[0]);
+        for i in 0..=400 {
+            let l = 0.96 + 0.48 * i as f64 / 400.0;
+            let (_, residual, swing) = integrate_everywhere(&acc, &jerk, 0.02, l, (0.0, 0.0));
+            assert!(
+                swing <= 0.1 * (1.0 + 1e-9),
+                "{name}, l = {l}: swing {swing}"
+            );
+            assert!(
+                residual <= 0.004 * (1.0 + 1e-6),
+                "{name}, l = {l}: {residual}"
+            );
+        }
     }
 }
 
@@ -201,10 +272,6 @@ fn bad_ranges_and_unsupported_combinations_are_refused_with_the_key() {
         (
             "planner.model = \"nonlinear\": is not supported with [robust] yet",
             Box::new(|p| p.planner.model = craneplan::problem::SwingModel::Nonlinear),
-        ),
-        (
-            "planner.between_samples = true: is not supported with [robust] yet",
-            Box::new(|p| p.planner.between_samples = true),
         ),
         (
             "hoist[1].rope_length = 1: is not supported with [robust] yet",

@@ -28,6 +28,11 @@
 //! the work runs out. What is proven is the linearized pendulum's swing at the samples and
 //! its residual amplitude, for every length of the range, up to rounding (the bounds carry
 //! [`ROUNDING`] more).
+//!
+//! With `planner.between_samples` the swing counted is the largest at every instant of the
+//! move: inside each sample its peak comes out exactly where `θ' = 0` ([`peak_within`]).
+//! `B` bounds `|∂θ/∂w|` at every `t ≤ t_N`, not only at the samples, so the largest over
+//! `t` changes with `w` no faster than `B` either, and the same cones prove it.
 
 use crate::problem::Problem;
 
@@ -71,6 +76,8 @@ pub struct Drive {
     period: f64,
     start: (f64, f64),
     gravity: f64,
+    /// `planner.between_samples`: the swing's peaks between the samples count too.
+    between_samples: bool,
 }
 
 impl Drive {
@@ -96,11 +103,13 @@ impl Drive {
             period: t,
             start: (problem.start.swing_angle, problem.start.swing_rate),
             gravity: problem.crane.gravity,
+            between_samples: problem.planner.between_samples,
         }
     }
 
-    /// The largest `|θ|` at the samples `0 … N` and the residual amplitude `√(θ_N² + ω_N²/w²)`
-    /// of the pendulum of frequency `w` (rad/s) (module docs).
+    /// The largest `|θ|` at the samples `0 … N` (at every instant of the move with
+    /// `between_samples`, [`peak_within`]) and the residual amplitude `√(θ_N² + ω_N²/w²)` of
+    /// the pendulum of frequency `w` (rad/s) (module docs).
     pub fn response(&self, w: f64) -> (f64, f64) {
         let (g, t) = (self.gravity, self.period);
         let (c, s) = ((w * t).cos(), (w * t).sin());
@@ -108,6 +117,9 @@ impl Drive {
         let mut largest = theta.abs();
         for &(a, j) in &self.steps {
             let (e, rate) = (theta + a / g, omega + j / g);
+            if self.between_samples {
+                largest = largest.max(peak_within((e, rate), (a, j), w, g, t));
+            }
             let e_next = e * c + rate / w * s;
             let rate_next = -e * w * s + rate * c;
             theta = e_next - (a + j * t) / g;
@@ -132,6 +144,34 @@ impl Drive {
             + omega0.abs() / (w_lo * w_lo)
             + (integral + w_hi * moment) / self.gravity
     }
+}
+
+/// The largest `|θ(τ)|` for `τ` strictly inside one sample of length `t`, where
+/// `θ(τ) = e(τ) − (a + j τ)/g` and `e(τ) = e₀ cos wτ + (ė₀/w) sin wτ` (the exact solution
+/// under `a + j τ`, module docs), with `(e₀, ė₀) = (θ_k + a/g, ω_k + j/g)`: writing
+/// `e = R cos(wτ − φ)`, `θ' = 0` where `sin(wτ − φ) = −j/(g R w)`; those instants inside the
+/// sample are the candidates (the ends are the samples, counted apart).
+pub fn peak_within((e0, rate0): (f64, f64), (a, j): (f64, f64), w: f64, g: f64, t: f64) -> f64 {
+    let radius = e0.hypot(rate0 / w);
+    let sine = -j / (g * radius * w);
+    // No swing, or a drive that keeps θ monotone (or a NaN from either): the ends only.
+    if radius == 0.0 || sine.is_nan() || sine.abs() > 1.0 {
+        return 0.0;
+    }
+    let phase = (rate0 / w).atan2(e0);
+    let theta = |tau: f64| radius * (w * tau - phase).cos() - (a + j * tau) / g;
+    let mut largest = 0.0f64;
+    for base in [sine.asin(), std::f64::consts::PI - sine.asin()] {
+        // wτ = base + φ + 2πm inside (0, w t): at most two m, as w t ≤ π/2.
+        let first = ((-base - phase) / std::f64::consts::TAU).floor() as i64;
+        for m in first..=first + 2 {
+            let tau = (base + phase + std::f64::consts::TAU * m as f64) / w;
+            if tau > 0.0 && tau < t {
+                largest = largest.max(theta(tau).abs());
+            }
+        }
+    }
+    largest
 }
 
 /// Checks `inputs` on every rope length of `problem.robust`'s range against
@@ -282,6 +322,54 @@ mod tests {
         let w = (g / l).sqrt();
         assert!((largest - big).abs() < 1e-10, "{largest} vs {big}");
         assert!((residual - th.hypot(om / w)).abs() < 1e-10);
+    }
+
+    #[test]
+    fn between_samples_the_peak_is_the_largest_swing_at_every_instant() {
+        // A jerk profile whose swing peaks inside samples, against the closed form sampled
+        // 2000 times per sample: the peak found is as large, and never larger.
+        let mut p = problem();
+        p.limits.jerk = Some(2.0);
+        p.start.swing_angle = 0.03;
+        p.start.swing_rate = 0.2;
+        let jerks: Vec<f64> = (0..40).map(|k| 1.5 * ((k as f64) * 0.7).cos()).collect();
+        let (g, t) = (9.8, 0.05);
+        let w = (g / 1.2f64).sqrt();
+        let at_samples = Drive::of(&p, &jerks).response(w).0;
+        p.planner.between_samples = true;
+        let everywhere = Drive::of(&p, &jerks).response(w).0;
+        let (mut th, mut om, mut a, mut dense) = (0.03f64, 0.2f64, 0.0f64, 0.03f64);
+        for &j in &jerks {
+            let (e0, r0) = (th + a / g, om + j / g);
+            let at = |tau: f64| {
+                let e = e0 * (w * tau).cos() + r0 / w * (w * tau).sin();
+                let rate = -e0 * w * (w * tau).sin() + r0 * (w * tau).cos();
+                (e - (a + j * tau) / g, rate - j / g)
+            };
+            for i in 1..=2000 {
+                dense = dense.max(at(t * i as f64 / 2000.0).0.abs());
+            }
+            (th, om) = at(t);
+            a += j * t;
+        }
+        assert!(
+            everywhere > at_samples + 1e-5,
+            "{everywhere} vs {at_samples}"
+        );
+        assert!(everywhere >= dense - 1e-15, "{everywhere} vs {dense}");
+        // Sampled 2000 times, the closed form misses the peak by at most ½ |θ''| (T/4000)².
+        assert!(everywhere - dense < 1e-8, "{everywhere} vs {dense}");
+    }
+
+    #[test]
+    fn a_peak_inside_a_sample_is_found_and_a_monotone_sample_has_none() {
+        // θ = 0.1 cos(wτ − 0.3) from a = j = 0: its peak 0.1 at wτ = 0.3.
+        let (g, w) = (9.8, 2.0);
+        let (e0, r0) = (0.1 * 0.3f64.cos(), 0.1 * 0.3f64.sin() * w);
+        let peak = peak_within((e0, r0), (0.0, 0.0), w, g, 0.5);
+        assert!((peak - 0.1).abs() < 1e-15, "{peak}");
+        // The peak at wτ = 0.3 lies beyond a sample of 0.1 s: none inside.
+        assert_eq!(peak_within((e0, r0), (0.0, 0.0), w, g, 0.1), 0.0);
     }
 
     #[test]

@@ -14,10 +14,18 @@
 //! the same lengths with the limits themselves and the polygon around the residual circle
 //! is a relaxation of the range's problem: its least horizon is a lower bound on any plan's
 //! that holds the range (`robust.lower_bound_samples`), with its Farkas certificate.
+//!
+//! With `planner.between_samples` the planning LP holds every model length's swing at the
+//! check points between the samples too (`planner::lp::intersample`, one block each), and
+//! the proof bounds the swing at every instant of the move ([`interval::peak_within`]). The
+//! relaxation then holds the limits at the samples only: the check points' rows keep the
+//! swing a margin below its limit, which a relaxation may not.
 
 pub mod interval;
 
+use crate::crane::linear_model;
 use crate::planner::lp::formulation::RESIDUAL_SIDES;
+use crate::planner::lp::intersample::Intersample;
 use crate::planner::lp::LpBackend;
 use crate::planner::search::{
     minimum_horizon, FailureCause, HorizonOracle, SearchFailure, SearchOutcome, Strategy, Work,
@@ -28,10 +36,12 @@ use serde::Serialize;
 
 /// The most rope lengths one LP holds (the nominal included).
 pub const MAX_MODEL_LENGTHS: usize = 12;
-/// The most work `N n³` (samples times the cube of the state dimension: the Riccati step's
-/// cost) an exchange step may add a length for. The paper's case at its 50 000-sample cap in
-/// the jerk model is `6.25e6`; past this bound a robust LP's interior-point method takes tens
-/// of seconds, and the exchange stops with the lengths it has.
+/// The most work `N (n³ + r n²)` an exchange step may add a length for: samples times the
+/// Riccati step's cost per stage, the cube of the state dimension `n`, plus the assembly of
+/// its `r` check-point rows per stage with `planner.between_samples` (each row's outer
+/// product, `n²`). The paper's case at its 50 000-sample cap in the jerk model is `6.25e6`;
+/// past this bound a robust LP's interior-point method takes tens of seconds, and the
+/// exchange stops with the lengths it has.
 pub const MAX_STEP_WORK: f64 = 2e7;
 /// The planning LP holds the swing limit and the residual swing this fraction below the
 /// limits at its model lengths (module docs).
@@ -107,9 +117,7 @@ pub(crate) fn search(
             );
             return (SearchOutcome::Found { certificate, plan }, Some(report));
         }
-        // The state dimension with one more length.
-        let n = planned.model_kind().state_dim() + 2 * lengths.len();
-        let work = certificate.samples as f64 * (n as f64).powi(3);
+        let work = certificate.samples as f64 * stage_work(&planned, lengths.len() + 1);
         match check.worst_length {
             Some(l)
                 if lengths.len() < MAX_MODEL_LENGTHS
@@ -134,6 +142,23 @@ pub(crate) fn search(
     }
 }
 
+/// The work per stage `n³ + r n²` ([`MAX_STEP_WORK`]) of `problem`'s LP with `lengths` model
+/// lengths: `n` states, and `r` check-point rows (two per length and interior check point,
+/// plus two for the velocity in the jerk model) with `planner.between_samples`.
+fn stage_work(problem: &Problem, lengths: usize) -> f64 {
+    // The drive's states, and an angle and its rate per length.
+    let n = (problem.model_kind().state_dim() - 2 + 2 * lengths) as f64;
+    let rows = match problem.planner.between_samples {
+        true => {
+            let checks = Intersample::new(problem, &linear_model(problem));
+            let jerk = usize::from(problem.limits.jerk.is_some());
+            2 * (lengths + jerk) * (checks.subintervals - 1)
+        }
+        false => 0,
+    };
+    n.powi(3) + rows as f64 * n * n
+}
+
 /// `problem` with the LP's model lengths `lengths` (the nominal first); `margin`: the
 /// planning LP's limits ([`MODEL_MARGIN`] below, the polygon inside the residual circle),
 /// otherwise the relaxation's (the limits, the polygon around the circle).
@@ -145,6 +170,10 @@ fn with_lengths(problem: &Problem, lengths: &[f64], margin: bool) -> Problem {
         let inside = (std::f64::consts::PI / RESIDUAL_SIDES as f64).cos();
         robust.residual_swing *= inside * (1.0 - MODEL_MARGIN);
         p.limits.swing_angle *= 1.0 - MODEL_MARGIN;
+    } else {
+        // The check points' rows hold the swing below its limit, by their margin: the
+        // relaxation holds the limits at the samples alone.
+        p.planner.between_samples = false;
     }
     p
 }

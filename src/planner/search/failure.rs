@@ -164,7 +164,7 @@ impl fmt::Display for FailureCause {
                 crate::numbers::sci(*max_residual, 3),
                 match work_bound {
                     true => format!(
-                        "; one more length would pass the work bound of N n^3 = {}: a \
+                        "; one more length would pass the work bound of N (n^3 + r n^2) = {}: a \
                          narrower range, a larger residual_swing or a longer sample period \
                          needs fewer",
                         crate::numbers::sci(crate::planner::robust::MAX_STEP_WORK, 1)
