@@ -408,6 +408,21 @@ pub struct Problem {
     /// A time the move must take at most (`[requirement]`); `None`: only plan it.
     #[serde(default, skip_serializing_if = "Option::is_none")]
     pub requirement: Option<Requirement>,
+    /// Where the move starts on the hoist moves' clock, for a plan made during them (a
+    /// replan, [`crate::planner::replan`]); `None`: at its 0. Not a file key.
+    #[serde(skip)]
+    pub hoist_clock: Option<HoistClock>,
+}
+
+/// A move that starts at `time` on the hoist moves' clock: their profile runs from
+/// `initial_length` at its 0, and the move sees it from `time` on, as its own `t = 0`
+/// ([`RopeProfile::after`]). `crane.rope_length` is then the length at `time`.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct HoistClock {
+    /// The rope length at the clock's 0 (m), from which `hoist` runs.
+    pub initial_length: f64,
+    /// The move's start on that clock (s), ≥ 0.
+    pub time: f64,
 }
 
 /// A time the move must take at most: `plan` answers whether it can, and when not, by how
@@ -440,12 +455,17 @@ impl Problem {
             hoist: Vec::new(),
             robust: None,
             requirement: None,
+            hoist_clock: None,
         }
     }
 
-    /// The rope length over time that `hoist` prescribes from `crane.rope_length`.
+    /// The rope length over time that `hoist` prescribes from `crane.rope_length`, from the
+    /// move's start (with a [`HoistClock`], from its time on).
     pub fn rope_profile(&self) -> RopeProfile {
-        RopeProfile::new(self.crane.rope_length, &self.hoist)
+        match self.hoist_clock {
+            Some(clock) => RopeProfile::new(clock.initial_length, &self.hoist).after(clock.time),
+            None => RopeProfile::new(self.crane.rope_length, &self.hoist),
+        }
     }
 
     /// Whether the rope length changes during the move (`[[hoist]]` moves the rope).
@@ -662,7 +682,24 @@ impl Problem {
     /// Hoist moves in time order, not overlapping; what hoisting does not support yet is
     /// refused, not ignored.
     fn validate_hoist(&self) -> Result<(), Error> {
-        let mut length = self.crane.rope_length;
+        if let Some(clock) = self.hoist_clock {
+            let on_it = self.rope_profile().initial_length();
+            let (time, length) = (clock.time, self.crane.rope_length);
+            if !(time.is_finite() && time >= 0.0) || (on_it - length).abs() > 1e-9 * length {
+                return Err(Error::invalid(
+                    "Problem::hoist_clock",
+                    format!("{} s", approx(time)),
+                    format!(
+                        "must be a time >= 0 at which the hoist moves' rope is                          crane.rope_length = {} m (it is {} m)",
+                        approx(length),
+                        approx(on_it)
+                    ),
+                ));
+            }
+        }
+        let mut length = self
+            .hoist_clock
+            .map_or(self.crane.rope_length, |c| c.initial_length);
         let mut ends = 0.0;
         for (i, m) in self.hoist.iter().enumerate() {
             if let Some(start) = m.start_time {

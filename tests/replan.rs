@@ -250,6 +250,7 @@ fn a_new_plan_starts_where_the_trolley_is_and_keeps_the_jerk_limit_across_the_jo
         swing_angle: old.theta[k] + 0.01,
         swing_rate: old.omega[k],
         acceleration: old.a[k],
+        rope_length: None,
     };
     assert!(measured.acceleration.abs() > 0.1, "mid-acceleration");
     let answer = r.replan(&measured);
@@ -353,6 +354,7 @@ fn within_its_thresholds_the_replanner_follows_the_plan_and_beyond_them_it_repla
         swing_angle: tr.theta[k] + extra,
         swing_rate: tr.omega[k],
         acceleration: 0.0,
+        rope_length: None,
     };
     let near = r.replan(&at(1, 0.9e-3));
     assert_eq!(near.status, ReplanStatus::Followed);
@@ -364,4 +366,90 @@ fn within_its_thresholds_the_replanner_follows_the_plan_and_beyond_them_it_repla
     let far = r.replan(&at(2, 1.1e-3));
     assert_eq!(far.status, ReplanStatus::Planned);
     assert_eq!(r.plan().unwrap().theta[0], tr.theta[2] + 1.1e-3);
+}
+
+#[test]
+fn with_hoisting_the_replanner_plans_on_the_hoist_moves_clock() {
+    // Lift, travel, lower: 10 samples in, exactly where the plan said, the rest of the plan
+    // is the minimum from there (on the rope as the hoist has it then): the two LPs of the
+    // hint decide it.
+    let p = example("hoisting-lift-travel-lower");
+    let profile = p.rope_profile();
+    let mut r = Replanner::new(&p, &PlanSettings::default()).unwrap();
+    let first = r.replan(&Measured {
+        rope_length: Some(profile.length(0.0)),
+        ..Measured::default()
+    });
+    assert_eq!(first.status, ReplanStatus::Planned);
+    let samples = first.remaining_samples + 1;
+    for _ in 0..9 {
+        r.follow();
+    }
+    let tr = r.plan().unwrap().clone();
+    let k = r.progress();
+    let t = k as f64 * p.planner.sample_period;
+    let there = Measured {
+        position: tr.x[k],
+        velocity: tr.v[k],
+        swing_angle: tr.theta[k],
+        swing_rate: tr.omega[k],
+        acceleration: 0.0,
+        rope_length: Some(profile.length(t)),
+    };
+    assert!(profile.at(t).1.abs() > 0.1, "the rope is moving at {t} s");
+    let again = r.replan(&there);
+    assert_eq!(again.status, ReplanStatus::Planned);
+    assert_eq!(again.remaining_samples + 1, samples - 10);
+    assert_eq!(again.lp_solves, 2, "the hint and the one below it");
+    // The new plan's rope is the hoist's from then on.
+    let new = r.plan().unwrap();
+    let lengths = new.rope_length.as_ref().unwrap();
+    let period = p.planner.sample_period;
+    for (i, l) in lengths.iter().enumerate().step_by(25) {
+        let on_clock = profile.length(t + i as f64 * period);
+        assert!((l - on_clock).abs() < 1e-9, "sample {i}: {l} vs {on_clock}");
+    }
+    // A rope more than 0.1 % from where the hoist's moves say (one sample on, now) keeps the
+    // plan and says why; within it, the replan is made.
+    let rope_now = |m: usize| Some(profile.length((k + m) as f64 * period));
+    let off = Measured {
+        rope_length: rope_now(1).map(|l| l * 1.002),
+        ..there
+    };
+    match r.replan(&off).status {
+        ReplanStatus::Kept { reason } => {
+            assert!(reason.contains("is off the hoist moves'"), "{reason}")
+        }
+        other => panic!("{other:?}"),
+    }
+    let close = Measured {
+        rope_length: rope_now(2).map(|l| l * 1.0005),
+        ..there
+    };
+    assert_eq!(r.replan(&close).status, ReplanStatus::Planned);
+}
+
+#[test]
+fn replanning_while_hoisting_ends_a_gust_with_no_residual_swing() {
+    let dir = tempfile::tempdir().unwrap();
+    let text = std::fs::read_to_string(example_path("hoisting-lift-travel-lower")).unwrap();
+    let path = dir.path().join("gust.toml");
+    std::fs::write(
+        &path,
+        format!(
+            "{text}\n[disturbance]\nkind = \"gust\"\ntime = 2.0\nforce = 0.5\nduration = 0.5\n"
+        ),
+    )
+    .unwrap();
+    let file = path.to_str().unwrap();
+    let pd = simulated(file, &["--controller", "pd"]);
+    let replan = simulated(file, &["--controller", "replan"]);
+    let pd_left = number(&pd, "residual_swing");
+    let left = number(&replan, "residual_swing");
+    assert!(pd_left > 1e-2, "PD leaves the gust's swing: {pd_left}");
+    assert!(left < 1e-4, "replanning leaves {left} rad");
+    let late = number(&replan, "arrival_time") - number(&replan, "planned_arrival_time");
+    assert!(late > 0.0 && late < 0.2, "{late} s later");
+    // The run records the rope as the hoist moves it.
+    assert!(replan["trajectory"]["rope_length"].is_array());
 }

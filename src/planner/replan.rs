@@ -31,6 +31,11 @@
 //! A measured state at the target already ([`AT_TARGET`]) is held, not planned: the plan
 //! would be a move of the size of rounding ([`ReplanStatus::AtTarget`]).
 //!
+//! With hoisting the replanner counts the set-points it has handed out, `m`: the measured
+//! state is `m T` after the problem's start on the hoist moves' clock, and the replan plans
+//! on their profile from then on ([`HoistClock`], `crane.rope_length` the length then). A
+//! measured rope length off that profile by more than [`ROPE_TOLERANCE`] keeps the plan.
+//!
 //! A replan searches at most [`CAP_FACTOR`] times the previous plan's remaining horizon,
 //! plus [`CAP_PERIODS`] pendulum periods (never more than the problem's own cap): in the
 //! loop a plan much slower than the one it replaces is no answer, and proving that none
@@ -40,7 +45,7 @@ use crate::crane::trajectory::Trajectory;
 use crate::error::Error;
 use crate::planner::plan::{decide_horizon, plan_with, HorizonAnswer, Status};
 use crate::planner::settings::PlanSettings;
-use crate::problem::{Limits, Problem, Target};
+use crate::problem::{HoistClock, Limits, Problem, Target};
 use std::time::{Duration, Instant};
 
 /// How far above a broken limit the measured value the relaxed limit is (relative).
@@ -56,6 +61,8 @@ pub const CAP_FACTOR: f64 = 2.0;
 pub const AT_TARGET: f64 = 1e-9;
 /// A replan's cap on the horizon, beyond [`CAP_FACTOR`], in pendulum periods.
 pub const CAP_PERIODS: f64 = 2.0;
+/// How far (relative) a measured rope length may be from the hoist moves' profile.
+pub const ROPE_TOLERANCE: f64 = 1e-3;
 
 /// The crane's state measured at a replanning instant (SI units, radians).
 #[derive(Debug, Clone, Copy, PartialEq, Default)]
@@ -71,6 +78,10 @@ pub struct Measured {
     /// Trolley acceleration `a` (m/s²): the jerk model starts its plan from it; the
     /// acceleration model ignores it.
     pub acceleration: f64,
+    /// With hoisting, the rope length `l` (m) measured: the plan follows the hoist moves'
+    /// profile, so a length off it by more than [`ROPE_TOLERANCE`] keeps the plan (the hoist
+    /// is not where its moves say). `None`: not measured.
+    pub rope_length: Option<f64>,
 }
 
 /// What the trolley should do over the next sample: the plan's state at its end and the
@@ -184,6 +195,9 @@ pub struct Replanner {
     settings: PlanSettings,
     followed: Option<Followed>,
     thresholds: Option<Thresholds>,
+    /// Set-points handed out since the first call: the samples since the problem's start,
+    /// which is where the hoist moves' clock is.
+    elapsed: usize,
 }
 
 impl Replanner {
@@ -198,6 +212,7 @@ impl Replanner {
             settings: settings.clone(),
             followed: None,
             thresholds: None,
+            elapsed: 0,
         })
     }
 
@@ -263,7 +278,48 @@ impl Replanner {
 
     /// The next set-point of the plan being followed, without replanning.
     pub fn follow(&mut self) -> Option<Setpoint> {
-        self.followed.as_mut().map(Followed::next)
+        let next = self.followed.as_mut().map(Followed::next);
+        self.elapsed += usize::from(next.is_some());
+        next
+    }
+
+    /// The problem from the state `measured`, `elapsed` samples after the problem's start:
+    /// with hoisting, on the hoist moves' clock from then on ([`HoistClock`]). Errors when
+    /// the measured rope is off the moves' profile.
+    fn problem_at(&self, m: &Measured) -> Result<Problem, String> {
+        let mut problem = self.problem.clone();
+        let s = &mut problem.start;
+        s.position = m.position;
+        s.velocity = m.velocity;
+        s.swing_angle = m.swing_angle;
+        s.swing_rate = m.swing_rate;
+        s.acceleration = match problem.limits.jerk {
+            Some(_) => m.acceleration,
+            None => 0.0,
+        };
+        if problem.hoists() {
+            let base = self.problem.hoist_clock.unwrap_or(HoistClock {
+                initial_length: self.problem.crane.rope_length,
+                time: 0.0,
+            });
+            let time = base.time + self.elapsed as f64 * problem.planner.sample_period;
+            let length = self.problem.rope_profile().length(time - base.time);
+            if let Some(l) = m
+                .rope_length
+                .filter(|l| (l - length).abs() > ROPE_TOLERANCE * length)
+            {
+                return Err(format!(
+                    "the measured rope length {} m is off the hoist moves' {} m at t = {} s: \
+                     the plan follows their profile",
+                    crate::numbers::approx(l),
+                    crate::numbers::approx(length),
+                    crate::numbers::approx(time)
+                ));
+            }
+            problem.crane.rope_length = length;
+            problem.hoist_clock = Some(HoistClock { time, ..base });
+        }
+        Ok(problem)
     }
 
     /// Whether `measured` is the target's state ([`AT_TARGET`]).
@@ -317,15 +373,17 @@ impl Replanner {
                 solve_time: started.elapsed(),
             };
         }
-        let mut problem = self.problem.clone();
-        let s = &mut problem.start;
-        s.position = measured.position;
-        s.velocity = measured.velocity;
-        s.swing_angle = measured.swing_angle;
-        s.swing_rate = measured.swing_rate;
-        s.acceleration = match problem.limits.jerk {
-            Some(_) => measured.acceleration,
-            None => 0.0,
+        let mut problem = match self.problem_at(measured) {
+            Ok(problem) => problem,
+            Err(reason) => {
+                return Replan {
+                    status: ReplanStatus::Kept { reason },
+                    setpoint: self.follow(),
+                    remaining_samples: self.followed.as_ref().map_or(0, Followed::remaining),
+                    lp_solves: 0,
+                    solve_time: started.elapsed(),
+                }
+            }
         };
         let mut loosened = relax_to_start(&mut problem);
         let mut settings = self.settings.clone();
@@ -460,6 +518,7 @@ mod tests {
             swing_angle: tr.theta[k],
             swing_rate: tr.omega[k],
             acceleration: 0.0,
+            rope_length: None,
         };
         let again = r.replan(&there);
         assert_eq!(again.status, ReplanStatus::Planned);

@@ -229,11 +229,66 @@ impl RopeProfile {
     pub fn moves(&self) -> bool {
         !self.pieces.is_empty()
     }
+
+    /// The profile from `t0` on, with `t0` as its `t = 0`: `l(t) = l_self(t0 + t)`. A piece
+    /// under way at `t0` starts at 0 from its state there; the pieces and holds before `t0`
+    /// are gone.
+    pub fn after(&self, t0: f64) -> Self {
+        let pieces = self
+            .pieces
+            .iter()
+            .filter(|p| p.end > t0)
+            .map(|p| {
+                let (length, rate, acceleration) = p.at(p.start.max(t0));
+                Piece {
+                    start: (p.start - t0).max(0.0),
+                    end: p.end - t0,
+                    length,
+                    rate,
+                    acceleration,
+                }
+            })
+            .collect();
+        RopeProfile {
+            initial: self.length(t0),
+            pieces,
+            holds: self
+                .holds
+                .iter()
+                .filter(|(from, _)| *from > t0)
+                .map(|(from, length)| (from - t0, *length))
+                .collect(),
+        }
+    }
 }
 
 #[cfg(test)]
 mod tests {
     use super::*;
+
+    #[test]
+    fn the_profile_after_a_time_is_the_profile_from_then_on() {
+        // Lift 3 m to 1 m, then lower to 2.5 m from t = 6 s; seen from inside each phase.
+        let moves = [
+            HoistMove::new(1.0, 0.5, 0.5),
+            HoistMove::new(2.5, 0.5, 0.5).starting_at(6.0),
+        ];
+        let profile = RopeProfile::new(3.0, &moves);
+        for t0 in [0.0, 0.4, 1.0, 2.5, 4.9, 5.5, 6.0, 7.3, 20.0] {
+            let after = profile.after(t0);
+            assert_eq!(after.initial_length(), profile.length(t0));
+            for i in 0..=300 {
+                let t = i as f64 * 0.05;
+                let (a, b) = (after.at(t), profile.at(t0 + t));
+                for (x, y) in [(a.0, b.0), (a.1, b.1)] {
+                    assert!((x - y).abs() < 1e-12, "t0 = {t0}, t = {t}: {a:?} vs {b:?}");
+                }
+            }
+            assert_eq!(after.final_length(), 2.5);
+            assert!((after.end_time() - (profile.end_time() - t0).max(0.0)).abs() < 1e-12);
+        }
+        assert!(!profile.after(20.0).moves());
+    }
 
     #[test]
     fn a_long_lift_is_a_trapezoid_and_a_short_one_a_triangle() {

@@ -708,12 +708,11 @@ fn run(
     let mut log = ReplanLog::default();
     let mut replanning = match options.controller {
         ControllerKind::Replan => {
-            if double.is_some() || problem.hoists() {
+            if double.is_some() {
                 return Err(Error::invalid_option(
                     "--controller",
                     "replan",
-                    "replans a single rope of fixed length yet: not with crane.rigging_length \
-                     or [[hoist]]",
+                    "replans a single pendulum yet: not with crane.rigging_length",
                 ));
             }
             let Some(settings) = settings else {
@@ -883,6 +882,7 @@ fn run(
                     swing_angle: y[2] + angle_error,
                     swing_rate: y[3] + rate_error,
                     acceleration: setpoint(k, 0.0).a,
+                    rope_length: hoisting.map(|_| rope_at(k, 0.0).0),
                 };
                 let answer = replanner.replan(&measured);
                 if answer.status == ReplanStatus::Followed {
