@@ -27,7 +27,7 @@ fn ten_samples_in(problem: &Problem) -> (Replanner, Measured) {
         swing_angle: tr.theta[k],
         swing_rate: tr.omega[k],
         acceleration: tr.a[k],
-        rope_length: None,
+        ..Measured::default()
     };
     (r, there)
 }

@@ -250,7 +250,7 @@ fn a_new_plan_starts_where_the_trolley_is_and_keeps_the_jerk_limit_across_the_jo
         swing_angle: old.theta[k] + 0.01,
         swing_rate: old.omega[k],
         acceleration: old.a[k],
-        rope_length: None,
+        ..Measured::default()
     };
     assert!(measured.acceleration.abs() > 0.1, "mid-acceleration");
     let answer = r.replan(&measured);
@@ -354,7 +354,7 @@ fn within_its_thresholds_the_replanner_follows_the_plan_and_beyond_them_it_repla
         swing_angle: tr.theta[k] + extra,
         swing_rate: tr.omega[k],
         acceleration: 0.0,
-        rope_length: None,
+        ..Measured::default()
     };
     let near = r.replan(&at(1, 0.9e-3));
     assert_eq!(near.status, ReplanStatus::Followed);
@@ -395,6 +395,7 @@ fn with_hoisting_the_replanner_plans_on_the_hoist_moves_clock() {
         swing_rate: tr.omega[k],
         acceleration: 0.0,
         rope_length: Some(profile.length(t)),
+        ..Measured::default()
     };
     assert!(profile.at(t).1.abs() > 0.1, "the rope is moving at {t} s");
     let again = r.replan(&there);
@@ -452,4 +453,64 @@ fn replanning_while_hoisting_ends_a_gust_with_no_residual_swing() {
     assert!(late > 0.0 && late < 0.2, "{late} s later");
     // The run records the rope as the hoist moves it.
     assert!(replan["trajectory"]["rope_length"].is_array());
+}
+
+#[test]
+fn the_double_pendulum_is_replanned_from_both_measured_angles() {
+    // 10 samples in, exactly where the plan said (both angles): the two LPs of the hint.
+    let p = example("double-pendulum");
+    let mut r = Replanner::new(&p, &PlanSettings::default()).unwrap();
+    let samples = r.replan(&Measured::default()).remaining_samples + 1;
+    for _ in 0..9 {
+        r.follow();
+    }
+    let tr = r.plan().unwrap().clone();
+    let k = r.progress();
+    let (theta2, omega2) = (tr.theta2.as_ref().unwrap(), tr.omega2.as_ref().unwrap());
+    let there = Measured {
+        position: tr.x[k],
+        velocity: tr.v[k],
+        swing_angle: tr.theta[k],
+        swing_rate: tr.omega[k],
+        swing_angle2: theta2[k],
+        swing_rate2: omega2[k],
+        ..Measured::default()
+    };
+    assert!(theta2[k].abs() > 1e-3, "the payload swings at sample {k}");
+    let again = r.replan(&there);
+    assert_eq!(again.status, ReplanStatus::Planned);
+    assert_eq!(again.remaining_samples + 1, samples - 10);
+    assert_eq!(again.lp_solves, 2);
+    let new = r.plan().unwrap();
+    assert_eq!(new.theta2.as_ref().unwrap()[0], there.swing_angle2);
+    // Measured without the payload's angle, the crane is elsewhere: a longer plan.
+    let hook_only = Measured {
+        swing_angle2: 0.0,
+        swing_rate2: 0.0,
+        ..there
+    };
+    let other = r.replan(&hook_only);
+    assert_ne!(other.remaining_samples + 1, samples - 12);
+}
+
+#[test]
+fn replanning_ends_an_impulse_on_the_double_pendulum_with_no_residual_swing() {
+    let dir = tempfile::tempdir().unwrap();
+    let text = std::fs::read_to_string(example_path("double-pendulum")).unwrap();
+    let path = dir.path().join("impulse.toml");
+    std::fs::write(
+        &path,
+        format!("{text}\n[disturbance]\nkind = \"impulse\"\ntime = 2.0\nforce = 20.0\nduration = 0.05\n"),
+    )
+    .unwrap();
+    let file = path.to_str().unwrap();
+    let pd = simulated(file, &["--controller", "pd"]);
+    let replan = simulated(file, &["--controller", "replan"]);
+    // PD does not look at either swing: the impulse's stays (1.30e-3 rad, stop 20's figure).
+    let pd_left = number(&pd, "residual_swing");
+    assert!((pd_left - 1.30e-3).abs() < 0.01e-3, "{pd_left}");
+    let left = number(&replan, "residual_swing");
+    assert!(left < 1e-4, "replanning leaves {left} rad");
+    assert!(replan["arrival_time"].is_number(), "it arrives");
+    assert!(replan["trajectory"]["theta2"].is_array());
 }

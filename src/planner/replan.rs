@@ -1,9 +1,10 @@
 //! Replanning in the loop: a [`Replanner`] is made once for a crane, its limits and its
 //! target, then asked every cycle for the next set-point, from the state measured then.
 //!
-//! Each replan is a minimum-time plan from the measured state `(x, v, θ, ω)` (and the
-//! current acceleration `a` in the jerk model, so that the new plan starts where the trolley
-//! is: the jerk limit holds across the join), certified and verified as every plan is. It is
+//! Each replan is a minimum-time plan from the measured state `(x, v, θ, ω)` (both angles
+//! and rates on the double pendulum, and the current acceleration `a` in the jerk model, so
+//! that the new plan starts where the trolley is: the jerk limit holds across the join),
+//! certified and verified as every plan is. It is
 //! warm-started from the plan it replaces: that plan, shifted by the `m` samples since it
 //! began, arrives in `N − m` samples from where the crane should be now, so the search
 //! decides `N − m` and `N − m − 1` first ([`PlanSettings::horizon_hint`]); when the crane is
@@ -71,10 +72,15 @@ pub struct Measured {
     pub position: f64,
     /// Trolley velocity `v` (m/s).
     pub velocity: f64,
-    /// Rope angle `θ` (rad).
+    /// Rope angle `θ` (rad); the hook's on the double pendulum.
     pub swing_angle: f64,
-    /// Rope angle rate `ω` (rad/s).
+    /// Rope angle rate `ω` (rad/s); the hook's on the double pendulum.
     pub swing_rate: f64,
+    /// The payload's angle `θ2` (rad) on the double pendulum (`swing_angle` is then the
+    /// hook's); 0 on a single pendulum.
+    pub swing_angle2: f64,
+    /// The payload's rate `ω2` (rad/s) on the double pendulum; 0 on a single pendulum.
+    pub swing_rate2: f64,
     /// Trolley acceleration `a` (m/s²): the jerk model starts its plan from it; the
     /// acceleration model ignores it.
     pub acceleration: f64,
@@ -237,10 +243,14 @@ impl Replanner {
         let tr = &f.trajectory;
         let k = f.done.min(tr.samples());
         let ahead = (f.done - k) as f64 * f.period;
+        // The payload's angle on the double pendulum (0 on a single one).
+        let payload = |column: &Option<Vec<f64>>| column.as_ref().map_or(0.0, |c| c[k]);
         (m.position - (tr.x[k] + tr.v[k] * ahead)).abs() <= t.position
             && (m.velocity - tr.v[k]).abs() <= t.velocity
             && (m.swing_angle - tr.theta[k]).abs() <= t.swing_angle
             && (m.swing_rate - tr.omega[k]).abs() <= t.swing_rate
+            && (m.swing_angle2 - payload(&tr.theta2)).abs() <= t.swing_angle
+            && (m.swing_rate2 - payload(&tr.omega2)).abs() <= t.swing_rate
     }
 
     /// A new target for the next replans. Errors (and keeps the old one) when the problem
@@ -293,6 +303,8 @@ impl Replanner {
         s.velocity = m.velocity;
         s.swing_angle = m.swing_angle;
         s.swing_rate = m.swing_rate;
+        s.swing_angle2 = m.swing_angle2;
+        s.swing_rate2 = m.swing_rate2;
         s.acceleration = match problem.limits.jerk {
             Some(_) => m.acceleration,
             None => 0.0,
@@ -337,6 +349,8 @@ impl Replanner {
             && near(m.velocity - p.target.end_velocity(), l.velocity)
             && near(m.swing_angle, l.swing_angle)
             && near(m.swing_rate, l.swing_angle * p.swing_frequency())
+            && near(m.swing_angle2, l.swing_angle)
+            && near(m.swing_rate2, l.swing_angle * p.swing_frequency())
     }
 
     /// Plans from `measured` (module docs) and returns the next set-point.
@@ -518,7 +532,7 @@ mod tests {
             swing_angle: tr.theta[k],
             swing_rate: tr.omega[k],
             acceleration: 0.0,
-            rope_length: None,
+            ..Measured::default()
         };
         let again = r.replan(&there);
         assert_eq!(again.status, ReplanStatus::Planned);

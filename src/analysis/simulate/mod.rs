@@ -708,13 +708,6 @@ fn run(
     let mut log = ReplanLog::default();
     let mut replanning = match options.controller {
         ControllerKind::Replan => {
-            if double.is_some() {
-                return Err(Error::invalid_option(
-                    "--controller",
-                    "replan",
-                    "replans a single pendulum yet: not with crane.rigging_length",
-                ));
-            }
             let Some(settings) = settings else {
                 return Err(Error::invalid_option(
                     "SimulationOptions::controller",
@@ -773,6 +766,63 @@ fn run(
             "acts on a single pendulum's payload yet, not on the double pendulum's",
         ));
     }
+    // The plan the PD loop follows and the sample it began at: the first plan from 0, then
+    // each replan's from where it was made.
+    let following = std::cell::RefCell::new((reference.clone(), 0usize));
+    let setpoint = |k: usize, tau: f64| {
+        let f = following.borrow();
+        f.0.at(k.saturating_sub(f.1), tau)
+    };
+    let every = replanning.as_ref().map_or(usize::MAX, |(_, every)| *every);
+    // A replanning instant at sample `k` with the crane in `[x, v, θ, ω, θ2, ω2]`: the
+    // measured state (with the sensor's errors on the swing) replanned from.
+    let mut at_instant = |k: usize, [x, v, theta, omega, theta2, omega2]: [f64; 6]| {
+        let Some((replanner, _)) = replanning.as_mut() else {
+            return;
+        };
+        if !k.is_multiple_of(every) {
+            return;
+        }
+        let mut error = |sigma: f64| match &mut errors {
+            Some((_, rng)) => sigma * random::standard_normal(rng),
+            None => 0.0,
+        };
+        let noise = setup.noise.unwrap_or_default();
+        let (angle_error, rate_error) = (error(noise.swing_angle), error(noise.swing_rate));
+        // The payload's angle on the double pendulum, measured with the same errors.
+        let (angle2_error, rate2_error) = match &double {
+            Some(_) => (error(noise.swing_angle), error(noise.swing_rate)),
+            None => (0.0, 0.0),
+        };
+        let measured = Measured {
+            position: x,
+            velocity: v,
+            swing_angle: theta + angle_error,
+            swing_rate: omega + rate_error,
+            swing_angle2: theta2 + angle2_error,
+            swing_rate2: omega2 + rate2_error,
+            acceleration: setpoint(k, 0.0).a,
+            rope_length: hoisting.map(|_| rope_at(k, 0.0).0),
+        };
+        let answer = replanner.replan(&measured);
+        if answer.status == ReplanStatus::Followed {
+            log.followed += 1;
+            return;
+        }
+        log.times_ms.push(answer.solve_time.as_secs_f64() * 1e3);
+        match answer.status {
+            ReplanStatus::Relaxed { .. } => log.relaxed += 1,
+            ReplanStatus::Kept { reason } => {
+                log.kept += 1;
+                log.first_kept.get_or_insert(reason);
+                return;
+            }
+            _ => {}
+        }
+        if let Some(plan) = replanner.plan() {
+            *following.borrow_mut() = (Reference::new(plan, period, crane), k);
+        }
+    };
     let last = match (&gains, &double) {
         (None, Some(d)) => {
             let linear = d.pendulum();
@@ -824,7 +874,7 @@ fn run(
                 model,
             };
             let accelerations = |k: usize, tau: f64, y: &[f64; 6], push: Push| {
-                let sp = reference.at(k, tau);
+                let sp = setpoint(k, tau);
                 let swing = [y[2], y[3], y[4], y[5]];
                 let feedforward = double_plant.force_for(sp.a, y[1], &swing);
                 let force = feedforward + gains.kp * (sp.x - y[0]) + gains.kd * (sp.v - y[1]);
@@ -851,58 +901,12 @@ fn run(
                 }
             };
             let start = [s0.0, s0.1, th0, om0, th20, om20];
-            integrate(start, grid, &disturbance, rhs, observe, |_, _| {}, &mut rec)
+            let at_sample = |k: usize, y: &[f64; 6]| at_instant(k, *y);
+            integrate(start, grid, &disturbance, rhs, observe, at_sample, &mut rec)
         }
         (Some(gains), None) => {
-            // The plan followed and the sample it began at: the first plan from 0, then each
-            // replan's from where it was made.
-            let following = std::cell::RefCell::new((reference.clone(), 0usize));
-            let setpoint = |k: usize, tau: f64| {
-                let f = following.borrow();
-                f.0.at(k.saturating_sub(f.1), tau)
-            };
-            let every = replanning.as_ref().map_or(usize::MAX, |(_, every)| *every);
-            let at_sample = |k: usize, y: &[f64; 4]| {
-                let Some((replanner, _)) = replanning.as_mut() else {
-                    return;
-                };
-                if !k.is_multiple_of(every) {
-                    return;
-                }
-                let (angle_error, rate_error) = match &mut errors {
-                    Some((noise, rng)) => (
-                        noise.swing_angle * random::standard_normal(rng),
-                        noise.swing_rate * random::standard_normal(rng),
-                    ),
-                    None => (0.0, 0.0),
-                };
-                let measured = Measured {
-                    position: y[0],
-                    velocity: y[1],
-                    swing_angle: y[2] + angle_error,
-                    swing_rate: y[3] + rate_error,
-                    acceleration: setpoint(k, 0.0).a,
-                    rope_length: hoisting.map(|_| rope_at(k, 0.0).0),
-                };
-                let answer = replanner.replan(&measured);
-                if answer.status == ReplanStatus::Followed {
-                    log.followed += 1;
-                    return;
-                }
-                log.times_ms.push(answer.solve_time.as_secs_f64() * 1e3);
-                match answer.status {
-                    ReplanStatus::Relaxed { .. } => log.relaxed += 1,
-                    ReplanStatus::Kept { reason } => {
-                        log.kept += 1;
-                        log.first_kept.get_or_insert(reason);
-                        return;
-                    }
-                    _ => {}
-                }
-                if let Some(plan) = replanner.plan() {
-                    *following.borrow_mut() = (Reference::new(plan, period, crane), k);
-                }
-            };
+            let at_sample =
+                |k: usize, y: &[f64; 4]| at_instant(k, [y[0], y[1], y[2], y[3], 0.0, 0.0]);
             let accelerations = |k: usize, tau: f64, y: &[f64; 4], push: Push| {
                 let sp = setpoint(k, tau);
                 // The feedforward knows the rope as it is at the instant.

@@ -191,7 +191,9 @@ fn search(
     // (before the secant's calibration LP, which it then does not need).
     let hint = oracle.work().settings().horizon_hint;
     let mut hinted = None;
-    if let Some(at) = hint.filter(|&n| n > bracket.lo + 1 && n <= max_samples) {
+    // A hint at the lower bound is worth its pair too: the horizon below it needs an LP's
+    // evidence for the certificate all the same.
+    if let Some(at) = hint.filter(|&n| n > bracket.lo.max(1) && n <= max_samples) {
         let [above, below] = oracle.probe_pair((at, at - 1), Precision::Sign);
         if let (Some(above), Some(below)) = (passed.answer(above)?, passed.answer(below)?) {
             hinted = Some((at, above, below));
