@@ -820,3 +820,29 @@ fn a_swinging_start_plans_on_both_methods_and_the_evaluation_of_its_trolley_moti
         "{verdict}"
     );
 }
+
+#[test]
+fn a_last_correction_of_a_few_hundredths_of_a_millimetre_plans_on_both_methods() {
+    // The state a replanner met 12 s into the example under a trolley impulse: 84 µm to go,
+    // the hook still swinging 1.7e-5 rad, the payload 1.1e-7 rad. The payload's own travel
+    // is a hundredth of the hook's, and the arrival tolerance once followed it alone
+    // (1.1e-13 rad): both methods failed on rounding. The angles share their scale now.
+    let dir = tempfile::tempdir().unwrap();
+    let text = std::fs::read_to_string(example_path("double-pendulum")).unwrap();
+    let start = "[start]\nposition = 9.999915991140272\nvelocity = 0.0033617090663268625\n\
+                 swing_angle = 0.00001676769262643401\nswing_rate = -0.0006696108013050934\n\
+                 swing_angle2 = 0.00000011351307285940429\n\
+                 swing_rate2 = -0.000009095520040468286\n\n[target]";
+    let path = dir.path().join("last.toml");
+    std::fs::write(&path, text.replacen("[target]", start, 1)).unwrap();
+    for method in ["fast", "reference"] {
+        let doc = cli_json("plan", &path, &["--method", method], 0);
+        assert_eq!(doc["samples"], 5, "{method}");
+        assert_eq!(doc["certificate"]["farkas"]["proven"], true, "{method}");
+        // It arrives: every angle within a millionth of the hook's swing of rest.
+        let (theta, theta2) = (column(&doc, "theta"), column(&doc, "theta2"));
+        let scale = max_abs(&theta).max(max_abs(&theta2));
+        assert!(theta2.last().unwrap().abs() <= 1e-6 * scale, "{method}");
+        assert!(theta.last().unwrap().abs() <= 1e-6 * scale, "{method}");
+    }
+}

@@ -9,7 +9,9 @@
 //! * no overshoot, when asked: `s (x_k − x_f)` at most the position's arrival tolerance;
 //! * arrival at rest at the target: each component `c` of the final state (`x − x_f`, `v`,
 //!   `θ`, `ω`, `a`) within [`ARRIVAL_TOLERANCE`] of its scale `S_c`, the largest `|c_k − c_f|`
-//!   along the plan (how far that component travels), or within [`ROUNDING_FLOOR`] of the
+//!   along the plan (how far that component travels; on the double pendulum both angles
+//!   share the larger of their two scales, and both rates, since every swing mode moves
+//!   both), or within [`ROUNDING_FLOOR`] of the
 //!   problem's own size (`|x_0| + |x_f|` for the position, the limit for the others) where
 //!   that is larger: floating-point rounding alone lies there. The tolerance follows the
 //!   move: a 10 m move from the origin may end 10 µm off, a 1e-7 m move 1e-13 m off. A plan that gets the size of its move
@@ -712,37 +714,18 @@ fn arrival_tolerances(
             ));
         }
     }
+    // On the double pendulum the two angles move together (each mode is both), so they
+    // share their scale, the larger excursion of the two, and so do the rates.
+    let payload = |column: &Option<Vec<f64>>| column.as_deref().map_or(0.0, Trajectory::max_abs);
+    let angles = Trajectory::max_abs(&tr.theta).max(payload(&tr.theta2));
+    let rates = Trajectory::max_abs(&tr.omega).max(payload(&tr.omega2));
     components.extend([
-        (
-            "theta",
-            tr.theta[last],
-            "rad",
-            lim.swing_angle,
-            Trajectory::max_abs(&tr.theta),
-        ),
-        (
-            "omega",
-            tr.omega[last],
-            "rad/s",
-            rate_floor,
-            Trajectory::max_abs(&tr.omega),
-        ),
+        ("theta", tr.theta[last], "rad", lim.swing_angle, angles),
+        ("omega", tr.omega[last], "rad/s", rate_floor, rates),
     ]);
     if let (Some(theta2), Some(omega2)) = (&tr.theta2, &tr.omega2) {
-        components.push((
-            "theta2",
-            theta2[last],
-            "rad",
-            lim.swing_angle,
-            Trajectory::max_abs(theta2),
-        ));
-        components.push((
-            "omega2",
-            omega2[last],
-            "rad/s",
-            rate_floor,
-            Trajectory::max_abs(omega2),
-        ));
+        components.push(("theta2", theta2[last], "rad", lim.swing_angle, angles));
+        components.push(("omega2", omega2[last], "rad/s", rate_floor, rates));
     }
     components.push((
         "a",
