@@ -606,13 +606,10 @@ impl Problem {
         let Some(r) = &self.requirement else {
             return Ok(());
         };
-        let unsupported = [
-            (self.robust.is_some(), "[robust]"),
-            (
-                self.planner.model == SwingModel::Nonlinear,
-                "planner.model = \"nonlinear\"",
-            ),
-        ];
+        let unsupported = [(
+            self.planner.model == SwingModel::Nonlinear,
+            "planner.model = \"nonlinear\"",
+        )];
         match unsupported.iter().find(|(used, _)| *used) {
             Some((_, what)) => Err(Error::invalid(
                 "requirement.arrival_time",

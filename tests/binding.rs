@@ -224,15 +224,75 @@ fn the_command_line_answers_a_requirement_and_exits_1_when_it_is_missed() {
         "{}",
         run.stderr
     );
+}
+
+#[test]
+fn a_robust_requirement_is_answered_by_the_relaxation_on_the_model_lengths() {
+    // The robust example needs 410 samples (8.20 s), its relaxation 408.
+    let dir = tempfile::tempdir().unwrap();
     let robust = std::fs::read_to_string(example_path("robust-rope")).unwrap();
-    let path = dir.path().join("robust-req.toml");
-    std::fs::write(&path, robust + "\n[requirement]\narrival_time = 9.0\n").unwrap();
-    let run = craneplan(["plan".as_ref(), path.as_os_str()]);
-    assert_eq!(run.code, Some(2));
+    let with = |time: &str| {
+        let path = dir.path().join(format!("robust-{time}.toml"));
+        std::fs::write(
+            &path,
+            format!("{robust}\n[requirement]\narrival_time = {time}\n"),
+        )
+        .unwrap();
+        path
+    };
+    let run = |time: &str| {
+        let path = with(time);
+        let run = craneplan([
+            "plan".as_ref(),
+            path.as_os_str(),
+            "--format".as_ref(),
+            "json".as_ref(),
+        ]);
+        (
+            run.code,
+            json(&run.stdout)["requirement"].clone(),
+            run.stderr,
+        )
+    };
+    let (code, met, _) = run("8.3");
+    assert_eq!(code, Some(0));
+    assert_eq!(met["met"], true);
+    assert!((met["spare_time"].as_f64().unwrap() - 0.1).abs() < 1e-9);
+    // 8 s: proven impossible, and every limit must loosen at least the relaxation's shortfall.
+    let (code, short, stderr) = run("8");
+    assert_eq!(code, Some(1));
+    assert_eq!(short["met"], false);
+    assert_eq!(short["proven"], true);
+    assert_eq!(short["lower_bound"], true);
+    assert!(stderr.contains("the move cannot arrive within requirement.arrival_time = 8 s"));
+    let shortfall = short["shortfall"].as_f64().unwrap();
+    assert!(shortfall > 0.01 && shortfall < 0.1, "{shortfall}");
+    assert!(short["binding"].as_array().is_some_and(|b| !b.is_empty()));
+    // Checked by planning: with every limit 90 % of that looser, the range still needs more
+    // than the 400 samples of 8 s.
+    let mut p = common::example("robust-rope");
+    let scale = 1.0 + 0.9 * shortfall;
+    p.limits.swing_angle *= scale;
+    p.limits.velocity *= scale;
+    p.limits.acceleration *= scale;
+    p.robust.as_mut().unwrap().residual_swing *= scale;
+    let looser = craneplan::plan(&p).unwrap();
+    assert!(looser.optimal().unwrap().certificate.samples > 400);
+    // 8.17 s is 408 samples, what the relaxation does: nothing is proven either way.
+    let (code, open, stderr) = run("8.17");
+    assert_eq!(code, Some(1));
+    assert_eq!(open["met"], false);
+    assert_eq!(open["proven"], false);
+    assert!(open["failure"]
+        .as_str()
+        .unwrap()
+        .contains("none is proven impossible"));
     assert!(
-        run.stderr
-            .contains("requirement.arrival_time = 9.0: is not supported with [robust] yet"),
-        "{}",
-        run.stderr
+        stderr.contains("no plan was found that arrives within"),
+        "{stderr}"
     );
+    let table = craneplan(["plan".as_ref(), with("8").as_os_str()]);
+    assert!(table
+        .stdout
+        .contains("shortfall         every limit would have to be at least "));
 }

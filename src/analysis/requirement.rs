@@ -7,11 +7,17 @@
 //! must, and the certificate's multipliers say which limits are the reason
 //! ([`crate::planner::lp::binding`]); the sensitivities say what loosening each alone would
 //! save ([`super::sensitivity`]).
+//!
+//! With `[robust]` the LP at `N_r` is the relaxation on the plan's model lengths
+//! ([`crate::planner::robust::relaxation`]): its infeasibility proves that no plan holding the
+//! range arrives in `N_r`, and its shortfall is how much every limit must loosen at least
+//! (`lower_bound`). When the relaxation is feasible nothing is proven either way.
 
 use super::sensitivity::{sensitivity, Sensitivity};
 use crate::error::Error;
 use crate::planner::lp::binding::Binding;
-use crate::planner::plan::{decide_horizon, HorizonAnswer, Plan};
+use crate::planner::plan::{decide_horizon, decide_relaxed_horizon, HorizonAnswer, Plan};
+use crate::planner::robust::first_lengths;
 use crate::planner::settings::PlanSettings;
 use crate::problem::Problem;
 use serde::Serialize;
@@ -42,9 +48,15 @@ pub struct RequirementCheck {
     /// Not met: what loosening each limit by 1 % would save.
     #[serde(skip_serializing_if = "Option::is_none")]
     pub sensitivity: Option<Sensitivity>,
-    /// Why the LP at `N_r` was not decided, when no backend answered it.
+    /// Why the LP at `N_r` was not decided, when no backend answered it (or, with
+    /// `[robust]`, when its relaxation holds `N_r`: then nothing is proven either way).
     #[serde(skip_serializing_if = "Option::is_none")]
     pub failure: Option<String>,
+    /// With `[robust]`: the shortfall, its proof and the binding limits are the relaxation's
+    /// on the plan's model lengths (the limits at those lengths alone), so every limit must
+    /// loosen at least `shortfall`.
+    #[serde(skip_serializing_if = "std::ops::Not::not")]
+    pub lower_bound: bool,
 }
 
 /// Checks `problem`'s requirement against its `plan` (made with `settings`); `None` when the
@@ -71,6 +83,7 @@ pub fn check(
         binding: None,
         sensitivity: None,
         failure: None,
+        lower_bound: problem.robust.is_some(),
     };
     if let Some(needed) = plan.optimal().map(|o| o.certificate.samples) {
         if needed <= samples {
@@ -83,7 +96,24 @@ pub fn check(
         answer.shortfall = Some(None);
         answer.proven = Some(true);
     } else {
-        match decide_horizon(problem, settings, samples)? {
+        let report = plan.optimal().and_then(|o| o.robust.as_ref());
+        let decided = match (&problem.robust, report) {
+            (Some(_), Some(report)) => {
+                decide_relaxed_horizon(problem, settings, &report.model_lengths, samples)?
+            }
+            (Some(_), None) => {
+                decide_relaxed_horizon(problem, settings, &first_lengths(problem), samples)?
+            }
+            (None, _) => decide_horizon(problem, settings, samples)?,
+        };
+        match decided {
+            Ok(HorizonAnswer::Feasible { .. }) if problem.robust.is_some() => {
+                answer.proven = Some(false);
+                answer.failure = Some(format!(
+                    "the relaxation on the model lengths does {samples} samples: no plan holding \
+                     the range was found in so few, and none is proven impossible"
+                ));
+            }
             Ok(HorizonAnswer::Feasible { .. }) => {
                 // Only when the plan stopped at its cap below the requirement.
                 answer.met = true;

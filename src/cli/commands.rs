@@ -195,8 +195,12 @@ pub fn plan(
     emit(&text, output)?;
     let met = requirement.as_ref().is_none_or(|r| r.met);
     if let (Some(r), false) = (&requirement, met) {
+        let verdict = match r.proven {
+            Some(false) => "no plan was found that arrives",
+            _ => "the move cannot arrive",
+        };
         eprintln!(
-            "craneplan: {}: the move cannot arrive within requirement.arrival_time = {} s",
+            "craneplan: {}: {verdict} within requirement.arrival_time = {} s",
             file.display(),
             approx(r.arrival_time)
         );

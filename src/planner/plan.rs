@@ -300,7 +300,39 @@ pub fn decide_horizon(
              the linearized crane",
         ));
     }
-    Ok(with_method(settings, |backends, _| {
+    Ok(probe_horizon(problem, settings, samples))
+}
+
+/// [`decide_horizon`] for the relaxation of a robust `problem` on the model `lengths` (the
+/// nominal first, [`crate::planner::robust::relaxation`]): infeasible there, no plan that
+/// holds the range arrives in `samples`, and every limit must loosen at least its shortfall.
+pub fn decide_relaxed_horizon(
+    problem: &Problem,
+    settings: &PlanSettings,
+    lengths: &[f64],
+    samples: usize,
+) -> Result<Result<HorizonAnswer, SearchFailure>, Error> {
+    problem.validate()?;
+    settings.validate()?;
+    if samples == 0 || problem.robust.is_none() {
+        return Err(Error::invalid_option(
+            "samples",
+            samples,
+            "a relaxation's horizon is decided for at least one sample, on a problem with \
+             [robust]",
+        ));
+    }
+    let relaxed = crate::planner::robust::relaxation(problem, lengths);
+    Ok(probe_horizon(&relaxed, settings, samples))
+}
+
+/// The margin LP of `problem` at `samples`, to its optimum.
+fn probe_horizon(
+    problem: &Problem,
+    settings: &PlanSettings,
+    samples: usize,
+) -> Result<HorizonAnswer, SearchFailure> {
+    with_method(settings, |backends, _| {
         let work = Work::new(settings);
         let oracle = HorizonOracle::new(problem, backends, &work);
         oracle
@@ -309,7 +341,7 @@ pub fn decide_horizon(
                 Probe::Feasible { slack, .. } => HorizonAnswer::Feasible { slack },
                 Probe::Infeasible(evidence) => HorizonAnswer::Infeasible(evidence),
             })
-    }))
+    })
 }
 
 /// Plans `problem` asking `backends` in order for every LP (the next one answers what the one

@@ -226,7 +226,8 @@ fn answer_lines(answers: Answers) -> Vec<String> {
             lines.push(match (r.shortfall, &r.failure) {
                 (_, Some(why)) => format!("  shortfall         not decided: {why}"),
                 (Some(Some(s)), _) => format!(
-                    "  shortfall         every limit would have to be {} % looser ({proof})",
+                    "  shortfall         every limit would have to be {}{} % looser ({proof})",
+                    if r.lower_bound { "at least " } else { "" },
                     fixed(100.0 * s, 4)
                 ),
                 _ => format!(

@@ -89,14 +89,8 @@ pub(crate) fn search(
     work: &Work,
     strategy: Strategy,
 ) -> (SearchOutcome, Option<RobustReport>) {
-    let robust = problem.robust.as_ref().expect("a robust problem");
-    let mut lengths = problem.model_lengths();
+    let mut lengths = first_lengths(problem);
     let held = |lengths: &[f64], l: f64| lengths.iter().any(|m| (m - l).abs() <= 1e-9 * l);
-    for end in [robust.rope_length_min, robust.rope_length_max] {
-        if !held(&lengths, end) {
-            lengths.push(end);
-        }
-    }
     loop {
         let planned = with_lengths(problem, &lengths, true);
         let oracle = HorizonOracle::new(&planned, backends, work);
@@ -157,6 +151,27 @@ fn stage_work(problem: &Problem, lengths: usize) -> f64 {
         false => 0,
     };
     n.powi(3) + rows as f64 * n * n
+}
+
+/// The relaxation of `problem`'s range on the model lengths `lengths` (the nominal first):
+/// the limits themselves at those lengths, the residual polygon around its circle and the
+/// limits at the samples only (module docs). A horizon it cannot do, no plan holding the
+/// range can.
+pub fn relaxation(problem: &Problem, lengths: &[f64]) -> Problem {
+    with_lengths(problem, lengths, false)
+}
+
+/// The lengths the exchange method starts from: the nominal and the range's ends.
+pub fn first_lengths(problem: &Problem) -> Vec<f64> {
+    let robust = problem.robust.as_ref().expect("a robust problem");
+    let mut lengths = problem.model_lengths();
+    let held = |lengths: &[f64], l: f64| lengths.iter().any(|m| (m - l).abs() <= 1e-9 * l);
+    for end in [robust.rope_length_min, robust.rope_length_max] {
+        if !held(&lengths, end) {
+            lengths.push(end);
+        }
+    }
+    lengths
 }
 
 /// `problem` with the LP's model lengths `lengths` (the nominal first); `margin`: the
