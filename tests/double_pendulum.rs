@@ -382,15 +382,8 @@ fn evaluate_judges_both_angles_simulated_from_the_recorded_trolley_motion() {
             .collect();
         let path = dir.path().join(format!("{name}-trolley.csv"));
         std::fs::write(&path, kept).unwrap();
-        let run = craneplan([
-            "evaluate".as_ref(),
-            file.as_os_str(),
-            "--trajectory".as_ref(),
-            path.as_os_str(),
-            "--format".as_ref(),
-            "json".as_ref(),
-        ]);
-        (json(&run.stdout), run.code)
+        let (code, report) = common::evaluate_json(&file, &path);
+        (report, code)
     };
     let (mttp, code) = evaluate("mttp");
     assert_eq!(code, Some(0), "{mttp}");
@@ -568,15 +561,8 @@ fn evaluate_judges_the_recorded_angles_of_a_double_pendulum_as_craneplan_writes_
     let evaluate = |csv: &str| {
         let path = dir.path().join("run.csv");
         std::fs::write(&path, csv).unwrap();
-        let run = craneplan([
-            "evaluate".as_ref(),
-            file.as_os_str(),
-            "--trajectory".as_ref(),
-            path.as_os_str(),
-            "--format".as_ref(),
-            "json".as_ref(),
-        ]);
-        (json(&run.stdout), run.code)
+        let (code, report) = common::evaluate_json(&file, &path);
+        (report, code)
     };
     let (own, code) = evaluate(&run.stdout);
     assert_eq!(code, Some(0), "{own}");

@@ -934,16 +934,8 @@ fn cli_compare_trajectories_and_evaluate_agree_on_the_jerk() {
             .clone();
         let csv = out.join("mttp.csv");
         assert!(csv.exists(), "{name}: no {}", csv.display());
-        let run = common::craneplan([
-            "evaluate".as_ref(),
-            file.as_os_str(),
-            "--trajectory".as_ref(),
-            csv.as_os_str(),
-            "--format".as_ref(),
-            "json".as_ref(),
-        ]);
-        assert_eq!(run.code, Some(0), "{name}: {}{}", run.stdout, run.stderr);
-        let evaluation = common::json(&run.stdout);
+        let (code, evaluation) = common::evaluate_json(&file, &csv);
+        assert_eq!(code, Some(0), "{name}: {evaluation}");
         assert_eq!(evaluation["passed"], true, "{name}");
         let (compared, evaluated) = (&mttp["max_jerk"], &evaluation["max_jerk"]);
         if bounded {

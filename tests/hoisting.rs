@@ -486,15 +486,7 @@ fn evaluate_judges_the_plans_own_csv_on_the_varying_rope() {
     let evaluate = |name: &str, text: &str| {
         let path = dir.join(name);
         std::fs::write(&path, text).unwrap();
-        let run = craneplan([
-            "evaluate",
-            problem.to_str().unwrap(),
-            "--trajectory",
-            path.to_str().unwrap(),
-            "--format",
-            "json",
-        ]);
-        (run.code, json(&run.stdout))
+        common::evaluate_json(&problem, &path)
     };
     for (name, text, derived) in [
         ("full.csv", csv.stdout.clone(), false),

@@ -115,3 +115,20 @@ where
 pub fn json(text: &str) -> Value {
     serde_json::from_str(text).unwrap_or_else(|e| panic!("invalid JSON ({e}):\n{text}"))
 }
+
+/// `craneplan evaluate PROBLEM --trajectory RECORDING --format json`: its exit code and its
+/// report.
+pub fn evaluate_json(
+    problem: &std::path::Path,
+    recording: &std::path::Path,
+) -> (Option<i32>, Value) {
+    let run = craneplan([
+        "evaluate".as_ref(),
+        problem.as_os_str(),
+        "--trajectory".as_ref(),
+        recording.as_os_str(),
+        "--format".as_ref(),
+        "json".as_ref(),
+    ] as [&std::ffi::OsStr; 6]);
+    (run.code, json(&run.stdout))
+}
