@@ -21,14 +21,7 @@ fn ten_samples_in(problem: &Problem) -> (Replanner, Measured) {
     }
     let tr = r.plan().expect("a plan").clone();
     let k = r.progress();
-    let there = Measured {
-        position: tr.x[k],
-        velocity: tr.v[k],
-        swing_angle: tr.theta[k],
-        swing_rate: tr.omega[k],
-        acceleration: tr.a[k],
-        ..Measured::default()
-    };
+    let there = Measured::at_sample(&tr, k);
     (r, there)
 }
 

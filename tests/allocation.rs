@@ -61,15 +61,7 @@ fn a_crane_on_its_plan_is_followed_every_cycle_without_allocating() {
     assert_eq!(r.replan(&Measured::default()).status, ReplanStatus::Planned);
     let plan = r.plan().unwrap().clone();
     // The measured states of the first 300 cycles, made before counting.
-    let states: Vec<Measured> = (1..=300)
-        .map(|k| Measured {
-            position: plan.x[k],
-            velocity: plan.v[k],
-            swing_angle: plan.theta[k],
-            swing_rate: plan.omega[k],
-            ..Measured::default()
-        })
-        .collect();
+    let states: Vec<Measured> = (1..=300).map(|k| Measured::at_sample(&plan, k)).collect();
     let before = allocations();
     let mut followed = 0;
     for m in &states {
@@ -81,13 +73,8 @@ fn a_crane_on_its_plan_is_followed_every_cycle_without_allocating() {
     assert_eq!(followed, 300, "every cycle followed the plan");
     assert_eq!(during, 0, "{during} allocations in 300 cycles on the plan");
     // The counter counts: a replan off the plan allocates.
-    let off = Measured {
-        position: plan.x[301],
-        velocity: plan.v[301],
-        swing_angle: plan.theta[301] + 1e-3,
-        swing_rate: plan.omega[301],
-        ..Measured::default()
-    };
+    let mut off = Measured::at_sample(&plan, 301);
+    off.swing_angle += 1e-3;
     let before = allocations();
     assert_ne!(r.replan(&off).status, ReplanStatus::Followed);
     assert!(allocations() > before);

@@ -245,12 +245,8 @@ fn a_new_plan_starts_where_the_trolley_is_and_keeps_the_jerk_limit_across_the_jo
     let k = r.progress();
     // Off the plan: the swing pushed, mid-acceleration.
     let measured = Measured {
-        position: old.x[k],
-        velocity: old.v[k],
         swing_angle: old.theta[k] + 0.01,
-        swing_rate: old.omega[k],
-        acceleration: old.a[k],
-        ..Measured::default()
+        ..Measured::at_sample(&old, k)
     };
     assert!(measured.acceleration.abs() > 0.1, "mid-acceleration");
     let answer = r.replan(&measured);
@@ -349,12 +345,8 @@ fn within_its_thresholds_the_replanner_follows_the_plan_and_beyond_them_it_repla
     assert_eq!(r.replan(&Measured::default()).status, ReplanStatus::Planned);
     let tr = r.plan().unwrap().clone();
     let at = |k: usize, extra: f64| Measured {
-        position: tr.x[k],
-        velocity: tr.v[k],
         swing_angle: tr.theta[k] + extra,
-        swing_rate: tr.omega[k],
-        acceleration: 0.0,
-        ..Measured::default()
+        ..Measured::at_sample(&tr, k)
     };
     let near = r.replan(&at(1, 0.9e-3));
     assert_eq!(near.status, ReplanStatus::Followed);
@@ -389,13 +381,8 @@ fn with_hoisting_the_replanner_plans_on_the_hoist_moves_clock() {
     let k = r.progress();
     let t = k as f64 * p.planner.sample_period;
     let there = Measured {
-        position: tr.x[k],
-        velocity: tr.v[k],
-        swing_angle: tr.theta[k],
-        swing_rate: tr.omega[k],
-        acceleration: 0.0,
         rope_length: Some(profile.length(t)),
-        ..Measured::default()
+        ..Measured::at_sample(&tr, k)
     };
     assert!(profile.at(t).1.abs() > 0.1, "the rope is moving at {t} s");
     let again = r.replan(&there);
@@ -466,17 +453,12 @@ fn the_double_pendulum_is_replanned_from_both_measured_angles() {
     }
     let tr = r.plan().unwrap().clone();
     let k = r.progress();
-    let (theta2, omega2) = (tr.theta2.as_ref().unwrap(), tr.omega2.as_ref().unwrap());
-    let there = Measured {
-        position: tr.x[k],
-        velocity: tr.v[k],
-        swing_angle: tr.theta[k],
-        swing_rate: tr.omega[k],
-        swing_angle2: theta2[k],
-        swing_rate2: omega2[k],
-        ..Measured::default()
-    };
-    assert!(theta2[k].abs() > 1e-3, "the payload swings at sample {k}");
+    let there = Measured::at_sample(&tr, k);
+    assert_eq!(there.swing_angle2, tr.theta2.as_ref().unwrap()[k]);
+    assert!(
+        there.swing_angle2.abs() > 1e-3,
+        "the payload swings at sample {k}"
+    );
     let again = r.replan(&there);
     assert_eq!(again.status, ReplanStatus::Planned);
     assert_eq!(again.remaining_samples + 1, samples - 10);

@@ -90,6 +90,25 @@ pub struct Measured {
     pub rope_length: Option<f64>,
 }
 
+impl Measured {
+    /// The state `trajectory` has at sample `k`: what a crane on that plan is measured as
+    /// (both angles on the double pendulum; the acceleration, which only the jerk model
+    /// reads; no rope length).
+    pub fn at_sample(trajectory: &Trajectory, k: usize) -> Self {
+        let payload = |column: &Option<Vec<f64>>| column.as_ref().map_or(0.0, |c| c[k]);
+        Measured {
+            position: trajectory.x[k],
+            velocity: trajectory.v[k],
+            swing_angle: trajectory.theta[k],
+            swing_rate: trajectory.omega[k],
+            swing_angle2: payload(&trajectory.theta2),
+            swing_rate2: payload(&trajectory.omega2),
+            acceleration: trajectory.a[k],
+            rope_length: None,
+        }
+    }
+}
+
 /// What the trolley should do over the next sample: the plan's state at its end and the
 /// input held until then.
 #[derive(Debug, Clone, Copy, PartialEq)]
@@ -526,14 +545,7 @@ mod tests {
         let tr = r.plan().unwrap().clone();
         let k = r.progress();
         assert_eq!(k, 10);
-        let there = Measured {
-            position: tr.x[k],
-            velocity: tr.v[k],
-            swing_angle: tr.theta[k],
-            swing_rate: tr.omega[k],
-            acceleration: 0.0,
-            ..Measured::default()
-        };
+        let there = Measured::at_sample(&tr, k);
         let again = r.replan(&there);
         assert_eq!(again.status, ReplanStatus::Planned);
         assert_eq!(again.remaining_samples + 1, 384 - 10);
