@@ -67,22 +67,18 @@ fn drive(doc: &Value) -> (Vec<f64>, Vec<f64>) {
     (acc, jerk)
 }
 
+/// `craneplan plan FILE --method METHOD --format json`, which must exit 0.
+fn plan_json(path: &std::path::Path, method: &str) -> Value {
+    let file = path.to_str().unwrap();
+    let run = craneplan(["plan", file, "--method", method, "--format", "json"]);
+    assert_eq!(run.code, Some(0), "{file} {method}: {}", run.stderr);
+    json(&run.stdout)
+}
+
 #[test]
 fn the_papers_move_holds_every_rope_length_from_0_96_to_1_44_m_in_8_20_s() {
     let path = example_path("robust-rope");
-    let run = |method: &str| {
-        let run = craneplan([
-            "plan",
-            path.to_str().unwrap(),
-            "--method",
-            method,
-            "--format",
-            "json",
-        ]);
-        assert_eq!(run.code, Some(0), "{}", run.stderr);
-        json(&run.stdout)
-    };
-    let (fast, reference) = (run("fast"), run("reference"));
+    let (fast, reference) = (plan_json(&path, "fast"), plan_json(&path, "reference"));
     for doc in [&fast, &reference] {
         assert_eq!(doc["samples"], 410);
         assert!((doc["arrival_time"].as_f64().unwrap() - 8.2).abs() < 1e-9);
@@ -152,16 +148,7 @@ fn between_samples_every_length_of_the_range_holds_the_swing_at_every_instant() 
         std::fs::write(&path, text).unwrap();
         let mut plans = Vec::new();
         for method in ["fast", "reference"] {
-            let run = craneplan([
-                "plan",
-                path.to_str().unwrap(),
-                "--method",
-                method,
-                "--format",
-                "json",
-            ]);
-            assert_eq!(run.code, Some(0), "{name} {method}: {}", run.stderr);
-            let doc = json(&run.stdout);
+            let doc = plan_json(&path, method);
             assert_eq!(doc["samples"], samples, "{name} {method}");
             assert_eq!(doc["certificate"]["farkas"]["proven"], true);
             let r = &doc["robust"];
