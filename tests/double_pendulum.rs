@@ -661,7 +661,7 @@ fn any_swinging_double_pendulum() -> impl Strategy<Value = Problem> {
 }
 
 proptest! {
-    #![proptest_config(ProptestConfig { cases: 6, ..ProptestConfig::default() })]
+    #![proptest_config(ProptestConfig { cases: 6, rng_seed: common::proptest_seed(), ..ProptestConfig::default() })]
 
     #[test]
     fn random_swinging_double_pendulums_get_the_same_proven_minimum_and_start_as_given(
@@ -682,7 +682,7 @@ proptest! {
 }
 
 proptest! {
-    #![proptest_config(ProptestConfig { cases: 12, ..ProptestConfig::default() })]
+    #![proptest_config(ProptestConfig { cases: 12, rng_seed: common::proptest_seed(), ..ProptestConfig::default() })]
 
     #[test]
     fn random_double_pendulums_get_the_same_proven_minimum_on_both_methods(p in any_double_pendulum()) {

@@ -341,7 +341,7 @@ fn any_hoisting_problem() -> impl Strategy<Value = Problem> {
 }
 
 proptest! {
-    #![proptest_config(ProptestConfig { cases: 12, ..ProptestConfig::default() })]
+    #![proptest_config(ProptestConfig { cases: 12, rng_seed: common::proptest_seed(), ..ProptestConfig::default() })]
 
     #[test]
     fn random_hoisting_problems_get_the_same_proven_minimum_on_both_methods(p in any_hoisting_problem()) {

@@ -435,6 +435,7 @@ proptest! {
     #![proptest_config(ProptestConfig {
         cases: 24,
         failure_persistence: None,
+        rng_seed: common::proptest_seed(),
         ..ProptestConfig::default()
     })]
 

@@ -93,6 +93,7 @@ fn config() -> ProptestConfig {
         .map_or(4, |c| (c / 6).max(4));
     ProptestConfig {
         cases,
+        rng_seed: common::proptest_seed(),
         ..ProptestConfig::default()
     }
 }

@@ -1,5 +1,7 @@
 //! Property tests over random problems. Case count: `PROPTEST_CASES` (default 24 per test).
 
+mod common;
+
 use craneplan::io::{problem_file, recording_file};
 use craneplan::planner::lp::certificate::check;
 use craneplan::planner::lp::{FarkasCertificate, HorizonLp};
@@ -47,14 +49,9 @@ fn config() -> ProptestConfig {
         .ok()
         .and_then(|c| c.parse().ok())
         .unwrap_or(24);
-    // The same cases on every run (CI is reproducible); PROPTEST_RNG_SEED=<n> explores others.
-    let rng_seed = match std::env::var("PROPTEST_RNG_SEED") {
-        Ok(_) => ProptestConfig::default().rng_seed,
-        Err(_) => proptest::test_runner::RngSeed::Fixed(20_261_217),
-    };
     ProptestConfig {
         cases,
-        rng_seed,
+        rng_seed: common::proptest_seed(),
         ..ProptestConfig::default()
     }
 }

@@ -341,7 +341,7 @@ fn any_robust_problem() -> impl Strategy<Value = Problem> {
 }
 
 proptest! {
-    #![proptest_config(ProptestConfig { cases: 8, ..ProptestConfig::default() })]
+    #![proptest_config(ProptestConfig { cases: 8, rng_seed: common::proptest_seed(), ..ProptestConfig::default() })]
 
     #[test]
     fn random_robust_problems_get_the_same_proven_minimum_on_both_methods(p in any_robust_problem()) {

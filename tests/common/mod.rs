@@ -132,3 +132,12 @@ pub fn evaluate_json(
     ] as [&std::ffi::OsStr; 6]);
     (run.code, json(&run.stdout))
 }
+
+/// The seed of every property test's random cases: the same cases on every run, so CI is
+/// reproducible; `PROPTEST_RNG_SEED=<n>` explores others.
+pub fn proptest_seed() -> proptest::test_runner::RngSeed {
+    match std::env::var("PROPTEST_RNG_SEED") {
+        Ok(_) => proptest::test_runner::Config::default().rng_seed,
+        Err(_) => proptest::test_runner::RngSeed::Fixed(20_261_217),
+    }
+}
