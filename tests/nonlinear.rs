@@ -56,7 +56,7 @@ fn the_nonlinear_plan_keeps_the_swing_limit_and_stops_the_swing() {
             (arrival - small_angle).abs() <= 0.01 * small_angle,
             "{name}: {arrival}"
         );
-        let report = result.optimal().unwrap().nonlinear.unwrap();
+        let report = result.optimal().unwrap().nonlinear.clone().unwrap();
         assert_eq!(
             report.linear_samples,
             linear.optimal().unwrap().certificate.samples
@@ -123,4 +123,39 @@ proptest! {
         let w = (9.81 / l).sqrt();
         prop_assert!(th.hypot(om / w) < 1e-5);
     }
+}
+
+#[test]
+fn a_plan_stands_when_one_sample_less_does_not_settle_and_the_report_says_so() {
+    // A case a random seed of the property test above met: 56 samples settle and verify,
+    // 55 do not settle. The plan at 56 is kept, and N - 1 is reported undecided.
+    let mut limits = Limits::new(0.08171469760252077, 1.2683554472884992, 0.9293841713031271);
+    limits.jerk = Some(3.574160166276554);
+    let crane = Crane::new(3.4227399567326344, 9.81);
+    let mut p = Problem::new(crane, 3.645101761705573, limits, 0.10312263860593954);
+    p.planner.max_duration = Some(300.0);
+    p.planner.model = SwingModel::Nonlinear;
+    let result = plan(&p).unwrap();
+    assert_eq!(result.status(), Status::Optimal, "{:?}", result.message());
+    let optimal = result.optimal().unwrap();
+    assert_eq!(optimal.certificate.samples, 56);
+    assert!(optimal.certificate.infeasibility.is_none());
+    let undecided = optimal
+        .nonlinear
+        .as_ref()
+        .unwrap()
+        .below_undecided
+        .as_deref();
+    assert!(
+        undecided.is_some_and(|why| why.contains("N = 55 did not settle")),
+        "{undecided:?}"
+    );
+    // Checked on the nonlinear crane by this file's own integration.
+    let (max, th, om) = integrate(&p, result.trajectory().unwrap());
+    assert!(
+        max <= p.limits.swing_angle * (1.0 + 1e-6),
+        "max |θ| = {max}"
+    );
+    let w = (9.81 / p.crane.rope_length).sqrt();
+    assert!(th.hypot(om / w) < 1e-5);
 }

@@ -22,7 +22,9 @@
 //! settled when its shortfall has: it no longer changes, or it cycles and could not close
 //! before [`MAX_ITERATIONS`] at the rate it falls ([`SHORTFALL_WINDOW`]). The evidence for
 //! `N − 1` is the last linearization's LP: a Farkas certificate about that linearization, not
-//! a proof for the nonlinear problem.
+//! a proof for the nonlinear problem. When the linearizations at `N − 1` do not settle (or
+//! diverge) after `N` was feasible, the plan at `N` stands, verified, and the report says
+//! that `N − 1` is undecided (`below_undecided`).
 //!
 //! The work is bounded: every linearization counts against the plan's LP budget
 //! ([`crate::planner::settings::PlanSettings::max_lp_solves`]), a horizon gets at most
@@ -77,7 +79,7 @@ pub const STALL_GROWTH: f64 = 0.25;
 pub const DIVERGED_MARGIN: f64 = 9.0;
 
 /// What refining cost.
-#[derive(Debug, Clone, Copy, PartialEq, Serialize)]
+#[derive(Debug, Clone, PartialEq, Serialize)]
 pub struct NonlinearReport {
     /// The small-angle plan's `N*`.
     pub linear_samples: usize,
@@ -85,6 +87,11 @@ pub struct NonlinearReport {
     pub extra_time: f64,
     /// Linearizations solved, over every horizon tried.
     pub iterations: usize,
+    /// Why `N − 1` has no evidence, when its linearizations neither settled nor gave one
+    /// (they did not settle, or diverged): the plan at `N` stands, verified, but nothing says
+    /// that `N − 1` cannot be done. `None`: `N − 1` was decided (or is below the hoist's end).
+    #[serde(skip_serializing_if = "Option::is_none")]
+    pub below_undecided: Option<String>,
 }
 
 /// A refined plan.
@@ -161,6 +168,7 @@ pub fn refine(
     let mut n = linear_samples;
     let mut inputs = linear_inputs.to_vec();
     let mut below = None;
+    let mut below_undecided = None;
     // The horizon and shortfall where the shortfall last fell.
     let mut progress: Option<(usize, f64)> = None;
     let (inputs, slack) = loop {
@@ -170,16 +178,29 @@ pub fn refine(
                 if below.is_some() || n == 1 || n <= hoist_samples(problem) {
                     break (u, slack);
                 }
-                match lin.converge(u[..n - 1].to_vec())? {
-                    AtHorizon::Feasible {
+                match lin.converge(u[..n - 1].to_vec()) {
+                    Ok(AtHorizon::Feasible {
                         inputs: shorter, ..
-                    } => {
+                    }) => {
                         (n, inputs) = (n - 1, shorter);
                     }
-                    AtHorizon::Infeasible(evidence) => {
+                    Ok(AtHorizon::Infeasible(evidence)) => {
                         below = Some(evidence);
                         break (u, slack);
                     }
+                    // `N − 1` that does not settle leaves `N`'s plan standing, undecided below.
+                    Err(SearchFailure {
+                        cause:
+                            FailureCause::Refinement(
+                                why @ (RefineFailure::NotSettled { .. }
+                                | RefineFailure::Diverged { .. }),
+                            ),
+                        ..
+                    }) => {
+                        below_undecided = Some(why.to_string());
+                        break (u, slack);
+                    }
+                    Err(failure) => return Err(failure),
                 }
             }
             AtHorizon::Infeasible(evidence) => {
@@ -227,6 +248,7 @@ pub fn refine(
             linear_samples,
             extra_time: (n as f64 - linear_samples as f64) * t,
             iterations: lin.iterations,
+            below_undecided,
         },
     })
 }

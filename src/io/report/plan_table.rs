@@ -69,6 +69,12 @@ fn summary(plan: &Plan, optimal: &Optimal, problem: &Problem) -> Vec<String> {
             nl.linear_samples,
             approx(nl.extra_time)
         ));
+        if let Some(why) = &nl.below_undecided {
+            lines.push(format!(
+                "  one sample less   undecided: {why} (the plan is verified; that it is the \
+                 least is not shown)"
+            ));
+        }
     }
     if let Some(r) = &optimal.robust {
         let bound = match (r.lower_bound_samples, r.lower_bound_proven) {
@@ -148,7 +154,8 @@ fn certificate_line(cert: &Certificate) -> String {
                 "  certificate       {n} samples end before the last hoist move does (the \
                  move may not arrive while the rope moves)"
             ),
-            Some(n) => format!("  certificate       {n} samples cannot leave the start"),
+            Some(0) => "  certificate       0 samples cannot leave the start".to_string(),
+            Some(n) => format!("  certificate       none: {n} samples were not decided"),
             None => "  certificate       already at rest at the target".to_string(),
         };
     };
