@@ -259,17 +259,16 @@ impl Replanner {
         let (Some(t), Some(f)) = (&self.thresholds, &self.followed) else {
             return false;
         };
-        let tr = &f.trajectory;
-        let k = f.done.min(tr.samples());
+        let k = f.done.min(f.trajectory.samples());
+        let plan = Measured::at_sample(&f.trajectory, k);
+        // After its end the plan moves on at its last speed.
         let ahead = (f.done - k) as f64 * f.period;
-        // The payload's angle on the double pendulum (0 on a single one).
-        let payload = |column: &Option<Vec<f64>>| column.as_ref().map_or(0.0, |c| c[k]);
-        (m.position - (tr.x[k] + tr.v[k] * ahead)).abs() <= t.position
-            && (m.velocity - tr.v[k]).abs() <= t.velocity
-            && (m.swing_angle - tr.theta[k]).abs() <= t.swing_angle
-            && (m.swing_rate - tr.omega[k]).abs() <= t.swing_rate
-            && (m.swing_angle2 - payload(&tr.theta2)).abs() <= t.swing_angle
-            && (m.swing_rate2 - payload(&tr.omega2)).abs() <= t.swing_rate
+        (m.position - (plan.position + plan.velocity * ahead)).abs() <= t.position
+            && (m.velocity - plan.velocity).abs() <= t.velocity
+            && (m.swing_angle - plan.swing_angle).abs() <= t.swing_angle
+            && (m.swing_rate - plan.swing_rate).abs() <= t.swing_rate
+            && (m.swing_angle2 - plan.swing_angle2).abs() <= t.swing_angle
+            && (m.swing_rate2 - plan.swing_rate2).abs() <= t.swing_rate
     }
 
     /// A new target for the next replans. Errors (and keeps the old one) when the problem
@@ -376,13 +375,7 @@ impl Replanner {
     pub fn replan(&mut self, measured: &Measured) -> Replan {
         let started = Instant::now();
         if self.on_plan(measured) {
-            return Replan {
-                status: ReplanStatus::Followed,
-                setpoint: self.follow(),
-                remaining_samples: self.followed.as_ref().map_or(0, Followed::remaining),
-                lp_solves: 0,
-                solve_time: started.elapsed(),
-            };
+            return self.answer(ReplanStatus::Followed, 0, started);
         }
         if self.at_target(measured) {
             let mut held = Trajectory::with_capacity(1, self.problem.limits.jerk.is_some());
@@ -398,25 +391,11 @@ impl Replanner {
                 done: 0,
                 period: self.problem.planner.sample_period,
             });
-            return Replan {
-                status: ReplanStatus::AtTarget,
-                setpoint: self.follow(),
-                remaining_samples: 0,
-                lp_solves: 0,
-                solve_time: started.elapsed(),
-            };
+            return self.answer(ReplanStatus::AtTarget, 0, started);
         }
         let mut problem = match self.problem_at(measured) {
             Ok(problem) => problem,
-            Err(reason) => {
-                return Replan {
-                    status: ReplanStatus::Kept { reason },
-                    setpoint: self.follow(),
-                    remaining_samples: self.followed.as_ref().map_or(0, Followed::remaining),
-                    lp_solves: 0,
-                    solve_time: started.elapsed(),
-                }
-            }
+            Err(reason) => return self.answer(ReplanStatus::Kept { reason }, 0, started),
         };
         let mut loosened = relax_to_start(&mut problem);
         let mut settings = self.settings.clone();
@@ -461,6 +440,12 @@ impl Replanner {
                 reason: e.to_string(),
             },
         };
+        self.answer(status, lp_solves, started)
+    }
+
+    /// This cycle's answer: `status`, the next set-point of the plan now followed, and what
+    /// the replan cost since `started`.
+    fn answer(&mut self, status: ReplanStatus, lp_solves: usize, started: Instant) -> Replan {
         let setpoint = self.follow();
         Replan {
             status,

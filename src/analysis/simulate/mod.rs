@@ -744,14 +744,8 @@ fn run(
             None => None,
         },
     };
-    // The measured swing's errors, drawn at every replan.
-    let mut errors = setup.noise.map(|noise| {
-        (
-            noise,
-            // A whole number from 0 to 1e6 (Setup::validate).
-            random::generator(noise.seed),
-        )
-    });
+    // The generator of the measured swing's errors, drawn at every replan.
+    let mut errors = setup.noise.map(|noise| random::generator(noise.seed));
     if setup.noise.is_some() && replanning.is_none() {
         notes.push("[noise] is ignored: only --controller replan measures the swing".to_string());
     }
@@ -784,7 +778,7 @@ fn run(
             return;
         }
         let mut error = |sigma: f64| match &mut errors {
-            Some((_, rng)) => sigma * random::standard_normal(rng),
+            Some(rng) => sigma * random::standard_normal(rng),
             None => 0.0,
         };
         let noise = setup.noise.unwrap_or_default();

@@ -98,11 +98,6 @@ impl Wind {
     pub fn forces(&self) -> &[f64] {
         &self.forces
     }
-
-    /// A cell's length `Δ` (s).
-    pub fn cell(&self) -> f64 {
-        self.cell
-    }
 }
 
 #[cfg(test)]

@@ -23,9 +23,7 @@
 
 pub mod interval;
 
-use crate::crane::linear_model;
 use crate::planner::lp::formulation::RESIDUAL_SIDES;
-use crate::planner::lp::intersample::Intersample;
 use crate::planner::lp::LpBackend;
 use crate::planner::search::{
     minimum_horizon, FailureCause, HorizonOracle, SearchFailure, SearchOutcome, Strategy, Work,
@@ -90,7 +88,6 @@ pub(crate) fn search(
     strategy: Strategy,
 ) -> (SearchOutcome, Option<RobustReport>) {
     let mut lengths = first_lengths(problem);
-    let held = |lengths: &[f64], l: f64| lengths.iter().any(|m| (m - l).abs() <= 1e-9 * l);
     loop {
         let planned = with_lengths(problem, &lengths, true);
         let oracle = HorizonOracle::new(&planned, backends, work);
@@ -111,12 +108,15 @@ pub(crate) fn search(
             );
             return (SearchOutcome::Found { certificate, plan }, Some(report));
         }
-        let work = certificate.samples as f64 * stage_work(&planned, lengths.len() + 1);
+        // One more length leaves the check points as they are: the range's ends, whose
+        // shortest rope sets them, are held from the start.
+        let work = certificate.samples as f64
+            * stage_work(&planned, lengths.len() + 1, oracle.subintervals());
         match check.worst_length {
             Some(l)
                 if lengths.len() < MAX_MODEL_LENGTHS
                     && work <= MAX_STEP_WORK
-                    && !held(&lengths, l) =>
+                    && !holds(&lengths, l) =>
             {
                 lengths.push(l)
             }
@@ -137,20 +137,20 @@ pub(crate) fn search(
 }
 
 /// The work per stage `n³ + r n²` ([`MAX_STEP_WORK`]) of `problem`'s LP with `lengths` model
-/// lengths: `n` states, and `r` check-point rows (two per length and interior check point,
-/// plus two for the velocity in the jerk model) with `planner.between_samples`.
-fn stage_work(problem: &Problem, lengths: usize) -> f64 {
+/// lengths: `n` states, and with `subintervals` check points per sample
+/// (`planner.between_samples`) `r` check-point rows (two per length and interior check point,
+/// plus two for the velocity in the jerk model).
+fn stage_work(problem: &Problem, lengths: usize, subintervals: Option<usize>) -> f64 {
     // The drive's states, and an angle and its rate per length.
     let n = (problem.model_kind().state_dim() - 2 + 2 * lengths) as f64;
-    let rows = match problem.planner.between_samples {
-        true => {
-            let checks = Intersample::new(problem, &linear_model(problem));
-            let jerk = usize::from(problem.limits.jerk.is_some());
-            2 * (lengths + jerk) * (checks.subintervals - 1)
-        }
-        false => 0,
-    };
+    let jerk = usize::from(problem.limits.jerk.is_some());
+    let rows = subintervals.map_or(0, |m| 2 * (lengths + jerk) * (m - 1));
     n.powi(3) + rows as f64 * n * n
+}
+
+/// Whether `lengths` holds `l` already (to rounding).
+fn holds(lengths: &[f64], l: f64) -> bool {
+    lengths.iter().any(|m| (m - l).abs() <= 1e-9 * l)
 }
 
 /// The relaxation of `problem`'s range on the model lengths `lengths` (the nominal first):
@@ -165,9 +165,8 @@ pub fn relaxation(problem: &Problem, lengths: &[f64]) -> Problem {
 pub fn first_lengths(problem: &Problem) -> Vec<f64> {
     let robust = problem.robust.as_ref().expect("a robust problem");
     let mut lengths = problem.model_lengths();
-    let held = |lengths: &[f64], l: f64| lengths.iter().any(|m| (m - l).abs() <= 1e-9 * l);
     for end in [robust.rope_length_min, robust.rope_length_max] {
-        if !held(&lengths, end) {
+        if !holds(&lengths, end) {
             lengths.push(end);
         }
     }

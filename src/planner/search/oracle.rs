@@ -130,6 +130,12 @@ impl<'a> HorizonOracle<'a> {
         self.work
     }
 
+    /// Sub-intervals per sample of the check points between samples
+    /// (`planner.between_samples`), if any.
+    pub fn subintervals(&self) -> Option<usize> {
+        self.intersample.as_ref().map(|checks| checks.subintervals)
+    }
+
     /// Whether the start is already the target at rest (`N* = 0`).
     pub fn start_is_target(&self) -> bool {
         start_state(self.problem) == target_state(self.problem)
