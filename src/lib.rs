@@ -48,7 +48,8 @@ pub use planner::plan::{
     decide_horizon, plan, plan_by, plan_with, HorizonAnswer, Optimal, Outcome, Plan, Stats, Status,
 };
 pub use planner::settings::{Method, PlanSettings};
-pub use problem::Problem;
+pub use planner::two_axes::{plan_two_axes, TwoAxisPlan};
+pub use problem::{Problem, TwoAxisProblem};
 
 /// The crate's version, as reports carry it (`craneplan_version`).
 pub const VERSION: &str = env!("CARGO_PKG_VERSION");

@@ -21,8 +21,10 @@ use crate::numbers::{approx, significant};
 use crate::schema::{self, DEFAULT_GRAVITY, DEFAULT_MAX_DURATION};
 use serde::{Deserialize, Serialize};
 
+mod axes;
 mod hoist;
 mod robust;
+pub use axes::{component_error, PathShape, SwingLimit, TwoAxisProblem, AXIS_NAMES};
 pub use hoist::{HoistMove, Piece, RopeProfile};
 pub use robust::Robust;
 

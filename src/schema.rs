@@ -135,6 +135,24 @@ pub const ALTERNATIVE_KEYS: [(&str, &str, &str); 1] = [("target", "velocity", "p
 /// commented out, beside the impulse it shows).
 pub const WIND_KEYS: [&str; 3] = ["turbulence", "correlation_time", "seed"];
 
+/// The keys that take a number or two, `[x, y]`: one per axis of a two-axis problem
+/// ([`crate::problem::TwoAxisProblem`]). One number keeps the one-axis problem in `start` and
+/// `target`, and means the same for both drives in `limits`.
+pub const AXIS_KEYS: [&str; 12] = [
+    "start.position",
+    "start.velocity",
+    "start.swing_angle",
+    "start.swing_rate",
+    "start.swing_angle2",
+    "start.swing_rate2",
+    "start.acceleration",
+    "target.position",
+    "target.velocity",
+    "limits.velocity",
+    "limits.acceleration",
+    "limits.jerk",
+];
+
 /// The keys of `[crane]` that only closed-loop simulation reads (`payload_mass` too, unless
 /// the crane is a double pendulum).
 pub const SIMULATION_CRANE_KEYS: [&str; 3] = ["trolley_mass", "payload_mass", "friction"];
@@ -353,6 +371,24 @@ pub const SCHEMA: &[Table] = &[
                 kind: Kind::Choice(&["linear", "nonlinear"]),
                 example: "\"linear\"",
                 doc: "\"nonlinear\" makes the plan hold on eq. (1); default \"linear\"",
+            },
+            Key {
+                name: "swing_limit",
+                required: false,
+                kind: Kind::Choice(&["total", "per_axis"]),
+                example: "\"total\"",
+                doc: "two axes: \"total\" holds sqrt(theta_x^2 + theta_y^2) <= \
+                      limits.swing_angle, \"per_axis\" each component; default \"total\" \
+                      (one axis: the same)",
+            },
+            Key {
+                name: "path",
+                required: false,
+                kind: Kind::Choice(&["free", "straight"]),
+                example: "\"free\"",
+                doc: "two axes: \"straight\" keeps the payload on the line from its start to \
+                      the target at every sample (within 1e-6 m); default \"free\" (one \
+                      axis: the same)",
             },
         ],
     },
@@ -690,7 +726,11 @@ pub fn reference_toml() -> String {
             } else {
                 ""
             };
-            out += &format!("{line:<25}# {required}{}\n", k.doc);
+            let axes = match AXIS_KEYS.contains(&format!("{}.{}", t.name, k.name).as_str()) {
+                true => "; [x, y] on two axes",
+                false => "",
+            };
+            out += &format!("{line:<25}# {required}{}{axes}\n", k.doc);
         }
     }
     out

@@ -14,10 +14,12 @@ use craneplan::analysis::{requirement, sensitivity};
 use craneplan::crane::double_pendulum::DoublePendulum;
 use craneplan::io::plot::{self, Figure, Sensitivity, Series, Stroke};
 use craneplan::io::report::plan_json::Answers;
-use craneplan::io::report::{comparison, csv, evaluation, plan_json, plan_table, simulation};
+use craneplan::io::report::{
+    comparison, csv, evaluation, plan_json, plan_table, simulation, two_axes,
+};
 use craneplan::io::{batch as batch_io, problem_file, recording_file, write};
 use craneplan::numbers::approx;
-use craneplan::{Error, Method, PlanSettings, Problem, Trajectory};
+use craneplan::{Error, Method, PlanSettings, Problem, Trajectory, TwoAxisProblem};
 use rayon::prelude::*;
 use std::path::Path;
 use std::process::ExitCode;
@@ -131,7 +133,12 @@ pub fn plan(
     output: &OutputArgs,
     args: &PlanningArgs,
 ) -> Outcome {
-    let problem = problem_file::load(file)?;
+    let problem = match problem_file::load_axes(file)? {
+        problem_file::Axes::One(file) => file.problem,
+        problem_file::Axes::Two(problem) => {
+            return plan_two_axes(file, &problem, format, with_sensitivity, output, args)
+        }
+    };
     check_outputs(output)?;
     let settings = settings(args)?;
     let plan = craneplan::plan_with(&problem, &settings)?;
@@ -206,6 +213,45 @@ pub fn plan(
         );
     }
     Ok(exit(optimal && met))
+}
+
+/// `craneplan plan` on a two-axis problem.
+fn plan_two_axes(
+    file: &Path,
+    problem: &TwoAxisProblem,
+    format: Format,
+    with_sensitivity: bool,
+    output: &OutputArgs,
+    args: &PlanningArgs,
+) -> Outcome {
+    let refused = [
+        (with_sensitivity, "--sensitivity"),
+        (output.plot.is_some(), "--plot"),
+    ];
+    if let Some((_, option)) = refused.iter().find(|(used, _)| *used) {
+        return Err(Error::invalid_option(
+            option,
+            file.display(),
+            "is not available for two-axis problems yet",
+        )
+        .into());
+    }
+    let settings = settings(args)?;
+    let plan = craneplan::plan_two_axes(problem, &settings)?;
+    let text = match (format, plan.optimal()) {
+        (Format::Json, _) => two_axes::two_axis_json(&plan, problem),
+        (Format::Csv, Some(optimal)) => two_axes::two_axis_csv(optimal),
+        (Format::Table, _) | (Format::Csv, None) => two_axes::two_axis_table(&plan, problem),
+    };
+    let optimal = plan.optimal().is_some();
+    if !optimal {
+        no_plan(file, plan.message());
+        if format != Format::Json {
+            return Ok(exit(false));
+        }
+    }
+    emit(&text, output)?;
+    Ok(exit(optimal))
 }
 
 /// `craneplan compare`.

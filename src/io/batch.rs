@@ -1,7 +1,7 @@
 //! Many problems at once (`craneplan batch`): what to plan, and one JSON line per answer.
 //!
-//! A batch is a folder, whose `*.toml` files are planned in name order (not its
-//! subfolders), or a JSON-lines file, each non-blank line one problem as a tree of tables
+//! A batch is a folder, whose `*.toml` files (of one axis or two) are planned in name order
+//! (not its subfolders), or a JSON-lines file, each non-blank line one problem as a tree of tables
 //! ([`problem_file::from_tree`]) named `FILE:LINE`. A problem that cannot be read is an
 //! answer too, an error line, and does not stop the others. Each answer is one line:
 //!
@@ -15,10 +15,10 @@
 
 use crate::analysis::requirement;
 use crate::error::{shortened, Error, ProblemFileError};
-use crate::io::problem_file::{self, SHOWN_CHARACTERS};
+use crate::io::problem_file::{self, Axes, ProblemFile, SHOWN_CHARACTERS};
 use crate::io::report::plan_json::{plan_json_line, Answers};
+use crate::io::report::two_axes::two_axis_json_line;
 use crate::planner::settings::PlanSettings;
-use crate::problem::Problem;
 use std::path::{Path, PathBuf};
 
 /// One problem of a batch: its name, and the problem or why it cannot be read.
@@ -26,8 +26,8 @@ use std::path::{Path, PathBuf};
 pub struct Item {
     /// The file's path, or `FILE:LINE` for a line of a JSON-lines file.
     pub name: String,
-    /// The problem, validated.
-    pub problem: Result<Problem, Error>,
+    /// The problem, of one axis or two, validated.
+    pub problem: Result<Axes, Error>,
 }
 
 /// The problems of `source`: a folder of `*.toml` files or a JSON-lines file (module docs).
@@ -47,7 +47,7 @@ pub fn read(source: &Path) -> Result<Vec<Item>, Error> {
             .into_iter()
             .map(|file| Item {
                 name: file.display().to_string(),
-                problem: problem_file::load(&file),
+                problem: problem_file::load_axes(&file),
             })
             .collect());
     }
@@ -59,17 +59,19 @@ pub fn read(source: &Path) -> Result<Vec<Item>, Error> {
         .filter(|(_, line)| !line.trim().is_empty())
         .map(|(i, line)| {
             let name = format!("{}:{}", source.display(), i + 1);
-            let problem = tree_problem(line).map_err(|error| Error::ProblemFile {
-                path: PathBuf::from(&name),
-                error: Box::new(error),
-            });
+            let problem = tree_problem(line)
+                .map(|problem| Axes::One(Box::new(problem)))
+                .map_err(|error| Error::ProblemFile {
+                    path: PathBuf::from(&name),
+                    error: Box::new(error),
+                });
             Item { name, problem }
         })
         .collect())
 }
 
-/// The problem on one JSON line.
-fn tree_problem(line: &str) -> Result<Problem, ProblemFileError> {
+/// The problem on one JSON line (one axis).
+fn tree_problem(line: &str) -> Result<ProblemFile, ProblemFileError> {
     let tree: serde_json::Value =
         serde_json::from_str(line).map_err(|e| ProblemFileError::Schema {
             location: None,
@@ -78,7 +80,7 @@ fn tree_problem(line: &str) -> Result<Problem, ProblemFileError> {
                 shortened(line.trim(), SHOWN_CHARACTERS)
             ),
         })?;
-    problem_file::from_tree(&tree).map(|file| file.problem)
+    problem_file::from_tree(&tree)
 }
 
 /// One problem's answer: the exit code `craneplan plan` would give, and the line.
@@ -101,7 +103,22 @@ pub fn answer(item: &Item, settings: &PlanSettings) -> Answer {
         }
     };
     let problem = match &item.problem {
-        Ok(problem) => problem,
+        Ok(Axes::One(file)) => &file.problem,
+        Ok(Axes::Two(problem)) => {
+            return match crate::plan_two_axes(problem, settings) {
+                Ok(plan) => {
+                    let exit_code = if plan.optimal().is_some() { 0 } else { 1 };
+                    let json = two_axis_json_line(&plan, problem);
+                    Answer {
+                        exit_code,
+                        line: format!(
+                            "{{\"name\":{name},\"exit_code\":{exit_code},\"plan\":{json}}}"
+                        ),
+                    }
+                }
+                Err(e) => error(&e, if e.is_invalid_input() { 2 } else { 1 }),
+            }
+        }
         Err(e) => return error(e, 2),
     };
     match crate::plan_with(problem, settings) {

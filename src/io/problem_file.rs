@@ -9,7 +9,7 @@
 
 use crate::analysis::simulate::Setup;
 use crate::error::{shortened, Error, Location, ProblemFileError};
-use crate::problem::Problem;
+use crate::problem::{Problem, TwoAxisProblem};
 use crate::schema::{self, Kind, SCHEMA};
 use std::collections::HashMap;
 use std::path::Path;
@@ -42,19 +42,114 @@ pub fn load_with_setup(path: &Path) -> Result<ProblemFile, Error> {
     parse(&text).map_err(in_file)
 }
 
-/// Parses and validates problem-file text.
+/// A problem file of one axis or two.
+#[derive(Debug, Clone, PartialEq)]
+pub enum Axes {
+    /// One axis (every [`schema::AXIS_KEYS`] value a number): today's problem.
+    One(Box<ProblemFile>),
+    /// Two axes (some value written `[x, y]`).
+    Two(Box<TwoAxisProblem>),
+}
+
+/// Reads and validates the problem in `path`, of one axis or two.
+pub fn load_axes(path: &Path) -> Result<Axes, Error> {
+    let in_file = |error| Error::ProblemFile {
+        path: path.to_path_buf(),
+        error: Box::new(error),
+    };
+    let text = std::fs::read_to_string(path).map_err(|e| in_file(ProblemFileError::Read(e)))?;
+    parse_axes(&text).map_err(in_file)
+}
+
+/// Parses and validates problem-file text of one axis. A file of two axes is refused: read
+/// it with [`parse_axes`].
 pub fn parse(text: &str) -> Result<ProblemFile, ProblemFileError> {
     let root = DeTable::parse(text).map_err(|e| syntax_error(text, &e))?;
     let written = check_schema(text, root.get_ref())?;
-    let located = |e: toml::de::Error| ProblemFileError::Schema {
+    if let Some(key) = written.arrays.first() {
+        let (at, shown) = &written.at[key];
+        return Err(ProblemFileError::Value {
+            location: Some(*at),
+            key: key.clone(),
+            value: shown.clone(),
+            rule: "makes a two-axis problem, which only `craneplan plan` reads; this reads \
+                   one axis: write one number"
+                .into(),
+        });
+    }
+    let problem: Problem = toml::from_str(text).map_err(|e| located(text, e))?;
+    let setup: Setup = toml::from_str(text).map_err(|e| located(text, e))?;
+    problem.validate().map_err(|e| in_place(e, &written))?;
+    setup.validate().map_err(|e| in_place(e, &written))?;
+    Ok(ProblemFile { problem, setup })
+}
+
+/// Parses and validates problem-file text of one axis or two. With two, each axis is the file
+/// with every `[x, y]` value replaced by its component, read as a one-axis file; a message
+/// about a component names it `key[1]` (x) or `key[2]` (y), with the line of the key.
+pub fn parse_axes(text: &str) -> Result<Axes, ProblemFileError> {
+    let root = DeTable::parse(text).map_err(|e| syntax_error(text, &e))?;
+    let written = check_schema(text, root.get_ref())?;
+    if written.arrays.is_empty() {
+        return parse(text).map(|file| Axes::One(Box::new(file)));
+    }
+    let document: toml::Table = toml::from_str(text).map_err(|e| located(text, e))?;
+    let mut axes = Vec::with_capacity(2);
+    for axis in 0..2 {
+        let mut component = document.clone();
+        for key in &written.arrays {
+            let (table, name) = key.split_once('.').expect("dotted");
+            if let Some(toml::Value::Table(values)) = component.get_mut(table) {
+                if let Some(toml::Value::Array(items)) = values.get(name) {
+                    let item = items[axis].clone();
+                    values.insert(name.to_string(), item);
+                }
+            }
+        }
+        let axis_text = toml::to_string(&component).map_err(|e| ProblemFileError::Schema {
+            location: None,
+            message: e.to_string(),
+        })?;
+        let file = parse(&axis_text).map_err(|e| component_in_place(e, axis, &written))?;
+        axes.push(file.problem);
+    }
+    let planner = document.get("planner").and_then(|p| p.as_table());
+    let choice = |name: &str| {
+        planner
+            .and_then(|p| p.get(name))
+            .and_then(|v| v.as_str())
+            .map(|v| serde_json::Value::String(v.to_string()))
+    };
+    let mut problem = TwoAxisProblem::new(axes.remove(0), axes.remove(0));
+    if let Some(v) = choice("swing_limit") {
+        problem.swing_limit = serde_json::from_value(v).expect("a schema choice");
+    }
+    if let Some(v) = choice("path") {
+        problem.path = serde_json::from_value(v).expect("a schema choice");
+    }
+    problem.validate().map_err(|e| in_place(e, &written))?;
+    Ok(Axes::Two(Box::new(problem)))
+}
+
+/// A serde error of `text` with its place.
+fn located(text: &str, e: toml::de::Error) -> ProblemFileError {
+    ProblemFileError::Schema {
         location: e.span().map(|s| location(text, s.start)),
         message: e.message().trim().to_string(),
-    };
-    let problem: Problem = toml::from_str(text).map_err(located)?;
-    let setup: Setup = toml::from_str(text).map_err(located)?;
-    let in_place = |e: Error| match e {
+    }
+}
+
+/// A validation error with the line of its key (`key[i]` is written at `key`) and the value
+/// as the file writes it (a component's own value for `key[i]`).
+fn in_place(e: Error, written: &Written) -> ProblemFileError {
+    match e {
         Error::InvalidParameter { key, value, rule } => {
-            let (location, value) = match written.get(key.as_str()) {
+            let (name, component) = match key.split_once('[') {
+                Some((name, _)) if written.arrays.iter().any(|k| k == name) => (name, true),
+                _ => (key.as_str(), false),
+            };
+            let (location, value) = match written.at.get(name) {
+                Some((at, _)) if component => (Some(*at), value),
                 Some((at, as_written)) => (Some(*at), as_written.clone()),
                 None => (None, value),
             };
@@ -69,10 +164,34 @@ pub fn parse(text: &str) -> Result<ProblemFile, ProblemFileError> {
             location: None,
             message: other.to_string(),
         },
-    };
-    problem.validate().map_err(in_place)?;
-    setup.validate().map_err(in_place)?;
-    Ok(ProblemFile { problem, setup })
+    }
+}
+
+/// An error of axis `axis`'s one-axis file, placed in the two-axis file: a key written
+/// `[x, y]` named `key[axis + 1]`, with the line of the key.
+fn component_in_place(e: ProblemFileError, axis: usize, written: &Written) -> ProblemFileError {
+    match e {
+        ProblemFileError::Value {
+            key, value, rule, ..
+        } => {
+            let array = written.arrays.contains(&key);
+            let location = written.at.get(&key).map(|(at, _)| *at);
+            let value = match array {
+                true => value,
+                false => written.at.get(&key).map_or(value, |(_, v)| v.clone()),
+            };
+            ProblemFileError::Value {
+                location,
+                key: match array {
+                    true => format!("{key}[{}]", axis + 1),
+                    false => key,
+                },
+                value,
+                rule,
+            }
+        }
+        other => other.without_location(),
+    }
 }
 
 /// Reads and validates a problem given as a tree of tables: a JSON object whose members are
@@ -182,18 +301,22 @@ fn overflow_rule(unit: &str) -> String {
     )
 }
 
-/// Checks tables, keys and kinds; returns, for every key present (`table.key`), where its
-/// value is written and its text (shortened).
-fn check_schema(
-    text: &str,
-    root: &DeTable,
-) -> Result<HashMap<String, (Location, String)>, ProblemFileError> {
+/// Where each key's value is written (`table.key`: its line and its text, shortened), and
+/// the keys written as two numbers, `[x, y]` ([`schema::AXIS_KEYS`]).
+#[derive(Debug, Default)]
+struct Written {
+    at: HashMap<String, (Location, String)>,
+    arrays: Vec<String>,
+}
+
+/// Checks tables, keys and kinds; returns where every key present is written.
+fn check_schema(text: &str, root: &DeTable) -> Result<Written, ProblemFileError> {
     let schema_error =
         |span: Option<std::ops::Range<usize>>, message: String| ProblemFileError::Schema {
             location: span.map(|s| location(text, s.start)),
             message,
         };
-    let mut written = HashMap::new();
+    let mut written = Written::default();
     for (name_spanned, value) in root {
         let name = name_spanned.get_ref().as_ref();
         let spec = schema::table(name);
@@ -243,7 +366,7 @@ fn check_table(
     shown_name: &str,
     spec: &schema::Table,
     table: &DeTable,
-    written: &mut HashMap<String, (Location, String)>,
+    written: &mut Written,
 ) -> Result<(), ProblemFileError> {
     let schema_error =
         |span: Option<std::ops::Range<usize>>, message: String| ProblemFileError::Schema {
@@ -266,16 +389,50 @@ fn check_table(
         let span = value.span();
         let as_written = text.get(span.clone()).unwrap_or("?").trim();
         let shown = shortened(as_written, SHOWN_CHARACTERS);
+        let at = Location {
+            line: location(text, span.start).line,
+            column: None,
+        };
+        if let (Some(items), true) = (
+            value.get_ref().as_array(),
+            schema::AXIS_KEYS.contains(&dotted.as_str()),
+        ) {
+            let Kind::Number { unit, .. } = key_spec.kind else {
+                unreachable!("axis keys are numbers")
+            };
+            let rule = match items.len() {
+                2 => items.iter().find_map(|item| {
+                    let item_text = text.get(item.span()).unwrap_or("?").trim();
+                    match (kind_error(item.get_ref(), key_spec.kind), item.get_ref()) {
+                        (Some(rule), _) => Some(rule),
+                        (None, DeValue::Float(_)) if overflows(item_text) => {
+                            Some(overflow_rule(unit))
+                        }
+                        _ => None,
+                    }
+                }),
+                n => Some(format!(
+                    "must be a number ({unit}), or two for two axes ([x, y]), not {n}"
+                )),
+            };
+            if let Some(rule) = rule {
+                return Err(ProblemFileError::Value {
+                    location: Some(at),
+                    key: dotted,
+                    value: shown,
+                    rule,
+                });
+            }
+            written.arrays.push(dotted.clone());
+            written.at.insert(dotted, (at, shown));
+            continue;
+        }
         if let Some(rule) = kind_error(value.get_ref(), key_spec.kind) {
             return Err(schema_error(
                 Some(span),
                 format!("{dotted} = {shown}: {rule}"),
             ));
         }
-        let at = Location {
-            line: location(text, span.start).line,
-            column: None,
-        };
         if let (DeValue::Float(_), Kind::Number { unit, .. }) = (value.get_ref(), key_spec.kind) {
             if overflows(as_written) {
                 return Err(ProblemFileError::Value {
@@ -286,7 +443,7 @@ fn check_table(
                 });
             }
         }
-        written.insert(dotted, (at, shown));
+        written.at.insert(dotted, (at, shown));
     }
     Ok(())
 }
@@ -483,6 +640,8 @@ no_overshoot = false
 max_duration = 600.0
 between_samples = false
 model = "linear"
+swing_limit = "total"
+path = "free"
 [controller]
 kp = 100.0
 kd = 20.0

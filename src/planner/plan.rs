@@ -245,7 +245,7 @@ pub fn plan_with(problem: &Problem, settings: &PlanSettings) -> Result<Plan, Err
 }
 
 /// Runs `run` with the backends and the search strategy of `settings.method`.
-fn with_method<R>(
+pub(crate) fn with_method<R>(
     settings: &PlanSettings,
     run: impl FnOnce(&[&dyn LpBackend], Strategy) -> R,
 ) -> R {

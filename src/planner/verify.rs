@@ -127,6 +127,23 @@ pub enum VerificationFailure {
         /// On the nonlinear model.
         nonlinear: bool,
     },
+    /// The payload leaves the straight line of a two-axis move
+    /// ([`crate::problem::PathShape::Straight`]).
+    #[error(
+        "re-simulation leaves the straight path at t = {} s: the payload is {} m from the \
+         line, over the tolerance {} m",
+        approx(*.time),
+        sci(*.distance, 3),
+        sci(*.tolerance, 3)
+    )]
+    OffPath {
+        /// When (s).
+        time: f64,
+        /// How far from the line (m).
+        distance: f64,
+        /// The tolerance (m).
+        tolerance: f64,
+    },
     /// The trolley passes the target.
     #[error(
         "re-simulation overshoots the target {} m at t = {} s: x = {} m",

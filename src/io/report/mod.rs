@@ -7,3 +7,4 @@ pub mod evaluation;
 pub mod plan_json;
 pub mod plan_table;
 pub mod simulation;
+pub mod two_axes;

@@ -1,0 +1,216 @@
+//! Reports of a two-axis plan ([`crate::planner::two_axes`]): JSON, CSV and a table.
+//!
+//! **Columns.** The first axis keeps the one-axis names (`t`, `x`, `v`, `theta`, `omega`,
+//! `theta2`, `omega2` on the double pendulum, `a`, `jerk` in the jerk model, `rope_length`,
+//! `rope_rate` with hoisting); the second adds `y`, `v_y`, `theta_y`, `omega_y` (`theta2_y`,
+//! `omega2_y`), `a_y` (and `jerk_y`). CSV has them in that order with a header row; JSON has
+//! them as `trajectory`, one array per column.
+//!
+//! **JSON fields** (an interface): `craneplan_version`, `status`, `axes` (2), `model`,
+//! `sample_period`, `swing_limit` (`total` or `per_axis`), `path` (`free` or `straight`),
+//! `method`, `lp_solves`, `solve_time_ms`, `limits` (`x`, `y`: each axis's limits), and
+//! `solves` (the joint LPs); an optimal plan adds `samples`, `arrival_time`,
+//! `alone_samples` (each axis's own minimum, `[x, y]`), `infeasible_samples` (the largest
+//! horizon proven infeasible), `exact` (whether that is `samples − 1`), `proven_by` (`joint`,
+//! `line` or `{"axis": 0|1}`), `polygon_sides`, `max_total_swing` (rad), `max_path_deviation` (m,
+//! straight paths), `certificate` (the checked Farkas certificate at `infeasible_samples`:
+//! `limit_shortfall`, `farkas`, `sign_only`), `verification` (`x`, `y`: each axis's extremes
+//! as re-simulated) and `trajectory`; no plan adds `message`, and `axis` (`x` or `y`) when
+//! one axis alone has none.
+
+use crate::numbers::{approx, exact, fixed};
+use crate::planner::two_axes::{ProvenBy, TwoAxisOptimal, TwoAxisOutcome, TwoAxisPlan};
+use crate::problem::{TwoAxisProblem, AXIS_NAMES};
+use serde_json::{json, Map, Value};
+
+/// Column names and columns of both axes, in output order (module docs).
+pub fn columns(optimal: &TwoAxisOptimal) -> Vec<(String, &[f64])> {
+    let [x, y] = [&optimal.axes[0].trajectory, &optimal.axes[1].trajectory];
+    let mut out: Vec<(String, &[f64])> = x
+        .column_names()
+        .into_iter()
+        .map(String::from)
+        .zip(x.columns())
+        .collect();
+    for (name, column) in y.column_names().into_iter().zip(y.columns()) {
+        let named = match name {
+            "t" | "rope_length" | "rope_rate" => continue,
+            "x" => "y".to_string(),
+            other => format!("{other}_y"),
+        };
+        out.push((named, column));
+    }
+    out
+}
+
+/// The trajectory of both axes as CSV text (SI units, radians).
+pub fn two_axis_csv(optimal: &TwoAxisOptimal) -> String {
+    let cols = columns(optimal);
+    let names: Vec<&str> = cols.iter().map(|(n, _)| n.as_str()).collect();
+    let mut out = names.join(",") + "\n";
+    for k in 0..cols[0].1.len() {
+        let row: Vec<String> = cols.iter().map(|(_, c)| exact(c[k])).collect();
+        out += &row.join(",");
+        out.push('\n');
+    }
+    out
+}
+
+/// The plan as pretty-printed JSON with a trailing newline.
+pub fn two_axis_json(plan: &TwoAxisPlan, problem: &TwoAxisProblem) -> String {
+    let doc = document(plan, problem);
+    let mut text = serde_json::to_string_pretty(&doc).expect("JSON values");
+    text.push('\n');
+    text
+}
+
+/// The same document on one line, without a newline (for JSON lines).
+pub fn two_axis_json_line(plan: &TwoAxisPlan, problem: &TwoAxisProblem) -> String {
+    serde_json::to_string(&document(plan, problem)).expect("JSON values")
+}
+
+fn document(plan: &TwoAxisPlan, problem: &TwoAxisProblem) -> Value {
+    let stats = &plan.stats;
+    let mut doc = Map::new();
+    let mut put = |key: &str, value: Value| {
+        doc.insert(key.to_string(), value);
+    };
+    put("craneplan_version", json!(crate::VERSION));
+    put("status", json!(plan.status()));
+    put("axes", json!(2));
+    put("model", json!(stats.model.name()));
+    put("sample_period", json!(stats.sample_period));
+    put("swing_limit", json!(problem.swing_limit.name()));
+    put("path", json!(problem.path.name()));
+    put("method", json!(stats.method.name()));
+    put("lp_solves", json!(stats.lp_solves));
+    put("solve_time_ms", json!(stats.solve_time.as_secs_f64() * 1e3));
+    put(
+        "limits",
+        json!({"x": &problem.axes[0].limits, "y": &problem.axes[1].limits}),
+    );
+    match &plan.outcome {
+        TwoAxisOutcome::Optimal(o) => {
+            let cert = &o.certificate;
+            put("samples", json!(o.samples));
+            put("arrival_time", json!(plan.arrival_time()));
+            put(
+                "alone_samples",
+                json!([o.axes[0].alone_samples, o.axes[1].alone_samples]),
+            );
+            put("infeasible_samples", json!(cert.infeasible_samples));
+            put("exact", json!(cert.exact(o.samples)));
+            put(
+                "proven_by",
+                match cert.proven_by {
+                    ProvenBy::Axis(a) => json!({"axis": a}),
+                    other => json!(other),
+                },
+            );
+            put("polygon_sides", json!(cert.polygon_sides));
+            put("max_total_swing", json!(o.max_total_swing));
+            put("max_path_deviation", json!(o.max_path_deviation));
+            put("certificate", json!(cert.infeasibility));
+            put(
+                "verification",
+                json!({"x": &o.axes[0].verification, "y": &o.axes[1].verification}),
+            );
+            let trajectory: Map<String, Value> = columns(o)
+                .into_iter()
+                .map(|(name, column)| (name, json!(column)))
+                .collect();
+            put("trajectory", Value::Object(trajectory));
+        }
+        TwoAxisOutcome::Infeasible { axis, .. } | TwoAxisOutcome::SolverFailure { axis, .. } => {
+            put("message", json!(plan.message()));
+            if let Some(a) = axis {
+                put("axis", json!(AXIS_NAMES[*a]));
+            }
+        }
+    }
+    put("solves", json!(stats.solves));
+    Value::Object(doc)
+}
+
+/// The plan as a text report for a person: a summary and each axis's extremes (angles also
+/// in degrees, labelled).
+pub fn two_axis_table(plan: &TwoAxisPlan, problem: &TwoAxisProblem) -> String {
+    let Some(o) = plan.optimal() else {
+        let msg = plan.message().unwrap_or_else(|| "no plan".into());
+        return format!("status: {}\n{msg}\n", plan.status().name());
+    };
+    let limit = problem.axes[0].limits.swing_angle;
+    let cert = &o.certificate;
+    let deg = |rad: f64| fixed(rad.to_degrees(), 3);
+    let swing = match problem.swing_limit.name() {
+        "total" => format!(
+            "total swing sqrt(theta_x^2 + theta_y^2) <= {} rad",
+            approx(limit)
+        ),
+        _ => format!("each swing component <= {} rad", approx(limit)),
+    };
+    let proof = match cert.proven_by {
+        ProvenBy::Axis(a) => format!("axis {} alone", AXIS_NAMES[a]),
+        ProvenBy::Line => "the one-axis LP along the line".to_string(),
+        _ => match cert.polygon_sides {
+            Some(m) => format!("both axes, total swing in a circumscribed {m}-gon"),
+            None => "both axes".to_string(),
+        },
+    };
+    let certificate = match (cert.infeasible_samples, cert.exact(o.samples)) {
+        (None, _) => "  certificate       none needed: the start is the target".to_string(),
+        (Some(n), true) => format!("  certificate       {n} samples proven infeasible ({proof})"),
+        (Some(n), false) => format!(
+            "  certificate       {n} samples proven infeasible ({proof}): the minimum is \
+             at least {} samples, within {} % of this plan",
+            n + 1,
+            fixed(100.0 * (o.samples - n - 1) as f64 / (n + 1) as f64, 2)
+        ),
+    };
+    let mut lines = vec![
+        format!(
+            "craneplan: minimum-time plan of two axes ({} model; {swing}; {} path)",
+            plan.stats.model.name(),
+            problem.path.name()
+        ),
+        format!(
+            "  arrival time      {} s  ({} samples of {} s; alone: x {}, y {})",
+            fixed(plan.arrival_time().unwrap_or(0.0), 4),
+            o.samples,
+            approx(plan.stats.sample_period),
+            o.axes[0].alone_samples,
+            o.axes[1].alone_samples
+        ),
+        certificate,
+        format!(
+            "  total swing       max {} rad ({} deg)",
+            fixed(o.max_total_swing, 5),
+            deg(o.max_total_swing)
+        ),
+    ];
+    if let Some(d) = o.max_path_deviation {
+        lines.push(format!(
+            "  straight path     the payload within {} m of the line",
+            crate::numbers::sci(d, 2)
+        ));
+    }
+    for (a, axis) in o.axes.iter().enumerate() {
+        let v = &axis.verification;
+        lines.push(format!(
+            "  axis {}            max |theta| {} deg, |v| {} m/s, |a| {} m/s^2{}",
+            AXIS_NAMES[a],
+            deg(v.max_swing),
+            fixed(v.max_velocity, 4),
+            fixed(v.max_acceleration, 4),
+            v.max_jerk
+                .map(|j| format!(", |jerk| {} m/s^3", fixed(j, 4)))
+                .unwrap_or_default()
+        ));
+    }
+    lines.push(format!(
+        "  work              {} LPs in {} ms",
+        plan.stats.lp_solves,
+        fixed(plan.stats.solve_time.as_secs_f64() * 1e3, 1)
+    ));
+    lines.join("\n") + "\n"
+}

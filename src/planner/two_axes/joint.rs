@@ -1,0 +1,418 @@
+//! The LP of both axes at one horizon with the total swing limited, and its checked answer;
+//! the check of a two-axis plan's coupling.
+//!
+//! Variables are the two axes' LPs' ([`HorizonLp`]) side by side, `z = (z_x, z_y)`; the rows
+//! are both axes' rows (block-diagonal) but their swing rows, and the total swing
+//! `√(θ_x,k² + θ_y,k²) ≤ θ_max` at every sample `k = 1 … N−1` and for every pendulum block,
+//! held by a regular polygon of `M` sides (`M` a multiple of 4) with outward normals at
+//! `φ_j = 2π j / M`: `cos φ_j θ_x,k + sin φ_j θ_y,k ≤ ρ θ_max`. With `ρ = cos(π/M)` the
+//! polygon is *inscribed* in the circle (its corners on it): a plan of that LP holds the
+//! total limit. With `ρ = 1` it is *circumscribed*: it contains the circle, so that LP is a
+//! relaxation, and its infeasibility proves the cone's. The polygons' sides at
+//! `φ = 0, π/2, π, 3π/2` hold the per-axis swing rows left out, so the bounds on `|z_i|`
+//! each axis's rows imply still bound every joint point, as the certificate check needs.
+//!
+//! A plan is read back axis by axis, landed exactly on its target (as one axis's is) and
+//! re-simulated by each axis's own verification; then the coupling is checked on the
+//! re-simulated samples (not the LP's, [`check_coupling`]): the total swing within the
+//! limit (relative [`LIMIT_TOLERANCE`]), and on a straight path the payload within
+//! [`super::PATH_TOLERANCE`] of the line.
+
+use crate::crane::discretize::{zero_order_hold, DiscreteModel};
+use crate::crane::hoisting::StageMaps;
+use crate::crane::linear_model;
+use crate::crane::trajectory::Trajectory;
+use crate::planner::lp::binding::{Binding, RowLimit};
+use crate::planner::lp::certificate;
+use crate::planner::lp::formulation::{start_state, target_state, Dynamics};
+use crate::planner::lp::landing::land;
+use crate::planner::lp::{FeasibilityLp, HorizonLp, LpAnswer, LpBackend, SparseRows};
+use crate::planner::search::{
+    Attempt, AttemptProblem, FailureCause, Infeasibility, Purpose, SearchFailure, Solve, Work,
+};
+use crate::planner::verify::{verify, VerificationFailure, VerifiedPlan, LIMIT_TOLERANCE};
+use crate::problem::{Limit, PathShape, Problem, SwingLimit, TwoAxisProblem};
+use std::time::Instant;
+
+/// How the total swing is held in one LP.
+#[derive(Debug, Clone, Copy, PartialEq, Eq)]
+pub struct Polygon {
+    /// Sides `M`, a multiple of 4.
+    pub sides: usize,
+    /// Inscribed (a plan holds the circle) or circumscribed (a relaxation of it).
+    pub inscribed: bool,
+}
+
+impl Polygon {
+    /// `ρ`: the polygon's inner radius over `θ_max`.
+    fn radius(self) -> f64 {
+        match self.inscribed {
+            true => (std::f64::consts::PI / self.sides as f64).cos(),
+            false => 1.0,
+        }
+    }
+}
+
+/// The LP of both axes at one horizon.
+struct JointLp {
+    lp: FeasibilityLp,
+    axes: [HorizonLp; 2],
+    /// `z_y` starts here.
+    offset: usize,
+    bounds: Vec<f64>,
+    row_limits: Vec<RowLimit>,
+}
+
+/// Copies the rows of `from` for which `keep(row)` into `into`, their variables shifted by
+/// `shift`; returns how many were kept.
+fn append_rows(
+    into: &mut SparseRows,
+    from: &SparseRows,
+    shift: usize,
+    keep: impl Fn(usize) -> bool,
+) -> usize {
+    let mut index = vec![None; from.len()];
+    for (r, &rhs) in from.rhs.iter().enumerate() {
+        if keep(r) {
+            index[r] = Some(into.push_row(rhs));
+        }
+    }
+    for ((&r, &c), &v) in from.row.iter().zip(&from.col).zip(&from.val) {
+        if let Some(row) = index[r] {
+            into.add(row, c + shift, v);
+        }
+    }
+    index.iter().flatten().count()
+}
+
+/// `cos φ` and `sin φ` of `φ = 2π j / M`, exactly 0 and ±1 on the axes.
+fn direction(j: usize, sides: usize) -> (f64, f64) {
+    match (4 * j).is_multiple_of(sides) {
+        true => match 4 * j / sides {
+            0 => (1.0, 0.0),
+            1 => (0.0, 1.0),
+            2 => (-1.0, 0.0),
+            _ => (0.0, -1.0),
+        },
+        false => {
+            let phi = 2.0 * std::f64::consts::PI * j as f64 / sides as f64;
+            (phi.cos(), phi.sin())
+        }
+    }
+}
+
+impl JointLp {
+    fn build(
+        problem: &TwoAxisProblem,
+        dynamics: Dynamics,
+        horizon: usize,
+        polygon: Polygon,
+    ) -> Self {
+        let axes = [0, 1].map(|a| HorizonLp::build_with(&problem.axes[a], dynamics, horizon, None));
+        let offset = axes[0].lp.num_vars;
+        let mut lp = FeasibilityLp {
+            num_vars: offset + axes[1].lp.num_vars,
+            ..FeasibilityLp::default()
+        };
+        let mut row_limits = Vec::new();
+        for (a, axis) in axes.iter().enumerate() {
+            let shift = a * offset;
+            append_rows(&mut lp.equalities, &axis.lp.equalities, shift, |_| true);
+            let kept = |r: usize| axis.row_limits[r].limit != Some(Limit::Swing);
+            append_rows(&mut lp.inequalities, &axis.lp.inequalities, shift, kept);
+            for r in (0..axis.row_limits.len()).filter(|&r| kept(r)) {
+                lp.relaxation_weights.push(axis.lp.relaxation_weights[r]);
+                row_limits.push(axis.row_limits[r]);
+            }
+        }
+        let limit = problem.axes[0].limits.swing_angle;
+        let layout = axes[0].layout;
+        let rhs = polygon.radius() * limit;
+        {
+            for k in 1..horizon {
+                for b in 0..layout.blocks {
+                    let i = layout.swing(b);
+                    let (Some(cx), Some(cy)) =
+                        (axes[0].state_index(k, i), axes[1].state_index(k, i))
+                    else {
+                        continue;
+                    };
+                    let (sx, sy) = (axes[0].state_scale[i], axes[1].state_scale[i]);
+                    for j in 0..polygon.sides {
+                        let (cos, sin) = direction(j, polygon.sides);
+                        let row = lp.inequalities.push_row(rhs);
+                        lp.inequalities.add(row, cx, cos * sx);
+                        lp.inequalities.add(row, cy + offset, sin * sy);
+                        lp.relaxation_weights.push(limit);
+                        row_limits.push(RowLimit {
+                            limit: Some(Limit::Swing),
+                            sample: k,
+                        });
+                    }
+                }
+            }
+        }
+        let bounds = axes
+            .iter()
+            .flat_map(|a| a.variable_bounds.iter().copied())
+            .collect();
+        JointLp {
+            lp,
+            axes,
+            offset,
+            bounds,
+            row_limits,
+        }
+    }
+}
+
+/// The straight path's unit normal `n̂` and the payload's start `p_0` (linearized).
+fn line(problem: &TwoAxisProblem) -> ([f64; 2], [f64; 2]) {
+    let p0 = [problem.payload_start(0), problem.payload_start(1)];
+    let target = [0, 1].map(|a| problem.axes[a].target.position.unwrap_or(p0[a]));
+    let (dx, dy) = (target[0] - p0[0], target[1] - p0[1]);
+    let length = dx.hypot(dy);
+    ([-dy / length, dx / length], p0)
+}
+
+/// What the coupling measures on two re-simulated axes.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct Coupled {
+    /// `max_k √(θ_x,k² + θ_y,k²)` over the samples and every pendulum block (rad).
+    pub max_total_swing: f64,
+    /// `max_k |n̂ · (p_k − p_0)|`, the payload's distance from the line of a straight path
+    /// (m); `None` for a free path.
+    pub max_path_deviation: Option<f64>,
+}
+
+/// Measures the coupling on the re-simulated `trajectories` of `problem`'s axes and checks
+/// it: the total swing (with [`SwingLimit::Total`]) and the straight path.
+pub fn check_coupling(
+    problem: &TwoAxisProblem,
+    trajectories: [&Trajectory; 2],
+) -> Result<Coupled, VerificationFailure> {
+    let [x, y] = trajectories;
+    let limit = problem.axes[0].limits.swing_angle;
+    let mut blocks = vec![(&x.theta, &y.theta)];
+    if let (Some(x2), Some(y2)) = (&x.theta2, &y.theta2) {
+        blocks.push((x2, y2));
+    }
+    let mut max_total_swing: f64 = 0.0;
+    for (tx, ty) in blocks {
+        for (k, (a, b)) in tx.iter().zip(ty.iter()).enumerate() {
+            let total = a.hypot(*b);
+            max_total_swing = max_total_swing.max(total);
+            if problem.swing_limit == SwingLimit::Total && total > limit * (1.0 + LIMIT_TOLERANCE) {
+                return Err(VerificationFailure::Limit {
+                    limit: Limit::Swing,
+                    time: x.t[k],
+                    value: total,
+                    bound: limit,
+                    between_samples: false,
+                    nonlinear: false,
+                });
+            }
+        }
+    }
+    let max_path_deviation = match problem.path {
+        PathShape::Free => None,
+        PathShape::Straight => {
+            let (normal, p0) = line(problem);
+            let l = problem.axes[0].crane.rope_length;
+            let mut worst: f64 = 0.0;
+            for k in 0..x.t.len() {
+                let p = [x.x[k] + l * x.theta[k], y.x[k] + l * y.theta[k]];
+                let distance = (normal[0] * (p[0] - p0[0]) + normal[1] * (p[1] - p0[1])).abs();
+                worst = worst.max(distance);
+                if distance > super::PATH_TOLERANCE {
+                    return Err(VerificationFailure::OffPath {
+                        time: x.t[k],
+                        distance,
+                        tolerance: super::PATH_TOLERANCE,
+                    });
+                }
+            }
+            Some(worst)
+        }
+    };
+    Ok(Coupled {
+        max_total_swing,
+        max_path_deviation,
+    })
+}
+
+/// A plan of both axes: each re-simulated within its limits, and the coupling held.
+#[derive(Debug, Clone, PartialEq)]
+pub(crate) struct JointPlan {
+    pub(crate) plans: [VerifiedPlan; 2],
+    pub(crate) coupled: Coupled,
+}
+
+/// A checked answer of the joint LP.
+#[derive(Debug, Clone, PartialEq)]
+pub(crate) enum JointProbe {
+    /// A plan; `None` for the circumscribed polygon, a relaxation whose answers are not plans
+    /// (only its infeasibility is used, as a proof).
+    Feasible(Option<Box<JointPlan>>),
+    /// No plan of both axes at this horizon.
+    Infeasible(Infeasibility),
+}
+
+/// Builds, solves and checks the joint LPs of one problem (as
+/// [`crate::planner::search::HorizonOracle`] does for one axis): the first checked answer
+/// of the backends in order is the probe's.
+pub(crate) struct JointOracle<'a> {
+    problem: &'a TwoAxisProblem,
+    backends: &'a [&'a dyn LpBackend],
+    work: &'a Work<'a>,
+    model: DiscreteModel,
+    stages: Option<StageMaps>,
+}
+
+impl<'a> JointOracle<'a> {
+    /// Discretizes the crane once (with hoisting, every interval while the rope moves).
+    pub fn new(
+        problem: &'a TwoAxisProblem,
+        backends: &'a [&'a dyn LpBackend],
+        work: &'a Work<'a>,
+    ) -> Self {
+        let x = &problem.axes[0];
+        JointOracle {
+            problem,
+            backends,
+            work,
+            model: zero_order_hold(&linear_model(x), x.planner.sample_period),
+            stages: x.hoists().then(|| StageMaps::of(x)),
+        }
+    }
+
+    fn dynamics(&self) -> Dynamics<'_> {
+        match &self.stages {
+            Some(maps) => Dynamics::Staged(maps),
+            None => Dynamics::Invariant(&self.model),
+        }
+    }
+
+    /// Decides horizon `samples ≥ 1` with the total swing in `polygon`.
+    pub fn probe(&self, samples: usize, polygon: Polygon) -> Result<JointProbe, SearchFailure> {
+        let fail = |cause| SearchFailure { samples, cause };
+        let joint = JointLp::build(self.problem, self.dynamics(), samples, polygon);
+        let size = joint.lp.nonzeros();
+        self.work.may_build(size).map_err(fail)?;
+        let mut attempts = Vec::new();
+        let mut unproven = None;
+        for (position, &backend) in self.backends.iter().enumerate() {
+            if !self
+                .work
+                .admit(position, backend, size, &mut attempts)
+                .map_err(fail)?
+            {
+                continue;
+            }
+            let started = Instant::now();
+            let answer = backend.solve(&joint.lp, &self.work.context());
+            let margin = match &answer {
+                LpAnswer::Margin { margin, .. } => Some(*margin),
+                _ => None,
+            };
+            let relaxation = !polygon.inscribed;
+            let checked = self.check(&joint, answer, relaxation);
+            let solve = Solve {
+                samples,
+                purpose: Purpose::Search,
+                backend: backend.name(),
+                feasible: match &checked {
+                    Ok(probe) => Some(matches!(probe, JointProbe::Feasible(..))),
+                    Err(_) => None,
+                },
+                sign_only: false,
+            };
+            let why = checked.as_ref().err().map(|p| match p {
+                AttemptProblem::Failed(f) => f.to_string(),
+                AttemptProblem::Unverified(v) => v.to_string(),
+            });
+            self.work.record(solve, margin, why, started.elapsed());
+            match checked {
+                Ok(JointProbe::Infeasible(evidence)) if !evidence.farkas.proven => {
+                    unproven.get_or_insert(evidence);
+                }
+                Ok(probe) => return Ok(probe),
+                Err(problem) => attempts.push(Attempt {
+                    backend: backend.name(),
+                    problem,
+                }),
+            }
+        }
+        match unproven {
+            Some(evidence) => Ok(JointProbe::Infeasible(evidence)),
+            None => Err(fail(FailureCause::Unanswered(attempts))),
+        }
+    }
+
+    /// Checks `answer` for `joint`: a plan landed and verified (a relaxation's is not a plan
+    /// and is not read), a certificate checked.
+    fn check(
+        &self,
+        joint: &JointLp,
+        answer: LpAnswer,
+        relaxation: bool,
+    ) -> Result<JointProbe, AttemptProblem> {
+        let period = self.problem.axes[0].planner.sample_period;
+        let infeasible = |shortfall, cert: &crate::planner::lp::FarkasCertificate| {
+            JointProbe::Infeasible(Infeasibility {
+                limit_shortfall: shortfall,
+                farkas: certificate::check(&joint.lp, &joint.bounds, cert),
+                sign_only: false,
+                binding: Binding::of(
+                    &joint.row_limits,
+                    &joint.lp.relaxation_weights,
+                    &cert.y_le,
+                    period,
+                ),
+            })
+        };
+        match answer {
+            LpAnswer::Margin { margin, .. } if margin <= 0.0 && relaxation => {
+                Ok(JointProbe::Feasible(None))
+            }
+            LpAnswer::Margin { margin, z, .. } if margin <= 0.0 => {
+                let parts = [&z[..joint.offset], &z[joint.offset..]];
+                let mut plans = Vec::with_capacity(2);
+                for (a, part) in parts.into_iter().enumerate() {
+                    plans.push(self.verify_axis(&joint.axes[a], &self.problem.axes[a], part)?);
+                }
+                let plans: [VerifiedPlan; 2] = plans.try_into().expect("two axes");
+                let coupled =
+                    check_coupling(self.problem, [&plans[0].trajectory, &plans[1].trajectory])
+                        .map_err(AttemptProblem::Unverified)?;
+                Ok(JointProbe::Feasible(Some(Box::new(JointPlan {
+                    plans,
+                    coupled,
+                }))))
+            }
+            LpAnswer::Margin { margin, dual, .. } => Ok(infeasible(Some(margin), &dual)),
+            LpAnswer::Infeasible(cert) => Ok(infeasible(None, &cert)),
+            LpAnswer::Failed(why) => Err(AttemptProblem::Failed(why)),
+        }
+    }
+
+    /// One axis's inputs from its part of `z`, landed on its target and re-simulated.
+    fn verify_axis(
+        &self,
+        lp: &HorizonLp,
+        axis: &Problem,
+        z: &[f64],
+    ) -> Result<VerifiedPlan, AttemptProblem> {
+        let mut inputs = lp.inputs(z);
+        land(
+            self.dynamics(),
+            &start_state(axis),
+            &target_state(axis),
+            &lp.state_scale,
+            lp.input_scale,
+            &mut inputs,
+            lp.layout.free_at_arrival(),
+        );
+        verify(axis, inputs).map_err(AttemptProblem::Unverified)
+    }
+}

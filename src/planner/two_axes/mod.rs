@@ -1,0 +1,649 @@
+//! Planning two axes that arrive together ([`TwoAxisProblem`]): the least horizon `N` at
+//! which both axes reach their targets at rest on the same sample, under every limit.
+//!
+//! **Each axis alone first.** Every limit of the joint problem holds on each axis too (the
+//! total swing bounds each component), so each axis's own minimum `N*_a` ([`crate::plan`],
+//! with its certificate) bounds the joint one from below: `N* ≥ max(N*_x, N*_y)`, and the
+//! slower axis's certificate at `N*_a − 1` proves the joint problem infeasible there.
+//!
+//! **Per-axis limits and a free path** couple nothing but `N`. An axis that arrives at rest
+//! can stay there, so each axis is feasible at every `N ≥ N*_a`: `N* = max(N*_x, N*_y)`
+//! exactly, and the faster axis is planned again at that horizon (its margin LP, verified).
+//!
+//! An axis that starts at rest at its target is left there: its swing could only add to the
+//! total, and the other axis's own plan is the joint one.
+//!
+//! **A straight path** from rest is one axis along the line. On the linearized crane, with
+//! `c = (p_f − p_0)/|p_f − p_0|` and `p_⊥` the payload's position across the line, `p_⊥`
+//! follows the same linear dynamics as one axis, driven by the input across it, `u_⊥`; from
+//! rest `p_⊥,1 = h_p u_⊥,0` with `h_p ≠ 0`, so `p_⊥,k = 0` at every sample forces `u_⊥ = 0`
+//! step by step: the trolley moves along the line and the rope swings in its plane. The
+//! two-axis plan is then a one-axis plan `s` along the line, `u_a = c_a u_s`, whose limits
+//! are the axes' over their share of it, `v_s ≤ min_a v_a / |c_a|` (the same for
+//! acceleration and jerk), and whose swing limit is `θ_max` for the total swing (`θ_⊥ = 0`)
+//! or `θ_max / max_a |c_a|` per axis. That plan (the fast path's, one input per stage) and
+//! its certificate are the joint problem's.
+//!
+//! **The total swing** couples the axes at every sample: one LP of both ([`joint`]), solved
+//! by Clarabel on both methods (the structured interior-point method takes one input per
+//! stage). The search starts at the lower bound and gallops up, then
+//! bisects, assuming feasibility monotone in `N` as for one axis (arrived at rest, both
+//! axes can stay). The total swing, a second-order cone per sample, is held by an inscribed
+//! polygon of [`FIRST_SIDES`] sides: its least horizon `N_in` is a plan. The circumscribed
+//! polygon of the same sides is a relaxation of the cone: its infeasibility at `N_in − 1`
+//! proves `N_in` the cone's minimum. Otherwise its own least horizon `N_out ≤ N*_cone ≤ N_in`
+//! bounds the gap; the sides double until `N_in − N_out ≤` [`TIME_GAP`]` N_out` (the time
+//! within 0.5 % of the cone's) or [`MAX_SIDES`] are reached, and the plan reports the bound
+//! it proved.
+
+pub mod joint;
+
+use crate::crane::trajectory::Trajectory;
+use crate::error::Error;
+use crate::planner::lp::ClarabelBackend;
+use crate::planner::plan::{plan_with, with_method, NoPlan, Outcome, Plan};
+use crate::planner::search::{
+    FailureCause, HorizonOracle, Infeasibility, NoPlanEvidence, Precision, Probe, SearchFailure,
+    Solve, Work,
+};
+use crate::planner::settings::{Method, PlanSettings};
+use crate::planner::verify::{Verification, VerifiedPlan};
+use crate::problem::{PathShape, SwingLimit, TwoAxisProblem};
+use crate::ModelKind;
+use joint::{Coupled, JointOracle, JointPlan, JointProbe, Polygon};
+use std::time::Duration;
+
+/// How far the payload may be from the line of a straight path, at every sample (m).
+pub const PATH_TOLERANCE: f64 = 1e-6;
+/// Sides of the first polygon that holds the total swing.
+pub const FIRST_SIDES: usize = 16;
+/// The most sides a polygon is refined to.
+pub const MAX_SIDES: usize = 256;
+/// The largest relative gap `(N_in − N_out) / N_out` between the inscribed polygon's least
+/// horizon and the circumscribed one's that ends the refinement.
+pub const TIME_GAP: f64 = 0.005;
+
+/// The result of planning a two-axis problem.
+#[derive(Debug, Clone, PartialEq)]
+#[non_exhaustive]
+pub struct TwoAxisPlan {
+    /// How planning ended.
+    pub outcome: TwoAxisOutcome,
+    /// What it took.
+    pub stats: TwoAxisStats,
+}
+
+/// How planning two axes ended.
+#[derive(Debug, Clone, PartialEq)]
+#[non_exhaustive]
+pub enum TwoAxisOutcome {
+    /// A minimum-time plan of both axes.
+    Optimal(Box<TwoAxisOptimal>),
+    /// Nothing arrives within the cap; `axis` names the axis that cannot when it is one
+    /// alone.
+    Infeasible {
+        /// The axis (0: x, 1: y) that has no plan alone; `None`: the joint problem.
+        axis: Option<usize>,
+        /// Why.
+        no_plan: NoPlan,
+    },
+    /// No usable answer; `axis` as for [`TwoAxisOutcome::Infeasible`].
+    SolverFailure {
+        /// The axis planned alone that failed; `None`: the joint problem.
+        axis: Option<usize>,
+        /// Why.
+        failure: SearchFailure,
+    },
+}
+
+/// A minimum-time plan of both axes, verified axis by axis and jointly.
+#[derive(Debug, Clone, PartialEq)]
+#[non_exhaustive]
+pub struct TwoAxisOptimal {
+    /// `N*`: both axes arrive at rest at this sample.
+    pub samples: usize,
+    /// The plan of each axis (x, y).
+    pub axes: [AxisPlan; 2],
+    /// The evidence that no fewer samples do.
+    pub certificate: JointCertificate,
+    /// `max_k √(θ_x,k² + θ_y,k²)` as re-simulated (rad).
+    pub max_total_swing: f64,
+    /// The payload's largest distance from the line of a straight path (m).
+    pub max_path_deviation: Option<f64>,
+}
+
+/// One axis of a two-axis plan.
+#[derive(Debug, Clone, PartialEq)]
+#[non_exhaustive]
+pub struct AxisPlan {
+    /// The axis's own minimum, planned alone (samples).
+    pub alone_samples: usize,
+    /// The model's input at samples `0 … N*−1`.
+    pub inputs: Vec<f64>,
+    /// The re-simulated trajectory, `N* + 1` samples.
+    pub trajectory: Trajectory,
+    /// Its extremes.
+    pub verification: Verification,
+}
+
+impl AxisPlan {
+    fn of(alone_samples: usize, plan: VerifiedPlan) -> Self {
+        AxisPlan {
+            alone_samples,
+            inputs: plan.inputs,
+            trajectory: plan.trajectory,
+            verification: plan.verification,
+        }
+    }
+}
+
+/// Which LP's certificate proves the horizon below the plan's (or below the bound) infeasible.
+#[derive(Debug, Clone, Copy, PartialEq, Eq, serde::Serialize)]
+#[serde(rename_all = "snake_case")]
+#[non_exhaustive]
+pub enum ProvenBy {
+    /// One axis alone (0: x, 1: y): the joint problem holds all its limits.
+    Axis(usize),
+    /// The LP of both axes (the circumscribed polygon for the total swing).
+    Joint,
+    /// The one-axis LP along a straight path's line (see the module docs).
+    Line,
+}
+
+/// The evidence that no fewer samples than the plan's arrive.
+#[derive(Debug, Clone, PartialEq)]
+#[non_exhaustive]
+pub struct JointCertificate {
+    /// The largest horizon shown infeasible: `N* − 1` when the minimum is exact, less when
+    /// the polygons leave a gap; `None` when `N* = 0`.
+    pub infeasible_samples: Option<usize>,
+    /// Whose certificate it is.
+    pub proven_by: ProvenBy,
+    /// The certificate at `infeasible_samples`, checked; `None` when the dynamics or the
+    /// hoist rule alone rule it out (see [`crate::planner::search::Certificate`]).
+    pub infeasibility: Option<Infeasibility>,
+    /// Sides of the polygons that held the total swing; `None` without it.
+    pub polygon_sides: Option<usize>,
+}
+
+impl JointCertificate {
+    /// Whether `N*` is proven the minimum (`infeasible_samples = N* − 1`).
+    pub fn exact(&self, samples: usize) -> bool {
+        samples == 0 || self.infeasible_samples == Some(samples - 1)
+    }
+}
+
+/// What planning two axes took.
+#[derive(Debug, Clone, PartialEq)]
+#[non_exhaustive]
+pub struct TwoAxisStats {
+    /// The input model (both axes).
+    pub model: ModelKind,
+    /// Sample period `T` (s).
+    pub sample_period: f64,
+    /// The method.
+    pub method: Method,
+    /// LPs solved: both axes alone and the joint ones.
+    pub lp_solves: usize,
+    /// The joint LPs (and the faster axis's at `N*` with per-axis limits), in order.
+    pub solves: Vec<Solve>,
+    /// Wall time of the whole plan.
+    pub solve_time: Duration,
+}
+
+impl TwoAxisPlan {
+    /// The optimal plan, if there is one.
+    pub fn optimal(&self) -> Option<&TwoAxisOptimal> {
+        match &self.outcome {
+            TwoAxisOutcome::Optimal(o) => Some(o),
+            _ => None,
+        }
+    }
+
+    /// Arrival time `N* T` (s), for an optimal plan.
+    pub fn arrival_time(&self) -> Option<f64> {
+        self.optimal()
+            .map(|o| crate::numbers::grid_time(o.samples, self.stats.sample_period))
+    }
+
+    /// The outcome in one word.
+    pub fn status(&self) -> crate::Status {
+        match self.outcome {
+            TwoAxisOutcome::Optimal(_) => crate::Status::Optimal,
+            TwoAxisOutcome::Infeasible { .. } => crate::Status::Infeasible,
+            TwoAxisOutcome::SolverFailure { .. } => crate::Status::SolverFailure,
+        }
+    }
+
+    /// Why there is no plan; `None` for an optimal plan.
+    pub fn message(&self) -> Option<String> {
+        let on = |axis: &Option<usize>| match axis {
+            Some(a) => format!("axis {} alone: ", crate::problem::AXIS_NAMES[*a]),
+            None => String::new(),
+        };
+        match &self.outcome {
+            TwoAxisOutcome::Optimal(_) => None,
+            TwoAxisOutcome::Infeasible { axis, no_plan } => Some(format!("{}{no_plan}", on(axis))),
+            TwoAxisOutcome::SolverFailure { axis, failure } => {
+                Some(format!("{}{failure}", on(axis)))
+            }
+        }
+    }
+}
+
+/// Plans `problem` with `settings`. Errors only for an invalid problem or settings.
+pub fn plan_two_axes(
+    problem: &TwoAxisProblem,
+    settings: &PlanSettings,
+) -> Result<TwoAxisPlan, Error> {
+    problem.validate()?;
+    settings.validate()?;
+    let started = std::time::Instant::now();
+    let alone = [
+        plan_with(&problem.axes[0], settings)?,
+        plan_with(&problem.axes[1], settings)?,
+    ];
+    let work = Work::new(settings);
+    let (outcome, line_solves) = plan_jointly(problem, settings, &alone, &work)?;
+    let x = &problem.axes[0];
+    Ok(TwoAxisPlan {
+        outcome,
+        stats: TwoAxisStats {
+            model: x.model_kind(),
+            sample_period: x.planner.sample_period,
+            method: settings.method,
+            lp_solves: alone.iter().map(|p| p.stats.lp_solves).sum::<usize>()
+                + line_solves
+                + work.solves(),
+            solves: work.into_record(),
+            solve_time: started.elapsed(),
+        },
+    })
+}
+
+/// From the axes' plans alone to the joint plan.
+fn plan_jointly(
+    problem: &TwoAxisProblem,
+    settings: &PlanSettings,
+    alone: &[Plan; 2],
+    work: &Work,
+) -> Result<(TwoAxisOutcome, usize), Error> {
+    for (a, plan) in alone.iter().enumerate() {
+        match &plan.outcome {
+            Outcome::Infeasible(no_plan) => {
+                let axis = Some(a);
+                let no_plan = no_plan.clone();
+                return Ok((TwoAxisOutcome::Infeasible { axis, no_plan }, 0));
+            }
+            Outcome::SolverFailure(failure) => {
+                let (axis, failure) = (Some(a), failure.clone());
+                return Ok((TwoAxisOutcome::SolverFailure { axis, failure }, 0));
+            }
+            Outcome::Optimal(_) => {}
+        }
+    }
+    let optimal = alone
+        .each_ref()
+        .map(|p| p.optimal().expect("checked above"));
+    let own = optimal.map(|o| o.certificate.samples);
+    let slower = usize::from(own[1] > own[0]);
+    let lower = own[slower];
+    let axis_certificate = JointCertificate {
+        infeasible_samples: optimal[slower].certificate.infeasible_samples,
+        proven_by: ProvenBy::Axis(slower),
+        infeasibility: optimal[slower].certificate.infeasibility.clone(),
+        polygon_sides: None,
+    };
+    // An axis that starts at rest at its target stays there (its swing only adds to the
+    // total, and moves nothing on the line): the other axis's own plan is the joint one.
+    let mut line_solves = 0;
+    let result = if !problem.coupled() || own.contains(&0) {
+        per_axis(problem, settings, &optimal, lower, work, axis_certificate)
+    } else if problem.path == PathShape::Straight {
+        let (found, line) = straight(problem, settings)?;
+        line_solves = line.stats.lp_solves;
+        Ok(found)
+    } else {
+        total_swing(problem, lower, work, axis_certificate)
+    };
+    let outcome = match result {
+        Ok(Found::Plan(mut plan)) => {
+            for (a, axis) in plan.axes.iter_mut().enumerate() {
+                axis.alone_samples = own[a];
+            }
+            TwoAxisOutcome::Optimal(plan)
+        }
+        Ok(Found::AtCap(evidence)) => TwoAxisOutcome::Infeasible {
+            axis: None,
+            no_plan: NoPlan {
+                max_samples: problem.axes[0].max_samples(),
+                max_duration: problem.axes[0].max_duration(),
+                evidence: NoPlanEvidence::AtCap(evidence),
+            },
+        },
+        Ok(Found::NoPlan(no_plan)) => TwoAxisOutcome::Infeasible {
+            axis: None,
+            no_plan,
+        },
+        Ok(Found::Failed(failure)) | Err(failure) => TwoAxisOutcome::SolverFailure {
+            axis: None,
+            failure,
+        },
+    };
+    Ok((outcome, line_solves))
+}
+
+/// What a joint search found.
+enum Found {
+    Plan(Box<TwoAxisOptimal>),
+    AtCap(Infeasibility),
+    NoPlan(NoPlan),
+    Failed(SearchFailure),
+}
+
+fn optimal_of(
+    samples: usize,
+    plans: [VerifiedPlan; 2],
+    coupled: Coupled,
+    certificate: JointCertificate,
+) -> Box<TwoAxisOptimal> {
+    let [x, y] = plans;
+    Box::new(TwoAxisOptimal {
+        samples,
+        axes: [AxisPlan::of(0, x), AxisPlan::of(0, y)],
+        certificate,
+        max_total_swing: coupled.max_total_swing,
+        max_path_deviation: coupled.max_path_deviation,
+    })
+}
+
+/// Per-axis limits on a free path, or an axis that does not move: `N* = max(N*_x, N*_y)`,
+/// the faster axis planned again at `N*` (an axis at rest at its target stays there).
+fn per_axis(
+    problem: &TwoAxisProblem,
+    settings: &PlanSettings,
+    optimal: &[&crate::Optimal; 2],
+    samples: usize,
+    work: &Work,
+    certificate: JointCertificate,
+) -> Result<Found, SearchFailure> {
+    let mut plans = Vec::with_capacity(2);
+    for (a, own) in optimal.iter().enumerate() {
+        let plan = if own.certificate.samples == 0 {
+            // At rest at its target: it stays, with no input.
+            let inputs = vec![0.0; samples];
+            crate::planner::verify::verify(&problem.axes[a], inputs)
+                .map_err(|why| unverified(samples, why))?
+        } else if own.certificate.samples == samples {
+            VerifiedPlan {
+                inputs: own.inputs.clone(),
+                trajectory: own.trajectory.clone(),
+                verification: own.verification,
+            }
+        } else {
+            let probe = with_method(settings, |backends, _| {
+                HorizonOracle::new(&problem.axes[a], backends, work)
+                    .probe(samples, Precision::Margin)
+            })?;
+            match probe {
+                Probe::Feasible { plan, .. } => *plan,
+                // An axis at rest at its target stays there: a horizon past its minimum that
+                // the LP calls infeasible is a numerical failure, not an answer.
+                Probe::Infeasible(_) => {
+                    return Err(SearchFailure {
+                        samples,
+                        cause: crate::planner::search::FailureCause::Unanswered(Vec::new()),
+                    })
+                }
+            }
+        };
+        plans.push(plan);
+    }
+    let plans: [VerifiedPlan; 2] = plans.try_into().expect("two axes");
+    let coupled = joint::check_coupling(problem, [&plans[0].trajectory, &plans[1].trajectory])
+        .map_err(|why| unverified(samples, why))?;
+    Ok(Found::Plan(optimal_of(
+        samples,
+        plans,
+        coupled,
+        certificate,
+    )))
+}
+
+/// The least feasible horizon of the joint LP with `polygon` in `from ..= to` (galloping up from `from`, then
+/// bisecting), with its plan (`None` for a relaxation) and the evidence at the horizon below
+/// it when that was probed.
+enum Least {
+    Found {
+        samples: usize,
+        plan: Option<Box<JointPlan>>,
+        below: Option<Infeasibility>,
+    },
+    /// Infeasible up to `to`, with the evidence there.
+    None(Infeasibility),
+}
+
+fn least_feasible(
+    oracle: &JointOracle,
+    polygon: Polygon,
+    from: usize,
+    to: usize,
+) -> Result<Least, SearchFailure> {
+    let from = from.max(1);
+    let (mut bad, mut evidence) = match oracle.probe(from, polygon)? {
+        JointProbe::Feasible(plan) => {
+            return Ok(Least::Found {
+                samples: from,
+                plan,
+                below: None,
+            })
+        }
+        JointProbe::Infeasible(e) => (from, e),
+    };
+    let mut step = 1;
+    let (mut good, mut best) = loop {
+        let n = (bad + step).min(to);
+        if n <= bad {
+            return Ok(Least::None(evidence));
+        }
+        match oracle.probe(n, polygon)? {
+            JointProbe::Feasible(plan) => break (n, plan),
+            JointProbe::Infeasible(e) => (bad, evidence) = (n, e),
+        }
+        step *= 2;
+    };
+    while good - bad > 1 {
+        let mid = bad + (good - bad) / 2;
+        match oracle.probe(mid, polygon)? {
+            JointProbe::Feasible(plan) => (good, best) = (mid, plan),
+            JointProbe::Infeasible(e) => (bad, evidence) = (mid, e),
+        }
+    }
+    Ok(Least::Found {
+        samples: good,
+        plan: best,
+        below: Some(evidence),
+    })
+}
+
+/// The total swing on a free path: the joint LP, its polygons refined as the module docs
+/// say.
+fn total_swing(
+    problem: &TwoAxisProblem,
+    lower: usize,
+    work: &Work,
+    axis_certificate: JointCertificate,
+) -> Result<Found, SearchFailure> {
+    let clarabel = ClarabelBackend::default();
+    let tight = ClarabelBackend::tight();
+    let backends: [&dyn crate::planner::lp::LpBackend; 2] = [&clarabel, &tight];
+    let oracle = JointOracle::new(problem, &backends, work);
+    let cap = problem.axes[0].max_samples();
+    let mut sides = FIRST_SIDES;
+    // The largest horizon proven infeasible so far is `lower − 1`, by `proof`.
+    let mut lower = lower;
+    let mut proof = axis_certificate;
+    loop {
+        let inner = Polygon {
+            sides,
+            inscribed: true,
+        };
+        let outer = Polygon {
+            sides,
+            inscribed: false,
+        };
+        let (samples, plan, below) = match least_feasible(&oracle, inner, lower, cap)? {
+            Least::Found {
+                samples,
+                plan: Some(plan),
+                below,
+            } => (samples, plan, below),
+            Least::Found { samples, .. } => {
+                return Err(SearchFailure {
+                    samples,
+                    cause: FailureCause::Unanswered(Vec::new()),
+                })
+            }
+            // The inscribed polygon is tighter than the cone: its "no plan" is the cone's
+            // only when the circumscribed one says so too.
+            Least::None(evidence) => match oracle.probe(cap, outer)? {
+                JointProbe::Infeasible(e) => return Ok(Found::AtCap(e)),
+                JointProbe::Feasible(_) if sides < MAX_SIDES => {
+                    sides *= 2;
+                    continue;
+                }
+                JointProbe::Feasible(_) => return Ok(Found::AtCap(evidence)),
+            },
+        };
+        let JointPlan { plans, coupled } = *plan;
+        let joint = |samples: usize, infeasibility: Option<Infeasibility>| JointCertificate {
+            infeasible_samples: samples.checked_sub(1),
+            proven_by: ProvenBy::Joint,
+            infeasibility,
+            polygon_sides: Some(sides),
+        };
+        proof.polygon_sides = Some(sides);
+        if samples == lower {
+            // The bound is met: its own proof stands.
+            return Ok(Found::Plan(optimal_of(samples, plans, coupled, proof)));
+        }
+        // The inscribed polygon's evidence below is not the cone's; the circumscribed one's is.
+        drop(below);
+        let bound = match least_feasible(&oracle, outer, samples - 1, samples - 1)? {
+            Least::None(e) => {
+                let certificate = joint(samples, Some(e));
+                return Ok(Found::Plan(optimal_of(
+                    samples,
+                    plans,
+                    coupled,
+                    certificate,
+                )));
+            }
+            // The relaxation arrives sooner: its least horizon bounds the cone's.
+            Least::Found { .. } => match least_feasible(&oracle, outer, lower, samples - 1)? {
+                Least::Found {
+                    samples: least,
+                    below,
+                    ..
+                } => {
+                    if let Some(e) = below {
+                        proof = joint(least, Some(e));
+                    }
+                    least
+                }
+                Least::None(_) => samples,
+            },
+        };
+        lower = bound;
+        let gap = (samples - bound) as f64;
+        if gap <= TIME_GAP * bound as f64 || sides >= MAX_SIDES {
+            return Ok(Found::Plan(optimal_of(samples, plans, coupled, proof)));
+        }
+        sides *= 2;
+    }
+}
+
+/// The straight path from rest, as one axis along the line (module docs).
+fn straight(problem: &TwoAxisProblem, settings: &PlanSettings) -> Result<(Found, Plan), Error> {
+    let (line, c) = line_problem(problem);
+    let plan = plan_with(&line, settings)?;
+    let found = match &plan.outcome {
+        Outcome::Optimal(o) => {
+            let mut plans = Vec::with_capacity(2);
+            for (a, share) in c.iter().enumerate() {
+                let inputs: Vec<f64> = o.inputs.iter().map(|u| share * u).collect();
+                let verified = crate::planner::verify::verify(&problem.axes[a], inputs);
+                plans.push(verified.map_err(|why| unverified(o.certificate.samples, why)));
+            }
+            match (plans.remove(0), plans.remove(0)) {
+                (Ok(x), Ok(y)) => {
+                    let plans = [x, y];
+                    let trajectories = [&plans[0].trajectory, &plans[1].trajectory];
+                    match joint::check_coupling(problem, trajectories) {
+                        Ok(coupled) => Ok(Found::Plan(optimal_of(
+                            o.certificate.samples,
+                            plans,
+                            coupled,
+                            JointCertificate {
+                                infeasible_samples: o.certificate.infeasible_samples,
+                                proven_by: ProvenBy::Line,
+                                infeasibility: o.certificate.infeasibility.clone(),
+                                polygon_sides: None,
+                            },
+                        ))),
+                        Err(why) => Err(unverified(o.certificate.samples, why)),
+                    }
+                }
+                (Err(e), _) | (_, Err(e)) => Err(e),
+            }
+        }
+        Outcome::Infeasible(no_plan) => Ok(Found::NoPlan(no_plan.clone())),
+        Outcome::SolverFailure(failure) => Err(failure.clone()),
+    };
+    Ok((
+        match found {
+            Ok(found) => found,
+            Err(failure) => Found::Failed(failure),
+        },
+        plan,
+    ))
+}
+
+/// The one-axis problem along a straight path's line, and the axes' shares `c` of it.
+fn line_problem(problem: &TwoAxisProblem) -> (crate::Problem, [f64; 2]) {
+    let [x, y] = &problem.axes;
+    let d = [0, 1]
+        .map(|a| problem.axes[a].target.position.unwrap_or(0.0) - problem.axes[a].start.position);
+    let length = d[0].hypot(d[1]);
+    let c = d.map(|d| d / length);
+    let over_share = |limit: [f64; 2]| {
+        (0..2)
+            .filter(|&a| c[a] != 0.0)
+            .map(|a| limit[a] / c[a].abs())
+            .fold(f64::INFINITY, f64::min)
+    };
+    let mut line = x.clone();
+    line.start = crate::problem::Start::default();
+    line.target = crate::problem::Target::at(length);
+    line.limits.velocity = over_share([x.limits.velocity, y.limits.velocity]);
+    line.limits.acceleration = over_share([x.limits.acceleration, y.limits.acceleration]);
+    line.limits.jerk = match (x.limits.jerk, y.limits.jerk) {
+        (Some(jx), Some(jy)) => Some(over_share([jx, jy])),
+        _ => None,
+    };
+    if problem.swing_limit == SwingLimit::PerAxis {
+        line.limits.swing_angle = x.limits.swing_angle / c[0].abs().max(c[1].abs());
+    }
+    (line, c)
+}
+
+/// A plan that failed its check on two axes, as a failure at `samples`.
+fn unverified(samples: usize, why: crate::planner::verify::VerificationFailure) -> SearchFailure {
+    SearchFailure {
+        samples,
+        cause: FailureCause::Unanswered(vec![crate::planner::search::Attempt {
+            backend: "two-axis check",
+            problem: crate::planner::search::AttemptProblem::Unverified(why),
+        }]),
+    }
+}

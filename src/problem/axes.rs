@@ -1,0 +1,255 @@
+//! A move on two axes: the bridge along the runway (`x`) and the trolley across it (`y`),
+//! under one rope.
+//!
+//! Linearized, the two swing planes decouple. With `θ_x`, `θ_y` the rope's angle components
+//! in the x-z and y-z planes, the spherical pendulum's small-angle equations are
+//!
+//! ```text
+//! l θ_x'' + g θ_x = −a_x        l θ_y'' + g θ_y = −a_y
+//! ```
+//!
+//! (the products of angles and rates that couple them are of second order), so each axis is
+//! today's one-axis crane ([`Problem`]) with its own drive, start, target and limits. What
+//! couples them is the problem's: one horizon `N` for both (they arrive together), the swing
+//! limit on the norm `√(θ_x² + θ_y²)` the payload feels ([`SwingLimit::Total`]), and a path on
+//! the line from start to target ([`PathShape::Straight`]).
+
+use super::{Problem, SwingModel};
+use crate::error::Error;
+use crate::numbers::approx;
+use serde::{Deserialize, Serialize};
+
+/// How the swing limit `limits.swing_angle` holds on two axes (`planner.swing_limit`).
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Default, Serialize, Deserialize)]
+#[serde(rename_all = "snake_case")]
+#[non_exhaustive]
+pub enum SwingLimit {
+    /// `√(θ_x² + θ_y²) ≤ θ_max`: the rope's total angle from the vertical.
+    #[default]
+    Total,
+    /// `|θ_x| ≤ θ_max` and `|θ_y| ≤ θ_max`, each component on its own.
+    PerAxis,
+}
+
+impl SwingLimit {
+    /// `total` or `per_axis`, as in files and reports.
+    pub fn name(self) -> &'static str {
+        match self {
+            SwingLimit::Total => "total",
+            SwingLimit::PerAxis => "per_axis",
+        }
+    }
+}
+
+/// The payload's path on two axes (`planner.path`).
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Default, Serialize, Deserialize)]
+#[serde(rename_all = "snake_case")]
+#[non_exhaustive]
+pub enum PathShape {
+    /// Any path.
+    #[default]
+    Free,
+    /// At every sample the payload (linearized: `x + l θ_x`, `y + l θ_y`) lies on the line
+    /// from its start to the target, within [`crate::planner::two_axes::PATH_TOLERANCE`].
+    Straight,
+}
+
+impl PathShape {
+    /// `free` or `straight`, as in files and reports.
+    pub fn name(self) -> &'static str {
+        match self {
+            PathShape::Free => "free",
+            PathShape::Straight => "straight",
+        }
+    }
+}
+
+/// A move on two axes: one [`Problem`] per axis, sharing crane, planner settings and hoist
+/// moves, and what couples them.
+#[derive(Debug, Clone, PartialEq)]
+#[non_exhaustive]
+pub struct TwoAxisProblem {
+    /// The `x` axis (the bridge) and the `y` axis (the trolley). Each has its start, target
+    /// and drive limits; `limits.swing_angle` is the same on both.
+    pub axes: [Problem; 2],
+    /// How the swing limit holds.
+    pub swing_limit: SwingLimit,
+    /// The payload's path.
+    pub path: PathShape,
+}
+
+/// The axes' names in messages and reports.
+pub const AXIS_NAMES: [&str; 2] = ["x", "y"];
+
+impl TwoAxisProblem {
+    /// The move of `x` and `y`, with the total swing limited and a free path. Not
+    /// validated: see [`TwoAxisProblem::validate`].
+    pub fn new(x: Problem, y: Problem) -> Self {
+        TwoAxisProblem {
+            axes: [x, y],
+            swing_limit: SwingLimit::Total,
+            path: PathShape::Free,
+        }
+    }
+
+    /// Whether the axes are coupled beyond sharing `N`: planned as one LP.
+    pub fn coupled(&self) -> bool {
+        self.swing_limit == SwingLimit::Total || self.path == PathShape::Straight
+    }
+
+    /// The payload's position `x + l θ` (linearized) of axis `axis` at the start (m).
+    pub fn payload_start(&self, axis: usize) -> f64 {
+        let p = &self.axes[axis];
+        p.start.position + p.crane.rope_length * p.start.swing_angle
+    }
+
+    /// Checks each axis ([`Problem::validate`], a key of axis `i` named `key[i]` from 1, as a
+    /// file writes `[x, y]`), that they share what one crane has, the start's total swing,
+    /// and refuses what two axes do not support yet.
+    pub fn validate(&self) -> Result<(), Error> {
+        for (i, axis) in self.axes.iter().enumerate() {
+            axis.validate().map_err(|e| component_error(e, i))?;
+        }
+        let [x, y] = &self.axes;
+        let shared = [
+            (x.crane != y.crane, "crane"),
+            (x.planner != y.planner, "planner"),
+            (x.hoist != y.hoist, "hoist"),
+            (
+                x.limits.swing_angle != y.limits.swing_angle,
+                "limits.swing_angle",
+            ),
+            (
+                x.limits.jerk.is_some() != y.limits.jerk.is_some(),
+                "limits.jerk",
+            ),
+        ];
+        if let Some((_, what)) = shared.iter().find(|(differs, _)| *differs) {
+            return Err(Error::invalid(
+                what,
+                "(differs between the axes)",
+                "must be the same on both axes: one crane, one rope, one planner (limits.jerk \
+                 on both or on neither)",
+            ));
+        }
+        let unsupported = [
+            (x.robust.is_some(), "robust", "[robust]"),
+            (x.requirement.is_some(), "requirement", "[requirement]"),
+            (
+                x.planner.model == SwingModel::Nonlinear,
+                "planner.model",
+                "\"nonlinear\"",
+            ),
+        ];
+        if let Some((_, key, value)) = unsupported.iter().find(|(used, ..)| *used) {
+            return Err(Error::invalid(
+                key,
+                value,
+                "is not supported on two axes yet (a number per axis, [x, y], makes a \
+                 two-axis problem)",
+            ));
+        }
+        if self.coupled() {
+            self.validate_coupled()?;
+        }
+        Ok(())
+    }
+
+    /// The start within the total swing limit, and what one LP of both axes does not hold
+    /// yet.
+    fn validate_coupled(&self) -> Result<(), Error> {
+        let [x, y] = &self.axes;
+        let limit = x.limits.swing_angle;
+        let starts = [
+            (
+                "start.swing_angle",
+                x.start.swing_angle,
+                y.start.swing_angle,
+            ),
+            (
+                "start.swing_angle2",
+                x.start.swing_angle2,
+                y.start.swing_angle2,
+            ),
+        ];
+        for (key, sx, sy) in starts {
+            let total = sx.hypot(sy);
+            if self.swing_limit == SwingLimit::Total && total > limit {
+                return Err(Error::invalid(
+                    key,
+                    format!("[{}, {}]", approx(sx), approx(sy)),
+                    format!(
+                        "has a total swing sqrt(x^2 + y^2) = {} above limits.swing_angle = {} \
+                         (rad), which planner.swing_limit = \"total\" holds",
+                        approx(total),
+                        approx(limit)
+                    ),
+                ));
+            }
+        }
+        let mode = match self.path {
+            PathShape::Straight => "planner.path = \"straight\"",
+            PathShape::Free => "planner.swing_limit = \"total\"",
+        };
+        let moving = self.axes.iter().any(|a| {
+            let s = &a.start;
+            s.velocity != 0.0
+                || s.swing_angle != 0.0
+                || s.swing_rate != 0.0
+                || s.acceleration != 0.0
+        });
+        let unsupported = match self.path {
+            PathShape::Free => vec![(
+                x.planner.between_samples,
+                "planner.between_samples = true (use planner.swing_limit = \"per_axis\")",
+            )],
+            PathShape::Straight => vec![
+                (x.target.is_velocity(), "a velocity target (no end point)"),
+                (x.crane.is_double(), "the double pendulum"),
+                (x.hoists(), "[[hoist]]"),
+                (
+                    moving,
+                    "a start that moves or swings (start at rest with no swing)",
+                ),
+            ],
+        };
+        if let Some((_, what)) = unsupported.iter().find(|(used, _)| *used) {
+            return Err(Error::invalid(
+                "planner",
+                mode,
+                format!("does not support {what} yet"),
+            ));
+        }
+        if self.path == PathShape::Straight {
+            let d: Vec<f64> = (0..2)
+                .map(|a| self.axes[a].target.position.unwrap_or(0.0) - self.axes[a].start.position)
+                .collect();
+            if d[0] == 0.0 && d[1] == 0.0 {
+                return Err(Error::invalid(
+                    "planner.path",
+                    "\"straight\"",
+                    "needs a move: the payload starts at the target, so there is no line to \
+                     keep to",
+                ));
+            }
+        }
+        Ok(())
+    }
+}
+
+/// `error` of axis `axis` with its key named as the file's component, `key[axis + 1]`, when
+/// the key is one that takes a number per axis.
+pub fn component_error(error: Error, axis: usize) -> Error {
+    match error {
+        Error::InvalidParameter { key, value, rule }
+            if crate::schema::AXIS_KEYS.contains(&key.as_str()) =>
+        {
+            Error::InvalidParameter {
+                key: format!("{key}[{}]", axis + 1),
+                value,
+                rule,
+            }
+        }
+        other => other,
+    }
+}

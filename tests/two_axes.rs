@@ -1,0 +1,410 @@
+//! Two axes moving together (issue 11): the per-axis minimum, the total swing held at every
+//! sample, the straight path, certificates, both methods, the problem file and the CLI.
+//!
+//! Every plan is re-simulated here with the tests' own RK4 on the linearized pendulum of
+//! each axis (`l θ'' + g θ = −a`), sharing nothing with the planner's closed form.
+
+mod common;
+
+use common::{craneplan, example_path, json, rk4_step};
+use craneplan::io::problem_file::{self, Axes};
+use craneplan::planner::two_axes::{plan_two_axes, ProvenBy, TwoAxisOptimal};
+use craneplan::problem::{Crane, Limits, PathShape, Problem, SwingLimit, TwoAxisProblem};
+use craneplan::{plan, Method, PlanSettings};
+use proptest::prelude::*;
+
+/// The problem of `examples/<name>.toml`, which must have two axes.
+fn two_axis_example(name: &str) -> TwoAxisProblem {
+    match problem_file::load_axes(&example_path(name)).expect("the example loads") {
+        Axes::Two(problem) => *problem,
+        Axes::One(_) => panic!("{name} has one axis"),
+    }
+}
+
+/// The diagonal example with `swing_limit` and `path`.
+fn diagonal(swing_limit: SwingLimit, path: PathShape) -> TwoAxisProblem {
+    let mut p = two_axis_example("two-axis-diagonal");
+    p.swing_limit = swing_limit;
+    p.path = path;
+    p
+}
+
+fn optimal_of(problem: &TwoAxisProblem, method: Method) -> TwoAxisOptimal {
+    let plan = plan_two_axes(problem, &PlanSettings::with_method(method)).expect("valid");
+    plan.optimal()
+        .unwrap_or_else(|| panic!("no plan: {:?}", plan.message()))
+        .clone()
+}
+
+/// Samples `(x, v, θ)` of one axis driven by `inputs` (the held acceleration, or the jerk
+/// with `jerk`), by RK4 with 64 steps per sample, from `problem`'s start.
+fn resimulate(problem: &Problem, inputs: &[f64]) -> Vec<[f64; 3]> {
+    let (l, g, t) = (
+        problem.crane.rope_length,
+        problem.crane.gravity,
+        problem.planner.sample_period,
+    );
+    let jerk = problem.limits.jerk.is_some();
+    let s = &problem.start;
+    // (x, v, θ, ω, a)
+    let mut y = [
+        s.position,
+        s.velocity,
+        s.swing_angle,
+        s.swing_rate,
+        s.acceleration,
+    ];
+    let mut out = vec![[y[0], y[1], y[2]]];
+    let steps = 64;
+    for &u in inputs {
+        if !jerk {
+            y[4] = u;
+        }
+        let f = |_t: f64, q: [f64; 5]| {
+            let a = q[4];
+            [
+                q[1],
+                a,
+                q[3],
+                -(g * q[2] + a) / l,
+                if jerk { u } else { 0.0 },
+            ]
+        };
+        for _ in 0..steps {
+            y = rk4_step(f, 0.0, y, t / steps as f64);
+        }
+        out.push([y[0], y[1], y[2]]);
+    }
+    out
+}
+
+/// The re-simulated samples of both axes; asserts that both arrive at rest at their targets
+/// on the same last sample.
+fn both_axes(problem: &TwoAxisProblem, plan: &TwoAxisOptimal) -> [Vec<[f64; 3]>; 2] {
+    let runs = [0, 1].map(|a| resimulate(&problem.axes[a], &plan.axes[a].inputs));
+    for (a, run) in runs.iter().enumerate() {
+        assert_eq!(run.len(), plan.samples + 1);
+        let end = run.last().unwrap();
+        let target = problem.axes[a].target.position.unwrap();
+        assert!((end[0] - target).abs() < 1e-6, "axis {a} ends at {end:?}");
+        assert!(
+            end[1].abs() < 1e-6 && end[2].abs() < 1e-6,
+            "axis {a}: {end:?}"
+        );
+    }
+    runs
+}
+
+/// `max_k √(θ_x,k² + θ_y,k²)` of two re-simulated runs.
+fn max_total_swing(runs: &[Vec<[f64; 3]>; 2]) -> f64 {
+    runs[0]
+        .iter()
+        .zip(&runs[1])
+        .map(|(x, y)| x[2].hypot(y[2]))
+        .fold(0.0, f64::max)
+}
+
+/// Each axis's own minimum from its start, planned alone.
+fn alone(problem: &TwoAxisProblem) -> [usize; 2] {
+    [0, 1].map(|a| {
+        let plan = plan(&problem.axes[a]).unwrap();
+        plan.optimal().expect("an axis plan").certificate.samples
+    })
+}
+
+#[test]
+fn per_axis_limits_arrive_at_the_larger_of_the_two_one_axis_minima() {
+    let problem = diagonal(SwingLimit::PerAxis, PathShape::Free);
+    let own = alone(&problem);
+    // The paper's 10 m move alone takes 384 samples; the y axis (6 m at half the limits) 404.
+    assert_eq!(own, [384, 404]);
+    let plan = optimal_of(&problem, Method::Fast);
+    assert_eq!(plan.samples, own[0].max(own[1]));
+    assert_eq!(plan.certificate.proven_by, ProvenBy::Axis(1));
+    assert_eq!(plan.certificate.infeasible_samples, Some(403));
+    let runs = both_axes(&problem, &plan);
+    for (a, run) in runs.iter().enumerate() {
+        let swing = run.iter().map(|q| q[2].abs()).fold(0.0, f64::max);
+        assert!(swing <= 0.1 * (1.0 + 1e-6), "axis {a}: {swing}");
+    }
+    // Each component within 0.1 rad, the rope's total angle well beyond it: the reason for
+    // the total limit.
+    let total = max_total_swing(&runs);
+    assert!(total > 0.13, "{total}");
+}
+
+#[test]
+fn the_total_swing_holds_at_every_sample_and_costs_time() {
+    let problem = diagonal(SwingLimit::Total, PathShape::Free);
+    let plan = optimal_of(&problem, Method::Fast);
+    let runs = both_axes(&problem, &plan);
+    let total = max_total_swing(&runs);
+    assert!(total <= 0.1 * (1.0 + 1e-6), "{total}");
+    // The limit binds: the plan uses it.
+    assert!(total > 0.099, "{total}");
+    assert!((plan.max_total_swing - total).abs() < 1e-8);
+    // Slower than per-axis limits, never faster than the lower bound.
+    assert!(plan.samples > 404, "{}", plan.samples);
+    let cert = &plan.certificate;
+    let proven = cert.infeasible_samples.unwrap();
+    let farkas = cert.infeasibility.as_ref().unwrap().farkas;
+    assert!(farkas.proven, "{farkas:?}");
+    // Within 0.5 % of the cone's minimum, which lies in (proven, samples].
+    assert!(
+        (plan.samples - proven - 1) as f64 <= 0.005 * (proven + 1) as f64,
+        "{} against {proven}",
+        plan.samples
+    );
+    assert!(cert.polygon_sides.is_some());
+}
+
+#[test]
+fn both_methods_find_the_same_two_axis_minimum() {
+    for (limit, path) in [
+        (SwingLimit::Total, PathShape::Free),
+        (SwingLimit::PerAxis, PathShape::Free),
+        (SwingLimit::Total, PathShape::Straight),
+    ] {
+        let problem = diagonal(limit, path);
+        let fast = optimal_of(&problem, Method::Fast);
+        let reference = optimal_of(&problem, Method::Reference);
+        assert_eq!(fast.samples, reference.samples, "{limit:?} {path:?}");
+    }
+}
+
+#[test]
+fn a_straight_path_keeps_the_payload_on_the_line() {
+    let problem = two_axis_example("two-axis-straight");
+    let plan = optimal_of(&problem, Method::Fast);
+    let runs = both_axes(&problem, &plan);
+    let l = problem.axes[0].crane.rope_length;
+    // The line from (0, 0) to (10, 6): distance |6 p_x − 10 p_y| / √136.
+    let off = runs[0]
+        .iter()
+        .zip(&runs[1])
+        .map(|(x, y)| (6.0 * (x[0] + l * x[2]) - 10.0 * (y[0] + l * y[2])).abs() / 136f64.sqrt())
+        .fold(0.0, f64::max);
+    assert!(off <= 1e-6, "{off}");
+    assert!(max_total_swing(&runs) <= 0.1 * (1.0 + 1e-6));
+    // The same move along the line as one axis: 1 m/s and 0.5 m/s^2 of y are its share
+    // 6/√136 of the line's limits, the binding ones.
+    let share = 6.0 / 136f64.sqrt();
+    let mut line = Problem::new(
+        Crane::new(1.2, 9.8),
+        136f64.sqrt(),
+        Limits::new(0.1, 1.0 / share, 0.5 / share),
+        0.02,
+    );
+    line.planner.sample_period = 0.02;
+    let own = plan_samples(&line);
+    assert_eq!(plan.samples, own);
+    assert!(plan.certificate.exact(plan.samples));
+    // A straight path costs time against a free one.
+    let free = optimal_of(&diagonal(SwingLimit::Total, PathShape::Free), Method::Fast);
+    assert!(
+        plan.samples > free.samples,
+        "{} {}",
+        plan.samples,
+        free.samples
+    );
+}
+
+fn plan_samples(problem: &Problem) -> usize {
+    let plan = plan(problem).unwrap();
+    plan.optimal().unwrap().certificate.samples
+}
+
+#[test]
+fn a_move_on_one_axis_of_two_is_the_one_axis_move() {
+    let mut problem = diagonal(SwingLimit::Total, PathShape::Free);
+    problem.axes[1].target = craneplan::problem::Target::at(0.0);
+    for path in [PathShape::Free, PathShape::Straight] {
+        problem.path = path;
+        let plan = optimal_of(&problem, Method::Fast);
+        // The paper's simulation case: 7.68 s.
+        assert_eq!(plan.samples, 384, "{path:?}");
+        assert!(plan.axes[1].inputs.iter().all(|u| u.abs() < 1e-9));
+    }
+}
+
+#[test]
+fn hoisting_on_two_axes_holds_the_total_swing() {
+    let problem = two_axis_example("two-axis-hoisting");
+    let plan = optimal_of(&problem, Method::Fast);
+    assert!(plan.axes[0].trajectory.rope_length.is_some());
+    assert!(plan.max_total_swing <= 0.1 * (1.0 + 1e-6));
+    let own = alone(&problem);
+    assert!(plan.samples >= own[0].max(own[1]));
+    assert!(
+        plan.certificate
+            .infeasibility
+            .as_ref()
+            .unwrap()
+            .farkas
+            .proven
+    );
+}
+
+#[test]
+fn a_one_axis_file_reads_as_one_axis() {
+    let text = std::fs::read_to_string(example_path("paper-simulation")).unwrap();
+    match problem_file::parse_axes(&text).unwrap() {
+        Axes::One(file) => assert_eq!(file.problem, common::example("paper-simulation")),
+        Axes::Two(_) => panic!("two axes"),
+    }
+}
+
+/// The diagonal file with `line` replacing the line that starts with `starting`.
+fn diagonal_with(starting: &str, line: &str) -> String {
+    let text = std::fs::read_to_string(example_path("two-axis-diagonal")).unwrap();
+    let lines: Vec<String> = text
+        .lines()
+        .map(|l| match l.starts_with(starting) {
+            true => line.to_string(),
+            false => l.to_string(),
+        })
+        .collect();
+    assert!(lines.iter().any(|l| l == line), "{starting}");
+    lines.join("\n") + "\n"
+}
+
+#[test]
+fn a_bad_component_is_named_with_its_axis_and_line() {
+    let error = |text: &str| problem_file::parse_axes(text).unwrap_err().to_string();
+    let e = error(&diagonal_with("velocity", "velocity = [2.0, -1.0]"));
+    assert!(e.contains("limits.velocity[2] = -1"), "{e}");
+    assert!(e.contains("line 16"), "{e}");
+    let e = error(&diagonal_with(
+        "position = [10",
+        "position = [10.0, 6.0, 1.0]",
+    ));
+    assert!(e.contains("target.position") && e.contains("not 3"), "{e}");
+    let e = error(&diagonal_with(
+        "position = [10",
+        "position = [10.0, \"six\"]",
+    ));
+    assert!(
+        e.contains("target.position") && e.contains("a string"),
+        "{e}"
+    );
+    let e = error(&diagonal_with(
+        "position = [0",
+        "swing_angle = [0.08, 0.08]",
+    ));
+    assert!(
+        e.contains("start.swing_angle") && e.contains("total swing"),
+        "{e}"
+    );
+    // A one-axis reader refuses two axes, naming the key.
+    let e = problem_file::parse(&diagonal_with("position = [10", "position = [10.0, 6.0]"))
+        .unwrap_err()
+        .to_string();
+    assert!(
+        e.contains("= [") && e.contains("line ") && e.contains("two-axis"),
+        "{e}"
+    );
+}
+
+#[test]
+fn plan_reports_both_axes_in_json_and_csv() {
+    let file = example_path("two-axis-diagonal");
+    let run = craneplan([
+        "plan".as_ref(),
+        file.as_os_str(),
+        "--format".as_ref(),
+        "json".as_ref(),
+    ] as [&std::ffi::OsStr; 4]);
+    assert_eq!(run.code, Some(0), "{}", run.stderr);
+    let doc = json(&run.stdout);
+    assert_eq!(doc["status"], "optimal");
+    assert_eq!(doc["swing_limit"], "total");
+    assert_eq!(doc["alone_samples"], serde_json::json!([384, 404]));
+    let samples = doc["samples"].as_u64().unwrap() as usize;
+    let tr = &doc["trajectory"];
+    for column in [
+        "t", "x", "v", "theta", "omega", "a", "y", "v_y", "theta_y", "omega_y", "a_y",
+    ] {
+        assert_eq!(
+            tr[column].as_array().unwrap().len(),
+            samples + 1,
+            "{column}"
+        );
+    }
+    assert!(doc["max_total_swing"].as_f64().unwrap() <= 0.1 * (1.0 + 1e-6));
+    let run = craneplan([
+        "plan".as_ref(),
+        file.as_os_str(),
+        "--format".as_ref(),
+        "csv".as_ref(),
+    ] as [&std::ffi::OsStr; 4]);
+    assert_eq!(run.code, Some(0), "{}", run.stderr);
+    assert_eq!(
+        run.stdout.lines().next().unwrap(),
+        "t,x,v,theta,omega,a,y,v_y,theta_y,omega_y,a_y"
+    );
+    assert_eq!(run.stdout.lines().count(), samples + 2);
+}
+
+#[test]
+fn commands_of_one_axis_refuse_a_two_axis_file() {
+    let file = example_path("two-axis-diagonal");
+    for command in ["compare", "simulate"] {
+        let run = craneplan([command.as_ref(), file.as_os_str()] as [&std::ffi::OsStr; 2]);
+        assert_eq!(run.code, Some(2), "{command}: {}", run.stderr);
+        assert!(run.stderr.contains("two-axis"), "{}", run.stderr);
+    }
+}
+
+fn config() -> ProptestConfig {
+    ProptestConfig {
+        cases: 8,
+        rng_seed: common::proptest_seed(),
+        ..ProptestConfig::default()
+    }
+}
+
+proptest! {
+    #![proptest_config(config())]
+
+    /// Random diagonal moves from rest: per-axis limits arrive at the larger one-axis minimum;
+    /// the total limit holds on an independent re-simulation, costs at most what per-axis
+    /// limits of `θ_max/√2` do (which hold it too), and its certificate is proven.
+    #[test]
+    fn random_two_axis_moves_hold_the_total_swing(
+        tx in -3.0f64..3.0,
+        ty in -3.0f64..3.0,
+        vx in 0.5f64..2.0,
+        vy in 0.5f64..2.0,
+        ax in 0.3f64..1.5,
+        ay in 0.3f64..1.5,
+        rope in 0.8f64..2.0,
+    ) {
+        prop_assume!(tx.abs() > 0.2 && ty.abs() > 0.2);
+        let axis = |target: f64, v: f64, a: f64| {
+            Problem::new(Crane::new(rope, 9.81), target, Limits::new(0.1, v, a), 0.05)
+        };
+        let mut problem = TwoAxisProblem::new(axis(tx, vx, ax), axis(ty, vy, ay));
+        problem.swing_limit = SwingLimit::PerAxis;
+        let own = alone(&problem);
+        let per_axis = optimal_of(&problem, Method::Fast);
+        prop_assert_eq!(per_axis.samples, own[0].max(own[1]));
+        problem.swing_limit = SwingLimit::Total;
+        let total = optimal_of(&problem, Method::Fast);
+        let runs = both_axes(&problem, &total);
+        let swing = max_total_swing(&runs);
+        prop_assert!(swing <= 0.1 * (1.0 + 1e-6), "{}", swing);
+        prop_assert!(total.samples >= per_axis.samples);
+        let mut inner = problem.clone();
+        for a in &mut inner.axes {
+            a.limits.swing_angle = 0.1 / 2f64.sqrt();
+        }
+        inner.swing_limit = SwingLimit::PerAxis;
+        prop_assert!(total.samples <= optimal_of(&inner, Method::Fast).samples);
+        let cert = &total.certificate;
+        if let Some(i) = &cert.infeasibility {
+            prop_assert!(i.farkas.proven, "{:?}", i.farkas);
+        }
+        let proven = cert.infeasible_samples.unwrap();
+        prop_assert!((total.samples - proven - 1) as f64 <= 0.005 * (proven + 1) as f64 + 1e-9);
+    }
+}
