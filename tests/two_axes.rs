@@ -346,10 +346,44 @@ fn plan_reports_both_axes_in_json_and_csv() {
 }
 
 #[test]
+fn compare_puts_independent_per_axis_total_and_straight_side_by_side() {
+    let file = example_path("two-axis-diagonal");
+    let run = craneplan([
+        "compare".as_ref(),
+        file.as_os_str(),
+        "--format".as_ref(),
+        "json".as_ref(),
+    ] as [&std::ffi::OsStr; 4]);
+    assert_eq!(run.code, Some(0), "{}", run.stderr);
+    let doc = json(&run.stdout);
+    let methods = doc["methods"].as_array().unwrap();
+    let names: Vec<&str> = methods
+        .iter()
+        .map(|m| m["name"].as_str().unwrap())
+        .collect();
+    assert_eq!(names, ["independent", "per_axis", "total", "straight"]);
+    let time = |i: usize| methods[i]["arrival_time"].as_f64().unwrap();
+    let swing = |i: usize| methods[i]["max_total_swing"].as_f64().unwrap();
+    // Planned alone the axes arrive apart (7.68 s and 8.08 s), swinging 0.14 rad in total.
+    assert_eq!(methods[0]["arrival_times"], serde_json::json!([7.68, 8.08]));
+    assert!(swing(0) > 0.14, "{}", swing(0));
+    // Together under per-axis limits: the later axis's time, the total swing still over.
+    assert_eq!(time(1), 8.08);
+    assert!(swing(1) > 0.13);
+    // The total limit held costs time; the straight line more.
+    assert!(swing(2) <= 0.1 * (1.0 + 1e-6) && swing(3) <= 0.1 * (1.0 + 1e-6));
+    assert!(time(2) > time(1) && time(3) > time(2), "{methods:?}");
+}
+
+#[test]
 fn commands_of_one_axis_refuse_a_two_axis_file() {
     let file = example_path("two-axis-diagonal");
-    for command in ["compare", "simulate"] {
-        let run = craneplan([command.as_ref(), file.as_os_str()] as [&std::ffi::OsStr; 2]);
+    for command in ["simulate", "evaluate"] {
+        let mut args = vec![command.as_ref(), file.as_os_str()];
+        if command == "evaluate" {
+            args.extend(["--trajectory".as_ref(), file.as_os_str()]);
+        }
+        let run = craneplan(args);
         assert_eq!(run.code, Some(2), "{command}: {}", run.stderr);
         assert!(run.stderr.contains("two-axis"), "{}", run.stderr);
     }

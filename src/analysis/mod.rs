@@ -1,6 +1,6 @@
 //! Rooms beside the planner that use it: continuous motions ([`motion`]) and their exact
 //! extremes ([`metrics`]), the methods in use today ([`baselines`]) and the comparison with
-//! them ([`compare`]), judging recorded motions ([`evaluate`]), and the plan on the nonlinear
+//! them ([`compare`]; on two axes [`compare_axes`]), judging recorded motions ([`evaluate`]), and the plan on the nonlinear
 //! crane, open loop or under PD control ([`simulate`]); what each limit costs
 //! ([`sensitivity`]) and whether a required time can be met ([`requirement`]).
 //!
@@ -8,6 +8,7 @@
 
 pub mod baselines;
 pub mod compare;
+pub mod compare_axes;
 pub mod evaluate;
 pub mod metrics;
 pub mod motion;

@@ -8,6 +8,7 @@ use super::args::{
 };
 use super::progress;
 use craneplan::analysis::compare::{compare, label};
+use craneplan::analysis::compare_axes::compare_axes;
 use craneplan::analysis::evaluate::{self, EvaluateOptions, Recording};
 use craneplan::analysis::simulate::{self, SimulationOptions};
 use craneplan::analysis::{requirement, sensitivity};
@@ -19,6 +20,7 @@ use craneplan::io::report::{
 };
 use craneplan::io::{batch as batch_io, problem_file, recording_file, write};
 use craneplan::numbers::approx;
+use craneplan::problem::{PathShape, SwingLimit};
 use craneplan::{Error, Method, PlanSettings, Problem, Trajectory, TwoAxisProblem};
 use rayon::prelude::*;
 use std::path::Path;
@@ -254,6 +256,46 @@ fn plan_two_axes(
     Ok(exit(optimal))
 }
 
+/// `craneplan compare` on a two-axis problem.
+fn compare_two_axes(
+    file: &Path,
+    problem: &TwoAxisProblem,
+    format: Format,
+    trajectories: Option<&Path>,
+    output: &OutputArgs,
+    args: &PlanningArgs,
+) -> Outcome {
+    let refused = [
+        (trajectories.is_some(), "--trajectories"),
+        (output.plot.is_some(), "--plot"),
+    ];
+    if let Some((_, option)) = refused.iter().find(|(used, _)| *used) {
+        return Err(Error::invalid_option(
+            option,
+            file.display(),
+            "is not available for two-axis problems yet",
+        )
+        .into());
+    }
+    let methods = compare_axes(problem, &settings(args)?)?;
+    let text = match format {
+        Format::Json => two_axes::comparison_json(&methods),
+        Format::Csv => two_axes::comparison_csv(&methods),
+        Format::Table => two_axes::comparison_table(&methods, problem),
+    };
+    emit(&text, output)?;
+    // The exit code is the problem's own mode's: whether it has a plan.
+    let own = match (problem.swing_limit, problem.path) {
+        (_, PathShape::Straight) => "straight",
+        (SwingLimit::PerAxis, _) => "per_axis",
+        _ => "total",
+    };
+    let planned = methods
+        .iter()
+        .any(|m| m.name == own && m.arrival_time.is_some());
+    Ok(exit(planned))
+}
+
 /// `craneplan compare`.
 pub fn compare_methods(
     file: &Path,
@@ -262,7 +304,12 @@ pub fn compare_methods(
     output: &OutputArgs,
     args: &PlanningArgs,
 ) -> Outcome {
-    let problem = problem_file::load(file)?;
+    let problem = match problem_file::load_axes(file)? {
+        problem_file::Axes::One(file) => file.problem,
+        problem_file::Axes::Two(problem) => {
+            return compare_two_axes(file, &problem, format, trajectories, output, args)
+        }
+    };
     check_outputs(output)?;
     let result = {
         let settings = settings(args)?;

@@ -17,7 +17,13 @@
 //! `limit_shortfall`, `farkas`, `sign_only`), `verification` (`x`, `y`: each axis's extremes
 //! as re-simulated) and `trajectory`; no plan adds `message`, and `axis` (`x` or `y`) when
 //! one axis alone has none.
+//!
+//! **Comparison** ([`crate::analysis::compare_axes`]): JSON `craneplan_version`, `axes` (2),
+//! and `methods`, each `{name, arrival_times: [x, y], arrival_time, max_total_swing}` (times
+//! in s, the swing in rad; `null` and a `message` without a plan); CSV the same columns,
+//! `method,arrival_time_x,arrival_time_y,arrival_time,max_total_swing`.
 
+use crate::analysis::compare_axes::AxesMethod;
 use crate::numbers::{approx, exact, fixed};
 use crate::planner::two_axes::{ProvenBy, TwoAxisOptimal, TwoAxisOutcome, TwoAxisPlan};
 use crate::problem::{TwoAxisProblem, AXIS_NAMES};
@@ -212,5 +218,71 @@ pub fn two_axis_table(plan: &TwoAxisPlan, problem: &TwoAxisProblem) -> String {
         plan.stats.lp_solves,
         fixed(plan.stats.solve_time.as_secs_f64() * 1e3, 1)
     ));
+    lines.join("\n") + "\n"
+}
+
+/// The comparison as pretty-printed JSON with a trailing newline.
+pub fn comparison_json(methods: &[AxesMethod]) -> String {
+    let doc = json!({
+        "craneplan_version": crate::VERSION,
+        "axes": 2,
+        "methods": methods,
+    });
+    let mut text = serde_json::to_string_pretty(&doc).expect("JSON values");
+    text.push('\n');
+    text
+}
+
+/// The comparison as CSV (module docs); an empty cell where a method has no plan.
+pub fn comparison_csv(methods: &[AxesMethod]) -> String {
+    let cell = |v: Option<f64>| v.map(exact).unwrap_or_default();
+    let mut out = "method,arrival_time_x,arrival_time_y,arrival_time,max_total_swing\n".to_string();
+    for m in methods {
+        let times = m.arrival_times.map(|[x, y]| (Some(x), Some(y)));
+        let (x, y) = times.unwrap_or((None, None));
+        out += &format!(
+            "{},{},{},{},{}\n",
+            m.name,
+            cell(x),
+            cell(y),
+            cell(m.arrival_time),
+            cell(m.max_total_swing)
+        );
+    }
+    out
+}
+
+/// The comparison as a table for a person (angles also in degrees, labelled).
+pub fn comparison_table(methods: &[AxesMethod], problem: &TwoAxisProblem) -> String {
+    let limit = problem.axes[0].limits.swing_angle;
+    let mut lines = vec![
+        format!(
+            "craneplan: ways to move both axes (total swing limit {} rad = {} deg)",
+            approx(limit),
+            fixed(limit.to_degrees(), 3)
+        ),
+        format!(
+            "  {:<12} {:>10} {:>10} {:>10} {:>16} {:>16}",
+            "method", "x [s]", "y [s]", "done [s]", "total swing [rad]", "total swing [deg]"
+        ),
+    ];
+    for m in methods {
+        match (m.arrival_times, m.arrival_time, m.max_total_swing) {
+            (Some([x, y]), Some(t), Some(swing)) => lines.push(format!(
+                "  {:<12} {:>10} {:>10} {:>10} {:>16} {:>16}",
+                m.name,
+                fixed(x, 2),
+                fixed(y, 2),
+                fixed(t, 2),
+                fixed(swing, 4),
+                fixed(swing.to_degrees(), 2)
+            )),
+            _ => lines.push(format!(
+                "  {:<12} no plan: {}",
+                m.name,
+                m.message.as_deref().unwrap_or("")
+            )),
+        }
+    }
     lines.join("\n") + "\n"
 }
