@@ -564,3 +564,54 @@ fn the_replanning_figure_is_the_code_s() {
          README_BLESS=1"
     );
 }
+
+#[test]
+fn the_two_axis_figures_are_the_code_s() {
+    let mut now = String::from(
+        "| method | x arrives (s) | y arrives (s) | both done (s) | largest total swing (rad) |\n\
+         | --- | --- | --- | --- | --- |\n",
+    );
+    let diagonal = example_path("two-axis-diagonal");
+    let (doc, code) = cli_json(&["compare", diagonal.to_str().unwrap()]);
+    assert_eq!(code, 0);
+    for m in doc["methods"].as_array().unwrap() {
+        let times = &m["arrival_times"];
+        now += &format!(
+            "| {} | {} | {} | {} | {} |\n",
+            m["name"].as_str().unwrap(),
+            fixed(times[0].as_f64().unwrap(), 2),
+            fixed(times[1].as_f64().unwrap(), 2),
+            fixed(number(m, &["arrival_time"]), 2),
+            fixed(number(m, &["max_total_swing"]), 4),
+        );
+    }
+    let cases = [
+        ("two-axis-diagonal", "diagonal, total swing"),
+        ("two-axis-straight", "straight path"),
+        (
+            "two-axis-hoisting",
+            "lowering 2.0 m to 1.2 m while travelling",
+        ),
+    ];
+    now += "\n| example | samples | proven infeasible | proven by | polygon sides |\n| --- | --- | --- | --- | --- |\n";
+    for (name, what) in cases {
+        let file = example_path(name);
+        let (fast, _) = cli_json(&["plan", file.to_str().unwrap(), "--method", "fast"]);
+        let (reference, _) = cli_json(&["plan", file.to_str().unwrap(), "--method", "reference"]);
+        assert_eq!(
+            fast["samples"], reference["samples"],
+            "{name}: the methods disagree"
+        );
+        assert_eq!(fast["certificate"]["farkas"]["proven"], true, "{name}");
+        now += &format!(
+            "| `{name}` ({what}) | {} | {} | {} | {} |\n",
+            fast["samples"],
+            fast["infeasible_samples"],
+            fast["proven_by"].as_str().unwrap_or("an axis alone"),
+            fast["polygon_sides"]
+                .as_u64()
+                .map_or("-".into(), |m| m.to_string()),
+        );
+    }
+    check("two-axes", now);
+}
