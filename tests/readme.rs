@@ -593,7 +593,7 @@ fn the_two_axis_figures_are_the_code_s() {
             "lowering 2.0 m to 1.2 m while travelling",
         ),
     ];
-    now += "\n| example | samples | proven infeasible | proven by | polygon sides |\n| --- | --- | --- | --- | --- |\n";
+    now += "\n| example | samples | proven infeasible | proven by |\n| --- | --- | --- | --- |\n";
     for (name, what) in cases {
         let file = example_path(name);
         let (fast, _) = cli_json(&["plan", file.to_str().unwrap(), "--method", "fast"]);
@@ -604,13 +604,10 @@ fn the_two_axis_figures_are_the_code_s() {
         );
         assert_eq!(fast["certificate"]["farkas"]["proven"], true, "{name}");
         now += &format!(
-            "| `{name}` ({what}) | {} | {} | {} | {} |\n",
+            "| `{name}` ({what}) | {} | {} | {} |\n",
             fast["samples"],
             fast["infeasible_samples"],
             fast["proven_by"].as_str().unwrap_or("an axis alone"),
-            fast["polygon_sides"]
-                .as_u64()
-                .map_or("-".into(), |m| m.to_string()),
         );
     }
     check("two-axes", now);

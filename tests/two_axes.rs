@@ -145,17 +145,15 @@ fn the_total_swing_holds_at_every_sample_and_costs_time() {
     assert!((plan.max_total_swing - total).abs() < 1e-8);
     // Slower than per-axis limits, never faster than the lower bound.
     assert!(plan.samples > 404, "{}", plan.samples);
+    // The minimum, proven: the certificate of the cone program at N* − 1, an LP's.
     let cert = &plan.certificate;
-    let proven = cert.infeasible_samples.unwrap();
+    assert_eq!(cert.infeasible_samples, Some(plan.samples - 1));
+    assert_eq!(cert.proven_by, ProvenBy::Joint);
     let farkas = cert.infeasibility.as_ref().unwrap().farkas;
     assert!(farkas.proven, "{farkas:?}");
-    // Within 0.5 % of the cone's minimum, which lies in (proven, samples].
-    assert!(
-        (plan.samples - proven - 1) as f64 <= 0.005 * (proven + 1) as f64,
-        "{} against {proven}",
-        plan.samples
-    );
-    assert!(cert.polygon_sides.is_some());
+    // 412 samples: the 128-sided inscribed polygon's plan and circumscribed polygon's proof
+    // (an earlier design, measured by hand) found the same.
+    assert_eq!(plan.samples, 412);
 }
 
 #[test]
@@ -198,7 +196,7 @@ fn a_straight_path_keeps_the_payload_on_the_line() {
     line.planner.sample_period = 0.02;
     let own = plan_samples(&line);
     assert_eq!(plan.samples, own);
-    assert!(plan.certificate.exact(plan.samples));
+    assert_eq!(plan.certificate.infeasible_samples, Some(plan.samples - 1));
     // A straight path costs time against a free one.
     let free = optimal_of(&diagonal(SwingLimit::Total, PathShape::Free), Method::Fast);
     assert!(
@@ -438,7 +436,6 @@ proptest! {
         if let Some(i) = &cert.infeasibility {
             prop_assert!(i.farkas.proven, "{:?}", i.farkas);
         }
-        let proven = cert.infeasible_samples.unwrap();
-        prop_assert!((total.samples - proven - 1) as f64 <= 0.005 * (proven + 1) as f64 + 1e-9);
+        prop_assert_eq!(cert.infeasible_samples, Some(total.samples - 1));
     }
 }

@@ -10,9 +10,8 @@
 //! `sample_period`, `swing_limit` (`total` or `per_axis`), `path` (`free` or `straight`),
 //! `method`, `lp_solves`, `solve_time_ms`, `limits` (`x`, `y`: each axis's limits), and
 //! `solves` (the joint LPs); an optimal plan adds `samples`, `arrival_time`,
-//! `alone_samples` (each axis's own minimum, `[x, y]`), `infeasible_samples` (the largest
-//! horizon proven infeasible), `exact` (whether that is `samples − 1`), `proven_by` (`joint`,
-//! `line` or `{"axis": 0|1}`), `polygon_sides`, `max_total_swing` (rad), `max_path_deviation` (m,
+//! `alone_samples` (each axis's own minimum, `[x, y]`), `infeasible_samples` (`samples − 1`),
+//! `proven_by` (`joint`, `line` or `{"axis": 0|1}`: whose certificate), `max_total_swing` (rad), `max_path_deviation` (m,
 //! straight paths), `certificate` (the checked Farkas certificate at `infeasible_samples`:
 //! `limit_shortfall`, `farkas`, `sign_only`), `verification` (`x`, `y`: each axis's extremes
 //! as re-simulated) and `trajectory`; no plan adds `message`, and `axis` (`x` or `y`) when
@@ -105,7 +104,6 @@ fn document(plan: &TwoAxisPlan, problem: &TwoAxisProblem) -> Value {
                 json!([o.axes[0].alone_samples, o.axes[1].alone_samples]),
             );
             put("infeasible_samples", json!(cert.infeasible_samples));
-            put("exact", json!(cert.exact(o.samples)));
             put(
                 "proven_by",
                 match cert.proven_by {
@@ -113,7 +111,6 @@ fn document(plan: &TwoAxisPlan, problem: &TwoAxisProblem) -> Value {
                     other => json!(other),
                 },
             );
-            put("polygon_sides", json!(cert.polygon_sides));
             put("max_total_swing", json!(o.max_total_swing));
             put("max_path_deviation", json!(o.max_path_deviation));
             put("certificate", json!(cert.infeasibility));
@@ -158,19 +155,15 @@ pub fn two_axis_table(plan: &TwoAxisPlan, problem: &TwoAxisProblem) -> String {
     let proof = match cert.proven_by {
         ProvenBy::Axis(a) => format!("axis {} alone", AXIS_NAMES[a]),
         ProvenBy::Line => "the one-axis LP along the line".to_string(),
-        _ => match cert.polygon_sides {
-            Some(m) => format!("both axes, total swing in a circumscribed {m}-gon"),
-            None => "both axes".to_string(),
-        },
+        _ => "both axes, the total swing's cones as tangent rows".to_string(),
     };
-    let certificate = match (cert.infeasible_samples, cert.exact(o.samples)) {
+    let proven = cert.infeasibility.as_ref().is_none_or(|i| i.farkas.proven);
+    let certificate = match (cert.infeasible_samples, proven) {
         (None, _) => "  certificate       none needed: the start is the target".to_string(),
         (Some(n), true) => format!("  certificate       {n} samples proven infeasible ({proof})"),
         (Some(n), false) => format!(
-            "  certificate       {n} samples proven infeasible ({proof}): the minimum is \
-             at least {} samples, within {} % of this plan",
-            n + 1,
-            fixed(100.0 * (o.samples - n - 1) as f64 / (n + 1) as f64, 2)
+            "  certificate       {n} samples infeasible by the solver ({proof}); its \
+             certificate is not proven"
         ),
     };
     let mut lines = vec![

@@ -84,15 +84,53 @@ impl LpBackend for ClarabelBackend {
     }
 
     fn solve(&self, lp: &FeasibilityLp, context: &SolveContext) -> LpAnswer {
+        self.solve_with_norms(lp, &[], context).0
+    }
+}
+
+/// `‖(c_0 z_{i_0}, c_1 z_{i_1})‖ ≤ bound`: a second-order cone on two variables, relaxed in
+/// the margin program as a limit row is, to `≤ bound (1 + t)`.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct NormBound {
+    /// The variables `i_0`, `i_1`.
+    pub columns: [usize; 2],
+    /// Their coefficients `c_0`, `c_1`.
+    pub coefficients: [f64; 2],
+    /// The bound.
+    pub bound: f64,
+}
+
+impl ClarabelBackend {
+    /// The margin program of `lp` with the norm bounds `norms` as well, each a second-order
+    /// cone `(bound σ, c_0 z_{i_0}, c_1 z_{i_1}) ∈ K_SOC` after the inequality rows; the
+    /// answer and each norm bound's dual `(y_0, y_1, y_2) ∈ K_SOC`. Every feasible `z`
+    /// then obeys `−(y_1 c_0 z_{i_0} + y_2 c_1 z_{i_1}) ≤ ‖(y_1, y_2)‖ bound` (Cauchy–Schwarz):
+    /// a linear row with which the duals make a Farkas certificate of an LP.
+    pub fn solve_with_norms(
+        &self,
+        lp: &FeasibilityLp,
+        norms: &[NormBound],
+        context: &SolveContext,
+    ) -> (LpAnswer, Vec<[f64; 3]>) {
         let (eq, le) = (&lp.equalities, &lp.inequalities);
         let (m_eq, n) = (eq.len(), lp.num_vars);
+        let m_le = le.len();
         let eq_entries = eq.row.iter().zip(&eq.col).zip(&eq.val);
         let le_entries = le.row.iter().zip(&le.col).zip(&le.val);
         let t_column = lp.relaxation_weights.iter().enumerate();
+        let norm_entries = norms.iter().enumerate().flat_map(|(k, norm)| {
+            let row = m_eq + m_le + 3 * k;
+            [
+                (row, n, -norm.bound),
+                (row + 1, norm.columns[0], -norm.coefficients[0]),
+                (row + 2, norm.columns[1], -norm.coefficients[1]),
+            ]
+        });
         let entries = eq_entries
             .map(|((&r, &c), &v)| (r, c, v))
             .chain(le_entries.map(|((&r, &c), &v)| (r + m_eq, c, v)))
             .chain(t_column.map(|(r, &w)| (r + m_eq, n, -w)))
+            .chain(norm_entries)
             .filter(|e| e.2 != 0.0);
         let (mut rows, mut cols, mut vals) = (Vec::new(), Vec::new(), Vec::new());
         for (r, c, v) in entries {
@@ -100,7 +138,8 @@ impl LpBackend for ClarabelBackend {
             cols.push(c);
             vals.push(v);
         }
-        let a = CscMatrix::new_from_triplets(m_eq + le.len(), n + 1, rows, cols, vals);
+        let m = m_eq + m_le + 3 * norms.len();
+        let a = CscMatrix::new_from_triplets(m, n + 1, rows, cols, vals);
         // Solved for `s = 1 + t`: `A_le z − w s ≤ b_le − w`, which is `a z ≤ w s` for every
         // limit row (`b = w`). With limits far above the move's own size `t*` is close to
         // −1, and `b + w t` would cancel most of its digits; `s*` has them all.
@@ -109,18 +148,25 @@ impl LpBackend for ClarabelBackend {
             .iter()
             .zip(&lp.relaxation_weights)
             .map(|(b, w)| b - w);
-        let b: Vec<f64> = eq.rhs.iter().copied().chain(le_rhs).collect();
+        let b: Vec<f64> = eq
+            .rhs
+            .iter()
+            .copied()
+            .chain(le_rhs)
+            .chain(std::iter::repeat_n(0.0, 3 * norms.len()))
+            .collect();
         let p = CscMatrix::zeros((n + 1, n + 1));
         let mut c = vec![0.0; n + 1];
         c[n] = 1.0;
-        let cones = [
+        let mut cones = vec![
             SupportedConeT::ZeroConeT(m_eq),
-            SupportedConeT::NonnegativeConeT(le.len()),
+            SupportedConeT::NonnegativeConeT(m_le),
         ];
+        cones.extend(norms.iter().map(|_| SupportedConeT::SecondOrderConeT(3)));
         let time_limit = match context.deadline {
             Some(d) => match d.checked_duration_since(std::time::Instant::now()) {
                 Some(left) => left.as_secs_f64(),
-                None => return LpAnswer::Failed(LpFailure::Deadline),
+                None => return (LpAnswer::Failed(LpFailure::Deadline), Vec::new()),
             },
             None => f64::INFINITY,
         };
@@ -137,15 +183,22 @@ impl LpBackend for ClarabelBackend {
         };
         let mut solver = match DefaultSolver::new(&p, &c, &a, &b, &cones, settings) {
             Ok(s) => s,
-            Err(e) => return LpAnswer::Failed(LpFailure::ClarabelSetup(e.to_string())),
+            Err(e) => {
+                let failed = LpAnswer::Failed(LpFailure::ClarabelSetup(e.to_string()));
+                return (failed, Vec::new());
+            }
         };
         solver.solve();
         let sol = &solver.solution;
         let multipliers = || FarkasCertificate {
             y_eq: sol.z[..m_eq].to_vec(),
-            y_le: sol.z[m_eq..].to_vec(),
+            y_le: sol.z[m_eq..m_eq + m_le].to_vec(),
         };
-        match sol.status {
+        let norm_duals = sol.z[m_eq + m_le..]
+            .chunks_exact(3)
+            .map(|y| [y[0], y[1], y[2]])
+            .collect();
+        let answer = match sol.status {
             SolverStatus::Solved | SolverStatus::AlmostSolved => LpAnswer::Margin {
                 margin: sol.x[n] - 1.0,
                 z: sol.x[..n].to_vec(),
@@ -164,7 +217,8 @@ impl LpBackend for ClarabelBackend {
                 status: format!("{other:?}"),
                 iterations: sol.iterations,
             }),
-        }
+        };
+        (answer, norm_duals)
     }
 }
 

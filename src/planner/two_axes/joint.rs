@@ -1,20 +1,24 @@
-//! The LP of both axes at one horizon with the total swing limited, and its checked answer;
-//! the check of a two-axis plan's coupling.
+//! The program of both axes at one horizon with the total swing limited, its checked answer,
+//! and the check of a two-axis plan's coupling.
 //!
 //! Variables are the two axes' LPs' ([`HorizonLp`]) side by side, `z = (z_x, z_y)`; the rows
-//! are both axes' rows (block-diagonal) but their swing rows, and the total swing
-//! `√(θ_x,k² + θ_y,k²) ≤ θ_max` at every sample `k = 1 … N−1` and for every pendulum block,
-//! held by a regular polygon of `M` sides (`M` a multiple of 4) with outward normals at
-//! `φ_j = 2π j / M`: `cos φ_j θ_x,k + sin φ_j θ_y,k ≤ ρ θ_max`. With `ρ = cos(π/M)` the
-//! polygon is *inscribed* in the circle (its corners on it): a plan of that LP holds the
-//! total limit. With `ρ = 1` it is *circumscribed*: it contains the circle, so that LP is a
-//! relaxation, and its infeasibility proves the cone's. The polygons' sides at
-//! `φ = 0, π/2, π, 3π/2` hold the per-axis swing rows left out, so the bounds on `|z_i|`
-//! each axis's rows imply still bound every joint point, as the certificate check needs.
+//! are both axes' rows (block-diagonal, their per-axis swing rows included: the total swing
+//! implies them), and the total swing `√(θ_x,k² + θ_y,k²) ≤ θ_max` at every sample
+//! `k = 1 … N−1` and for every pendulum block is a second-order cone ([`NormBound`]), which
+//! Clarabel solves as one. Its margin program relaxes the cones as the rows are,
+//! `‖θ_k‖ ≤ θ_max (1 + t)`.
+//!
+//! **The certificate is an LP's.** When `t* > 0`, the cone duals `(y_0, y_1, y_2)_k` give each
+//! sample a direction `d_k = −(y_1, y_2)/‖(y_1, y_2)‖` and the tangent row
+//! `d_k · θ_k ≤ θ_max`, which every point of the cone obeys. The LP of the rows and these
+//! tangents is a relaxation of the cone program, and the duals (each tangent weighted by
+//! `‖(y_1, y_2)‖`) are its Farkas certificate: [`certificate::check`] proves it exactly, and
+//! with it the cone program's infeasibility. The a priori bounds on `|z_i|` each axis's rows
+//! imply still hold, as the rows are all there.
 //!
 //! A plan is read back axis by axis, landed exactly on its target (as one axis's is) and
 //! re-simulated by each axis's own verification; then the coupling is checked on the
-//! re-simulated samples (not the LP's, [`check_coupling`]): the total swing within the
+//! re-simulated samples (not the program's, [`check_coupling`]): the total swing within the
 //! limit (relative [`LIMIT_TOLERANCE`]), and on a straight path the payload within
 //! [`super::PATH_TOLERANCE`] of the line.
 
@@ -24,9 +28,12 @@ use crate::crane::linear_model;
 use crate::crane::trajectory::Trajectory;
 use crate::planner::lp::binding::{Binding, RowLimit};
 use crate::planner::lp::certificate;
+use crate::planner::lp::clarabel_backend::NormBound;
 use crate::planner::lp::formulation::{start_state, target_state, Dynamics};
 use crate::planner::lp::landing::land;
-use crate::planner::lp::{FeasibilityLp, HorizonLp, LpAnswer, LpBackend, SparseRows};
+use crate::planner::lp::{
+    ClarabelBackend, FarkasCertificate, FeasibilityLp, HorizonLp, LpAnswer, LpBackend, SparseRows,
+};
 use crate::planner::search::{
     Attempt, AttemptProblem, FailureCause, Infeasibility, Purpose, SearchFailure, Solve, Work,
 };
@@ -34,28 +41,12 @@ use crate::planner::verify::{verify, VerificationFailure, VerifiedPlan, LIMIT_TO
 use crate::problem::{Limit, PathShape, Problem, SwingLimit, TwoAxisProblem};
 use std::time::Instant;
 
-/// How the total swing is held in one LP.
-#[derive(Debug, Clone, Copy, PartialEq, Eq)]
-pub struct Polygon {
-    /// Sides `M`, a multiple of 4.
-    pub sides: usize,
-    /// Inscribed (a plan holds the circle) or circumscribed (a relaxation of it).
-    pub inscribed: bool,
-}
-
-impl Polygon {
-    /// `ρ`: the polygon's inner radius over `θ_max`.
-    fn radius(self) -> f64 {
-        match self.inscribed {
-            true => (std::f64::consts::PI / self.sides as f64).cos(),
-            false => 1.0,
-        }
-    }
-}
-
-/// The LP of both axes at one horizon.
-struct JointLp {
+/// The program of both axes at one horizon.
+struct JointProgram {
     lp: FeasibilityLp,
+    norms: Vec<NormBound>,
+    /// The sample of each norm bound.
+    norm_samples: Vec<usize>,
     axes: [HorizonLp; 2],
     /// `z_y` starts here.
     offset: usize,
@@ -63,51 +54,19 @@ struct JointLp {
     row_limits: Vec<RowLimit>,
 }
 
-/// Copies the rows of `from` for which `keep(row)` into `into`, their variables shifted by
-/// `shift`; returns how many were kept.
-fn append_rows(
-    into: &mut SparseRows,
-    from: &SparseRows,
-    shift: usize,
-    keep: impl Fn(usize) -> bool,
-) -> usize {
-    let mut index = vec![None; from.len()];
-    for (r, &rhs) in from.rhs.iter().enumerate() {
-        if keep(r) {
-            index[r] = Some(into.push_row(rhs));
-        }
+/// Copies the rows of `from` into `into`, their variables shifted by `shift`.
+fn append_rows(into: &mut SparseRows, from: &SparseRows, shift: usize) {
+    let first = into.len();
+    for &rhs in &from.rhs {
+        into.push_row(rhs);
     }
     for ((&r, &c), &v) in from.row.iter().zip(&from.col).zip(&from.val) {
-        if let Some(row) = index[r] {
-            into.add(row, c + shift, v);
-        }
-    }
-    index.iter().flatten().count()
-}
-
-/// `cos φ` and `sin φ` of `φ = 2π j / M`, exactly 0 and ±1 on the axes.
-fn direction(j: usize, sides: usize) -> (f64, f64) {
-    match (4 * j).is_multiple_of(sides) {
-        true => match 4 * j / sides {
-            0 => (1.0, 0.0),
-            1 => (0.0, 1.0),
-            2 => (-1.0, 0.0),
-            _ => (0.0, -1.0),
-        },
-        false => {
-            let phi = 2.0 * std::f64::consts::PI * j as f64 / sides as f64;
-            (phi.cos(), phi.sin())
-        }
+        into.add(first + r, c + shift, v);
     }
 }
 
-impl JointLp {
-    fn build(
-        problem: &TwoAxisProblem,
-        dynamics: Dynamics,
-        horizon: usize,
-        polygon: Polygon,
-    ) -> Self {
+impl JointProgram {
+    fn build(problem: &TwoAxisProblem, dynamics: Dynamics, horizon: usize) -> Self {
         let axes = [0, 1].map(|a| HorizonLp::build_with(&problem.axes[a], dynamics, horizon, None));
         let offset = axes[0].lp.num_vars;
         let mut lp = FeasibilityLp {
@@ -116,39 +75,26 @@ impl JointLp {
         };
         let mut row_limits = Vec::new();
         for (a, axis) in axes.iter().enumerate() {
-            let shift = a * offset;
-            append_rows(&mut lp.equalities, &axis.lp.equalities, shift, |_| true);
-            let kept = |r: usize| axis.row_limits[r].limit != Some(Limit::Swing);
-            append_rows(&mut lp.inequalities, &axis.lp.inequalities, shift, kept);
-            for r in (0..axis.row_limits.len()).filter(|&r| kept(r)) {
-                lp.relaxation_weights.push(axis.lp.relaxation_weights[r]);
-                row_limits.push(axis.row_limits[r]);
-            }
+            append_rows(&mut lp.equalities, &axis.lp.equalities, a * offset);
+            append_rows(&mut lp.inequalities, &axis.lp.inequalities, a * offset);
+            lp.relaxation_weights
+                .extend_from_slice(&axis.lp.relaxation_weights);
+            row_limits.extend_from_slice(&axis.row_limits);
         }
         let limit = problem.axes[0].limits.swing_angle;
         let layout = axes[0].layout;
-        let rhs = polygon.radius() * limit;
-        {
-            for k in 1..horizon {
-                for b in 0..layout.blocks {
-                    let i = layout.swing(b);
-                    let (Some(cx), Some(cy)) =
-                        (axes[0].state_index(k, i), axes[1].state_index(k, i))
-                    else {
-                        continue;
-                    };
-                    let (sx, sy) = (axes[0].state_scale[i], axes[1].state_scale[i]);
-                    for j in 0..polygon.sides {
-                        let (cos, sin) = direction(j, polygon.sides);
-                        let row = lp.inequalities.push_row(rhs);
-                        lp.inequalities.add(row, cx, cos * sx);
-                        lp.inequalities.add(row, cy + offset, sin * sy);
-                        lp.relaxation_weights.push(limit);
-                        row_limits.push(RowLimit {
-                            limit: Some(Limit::Swing),
-                            sample: k,
-                        });
-                    }
+        let (mut norms, mut norm_samples) = (Vec::new(), Vec::new());
+        for k in 1..horizon {
+            for b in 0..layout.blocks {
+                let i = layout.swing(b);
+                if let (Some(cx), Some(cy)) = (axes[0].state_index(k, i), axes[1].state_index(k, i))
+                {
+                    norms.push(NormBound {
+                        columns: [cx, cy + offset],
+                        coefficients: [axes[0].state_scale[i], axes[1].state_scale[i]],
+                        bound: limit,
+                    });
+                    norm_samples.push(k);
                 }
             }
         }
@@ -156,13 +102,50 @@ impl JointLp {
             .iter()
             .flat_map(|a| a.variable_bounds.iter().copied())
             .collect();
-        JointLp {
+        JointProgram {
             lp,
+            norms,
+            norm_samples,
             axes,
             offset,
             bounds,
             row_limits,
         }
+    }
+
+    /// The LP of the rows and the tangents of the duals `norm_duals` (module docs), with the
+    /// certificate `cert` extended by the tangents' weights.
+    fn tangent_lp(
+        &self,
+        cert: &FarkasCertificate,
+        norm_duals: &[[f64; 3]],
+    ) -> (FeasibilityLp, FarkasCertificate, Vec<RowLimit>) {
+        let mut lp = self.lp.clone();
+        let mut y_le = cert.y_le.clone();
+        let mut rows = self.row_limits.clone();
+        for ((norm, y), &sample) in self.norms.iter().zip(norm_duals).zip(&self.norm_samples) {
+            let weight = y[1].hypot(y[2]);
+            if !(weight > 0.0 && weight.is_finite()) {
+                continue;
+            }
+            let row = lp.inequalities.push_row(norm.bound);
+            for j in 0..2 {
+                let d = -y[j + 1] / weight;
+                lp.inequalities
+                    .add(row, norm.columns[j], d * norm.coefficients[j]);
+            }
+            lp.relaxation_weights.push(norm.bound);
+            y_le.push(weight);
+            rows.push(RowLimit {
+                limit: Some(Limit::Swing),
+                sample,
+            });
+        }
+        let cert = FarkasCertificate {
+            y_eq: cert.y_eq.clone(),
+            y_le,
+        };
+        (lp, cert, rows)
     }
 }
 
@@ -248,22 +231,21 @@ pub(crate) struct JointPlan {
     pub(crate) coupled: Coupled,
 }
 
-/// A checked answer of the joint LP.
+/// A checked answer of the joint program.
 #[derive(Debug, Clone, PartialEq)]
 pub(crate) enum JointProbe {
-    /// A plan; `None` for the circumscribed polygon, a relaxation whose answers are not plans
-    /// (only its infeasibility is used, as a proof).
-    Feasible(Option<Box<JointPlan>>),
+    /// A plan.
+    Feasible(Box<JointPlan>),
     /// No plan of both axes at this horizon.
     Infeasible(Infeasibility),
 }
 
-/// Builds, solves and checks the joint LPs of one problem (as
+/// Builds, solves and checks the joint programs of one problem (as
 /// [`crate::planner::search::HorizonOracle`] does for one axis): the first checked answer
 /// of the backends in order is the probe's.
 pub(crate) struct JointOracle<'a> {
     problem: &'a TwoAxisProblem,
-    backends: &'a [&'a dyn LpBackend],
+    backends: &'a [ClarabelBackend],
     work: &'a Work<'a>,
     model: DiscreteModel,
     stages: Option<StageMaps>,
@@ -273,7 +255,7 @@ impl<'a> JointOracle<'a> {
     /// Discretizes the crane once (with hoisting, every interval while the rope moves).
     pub fn new(
         problem: &'a TwoAxisProblem,
-        backends: &'a [&'a dyn LpBackend],
+        backends: &'a [ClarabelBackend],
         work: &'a Work<'a>,
     ) -> Self {
         let x = &problem.axes[0];
@@ -293,15 +275,15 @@ impl<'a> JointOracle<'a> {
         }
     }
 
-    /// Decides horizon `samples ≥ 1` with the total swing in `polygon`.
-    pub fn probe(&self, samples: usize, polygon: Polygon) -> Result<JointProbe, SearchFailure> {
+    /// Decides horizon `samples ≥ 1`.
+    pub fn probe(&self, samples: usize) -> Result<JointProbe, SearchFailure> {
         let fail = |cause| SearchFailure { samples, cause };
-        let joint = JointLp::build(self.problem, self.dynamics(), samples, polygon);
-        let size = joint.lp.nonzeros();
+        let joint = JointProgram::build(self.problem, self.dynamics(), samples);
+        let size = joint.lp.nonzeros() + 3 * joint.norms.len();
         self.work.may_build(size).map_err(fail)?;
         let mut attempts = Vec::new();
         let mut unproven = None;
-        for (position, &backend) in self.backends.iter().enumerate() {
+        for (position, backend) in self.backends.iter().enumerate() {
             if !self
                 .work
                 .admit(position, backend, size, &mut attempts)
@@ -310,13 +292,13 @@ impl<'a> JointOracle<'a> {
                 continue;
             }
             let started = Instant::now();
-            let answer = backend.solve(&joint.lp, &self.work.context());
+            let (answer, norm_duals) =
+                backend.solve_with_norms(&joint.lp, &joint.norms, &self.work.context());
             let margin = match &answer {
                 LpAnswer::Margin { margin, .. } => Some(*margin),
                 _ => None,
             };
-            let relaxation = !polygon.inscribed;
-            let checked = self.check(&joint, answer, relaxation);
+            let checked = self.check(&joint, answer, &norm_duals);
             let solve = Solve {
                 samples,
                 purpose: Purpose::Search,
@@ -349,32 +331,25 @@ impl<'a> JointOracle<'a> {
         }
     }
 
-    /// Checks `answer` for `joint`: a plan landed and verified (a relaxation's is not a plan
-    /// and is not read), a certificate checked.
+    /// Checks `answer` for `joint`: a plan landed and verified, a certificate made an LP's
+    /// and checked (module docs).
     fn check(
         &self,
-        joint: &JointLp,
+        joint: &JointProgram,
         answer: LpAnswer,
-        relaxation: bool,
+        norm_duals: &[[f64; 3]],
     ) -> Result<JointProbe, AttemptProblem> {
         let period = self.problem.axes[0].planner.sample_period;
-        let infeasible = |shortfall, cert: &crate::planner::lp::FarkasCertificate| {
+        let infeasible = |shortfall, cert: &FarkasCertificate| {
+            let (lp, cert, rows) = joint.tangent_lp(cert, norm_duals);
             JointProbe::Infeasible(Infeasibility {
                 limit_shortfall: shortfall,
-                farkas: certificate::check(&joint.lp, &joint.bounds, cert),
+                farkas: certificate::check(&lp, &joint.bounds, &cert),
                 sign_only: false,
-                binding: Binding::of(
-                    &joint.row_limits,
-                    &joint.lp.relaxation_weights,
-                    &cert.y_le,
-                    period,
-                ),
+                binding: Binding::of(&rows, &lp.relaxation_weights, &cert.y_le, period),
             })
         };
         match answer {
-            LpAnswer::Margin { margin, .. } if margin <= 0.0 && relaxation => {
-                Ok(JointProbe::Feasible(None))
-            }
             LpAnswer::Margin { margin, z, .. } if margin <= 0.0 => {
                 let parts = [&z[..joint.offset], &z[joint.offset..]];
                 let mut plans = Vec::with_capacity(2);
@@ -385,10 +360,7 @@ impl<'a> JointOracle<'a> {
                 let coupled =
                     check_coupling(self.problem, [&plans[0].trajectory, &plans[1].trajectory])
                         .map_err(AttemptProblem::Unverified)?;
-                Ok(JointProbe::Feasible(Some(Box::new(JointPlan {
-                    plans,
-                    coupled,
-                }))))
+                Ok(JointProbe::Feasible(Box::new(JointPlan { plans, coupled })))
             }
             LpAnswer::Margin { margin, dual, .. } => Ok(infeasible(Some(margin), &dual)),
             LpAnswer::Infeasible(cert) => Ok(infeasible(None, &cert)),

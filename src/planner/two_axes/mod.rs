@@ -24,17 +24,13 @@
 //! or `θ_max / max_a |c_a|` per axis. That plan (the fast path's, one input per stage) and
 //! its certificate are the joint problem's.
 //!
-//! **The total swing** couples the axes at every sample: one LP of both ([`joint`]), solved
-//! by Clarabel on both methods (the structured interior-point method takes one input per
-//! stage). The search starts at the lower bound and gallops up, then
-//! bisects, assuming feasibility monotone in `N` as for one axis (arrived at rest, both
-//! axes can stay). The total swing, a second-order cone per sample, is held by an inscribed
-//! polygon of [`FIRST_SIDES`] sides: its least horizon `N_in` is a plan. The circumscribed
-//! polygon of the same sides is a relaxation of the cone: its infeasibility at `N_in − 1`
-//! proves `N_in` the cone's minimum. Otherwise its own least horizon `N_out ≤ N*_cone ≤ N_in`
-//! bounds the gap; the sides double until `N_in − N_out ≤` [`TIME_GAP`]` N_out` (the time
-//! within 0.5 % of the cone's) or [`MAX_SIDES`] are reached, and the plan reports the bound
-//! it proved.
+//! **The total swing** couples the axes at every sample: one program of both ([`joint`]),
+//! the total swing a second-order cone per sample, solved by Clarabel on both methods (the
+//! structured interior-point method takes one input per stage and no cones). Its
+//! certificate is an LP's, checked exactly ([`joint`]). The search starts at the lower
+//! bound and gallops up, then bisects, assuming feasibility monotone in `N` as for one axis
+//! (arrived at rest, both axes can stay); the minimum it finds is proven, `N* − 1`
+//! infeasible.
 
 pub mod joint;
 
@@ -50,18 +46,11 @@ use crate::planner::settings::{Method, PlanSettings};
 use crate::planner::verify::{Verification, VerifiedPlan};
 use crate::problem::{PathShape, SwingLimit, TwoAxisProblem};
 use crate::ModelKind;
-use joint::{Coupled, JointOracle, JointPlan, JointProbe, Polygon};
+use joint::{Coupled, JointOracle, JointPlan, JointProbe};
 use std::time::Duration;
 
 /// How far the payload may be from the line of a straight path, at every sample (m).
 pub const PATH_TOLERANCE: f64 = 1e-6;
-/// Sides of the first polygon that holds the total swing.
-pub const FIRST_SIDES: usize = 16;
-/// The most sides a polygon is refined to.
-pub const MAX_SIDES: usize = 256;
-/// The largest relative gap `(N_in − N_out) / N_out` between the inscribed polygon's least
-/// horizon and the circumscribed one's that ends the refinement.
-pub const TIME_GAP: f64 = 0.005;
 
 /// The result of planning a two-axis problem.
 #[derive(Debug, Clone, PartialEq)]
@@ -144,7 +133,7 @@ impl AxisPlan {
 pub enum ProvenBy {
     /// One axis alone (0: x, 1: y): the joint problem holds all its limits.
     Axis(usize),
-    /// The LP of both axes (the circumscribed polygon for the total swing).
+    /// The program of both axes (the total swing's cones, as tangent rows).
     Joint,
     /// The one-axis LP along a straight path's line (see the module docs).
     Line,
@@ -154,23 +143,13 @@ pub enum ProvenBy {
 #[derive(Debug, Clone, PartialEq)]
 #[non_exhaustive]
 pub struct JointCertificate {
-    /// The largest horizon shown infeasible: `N* − 1` when the minimum is exact, less when
-    /// the polygons leave a gap; `None` when `N* = 0`.
+    /// The largest horizon shown infeasible, `N* − 1`; `None` when `N* = 0`.
     pub infeasible_samples: Option<usize>,
     /// Whose certificate it is.
     pub proven_by: ProvenBy,
     /// The certificate at `infeasible_samples`, checked; `None` when the dynamics or the
     /// hoist rule alone rule it out (see [`crate::planner::search::Certificate`]).
     pub infeasibility: Option<Infeasibility>,
-    /// Sides of the polygons that held the total swing; `None` without it.
-    pub polygon_sides: Option<usize>,
-}
-
-impl JointCertificate {
-    /// Whether `N*` is proven the minimum (`infeasible_samples = N* − 1`).
-    pub fn exact(&self, samples: usize) -> bool {
-        samples == 0 || self.infeasible_samples == Some(samples - 1)
-    }
 }
 
 /// What planning two axes took.
@@ -292,7 +271,6 @@ fn plan_jointly(
         infeasible_samples: optimal[slower].certificate.infeasible_samples,
         proven_by: ProvenBy::Axis(slower),
         infeasibility: optimal[slower].certificate.infeasibility.clone(),
-        polygon_sides: None,
     };
     // An axis that starts at rest at its target stays there (its swing only adds to the
     // total, and moves nothing on the line): the other axis's own plan is the joint one.
@@ -410,27 +388,22 @@ fn per_axis(
     )))
 }
 
-/// The least feasible horizon of the joint LP with `polygon` in `from ..= to` (galloping up from `from`, then
-/// bisecting), with its plan (`None` for a relaxation) and the evidence at the horizon below
-/// it when that was probed.
+/// The least feasible horizon of the joint program in `from ..= to` (galloping up from
+/// `from`, then bisecting), with its plan and the evidence at the horizon below it when that
+/// was probed.
 enum Least {
     Found {
         samples: usize,
-        plan: Option<Box<JointPlan>>,
+        plan: Box<JointPlan>,
         below: Option<Infeasibility>,
     },
     /// Infeasible up to `to`, with the evidence there.
     None(Infeasibility),
 }
 
-fn least_feasible(
-    oracle: &JointOracle,
-    polygon: Polygon,
-    from: usize,
-    to: usize,
-) -> Result<Least, SearchFailure> {
+fn least_feasible(oracle: &JointOracle, from: usize, to: usize) -> Result<Least, SearchFailure> {
     let from = from.max(1);
-    let (mut bad, mut evidence) = match oracle.probe(from, polygon)? {
+    let (mut bad, mut evidence) = match oracle.probe(from)? {
         JointProbe::Feasible(plan) => {
             return Ok(Least::Found {
                 samples: from,
@@ -446,7 +419,7 @@ fn least_feasible(
         if n <= bad {
             return Ok(Least::None(evidence));
         }
-        match oracle.probe(n, polygon)? {
+        match oracle.probe(n)? {
             JointProbe::Feasible(plan) => break (n, plan),
             JointProbe::Infeasible(e) => (bad, evidence) = (n, e),
         }
@@ -454,7 +427,7 @@ fn least_feasible(
     };
     while good - bad > 1 {
         let mid = bad + (good - bad) / 2;
-        match oracle.probe(mid, polygon)? {
+        match oracle.probe(mid)? {
             JointProbe::Feasible(plan) => (good, best) = (mid, plan),
             JointProbe::Infeasible(e) => (bad, evidence) = (mid, e),
         }
@@ -466,100 +439,40 @@ fn least_feasible(
     })
 }
 
-/// The total swing on a free path: the joint LP, its polygons refined as the module docs
-/// say.
+/// The total swing on a free path: the least horizon of the joint program from the lower
+/// bound `lower`, whose proof `axis_certificate` stands when it is the minimum.
 fn total_swing(
     problem: &TwoAxisProblem,
     lower: usize,
     work: &Work,
     axis_certificate: JointCertificate,
 ) -> Result<Found, SearchFailure> {
-    let clarabel = ClarabelBackend::default();
-    let tight = ClarabelBackend::tight();
-    let backends: [&dyn crate::planner::lp::LpBackend; 2] = [&clarabel, &tight];
+    let backends = [ClarabelBackend::default(), ClarabelBackend::tight()];
     let oracle = JointOracle::new(problem, &backends, work);
-    let cap = problem.axes[0].max_samples();
-    let mut sides = FIRST_SIDES;
-    // The largest horizon proven infeasible so far is `lower − 1`, by `proof`.
-    let mut lower = lower;
-    let mut proof = axis_certificate;
-    loop {
-        let inner = Polygon {
-            sides,
-            inscribed: true,
-        };
-        let outer = Polygon {
-            sides,
-            inscribed: false,
-        };
-        let (samples, plan, below) = match least_feasible(&oracle, inner, lower, cap)? {
-            Least::Found {
+    match least_feasible(&oracle, lower, problem.axes[0].max_samples())? {
+        Least::Found {
+            samples,
+            plan,
+            below,
+        } => {
+            let certificate = match below {
+                Some(infeasibility) => JointCertificate {
+                    infeasible_samples: Some(samples - 1),
+                    proven_by: ProvenBy::Joint,
+                    infeasibility: Some(infeasibility),
+                },
+                // The bound is met: its own proof stands.
+                None => axis_certificate,
+            };
+            let JointPlan { plans, coupled } = *plan;
+            Ok(Found::Plan(optimal_of(
                 samples,
-                plan: Some(plan),
-                below,
-            } => (samples, plan, below),
-            Least::Found { samples, .. } => {
-                return Err(SearchFailure {
-                    samples,
-                    cause: FailureCause::Unanswered(Vec::new()),
-                })
-            }
-            // The inscribed polygon is tighter than the cone: its "no plan" is the cone's
-            // only when the circumscribed one says so too.
-            Least::None(evidence) => match oracle.probe(cap, outer)? {
-                JointProbe::Infeasible(e) => return Ok(Found::AtCap(e)),
-                JointProbe::Feasible(_) if sides < MAX_SIDES => {
-                    sides *= 2;
-                    continue;
-                }
-                JointProbe::Feasible(_) => return Ok(Found::AtCap(evidence)),
-            },
-        };
-        let JointPlan { plans, coupled } = *plan;
-        let joint = |samples: usize, infeasibility: Option<Infeasibility>| JointCertificate {
-            infeasible_samples: samples.checked_sub(1),
-            proven_by: ProvenBy::Joint,
-            infeasibility,
-            polygon_sides: Some(sides),
-        };
-        proof.polygon_sides = Some(sides);
-        if samples == lower {
-            // The bound is met: its own proof stands.
-            return Ok(Found::Plan(optimal_of(samples, plans, coupled, proof)));
+                plans,
+                coupled,
+                certificate,
+            )))
         }
-        // The inscribed polygon's evidence below is not the cone's; the circumscribed one's is.
-        drop(below);
-        let bound = match least_feasible(&oracle, outer, samples - 1, samples - 1)? {
-            Least::None(e) => {
-                let certificate = joint(samples, Some(e));
-                return Ok(Found::Plan(optimal_of(
-                    samples,
-                    plans,
-                    coupled,
-                    certificate,
-                )));
-            }
-            // The relaxation arrives sooner: its least horizon bounds the cone's.
-            Least::Found { .. } => match least_feasible(&oracle, outer, lower, samples - 1)? {
-                Least::Found {
-                    samples: least,
-                    below,
-                    ..
-                } => {
-                    if let Some(e) = below {
-                        proof = joint(least, Some(e));
-                    }
-                    least
-                }
-                Least::None(_) => samples,
-            },
-        };
-        lower = bound;
-        let gap = (samples - bound) as f64;
-        if gap <= TIME_GAP * bound as f64 || sides >= MAX_SIDES {
-            return Ok(Found::Plan(optimal_of(samples, plans, coupled, proof)));
-        }
-        sides *= 2;
+        Least::None(evidence) => Ok(Found::AtCap(evidence)),
     }
 }
 
@@ -588,7 +501,6 @@ fn straight(problem: &TwoAxisProblem, settings: &PlanSettings) -> Result<(Found,
                                 infeasible_samples: o.certificate.infeasible_samples,
                                 proven_by: ProvenBy::Line,
                                 infeasibility: o.certificate.infeasibility.clone(),
-                                polygon_sides: None,
                             },
                         ))),
                         Err(why) => Err(unverified(o.certificate.samples, why)),
