@@ -1,8 +1,9 @@
 //! A seeded soak over random problems of every kind the planner accepts: moving and swinging
 //! starts, both input models, no_overshoot, between_samples, the nonlinear crane, the double
 //! pendulum (a hook that swings too), hoisting while travelling, an uncertain rope length
-//! (`[robust]`), moves from a nanometre to a hundred metres and limits at the edges of the
-//! documented range.
+//! (`[robust]`), two axes moving together (the total swing limited, or each component, on a
+//! free or a straight path), moves from a nanometre to a hundred metres and limits at the
+//! edges of the documented range.
 //!
 //! Every case is planned on the fast path. Every plan is re-simulated by this program's own
 //! integrator (classical RK4 at 256 steps per sample, written here, sharing nothing with the
@@ -20,8 +21,12 @@
 //! 1 otherwise; 2 on a bad option.
 
 use clap::Parser;
-use craneplan::problem::{Crane, HoistMove, Limits, Problem, Robust, SwingModel, Target};
-use craneplan::{Method, Outcome, Plan};
+use craneplan::planner::two_axes::plan_two_axes;
+use craneplan::problem::{
+    Crane, HoistMove, Limits, PathShape, Problem, Robust, SwingLimit, SwingModel, Target,
+    TwoAxisProblem,
+};
+use craneplan::{Method, Outcome, Plan, PlanSettings};
 use std::alloc::{GlobalAlloc, Layout, System};
 use std::sync::atomic::{AtomicUsize, Ordering};
 use std::time::Instant;
@@ -178,6 +183,7 @@ struct Kinds {
     hoisting: f64,
     robust: f64,
     velocity_targets: f64,
+    two_axes: f64,
 }
 
 /// Gives `p` an uncertain rope length (what `[robust]` supports: the linear model), sampled
@@ -332,6 +338,12 @@ fn derivative(
 
 /// What the independent re-simulation found wrong, if anything.
 fn check(p: &Problem, inputs: &[f64]) -> Option<String> {
+    check_tracing(p, inputs, &mut Vec::new())
+}
+
+/// [`check`], recording `[x, θ, θ2]` at the start and at every point the swing is checked
+/// (every RK4 step between samples, or the samples) into `trace`.
+fn check_tracing(p: &Problem, inputs: &[f64], trace: &mut Vec<[f64; 3]>) -> Option<String> {
     const STEPS: usize = 256;
     let t = p.planner.sample_period;
     let nonlinear = p.planner.model == SwingModel::Nonlinear;
@@ -356,6 +368,7 @@ fn check(p: &Problem, inputs: &[f64]) -> Option<String> {
     let lim = &p.limits;
     let slack = 1e-5;
     let (mut swing, mut speed, mut acc) = (y[2].abs(), y[1].abs(), y[6].abs());
+    trace.push([y[0] + s.position, y[2], y[4]]);
     let mut x_travel = (y[0] - target).abs();
     let mut peaks = [0.0f64; 6];
     let between = p.planner.between_samples || nonlinear;
@@ -386,6 +399,7 @@ fn check(p: &Problem, inputs: &[f64]) -> Option<String> {
             if between || step + 1 == STEPS {
                 swing = swing.max(y[2].abs()).max(y[4].abs());
                 speed = speed.max(y[1].abs());
+                trace.push([y[0] + s.position, y[2], y[4]]);
             }
         }
         x_travel = x_travel.max((y[0] - target).abs());
@@ -427,6 +441,216 @@ fn check(p: &Problem, inputs: &[f64]) -> Option<String> {
         };
         if end.abs() > 1e-5 * peaks[i] + 1e-12 {
             return Some(format!("ends with {name} = {end} (peak {})", peaks[i]));
+        }
+    }
+    None
+}
+
+/// A second axis beside `p` (the first): its own start, target and drive limits under the
+/// same crane, planner and swing limit; `None` for what two axes do not support (`[robust]`,
+/// the nonlinear crane) or a draw they refuse.
+fn second_axis(r: &mut Random, p: &Problem) -> Option<TwoAxisProblem> {
+    if p.robust.is_some() || p.planner.model != SwingModel::Linear {
+        return None;
+    }
+    let mut y = p.clone();
+    y.limits.velocity = r.log(0.1, 5.0);
+    y.limits.acceleration = r.log(0.1, 5.0);
+    y.limits.jerk = p.limits.jerk.map(|_| r.log(0.5, 20.0));
+    y.start = Default::default();
+    y.start.position = r.uniform(-10.0, 10.0);
+    let distance = if r.chance(0.1) {
+        r.log(1e-9, 1e-3)
+    } else {
+        r.log(1e-3, 50.0)
+    };
+    let distance = if r.chance(0.5) { distance } else { -distance };
+    y.target = match p.target.position {
+        Some(_) => Target::at(y.start.position + distance),
+        None => Target::moving_at(r.uniform(-1.0, 1.0) * y.limits.velocity),
+    };
+    if r.chance(0.4) {
+        let w = p.swing_frequency();
+        y.start.velocity = r.uniform(-0.9, 0.9) * y.limits.velocity;
+        y.start.swing_angle = r.uniform(-0.9, 0.9) * y.limits.swing_angle;
+        y.start.swing_rate = r.uniform(-0.5, 0.5) * y.limits.swing_angle * w;
+        if y.limits.jerk.is_some() {
+            y.start.acceleration = r.uniform(-0.9, 0.9) * y.limits.acceleration;
+        }
+    }
+    let mut x = p.clone();
+    // One planner: the cap of the slower axis.
+    let duration = 2.0 * distance.abs() / y.limits.velocity
+        + 2.0 * y.limits.velocity / y.limits.acceleration
+        + 4.0 * std::f64::consts::TAU / p.swing_frequency();
+    let t = p.planner.sample_period;
+    let cap = p
+        .max_duration()
+        .max((50.0 * duration).clamp(5.0 * t, 40_000.0 * t));
+    x.planner.max_duration = Some(cap.min(40_000.0 * t));
+    y.planner = x.planner;
+    let mut two = TwoAxisProblem::new(x, y);
+    two.swing_limit = if r.chance(0.7) {
+        SwingLimit::Total
+    } else {
+        SwingLimit::PerAxis
+    };
+    if r.chance(0.2) {
+        two.path = PathShape::Straight;
+        for a in &mut two.axes {
+            let at = a.start.position;
+            a.start = Default::default();
+            a.start.position = at;
+        }
+    }
+    // The start within the total swing.
+    let limit = p.limits.swing_angle;
+    let [sx, sy] = [two.axes[0].start.swing_angle, two.axes[1].start.swing_angle];
+    let scale = (0.9 * limit / sx.hypot(sy)).min(1.0);
+    for a in &mut two.axes {
+        a.start.swing_angle *= scale;
+        a.start.swing_rate *= scale;
+        a.start.swing_angle2 = 0.0;
+        a.start.swing_rate2 = 0.0;
+    }
+    if two.validate().is_err() {
+        two.path = PathShape::Free;
+    }
+    if two.validate().is_err() {
+        two.swing_limit = SwingLimit::PerAxis;
+    }
+    two.validate().is_ok().then_some(two)
+}
+
+/// Plans the two-axis case `two` (on the reference path too when `reference`), checks every
+/// plan by this program's own re-simulation of each axis and of the coupling, and counts it.
+fn soak_two_axes(
+    two: &TwoAxisProblem,
+    index: usize,
+    reference: bool,
+    verbose: bool,
+    tally: &mut Tally,
+) {
+    let run = |method| {
+        PEAK.store(IN_USE.load(Ordering::Relaxed), Ordering::Relaxed);
+        let before = IN_USE.load(Ordering::Relaxed);
+        let started = Instant::now();
+        let settings = PlanSettings::with_method(method);
+        let plan = std::panic::catch_unwind(std::panic::AssertUnwindSafe(|| {
+            plan_two_axes(two, &settings)
+        }));
+        let seconds = started.elapsed().as_secs_f64();
+        let bytes = PEAK.load(Ordering::Relaxed).saturating_sub(before);
+        (plan, seconds, bytes)
+    };
+    let (plan, seconds, bytes) = run(Method::Fast);
+    let plan = match plan {
+        Ok(Ok(plan)) => plan,
+        Ok(Err(e)) => {
+            tally
+                .bad
+                .push(format!("two-axis case {index}: refused: {e}"));
+            return;
+        }
+        Err(_) => {
+            tally.bad.push(format!("two-axis case {index}: panicked"));
+            return;
+        }
+    };
+    let status = plan.status().name();
+    *tally.counts.entry(status).or_default() += 1;
+    *tally.counts.entry("of which two-axis").or_default() += 1;
+    tally.times.push(seconds);
+    tally.memory.push(bytes as f64);
+    let samples = plan.optimal().map(|o| o.samples);
+    if verbose {
+        eprintln!(
+            "two-axis case {index}: {status} {samples:?} in {:.1} ms ({}, {})",
+            seconds * 1e3,
+            two.swing_limit.name(),
+            two.path.name()
+        );
+    }
+    if let Some(o) = plan.optimal() {
+        let proven = o
+            .certificate
+            .infeasibility
+            .as_ref()
+            .map(|i| i.farkas.proven);
+        if proven == Some(false) {
+            tally.unproven += 1;
+        }
+        if let Some(why) = check_two_axes(two, [&o.axes[0].inputs, &o.axes[1].inputs]) {
+            tally
+                .bad
+                .push(format!("two-axis case {index}: independent check: {why}"));
+        }
+    }
+    if status == "solver_failure" {
+        tally.failures.push(format!(
+            "two-axis case {index}: {}",
+            plan.message().unwrap_or_default()
+        ));
+    }
+    if reference {
+        tally.reference_runs += 1;
+        let (other, seconds, bytes) = run(Method::Reference);
+        tally.reference_times.push(seconds);
+        tally.reference_memory.push(bytes as f64);
+        match other {
+            Ok(Ok(other)) => {
+                let both = status != "solver_failure" && other.status().name() != "solver_failure";
+                let theirs = other.optimal().map(|o| o.samples);
+                if both && (other.status() != plan.status() || theirs != samples) {
+                    tally.bad.push(format!(
+                        "two-axis case {index}: disagreement: fast {status} {samples:?}, \
+                         reference {} {theirs:?}",
+                        other.status().name()
+                    ));
+                }
+            }
+            _ => tally.bad.push(format!(
+                "two-axis case {index}: reference refused or panicked"
+            )),
+        }
+    }
+}
+
+/// Each axis re-simulated by [`check_tracing`], then the total swing (with
+/// [`SwingLimit::Total`]) at every point traced and the straight path at the samples.
+fn check_two_axes(two: &TwoAxisProblem, inputs: [&[f64]; 2]) -> Option<String> {
+    let mut traces = [Vec::new(), Vec::new()];
+    for a in 0..2 {
+        if let Some(why) = check_tracing(&two.axes[a], inputs[a], &mut traces[a]) {
+            return Some(format!("axis {a}: {why}"));
+        }
+    }
+    let limit = two.axes[0].limits.swing_angle;
+    if two.swing_limit == SwingLimit::Total {
+        for (px, py) in traces[0].iter().zip(&traces[1]) {
+            for b in 1..3 {
+                let total = px[b].hypot(py[b]);
+                if total > limit * (1.0 + 1e-5) + 1e-12 {
+                    return Some(format!("total swing {total} over {limit}"));
+                }
+            }
+        }
+    }
+    if two.path == PathShape::Straight {
+        let l = two.axes[0].crane.rope_length;
+        let p0 = [two.axes[0].start.position, two.axes[1].start.position];
+        let pf = [0, 1].map(|a| two.axes[a].target.position.unwrap_or(p0[a]));
+        let (dx, dy) = (pf[0] - p0[0], pf[1] - p0[1]);
+        let length = dx.hypot(dy);
+        // Samples only: without between_samples the trace holds just them.
+        let samples = !two.axes[0].planner.between_samples;
+        for (px, py) in traces[0].iter().zip(&traces[1]).filter(|_| samples) {
+            let (x, y) = (px[0] + l * px[1] - p0[0], py[0] + l * py[1] - p0[1]);
+            let off = (dx * y - dy * x).abs() / length;
+            let rounding = 1e-12 * (p0[0].abs() + p0[1].abs() + pf[0].abs() + pf[1].abs());
+            if off > 1.01e-6 + rounding {
+                return Some(format!("payload {off} m off the straight line"));
+            }
         }
     }
     None
@@ -617,7 +841,7 @@ struct Options {
     /// Only moves of 1e-9 to 1e-3 m.
     #[arg(long)]
     tiny: bool,
-    /// Print case N as a problem file, and stop.
+    /// Print case N as a problem file, and stop (of a two-axis case, its first axis).
     #[arg(long, value_name = "N")]
     dump: Option<u64>,
     /// The fraction of cases made double pendulums (0 to 1).
@@ -633,8 +857,15 @@ struct Options {
     /// velocity target instead of a position (0 to 1).
     #[arg(long, value_name = "P", default_value_t = VELOCITY_TARGETS, value_parser = fraction)]
     velocity_targets: f64,
+    /// The fraction of the cases (but robust and nonlinear ones) made two-axis moves: a
+    /// second axis drawn beside the case, the total swing limited (70 %) or each component,
+    /// a straight path where allowed (20 %).
+    #[arg(long, value_name = "P", default_value_t = TWO_AXES, value_parser = fraction)]
+    two_axes: f64,
 }
 
+/// The default `--two-axes`.
+const TWO_AXES: f64 = 0.1;
 /// The default `--double-pendulums`.
 const DOUBLE_PENDULUMS: f64 = 0.15;
 /// The default `--hoisting`.
@@ -664,12 +895,14 @@ fn main() {
         hoisting,
         robust,
         velocity_targets,
+        two_axes,
     } = Options::parse();
     let kinds = Kinds {
         double_pendulums,
         hoisting,
         robust,
         velocity_targets,
+        two_axes,
     };
     if let Some(dir) = &save {
         if let Err(e) = std::fs::create_dir_all(dir) {
@@ -696,6 +929,18 @@ fn main() {
         }
         let mut r = Random(seed.wrapping_mul(1_000_003).wrapping_add(index as u64));
         let p = problem(&mut r, tiny, kinds);
+        // Drawn from a generator of its own, so that the other cases stay those of earlier
+        // soaks.
+        let mut r2 = Random(seed.wrapping_mul(7_000_003).wrapping_add(index as u64));
+        if let Some(two) = r2
+            .chance(kinds.two_axes)
+            .then(|| second_axis(&mut r2, &p))
+            .flatten()
+        {
+            let reference = every > 0 && index % every == 0 && p.max_samples() <= REFERENCE_SAMPLES;
+            soak_two_axes(&two, index, reference, verbose, &mut tally);
+            continue;
+        }
         let mut report = |what: String| {
             if let Some(dir) = &save {
                 save_case(&dir.join(format!("case-{seed}-{index}.toml")), &p);

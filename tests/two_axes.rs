@@ -306,12 +306,7 @@ fn a_bad_component_is_named_with_its_axis_and_line() {
 #[test]
 fn plan_reports_both_axes_in_json_and_csv() {
     let file = example_path("two-axis-diagonal");
-    let run = craneplan([
-        "plan".as_ref(),
-        file.as_os_str(),
-        "--format".as_ref(),
-        "json".as_ref(),
-    ] as [&std::ffi::OsStr; 4]);
+    let run = craneplan(["plan", file.to_str().unwrap(), "--format", "json"]);
     assert_eq!(run.code, Some(0), "{}", run.stderr);
     let doc = json(&run.stdout);
     assert_eq!(doc["status"], "optimal");
@@ -329,12 +324,7 @@ fn plan_reports_both_axes_in_json_and_csv() {
         );
     }
     assert!(doc["max_total_swing"].as_f64().unwrap() <= 0.1 * (1.0 + 1e-6));
-    let run = craneplan([
-        "plan".as_ref(),
-        file.as_os_str(),
-        "--format".as_ref(),
-        "csv".as_ref(),
-    ] as [&std::ffi::OsStr; 4]);
+    let run = craneplan(["plan", file.to_str().unwrap(), "--format", "csv"]);
     assert_eq!(run.code, Some(0), "{}", run.stderr);
     assert_eq!(
         run.stdout.lines().next().unwrap(),
@@ -346,12 +336,7 @@ fn plan_reports_both_axes_in_json_and_csv() {
 #[test]
 fn compare_puts_independent_per_axis_total_and_straight_side_by_side() {
     let file = example_path("two-axis-diagonal");
-    let run = craneplan([
-        "compare".as_ref(),
-        file.as_os_str(),
-        "--format".as_ref(),
-        "json".as_ref(),
-    ] as [&std::ffi::OsStr; 4]);
+    let run = craneplan(["compare", file.to_str().unwrap(), "--format", "json"]);
     assert_eq!(run.code, Some(0), "{}", run.stderr);
     let doc = json(&run.stdout);
     let methods = doc["methods"].as_array().unwrap();
@@ -377,9 +362,10 @@ fn compare_puts_independent_per_axis_total_and_straight_side_by_side() {
 fn commands_of_one_axis_refuse_a_two_axis_file() {
     let file = example_path("two-axis-diagonal");
     for command in ["simulate", "evaluate"] {
-        let mut args = vec![command.as_ref(), file.as_os_str()];
+        let file = file.to_str().unwrap();
+        let mut args = vec![command, file];
         if command == "evaluate" {
-            args.extend(["--trajectory".as_ref(), file.as_os_str()]);
+            args.extend(["--trajectory", file]);
         }
         let run = craneplan(args);
         assert_eq!(run.code, Some(2), "{command}: {}", run.stderr);
@@ -438,4 +424,149 @@ proptest! {
         }
         prop_assert_eq!(cert.infeasible_samples, Some(total.samples - 1));
     }
+}
+
+/// A two-axis problem from `text`, which must have two axes.
+fn two_axis_text(text: &str) -> TwoAxisProblem {
+    match problem_file::parse_axes(text).expect("valid") {
+        Axes::Two(problem) => *problem,
+        Axes::One(_) => panic!("one axis"),
+    }
+}
+
+#[test]
+fn the_jerk_model_and_the_double_pendulum_hold_the_total_swing_on_two_axes() {
+    let base = std::fs::read_to_string(example_path("two-axis-diagonal")).unwrap();
+    let jerk = base.replace("[planner]", "jerk = [2.0, 1.0]\n[planner]");
+    let double = base.replace(
+        "rope_length = 1.2              # m",
+        "rope_length = 1.2\nrigging_length = 0.5\nhook_mass = 2.0\npayload_mass = 1.0",
+    );
+    for (what, text) in [("jerk", jerk), ("double", double)] {
+        let problem = two_axis_text(&text);
+        let plan = optimal_of(&problem, Method::Fast);
+        let own = alone(&problem);
+        assert!(plan.samples > own[0].max(own[1]), "{what}");
+        assert_eq!(plan.certificate.infeasible_samples, Some(plan.samples - 1));
+        assert!(
+            plan.certificate
+                .infeasibility
+                .as_ref()
+                .unwrap()
+                .farkas
+                .proven
+        );
+        // Every pendulum block's total angle, from the verified trajectories.
+        let [x, y] = [&plan.axes[0].trajectory, &plan.axes[1].trajectory];
+        let mut blocks = vec![(&x.theta, &y.theta)];
+        if let (Some(x2), Some(y2)) = (&x.theta2, &y.theta2) {
+            blocks.push((x2, y2));
+        }
+        assert_eq!(blocks.len(), if what == "double" { 2 } else { 1 });
+        for (tx, ty) in blocks {
+            let worst = tx
+                .iter()
+                .zip(ty)
+                .map(|(a, b)| a.hypot(*b))
+                .fold(0.0, f64::max);
+            assert!(worst <= 0.1 * (1.0 + 1e-6), "{what}: {worst}");
+        }
+        if what == "jerk" {
+            let jerk_y = plan.axes[1].trajectory.jerk.as_ref().unwrap();
+            assert!(jerk_y.iter().all(|j| j.abs() <= 1.0 * (1.0 + 1e-6)));
+        }
+    }
+}
+
+#[test]
+fn a_velocity_target_on_two_axes_ends_moving_with_no_swing() {
+    // The joystick of the README (l = 5 m, a <= 0.5 m/s^2, 0 to 1 m/s: 3.20 s) on x, and
+    // half that speed on y, together.
+    let problem = two_axis_text(
+        "[crane]\nrope_length = 5.0\n[target]\nvelocity = [1.0, 0.5]\n[limits]\n\
+         swing_angle = 0.1\nvelocity = 1.0\nacceleration = 0.5\n[planner]\nsample_period = 0.05\n",
+    );
+    let plan = optimal_of(&problem, Method::Fast);
+    assert_eq!(plan.samples, 64);
+    for (a, v) in [(0, 1.0), (1, 0.5)] {
+        let tr = &plan.axes[a].trajectory;
+        assert!((tr.v.last().unwrap() - v).abs() < 1e-6, "{a}");
+        assert!(tr.theta.last().unwrap().abs() < 1e-6, "{a}");
+    }
+    assert!(plan.max_total_swing <= 0.1 * (1.0 + 1e-6));
+}
+
+#[test]
+fn plot_draws_the_top_view_and_the_total_swing() {
+    let dir = tempfile::tempdir().unwrap();
+    let svg = dir.path().join("diagonal.svg");
+    let file = example_path("two-axis-diagonal");
+    let run = craneplan([
+        "plan",
+        file.to_str().unwrap(),
+        "--plot",
+        svg.to_str().unwrap(),
+    ]);
+    assert_eq!(run.code, Some(0), "{}", run.stderr);
+    let text = std::fs::read_to_string(&svg).unwrap();
+    for label in [
+        "x [m]",
+        "y [m]",
+        "total swing [deg]",
+        "v [m/s]",
+        "arrive at 8.24 s",
+    ] {
+        assert!(text.contains(label), "{label}");
+    }
+    let bad = dir.path().join("diagonal.txt");
+    let run = craneplan([
+        "plan",
+        file.to_str().unwrap(),
+        "--plot",
+        bad.to_str().unwrap(),
+    ]);
+    assert_eq!(run.code, Some(2), "{}", run.stderr);
+    assert!(!bad.exists());
+}
+
+#[test]
+fn between_samples_the_total_swing_holds_at_every_instant() {
+    let base = std::fs::read_to_string(example_path("two-axis-diagonal")).unwrap();
+    let text = base.replace("[planner]", "[planner]\nbetween_samples = true");
+    let problem = two_axis_text(&text);
+    let plan = optimal_of(&problem, Method::Fast);
+    assert_eq!(plan.certificate.infeasible_samples, Some(plan.samples - 1));
+    assert!(
+        plan.certificate
+            .infeasibility
+            .as_ref()
+            .unwrap()
+            .farkas
+            .proven
+    );
+    // The tests' own RK4 at 64 steps per sample, every step checked.
+    let (l, g, t) = (1.2, 9.8, 0.02);
+    let steps = 64;
+    let runs = [0, 1].map(|a| {
+        let mut y = [0.0; 4];
+        let mut angles = vec![0.0];
+        for &u in &plan.axes[a].inputs {
+            let f = |_t: f64, q: [f64; 4]| [q[1], u, q[3], -(g * q[2] + u) / l];
+            for _ in 0..steps {
+                y = rk4_step(f, 0.0, y, t / steps as f64);
+                angles.push(y[2]);
+            }
+        }
+        angles
+    });
+    let worst = runs[0]
+        .iter()
+        .zip(&runs[1])
+        .map(|(a, b)| a.hypot(*b))
+        .fold(0.0, f64::max);
+    assert!(worst <= 0.1 * (1.0 + 1e-6), "{worst}");
+    let reported = plan.max_total_swing_continuous.unwrap();
+    assert!(reported <= 0.1 * (1.0 + 1e-6) && (reported - worst).abs() < 1e-4);
+    let reference = optimal_of(&problem, Method::Reference);
+    assert_eq!(reference.samples, plan.samples);
 }

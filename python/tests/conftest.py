@@ -4,11 +4,28 @@ import json
 import os
 import pathlib
 import subprocess
+import tomllib
 
 import pytest
 
 ROOT = pathlib.Path(__file__).resolve().parents[2]
-EXAMPLES = sorted((ROOT / "examples").glob("*.toml"))
+
+
+def two_axes(path):
+    """Whether the problem file at `path` has two axes (a value written [x, y])."""
+    with open(path, "rb") as f:
+        tables = tomllib.load(f)
+    return any(
+        isinstance(value, list)
+        for table in ("start", "target", "limits")
+        for value in tables.get(table, {}).values()
+    )
+
+
+ALL_EXAMPLES = sorted((ROOT / "examples").glob("*.toml"))
+# The package plans one axis; two-axis files are refused (test_craneplan.py checks it).
+EXAMPLES = [p for p in ALL_EXAMPLES if not two_axes(p)]
+TWO_AXIS_EXAMPLES = [p for p in ALL_EXAMPLES if two_axes(p)]
 
 
 @pytest.fixture(scope="session")

@@ -10,7 +10,7 @@ import numpy as np
 import pytest
 
 import craneplan
-from conftest import EXAMPLES, ROOT, cli_json, without_timing
+from conftest import EXAMPLES, ROOT, TWO_AXIS_EXAMPLES, cli_json, without_timing
 
 PAPER = ROOT / "examples" / "paper-simulation.toml"
 
@@ -46,6 +46,12 @@ def test_to_dict_is_the_command_lines_json_on_every_example(cli, example):
     plan = craneplan.plan(craneplan.Problem.from_toml(example))
     assert code == (0 if plan.status == "optimal" else 1)
     assert without_timing(plan.to_dict()) == without_timing(expected)
+
+
+@pytest.mark.parametrize("example", TWO_AXIS_EXAMPLES, ids=lambda p: p.name)
+def test_a_two_axis_file_is_refused_naming_its_key(example):
+    with pytest.raises(craneplan.ProblemError, match="two-axis"):
+        craneplan.Problem.from_toml(example)
 
 
 def test_reference_method_gives_the_command_lines_answer(cli):

@@ -13,6 +13,7 @@ use craneplan::analysis::evaluate::{self, EvaluateOptions, Recording};
 use craneplan::analysis::simulate::{self, SimulationOptions};
 use craneplan::analysis::{requirement, sensitivity};
 use craneplan::crane::double_pendulum::DoublePendulum;
+use craneplan::io::plot::two_axes::{plot_two_axes, TwoAxisFigure};
 use craneplan::io::plot::{self, Figure, Sensitivity, Series, Stroke};
 use craneplan::io::report::plan_json::Answers;
 use craneplan::io::report::{
@@ -122,6 +123,26 @@ fn draw(output: &OutputArgs, figure: Option<Figure>) -> Result<(), Failure> {
     }
 }
 
+/// Writes a plan's report `text`, or, without a plan (`message` says why), says why on
+/// standard error and writes the report only as JSON (which says it too). Whether there was a
+/// plan.
+fn emit_plan(
+    file: &Path,
+    format: Format,
+    output: &OutputArgs,
+    text: &str,
+    message: Option<String>,
+) -> Result<bool, Failure> {
+    let planned = message.is_none();
+    if !planned {
+        no_plan(file, message);
+    }
+    if planned || format == Format::Json {
+        emit(text, output)?;
+    }
+    Ok(planned)
+}
+
 fn no_plan(file: &Path, message: Option<String>) {
     let msg = message.unwrap_or_else(|| "no plan".into());
     eprintln!("craneplan: {}: {msg}", file.display());
@@ -194,14 +215,10 @@ pub fn plan(
             plan_table::plan_table(&plan, &problem, answers)
         }
     };
-    let optimal = plan.optimal().is_some();
-    if !optimal {
-        no_plan(file, plan.message());
-        if format != Format::Json {
-            return Ok(exit(false));
-        }
+    let optimal = emit_plan(file, format, output, &text, plan.message())?;
+    if !optimal && format != Format::Json {
+        return Ok(exit(false));
     }
-    emit(&text, output)?;
     let met = requirement.as_ref().is_none_or(|r| r.met);
     if let (Some(r), false) = (&requirement, met) {
         let verdict = match r.proven {
@@ -226,34 +243,53 @@ fn plan_two_axes(
     output: &OutputArgs,
     args: &PlanningArgs,
 ) -> Outcome {
-    let refused = [
-        (with_sensitivity, "--sensitivity"),
-        (output.plot.is_some(), "--plot"),
-    ];
-    if let Some((_, option)) = refused.iter().find(|(used, _)| *used) {
+    if with_sensitivity {
         return Err(Error::invalid_option(
-            option,
+            "--sensitivity",
             file.display(),
             "is not available for two-axis problems yet",
         )
         .into());
     }
+    check_outputs(output)?;
     let settings = settings(args)?;
     let plan = craneplan::plan_two_axes(problem, &settings)?;
+    match (&output.plot, plan.optimal(), plan.arrival_time()) {
+        (Some(path), Some(optimal), Some(t)) => {
+            let [x, y] = &problem.axes;
+            let title = format!(
+                "{}: both axes arrive at {} s (swing limit {}, path {})",
+                file.display(),
+                approx(t),
+                problem.swing_limit.name(),
+                problem.path.name()
+            );
+            let figure = TwoAxisFigure {
+                title: &title,
+                trajectories: [&optimal.axes[0].trajectory, &optimal.axes[1].trajectory],
+                rope_length: x.crane.rope_length,
+                swing_limit: x.limits.swing_angle,
+                velocity_limits: [x.limits.velocity, y.limits.velocity],
+                acceleration_limits: [x.limits.acceleration, y.limits.acceleration],
+                target: x.target.position.zip(y.target.position),
+            };
+            plot_two_axes(path, &figure)?;
+        }
+        (Some(_), _, _) => draw(output, None)?,
+        (None, _, _) => {}
+    }
     let text = match (format, plan.optimal()) {
         (Format::Json, _) => two_axes::two_axis_json(&plan, problem),
         (Format::Csv, Some(optimal)) => two_axes::two_axis_csv(optimal),
         (Format::Table, _) | (Format::Csv, None) => two_axes::two_axis_table(&plan, problem),
     };
-    let optimal = plan.optimal().is_some();
-    if !optimal {
-        no_plan(file, plan.message());
-        if format != Format::Json {
-            return Ok(exit(false));
-        }
-    }
-    emit(&text, output)?;
-    Ok(exit(optimal))
+    Ok(exit(emit_plan(
+        file,
+        format,
+        output,
+        &text,
+        plan.message(),
+    )?))
 }
 
 /// `craneplan compare` on a two-axis problem.

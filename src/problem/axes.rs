@@ -187,10 +187,6 @@ impl TwoAxisProblem {
                 ));
             }
         }
-        let mode = match self.path {
-            PathShape::Straight => "planner.path = \"straight\"",
-            PathShape::Free => "planner.swing_limit = \"total\"",
-        };
         let moving = self.axes.iter().any(|a| {
             let s = &a.start;
             s.velocity != 0.0
@@ -198,26 +194,59 @@ impl TwoAxisProblem {
                 || s.swing_rate != 0.0
                 || s.acceleration != 0.0
         });
+        // (refused, the key, its value, what it is not supported with)
         let unsupported = match self.path {
-            PathShape::Free => vec![(
-                x.planner.between_samples,
-                "planner.between_samples = true (use planner.swing_limit = \"per_axis\")",
-            )],
-            PathShape::Straight => vec![
-                (x.target.is_velocity(), "a velocity target (no end point)"),
-                (x.crane.is_double(), "the double pendulum"),
-                (x.hoists(), "[[hoist]]"),
-                (
-                    moving,
-                    "a start that moves or swings (start at rest with no swing)",
-                ),
-            ],
+            PathShape::Free => {
+                let between = x.planner.between_samples && self.swing_limit == SwingLimit::Total;
+                let with = "planner.swing_limit = \"total\"";
+                vec![
+                    (
+                        between && x.hoists(),
+                        "planner.between_samples",
+                        "true",
+                        format!("{with} and [[hoist]]"),
+                    ),
+                    (
+                        between && x.crane.is_double(),
+                        "planner.between_samples",
+                        "true",
+                        format!("{with} on the double pendulum"),
+                    ),
+                ]
+            }
+            PathShape::Straight => {
+                let with = |what: &str| format!("planner.path = \"straight\" and {what}");
+                vec![
+                    (
+                        x.target.is_velocity(),
+                        "target.velocity",
+                        "[x, y]",
+                        with("no end point"),
+                    ),
+                    (
+                        x.crane.is_double(),
+                        "crane.rigging_length",
+                        "(set)",
+                        with("the double pendulum"),
+                    ),
+                    (x.hoists(), "hoist", "[[hoist]]", with("hoisting")),
+                    (
+                        moving,
+                        "start",
+                        "(moving or swinging)",
+                        with("a start that is not at rest with no swing"),
+                    ),
+                ]
+            }
         };
-        if let Some((_, what)) = unsupported.iter().find(|(used, _)| *used) {
+        if let Some((_, key, value, what)) = unsupported.iter().find(|u| u.0) {
             return Err(Error::invalid(
-                "planner",
-                mode,
-                format!("does not support {what} yet"),
+                key,
+                value,
+                format!(
+                    "is not supported with {what} yet (planner.swing_limit = \"per_axis\" and \
+                     planner.path = \"free\" support it)"
+                ),
             ));
         }
         if self.path == PathShape::Straight {

@@ -12,7 +12,7 @@
 //! `solves` (the joint LPs); an optimal plan adds `samples`, `arrival_time`,
 //! `alone_samples` (each axis's own minimum, `[x, y]`), `infeasible_samples` (`samples − 1`),
 //! `proven_by` (`joint`, `line` or `{"axis": 0|1}`: whose certificate), `max_total_swing` (rad), `max_path_deviation` (m,
-//! straight paths), `certificate` (the checked Farkas certificate at `infeasible_samples`:
+//! straight paths), `max_total_swing_continuous` (rad, for all t with `between_samples`), `certificate` (the checked Farkas certificate at `infeasible_samples`:
 //! `limit_shortfall`, `farkas`, `sign_only`), `verification` (`x`, `y`: each axis's extremes
 //! as re-simulated) and `trajectory`; no plan adds `message`, and `axis` (`x` or `y`) when
 //! one axis alone has none.
@@ -113,6 +113,10 @@ fn document(plan: &TwoAxisPlan, problem: &TwoAxisProblem) -> Value {
             );
             put("max_total_swing", json!(o.max_total_swing));
             put("max_path_deviation", json!(o.max_path_deviation));
+            put(
+                "max_total_swing_continuous",
+                json!(o.max_total_swing_continuous),
+            );
             put("certificate", json!(cert.infeasibility));
             put(
                 "verification",
@@ -187,6 +191,13 @@ pub fn two_axis_table(plan: &TwoAxisPlan, problem: &TwoAxisProblem) -> String {
             deg(o.max_total_swing)
         ),
     ];
+    if let Some(c) = o.max_total_swing_continuous {
+        lines.push(format!(
+            "  between samples   max total swing {} rad ({} deg)",
+            fixed(c, 5),
+            deg(c)
+        ));
+    }
     if let Some(d) = o.max_path_deviation {
         lines.push(format!(
             "  straight path     the payload within {} m of the line",

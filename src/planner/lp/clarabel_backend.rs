@@ -88,24 +88,25 @@ impl LpBackend for ClarabelBackend {
     }
 }
 
-/// `‖(c_0 z_{i_0}, c_1 z_{i_1})‖ ≤ bound`: a second-order cone on two variables, relaxed in
-/// the margin program as a limit row is, to `≤ bound (1 + t)`.
-#[derive(Debug, Clone, Copy, PartialEq)]
+/// `‖(f_0(z), f_1(z))‖ ≤ bound` for two affine forms `f_j(z) = Σ_i c_ji z_i + d_j`: a
+/// second-order cone, relaxed in the margin program as a limit row is, to
+/// `≤ bound (1 + t)`.
+#[derive(Debug, Clone, PartialEq)]
 pub struct NormBound {
-    /// The variables `i_0`, `i_1`.
-    pub columns: [usize; 2],
-    /// Their coefficients `c_0`, `c_1`.
-    pub coefficients: [f64; 2],
+    /// Each form's terms `(i, c_ji)`.
+    pub terms: [Vec<(usize, f64)>; 2],
+    /// Each form's constant `d_j`.
+    pub constants: [f64; 2],
     /// The bound.
     pub bound: f64,
 }
 
 impl ClarabelBackend {
     /// The margin program of `lp` with the norm bounds `norms` as well, each a second-order
-    /// cone `(bound σ, c_0 z_{i_0}, c_1 z_{i_1}) ∈ K_SOC` after the inequality rows; the
-    /// answer and each norm bound's dual `(y_0, y_1, y_2) ∈ K_SOC`. Every feasible `z`
-    /// then obeys `−(y_1 c_0 z_{i_0} + y_2 c_1 z_{i_1}) ≤ ‖(y_1, y_2)‖ bound` (Cauchy–Schwarz):
-    /// a linear row with which the duals make a Farkas certificate of an LP.
+    /// cone `(bound σ, f_0(z), f_1(z)) ∈ K_SOC` after the inequality rows; the answer and
+    /// each norm bound's dual `(y_0, y_1, y_2) ∈ K_SOC`. Every feasible `z` then obeys
+    /// `−(y_1 f_0(z) + y_2 f_1(z)) ≤ ‖(y_1, y_2)‖ bound` (Cauchy–Schwarz): a linear row with
+    /// which the duals make a Farkas certificate of an LP.
     pub fn solve_with_norms(
         &self,
         lp: &FeasibilityLp,
@@ -120,11 +121,12 @@ impl ClarabelBackend {
         let t_column = lp.relaxation_weights.iter().enumerate();
         let norm_entries = norms.iter().enumerate().flat_map(|(k, norm)| {
             let row = m_eq + m_le + 3 * k;
-            [
-                (row, n, -norm.bound),
-                (row + 1, norm.columns[0], -norm.coefficients[0]),
-                (row + 2, norm.columns[1], -norm.coefficients[1]),
-            ]
+            let forms = (0..2).flat_map(move |j| {
+                norm.terms[j]
+                    .iter()
+                    .map(move |&(i, c)| (row + 1 + j, i, -c))
+            });
+            std::iter::once((row, n, -norm.bound)).chain(forms)
         });
         let entries = eq_entries
             .map(|((&r, &c), &v)| (r, c, v))
@@ -153,7 +155,11 @@ impl ClarabelBackend {
             .iter()
             .copied()
             .chain(le_rhs)
-            .chain(std::iter::repeat_n(0.0, 3 * norms.len()))
+            .chain(
+                norms
+                    .iter()
+                    .flat_map(|norm| [0.0, norm.constants[0], norm.constants[1]]),
+            )
             .collect();
         let p = CscMatrix::zeros((n + 1, n + 1));
         let mut c = vec![0.0; n + 1];

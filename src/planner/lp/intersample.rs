@@ -298,6 +298,32 @@ impl HorizonLp {
         }
     }
 
+    /// Component `c` of `G q_k + H u_k` as an affine form of the LP's variables: its terms
+    /// and its constant (in the component's unit, not scaled).
+    pub fn state_at(
+        &self,
+        problem: &Problem,
+        k: usize,
+        g: &DMatrix<f64>,
+        h: &DVector<f64>,
+        c: usize,
+    ) -> (Vec<(usize, f64)>, f64) {
+        let base = if k == 0 {
+            start_state(problem)
+        } else {
+            origin_state(problem)
+        };
+        let s = &self.state_scale;
+        let mut terms = Vec::with_capacity(self.state_dim + 1);
+        for j in 0..self.state_dim {
+            if let Some(col) = self.state_index(k, j) {
+                terms.push((col, g[(c, j)] * s[j]));
+            }
+        }
+        terms.push((self.input_index(k), h[c] * self.input_scale));
+        (terms, (g.row(c) * &base)[0])
+    }
+
     /// `|Σ terms + constant| ≤ bound`, as two rows relaxed by `t · bound`.
     fn add_two_sided(&mut self, terms: &[(usize, f64)], constant: f64, bound: f64) {
         if let [(col, coef)] = terms {

@@ -6,7 +6,12 @@
 //! implies them), and the total swing `√(θ_x,k² + θ_y,k²) ≤ θ_max` at every sample
 //! `k = 1 … N−1` and for every pendulum block is a second-order cone ([`NormBound`]), which
 //! Clarabel solves as one. Its margin program relaxes the cones as the rows are,
-//! `‖θ_k‖ ≤ θ_max (1 + t)`.
+//! `‖θ_k‖ ≤ θ_max (1 + t)`. With `planner.between_samples` each axis has its own check
+//! points and rows ([`Intersample`]), and the total swing a cone at every check point of
+//! its own, on the affine forms `θ(t_k + τ) = G(τ) q_k + H(τ) u_k`. For the peak
+//! `M = ‖θ(t*)‖` and its direction `n`, `f = n · θ` peaks at `t*` too, with
+//! `f'' = −w² f − n · a / l` and `|n · a| ≤ ‖(a_x,max, a_y,max)‖`: the one-axis argument of
+//! [`Intersample`] with that acceleration bound gives the bound at the check points.
 //!
 //! **The certificate is an LP's.** When `t* > 0`, the cone duals `(y_0, y_1, y_2)_k` give each
 //! sample a direction `d_k = −(y_1, y_2)/‖(y_1, y_2)‖` and the tangent row
@@ -30,6 +35,7 @@ use crate::planner::lp::binding::{Binding, RowLimit};
 use crate::planner::lp::certificate;
 use crate::planner::lp::clarabel_backend::NormBound;
 use crate::planner::lp::formulation::{start_state, target_state, Dynamics};
+use crate::planner::lp::intersample::Intersample;
 use crate::planner::lp::landing::land;
 use crate::planner::lp::{
     ClarabelBackend, FarkasCertificate, FeasibilityLp, HorizonLp, LpAnswer, LpBackend, SparseRows,
@@ -65,9 +71,39 @@ fn append_rows(into: &mut SparseRows, from: &SparseRows, shift: usize) {
     }
 }
 
+/// What the program of one problem needs at every horizon: the axes' own check points
+/// between samples, and the total swing's.
+struct Checks {
+    /// Each axis's ([`Intersample`]), for its own rows.
+    axes: [Intersample; 2],
+    /// The total swing's: the check points of the first axis's model with the bound that
+    /// the norm of both axes' accelerations leaves ([`total_checks`]).
+    total: Intersample,
+}
+
+/// The total swing's check points between samples. For the peak `M = ‖θ(t*)‖` and its
+/// direction `n`, `f = n · θ` peaks at `t*` too, and `f'' = −w² f − n · a / l` with
+/// `|n · a| ≤ ‖(a_x,max, a_y,max)‖`: the one-axis argument of [`Intersample`] with that
+/// acceleration bound, so the first axis's check points for a copy of it whose acceleration
+/// limit is the norm give the bound on `‖θ‖` at the check points.
+fn total_checks(problem: &TwoAxisProblem) -> Intersample {
+    let [x, y] = &problem.axes;
+    let mut norm = x.clone();
+    norm.limits.acceleration = x.limits.acceleration.hypot(y.limits.acceleration);
+    Intersample::new(&norm, &linear_model(&norm))
+}
+
 impl JointProgram {
-    fn build(problem: &TwoAxisProblem, dynamics: Dynamics, horizon: usize) -> Self {
-        let axes = [0, 1].map(|a| HorizonLp::build_with(&problem.axes[a], dynamics, horizon, None));
+    fn build(
+        problem: &TwoAxisProblem,
+        dynamics: Dynamics,
+        horizon: usize,
+        checks: Option<&Checks>,
+    ) -> Self {
+        let axes = [0, 1].map(|a| {
+            let own = checks.map(|c| &c.axes[a]);
+            HorizonLp::build_with(&problem.axes[a], dynamics, horizon, own)
+        });
         let offset = axes[0].lp.num_vars;
         let mut lp = FeasibilityLp {
             num_vars: offset + axes[1].lp.num_vars,
@@ -87,14 +123,40 @@ impl JointProgram {
         for k in 1..horizon {
             for b in 0..layout.blocks {
                 let i = layout.swing(b);
-                if let (Some(cx), Some(cy)) = (axes[0].state_index(k, i), axes[1].state_index(k, i))
-                {
+                let columns = [axes[0].state_index(k, i), axes[1].state_index(k, i)];
+                if let [Some(cx), Some(cy)] = columns {
                     norms.push(NormBound {
-                        columns: [cx, cy + offset],
-                        coefficients: [axes[0].state_scale[i], axes[1].state_scale[i]],
+                        terms: [
+                            vec![(cx, axes[0].state_scale[i])],
+                            vec![(cy + offset, axes[1].state_scale[i])],
+                        ],
+                        constants: [0.0, 0.0],
                         bound: limit,
                     });
                     norm_samples.push(k);
+                }
+            }
+        }
+        if let Some(checks) = checks {
+            let total = &checks.total;
+            for k in 0..horizon {
+                for point in total.points_of(k) {
+                    for b in 0..layout.blocks {
+                        let i = layout.swing(b);
+                        let forms = [0, 1].map(|a| {
+                            let form = axes[a].state_at(&problem.axes[a], k, &point.g, &point.h, i);
+                            let shift = a * offset;
+                            let terms = form.0.into_iter().map(|(c, v)| (c + shift, v)).collect();
+                            (terms, form.1)
+                        });
+                        let [(tx, dx), (ty, dy)] = forms;
+                        norms.push(NormBound {
+                            terms: [tx, ty],
+                            constants: [dx, dy],
+                            bound: total.swing_bound,
+                        });
+                        norm_samples.push(k);
+                    }
                 }
             }
         }
@@ -128,11 +190,14 @@ impl JointProgram {
             if !(weight > 0.0 && weight.is_finite()) {
                 continue;
             }
-            let row = lp.inequalities.push_row(norm.bound);
-            for j in 0..2 {
-                let d = -y[j + 1] / weight;
-                lp.inequalities
-                    .add(row, norm.columns[j], d * norm.coefficients[j]);
+            // d · f(z) ≤ bound, the constants moved to the right-hand side.
+            let d = [-y[1] / weight, -y[2] / weight];
+            let rhs = norm.bound - d[0] * norm.constants[0] - d[1] * norm.constants[1];
+            let row = lp.inequalities.push_row(rhs);
+            for (terms, d) in norm.terms.iter().zip(d) {
+                for &(i, c) in terms {
+                    lp.inequalities.add(row, i, d * c);
+                }
             }
             lp.relaxation_weights.push(norm.bound);
             y_le.push(weight);
@@ -166,6 +231,52 @@ pub struct Coupled {
     /// `max_k |n̂ · (p_k − p_0)|`, the payload's distance from the line of a straight path
     /// (m); `None` for a free path.
     pub max_path_deviation: Option<f64>,
+    /// The largest total swing for all `t`, with `planner.between_samples` (rad; see
+    /// [`continuous_total_swing`]).
+    pub max_total_swing_continuous: Option<f64>,
+}
+
+/// The largest total swing between samples of `trajectories` on a fixed rope: each interval
+/// re-simulated from its sample by the closed form ([`crate::crane::closed_form::advance`],
+/// the verification's, not the LP's) at `G` points, with `G` such that the curvature bound
+/// `F = w² θ_max + ‖(a_x,max, a_y,max)‖ / l` leaves at most `F h² / 8 ≤ θ_max ε / 10`
+/// between them (`ε` = [`LIMIT_TOLERANCE`]), so that a limit held at the points within `ε/2`
+/// holds everywhere within `ε`. Returns the largest value at the points and its time (s).
+pub fn continuous_total_swing(
+    problem: &TwoAxisProblem,
+    trajectories: [&Trajectory; 2],
+) -> (f64, f64) {
+    use crate::crane::closed_form::{advance, CraneState};
+    let [x, y] = &problem.axes;
+    let (l, g, t) = (
+        x.crane.rope_length,
+        x.crane.gravity,
+        x.planner.sample_period,
+    );
+    let limit = x.limits.swing_angle;
+    let curvature = g / l * limit + x.limits.acceleration.hypot(y.limits.acceleration) / l;
+    let h_max = (0.8 * limit * LIMIT_TOLERANCE / curvature).sqrt();
+    let points = (t / h_max).ceil().clamp(1.0, 4096.0) as usize;
+    let state = |tr: &Trajectory, k: usize| CraneState {
+        x: tr.x[k],
+        v: tr.v[k],
+        theta: tr.theta[k],
+        omega: tr.omega[k],
+        a: tr.a[k],
+    };
+    let jerk = |tr: &Trajectory, k: usize| tr.jerk.as_ref().map_or(0.0, |j| j[k]);
+    let mut worst = (0.0, 0.0);
+    for k in 0..trajectories[0].t.len().saturating_sub(1) {
+        for j in 1..points {
+            let tau = t * j as f64 / points as f64;
+            let [ax, ay] = trajectories.map(|tr| advance(state(tr, k), jerk(tr, k), tau, l, g));
+            let total = ax.theta.hypot(ay.theta);
+            if total > worst.0 {
+                worst = (total, trajectories[0].t[k] + tau);
+            }
+        }
+    }
+    worst
 }
 
 /// Measures the coupling on the re-simulated `trajectories` of `problem`'s axes and checks
@@ -197,6 +308,24 @@ pub fn check_coupling(
             }
         }
     }
+    let between = problem.swing_limit == SwingLimit::Total
+        && problem.axes[0].planner.between_samples
+        && x.theta2.is_none()
+        && x.rope_length.is_none();
+    let continuous = between.then(|| continuous_total_swing(problem, trajectories));
+    let max_total_swing_continuous = continuous.map(|(worst, _)| worst);
+    if let Some((worst, time)) = continuous {
+        if worst > limit * (1.0 + LIMIT_TOLERANCE / 2.0) {
+            return Err(VerificationFailure::Limit {
+                limit: Limit::Swing,
+                time,
+                value: worst,
+                bound: limit,
+                between_samples: true,
+                nonlinear: false,
+            });
+        }
+    }
     let max_path_deviation = match problem.path {
         PathShape::Free => None,
         PathShape::Straight => {
@@ -221,6 +350,7 @@ pub fn check_coupling(
     Ok(Coupled {
         max_total_swing,
         max_path_deviation,
+        max_total_swing_continuous,
     })
 }
 
@@ -249,6 +379,8 @@ pub(crate) struct JointOracle<'a> {
     work: &'a Work<'a>,
     model: DiscreteModel,
     stages: Option<StageMaps>,
+    /// With `planner.between_samples`.
+    checks: Option<Checks>,
 }
 
 impl<'a> JointOracle<'a> {
@@ -259,12 +391,20 @@ impl<'a> JointOracle<'a> {
         work: &'a Work<'a>,
     ) -> Self {
         let x = &problem.axes[0];
+        let checks = x.planner.between_samples.then(|| Checks {
+            axes: [0, 1].map(|a| {
+                let axis = &problem.axes[a];
+                Intersample::new(axis, &linear_model(axis))
+            }),
+            total: total_checks(problem),
+        });
         JointOracle {
             problem,
             backends,
             work,
             model: zero_order_hold(&linear_model(x), x.planner.sample_period),
             stages: x.hoists().then(|| StageMaps::of(x)),
+            checks,
         }
     }
 
@@ -278,7 +418,8 @@ impl<'a> JointOracle<'a> {
     /// Decides horizon `samples ≥ 1`.
     pub fn probe(&self, samples: usize) -> Result<JointProbe, SearchFailure> {
         let fail = |cause| SearchFailure { samples, cause };
-        let joint = JointProgram::build(self.problem, self.dynamics(), samples);
+        let joint =
+            JointProgram::build(self.problem, self.dynamics(), samples, self.checks.as_ref());
         let size = joint.lp.nonzeros() + 3 * joint.norms.len();
         self.work.may_build(size).map_err(fail)?;
         let mut attempts = Vec::new();

@@ -99,6 +99,8 @@ pub struct TwoAxisOptimal {
     pub max_total_swing: f64,
     /// The payload's largest distance from the line of a straight path (m).
     pub max_path_deviation: Option<f64>,
+    /// The largest total swing for all `t` with `planner.between_samples` (rad).
+    pub max_total_swing_continuous: Option<f64>,
 }
 
 /// One axis of a two-axis plan.
@@ -332,6 +334,7 @@ fn optimal_of(
         certificate,
         max_total_swing: coupled.max_total_swing,
         max_path_deviation: coupled.max_path_deviation,
+        max_total_swing_continuous: coupled.max_total_swing_continuous,
     })
 }
 

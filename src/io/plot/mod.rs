@@ -24,6 +24,8 @@
 //! the `ttf-noto-sans` crate. Like every output of craneplan, the file appears whole or not at
 //! all: it is rendered beside its target under a temporary name, then renamed.
 
+pub mod two_axes;
+
 use crate::crane::trajectory::Trajectory;
 use crate::error::Error;
 use crate::io::write::{write_atomic, write_atomic_with};

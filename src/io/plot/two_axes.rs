@@ -1,0 +1,275 @@
+//! The figure of a two-axis plan: a top view of the paths (`y [m]` against `x [m]`: the
+//! payload's, linearized `(x + l θ_x, y + l θ_y)`, and the trolley's, with the target
+//! dotted), then over time the total swing `√(θ_x² + θ_y²)` in degrees with its limit, and
+//! each axis's velocity and acceleration with its own limits (dashed, in its colour). Format,
+//! fonts and whole-or-nothing writing are [`super::plot`]'s.
+
+use super::{
+    colour, extent, house_style, output_error, padded, register_font, staircase, Format,
+    AXIS_HEIGHT, DASH, DASH_GAP, DOT, FONT, HEADER_HEIGHT, LABEL_SIZE, LEGEND_SIZE, LIMIT_COLOR,
+    LINE_WIDTH, PANEL_GAP, PANEL_HEIGHT, RIGHT_MARGIN, TITLE_HEIGHT, TITLE_SIZE, WIDTH,
+    Y_LABEL_AREA,
+};
+use crate::crane::trajectory::Trajectory;
+use crate::error::Error;
+use crate::io::write::{write_atomic, write_atomic_with};
+use plotters::coord::Shift;
+use plotters::prelude::*;
+use plotters::style::text_anchor::{HPos, Pos, VPos};
+use std::path::Path;
+
+/// What a two-axis figure shows.
+#[derive(Debug, Clone, Copy)]
+pub struct TwoAxisFigure<'a> {
+    /// The title line.
+    pub title: &'a str,
+    /// The x axis's and the y axis's trajectories (same times).
+    pub trajectories: [&'a Trajectory; 2],
+    /// The rope length (m) for the payload's position; with hoisting each sample's.
+    pub rope_length: f64,
+    /// The swing limit (rad).
+    pub swing_limit: f64,
+    /// Each axis's velocity and acceleration limits, `[x, y]`.
+    pub velocity_limits: [f64; 2],
+    /// Each axis's acceleration limits.
+    pub acceleration_limits: [f64; 2],
+    /// The target `(x, y)` (m), for a position target.
+    pub target: Option<(f64, f64)>,
+}
+
+/// Height of the top view.
+const TOP_VIEW_HEIGHT: u32 = 2 * PANEL_HEIGHT;
+
+/// The figure's size: the header, the top view, three time panels and their axis.
+pub fn image_size() -> (u32, u32) {
+    let height = HEADER_HEIGHT + TOP_VIEW_HEIGHT + AXIS_HEIGHT + 3 * PANEL_HEIGHT + AXIS_HEIGHT;
+    (WIDTH, height)
+}
+
+/// Draws `figure` to `path` (`.svg` or `.png`), whole or not at all.
+pub fn plot_two_axes(path: &Path, figure: &TwoAxisFigure) -> Result<(), Error> {
+    let format = Format::of(path)?;
+    register_font().map_err(|e| output_error(path, e))?;
+    let size = image_size();
+    match format {
+        Format::Svg => {
+            let mut svg = String::new();
+            {
+                let root = SVGBackend::with_string(&mut svg, size).into_drawing_area();
+                draw(&root, figure).map_err(|e| output_error(path, e))?;
+                root.present()
+                    .map_err(|e| output_error(path, e.to_string()))?;
+            }
+            write_atomic(path, &svg)
+        }
+        Format::Png => write_atomic_with(path, ".png", |tmp| {
+            let root = BitMapBackend::new(tmp, size).into_drawing_area();
+            draw(&root, figure).map_err(|e| output_error(path, e))?;
+            root.present()
+                .map_err(|e| output_error(path, e.to_string()))
+        }),
+    }
+}
+
+type DrawResult<DB> = Result<(), DrawingAreaErrorKind<<DB as DrawingBackend>::ErrorType>>;
+
+fn draw<DB: DrawingBackend>(
+    root: &DrawingArea<DB, Shift>,
+    f: &TwoAxisFigure,
+) -> Result<(), String> {
+    let e = |e: DrawingAreaErrorKind<DB::ErrorType>| e.to_string();
+    root.fill(&WHITE).map_err(e)?;
+    let (header, body) = root.split_vertically(HEADER_HEIGHT);
+    let (title, legend) = header.split_vertically(TITLE_HEIGHT);
+    let style =
+        TextStyle::from((FONT, TITLE_SIZE).into_font()).pos(Pos::new(HPos::Left, VPos::Center));
+    let left = Y_LABEL_AREA as i32 + 4;
+    title
+        .draw(&Text::new(
+            f.title.to_string(),
+            (left, TITLE_HEIGHT as i32 / 2 + 4),
+            &style,
+        ))
+        .map_err(e)?;
+    draw_legend(&legend).map_err(e)?;
+    let (top, time) = body.split_vertically(TOP_VIEW_HEIGHT + AXIS_HEIGHT);
+    draw_top_view(&top, f).map_err(e)?;
+    let [x, y] = f.trajectories;
+    let t = &x.t;
+    let total: Vec<(f64, f64)> = t
+        .iter()
+        .zip(x.theta.iter().zip(&y.theta))
+        .map(|(&t, (a, b))| (t, a.hypot(*b).to_degrees()))
+        .collect();
+    let (swing, rest) = time.split_vertically(PANEL_HEIGHT);
+    let limit = f.swing_limit.to_degrees();
+    draw_time_panel(
+        &swing,
+        "total swing [deg]",
+        &[(total, 2)],
+        &[(limit, LIMIT_COLOR)],
+        false,
+    )
+    .map_err(e)?;
+    let (velocity, acceleration) = rest.split_vertically(PANEL_HEIGHT);
+    let lines = |tr: &Trajectory| t.iter().copied().zip(tr.v.iter().copied()).collect();
+    draw_time_panel(
+        &velocity,
+        "v [m/s]",
+        &[(lines(x), 0), (lines(y), 1)],
+        &[
+            (f.velocity_limits[0], colour(0)),
+            (f.velocity_limits[1], colour(1)),
+        ],
+        false,
+    )
+    .map_err(e)?;
+    let held = |tr: &Trajectory| match tr.jerk {
+        // The jerk model's acceleration is a state: straight lines between samples.
+        Some(_) => t.iter().copied().zip(tr.a.iter().copied()).collect(),
+        None => staircase(t, &tr.a),
+    };
+    draw_time_panel(
+        &acceleration,
+        "a [m/s^2]",
+        &[(held(x), 0), (held(y), 1)],
+        &[
+            (f.acceleration_limits[0], colour(0)),
+            (f.acceleration_limits[1], colour(1)),
+        ],
+        true,
+    )
+    .map_err(e)?;
+    Ok(())
+}
+
+fn draw_legend<DB: DrawingBackend>(area: &DrawingArea<DB, Shift>) -> DrawResult<DB> {
+    let style =
+        TextStyle::from((FONT, LEGEND_SIZE).into_font()).pos(Pos::new(HPos::Left, VPos::Center));
+    let entries = [
+        ("x axis (bridge)", colour(0)),
+        ("y axis (trolley)", colour(1)),
+        ("payload (top view), total swing", colour(2)),
+        ("trolley (top view)", colour(9)),
+    ];
+    let (mut x, y) = (
+        Y_LABEL_AREA as i32 + 4,
+        (HEADER_HEIGHT - TITLE_HEIGHT) as i32 / 2,
+    );
+    for (name, c) in entries {
+        area.draw(&PathElement::new(
+            vec![(x, y), (x + 34, y)],
+            c.stroke_width(LINE_WIDTH + 1),
+        ))?;
+        area.draw(&Text::new(name.to_string(), (x + 40, y), &style))?;
+        let (w, _) = area.estimate_text_size(name, &style)?;
+        x += 40 + (1.1 * w as f64) as i32 + 24;
+    }
+    Ok(())
+}
+
+fn draw_top_view<DB: DrawingBackend>(
+    area: &DrawingArea<DB, Shift>,
+    f: &TwoAxisFigure,
+) -> DrawResult<DB> {
+    let [x, y] = f.trajectories;
+    let length = |k: usize| x.rope_length.as_ref().map_or(f.rope_length, |l| l[k]);
+    let trolley: Vec<(f64, f64)> = x.x.iter().copied().zip(y.x.iter().copied()).collect();
+    let payload: Vec<(f64, f64)> = (0..x.x.len())
+        .map(|k| {
+            (
+                x.x[k] + length(k) * x.theta[k],
+                y.x[k] + length(k) * y.theta[k],
+            )
+        })
+        .collect();
+    let points = || trolley.iter().chain(&payload).copied();
+    let xs = extent(points().map(|p| p.0)).unwrap_or((0.0, 1.0));
+    let ys = extent(points().map(|p| p.1)).unwrap_or((0.0, 1.0));
+    let (x0, x1) = padded(xs, 0.05);
+    let (y0, y1) = padded(ys, 0.08);
+    let mut chart = ChartBuilder::on(area)
+        .margin_top(PANEL_GAP)
+        .margin_bottom(PANEL_GAP / 2)
+        .margin_right(RIGHT_MARGIN)
+        .x_label_area_size(AXIS_HEIGHT)
+        .y_label_area_size(Y_LABEL_AREA)
+        .build_cartesian_2d(x0..x1, y0..y1)?;
+    let mut mesh = chart.configure_mesh();
+    house_style(&mut mesh)
+        .x_desc("x [m]")
+        .y_desc("y [m]")
+        .draw()?;
+    chart.draw_series(LineSeries::new(trolley, colour(9).stroke_width(LINE_WIDTH)))?;
+    chart.draw_series(LineSeries::new(payload, colour(2).stroke_width(LINE_WIDTH)))?;
+    if let Some((tx, ty)) = f.target {
+        for line in [vec![(x0, ty), (x1, ty)], vec![(tx, y0), (tx, y1)]] {
+            chart.draw_series(DashedLineSeries::new(
+                line,
+                DOT,
+                DOT,
+                LIMIT_COLOR.stroke_width(1),
+            ))?;
+        }
+    }
+    Ok(())
+}
+
+/// A panel over time of `curves` (points, colour index), with `±limit` dashed in its colour
+/// for each of `limits`.
+fn draw_time_panel<DB: DrawingBackend>(
+    area: &DrawingArea<DB, Shift>,
+    label: &str,
+    curves: &[(Vec<(f64, f64)>, usize)],
+    limits: &[(f64, RGBColor)],
+    last: bool,
+) -> DrawResult<DB> {
+    let times = extent(curves.iter().flat_map(|(c, _)| c.iter().map(|p| p.0)));
+    let (t0, t1) = match times {
+        Some((lo, hi)) if hi > lo => (lo, hi),
+        Some((lo, _)) => (lo, lo + 1.0),
+        None => (0.0, 1.0),
+    };
+    let values = curves
+        .iter()
+        .flat_map(|(c, _)| c.iter().map(|p| p.1))
+        .chain(limits.iter().flat_map(|(l, _)| [*l, -*l]));
+    let nonnegative = label.starts_with("total");
+    let (lo, hi) = extent(values).unwrap_or((-1.0, 1.0));
+    let (y0, y1) = padded((if nonnegative { 0.0 } else { lo }, hi), 0.08);
+    let mut chart = ChartBuilder::on(area)
+        .margin_top(PANEL_GAP / 2)
+        .margin_bottom(PANEL_GAP / 2)
+        .margin_right(RIGHT_MARGIN)
+        .x_label_area_size(if last { AXIS_HEIGHT } else { 0 })
+        .y_label_area_size(Y_LABEL_AREA)
+        .build_cartesian_2d(t0..t1, if nonnegative { 0.0 } else { y0 }..y1)?;
+    let mut mesh = chart.configure_mesh();
+    house_style(&mut mesh).y_desc(label);
+    if last {
+        mesh.x_desc("time [s]");
+    }
+    mesh.label_style((FONT, LABEL_SIZE).into_font()).draw()?;
+    for &(limit, c) in limits {
+        let levels: &[f64] = if nonnegative {
+            &[limit]
+        } else {
+            &[limit, -limit]
+        };
+        for &level in levels {
+            chart.draw_series(DashedLineSeries::new(
+                vec![(t0, level), (t1, level)],
+                DASH,
+                DASH_GAP,
+                c.mix(0.7).stroke_width(LINE_WIDTH),
+            ))?;
+        }
+    }
+    for (curve, index) in curves {
+        chart.draw_series(LineSeries::new(
+            curve.iter().copied(),
+            colour(*index).stroke_width(LINE_WIDTH),
+        ))?;
+    }
+    Ok(())
+}
