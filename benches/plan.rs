@@ -2,9 +2,11 @@
 //! against the straightforward one (Clarabel on every LP, plain bisection) in the same run.
 //! Also the double pendulum against the single pendulum of the same rope, and hoisting
 //! against the same move on a fixed rope, and robust plans (`[robust]`) against the nominal
-//! plan, with the exchange method's own lengths and with 5 and 9 model lengths given.
-//! Run: `cargo bench --bench plan` (`-- double-pendulum`, `-- hoisting` or `-- robust` for that
-//! group alone).
+//! plan, with the exchange method's own lengths and with 5 and 9 model lengths given; and the
+//! two-axis diagonal (`examples/two-axis-diagonal.toml`) in each mode, the total swing on
+//! both methods (the secant on the cone program's margins against gallop and bisection).
+//! Run: `cargo bench --bench plan` (`-- double-pendulum`, `-- hoisting`, `-- robust` or
+//! `-- two-axes` for that group alone).
 
 #[path = "../tests/common/mod.rs"]
 mod common;
@@ -103,11 +105,58 @@ fn robust(c: &mut Criterion) {
     group.finish();
 }
 
+/// The two-axis diagonal: the total swing on both methods, and per-axis limits and the
+/// straight path on the fast one (`craneplan::plan_two_axes`).
+fn two_axes(c: &mut Criterion) {
+    use craneplan::io::problem_file::{load_axes, Axes};
+    use craneplan::problem::{PathShape, SwingLimit};
+    use craneplan::{plan_two_axes, PlanSettings};
+    let mut group = c.benchmark_group("two-axes");
+    group
+        .sample_size(10)
+        .warm_up_time(Duration::from_secs(1))
+        .measurement_time(Duration::from_secs(5));
+    let Ok(Axes::Two(diagonal)) = load_axes(&common::example_path("two-axis-diagonal")) else {
+        panic!("the diagonal example has two axes");
+    };
+    let cases = [
+        ("total", SwingLimit::Total, PathShape::Free, Method::Fast),
+        (
+            "total",
+            SwingLimit::Total,
+            PathShape::Free,
+            Method::Reference,
+        ),
+        (
+            "per_axis",
+            SwingLimit::PerAxis,
+            PathShape::Free,
+            Method::Fast,
+        ),
+        (
+            "straight",
+            SwingLimit::Total,
+            PathShape::Straight,
+            Method::Fast,
+        ),
+    ];
+    for (name, swing_limit, path, method) in cases {
+        let mut problem = (*diagonal).clone();
+        problem.swing_limit = swing_limit;
+        problem.path = path;
+        let settings = PlanSettings::with_method(method);
+        group.bench_function(format!("{name}/{}", method.name()), |b| {
+            b.iter(|| plan_two_axes(&problem, &settings).expect("valid"))
+        });
+    }
+    group.finish();
+}
+
 criterion_group! {
     name = benches;
     // No HTML plots: criterion draws them with plotters, whose text here is the embedded font
     // that only craneplan's plot module registers.
     config = Criterion::default().without_plots();
-    targets = paper_cases, double_pendulum, hoisting, robust
+    targets = paper_cases, double_pendulum, hoisting, robust, two_axes
 }
 criterion_main!(benches);

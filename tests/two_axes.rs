@@ -570,3 +570,17 @@ fn between_samples_the_total_swing_holds_at_every_instant() {
     let reference = optimal_of(&problem, Method::Reference);
     assert_eq!(reference.samples, plan.samples);
 }
+
+#[test]
+fn the_fast_method_finds_the_total_swing_minimum_in_four_cone_programs() {
+    // The README's figure: a secant on the margins, 404 (the lower bound), 405, 412, 411;
+    // the reference method's gallop and bisection take 8.
+    let problem = diagonal(SwingLimit::Total, PathShape::Free);
+    let probed = |method| {
+        let plan = plan_two_axes(&problem, &PlanSettings::with_method(method)).unwrap();
+        let samples: Vec<usize> = plan.stats.solves.iter().map(|s| s.samples).collect();
+        samples
+    };
+    assert_eq!(probed(Method::Fast), [404, 405, 412, 411]);
+    assert_eq!(probed(Method::Reference).len(), 8);
+}

@@ -359,6 +359,8 @@ pub fn check_coupling(
 pub(crate) struct JointPlan {
     pub(crate) plans: [VerifiedPlan; 2],
     pub(crate) coupled: Coupled,
+    /// `−t*`: every limit holds with this relative slack to spare.
+    pub(crate) slack: f64,
 }
 
 /// A checked answer of the joint program.
@@ -501,7 +503,11 @@ impl<'a> JointOracle<'a> {
                 let coupled =
                     check_coupling(self.problem, [&plans[0].trajectory, &plans[1].trajectory])
                         .map_err(AttemptProblem::Unverified)?;
-                Ok(JointProbe::Feasible(Box::new(JointPlan { plans, coupled })))
+                Ok(JointProbe::Feasible(Box::new(JointPlan {
+                    plans,
+                    coupled,
+                    slack: -margin,
+                })))
             }
             LpAnswer::Margin { margin, dual, .. } => Ok(infeasible(Some(margin), &dual)),
             LpAnswer::Infeasible(cert) => Ok(infeasible(None, &cert)),

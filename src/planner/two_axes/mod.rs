@@ -28,9 +28,12 @@
 //! the total swing a second-order cone per sample, solved by Clarabel on both methods (the
 //! structured interior-point method takes one input per stage and no cones). Its
 //! certificate is an LP's, checked exactly ([`joint`]). The search starts at the lower
-//! bound and gallops up, then bisects, assuming feasibility monotone in `N` as for one axis
-//! (arrived at rest, both axes can stay); the minimum it finds is proven, `N* − 1`
-//! infeasible.
+//! bound and goes up, then closes the bracket, assuming feasibility monotone in `N` as for
+//! one axis (arrived at rest, both axes can stay); the minimum it finds is proven, `N* − 1`
+//! infeasible. On the fast method each next horizon is where the line through the last two
+//! margins `t*(N)` crosses 0 (a secant going up, at most eight times the step a doubling
+//! gallop would take; regula falsi inside the bracket); on the reference method the step doubles and the
+//! bracket is bisected.
 
 pub mod joint;
 
@@ -40,7 +43,7 @@ use crate::planner::lp::ClarabelBackend;
 use crate::planner::plan::{plan_with, with_method, NoPlan, Outcome, Plan};
 use crate::planner::search::{
     FailureCause, HorizonOracle, Infeasibility, NoPlanEvidence, Precision, Probe, SearchFailure,
-    Solve, Work,
+    Solve, Strategy, Work,
 };
 use crate::planner::settings::{Method, PlanSettings};
 use crate::planner::verify::{Verification, VerifiedPlan};
@@ -404,8 +407,14 @@ enum Least {
     None(Infeasibility),
 }
 
-fn least_feasible(oracle: &JointOracle, from: usize, to: usize) -> Result<Least, SearchFailure> {
+fn least_feasible(
+    oracle: &JointOracle,
+    from: usize,
+    to: usize,
+    strategy: Strategy,
+) -> Result<Least, SearchFailure> {
     let from = from.max(1);
+    // The largest infeasible horizon so far with its evidence, and the one before it.
     let (mut bad, mut evidence) = match oracle.probe(from)? {
         JointProbe::Feasible(plan) => {
             return Ok(Least::Found {
@@ -416,23 +425,40 @@ fn least_feasible(oracle: &JointOracle, from: usize, to: usize) -> Result<Least,
         }
         JointProbe::Infeasible(e) => (from, e),
     };
+    let mut before: Option<(usize, f64)> = None;
     let mut step = 1;
     let (mut good, mut best) = loop {
-        let n = (bad + step).min(to);
+        let guess = match (strategy, before, evidence.limit_shortfall) {
+            (Strategy::Secant, Some(prior), Some(t)) => secant(prior, (bad, t)),
+            _ => None,
+        };
+        // The secant's guess, but no further than eight steps of the gallop.
+        let n = guess
+            .map_or(bad + step, |g| g.clamp(bad + 1, bad + 8 * step))
+            .min(to);
         if n <= bad {
             return Ok(Least::None(evidence));
         }
         match oracle.probe(n)? {
             JointProbe::Feasible(plan) => break (n, plan),
-            JointProbe::Infeasible(e) => (bad, evidence) = (n, e),
+            JointProbe::Infeasible(e) => {
+                before = evidence.limit_shortfall.map(|t| (bad, t));
+                (bad, evidence) = (n, e);
+            }
         }
         step *= 2;
     };
     while good - bad > 1 {
-        let mid = bad + (good - bad) / 2;
-        match oracle.probe(mid)? {
-            JointProbe::Feasible(plan) => (good, best) = (mid, plan),
-            JointProbe::Infeasible(e) => (bad, evidence) = (mid, e),
+        // Regula falsi on the margins (infeasible `t > 0`, feasible `−slack ≤ 0`), or the
+        // middle.
+        let guess = match (strategy, evidence.limit_shortfall) {
+            (Strategy::Secant, Some(t)) => secant((bad, t), (good, -best.slack)),
+            _ => None,
+        };
+        let n = guess.map_or(bad + (good - bad) / 2, |g| g.clamp(bad + 1, good - 1));
+        match oracle.probe(n)? {
+            JointProbe::Feasible(plan) => (good, best) = (n, plan),
+            JointProbe::Infeasible(e) => (bad, evidence) = (n, e),
         }
     }
     Ok(Least::Found {
@@ -440,6 +466,14 @@ fn least_feasible(oracle: &JointOracle, from: usize, to: usize) -> Result<Least,
         plan: best,
         below: Some(evidence),
     })
+}
+
+/// Where the line through `(n_0, t_0)` and `(n_1, t_1)` (horizon, margin) crosses `t = 0`,
+/// rounded up to a horizon; `None` when it does not fall beyond `n_0` going up.
+fn secant((n0, t0): (usize, f64), (n1, t1): (usize, f64)) -> Option<usize> {
+    let slope = (t1 - t0) / (n1 as f64 - n0 as f64);
+    let root = n1 as f64 - t1 / slope;
+    (slope < 0.0 && root.is_finite() && root > n0 as f64).then(|| root.ceil() as usize)
 }
 
 /// The total swing on a free path: the least horizon of the joint program from the lower
@@ -452,7 +486,11 @@ fn total_swing(
 ) -> Result<Found, SearchFailure> {
     let backends = [ClarabelBackend::default(), ClarabelBackend::tight()];
     let oracle = JointOracle::new(problem, &backends, work);
-    match least_feasible(&oracle, lower, problem.axes[0].max_samples())? {
+    let strategy = match work.settings().method {
+        Method::Fast => Strategy::Secant,
+        _ => Strategy::Bisection,
+    };
+    match least_feasible(&oracle, lower, problem.axes[0].max_samples(), strategy)? {
         Least::Found {
             samples,
             plan,
@@ -467,7 +505,7 @@ fn total_swing(
                 // The bound is met: its own proof stands.
                 None => axis_certificate,
             };
-            let JointPlan { plans, coupled } = *plan;
+            let JointPlan { plans, coupled, .. } = *plan;
             Ok(Found::Plan(optimal_of(
                 samples,
                 plans,
