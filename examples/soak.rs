@@ -522,6 +522,43 @@ fn second_axis(r: &mut Random, p: &Problem) -> Option<TwoAxisProblem> {
     two.validate().is_ok().then_some(two)
 }
 
+/// `two` as a problem file: the first axis's tables, each value that differs on the second
+/// axis written `[x, y]`, and the planner's `swing_limit` and `path`.
+fn two_axis_toml(two: &TwoAxisProblem) -> String {
+    let tables = two
+        .axes
+        .each_ref()
+        .map(|a| toml::Table::try_from(a).unwrap_or_default());
+    let mut out = tables[0].clone();
+    for (name, values) in out.iter_mut() {
+        let (Some(values), Some(toml::Value::Table(other))) =
+            (values.as_table_mut(), tables[1].get(name))
+        else {
+            continue;
+        };
+        for (key, value) in values.iter_mut() {
+            match other.get(key) {
+                Some(y) if y != value => {
+                    *value = toml::Value::Array(vec![value.clone(), y.clone()])
+                }
+                _ => {}
+            }
+        }
+        for (key, y) in other {
+            if !values.contains_key(key) {
+                let zero = toml::Value::Float(0.0);
+                values.insert(key.clone(), toml::Value::Array(vec![zero, y.clone()]));
+            }
+        }
+    }
+    if let Some(toml::Value::Table(planner)) = out.get_mut("planner") {
+        let name = |s: &str| toml::Value::String(s.to_string());
+        planner.insert("swing_limit".into(), name(two.swing_limit.name()));
+        planner.insert("path".into(), name(two.path.name()));
+    }
+    toml::to_string(&out).unwrap_or_default()
+}
+
 /// Plans the two-axis case `two` (on the reference path too when `reference`), checks every
 /// plan by this program's own re-simulation of each axis and of the coupling, and counts it.
 fn soak_two_axes(
@@ -912,10 +949,16 @@ fn main() {
     }
     if let Some(index) = dump {
         let mut r = Random(seed.wrapping_mul(1_000_003).wrapping_add(index));
-        print!(
-            "{}",
-            toml::to_string(&problem(&mut r, tiny, kinds)).unwrap_or_default()
-        );
+        let p = problem(&mut r, tiny, kinds);
+        let mut r2 = Random(seed.wrapping_mul(7_000_003).wrapping_add(index));
+        match r2
+            .chance(kinds.two_axes)
+            .then(|| second_axis(&mut r2, &p))
+            .flatten()
+        {
+            Some(two) => print!("{}", two_axis_toml(&two)),
+            None => print!("{}", toml::to_string(&p).unwrap_or_default()),
+        }
         return;
     }
     std::panic::set_hook(Box::new(|_| {}));
