@@ -12,7 +12,8 @@
 //! * [`planner`]: the feasibility LP for a horizon ([`planner::lp`], eq. 33-39), the search
 //!   for the least horizon ([`planner::search`], Algorithm 1), the independent re-simulation
 //!   of every answer ([`planner::verify`]), plans that hold on eq. (1) ([`planner::refine`])
-//!   and the verified answer ([`planner::plan`]).
+//!   and the verified answer ([`planner::plan`]); moves of two axes that arrive together
+//!   ([`planner::two_axes`]).
 //! * [`analysis`]: rooms beside the planner that use it: continuous motions and their exact
 //!   extremes, the baselines (bang-bang, ZV/ZVD input shaping), the comparison, judging
 //!   recorded motions, simulating a plan on the nonlinear crane, what each limit costs and

@@ -494,12 +494,12 @@ impl<'a> JointOracle<'a> {
         };
         match answer {
             LpAnswer::Margin { margin, z, .. } if margin <= 0.0 => {
-                let parts = [&z[..joint.offset], &z[joint.offset..]];
-                let mut plans = Vec::with_capacity(2);
-                for (a, part) in parts.into_iter().enumerate() {
-                    plans.push(self.verify_axis(&joint.axes[a], &self.problem.axes[a], part)?);
-                }
-                let plans: [VerifiedPlan; 2] = plans.try_into().expect("two axes");
+                let (zx, zy) = z.split_at(joint.offset);
+                let axes = &self.problem.axes;
+                let plans = [
+                    self.verify_axis(&joint.axes[0], &axes[0], zx)?,
+                    self.verify_axis(&joint.axes[1], &axes[1], zy)?,
+                ];
                 let coupled =
                     check_coupling(self.problem, [&plans[0].trajectory, &plans[1].trajectory])
                         .map_err(AttemptProblem::Unverified)?;

@@ -46,7 +46,7 @@ use crate::planner::search::{
     Solve, Strategy, Work,
 };
 use crate::planner::settings::{Method, PlanSettings};
-use crate::planner::verify::{Verification, VerifiedPlan};
+use crate::planner::verify::{verify, Verification, VerifiedPlan};
 use crate::problem::{PathShape, SwingLimit, TwoAxisProblem};
 use crate::ModelKind;
 use joint::{Coupled, JointOracle, JointPlan, JointProbe};
@@ -252,6 +252,7 @@ fn plan_jointly(
     alone: &[Plan; 2],
     work: &Work,
 ) -> Result<(TwoAxisOutcome, usize), Error> {
+    let mut optimal = Vec::with_capacity(2);
     for (a, plan) in alone.iter().enumerate() {
         match &plan.outcome {
             Outcome::Infeasible(no_plan) => {
@@ -263,12 +264,13 @@ fn plan_jointly(
                 let (axis, failure) = (Some(a), failure.clone());
                 return Ok((TwoAxisOutcome::SolverFailure { axis, failure }, 0));
             }
-            Outcome::Optimal(_) => {}
+            Outcome::Optimal(o) => optimal.push(o.as_ref()),
         }
     }
-    let optimal = alone
-        .each_ref()
-        .map(|p| p.optimal().expect("checked above"));
+    let [x, y] = optimal[..] else {
+        unreachable!("both axes have a plan here")
+    };
+    let optimal = [x, y];
     let own = optimal.map(|o| o.certificate.samples);
     let slower = usize::from(own[1] > own[0]);
     let lower = own[slower];
@@ -351,13 +353,12 @@ fn per_axis(
     work: &Work,
     certificate: JointCertificate,
 ) -> Result<Found, SearchFailure> {
-    let mut plans = Vec::with_capacity(2);
-    for (a, own) in optimal.iter().enumerate() {
-        let plan = if own.certificate.samples == 0 {
+    let plan_axis = |a: usize| -> Result<VerifiedPlan, SearchFailure> {
+        let own = optimal[a];
+        Ok(if own.certificate.samples == 0 {
             // At rest at its target: it stays, with no input.
             let inputs = vec![0.0; samples];
-            crate::planner::verify::verify(&problem.axes[a], inputs)
-                .map_err(|why| unverified(samples, why))?
+            verify(&problem.axes[a], inputs).map_err(|why| unverified(samples, why))?
         } else if own.certificate.samples == samples {
             VerifiedPlan {
                 inputs: own.inputs.clone(),
@@ -376,14 +377,13 @@ fn per_axis(
                 Probe::Infeasible(_) => {
                     return Err(SearchFailure {
                         samples,
-                        cause: crate::planner::search::FailureCause::Unanswered(Vec::new()),
+                        cause: FailureCause::Unanswered(Vec::new()),
                     })
                 }
             }
-        };
-        plans.push(plan);
-    }
-    let plans: [VerifiedPlan; 2] = plans.try_into().expect("two axes");
+        })
+    };
+    let plans = [plan_axis(0)?, plan_axis(1)?];
     let coupled = joint::check_coupling(problem, [&plans[0].trajectory, &plans[1].trajectory])
         .map_err(|why| unverified(samples, why))?;
     Ok(Found::Plan(optimal_of(
@@ -526,7 +526,7 @@ fn straight(problem: &TwoAxisProblem, settings: &PlanSettings) -> Result<(Found,
             let mut plans = Vec::with_capacity(2);
             for (a, share) in c.iter().enumerate() {
                 let inputs: Vec<f64> = o.inputs.iter().map(|u| share * u).collect();
-                let verified = crate::planner::verify::verify(&problem.axes[a], inputs);
+                let verified = verify(&problem.axes[a], inputs);
                 plans.push(verified.map_err(|why| unverified(o.certificate.samples, why)));
             }
             match (plans.remove(0), plans.remove(0)) {
