@@ -361,16 +361,14 @@ fn compare_puts_independent_per_axis_total_and_straight_side_by_side() {
 #[test]
 fn commands_of_one_axis_refuse_a_two_axis_file() {
     let file = example_path("two-axis-diagonal");
-    for command in ["simulate", "evaluate"] {
-        let file = file.to_str().unwrap();
-        let mut args = vec![command, file];
-        if command == "evaluate" {
-            args.extend(["--trajectory", file]);
-        }
-        let run = craneplan(args);
-        assert_eq!(run.code, Some(2), "{command}: {}", run.stderr);
-        assert!(run.stderr.contains("two-axis"), "{}", run.stderr);
-    }
+    let file = file.to_str().unwrap();
+    let run = craneplan(["evaluate", file, "--trajectory", file]);
+    assert_eq!(run.code, Some(2), "{}", run.stderr);
+    assert!(run.stderr.contains("two-axis"), "{}", run.stderr);
+    // simulate runs two axes open loop only.
+    let run = craneplan(["simulate", file, "--controller", "pd"]);
+    assert_eq!(run.code, Some(2), "{}", run.stderr);
+    assert!(run.stderr.contains("open-loop only"), "{}", run.stderr);
 }
 
 fn config() -> ProptestConfig {
@@ -583,4 +581,55 @@ fn the_fast_method_finds_the_total_swing_minimum_in_four_cone_programs() {
     };
     assert_eq!(probed(Method::Fast), [404, 405, 412, 411]);
     assert_eq!(probed(Method::Reference).len(), 8);
+}
+
+#[test]
+fn the_spherical_pendulum_of_a_move_on_one_axis_is_the_planar_one() {
+    // A move of x alone on two axes: the spherical pendulum (this module's 3-D integrator)
+    // must swing as eq. (1) does in `simulate`'s planar integrator, which shares no code.
+    let dir = tempfile::tempdir().unwrap();
+    let base = std::fs::read_to_string(example_path("two-axis-diagonal")).unwrap();
+    let file = dir.path().join("x-only.toml");
+    std::fs::write(
+        &file,
+        base.replace("position = [10.0, 6.0]", "position = [10.0, 0.0]"),
+    )
+    .unwrap();
+    let spherical = craneplan(["simulate", file.to_str().unwrap(), "--format", "json"]);
+    let planar = craneplan([
+        "simulate",
+        example_path("paper-simulation").to_str().unwrap(),
+        "--format",
+        "json",
+    ]);
+    let (s, p) = (json(&spherical.stdout), json(&planar.stdout));
+    let p = if p["simulation"].is_object() {
+        &p["simulation"]
+    } else {
+        &p
+    };
+    assert_eq!(s["pendulum"], "spherical");
+    let close = |a: &serde_json::Value, b: &serde_json::Value| {
+        (a.as_f64().unwrap() - b.as_f64().unwrap()).abs() < 1e-9
+    };
+    assert!(close(&s["max_total_swing"], &p["max_swing"]), "{s} {p}");
+    assert!(close(&s["residual_swing"], &p["residual_swing"]), "{s} {p}");
+    assert_eq!(s["max_swing"][1], 0.0);
+    assert!(s["constraint_drift"].as_f64().unwrap() < 1e-12);
+    // The diagonal: the small-angle plan on the 3-D pendulum, close to its limit.
+    let diagonal = craneplan([
+        "simulate",
+        example_path("two-axis-diagonal").to_str().unwrap(),
+        "--format",
+        "json",
+    ]);
+    let d = json(&diagonal.stdout);
+    let total = d["max_total_swing"].as_f64().unwrap();
+    assert!((0.0999..0.1005).contains(&total), "{d}");
+    assert!(d["residual_swing"].as_f64().unwrap() < 2e-3, "{d}");
+    // The verdict is the exit code: the 0.08 % over the limit fails the 1e-6 tolerance.
+    assert_eq!(
+        diagonal.code,
+        Some(if total <= 0.1 * (1.0 + 1e-6) { 0 } else { 1 })
+    );
 }

@@ -499,6 +499,63 @@ fn recorded_trajectory(recording: &Recording, problem: &Problem) -> Trajectory {
     }
 }
 
+/// `craneplan simulate` on a two-axis problem: the plan, then the spherical pendulum open
+/// loop.
+fn simulate_two_axes(
+    file: &Path,
+    problem: &TwoAxisProblem,
+    controllers: Controllers,
+    format: Format,
+    output: &OutputArgs,
+    args: &PlanningArgs,
+) -> Outcome {
+    let x = &problem.axes[0];
+    let refused = [
+        (
+            controllers.controller != Controller::OpenLoop,
+            "--controller",
+            "open-loop only",
+        ),
+        (controllers.versus.is_some(), "--versus", "not yet"),
+        (
+            controllers.replan_period.is_some(),
+            "--replan-period",
+            "not yet",
+        ),
+        (output.plot.is_some(), "--plot", "not yet"),
+        (x.hoists(), "[[hoist]]", "a fixed rope only"),
+        (
+            x.crane.is_double(),
+            "crane.rigging_length",
+            "a single pendulum only",
+        ),
+    ];
+    if let Some((_, what, rule)) = refused.iter().find(|r| r.0) {
+        return Err(Error::invalid_option(
+            what,
+            file.display(),
+            format!("simulate on two axes: {rule} (the spherical pendulum, open loop)"),
+        )
+        .into());
+    }
+    let plan = craneplan::plan_two_axes(problem, &settings(args)?)?;
+    let Some(optimal) = plan.optimal() else {
+        no_plan(file, plan.message());
+        if format == Format::Json {
+            emit(&two_axes::two_axis_json(&plan, problem), output)?;
+        }
+        return Ok(exit(false));
+    };
+    let trajectories = [&optimal.axes[0].trajectory, &optimal.axes[1].trajectory];
+    let run = craneplan::analysis::simulate::spherical::run_spherical(problem, trajectories);
+    let text = match format {
+        Format::Json => two_axes::simulation_json(&run),
+        Format::Table | Format::Csv => two_axes::simulation_table(&run, problem),
+    };
+    emit(&text, output)?;
+    Ok(exit(run.limits_kept))
+}
+
 /// `craneplan simulate`: the plan run under `--controller`, and under `--versus` too.
 pub fn simulate_plan(
     file: &Path,
@@ -507,7 +564,12 @@ pub fn simulate_plan(
     output: &OutputArgs,
     args: &PlanningArgs,
 ) -> Outcome {
-    let loaded = problem_file::load_with_setup(file)?;
+    let loaded = match problem_file::load_axes(file)? {
+        problem_file::Axes::One(loaded) => loaded,
+        problem_file::Axes::Two(problem) => {
+            return simulate_two_axes(file, &problem, controllers, format, output, args)
+        }
+    };
     check_outputs(output)?;
     let Controllers {
         controller,

@@ -84,6 +84,7 @@ pub mod measure;
 pub mod random;
 pub mod reference;
 pub mod setup;
+pub mod spherical;
 pub mod wind;
 
 pub use controller::{ControllerKind, GainSource, Gains};

@@ -17,12 +17,18 @@
 //! as re-simulated) and `trajectory`; no plan adds `message`, and `axis` (`x` or `y`) when
 //! one axis alone has none.
 //!
+//! **Simulation** on the spherical pendulum ([`crate::analysis::simulate::spherical`]): JSON
+//! `craneplan_version`, `axes` (2), `pendulum` (`spherical`), `controller` (`open-loop`),
+//! `passed`, and the run's `planned_arrival_time`, `window` (s), `max_total_swing`,
+//! `max_swing` (`[x, y]`), `residual_swing` (rad), `constraint_drift`, `limits_kept`, `step`.
+//!
 //! **Comparison** ([`crate::analysis::compare_axes`]): JSON `craneplan_version`, `axes` (2),
 //! and `methods`, each `{name, arrival_times: [x, y], arrival_time, max_total_swing}` (times
 //! in s, the swing in rad; `null` and a `message` without a plan); CSV the same columns,
 //! `method,arrival_time_x,arrival_time_y,arrival_time,max_total_swing`.
 
 use crate::analysis::compare_axes::AxesMethod;
+use crate::analysis::simulate::spherical::SphericalRun;
 use crate::numbers::{approx, exact, fixed};
 use crate::planner::two_axes::{ProvenBy, TwoAxisOptimal, TwoAxisOutcome, TwoAxisPlan};
 use crate::problem::{TwoAxisProblem, AXIS_NAMES};
@@ -288,5 +294,58 @@ pub fn comparison_table(methods: &[AxesMethod], problem: &TwoAxisProblem) -> Str
             )),
         }
     }
+    lines.join("\n") + "\n"
+}
+
+/// A spherical-pendulum run as pretty-printed JSON with a trailing newline.
+pub fn simulation_json(run: &SphericalRun) -> String {
+    let mut doc = json!({
+        "craneplan_version": crate::VERSION,
+        "axes": 2,
+        "pendulum": "spherical",
+        "controller": "open-loop",
+        "passed": run.limits_kept,
+    });
+    if let (Value::Object(doc), Ok(Value::Object(fields))) = (&mut doc, serde_json::to_value(run)) {
+        doc.extend(fields);
+    }
+    let mut text = serde_json::to_string_pretty(&doc).expect("JSON values");
+    text.push('\n');
+    text
+}
+
+/// A spherical-pendulum run as a table for a person (angles also in degrees, labelled).
+pub fn simulation_table(run: &SphericalRun, problem: &TwoAxisProblem) -> String {
+    let deg = |rad: f64| fixed(rad.to_degrees(), 3);
+    let limit = problem.axes[0].limits.swing_angle;
+    let lines = [
+        format!(
+            "craneplan: the two-axis plan on the nonlinear spherical pendulum, open loop: {}",
+            if run.limits_kept { "passed" } else { "failed" }
+        ),
+        format!(
+            "  planned arrival   {} s; run until {} s (step {} s)",
+            fixed(run.planned_arrival_time, 4),
+            fixed(run.window, 4),
+            crate::numbers::sci(run.step, 3)
+        ),
+        format!(
+            "  total swing       max {} rad ({} deg), limit {} rad ({})",
+            fixed(run.max_total_swing, 5),
+            deg(run.max_total_swing),
+            approx(limit),
+            problem.swing_limit.name()
+        ),
+        format!(
+            "  components        max |theta_x| {} deg, |theta_y| {} deg",
+            deg(run.max_swing[0]),
+            deg(run.max_swing[1])
+        ),
+        format!(
+            "  residual swing    {} rad ({} deg) at the end",
+            crate::numbers::sci(run.residual_swing, 3),
+            deg(run.residual_swing)
+        ),
+    ];
     lines.join("\n") + "\n"
 }
