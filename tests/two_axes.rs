@@ -633,3 +633,24 @@ fn the_spherical_pendulum_of_a_move_on_one_axis_is_the_planar_one() {
         Some(if total <= 0.1 * (1.0 + 1e-6) { 0 } else { 1 })
     );
 }
+
+#[test]
+fn a_tiny_move_beside_a_large_one_plans_with_the_total_swing() {
+    // Soak seed 4, case 199: y moves 0.29 µm beside x's 6.3 mm. With each axis's variables
+    // scaled by its own move, Clarabel made no progress on the cone program at N = 7; the
+    // axes now share every scale but the position's.
+    let problem = two_axis_text(
+        "[crane]\nrope_length = 2.0525047645781185\n\
+         [start]\nposition = [3.016513225047138, 3.137806672458048]\n\
+         [target]\nposition = [3.022852813719555, 3.1378069625667253]\n\
+         [limits]\nswing_angle = 0.16506384862485213\n\
+         velocity = [0.13053157493426729, 0.1374369127025796]\n\
+         acceleration = [1.807751146562475, 1.5851270272873295]\n\
+         [planner]\nsample_period = 0.12215768969734915\n",
+    );
+    let plan = optimal_of(&problem, Method::Fast);
+    assert_eq!(plan.samples, 7);
+    assert_eq!(plan.certificate.infeasible_samples, Some(6));
+    let runs = both_axes(&problem, &plan);
+    assert!(max_total_swing(&runs) <= 0.16506384862485213 * (1.0 + 1e-6));
+}

@@ -245,17 +245,35 @@ impl HorizonLp {
         horizon: usize,
         intersample: Option<&Intersample>,
     ) -> Self {
+        Self::build_scaled(problem, dynamics, horizon, intersample, None)
+    }
+
+    /// The layout of `problem`'s LP on `dynamics`.
+    pub fn layout_of(problem: &Problem, dynamics: Dynamics) -> StateLayout {
+        StateLayout {
+            free_position: problem.target.is_velocity(),
+            ..dynamics.model().layout
+        }
+    }
+
+    /// [`HorizonLp::build_with`] with the variables scaled by `scales` instead of the
+    /// problem's own ([`Scales::of`]): the feasible set is the same, the conditioning is
+    /// the caller's (two axes share their swing's scales).
+    pub fn build_scaled(
+        problem: &Problem,
+        dynamics: Dynamics,
+        horizon: usize,
+        intersample: Option<&Intersample>,
+        scales: Option<Scales>,
+    ) -> Self {
         let model = dynamics.model();
         assert!(horizon >= 1, "a horizon has at least one sample");
-        let layout = StateLayout {
-            free_position: problem.target.is_velocity(),
-            ..model.layout
-        };
+        let layout = Self::layout_of(problem, dynamics);
         let n = layout.dim();
         debug_assert_eq!(n, model.g.nrows());
         // Room for the rows of the limits at the samples; check points may add more.
         let limit_rows = horizon * (2 * n + 1);
-        let scales = Scales::of(problem, layout);
+        let scales = scales.unwrap_or_else(|| Scales::of(problem, layout));
         let mut this = HorizonLp {
             horizon,
             state_dim: n,

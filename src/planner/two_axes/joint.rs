@@ -34,7 +34,7 @@ use crate::crane::trajectory::Trajectory;
 use crate::planner::lp::binding::{Binding, RowLimit};
 use crate::planner::lp::certificate;
 use crate::planner::lp::clarabel_backend::NormBound;
-use crate::planner::lp::formulation::{start_state, target_state, Dynamics};
+use crate::planner::lp::formulation::{start_state, target_state, Dynamics, Scales};
 use crate::planner::lp::intersample::Intersample;
 use crate::planner::lp::landing::land;
 use crate::planner::lp::{
@@ -100,9 +100,24 @@ impl JointProgram {
         horizon: usize,
         checks: Option<&Checks>,
     ) -> Self {
-        let axes = [0, 1].map(|a| {
+        // One scale for both axes' states but the position, and for their inputs (the
+        // larger), so that each cone's two components are of one size (Clarabel scales a
+        // cone as a whole) and neither axis's variables dwarf the other's. Each position
+        // keeps its own move's scale.
+        let layout = HorizonLp::layout_of(&problem.axes[0], dynamics);
+        let mut scales = [0, 1].map(|a| Scales::of(&problem.axes[a], layout));
+        for i in (0..layout.dim()).filter(|&i| i != layout.position()) {
+            let shared = scales[0].state[i].max(scales[1].state[i]);
+            scales[0].state[i] = shared;
+            scales[1].state[i] = shared;
+        }
+        let input = scales[0].input.max(scales[1].input);
+        scales[0].input = input;
+        scales[1].input = input;
+        let [sx, sy] = scales;
+        let axes = [(0, sx), (1, sy)].map(|(a, scales)| {
             let own = checks.map(|c| &c.axes[a]);
-            HorizonLp::build_with(&problem.axes[a], dynamics, horizon, own)
+            HorizonLp::build_scaled(&problem.axes[a], dynamics, horizon, own, Some(scales))
         });
         let offset = axes[0].lp.num_vars;
         let mut lp = FeasibilityLp {
