@@ -72,8 +72,8 @@ pub fn parse(text: &str) -> Result<ProblemFile, ProblemFileError> {
             location: Some(*at),
             key: key.clone(),
             value: shown.clone(),
-            rule: "makes a two-axis problem, which `craneplan plan`, `compare` and `batch` \
-                   read; this reads one axis: write one number"
+            rule: "makes a two-axis problem, which `craneplan plan`, `compare`, `simulate` \
+                   and `batch` read; this reads one axis: write one number"
                 .into(),
         });
     }
