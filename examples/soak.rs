@@ -338,12 +338,16 @@ fn derivative(
 
 /// What the independent re-simulation found wrong, if anything.
 fn check(p: &Problem, inputs: &[f64]) -> Option<String> {
-    check_tracing(p, inputs, &mut Vec::new())
+    check_tracing(p, inputs, None)
 }
 
 /// [`check`], recording `[x, θ, θ2]` at the start and at every point the swing is checked
-/// (every RK4 step between samples, or the samples) into `trace`.
-fn check_tracing(p: &Problem, inputs: &[f64], trace: &mut Vec<[f64; 3]>) -> Option<String> {
+/// (every RK4 step between samples, or the samples) into `trace` when given.
+fn check_tracing(
+    p: &Problem,
+    inputs: &[f64],
+    mut trace: Option<&mut Vec<[f64; 3]>>,
+) -> Option<String> {
     const STEPS: usize = 256;
     let t = p.planner.sample_period;
     let nonlinear = p.planner.model == SwingModel::Nonlinear;
@@ -368,7 +372,9 @@ fn check_tracing(p: &Problem, inputs: &[f64], trace: &mut Vec<[f64; 3]>) -> Opti
     let lim = &p.limits;
     let slack = 1e-5;
     let (mut swing, mut speed, mut acc) = (y[2].abs(), y[1].abs(), y[6].abs());
-    trace.push([y[0] + s.position, y[2], y[4]]);
+    if let Some(trace) = trace.as_deref_mut() {
+        trace.push([y[0] + s.position, y[2], y[4]]);
+    }
     let mut x_travel = (y[0] - target).abs();
     let mut peaks = [0.0f64; 6];
     let between = p.planner.between_samples || nonlinear;
@@ -399,7 +405,9 @@ fn check_tracing(p: &Problem, inputs: &[f64], trace: &mut Vec<[f64; 3]>) -> Opti
             if between || step + 1 == STEPS {
                 swing = swing.max(y[2].abs()).max(y[4].abs());
                 speed = speed.max(y[1].abs());
-                trace.push([y[0] + s.position, y[2], y[4]]);
+                if let Some(trace) = trace.as_deref_mut() {
+                    trace.push([y[0] + s.position, y[2], y[4]]);
+                }
             }
         }
         x_travel = x_travel.max((y[0] - target).abs());
@@ -658,7 +666,7 @@ fn soak_two_axes(
 fn check_two_axes(two: &TwoAxisProblem, inputs: [&[f64]; 2]) -> Option<String> {
     let mut traces = [Vec::new(), Vec::new()];
     for a in 0..2 {
-        if let Some(why) = check_tracing(&two.axes[a], inputs[a], &mut traces[a]) {
+        if let Some(why) = check_tracing(&two.axes[a], inputs[a], Some(&mut traces[a])) {
             return Some(format!("axis {a}: {why}"));
         }
     }

@@ -36,6 +36,15 @@ fn optimal_of(problem: &TwoAxisProblem, method: Method) -> TwoAxisOptimal {
         .clone()
 }
 
+/// Whether `plan`'s certificate is there and its Farkas check proved the horizon below
+/// infeasible.
+fn proven(plan: &TwoAxisOptimal) -> bool {
+    plan.certificate
+        .infeasibility
+        .as_ref()
+        .is_some_and(|i| i.farkas.proven)
+}
+
 /// Samples `(x, v, θ)` of one axis driven by `inputs` (the held acceleration, or the jerk
 /// with `jerk`), by RK4 with 64 steps per sample, from `problem`'s start.
 fn resimulate(problem: &Problem, inputs: &[f64]) -> Vec<[f64; 3]> {
@@ -233,14 +242,7 @@ fn hoisting_on_two_axes_holds_the_total_swing() {
     assert!(plan.max_total_swing <= 0.1 * (1.0 + 1e-6));
     let own = alone(&problem);
     assert!(plan.samples >= own[0].max(own[1]));
-    assert!(
-        plan.certificate
-            .infeasibility
-            .as_ref()
-            .unwrap()
-            .farkas
-            .proven
-    );
+    assert!(proven(&plan));
 }
 
 #[test]
@@ -446,14 +448,7 @@ fn the_jerk_model_and_the_double_pendulum_hold_the_total_swing_on_two_axes() {
         let own = alone(&problem);
         assert!(plan.samples > own[0].max(own[1]), "{what}");
         assert_eq!(plan.certificate.infeasible_samples, Some(plan.samples - 1));
-        assert!(
-            plan.certificate
-                .infeasibility
-                .as_ref()
-                .unwrap()
-                .farkas
-                .proven
-        );
+        assert!(proven(&plan));
         // Every pendulum block's total angle, from the verified trajectories.
         let [x, y] = [&plan.axes[0].trajectory, &plan.axes[1].trajectory];
         let mut blocks = vec![(&x.theta, &y.theta)];
@@ -534,14 +529,7 @@ fn between_samples_the_total_swing_holds_at_every_instant() {
     let problem = two_axis_text(&text);
     let plan = optimal_of(&problem, Method::Fast);
     assert_eq!(plan.certificate.infeasible_samples, Some(plan.samples - 1));
-    assert!(
-        plan.certificate
-            .infeasibility
-            .as_ref()
-            .unwrap()
-            .farkas
-            .proven
-    );
+    assert!(proven(&plan));
     // The tests' own RK4 at 64 steps per sample, every step checked.
     let (l, g, t) = (1.2, 9.8, 0.02);
     let steps = 64;

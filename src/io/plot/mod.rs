@@ -150,23 +150,77 @@ const GRID_COLOR: RGBColor = RGBColor(225, 225, 225);
 /// the same directory, then renamed); a missing directory or a failed write is
 /// [`Error::Output`].
 pub fn plot(path: &Path, figure: &Figure) -> Result<(), Error> {
-    let format = Format::of(path)?;
-    register_font().map_err(|e| output_error(path, e))?;
     let panels = panels(figure.series, figure.limits, figure.target);
     let size = size_of(panels.len(), figure.sensitivity.is_some());
+    render(path, size, &TimePanels { figure, panels })
+}
+
+/// What a figure draws onto any backend (SVG or PNG).
+trait Drawing {
+    /// Draws the whole figure onto `root`.
+    fn draw<DB: DrawingBackend>(&self, root: &DrawingArea<DB, Shift>) -> Result<(), String>;
+}
+
+/// [`plot`]'s figure and its panels.
+struct TimePanels<'a> {
+    figure: &'a Figure<'a>,
+    panels: Vec<Panel>,
+}
+
+impl Drawing for TimePanels<'_> {
+    fn draw<DB: DrawingBackend>(&self, root: &DrawingArea<DB, Shift>) -> Result<(), String> {
+        draw(root, self.figure, &self.panels)
+    }
+}
+
+/// Renders `drawing` at `size` into `path` in the format its extension names, whole or not
+/// at all: an SVG from a string, a PNG into a temporary file beside `path` (named `*.png`,
+/// which selects the encoder), then renamed over it ([`write_atomic_with`]).
+fn render(path: &Path, size: (u32, u32), drawing: &impl Drawing) -> Result<(), Error> {
+    let format = Format::of(path)?;
+    register_font().map_err(|e| output_error(path, e))?;
     match format {
         Format::Svg => {
             let mut svg = String::new();
             {
                 let root = SVGBackend::with_string(&mut svg, size).into_drawing_area();
-                draw(&root, figure, &panels).map_err(|e| output_error(path, e))?;
+                drawing.draw(&root).map_err(|e| output_error(path, e))?;
                 root.present()
                     .map_err(|e| output_error(path, e.to_string()))?;
             }
             write_atomic(path, &svg)
         }
-        Format::Png => write_png(path, size, figure, &panels),
+        Format::Png => write_atomic_with(path, ".png", |tmp| {
+            let root = BitMapBackend::new(tmp, size).into_drawing_area();
+            drawing.draw(&root).map_err(|e| output_error(path, e))?;
+            root.present()
+                .map_err(|e| output_error(path, e.to_string()))
+        }),
     }
+}
+
+/// A part of a figure's drawing area.
+type Area<DB> = DrawingArea<DB, Shift>;
+
+/// Fills `root` white and draws `title` in the header band; returns the legend's band and
+/// the body below the header.
+fn header<DB: DrawingBackend>(
+    root: &Area<DB>,
+    title: &str,
+) -> Result<(Area<DB>, Area<DB>), String> {
+    root.fill(&WHITE).map_err(|e| e.to_string())?;
+    let (header, body) = root.split_vertically(HEADER_HEIGHT);
+    let (title_band, legend) = header.split_vertically(TITLE_HEIGHT);
+    let style =
+        TextStyle::from((FONT, TITLE_SIZE).into_font()).pos(Pos::new(HPos::Left, VPos::Center));
+    title_band
+        .draw(&Text::new(
+            title.to_string(),
+            (Y_LABEL_AREA as i32 + 4, TITLE_HEIGHT as i32 / 2 + 4),
+            &style,
+        ))
+        .map_err(|e| e.to_string())?;
+    Ok((legend, body))
 }
 
 /// Size in pixels (width, height) of the figure [`plot`] draws for these series and limits:
@@ -393,22 +447,6 @@ fn register_font() -> Result<(), String> {
     }
 }
 
-/// Renders a PNG into a temporary file beside `path` (named `*.png`, which selects the
-/// encoder), then renames it over `path` ([`write_atomic_with`]).
-fn write_png(
-    path: &Path,
-    size: (u32, u32),
-    figure: &Figure,
-    panels: &[Panel],
-) -> Result<(), Error> {
-    write_atomic_with(path, ".png", |tmp| {
-        let root = BitMapBackend::new(tmp, size).into_drawing_area();
-        draw(&root, figure, panels).map_err(|e| output_error(path, e))?;
-        root.present()
-            .map_err(|e| output_error(path, e.to_string()))
-    })
-}
-
 /// Draws the title, the legend band and the panels onto `root`.
 fn draw<DB: DrawingBackend>(
     root: &DrawingArea<DB, Shift>,
@@ -416,18 +454,7 @@ fn draw<DB: DrawingBackend>(
     panels: &[Panel],
 ) -> Result<(), String> {
     let series = figure.series;
-    root.fill(&WHITE).map_err(|e| e.to_string())?;
-    let (header, body) = root.split_vertically(HEADER_HEIGHT);
-    let (title, legend) = header.split_vertically(TITLE_HEIGHT);
-    let style =
-        TextStyle::from((FONT, TITLE_SIZE).into_font()).pos(Pos::new(HPos::Left, VPos::Center));
-    title
-        .draw(&Text::new(
-            figure.title.to_string(),
-            (Y_LABEL_AREA as i32 + 4, TITLE_HEIGHT as i32 / 2 + 4),
-            &style,
-        ))
-        .map_err(|e| e.to_string())?;
+    let (legend, body) = header(root, figure.title)?;
     draw_legend(&legend, figure).map_err(|e| e.to_string())?;
 
     let times = extent(series.iter().flat_map(|s| s.trajectory.t.iter().copied()));

@@ -5,14 +5,12 @@
 //! fonts and whole-or-nothing writing are [`super::plot`]'s.
 
 use super::{
-    colour, extent, house_style, output_error, padded, register_font, staircase, Format,
-    AXIS_HEIGHT, DASH, DASH_GAP, DOT, FONT, HEADER_HEIGHT, LABEL_SIZE, LEGEND_SIZE, LIMIT_COLOR,
-    LINE_WIDTH, PANEL_GAP, PANEL_HEIGHT, RIGHT_MARGIN, TITLE_HEIGHT, TITLE_SIZE, WIDTH,
-    Y_LABEL_AREA,
+    colour, extent, header, house_style, padded, render, staircase, Drawing, AXIS_HEIGHT, DASH,
+    DASH_GAP, DOT, FONT, HEADER_HEIGHT, LABEL_SIZE, LEGEND_SIZE, LIMIT_COLOR, LINE_WIDTH,
+    PANEL_GAP, PANEL_HEIGHT, RIGHT_MARGIN, TITLE_HEIGHT, WIDTH, Y_LABEL_AREA,
 };
 use crate::crane::trajectory::Trajectory;
 use crate::error::Error;
-use crate::io::write::{write_atomic, write_atomic_with};
 use plotters::coord::Shift;
 use plotters::prelude::*;
 use plotters::style::text_anchor::{HPos, Pos, VPos};
@@ -48,26 +46,12 @@ pub fn image_size() -> (u32, u32) {
 
 /// Draws `figure` to `path` (`.svg` or `.png`), whole or not at all.
 pub fn plot_two_axes(path: &Path, figure: &TwoAxisFigure) -> Result<(), Error> {
-    let format = Format::of(path)?;
-    register_font().map_err(|e| output_error(path, e))?;
-    let size = image_size();
-    match format {
-        Format::Svg => {
-            let mut svg = String::new();
-            {
-                let root = SVGBackend::with_string(&mut svg, size).into_drawing_area();
-                draw(&root, figure).map_err(|e| output_error(path, e))?;
-                root.present()
-                    .map_err(|e| output_error(path, e.to_string()))?;
-            }
-            write_atomic(path, &svg)
-        }
-        Format::Png => write_atomic_with(path, ".png", |tmp| {
-            let root = BitMapBackend::new(tmp, size).into_drawing_area();
-            draw(&root, figure).map_err(|e| output_error(path, e))?;
-            root.present()
-                .map_err(|e| output_error(path, e.to_string()))
-        }),
+    render(path, image_size(), figure)
+}
+
+impl Drawing for TwoAxisFigure<'_> {
+    fn draw<DB: DrawingBackend>(&self, root: &DrawingArea<DB, Shift>) -> Result<(), String> {
+        draw(root, self)
     }
 }
 
@@ -78,19 +62,7 @@ fn draw<DB: DrawingBackend>(
     f: &TwoAxisFigure,
 ) -> Result<(), String> {
     let e = |e: DrawingAreaErrorKind<DB::ErrorType>| e.to_string();
-    root.fill(&WHITE).map_err(e)?;
-    let (header, body) = root.split_vertically(HEADER_HEIGHT);
-    let (title, legend) = header.split_vertically(TITLE_HEIGHT);
-    let style =
-        TextStyle::from((FONT, TITLE_SIZE).into_font()).pos(Pos::new(HPos::Left, VPos::Center));
-    let left = Y_LABEL_AREA as i32 + 4;
-    title
-        .draw(&Text::new(
-            f.title.to_string(),
-            (left, TITLE_HEIGHT as i32 / 2 + 4),
-            &style,
-        ))
-        .map_err(e)?;
+    let (legend, body) = header(root, f.title)?;
     draw_legend(&legend).map_err(e)?;
     let (top, time) = body.split_vertically(TOP_VIEW_HEIGHT + AXIS_HEIGHT);
     draw_top_view(&top, f).map_err(e)?;

@@ -31,7 +31,7 @@ use crate::analysis::compare_axes::AxesMethod;
 use crate::analysis::simulate::spherical::SphericalRun;
 use crate::numbers::{approx, exact, fixed};
 use crate::planner::two_axes::{ProvenBy, TwoAxisOptimal, TwoAxisOutcome, TwoAxisPlan};
-use crate::problem::{TwoAxisProblem, AXIS_NAMES};
+use crate::problem::{SwingLimit, TwoAxisProblem, AXIS_NAMES};
 use serde_json::{json, Map, Value};
 
 /// Column names and columns of both axes, in output order (module docs).
@@ -155,8 +155,8 @@ pub fn two_axis_table(plan: &TwoAxisPlan, problem: &TwoAxisProblem) -> String {
     let limit = problem.axes[0].limits.swing_angle;
     let cert = &o.certificate;
     let deg = |rad: f64| fixed(rad.to_degrees(), 3);
-    let swing = match problem.swing_limit.name() {
-        "total" => format!(
+    let swing = match problem.swing_limit {
+        SwingLimit::Total => format!(
             "total swing sqrt(theta_x^2 + theta_y^2) <= {} rad",
             approx(limit)
         ),
