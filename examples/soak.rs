@@ -455,10 +455,11 @@ fn check_tracing(
 }
 
 /// A second axis beside `p` (the first): its own start, target and drive limits under the
-/// same crane, planner and swing limit; `None` for what two axes do not support (`[robust]`,
-/// the nonlinear crane) or a draw they refuse.
+/// same crane, planner and swing limit (and `[robust]` range, with per-axis limits on a free
+/// path: what two axes support with it); `None` for what two axes do not support (the
+/// nonlinear crane) or a draw they refuse.
 fn second_axis(r: &mut Random, p: &Problem) -> Option<TwoAxisProblem> {
-    if p.robust.is_some() || p.planner.model != SwingModel::Linear {
+    if p.planner.model != SwingModel::Linear {
         return None;
     }
     let mut y = p.clone();
@@ -503,7 +504,9 @@ fn second_axis(r: &mut Random, p: &Problem) -> Option<TwoAxisProblem> {
     } else {
         SwingLimit::PerAxis
     };
-    if r.chance(0.2) {
+    if p.robust.is_some() {
+        two.swing_limit = SwingLimit::PerAxis;
+    } else if r.chance(0.2) {
         two.path = PathShape::Straight;
         for a in &mut two.axes {
             let at = a.start.position;
@@ -666,7 +669,9 @@ fn soak_two_axes(
 fn check_two_axes(two: &TwoAxisProblem, inputs: [&[f64]; 2]) -> Option<String> {
     let mut traces = [Vec::new(), Vec::new()];
     for a in 0..2 {
-        if let Some(why) = check_tracing(&two.axes[a], inputs[a], Some(&mut traces[a])) {
+        let why = check_tracing(&two.axes[a], inputs[a], Some(&mut traces[a]))
+            .or_else(|| check_range(&two.axes[a], inputs[a]));
+        if let Some(why) = why {
             return Some(format!("axis {a}: {why}"));
         }
     }
@@ -902,9 +907,9 @@ struct Options {
     /// velocity target instead of a position (0 to 1).
     #[arg(long, value_name = "P", default_value_t = VELOCITY_TARGETS, value_parser = fraction)]
     velocity_targets: f64,
-    /// The fraction of the cases (but robust and nonlinear ones) made two-axis moves: a
-    /// second axis drawn beside the case, the total swing limited (70 %) or each component,
-    /// a straight path where allowed (20 %).
+    /// The fraction of the cases (but nonlinear ones) made two-axis moves: a second axis
+    /// drawn beside the case, the total swing limited (70 %) or each component, a straight
+    /// path where allowed (20 %); a robust case holds each component on a free path.
     #[arg(long, value_name = "P", default_value_t = TWO_AXES, value_parser = fraction)]
     two_axes: f64,
 }

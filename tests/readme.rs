@@ -612,3 +612,34 @@ fn the_two_axis_figures_are_the_code_s() {
     }
     check("two-axes", now);
 }
+
+#[test]
+fn the_robust_two_axis_figures_are_the_code_s() {
+    let file = example_path("two-axis-robust");
+    let (doc, code) = cli_json(&["plan", file.to_str().unwrap()]);
+    assert_eq!(code, 0);
+    let robust = &doc["robust"];
+    let mut now = format!(
+        "Both axes arrive at sample {} ({} s); no plan holding the range on both axes arrives \
+         in fewer than {} samples (axis {}'s relaxation, proven).\n\n\
+         | axis | alone (samples) | its lower bound (samples) | model lengths | swing over the range (rad) | residual swing over the range (rad) |\n\
+         | --- | --- | --- | --- | --- | --- |\n",
+        doc["samples"],
+        fixed(number(&doc, &["arrival_time"]), 2),
+        robust["lower_bound_samples"],
+        robust["lower_bound_axis"].as_str().unwrap(),
+    );
+    for (a, name) in ["x", "y"].iter().enumerate() {
+        let r = &robust[name];
+        assert_eq!(r["lower_bound_proven"], true, "{name}");
+        now += &format!(
+            "| {name} | {} | {} | {} | {} | {} |\n",
+            doc["alone_samples"][a],
+            r["lower_bound_samples"],
+            r["model_lengths"].as_array().unwrap().len(),
+            fixed(number(r, &["max_swing"]), 4),
+            fixed(number(r, &["max_residual_swing"]), 5),
+        );
+    }
+    check("two-axes-robust", now);
+}

@@ -45,9 +45,9 @@ fn proven(plan: &TwoAxisOptimal) -> bool {
         .is_some_and(|i| i.farkas.proven)
 }
 
-/// Samples `(x, v, θ)` of one axis driven by `inputs` (the held acceleration, or the jerk
+/// Samples `(x, v, θ, ω)` of one axis driven by `inputs` (the held acceleration, or the jerk
 /// with `jerk`), by RK4 with 64 steps per sample, from `problem`'s start.
-fn resimulate(problem: &Problem, inputs: &[f64]) -> Vec<[f64; 3]> {
+fn resimulate(problem: &Problem, inputs: &[f64]) -> Vec<[f64; 4]> {
     let (l, g, t) = (
         problem.crane.rope_length,
         problem.crane.gravity,
@@ -63,7 +63,7 @@ fn resimulate(problem: &Problem, inputs: &[f64]) -> Vec<[f64; 3]> {
         s.swing_rate,
         s.acceleration,
     ];
-    let mut out = vec![[y[0], y[1], y[2]]];
+    let mut out = vec![[y[0], y[1], y[2], y[3]]];
     let steps = 64;
     for &u in inputs {
         if !jerk {
@@ -82,14 +82,14 @@ fn resimulate(problem: &Problem, inputs: &[f64]) -> Vec<[f64; 3]> {
         for _ in 0..steps {
             y = rk4_step(f, 0.0, y, t / steps as f64);
         }
-        out.push([y[0], y[1], y[2]]);
+        out.push([y[0], y[1], y[2], y[3]]);
     }
     out
 }
 
 /// The re-simulated samples of both axes; asserts that both arrive at rest at their targets
 /// on the same last sample.
-fn both_axes(problem: &TwoAxisProblem, plan: &TwoAxisOptimal) -> [Vec<[f64; 3]>; 2] {
+fn both_axes(problem: &TwoAxisProblem, plan: &TwoAxisOptimal) -> [Vec<[f64; 4]>; 2] {
     let runs = [0, 1].map(|a| resimulate(&problem.axes[a], &plan.axes[a].inputs));
     for (a, run) in runs.iter().enumerate() {
         assert_eq!(run.len(), plan.samples + 1);
@@ -105,7 +105,7 @@ fn both_axes(problem: &TwoAxisProblem, plan: &TwoAxisOptimal) -> [Vec<[f64; 3]>;
 }
 
 /// `max_k √(θ_x,k² + θ_y,k²)` of two re-simulated runs.
-fn max_total_swing(runs: &[Vec<[f64; 3]>; 2]) -> f64 {
+fn max_total_swing(runs: &[Vec<[f64; 4]>; 2]) -> f64 {
     runs[0]
         .iter()
         .zip(&runs[1])
@@ -641,4 +641,69 @@ fn a_tiny_move_beside_a_large_one_plans_with_the_total_swing() {
     assert_eq!(plan.certificate.infeasible_samples, Some(6));
     let runs = both_axes(&problem, &plan);
     assert!(max_total_swing(&runs) <= 0.16506384862485213 * (1.0 + 1e-6));
+}
+
+#[test]
+fn robust_per_axis_limits_hold_each_axis_over_the_range_and_arrive_together() {
+    let problem = two_axis_example("two-axis-robust");
+    let plan = optimal_of(&problem, Method::Fast);
+    // Each axis alone, robust: the slower sets N*, the faster waits at rest.
+    let alone = [0, 1].map(|a| {
+        let (_, own) = common::optimal(&problem.axes[a]);
+        let bound = own.robust.as_ref().unwrap().lower_bound_samples.unwrap();
+        (own.certificate.samples, bound)
+    });
+    assert_eq!(plan.samples, alone[0].0.max(alone[1].0));
+    assert_eq!(
+        plan.robust_lower_bound().map(|(n, _)| n),
+        Some(alone[0].1.max(alone[1].1))
+    );
+    both_axes(&problem, &plan);
+    // Every length of the range, re-simulated apart from the planner: the swing within its
+    // limit at every sample, the residual amplitude `√(θ_N² + ω_N²/w²)` within its own.
+    let robust = problem.axes[0].robust.clone().unwrap();
+    let (limit, rho, g) = (0.1, robust.residual_swing, 9.8);
+    for i in 0..=40 {
+        let l = robust.rope_length_min
+            + (robust.rope_length_max - robust.rope_length_min) * i as f64 / 40.0;
+        for a in 0..2 {
+            let mut axis = problem.axes[a].clone();
+            axis.crane.rope_length = l;
+            let run = resimulate(&axis, &plan.axes[a].inputs);
+            let swing = run.iter().map(|s| s[2].abs()).fold(0.0, f64::max);
+            let end = run.last().unwrap();
+            let residual = end[2].hypot(end[3] / (g / l).sqrt());
+            assert!(swing <= limit * (1.0 + 1e-6), "axis {a}, l = {l}: {swing}");
+            assert!(
+                residual <= rho * (1.0 + 1e-6),
+                "axis {a}, l = {l}: {residual}"
+            );
+        }
+    }
+    // The report says so, per axis, and the total swing is the check's, not the limit's.
+    let out = craneplan([
+        "plan",
+        example_path("two-axis-robust").to_str().unwrap(),
+        "--format",
+        "json",
+    ]);
+    assert_eq!(out.code, Some(0));
+    let doc = json(&out.stdout);
+    assert_eq!(doc["robust"]["x"]["rope_length_min"], 0.96);
+    assert_eq!(
+        doc["robust"]["lower_bound_samples"],
+        alone[0].1.max(alone[1].1)
+    );
+    assert!(doc["robust"]["y"]["max_residual_swing"].as_f64().unwrap() <= rho);
+}
+
+#[test]
+fn robust_with_the_total_swing_is_refused_with_its_reason() {
+    let text = std::fs::read_to_string(example_path("two-axis-robust")).unwrap();
+    let file = std::env::temp_dir().join("craneplan-two-axis-robust-total.toml");
+    std::fs::write(&file, text.replace("\"per_axis\"", "\"total\"")).unwrap();
+    let out = craneplan(["plan", file.to_str().unwrap()]);
+    assert_eq!(out.code, Some(2));
+    let err = &out.stderr;
+    assert!(err.contains("robust") && err.contains("per_axis"), "{err}");
 }

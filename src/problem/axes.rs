@@ -113,6 +113,7 @@ impl TwoAxisProblem {
         let [x, y] = &self.axes;
         let shared = [
             (x.crane != y.crane, "crane"),
+            (x.robust != y.robust, "robust"),
             (x.planner != y.planner, "planner"),
             (x.hoist != y.hoist, "hoist"),
             (
@@ -132,22 +133,31 @@ impl TwoAxisProblem {
                  on both or on neither)",
             ));
         }
+        let not_yet = "is not supported on two axes yet (a number per axis, [x, y], makes a \
+                       two-axis problem)";
         let unsupported = [
-            (x.robust.is_some(), "robust", "[robust]"),
-            (x.requirement.is_some(), "requirement", "[requirement]"),
+            (
+                x.robust.is_some() && self.coupled(),
+                "robust",
+                "[robust]",
+                "is supported on two axes with planner.swing_limit = \"per_axis\" on a free \
+                 path, not yet with the total swing or a straight path",
+            ),
+            (
+                x.requirement.is_some(),
+                "requirement",
+                "[requirement]",
+                not_yet,
+            ),
             (
                 x.planner.model == SwingModel::Nonlinear,
                 "planner.model",
                 "\"nonlinear\"",
+                not_yet,
             ),
         ];
-        if let Some((_, key, value)) = unsupported.iter().find(|(used, ..)| *used) {
-            return Err(Error::invalid(
-                key,
-                value,
-                "is not supported on two axes yet (a number per axis, [x, y], makes a \
-                 two-axis problem)",
-            ));
+        if let Some((_, key, value, rule)) = unsupported.iter().find(|(used, ..)| *used) {
+            return Err(Error::invalid(key, value, *rule));
         }
         if self.coupled() {
             self.validate_coupled()?;

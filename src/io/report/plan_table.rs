@@ -8,6 +8,7 @@ use crate::io::report::plan_json::Answers;
 use crate::numbers::{approx, fixed, sci};
 use crate::planner::lp::binding::Binding;
 use crate::planner::plan::{Optimal, Plan};
+use crate::planner::robust::RobustReport;
 use crate::planner::search::Certificate;
 use crate::problem::Problem;
 
@@ -77,26 +78,12 @@ fn summary(plan: &Plan, optimal: &Optimal, problem: &Problem) -> Vec<String> {
         }
     }
     if let Some(r) = &optimal.robust {
-        let bound = match (r.lower_bound_samples, r.lower_bound_proven) {
-            (Some(n), true) => {
-                format!("no plan holding the range arrives in fewer than {n} samples (proven)")
-            }
-            (Some(n), false) => format!("the relaxation's least horizon is {n} samples (unproven)"),
-            (None, _) => "no lower bound (its search gave no answer)".to_string(),
-        };
         lines.extend([
+            format!("  rope lengths      {}", range_proven(r)),
             format!(
-                "  rope lengths      {} to {} m proven: residual swing <= {} deg (limit {} deg), \
-                 swing <= {} deg",
-                approx(r.rope_length_min),
-                approx(r.rope_length_max),
-                fixed(r.max_residual_swing.to_degrees(), 4),
-                fixed(r.residual_swing_limit.to_degrees(), 4),
-                fixed(r.max_swing.to_degrees(), 4),
-            ),
-            format!(
-                "  robust LP         {} model lengths, {bound}",
-                r.model_lengths.len()
+                "  robust LP         {} model lengths, {}",
+                r.model_lengths.len(),
+                lower_bound(r)
             ),
         ]);
     }
@@ -304,4 +291,27 @@ fn rows(tr: &Trajectory) -> Vec<String> {
     std::iter::once(header)
         .chain(ks.into_iter().map(row))
         .collect()
+}
+
+/// What a robust plan holds over its range: `0.96 to 1.44 m proven: residual swing <= ...`.
+pub(crate) fn range_proven(r: &RobustReport) -> String {
+    format!(
+        "{} to {} m proven: residual swing <= {} deg (limit {} deg), swing <= {} deg",
+        approx(r.rope_length_min),
+        approx(r.rope_length_max),
+        fixed(r.max_residual_swing.to_degrees(), 4),
+        fixed(r.residual_swing_limit.to_degrees(), 4),
+        fixed(r.max_swing.to_degrees(), 4),
+    )
+}
+
+/// The relaxation's lower bound of a robust plan, in words.
+pub(crate) fn lower_bound(r: &RobustReport) -> String {
+    match (r.lower_bound_samples, r.lower_bound_proven) {
+        (Some(n), true) => {
+            format!("no plan holding the range arrives in fewer than {n} samples (proven)")
+        }
+        (Some(n), false) => format!("the relaxation's least horizon is {n} samples (unproven)"),
+        (None, _) => "no lower bound (its search gave no answer)".to_string(),
+    }
 }

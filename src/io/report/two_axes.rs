@@ -14,8 +14,11 @@
 //! `proven_by` (`joint`, `line` or `{"axis": 0|1}`: whose certificate), `max_total_swing` (rad), `max_path_deviation` (m,
 //! straight paths), `max_total_swing_continuous` (rad, for all t with `between_samples`), `certificate` (the checked Farkas certificate at `infeasible_samples`:
 //! `limit_shortfall`, `farkas`, `sign_only`), `verification` (`x`, `y`: each axis's extremes
-//! as re-simulated) and `trajectory`; no plan adds `message`, and `axis` (`x` or `y`) when
-//! one axis alone has none.
+//! as re-simulated) and `trajectory`; with `[robust]` (per-axis limits), `robust`: `x` and
+//! `y` (each axis's report, the one-axis plan's `robust` object, its bounds proven for the
+//! plan of both axes), `lower_bound_samples` (the larger proven lower bound of the two, no
+//! plan holding the range on both axes arrives sooner) and `lower_bound_axis`; no plan adds
+//! `message`, and `axis` (`x` or `y`) when one axis alone has none.
 //!
 //! **Simulation** on the spherical pendulum ([`crate::analysis::simulate::spherical`]): JSON
 //! `craneplan_version`, `axes` (2), `pendulum` (`spherical`), `controller` (`open-loop`),
@@ -29,6 +32,7 @@
 
 use crate::analysis::compare_axes::AxesMethod;
 use crate::analysis::simulate::spherical::SphericalRun;
+use crate::io::report::plan_table::{lower_bound, range_proven};
 use crate::numbers::{approx, exact, fixed};
 use crate::planner::two_axes::{ProvenBy, TwoAxisOptimal, TwoAxisOutcome, TwoAxisPlan};
 use crate::problem::{SwingLimit, TwoAxisProblem, AXIS_NAMES};
@@ -124,6 +128,18 @@ fn document(plan: &TwoAxisPlan, problem: &TwoAxisProblem) -> Value {
                 json!(o.max_total_swing_continuous),
             );
             put("certificate", json!(cert.infeasibility));
+            if let [Some(rx), Some(ry)] = [&o.axes[0].robust, &o.axes[1].robust] {
+                let bound = o.robust_lower_bound();
+                put(
+                    "robust",
+                    json!({
+                        "x": rx,
+                        "y": ry,
+                        "lower_bound_samples": bound.map(|(n, _)| n),
+                        "lower_bound_axis": bound.map(|(_, a)| AXIS_NAMES[a]),
+                    }),
+                );
+            }
             put(
                 "verification",
                 json!({"x": &o.axes[0].verification, "y": &o.axes[1].verification}),
@@ -167,6 +183,12 @@ pub fn two_axis_table(plan: &TwoAxisPlan, problem: &TwoAxisProblem) -> String {
         ProvenBy::Line => "the one-axis LP along the line".to_string(),
         _ => "both axes, the total swing's cones as tangent rows".to_string(),
     };
+    // With [robust] the axis's LP is its planning LP: its model lengths, the limits held
+    // a margin below (the range's lower bound is its relaxation's, on the robust line).
+    let proof = match o.axes.iter().any(|a| a.robust.is_some()) {
+        true => format!("{proof}'s robust LP on its model lengths"),
+        false => proof,
+    };
     let proven = cert.infeasibility.as_ref().is_none_or(|i| i.farkas.proven);
     let certificate = match (cert.infeasible_samples, proven) {
         (None, _) => "  certificate       none needed: the start is the target".to_string(),
@@ -209,6 +231,27 @@ pub fn two_axis_table(plan: &TwoAxisPlan, problem: &TwoAxisProblem) -> String {
             "  straight path     the payload within {} m of the line",
             crate::numbers::sci(d, 2)
         ));
+    }
+    if o.axes.iter().any(|a| a.robust.is_some()) {
+        lines.push(match o.robust_lower_bound() {
+            Some((n, a)) => format!(
+                "  robust            no plan holding the range on both axes arrives in fewer \
+                 than {n} samples (proven: axis {}'s relaxation)",
+                AXIS_NAMES[a]
+            ),
+            None => "  robust            no proven lower bound".to_string(),
+        });
+    }
+    for (a, axis) in o.axes.iter().enumerate() {
+        if let Some(r) = &axis.robust {
+            lines.push(format!(
+                "  axis {} range      {}; {} model lengths, {}",
+                AXIS_NAMES[a],
+                range_proven(r),
+                r.model_lengths.len(),
+                lower_bound(r)
+            ));
+        }
     }
     for (a, axis) in o.axes.iter().enumerate() {
         let v = &axis.verification;

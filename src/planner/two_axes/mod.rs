@@ -13,6 +13,14 @@
 //! An axis that starts at rest at its target is left there: its swing could only add to the
 //! total, and the other axis's own plan is the joint one.
 //!
+//! **An uncertain rope length** (`[robust]`, per-axis limits, a free path): each axis's own
+//! robust plan ([`crate::planner::robust`]) holds its component over the range. The faster
+//! axis then waits at rest: its input is 0 after its arrival, so its nominal pendulum stays at
+//! rest and every other length keeps its residual amplitude `√(θ² + ω²/w²)` (a rotation of
+//! `(θ, ω/w)`), and the longer plan is proven over the range again ([`interval::check`]). A
+//! plan holding the range on both axes holds it on each, so the larger of the axes' proven
+//! lower bounds bounds the two-axis plan ([`TwoAxisOptimal::robust_lower_bound`]).
+//!
 //! **A straight path** from rest is one axis along the line. On the linearized crane, with
 //! `c = (p_f − p_0)/|p_f − p_0|` and `p_⊥` the payload's position across the line, `p_⊥`
 //! follows the same linear dynamics as one axis, driven by the input across it, `u_⊥`; from
@@ -41,6 +49,7 @@ use crate::crane::trajectory::Trajectory;
 use crate::error::Error;
 use crate::planner::lp::ClarabelBackend;
 use crate::planner::plan::{plan_with, with_method, NoPlan, Outcome, Plan};
+use crate::planner::robust::{interval, RobustReport};
 use crate::planner::search::{
     FailureCause, HorizonOracle, Infeasibility, NoPlanEvidence, Precision, Probe, SearchFailure,
     Solve, Strategy, Work,
@@ -106,6 +115,21 @@ pub struct TwoAxisOptimal {
     pub max_total_swing_continuous: Option<f64>,
 }
 
+impl TwoAxisOptimal {
+    /// With `[robust]`: the largest proven lower bound of the axes' relaxations and its axis
+    /// (0: x, 1: y). Every plan holding the range on both axes holds it on each, so no such
+    /// plan arrives in fewer samples; `None` when neither axis's bound is proven.
+    pub fn robust_lower_bound(&self) -> Option<(usize, usize)> {
+        (0..2)
+            .filter_map(|a| {
+                let r = self.axes[a].robust.as_ref()?;
+                let n = r.lower_bound_samples.filter(|_| r.lower_bound_proven)?;
+                Some((n, a))
+            })
+            .max()
+    }
+}
+
 /// One axis of a two-axis plan.
 #[derive(Debug, Clone, PartialEq)]
 #[non_exhaustive]
@@ -118,6 +142,8 @@ pub struct AxisPlan {
     pub trajectory: Trajectory,
     /// Its extremes.
     pub verification: Verification,
+    /// The range of rope lengths this axis's plan holds, proven (`[robust]` only).
+    pub robust: Option<RobustReport>,
 }
 
 impl AxisPlan {
@@ -127,6 +153,7 @@ impl AxisPlan {
             inputs: plan.inputs,
             trajectory: plan.trajectory,
             verification: plan.verification,
+            robust: None,
         }
     }
 }
@@ -353,45 +380,74 @@ fn per_axis(
     work: &Work,
     certificate: JointCertificate,
 ) -> Result<Found, SearchFailure> {
-    let plan_axis = |a: usize| -> Result<VerifiedPlan, SearchFailure> {
+    let plan_axis = |a: usize| -> Result<(VerifiedPlan, Option<RobustReport>), SearchFailure> {
         let own = optimal[a];
-        Ok(if own.certificate.samples == 0 {
-            // At rest at its target: it stays, with no input.
-            let inputs = vec![0.0; samples];
-            verify(&problem.axes[a], inputs).map_err(|why| unverified(samples, why))?
-        } else if own.certificate.samples == samples {
-            VerifiedPlan {
+        Ok(if own.certificate.samples == samples {
+            let plan = VerifiedPlan {
                 inputs: own.inputs.clone(),
                 trajectory: own.trajectory.clone(),
                 verification: own.verification,
-            }
+            };
+            (plan, own.robust.clone())
+        } else if problem.axes[a].robust.is_some() {
+            let (plan, report) = robust_axis(&problem.axes[a], own, samples)?;
+            (plan, Some(report))
+        } else if own.certificate.samples == 0 {
+            // At rest at its target: it stays, with no input.
+            let inputs = vec![0.0; samples];
+            let plan = verify(&problem.axes[a], inputs).map_err(|why| unverified(samples, why))?;
+            (plan, None)
         } else {
             let probe = with_method(settings, |backends, _| {
                 HorizonOracle::new(&problem.axes[a], backends, work)
                     .probe(samples, Precision::Margin)
             })?;
             match probe {
-                Probe::Feasible { plan, .. } => *plan,
+                Probe::Feasible { plan, .. } => (*plan, None),
                 // An axis at rest at its target stays there: a horizon past its minimum that
                 // the LP calls infeasible is a numerical failure, not an answer.
-                Probe::Infeasible(_) => {
-                    return Err(SearchFailure {
-                        samples,
-                        cause: FailureCause::Unanswered(Vec::new()),
-                    })
-                }
+                Probe::Infeasible(_) => return Err(unanswered(samples)),
             }
         })
     };
-    let plans = [plan_axis(0)?, plan_axis(1)?];
-    let coupled = joint::check_coupling(problem, [&plans[0].trajectory, &plans[1].trajectory])
+    let [(x, x_robust), (y, y_robust)] = [plan_axis(0)?, plan_axis(1)?];
+    let coupled = joint::check_coupling(problem, [&x.trajectory, &y.trajectory])
         .map_err(|why| unverified(samples, why))?;
-    Ok(Found::Plan(optimal_of(
-        samples,
-        plans,
-        coupled,
-        certificate,
-    )))
+    let mut plan = optimal_of(samples, [x, y], coupled, certificate);
+    plan.axes[0].robust = x_robust;
+    plan.axes[1].robust = y_robust;
+    Ok(Found::Plan(plan))
+}
+
+/// A robust axis's own plan `own` held at rest until `samples` (its input 0 after its
+/// arrival: the nominal pendulum stays at rest and every other length swings on with its
+/// residual amplitude), verified and proven again over the range ([`interval::check`]),
+/// with its report's proven bounds from that proof.
+fn robust_axis(
+    axis: &crate::Problem,
+    own: &crate::Optimal,
+    samples: usize,
+) -> Result<(VerifiedPlan, RobustReport), SearchFailure> {
+    let mut inputs = own.inputs.clone();
+    inputs.resize(samples, 0.0);
+    let check = interval::check(axis, &inputs);
+    let mut report = own.robust.clone().ok_or_else(|| unanswered(samples))?;
+    if !check.proven {
+        return Err(SearchFailure {
+            samples,
+            cause: FailureCause::RobustUnproven {
+                model_lengths: report.model_lengths.len(),
+                work_bound: false,
+                max_swing: check.max_swing,
+                max_residual: check.max_residual,
+            },
+        });
+    }
+    report.max_swing = check.max_swing;
+    report.max_residual_swing = check.max_residual;
+    report.evaluated_lengths = check.evaluated;
+    let plan = verify(axis, inputs).map_err(|why| unverified(samples, why))?;
+    Ok((plan, report))
 }
 
 /// The least feasible horizon of the joint program in `from ..= to` (galloping up from
@@ -588,6 +644,14 @@ fn line_problem(problem: &TwoAxisProblem) -> (crate::Problem, [f64; 2]) {
         line.limits.swing_angle = x.limits.swing_angle / c[0].abs().max(c[1].abs());
     }
     (line, c)
+}
+
+/// No usable answer at `samples`.
+fn unanswered(samples: usize) -> SearchFailure {
+    SearchFailure {
+        samples,
+        cause: FailureCause::Unanswered(Vec::new()),
+    }
 }
 
 /// A plan that failed its check on two axes, as a failure at `samples`.
