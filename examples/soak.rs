@@ -455,9 +455,9 @@ fn check_tracing(
 }
 
 /// A second axis beside `p` (the first): its own start, target and drive limits under the
-/// same crane, planner and swing limit (and `[robust]` range, with per-axis limits on a free
-/// path: what two axes support with it); `None` for what two axes do not support (the
-/// nonlinear crane) or a draw they refuse.
+/// same crane, planner and swing limit (and `[robust]` range: per-axis limits on a free path,
+/// what two axes support with it); `None` for what two axes do not support (the nonlinear
+/// crane) or a draw they refuse.
 fn second_axis(r: &mut Random, p: &Problem) -> Option<TwoAxisProblem> {
     if p.planner.model != SwingModel::Linear {
         return None;
@@ -504,9 +504,7 @@ fn second_axis(r: &mut Random, p: &Problem) -> Option<TwoAxisProblem> {
     } else {
         SwingLimit::PerAxis
     };
-    if p.robust.is_some() {
-        two.swing_limit = SwingLimit::PerAxis;
-    } else if r.chance(0.2) {
+    if r.chance(0.2) {
         two.path = PathShape::Straight;
         for a in &mut two.axes {
             let at = a.start.position;
@@ -514,6 +512,11 @@ fn second_axis(r: &mut Random, p: &Problem) -> Option<TwoAxisProblem> {
             a.start.position = at;
         }
     }
+    // [robust] with the total swing on a free path is not supported: each component.
+    if p.robust.is_some() && two.path == PathShape::Free {
+        two.swing_limit = SwingLimit::PerAxis;
+    }
+
     // The start within the total swing.
     let limit = p.limits.swing_angle;
     let [sx, sy] = [two.axes[0].start.swing_angle, two.axes[1].start.swing_angle];
@@ -909,7 +912,7 @@ struct Options {
     velocity_targets: f64,
     /// The fraction of the cases (but nonlinear ones) made two-axis moves: a second axis
     /// drawn beside the case, the total swing limited (70 %) or each component, a straight
-    /// path where allowed (20 %); a robust case holds each component on a free path.
+    /// path where allowed (20 %); a robust case on a free path holds each component.
     #[arg(long, value_name = "P", default_value_t = TWO_AXES, value_parser = fraction)]
     two_axes: f64,
 }

@@ -619,15 +619,19 @@ fn the_robust_two_axis_figures_are_the_code_s() {
     let (doc, code) = cli_json(&["plan", file.to_str().unwrap()]);
     assert_eq!(code, 0);
     let robust = &doc["robust"];
+    let by = |doc: &Value| match doc["robust"]["lower_bound_by"].as_str().unwrap() {
+        "line" => "the line".to_string(),
+        axis => format!("axis {axis}"),
+    };
     let mut now = format!(
         "Both axes arrive at sample {} ({} s); no plan holding the range on both axes arrives \
-         in fewer than {} samples (axis {}'s relaxation, proven).\n\n\
+         in fewer than {} samples ({}'s relaxation, proven).\n\n\
          | axis | alone (samples) | its lower bound (samples) | model lengths | swing over the range (rad) | residual swing over the range (rad) |\n\
          | --- | --- | --- | --- | --- | --- |\n",
         doc["samples"],
         fixed(number(&doc, &["arrival_time"]), 2),
         robust["lower_bound_samples"],
-        robust["lower_bound_axis"].as_str().unwrap(),
+        by(&doc),
     );
     for (a, name) in ["x", "y"].iter().enumerate() {
         let r = &robust[name];
@@ -639,6 +643,27 @@ fn the_robust_two_axis_figures_are_the_code_s() {
             r["model_lengths"].as_array().unwrap().len(),
             fixed(number(r, &["max_swing"]), 4),
             fixed(number(r, &["max_residual_swing"]), 5),
+        );
+    }
+    // The same file on a straight path, each component held and the total.
+    now += "\n| the same on a straight path | samples | lower bound (samples) | largest total swing (rad) |\n\
+            | --- | --- | --- | --- |\n";
+    let text = std::fs::read_to_string(&file).unwrap();
+    for limit in ["per_axis", "total"] {
+        let changed = text.replace(
+            "swing_limit = \"per_axis\"",
+            &format!("swing_limit = \"{limit}\"\npath = \"straight\""),
+        );
+        let path = std::env::temp_dir().join(format!("craneplan-readme-robust-{limit}.toml"));
+        std::fs::write(&path, changed).unwrap();
+        let (doc, code) = cli_json(&["plan", path.to_str().unwrap()]);
+        assert_eq!((code, &doc["path"]), (0, &Value::from("straight")));
+        assert_eq!(doc["robust"]["lower_bound_by"], "line");
+        now += &format!(
+            "| `swing_limit = \"{limit}\"` | {} | {} | {} |\n",
+            doc["samples"],
+            doc["robust"]["lower_bound_samples"],
+            fixed(number(&doc, &["max_total_swing"]), 4),
         );
     }
     check("two-axes-robust", now);

@@ -697,8 +697,78 @@ fn robust_per_axis_limits_hold_each_axis_over_the_range_and_arrive_together() {
     assert!(doc["robust"]["y"]["max_residual_swing"].as_f64().unwrap() <= rho);
 }
 
+/// Both axes of `plan` re-simulated at 41 lengths across `problem`'s range: the largest
+/// swing `(total, x, y)` at the samples and the residual amplitudes `(total, x, y)` at arrival,
+/// over the range.
+fn over_the_range(problem: &TwoAxisProblem, plan: &TwoAxisOptimal) -> ([f64; 3], [f64; 3]) {
+    let robust = problem.axes[0].robust.clone().unwrap();
+    let (mut swing, mut residual) = ([0.0f64; 3], [0.0f64; 3]);
+    for i in 0..=40 {
+        let l = robust.rope_length_min
+            + (robust.rope_length_max - robust.rope_length_min) * i as f64 / 40.0;
+        let w = (problem.axes[0].crane.gravity / l).sqrt();
+        let runs = [0, 1].map(|a| {
+            let mut axis = problem.axes[a].clone();
+            axis.crane.rope_length = l;
+            resimulate(&axis, &plan.axes[a].inputs)
+        });
+        for (x, y) in runs[0].iter().zip(&runs[1]) {
+            for (s, v) in swing
+                .iter_mut()
+                .zip([x[2].hypot(y[2]), x[2].abs(), y[2].abs()])
+            {
+                *s = s.max(v);
+            }
+        }
+        let [ax, ay] = [0, 1].map(|a| {
+            let end = runs[a].last().unwrap();
+            end[2].hypot(end[3] / w)
+        });
+        for (r, v) in residual.iter_mut().zip([ax.hypot(ay), ax, ay]) {
+            *r = r.max(v);
+        }
+    }
+    (swing, residual)
+}
+
 #[test]
-fn robust_with_the_total_swing_is_refused_with_its_reason() {
+fn robust_on_a_straight_path_holds_the_total_swing_over_the_range() {
+    let mut problem = two_axis_example("two-axis-robust");
+    problem.swing_limit = SwingLimit::Total;
+    problem.path = PathShape::Straight;
+    let plan = optimal_of(&problem, Method::Fast);
+    assert_eq!(plan.certificate.proven_by, ProvenBy::Line);
+    let (swing, residual) = over_the_range(&problem, &plan);
+    let rho = problem.axes[0].robust.as_ref().unwrap().residual_swing;
+    // The line's swing is the total one at every length (no swing across the line).
+    assert!(swing[0] <= 0.1 * (1.0 + 1e-6), "{swing:?}");
+    assert!(residual[0] <= rho * (1.0 + 1e-6), "{residual:?}");
+    // Each axis's report is the line's share: its bound covers what the range re-simulates.
+    for a in 0..2 {
+        let r = plan.axes[a].robust.as_ref().unwrap();
+        assert!(swing[a + 1] <= r.max_swing * (1.0 + 1e-6), "axis {a}");
+        assert!(
+            residual[a + 1] <= r.max_residual_swing * (1.0 + 1e-6),
+            "axis {a}"
+        );
+    }
+    let (bound, by) = plan.robust_lower_bound().unwrap();
+    assert_eq!(by, ProvenBy::Line);
+    assert!(bound <= plan.samples);
+    // Held per axis, the line may swing more in total: each component within the limit.
+    problem.swing_limit = SwingLimit::PerAxis;
+    let per_axis = optimal_of(&problem, Method::Fast);
+    let (swing, residual) = over_the_range(&problem, &per_axis);
+    assert!(per_axis.samples <= plan.samples);
+    assert!(swing[1].max(swing[2]) <= 0.1 * (1.0 + 1e-6), "{swing:?}");
+    assert!(
+        residual[1].max(residual[2]) <= rho * (1.0 + 1e-6),
+        "{residual:?}"
+    );
+}
+
+#[test]
+fn robust_with_the_total_swing_on_a_free_path_is_refused_with_its_reason() {
     let text = std::fs::read_to_string(example_path("two-axis-robust")).unwrap();
     let file = std::env::temp_dir().join("craneplan-two-axis-robust-total.toml");
     std::fs::write(&file, text.replace("\"per_axis\"", "\"total\"")).unwrap();

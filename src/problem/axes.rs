@@ -137,11 +137,13 @@ impl TwoAxisProblem {
                        two-axis problem)";
         let unsupported = [
             (
-                x.robust.is_some() && self.coupled(),
+                x.robust.is_some()
+                    && self.swing_limit == SwingLimit::Total
+                    && self.path == PathShape::Free,
                 "robust",
                 "[robust]",
-                "is supported on two axes with planner.swing_limit = \"per_axis\" on a free \
-                 path, not yet with the total swing or a straight path",
+                "is supported on two axes with planner.swing_limit = \"per_axis\" or on a \
+                 straight path, not yet with the total swing on a free path",
             ),
             (
                 x.requirement.is_some(),

@@ -14,10 +14,11 @@
 //! `proven_by` (`joint`, `line` or `{"axis": 0|1}`: whose certificate), `max_total_swing` (rad), `max_path_deviation` (m,
 //! straight paths), `max_total_swing_continuous` (rad, for all t with `between_samples`), `certificate` (the checked Farkas certificate at `infeasible_samples`:
 //! `limit_shortfall`, `farkas`, `sign_only`), `verification` (`x`, `y`: each axis's extremes
-//! as re-simulated) and `trajectory`; with `[robust]` (per-axis limits), `robust`: `x` and
+//! as re-simulated) and `trajectory`; with `[robust]`, `robust`: `x` and
 //! `y` (each axis's report, the one-axis plan's `robust` object, its bounds proven for the
 //! plan of both axes), `lower_bound_samples` (the larger proven lower bound of the two, no
-//! plan holding the range on both axes arrives sooner) and `lower_bound_axis`; no plan adds
+//! plan holding the range on both axes arrives sooner) and `lower_bound_by` (`x`, `y`, or
+//! `line` on a straight path, each axis's report then the line's scaled); no plan adds
 //! `message`, and `axis` (`x` or `y`) when one axis alone has none.
 //!
 //! **Simulation** on the spherical pendulum ([`crate::analysis::simulate::spherical`]): JSON
@@ -69,6 +70,15 @@ pub fn two_axis_csv(optimal: &TwoAxisOptimal) -> String {
         out.push('\n');
     }
     out
+}
+
+/// `x`, `y` or `line`.
+fn proven_by_name(by: ProvenBy) -> &'static str {
+    match by {
+        ProvenBy::Axis(a) => AXIS_NAMES[a],
+        ProvenBy::Line => "line",
+        ProvenBy::Joint => "joint",
+    }
 }
 
 /// The plan as pretty-printed JSON with a trailing newline.
@@ -136,7 +146,7 @@ fn document(plan: &TwoAxisPlan, problem: &TwoAxisProblem) -> Value {
                         "x": rx,
                         "y": ry,
                         "lower_bound_samples": bound.map(|(n, _)| n),
-                        "lower_bound_axis": bound.map(|(_, a)| AXIS_NAMES[a]),
+                        "lower_bound_by": bound.map(|(_, by)| proven_by_name(by)),
                     }),
                 );
             }
@@ -178,16 +188,20 @@ pub fn two_axis_table(plan: &TwoAxisPlan, problem: &TwoAxisProblem) -> String {
         ),
         _ => format!("each swing component <= {} rad", approx(limit)),
     };
-    let proof = match cert.proven_by {
-        ProvenBy::Axis(a) => format!("axis {} alone", AXIS_NAMES[a]),
-        ProvenBy::Line => "the one-axis LP along the line".to_string(),
+    // With [robust] the LP is the planning LP: its model lengths, the limits held a margin
+    // below (the range's lower bound is its relaxation's, on the robust line).
+    let robust = o.axes.iter().any(|a| a.robust.is_some());
+    let proof = match (cert.proven_by, robust) {
+        (ProvenBy::Axis(a), false) => format!("axis {} alone", AXIS_NAMES[a]),
+        (ProvenBy::Axis(a), true) => {
+            format!(
+                "axis {}'s robust LP alone, on its model lengths",
+                AXIS_NAMES[a]
+            )
+        }
+        (ProvenBy::Line, false) => "the one-axis LP along the line".to_string(),
+        (ProvenBy::Line, true) => "the robust LP along the line, on its model lengths".to_string(),
         _ => "both axes, the total swing's cones as tangent rows".to_string(),
-    };
-    // With [robust] the axis's LP is its planning LP: its model lengths, the limits held
-    // a margin below (the range's lower bound is its relaxation's, on the robust line).
-    let proof = match o.axes.iter().any(|a| a.robust.is_some()) {
-        true => format!("{proof}'s robust LP on its model lengths"),
-        false => proof,
     };
     let proven = cert.infeasibility.as_ref().is_none_or(|i| i.farkas.proven);
     let certificate = match (cert.infeasible_samples, proven) {
@@ -234,10 +248,13 @@ pub fn two_axis_table(plan: &TwoAxisPlan, problem: &TwoAxisProblem) -> String {
     }
     if o.axes.iter().any(|a| a.robust.is_some()) {
         lines.push(match o.robust_lower_bound() {
-            Some((n, a)) => format!(
+            Some((n, by)) => format!(
                 "  robust            no plan holding the range on both axes arrives in fewer \
-                 than {n} samples (proven: axis {}'s relaxation)",
-                AXIS_NAMES[a]
+                 than {n} samples (proven: {}'s relaxation)",
+                match by {
+                    ProvenBy::Axis(a) => format!("axis {}", AXIS_NAMES[a]),
+                    _ => "the line".to_string(),
+                }
             ),
             None => "  robust            no proven lower bound".to_string(),
         });

@@ -80,6 +80,23 @@ pub struct RobustReport {
     pub nominal_residual: Option<Vec<f64>>,
 }
 
+impl RobustReport {
+    /// The report of a pendulum driven by `share` times this plan's drive from rest (the
+    /// linearized pendulum of every length responds in proportion: each angle bound and
+    /// residual scaled by `share`), held to `residual_swing_limit` (rad).
+    pub fn scaled(&self, share: f64, residual_swing_limit: f64) -> RobustReport {
+        let scale = |v: &[f64]| v.iter().map(|r| share * r).collect();
+        RobustReport {
+            residual_swing_limit,
+            max_residual_swing: share * self.max_residual_swing,
+            max_swing: share * self.max_swing,
+            residual: scale(&self.residual),
+            nominal_residual: self.nominal_residual.as_deref().map(scale),
+            ..self.clone()
+        }
+    }
+}
+
 /// The robust search's answer: the plan's search outcome and, with a plan, its report.
 pub(crate) fn search(
     problem: &Problem,

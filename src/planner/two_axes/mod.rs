@@ -19,7 +19,9 @@
 //! rest and every other length keeps its residual amplitude `√(θ² + ω²/w²)` (a rotation of
 //! `(θ, ω/w)`), and the longer plan is proven over the range again ([`interval::check`]). A
 //! plan holding the range on both axes holds it on each, so the larger of the axes' proven
-//! lower bounds bounds the two-axis plan ([`TwoAxisOptimal::robust_lower_bound`]).
+//! lower bounds bounds the two-axis plan ([`TwoAxisOptimal::robust_lower_bound`]). On a
+//! straight path (below) the line's robust plan is the two-axis one: every length's
+//! linearized pendulum swings along the line only, each component `c_a` of the line's.
 //!
 //! **A straight path** from rest is one axis along the line. On the linearized crane, with
 //! `c = (p_f − p_0)/|p_f − p_0|` and `p_⊥` the payload's position across the line, `p_⊥`
@@ -116,17 +118,22 @@ pub struct TwoAxisOptimal {
 }
 
 impl TwoAxisOptimal {
-    /// With `[robust]`: the largest proven lower bound of the axes' relaxations and its axis
-    /// (0: x, 1: y). Every plan holding the range on both axes holds it on each, so no such
-    /// plan arrives in fewer samples; `None` when neither axis's bound is proven.
-    pub fn robust_lower_bound(&self) -> Option<(usize, usize)> {
-        (0..2)
+    /// With `[robust]`: the largest proven lower bound of the axes' relaxations and whose it
+    /// is. Every plan holding the range on both axes holds it on each, so no such plan
+    /// arrives in fewer samples (on a straight path both axes carry the line's bound, whose
+    /// relaxation is the two-axis problem's); `None` when no bound is proven.
+    pub fn robust_lower_bound(&self) -> Option<(usize, ProvenBy)> {
+        let (n, a) = (0..2)
             .filter_map(|a| {
                 let r = self.axes[a].robust.as_ref()?;
                 let n = r.lower_bound_samples.filter(|_| r.lower_bound_proven)?;
                 Some((n, a))
             })
-            .max()
+            .max()?;
+        Some(match self.certificate.proven_by {
+            ProvenBy::Line => (n, ProvenBy::Line),
+            _ => (n, ProvenBy::Axis(a)),
+        })
     }
 }
 
@@ -578,34 +585,7 @@ fn straight(problem: &TwoAxisProblem, settings: &PlanSettings) -> Result<(Found,
     let (line, c) = line_problem(problem);
     let plan = plan_with(&line, settings)?;
     let found = match &plan.outcome {
-        Outcome::Optimal(o) => {
-            let mut plans = Vec::with_capacity(2);
-            for (a, share) in c.iter().enumerate() {
-                let inputs: Vec<f64> = o.inputs.iter().map(|u| share * u).collect();
-                let verified = verify(&problem.axes[a], inputs);
-                plans.push(verified.map_err(|why| unverified(o.certificate.samples, why)));
-            }
-            match (plans.remove(0), plans.remove(0)) {
-                (Ok(x), Ok(y)) => {
-                    let plans = [x, y];
-                    let trajectories = [&plans[0].trajectory, &plans[1].trajectory];
-                    match joint::check_coupling(problem, trajectories) {
-                        Ok(coupled) => Ok(Found::Plan(optimal_of(
-                            o.certificate.samples,
-                            plans,
-                            coupled,
-                            JointCertificate {
-                                infeasible_samples: o.certificate.infeasible_samples,
-                                proven_by: ProvenBy::Line,
-                                infeasibility: o.certificate.infeasibility.clone(),
-                            },
-                        ))),
-                        Err(why) => Err(unverified(o.certificate.samples, why)),
-                    }
-                }
-                (Err(e), _) | (_, Err(e)) => Err(e),
-            }
-        }
+        Outcome::Optimal(o) => along_line(problem, o, c),
         Outcome::Infeasible(no_plan) => Ok(Found::NoPlan(no_plan.clone())),
         Outcome::SolverFailure(failure) => Err(failure.clone()),
     };
@@ -616,6 +596,36 @@ fn straight(problem: &TwoAxisProblem, settings: &PlanSettings) -> Result<(Found,
         },
         plan,
     ))
+}
+
+/// The two-axis plan of the line's plan `o`, each axis driven by its share `c_a` of it,
+/// verified and checked; with `[robust]`, each axis's report is the line's scaled by `|c_a|`
+/// (the linearized pendulum of every length swings in proportion to its drive).
+fn along_line(
+    problem: &TwoAxisProblem,
+    o: &crate::Optimal,
+    c: [f64; 2],
+) -> Result<Found, SearchFailure> {
+    let samples = o.certificate.samples;
+    let axis = |a: usize| -> Result<VerifiedPlan, SearchFailure> {
+        let inputs: Vec<f64> = o.inputs.iter().map(|u| c[a] * u).collect();
+        verify(&problem.axes[a], inputs).map_err(|why| unverified(samples, why))
+    };
+    let plans = [axis(0)?, axis(1)?];
+    let coupled = joint::check_coupling(problem, [&plans[0].trajectory, &plans[1].trajectory])
+        .map_err(|why| unverified(samples, why))?;
+    let certificate = JointCertificate {
+        infeasible_samples: o.certificate.infeasible_samples,
+        proven_by: ProvenBy::Line,
+        infeasibility: o.certificate.infeasibility.clone(),
+    };
+    let mut plan = optimal_of(samples, plans, coupled, certificate);
+    if let (Some(line), Some(range)) = (&o.robust, &problem.axes[0].robust) {
+        for (a, axis) in plan.axes.iter_mut().enumerate() {
+            axis.robust = Some(line.scaled(c[a].abs(), range.residual_swing));
+        }
+    }
+    Ok(Found::Plan(plan))
 }
 
 /// The one-axis problem along a straight path's line, and the axes' shares `c` of it.
@@ -640,8 +650,14 @@ fn line_problem(problem: &TwoAxisProblem) -> (crate::Problem, [f64; 2]) {
         (Some(jx), Some(jy)) => Some(over_share([jx, jy])),
         _ => None,
     };
+    // The swing (and a robust plan's residual swing) along the line is the total one
+    // (`θ_⊥ = 0` at every length); each component is `|c_a|` of it.
     if problem.swing_limit == SwingLimit::PerAxis {
-        line.limits.swing_angle = x.limits.swing_angle / c[0].abs().max(c[1].abs());
+        let widest = c[0].abs().max(c[1].abs());
+        line.limits.swing_angle = x.limits.swing_angle / widest;
+        if let Some(range) = &mut line.robust {
+            range.residual_swing /= widest;
+        }
     }
     (line, c)
 }
