@@ -207,43 +207,16 @@ fn robust(r: &mut Random, p: &mut Problem) {
 /// quarters), integrated by RK4 from the plan's trolley acceleration, against the swing limit
 /// at the samples (at every step with `between_samples`) and the residual swing at arrival.
 fn check_range(p: &Problem, inputs: &[f64]) -> Option<String> {
-    const STEPS: usize = 64;
     let range = p.robust.as_ref()?;
-    let (t, g) = (p.planner.sample_period, p.crane.gravity);
-    let jerk_model = p.limits.jerk.is_some();
     let slack = 1e-5;
-    for i in 0..5 {
-        let l = range.rope_length_min
-            + (range.rope_length_max - range.rope_length_min) * i as f64 / 4.0;
-        let (mut th, mut om) = (p.start.swing_angle, p.start.swing_rate);
-        let mut a = p.start.acceleration;
-        let mut peak = 0.0f64;
-        let h = t / STEPS as f64;
-        let f = |th: f64, a: f64| -(g * th + a) / l;
-        for &u in inputs {
-            let j = if jerk_model { u } else { 0.0 };
-            if !jerk_model {
-                a = u;
-            }
-            for _ in 0..STEPS {
-                let (am, a1) = (a + j * h / 2.0, a + j * h);
-                let k1 = (om, f(th, a));
-                let k2 = (om + h / 2.0 * k1.1, f(th + h / 2.0 * k1.0, am));
-                let k3 = (om + h / 2.0 * k2.1, f(th + h / 2.0 * k2.0, am));
-                let k4 = (om + h * k3.1, f(th + h * k3.0, a1));
-                th += h / 6.0 * (k1.0 + 2.0 * k2.0 + 2.0 * k3.0 + k4.0);
-                om += h / 6.0 * (k1.1 + 2.0 * k2.1 + 2.0 * k3.1 + k4.1);
-                a = a1;
-                peak = peak.max(th.abs());
-            }
-            if !p.planner.between_samples {
-                peak = th.abs();
-            }
-            if peak > p.limits.swing_angle * (1.0 + slack) + 1e-12 {
-                return Some(format!("on the rope of {l} m the swing reaches {peak}"));
-            }
+    for l in range_lengths(p) {
+        let (peaks, residual) = swing_on(p, inputs, l);
+        if let Some(peak) = peaks
+            .into_iter()
+            .find(|&peak| peak > p.limits.swing_angle * (1.0 + slack) + 1e-12)
+        {
+            return Some(format!("on the rope of {l} m the swing reaches {peak}"));
         }
-        let residual = th.hypot(om * (l / g).sqrt());
         if residual > range.residual_swing * (1.0 + slack) + 1e-12 {
             return Some(format!(
                 "on the rope of {l} m the residual swing is {residual}, over {}",
@@ -252,6 +225,83 @@ fn check_range(p: &Problem, inputs: &[f64]) -> Option<String> {
         }
     }
     None
+}
+
+/// [`check_range`] of both axes' total swing `√(θ_x² + θ_y²)` at the samples and their total
+/// residual `√(A_x² + A_y²)`.
+fn check_total_range(two: &TwoAxisProblem, inputs: [&[f64]; 2]) -> Option<String> {
+    let p = &two.axes[0];
+    let range = p.robust.as_ref()?;
+    let slack = 1e-5;
+    for l in range_lengths(p) {
+        let [(px, rx), (py, ry)] = [0, 1].map(|a| swing_on(&two.axes[a], inputs[a], l));
+        if let Some(total) = px
+            .iter()
+            .zip(&py)
+            .map(|(x, y)| x.hypot(*y))
+            .find(|&total| total > p.limits.swing_angle * (1.0 + slack) + 1e-12)
+        {
+            return Some(format!(
+                "on the rope of {l} m the total swing reaches {total}"
+            ));
+        }
+        let residual = rx.hypot(ry);
+        if residual > range.residual_swing * (1.0 + slack) + 1e-12 {
+            return Some(format!(
+                "on the rope of {l} m the total residual swing is {residual}, over {}",
+                range.residual_swing
+            ));
+        }
+    }
+    None
+}
+
+/// The five lengths [`check_range`] re-simulates: the range's ends and quarters (m).
+fn range_lengths(p: &Problem) -> Vec<f64> {
+    let range = p.robust.as_ref().expect("a robust problem");
+    (0..5)
+        .map(|i| {
+            range.rope_length_min + (range.rope_length_max - range.rope_length_min) * i as f64 / 4.0
+        })
+        .collect()
+}
+
+/// The linearized pendulum of length `l` driven by `inputs` from `p`'s start, by RK4: `|θ|`
+/// at each sample (its largest over the sample's steps with `between_samples`) and the
+/// residual amplitude `√(θ_N² + (l/g) ω_N²)` at arrival.
+fn swing_on(p: &Problem, inputs: &[f64], l: f64) -> (Vec<f64>, f64) {
+    const STEPS: usize = 64;
+    let (t, g) = (p.planner.sample_period, p.crane.gravity);
+    let jerk_model = p.limits.jerk.is_some();
+    let (mut th, mut om) = (p.start.swing_angle, p.start.swing_rate);
+    let mut a = p.start.acceleration;
+    let h = t / STEPS as f64;
+    let f = |th: f64, a: f64| -(g * th + a) / l;
+    let mut peaks = Vec::with_capacity(inputs.len());
+    for &u in inputs {
+        let j = if jerk_model { u } else { 0.0 };
+        if !jerk_model {
+            a = u;
+        }
+        let mut peak = 0.0f64;
+        for _ in 0..STEPS {
+            let (am, a1) = (a + j * h / 2.0, a + j * h);
+            let k1 = (om, f(th, a));
+            let k2 = (om + h / 2.0 * k1.1, f(th + h / 2.0 * k1.0, am));
+            let k3 = (om + h / 2.0 * k2.1, f(th + h / 2.0 * k2.0, am));
+            let k4 = (om + h * k3.1, f(th + h * k3.0, a1));
+            th += h / 6.0 * (k1.0 + 2.0 * k2.0 + 2.0 * k3.0 + k4.0);
+            om += h / 6.0 * (k1.1 + 2.0 * k2.1 + 2.0 * k3.1 + k4.1);
+            a = a1;
+            peak = peak.max(th.abs());
+        }
+        peaks.push(if p.planner.between_samples {
+            peak
+        } else {
+            th.abs()
+        });
+    }
+    (peaks, th.hypot(om * (l / g).sqrt()))
 }
 
 /// Gives `p` one or two hoist moves (hoisting supports the single pendulum), overlapping a
@@ -455,9 +505,9 @@ fn check_tracing(
 }
 
 /// A second axis beside `p` (the first): its own start, target and drive limits under the
-/// same crane, planner and swing limit (and `[robust]` range: per-axis limits on a free path,
-/// what two axes support with it); `None` for what two axes do not support (the nonlinear
-/// crane) or a draw they refuse.
+/// same crane, planner and swing limit (and `[robust]` range: per-axis limits on a free path
+/// between samples, what two axes support with it); `None` for what two axes do not support
+/// (the nonlinear crane) or a draw they refuse.
 fn second_axis(r: &mut Random, p: &Problem) -> Option<TwoAxisProblem> {
     if p.planner.model != SwingModel::Linear {
         return None;
@@ -512,8 +562,8 @@ fn second_axis(r: &mut Random, p: &Problem) -> Option<TwoAxisProblem> {
             a.start.position = at;
         }
     }
-    // [robust] with the total swing on a free path is not supported: each component.
-    if p.robust.is_some() && two.path == PathShape::Free {
+    // [robust] with the total swing on a free path holds it at the samples only.
+    if p.robust.is_some() && two.path == PathShape::Free && p.planner.between_samples {
         two.swing_limit = SwingLimit::PerAxis;
     }
 
@@ -676,6 +726,11 @@ fn check_two_axes(two: &TwoAxisProblem, inputs: [&[f64]; 2]) -> Option<String> {
             .or_else(|| check_range(&two.axes[a], inputs[a]));
         if let Some(why) = why {
             return Some(format!("axis {a}: {why}"));
+        }
+    }
+    if two.swing_limit == SwingLimit::Total {
+        if let Some(why) = check_total_range(two, inputs) {
+            return Some(why);
         }
     }
     let limit = two.axes[0].limits.swing_angle;
@@ -912,7 +967,8 @@ struct Options {
     velocity_targets: f64,
     /// The fraction of the cases (but nonlinear ones) made two-axis moves: a second axis
     /// drawn beside the case, the total swing limited (70 %) or each component, a straight
-    /// path where allowed (20 %); a robust case on a free path holds each component.
+    /// path where allowed (20 %); a robust case on a free path between samples holds each
+    /// component.
     #[arg(long, value_name = "P", default_value_t = TWO_AXES, value_parser = fraction)]
     two_axes: f64,
 }

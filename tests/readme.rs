@@ -645,25 +645,45 @@ fn the_robust_two_axis_figures_are_the_code_s() {
             fixed(number(r, &["max_residual_swing"]), 5),
         );
     }
-    // The same file on a straight path, each component held and the total.
-    now += "\n| the same on a straight path | samples | lower bound (samples) | largest total swing (rad) |\n\
-            | --- | --- | --- | --- |\n";
+    // The same file with the total swing, and on a straight path.
+    now += "\n| the same with | samples | lower bound (samples) | total swing over the range (rad) | total residual over the range (rad) |\n\
+            | --- | --- | --- | --- | --- |\n";
     let text = std::fs::read_to_string(&file).unwrap();
-    for limit in ["per_axis", "total"] {
+    for (limit, path) in [
+        ("total", "free"),
+        ("per_axis", "straight"),
+        ("total", "straight"),
+    ] {
         let changed = text.replace(
             "swing_limit = \"per_axis\"",
-            &format!("swing_limit = \"{limit}\"\npath = \"straight\""),
+            &format!("swing_limit = \"{limit}\"\npath = \"{path}\""),
         );
-        let path = std::env::temp_dir().join(format!("craneplan-readme-robust-{limit}.toml"));
-        std::fs::write(&path, changed).unwrap();
-        let (doc, code) = cli_json(&["plan", path.to_str().unwrap()]);
-        assert_eq!((code, &doc["path"]), (0, &Value::from("straight")));
-        assert_eq!(doc["robust"]["lower_bound_by"], "line");
+        let file =
+            std::env::temp_dir().join(format!("craneplan-readme-robust-{limit}-{path}.toml"));
+        std::fs::write(&file, changed).unwrap();
+        let (doc, code) = cli_json(&["plan", file.to_str().unwrap()]);
+        assert_eq!((code, &doc["path"]), (0, &Value::from(path)));
+        let r = &doc["robust"];
+        // The total over the range: the proof of both axes together, or on the line the
+        // line's (each axis's report is its share `|c_a|` of it, so the two in quadrature).
+        let (swing, residual) = match path {
+            "free" => (
+                number(r, &["max_total_swing"]),
+                number(r, &["max_total_residual_swing"]),
+            ),
+            _ => (
+                number(r, &["x", "max_swing"]).hypot(number(r, &["y", "max_swing"])),
+                number(r, &["x", "max_residual_swing"])
+                    .hypot(number(r, &["y", "max_residual_swing"])),
+            ),
+        };
         now += &format!(
-            "| `swing_limit = \"{limit}\"` | {} | {} | {} |\n",
+            "| `swing_limit = \"{limit}\"`, `path = \"{path}\"` | {} | {} ({}) | {} | {} |\n",
             doc["samples"],
-            doc["robust"]["lower_bound_samples"],
-            fixed(number(&doc, &["max_total_swing"]), 4),
+            r["lower_bound_samples"],
+            by(&doc),
+            fixed(swing, 4),
+            fixed(residual, 5),
         );
     }
     check("two-axes-robust", now);

@@ -768,12 +768,43 @@ fn robust_on_a_straight_path_holds_the_total_swing_over_the_range() {
 }
 
 #[test]
-fn robust_with_the_total_swing_on_a_free_path_is_refused_with_its_reason() {
+fn robust_with_the_total_swing_holds_the_total_swing_and_residual_over_the_range() {
+    let mut problem = two_axis_example("two-axis-robust");
+    problem.swing_limit = SwingLimit::Total;
+    let plan = optimal_of(&problem, Method::Fast);
+    let (swing, residual) = over_the_range(&problem, &plan);
+    let rho = problem.axes[0].robust.as_ref().unwrap().residual_swing;
+    assert!(swing[0] <= 0.1 * (1.0 + 1e-6), "{swing:?}");
+    assert!(residual[0] <= rho * (1.0 + 1e-6), "{residual:?}");
+    // The proof's bounds cover what the range re-simulates, and hold the limits.
+    let total = plan.robust_total.unwrap();
+    assert!(swing[0] <= total.max_total_swing * (1.0 + 1e-6));
+    assert!(residual[0] <= total.max_total_residual_swing * (1.0 + 1e-6));
+    assert!(total.max_total_swing <= 0.1 && total.max_total_residual_swing <= rho);
+    // Held together the axes cannot arrive sooner than each holding its own component.
+    let mut per_axis = problem.clone();
+    per_axis.swing_limit = SwingLimit::PerAxis;
+    let per_axis = optimal_of(&per_axis, Method::Fast);
+    assert!(plan.samples >= per_axis.samples);
+    let (bound, _) = plan.robust_lower_bound().unwrap();
+    assert!(bound <= plan.samples);
+    both_axes(&problem, &plan);
+}
+
+#[test]
+fn robust_with_the_total_swing_between_samples_is_refused_with_its_reason() {
     let text = std::fs::read_to_string(example_path("two-axis-robust")).unwrap();
     let file = std::env::temp_dir().join("craneplan-two-axis-robust-total.toml");
-    std::fs::write(&file, text.replace("\"per_axis\"", "\"total\"")).unwrap();
+    let text = text.replace(
+        "swing_limit = \"per_axis\"",
+        "swing_limit = \"total\"\nbetween_samples = true",
+    );
+    std::fs::write(&file, text).unwrap();
     let out = craneplan(["plan", file.to_str().unwrap()]);
     assert_eq!(out.code, Some(2));
     let err = &out.stderr;
-    assert!(err.contains("robust") && err.contains("per_axis"), "{err}");
+    assert!(
+        err.contains("robust") && err.contains("between_samples"),
+        "{err}"
+    );
 }

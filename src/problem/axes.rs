@@ -139,11 +139,13 @@ impl TwoAxisProblem {
             (
                 x.robust.is_some()
                     && self.swing_limit == SwingLimit::Total
-                    && self.path == PathShape::Free,
+                    && self.path == PathShape::Free
+                    && x.planner.between_samples,
                 "robust",
                 "[robust]",
-                "is supported on two axes with planner.swing_limit = \"per_axis\" or on a \
-                 straight path, not yet with the total swing on a free path",
+                "with planner.swing_limit = \"total\" on a free path holds the total swing at \
+                 the samples only, not yet with planner.between_samples = true (\"per_axis\" or \
+                 a straight path hold it between samples too)",
             ),
             (
                 x.requirement.is_some(),

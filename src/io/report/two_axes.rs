@@ -18,7 +18,9 @@
 //! `y` (each axis's report, the one-axis plan's `robust` object, its bounds proven for the
 //! plan of both axes), `lower_bound_samples` (the larger proven lower bound of the two, no
 //! plan holding the range on both axes arrives sooner) and `lower_bound_by` (`x`, `y`, or
-//! `line` on a straight path, each axis's report then the line's scaled); no plan adds
+//! `line` on a straight path, each axis's report then the line's scaled), and with the total
+//! swing on a free path `max_total_swing`, `max_total_residual_swing` (rad, proven over the
+//! range for both axes together) and `evaluated_lengths`; no plan adds
 //! `message`, and `axis` (`x` or `y`) when one axis alone has none.
 //!
 //! **Simulation** on the spherical pendulum ([`crate::analysis::simulate::spherical`]): JSON
@@ -140,15 +142,18 @@ fn document(plan: &TwoAxisPlan, problem: &TwoAxisProblem) -> Value {
             put("certificate", json!(cert.infeasibility));
             if let [Some(rx), Some(ry)] = [&o.axes[0].robust, &o.axes[1].robust] {
                 let bound = o.robust_lower_bound();
-                put(
-                    "robust",
-                    json!({
-                        "x": rx,
-                        "y": ry,
-                        "lower_bound_samples": bound.map(|(n, _)| n),
-                        "lower_bound_by": bound.map(|(_, by)| proven_by_name(by)),
-                    }),
-                );
+                let mut robust = json!({
+                    "x": rx,
+                    "y": ry,
+                    "lower_bound_samples": bound.map(|(n, _)| n),
+                    "lower_bound_by": bound.map(|(_, by)| proven_by_name(by)),
+                });
+                if let (Value::Object(fields), Some(total)) = (&mut robust, &o.robust_total) {
+                    if let Ok(Value::Object(more)) = serde_json::to_value(total) {
+                        fields.extend(more);
+                    }
+                }
+                put("robust", robust);
             }
             put(
                 "verification",
@@ -193,11 +198,18 @@ pub fn two_axis_table(plan: &TwoAxisPlan, problem: &TwoAxisProblem) -> String {
     let robust = o.axes.iter().any(|a| a.robust.is_some());
     let proof = match (cert.proven_by, robust) {
         (ProvenBy::Axis(a), false) => format!("axis {} alone", AXIS_NAMES[a]),
+        (ProvenBy::Axis(a), true) if o.robust_total.is_some() => format!(
+            "axis {}'s relaxation over the range: the plan meets its lower bound",
+            AXIS_NAMES[a]
+        ),
         (ProvenBy::Axis(a), true) => {
             format!(
                 "axis {}'s robust LP alone, on its model lengths",
                 AXIS_NAMES[a]
             )
+        }
+        (ProvenBy::Joint, true) => {
+            "both axes' robust program on its model lengths, the cones as tangent rows".to_string()
         }
         (ProvenBy::Line, false) => "the one-axis LP along the line".to_string(),
         (ProvenBy::Line, true) => "the robust LP along the line, on its model lengths".to_string(),
@@ -244,6 +256,17 @@ pub fn two_axis_table(plan: &TwoAxisPlan, problem: &TwoAxisProblem) -> String {
         lines.push(format!(
             "  straight path     the payload within {} m of the line",
             crate::numbers::sci(d, 2)
+        ));
+    }
+    if let (Some(total), Some(range)) = (&o.robust_total, &problem.axes[0].robust) {
+        lines.push(format!(
+            "  rope lengths      {} to {} m proven for both axes: total swing <= {} deg, total \
+             residual swing <= {} deg ({} lengths evaluated)",
+            approx(range.rope_length_min),
+            approx(range.rope_length_max),
+            fixed(total.max_total_swing.to_degrees(), 4),
+            fixed(total.max_total_residual_swing.to_degrees(), 4),
+            total.evaluated_lengths
         ));
     }
     if o.axes.iter().any(|a| a.robust.is_some()) {

@@ -88,44 +88,58 @@ impl LpBackend for ClarabelBackend {
     }
 }
 
-/// `‖(f_0(z), f_1(z))‖ ≤ bound` for two affine forms `f_j(z) = Σ_i c_ji z_i + d_j`: a
-/// second-order cone, relaxed in the margin program as a limit row is, to
-/// `≤ bound (1 + t)`.
+/// `‖(f_0(z), …, f_{m−1}(z))‖ ≤ bound` for affine forms `f_j(z) = Σ_i c_ji z_i + d_j`: a
+/// second-order cone of dimension `m + 1`, relaxed in the margin program as a limit row is,
+/// to `≤ bound (1 + t)`.
 #[derive(Debug, Clone, PartialEq)]
 pub struct NormBound {
     /// Each form's terms `(i, c_ji)`.
-    pub terms: [Vec<(usize, f64)>; 2],
-    /// Each form's constant `d_j`.
-    pub constants: [f64; 2],
+    pub terms: Vec<Vec<(usize, f64)>>,
+    /// Each form's constant `d_j`, one per form.
+    pub constants: Vec<f64>,
     /// The bound.
     pub bound: f64,
 }
 
+impl NormBound {
+    /// The cone's dimension, `1 + m`.
+    fn dim(&self) -> usize {
+        1 + self.terms.len()
+    }
+}
+
 impl ClarabelBackend {
     /// The margin program of `lp` with the norm bounds `norms` as well, each a second-order
-    /// cone `(bound σ, f_0(z), f_1(z)) ∈ K_SOC` after the inequality rows; the answer and
-    /// each norm bound's dual `(y_0, y_1, y_2) ∈ K_SOC`. Every feasible `z` then obeys
-    /// `−(y_1 f_0(z) + y_2 f_1(z)) ≤ ‖(y_1, y_2)‖ bound` (Cauchy–Schwarz): a linear row with
+    /// cone `(bound σ, f_0(z), …, f_{m−1}(z)) ∈ K_SOC` after the inequality rows; the answer
+    /// and each norm bound's dual `(y_0, y_1, …, y_m) ∈ K_SOC`. Every feasible `z` then obeys
+    /// `−Σ_j y_{j+1} f_j(z) ≤ ‖(y_1, …, y_m)‖ bound` (Cauchy–Schwarz): a linear row with
     /// which the duals make a Farkas certificate of an LP.
     pub fn solve_with_norms(
         &self,
         lp: &FeasibilityLp,
         norms: &[NormBound],
         context: &SolveContext,
-    ) -> (LpAnswer, Vec<[f64; 3]>) {
+    ) -> (LpAnswer, Vec<Vec<f64>>) {
         let (eq, le) = (&lp.equalities, &lp.inequalities);
         let (m_eq, n) = (eq.len(), lp.num_vars);
         let m_le = le.len();
         let eq_entries = eq.row.iter().zip(&eq.col).zip(&eq.val);
         let le_entries = le.row.iter().zip(&le.col).zip(&le.val);
         let t_column = lp.relaxation_weights.iter().enumerate();
-        let norm_entries = norms.iter().enumerate().flat_map(|(k, norm)| {
-            let row = m_eq + m_le + 3 * k;
-            let forms = (0..2).flat_map(move |j| {
-                norm.terms[j]
-                    .iter()
-                    .map(move |&(i, c)| (row + 1 + j, i, -c))
-            });
+        // Each cone's first row.
+        let firsts: Vec<usize> = norms
+            .iter()
+            .scan(m_eq + m_le, |row, norm| {
+                let first = *row;
+                *row += norm.dim();
+                Some(first)
+            })
+            .collect();
+        let norm_entries = norms.iter().zip(&firsts).flat_map(|(norm, &row)| {
+            let forms =
+                norm.terms.iter().enumerate().flat_map(move |(j, terms)| {
+                    terms.iter().map(move |&(i, c)| (row + 1 + j, i, -c))
+                });
             std::iter::once((row, n, -norm.bound)).chain(forms)
         });
         let entries = eq_entries
@@ -140,7 +154,7 @@ impl ClarabelBackend {
             cols.push(c);
             vals.push(v);
         }
-        let m = m_eq + m_le + 3 * norms.len();
+        let m = m_eq + m_le + norms.iter().map(NormBound::dim).sum::<usize>();
         let a = CscMatrix::new_from_triplets(m, n + 1, rows, cols, vals);
         // Solved for `s = 1 + t`: `A_le z − w s ≤ b_le − w`, which is `a z ≤ w s` for every
         // limit row (`b = w`). With limits far above the move's own size `t*` is close to
@@ -158,7 +172,7 @@ impl ClarabelBackend {
             .chain(
                 norms
                     .iter()
-                    .flat_map(|norm| [0.0, norm.constants[0], norm.constants[1]]),
+                    .flat_map(|norm| std::iter::once(0.0).chain(norm.constants.iter().copied())),
             )
             .collect();
         let p = CscMatrix::zeros((n + 1, n + 1));
@@ -168,7 +182,11 @@ impl ClarabelBackend {
             SupportedConeT::ZeroConeT(m_eq),
             SupportedConeT::NonnegativeConeT(m_le),
         ];
-        cones.extend(norms.iter().map(|_| SupportedConeT::SecondOrderConeT(3)));
+        cones.extend(
+            norms
+                .iter()
+                .map(|norm| SupportedConeT::SecondOrderConeT(norm.dim())),
+        );
         let time_limit = match context.deadline {
             Some(d) => match d.checked_duration_since(std::time::Instant::now()) {
                 Some(left) => left.as_secs_f64(),
@@ -200,9 +218,10 @@ impl ClarabelBackend {
             y_eq: sol.z[..m_eq].to_vec(),
             y_le: sol.z[m_eq..m_eq + m_le].to_vec(),
         };
-        let norm_duals = sol.z[m_eq + m_le..]
-            .chunks_exact(3)
-            .map(|y| [y[0], y[1], y[2]])
+        let norm_duals = norms
+            .iter()
+            .zip(&firsts)
+            .map(|(norm, &first)| sol.z[first..first + norm.dim()].to_vec())
             .collect();
         let answer = match sol.status {
             SolverStatus::Solved | SolverStatus::AlmostSolved => LpAnswer::Margin {

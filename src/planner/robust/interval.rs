@@ -34,7 +34,7 @@
 //! `B` bounds `|∂θ/∂w|` at every `t ≤ t_N`, not only at the samples, so the largest over
 //! `t` changes with `w` no faster than `B` either, and the same cones prove it.
 
-use crate::problem::Problem;
+use crate::problem::{Problem, TwoAxisProblem};
 
 /// Intervals of the first grid, uniform in `w`.
 pub const FIRST_INTERVALS: usize = 128;
@@ -112,21 +112,48 @@ impl Drive {
     /// the pendulum of frequency `w` (rad/s) (module docs).
     pub fn response(&self, w: f64) -> (f64, f64) {
         let (g, t) = (self.gravity, self.period);
-        let (c, s) = ((w * t).cos(), (w * t).sin());
+        let turn = ((w * t).cos(), (w * t).sin());
         let (mut theta, mut omega) = self.start;
         let mut largest = theta.abs();
         for &(a, j) in &self.steps {
-            let (e, rate) = (theta + a / g, omega + j / g);
             if self.between_samples {
-                largest = largest.max(peak_within((e, rate), (a, j), w, g, t));
+                let excursion = (theta + a / g, omega + j / g);
+                largest = largest.max(peak_within(excursion, (a, j), w, g, t));
             }
-            let e_next = e * c + rate / w * s;
-            let rate_next = -e * w * s + rate * c;
-            theta = e_next - (a + j * t) / g;
-            omega = rate_next - j / g;
+            (theta, omega) = self.step((theta, omega), (a, j), w, turn);
             largest = largest.max(theta.abs());
         }
         (largest, theta.hypot(omega / w))
+    }
+
+    /// `(θ_k, ω_k)` at the samples `0 … N` of the pendulum of frequency `w` (rad/s).
+    pub fn samples(&self, w: f64) -> Vec<(f64, f64)> {
+        let t = self.period;
+        let turn = ((w * t).cos(), (w * t).sin());
+        let mut state = self.start;
+        let mut out = Vec::with_capacity(self.steps.len() + 1);
+        out.push(state);
+        for &step in &self.steps {
+            state = self.step(state, step, w, turn);
+            out.push(state);
+        }
+        out
+    }
+
+    /// One sample of the exact solution: `(e, e'/w)` turns by `w T` (`turn`: its cosine and
+    /// sine), `θ = e − a/g`.
+    fn step(
+        &self,
+        (theta, omega): (f64, f64),
+        (a, j): (f64, f64),
+        w: f64,
+        (c, s): (f64, f64),
+    ) -> (f64, f64) {
+        let (g, t) = (self.gravity, self.period);
+        let (e, rate) = (theta + a / g, omega + j / g);
+        let e_next = e * c + rate / w * s;
+        let rate_next = -e * w * s + rate * c;
+        (e_next - (a + j * t) / g, rate_next - j / g)
     }
 
     /// `B`: the bound on `|∂θ/∂w|` and `|∂A/∂w|` for `w` in `[w_lo, w_hi]` (module docs).
@@ -180,16 +207,65 @@ pub fn peak_within((e0, rate0): (f64, f64), (a, j): (f64, f64), w: f64, g: f64, 
 /// # Panics
 /// Without `[robust]`.
 pub fn check(problem: &Problem, inputs: &[f64]) -> IntervalCheck {
+    let drive = Drive::of(problem, inputs);
+    let (w_lo, w_hi) = frequencies(problem);
+    let slope = drive.slope_bound(w_lo, w_hi);
+    check_response(problem, inputs.len(), slope, |w| drive.response(w))
+}
+
+/// [`check`] for the two axes of `problem` (with `[robust]`, one rope for both) driven by
+/// `inputs`, against the total swing `max_k √(θ_x,k² + θ_y,k²)` at the samples and the total
+/// residual `√(A_x² + A_y²)`, which bounds the total swing after arrival (each component
+/// oscillates with its own amplitude and phase, at one frequency). Both change with `w` no
+/// faster than `√(B_x² + B_y²)` (the norm's change is at most the change's norm), so the
+/// same cones prove them. At the samples only (not between them).
+///
+/// # Panics
+/// Without `[robust]`.
+pub fn check_total(problem: &TwoAxisProblem, inputs: [&[f64]; 2]) -> IntervalCheck {
+    let drives = [0, 1].map(|a| Drive::of(&problem.axes[a], inputs[a]));
+    let x = &problem.axes[0];
+    let (w_lo, w_hi) = frequencies(x);
+    let slope = drives[0]
+        .slope_bound(w_lo, w_hi)
+        .hypot(drives[1].slope_bound(w_lo, w_hi));
+    let steps = inputs[0].len().max(inputs[1].len());
+    check_response(x, 2 * steps, slope, |w| {
+        let [sx, sy] = drives.each_ref().map(|d| d.samples(w));
+        let swing = sx
+            .iter()
+            .zip(&sy)
+            .map(|(a, b)| a.0.hypot(b.0))
+            .fold(0.0, f64::max);
+        let amplitude = |s: &[(f64, f64)]| s.last().map_or(0.0, |&(th, om)| th.hypot(om / w));
+        (swing, amplitude(&sx).hypot(amplitude(&sy)))
+    })
+}
+
+/// The range's pendulum frequencies `(w_lo, w_hi)` (rad/s).
+fn frequencies(problem: &Problem) -> (f64, f64) {
+    let robust = problem.robust.as_ref().expect("a robust problem");
+    let g = problem.crane.gravity;
+    (
+        (g / robust.rope_length_max).sqrt(),
+        (g / robust.rope_length_min).sqrt(),
+    )
+}
+
+/// The interval proof (module docs) of a `response(w) = (swing, residual)` whose values change
+/// with `w` no faster than `slope`, against `problem`'s limits; `steps`, the pendulum steps
+/// one evaluation takes, sets the budget ([`MAX_STEPS`]).
+fn check_response(
+    problem: &Problem,
+    steps: usize,
+    slope: f64,
+    response: impl Fn(f64) -> (f64, f64),
+) -> IntervalCheck {
     let robust = problem.robust.as_ref().expect("a robust problem");
     let g = problem.crane.gravity;
     let (swing_limit, residual_limit) = (problem.limits.swing_angle, robust.residual_swing);
-    let (w_lo, w_hi) = (
-        (g / robust.rope_length_max).sqrt(),
-        (g / robust.rope_length_min).sqrt(),
-    );
-    let drive = Drive::of(problem, inputs);
-    let slope = drive.slope_bound(w_lo, w_hi);
-    let budget = (MAX_STEPS / inputs.len().max(1)).max(4 * FIRST_INTERVALS);
+    let (w_lo, w_hi) = frequencies(problem);
+    let budget = (MAX_STEPS / steps.max(1)).max(4 * FIRST_INTERVALS);
     let mut out = IntervalCheck {
         proven: true,
         max_swing: 0.0,
@@ -202,7 +278,7 @@ pub fn check(problem: &Problem, inputs: &[f64]) -> IntervalCheck {
     let mut worst = (1.0, None::<f64>);
     let mut undecided = None::<f64>;
     let mut evaluate = |w: f64, out: &mut IntervalCheck| {
-        let (swing, residual) = drive.response(w);
+        let (swing, residual) = response(w);
         out.evaluated += 1;
         out.grid_max = (out.grid_max.0.max(swing), out.grid_max.1.max(residual));
         let ratio = (swing / swing_limit).max(residual / residual_limit);

@@ -166,7 +166,7 @@ fn stage_work(problem: &Problem, lengths: usize, subintervals: Option<usize>) ->
 }
 
 /// Whether `lengths` holds `l` already (to rounding).
-fn holds(lengths: &[f64], l: f64) -> bool {
+pub(crate) fn holds(lengths: &[f64], l: f64) -> bool {
     lengths.iter().any(|m| (m - l).abs() <= 1e-9 * l)
 }
 
@@ -193,7 +193,7 @@ pub fn first_lengths(problem: &Problem) -> Vec<f64> {
 /// `problem` with the LP's model lengths `lengths` (the nominal first); `margin`: the
 /// planning LP's limits ([`MODEL_MARGIN`] below, the polygon inside the residual circle),
 /// otherwise the relaxation's (the limits, the polygon around the circle).
-fn with_lengths(problem: &Problem, lengths: &[f64], margin: bool) -> Problem {
+pub(crate) fn with_lengths(problem: &Problem, lengths: &[f64], margin: bool) -> Problem {
     let mut p = problem.clone();
     let robust = p.robust.as_mut().expect("a robust problem");
     robust.model_lengths = lengths[1..].to_vec();

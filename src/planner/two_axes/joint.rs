@@ -51,8 +51,8 @@ use std::time::Instant;
 struct JointProgram {
     lp: FeasibilityLp,
     norms: Vec<NormBound>,
-    /// The sample of each norm bound.
-    norm_samples: Vec<usize>,
+    /// The sample and the limit of each norm bound.
+    norm_rows: Vec<(usize, Limit)>,
     axes: [HorizonLp; 2],
     /// `z_y` starts here.
     offset: usize,
@@ -99,6 +99,7 @@ impl JointProgram {
         dynamics: Dynamics,
         horizon: usize,
         checks: Option<&Checks>,
+        total_residual: Option<f64>,
     ) -> Self {
         // One scale for both axes' states but the position, and for their inputs (the
         // larger), so that each cone's two components are of one size (Clarabel scales a
@@ -134,21 +135,21 @@ impl JointProgram {
         }
         let limit = problem.axes[0].limits.swing_angle;
         let layout = axes[0].layout;
-        let (mut norms, mut norm_samples) = (Vec::new(), Vec::new());
+        let (mut norms, mut norm_rows) = (Vec::new(), Vec::new());
         for k in 1..horizon {
             for b in 0..layout.blocks {
                 let i = layout.swing(b);
                 let columns = [axes[0].state_index(k, i), axes[1].state_index(k, i)];
                 if let [Some(cx), Some(cy)] = columns {
                     norms.push(NormBound {
-                        terms: [
+                        terms: vec![
                             vec![(cx, axes[0].state_scale[i])],
                             vec![(cy + offset, axes[1].state_scale[i])],
                         ],
-                        constants: [0.0, 0.0],
+                        constants: vec![0.0, 0.0],
                         bound: limit,
                     });
-                    norm_samples.push(k);
+                    norm_rows.push((k, Limit::Swing));
                 }
             }
         }
@@ -166,13 +167,24 @@ impl JointProgram {
                         });
                         let [(tx, dx), (ty, dy)] = forms;
                         norms.push(NormBound {
-                            terms: [tx, ty],
-                            constants: [dx, dy],
+                            terms: vec![tx, ty],
+                            constants: vec![dx, dy],
                             bound: total.swing_bound,
                         });
-                        norm_samples.push(k);
+                        norm_rows.push((k, Limit::Swing));
                     }
                 }
+            }
+        }
+        if let Some(bound) = total_residual {
+            for terms_and_constants in residual_forms(problem, dynamics, &axes, offset) {
+                let (terms, constants) = terms_and_constants.into_iter().unzip();
+                norms.push(NormBound {
+                    terms,
+                    constants,
+                    bound,
+                });
+                norm_rows.push((horizon, Limit::ResidualSwing));
             }
         }
         let bounds = axes
@@ -182,7 +194,7 @@ impl JointProgram {
         JointProgram {
             lp,
             norms,
-            norm_samples,
+            norm_rows,
             axes,
             offset,
             bounds,
@@ -195,21 +207,25 @@ impl JointProgram {
     fn tangent_lp(
         &self,
         cert: &FarkasCertificate,
-        norm_duals: &[[f64; 3]],
+        norm_duals: &[Vec<f64>],
     ) -> (FeasibilityLp, FarkasCertificate, Vec<RowLimit>) {
         let mut lp = self.lp.clone();
         let mut y_le = cert.y_le.clone();
         let mut rows = self.row_limits.clone();
-        for ((norm, y), &sample) in self.norms.iter().zip(norm_duals).zip(&self.norm_samples) {
-            let weight = y[1].hypot(y[2]);
+        for ((norm, y), &(sample, limit)) in self.norms.iter().zip(norm_duals).zip(&self.norm_rows)
+        {
+            let Some(forms) = y.get(1..).filter(|f| f.len() == norm.terms.len()) else {
+                continue;
+            };
+            let weight = forms.iter().map(|v| v * v).sum::<f64>().sqrt();
             if !(weight > 0.0 && weight.is_finite()) {
                 continue;
             }
             // d · f(z) ≤ bound, the constants moved to the right-hand side.
-            let d = [-y[1] / weight, -y[2] / weight];
-            let rhs = norm.bound - d[0] * norm.constants[0] - d[1] * norm.constants[1];
-            let row = lp.inequalities.push_row(rhs);
-            for (terms, d) in norm.terms.iter().zip(d) {
+            let d: Vec<f64> = forms.iter().map(|v| -v / weight).collect();
+            let shift: f64 = d.iter().zip(&norm.constants).map(|(d, c)| d * c).sum();
+            let row = lp.inequalities.push_row(norm.bound - shift);
+            for (terms, &d) in norm.terms.iter().zip(&d) {
                 for &(i, c) in terms {
                     lp.inequalities.add(row, i, d * c);
                 }
@@ -217,7 +233,7 @@ impl JointProgram {
             lp.relaxation_weights.push(norm.bound);
             y_le.push(weight);
             rows.push(RowLimit {
-                limit: Some(Limit::Swing),
+                limit: Some(limit),
                 sample,
             });
         }
@@ -228,6 +244,46 @@ impl JointProgram {
         (lp, cert, rows)
     }
 }
+
+/// For every pendulum block free at arrival (a robust model length `l_m`, `w_m = √(g/l_m)`):
+/// the affine forms of `(θ_x,N, ω_x,N/w_m, θ_y,N, ω_y,N/w_m)` in both axes' variables, each
+/// `q_N = G_{N−1} q_{N−1} + H_{N−1} u_{N−1}`: the norm is the total residual amplitude
+/// `√(A_x² + A_y²)`.
+fn residual_forms(
+    problem: &TwoAxisProblem,
+    dynamics: Dynamics,
+    axes: &[HorizonLp; 2],
+    offset: usize,
+) -> Vec<Vec<AffineForm>> {
+    let layout = axes[0].layout;
+    let last = axes[0].horizon - 1;
+    let (g, h) = (dynamics.g(last), dynamics.h(last));
+    let x = &problem.axes[0];
+    let first_free = layout.blocks - layout.free_blocks;
+    x.model_lengths()
+        .iter()
+        .enumerate()
+        .skip(first_free)
+        .map(|(block, length)| {
+            let stretch = (length / x.crane.gravity).sqrt();
+            let mut forms = Vec::with_capacity(4);
+            for (a, axis) in axes.iter().enumerate() {
+                for (i, scale) in [(layout.swing(block), 1.0), (layout.rate(block), stretch)] {
+                    let (terms, constant) = axis.state_at(&problem.axes[a], last, g, h, i);
+                    let terms = terms
+                        .into_iter()
+                        .map(|(c, v)| (c + a * offset, v * scale))
+                        .collect();
+                    forms.push((terms, constant * scale));
+                }
+            }
+            forms
+        })
+        .collect()
+}
+
+/// `(terms (i, c_i), constant d)` of `Σ_i c_i z_i + d`.
+type AffineForm = (Vec<(usize, f64)>, f64);
 
 /// The straight path's unit normal `n̂` and the payload's start `p_0` (linearized).
 fn line(problem: &TwoAxisProblem) -> ([f64; 2], [f64; 2]) {
@@ -398,6 +454,9 @@ pub(crate) struct JointOracle<'a> {
     stages: Option<StageMaps>,
     /// With `planner.between_samples`.
     checks: Option<Checks>,
+    /// The bound on the total residual swing of every robust model length but the nominal
+    /// (rad; [`JointOracle::with_total_residual`]).
+    total_residual: Option<f64>,
 }
 
 impl<'a> JointOracle<'a> {
@@ -422,7 +481,15 @@ impl<'a> JointOracle<'a> {
             model: zero_order_hold(&linear_model(x), x.planner.sample_period),
             stages: x.hoists().then(|| StageMaps::of(x)),
             checks,
+            total_residual: None,
         }
+    }
+
+    /// Holds the total residual swing `√(A_x² + A_y²)` of every robust model length but the
+    /// nominal within `bound` (rad) at arrival: a cone of dimension 5 per length.
+    pub fn with_total_residual(mut self, bound: f64) -> Self {
+        self.total_residual = Some(bound);
+        self
     }
 
     fn dynamics(&self) -> Dynamics<'_> {
@@ -435,9 +502,15 @@ impl<'a> JointOracle<'a> {
     /// Decides horizon `samples ≥ 1`.
     pub fn probe(&self, samples: usize) -> Result<JointProbe, SearchFailure> {
         let fail = |cause| SearchFailure { samples, cause };
-        let joint =
-            JointProgram::build(self.problem, self.dynamics(), samples, self.checks.as_ref());
-        let size = joint.lp.nonzeros() + 3 * joint.norms.len();
+        let joint = JointProgram::build(
+            self.problem,
+            self.dynamics(),
+            samples,
+            self.checks.as_ref(),
+            self.total_residual,
+        );
+        let size =
+            joint.lp.nonzeros() + joint.norms.iter().map(|n| 1 + n.terms.len()).sum::<usize>();
         self.work.may_build(size).map_err(fail)?;
         let mut attempts = Vec::new();
         let mut unproven = None;
@@ -495,7 +568,7 @@ impl<'a> JointOracle<'a> {
         &self,
         joint: &JointProgram,
         answer: LpAnswer,
-        norm_duals: &[[f64; 3]],
+        norm_duals: &[Vec<f64>],
     ) -> Result<JointProbe, AttemptProblem> {
         let period = self.problem.axes[0].planner.sample_period;
         let infeasible = |shortfall, cert: &FarkasCertificate| {

@@ -13,7 +13,11 @@
 //! An axis that starts at rest at its target is left there: its swing could only add to the
 //! total, and the other axis's own plan is the joint one.
 //!
-//! **An uncertain rope length** (`[robust]`, per-axis limits, a free path): each axis's own
+//! **An uncertain rope length** (`[robust]`). With the total swing on a free path, the
+//! exchange method of [`crate::planner::robust`] runs on the program of both axes
+//! (`robust_total`): every model length's total swing a cone at every sample, its total
+//! residual `√(A_x² + A_y²)` a cone at arrival, each plan proven over the range for both axes
+//! together ([`interval::check_total`]). With per-axis limits on a free path each axis's own
 //! robust plan ([`crate::planner::robust`]) holds its component over the range. The faster
 //! axis then waits at rest: its input is 0 after its arrival, so its nominal pendulum stays at
 //! rest and every other length keeps its residual amplitude `√(θ² + ω²/w²)` (a rotation of
@@ -51,7 +55,7 @@ use crate::crane::trajectory::Trajectory;
 use crate::error::Error;
 use crate::planner::lp::ClarabelBackend;
 use crate::planner::plan::{plan_with, with_method, NoPlan, Outcome, Plan};
-use crate::planner::robust::{interval, RobustReport};
+use crate::planner::robust::{self, interval, RobustReport};
 use crate::planner::search::{
     FailureCause, HorizonOracle, Infeasibility, NoPlanEvidence, Precision, Probe, SearchFailure,
     Solve, Strategy, Work,
@@ -115,6 +119,22 @@ pub struct TwoAxisOptimal {
     pub max_path_deviation: Option<f64>,
     /// The largest total swing for all `t` with `planner.between_samples` (rad).
     pub max_total_swing_continuous: Option<f64>,
+    /// With `[robust]` and the total swing on a free path: the proof over the range of both
+    /// axes together.
+    pub robust_total: Option<TotalRange>,
+}
+
+/// What the proof over a robust range found for both axes together
+/// ([`interval::check_total`]).
+#[derive(Debug, Clone, Copy, PartialEq, serde::Serialize)]
+#[non_exhaustive]
+pub struct TotalRange {
+    /// The proven bound on the total swing at the samples over the range (rad).
+    pub max_total_swing: f64,
+    /// The proven bound on the total residual swing `√(A_x² + A_y²)` over the range (rad).
+    pub max_total_residual_swing: f64,
+    /// Lengths evaluated by the proof.
+    pub evaluated_lengths: usize,
 }
 
 impl TwoAxisOptimal {
@@ -187,7 +207,9 @@ pub struct JointCertificate {
     /// Whose certificate it is.
     pub proven_by: ProvenBy,
     /// The certificate at `infeasible_samples`, checked; `None` when the dynamics or the
-    /// hoist rule alone rule it out (see [`crate::planner::search::Certificate`]).
+    /// hoist rule alone rule it out (see [`crate::planner::search::Certificate`]), or with
+    /// `[robust]` and the total swing when the plan meets the axis's proven lower bound (its
+    /// relaxation's, in [`AxisPlan::robust`]).
     pub infeasibility: Option<Infeasibility>,
 }
 
@@ -322,6 +344,8 @@ fn plan_jointly(
         let (found, line) = straight(problem, settings)?;
         line_solves = line.stats.lp_solves;
         Ok(found)
+    } else if problem.axes[0].robust.is_some() {
+        robust_total(problem, &optimal, work)
     } else {
         total_swing(problem, lower, work, axis_certificate)
     };
@@ -374,6 +398,7 @@ fn optimal_of(
         max_total_swing: coupled.max_total_swing,
         max_path_deviation: coupled.max_path_deviation,
         max_total_swing_continuous: coupled.max_total_swing_continuous,
+        robust_total: None,
     })
 }
 
@@ -577,6 +602,115 @@ fn total_swing(
             )))
         }
         Least::None(evidence) => Ok(Found::AtCap(evidence)),
+    }
+}
+
+/// The total swing on a free path with `[robust]`: the exchange method of
+/// [`crate::planner::robust`] on the program of both axes. Every model length's swing is a
+/// cone at every sample ([`joint`]) and its total residual swing a cone at arrival
+/// ([`JointOracle::with_total_residual`]), [`robust::MODEL_MARGIN`] below the limits; each
+/// least horizon's plan is proven over the range ([`interval::check_total`]), or the length
+/// it breaks most is added. The search starts at the axes' larger proven lower bound (no plan
+/// holding the range arrives sooner, so nothing is lost below it) and, after a length is
+/// added, at the last plan's horizon (more lengths only constrain more).
+fn robust_total(
+    problem: &TwoAxisProblem,
+    optimal: &[&crate::Optimal; 2],
+    work: &Work,
+) -> Result<Found, SearchFailure> {
+    let x = &problem.axes[0];
+    let range = x.robust.as_ref().expect("a robust problem");
+    let strategy = match work.settings().method {
+        Method::Fast => Strategy::Secant,
+        _ => Strategy::Bisection,
+    };
+    let backends = [ClarabelBackend::default(), ClarabelBackend::tight()];
+    let bounds = (0..2).filter_map(|a| {
+        let r = optimal[a].robust.as_ref()?;
+        Some((r.lower_bound_samples.filter(|_| r.lower_bound_proven)?, a))
+    });
+    let lower = bounds.max();
+    let mut from = lower.map_or(1, |(n, _)| n);
+    let mut lengths = robust::first_lengths(x);
+    // The joint program's evidence at `from − 1`, once a search has found it.
+    let mut below: Option<Infeasibility> = None;
+    loop {
+        let mut planned = problem.clone();
+        for axis in &mut planned.axes {
+            *axis = robust::with_lengths(axis, &lengths, true);
+        }
+        let residual = range.residual_swing * (1.0 - robust::MODEL_MARGIN);
+        let oracle = JointOracle::new(&planned, &backends, work).with_total_residual(residual);
+        let (samples, plan) = match least_feasible(&oracle, from, x.max_samples(), strategy)? {
+            Least::Found {
+                samples,
+                plan,
+                below: evidence,
+            } => {
+                if evidence.is_some() {
+                    below = evidence;
+                }
+                (samples, plan)
+            }
+            Least::None(evidence) => return Ok(Found::AtCap(evidence)),
+        };
+        let JointPlan { plans, coupled, .. } = *plan;
+        let inputs = [&plans[0].inputs[..], &plans[1].inputs[..]];
+        let check = interval::check_total(problem, inputs);
+        if check.proven {
+            let certificate = match (below, lower) {
+                (Some(infeasibility), _) => JointCertificate {
+                    infeasible_samples: Some(samples - 1),
+                    proven_by: ProvenBy::Joint,
+                    infeasibility: Some(infeasibility),
+                },
+                // At an axis's proven lower bound: its relaxation proves the horizon below.
+                (None, bound) => JointCertificate {
+                    infeasible_samples: samples.checked_sub(1),
+                    proven_by: ProvenBy::Axis(bound.map_or(0, |(_, a)| a)),
+                    infeasibility: None,
+                },
+            };
+            let reports = [0, 1].map(|a| {
+                let axis = &problem.axes[a];
+                let own = interval::check(axis, inputs[a]);
+                optimal[a].robust.clone().map(|mut r| {
+                    r.model_lengths = lengths.clone();
+                    r.max_swing = own.max_swing;
+                    r.max_residual_swing = own.max_residual;
+                    r.evaluated_lengths = own.evaluated;
+                    r.residual = interval::residuals(axis, inputs[a], &r.lengths);
+                    r
+                })
+            });
+            let mut plan = optimal_of(samples, plans, coupled, certificate);
+            for (axis, report) in plan.axes.iter_mut().zip(reports) {
+                axis.robust = report;
+            }
+            plan.robust_total = Some(TotalRange {
+                max_total_swing: check.max_swing,
+                max_total_residual_swing: check.max_residual,
+                evaluated_lengths: check.evaluated,
+            });
+            return Ok(Found::Plan(plan));
+        }
+        match check.worst_length {
+            Some(l) if lengths.len() < robust::MAX_MODEL_LENGTHS && !robust::holds(&lengths, l) => {
+                lengths.push(l)
+            }
+            _ => {
+                return Err(SearchFailure {
+                    samples,
+                    cause: FailureCause::RobustUnproven {
+                        model_lengths: lengths.len(),
+                        work_bound: false,
+                        max_swing: check.max_swing,
+                        max_residual: check.max_residual,
+                    },
+                })
+            }
+        }
+        from = samples;
     }
 }
 
