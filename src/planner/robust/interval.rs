@@ -370,6 +370,24 @@ mod tests {
     }
 
     #[test]
+    fn the_total_of_a_still_axis_is_the_moving_axis_s_own() {
+        // A move on x alone, y at rest: the total swing and residual are x's, and so is the
+        // proof's every bound.
+        let mut x = problem();
+        x.robust = Some(crate::problem::Robust::new(1.0, 1.4, 0.01));
+        let inputs: Vec<f64> = (0..40).map(|k| if k < 20 { 0.5 } else { -0.5 }).collect();
+        let still = vec![0.0; inputs.len()];
+        let two = TwoAxisProblem::new(x.clone(), x.clone());
+        let alone = check(&x, &inputs);
+        let total = check_total(&two, [&inputs, &still]);
+        assert_eq!(total, alone);
+        // The same move on both axes: every angle `√2` times one axis's.
+        let both = check_total(&two, [&inputs, &inputs]);
+        let ratio = both.grid_max.0 / alone.grid_max.0;
+        assert!((ratio - 2f64.sqrt()).abs() < 1e-12, "{ratio}");
+    }
+
+    #[test]
     fn the_jerk_drive_matches_a_fine_integration() {
         // A jerk profile, against RK4 on θ'' = −(g/l)(θ + a/g) with a fine step.
         let mut p = problem();

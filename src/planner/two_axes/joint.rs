@@ -13,9 +13,16 @@
 //! `f'' = −w² f − n · a / l` and `|n · a| ≤ ‖(a_x,max, a_y,max)‖`: the one-axis argument of
 //! [`Intersample`] with that acceleration bound gives the bound at the check points.
 //!
+//! With `[robust]` every model length is a pendulum block of each axis, with its cones at
+//! every sample; `JointOracle::with_total_residual` adds, for every block free at arrival,
+//! the total residual swing `√(A_x² + A_y²) ≤ ρ` as a cone of dimension 5 on
+//! `(θ_x, ω_x/w, θ_y, ω_y/w)` at `N`. Each axis's own residual polygon stays in its rows (it
+//! holds each component a little inside the circle: conservative, as the planning LP is).
+//!
 //! **The certificate is an LP's.** When `t* > 0`, the cone duals `(y_0, y_1, y_2)_k` give each
 //! sample a direction `d_k = −(y_1, y_2)/‖(y_1, y_2)‖` and the tangent row
-//! `d_k · θ_k ≤ θ_max`, which every point of the cone obeys. The LP of the rows and these
+//! `d_k · θ_k ≤ θ_max`, which every point of the cone obeys (the same in any dimension: the
+//! residual cones' tangents are rows on their four forms). The LP of the rows and these
 //! tangents is a relaxation of the cone program, and the duals (each tangent weighted by
 //! `‖(y_1, y_2)‖`) are its Farkas certificate: [`certificate::check`] proves it exactly, and
 //! with it the cone program's infeasibility. The a priori bounds on `|z_i|` each axis's rows
