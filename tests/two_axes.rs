@@ -361,6 +361,55 @@ fn compare_puts_independent_per_axis_total_and_straight_side_by_side() {
 }
 
 #[test]
+fn compare_writes_each_method_s_trajectories_to_a_directory() {
+    let file = example_path("two-axis-diagonal");
+    let dir =
+        std::env::temp_dir().join(format!("craneplan-two-axis-compare-{}", std::process::id()));
+    let _ = std::fs::remove_dir_all(&dir);
+    let run = craneplan([
+        "compare",
+        file.to_str().unwrap(),
+        "--format",
+        "json",
+        "--trajectories",
+        dir.to_str().unwrap(),
+    ]);
+    assert_eq!(run.code, Some(0), "{}", run.stderr);
+    let doc = json(&run.stdout);
+    let read = |name: &str| -> (Vec<String>, Vec<Vec<f64>>) {
+        let text = std::fs::read_to_string(dir.join(name)).unwrap();
+        let mut lines = text.lines();
+        let header = lines.next().unwrap().split(',').map(String::from).collect();
+        let rows = lines
+            .map(|l| l.split(',').map(|c| c.parse().unwrap()).collect())
+            .collect();
+        (header, rows)
+    };
+    // Apart: each axis's own columns, ending at its own arrival (7.68 s and 8.08 s).
+    for (name, arrival) in [("independent_x.csv", 7.68), ("independent_y.csv", 8.08)] {
+        let (header, rows) = read(name);
+        assert_eq!(header, ["t", "x", "v", "theta", "omega", "a"]);
+        assert!((rows.last().unwrap()[0] - arrival).abs() < 1e-9, "{name}");
+    }
+    // Together: both axes' columns; the largest total swing in the file is compare's.
+    for (i, name) in ["per_axis", "total", "straight"].iter().enumerate() {
+        let (header, rows) = read(&format!("{name}.csv"));
+        let column = |c: &str| header.iter().position(|h| h == c).unwrap();
+        let (tx, ty) = (column("theta"), column("theta_y"));
+        let largest = rows.iter().map(|r| r[tx].hypot(r[ty])).fold(0.0, f64::max);
+        let reported = doc["methods"][i + 1]["max_total_swing"].as_f64().unwrap();
+        assert!(
+            (largest - reported).abs() < 1e-12,
+            "{name}: {largest} against {reported}"
+        );
+        let arrival = doc["methods"][i + 1]["arrival_time"].as_f64().unwrap();
+        assert!((rows.last().unwrap()[0] - arrival).abs() < 1e-9, "{name}");
+    }
+    assert_eq!(std::fs::read_dir(&dir).unwrap().count(), 5);
+    std::fs::remove_dir_all(&dir).unwrap();
+}
+
+#[test]
 fn commands_of_one_axis_refuse_a_two_axis_file() {
     let file = example_path("two-axis-diagonal");
     let file = file.to_str().unwrap();

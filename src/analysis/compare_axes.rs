@@ -9,13 +9,14 @@
 //! * `straight`: `total` with the payload on the line from start to target
 //!   ([`PathShape::Straight`]), when the problem allows it (a start at rest).
 //!
-//! For each: the arrival time of each axis and of the move, and the largest total swing
+//! For each: the arrival time of each axis and of the move, the largest total swing
 //! `max_k √(θ_x,k² + θ_y,k²)` of the re-simulated samples (an axis that has arrived hangs
-//! still at its target).
+//! still at its target), and its re-simulated trajectories ([`AxesTrajectories`]).
 
+use crate::crane::trajectory::Trajectory;
 use crate::error::Error;
 use crate::planner::settings::PlanSettings;
-use crate::planner::two_axes::plan_two_axes;
+use crate::planner::two_axes::{plan_two_axes, TwoAxisOptimal};
 use crate::problem::{PathShape, SwingLimit, TwoAxisProblem};
 use serde::Serialize;
 
@@ -34,6 +35,19 @@ pub struct AxesMethod {
     /// Why there is no plan.
     #[serde(skip_serializing_if = "Option::is_none")]
     pub message: Option<String>,
+    /// The re-simulated trajectories; `None` without a plan.
+    #[serde(skip)]
+    pub trajectories: Option<AxesTrajectories>,
+}
+
+/// The trajectories of one way to move both axes.
+#[derive(Debug, Clone, PartialEq)]
+#[non_exhaustive]
+pub enum AxesTrajectories {
+    /// Each axis's own plan, `[x, y]`, each ending at its own arrival.
+    Apart(Box<[Trajectory; 2]>),
+    /// A plan of both axes, arriving together.
+    Together(Box<TwoAxisOptimal>),
 }
 
 impl AxesMethod {
@@ -44,6 +58,7 @@ impl AxesMethod {
             arrival_time: None,
             max_total_swing: None,
             message: Some(message),
+            trajectories: None,
         }
     }
 }
@@ -76,6 +91,7 @@ pub fn compare_axes(
                 arrival_time: Some(t),
                 max_total_swing: Some(o.max_total_swing),
                 message: None,
+                trajectories: Some(AxesTrajectories::Together(Box::new(o.clone()))),
             },
             _ => AxesMethod::none(name, plan.message().unwrap_or_default()),
         });
@@ -89,14 +105,14 @@ fn independent(problem: &TwoAxisProblem, settings: &PlanSettings) -> Result<Axes
     for axis in &problem.axes {
         let plan = crate::plan_with(axis, settings)?;
         match (plan.trajectory(), plan.arrival_time()) {
-            (Some(tr), Some(t)) => plans.push((tr.theta.clone(), t)),
+            (Some(tr), Some(t)) => plans.push((tr.clone(), t)),
             _ => {
                 let why = plan.message().unwrap_or_default();
                 return Ok(AxesMethod::none("independent", why));
             }
         }
     }
-    let (x, y) = (&plans[0].0, &plans[1].0);
+    let (x, y) = (&plans[0].0.theta, &plans[1].0.theta);
     // Past its arrival an axis hangs still: its angle is 0.
     let angle = |theta: &[f64], k: usize| theta.get(k).copied().unwrap_or(0.0);
     let max_total_swing = (0..x.len().max(y.len()))
@@ -109,5 +125,9 @@ fn independent(problem: &TwoAxisProblem, settings: &PlanSettings) -> Result<Axes
         arrival_time: Some(times[0].max(times[1])),
         max_total_swing: Some(max_total_swing),
         message: None,
+        trajectories: Some(AxesTrajectories::Apart(Box::new([
+            plans[0].0.clone(),
+            plans[1].0.clone(),
+        ]))),
     })
 }

@@ -301,19 +301,19 @@ fn compare_two_axes(
     output: &OutputArgs,
     args: &PlanningArgs,
 ) -> Outcome {
-    let refused = [
-        (trajectories.is_some(), "--trajectories"),
-        (output.plot.is_some(), "--plot"),
-    ];
-    if let Some((_, option)) = refused.iter().find(|(used, _)| *used) {
+    if output.plot.is_some() {
         return Err(Error::invalid_option(
-            option,
+            "--plot",
             file.display(),
             "is not available for two-axis problems yet",
         )
         .into());
     }
+    check_outputs(output)?;
     let methods = compare_axes(problem, &settings(args)?)?;
+    if let Some(dir) = trajectories {
+        write::write_set(dir, &two_axes::comparison_files(&methods))?;
+    }
     let text = match format {
         Format::Json => two_axes::comparison_json(&methods),
         Format::Csv => two_axes::comparison_csv(&methods),

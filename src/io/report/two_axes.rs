@@ -31,10 +31,12 @@
 //! **Comparison** ([`crate::analysis::compare_axes`]): JSON `craneplan_version`, `axes` (2),
 //! and `methods`, each `{name, arrival_times: [x, y], arrival_time, max_total_swing}` (times
 //! in s, the swing in rad; `null` and a `message` without a plan); CSV the same columns,
-//! `method,arrival_time_x,arrival_time_y,arrival_time,max_total_swing`.
+//! `method,arrival_time_x,arrival_time_y,arrival_time,max_total_swing`; `--trajectories` files
+//! as [`comparison_files`] names them.
 
-use crate::analysis::compare_axes::AxesMethod;
+use crate::analysis::compare_axes::{AxesMethod, AxesTrajectories};
 use crate::analysis::simulate::spherical::SphericalRun;
+use crate::io::report::csv::trajectory_csv;
 use crate::io::report::plan_table::{lower_bound, range_proven};
 use crate::numbers::{approx, exact, fixed};
 use crate::planner::two_axes::{ProvenBy, TwoAxisOptimal, TwoAxisOutcome, TwoAxisPlan};
@@ -324,6 +326,28 @@ pub fn comparison_json(methods: &[AxesMethod]) -> String {
     let mut text = serde_json::to_string_pretty(&doc).expect("JSON values");
     text.push('\n');
     text
+}
+
+/// `compare --trajectories`' files of a two-axis comparison (name, CSV text): a method of
+/// both axes together as `NAME.csv` with both axes' columns ([`two_axis_csv`]), the axes
+/// planned apart as `independent_x.csv` and `independent_y.csv` (one axis's columns, each
+/// ending at its own arrival); nothing for a method without a plan.
+pub fn comparison_files(methods: &[AxesMethod]) -> Vec<(String, String)> {
+    let mut files = Vec::new();
+    for m in methods {
+        match &m.trajectories {
+            Some(AxesTrajectories::Together(o)) => {
+                files.push((format!("{}.csv", m.name), two_axis_csv(o)))
+            }
+            Some(AxesTrajectories::Apart(axes)) => {
+                for (axis, tr) in AXIS_NAMES.iter().zip(axes.iter()) {
+                    files.push((format!("{}_{axis}.csv", m.name), trajectory_csv(tr)));
+                }
+            }
+            None => {}
+        }
+    }
+    files
 }
 
 /// The comparison as CSV (module docs); an empty cell where a method has no plan.
