@@ -271,7 +271,7 @@ pub fn two_axis_table(plan: &TwoAxisPlan, problem: &TwoAxisProblem) -> String {
             total.evaluated_lengths
         ));
     }
-    if o.axes.iter().any(|a| a.robust.is_some()) {
+    if robust {
         lines.push(match o.robust_lower_bound() {
             Some((n, by)) => format!(
                 "  robust            no plan holding the range on both axes arrives in fewer \

@@ -103,7 +103,7 @@ pub struct NormBound {
 
 impl NormBound {
     /// The cone's dimension, `1 + m`.
-    fn dim(&self) -> usize {
+    pub fn dim(&self) -> usize {
         1 + self.terms.len()
     }
 }

@@ -127,17 +127,14 @@ impl Drive {
     }
 
     /// `(θ_k, ω_k)` at the samples `0 … N` of the pendulum of frequency `w` (rad/s).
-    pub fn samples(&self, w: f64) -> Vec<(f64, f64)> {
+    pub fn samples(&self, w: f64) -> impl Iterator<Item = (f64, f64)> + '_ {
         let t = self.period;
         let turn = ((w * t).cos(), (w * t).sin());
-        let mut state = self.start;
-        let mut out = Vec::with_capacity(self.steps.len() + 1);
-        out.push(state);
-        for &step in &self.steps {
-            state = self.step(state, step, w, turn);
-            out.push(state);
-        }
-        out
+        let after = self.steps.iter().scan(self.start, move |state, &step| {
+            *state = self.step(*state, step, w, turn);
+            Some(*state)
+        });
+        std::iter::once(self.start).chain(after)
     }
 
     /// One sample of the exact solution: `(e, e'/w)` turns by `w T` (`turn`: its cosine and
@@ -231,14 +228,15 @@ pub fn check_total(problem: &TwoAxisProblem, inputs: [&[f64]; 2]) -> IntervalChe
         .hypot(drives[1].slope_bound(w_lo, w_hi));
     let steps = inputs[0].len().max(inputs[1].len());
     check_response(x, 2 * steps, slope, |w| {
-        let [sx, sy] = drives.each_ref().map(|d| d.samples(w));
-        let swing = sx
-            .iter()
-            .zip(&sy)
-            .map(|(a, b)| a.0.hypot(b.0))
-            .fold(0.0, f64::max);
-        let amplitude = |s: &[(f64, f64)]| s.last().map_or(0.0, |&(th, om)| th.hypot(om / w));
-        (swing, amplitude(&sx).hypot(amplitude(&sy)))
+        let mut swing = 0.0f64;
+        // Both drives have the same samples (one horizon), the start at least.
+        let mut last = [(0.0, 0.0); 2];
+        for (sx, sy) in drives[0].samples(w).zip(drives[1].samples(w)) {
+            swing = swing.max(sx.0.hypot(sy.0));
+            last = [sx, sy];
+        }
+        let [ax, ay] = last.map(|(theta, omega)| theta.hypot(omega / w));
+        (swing, ax.hypot(ay))
     })
 }
 

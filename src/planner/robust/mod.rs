@@ -81,6 +81,17 @@ pub struct RobustReport {
 }
 
 impl RobustReport {
+    /// This report with the proven bounds of `check`, the proof of another plan on the same
+    /// range (its swing and residual bounds and the lengths it evaluated).
+    pub fn proven_by(self, check: &IntervalCheck) -> RobustReport {
+        RobustReport {
+            max_swing: check.max_swing,
+            max_residual_swing: check.max_residual,
+            evaluated_lengths: check.evaluated,
+            ..self
+        }
+    }
+
     /// The report of a pendulum driven by `share` times this plan's drive from rest (the
     /// linearized pendulum of every length responds in proportion: each angle bound and
     /// residual scaled by `share`), held to `residual_swing_limit` (rad).

@@ -516,8 +516,7 @@ impl<'a> JointOracle<'a> {
             self.checks.as_ref(),
             self.total_residual,
         );
-        let size =
-            joint.lp.nonzeros() + joint.norms.iter().map(|n| 1 + n.terms.len()).sum::<usize>();
+        let size = joint.lp.nonzeros() + joint.norms.iter().map(NormBound::dim).sum::<usize>();
         self.work.may_build(size).map_err(fail)?;
         let mut attempts = Vec::new();
         let mut unproven = None;

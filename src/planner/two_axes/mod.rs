@@ -463,23 +463,12 @@ fn robust_axis(
     let mut inputs = own.inputs.clone();
     inputs.resize(samples, 0.0);
     let check = interval::check(axis, &inputs);
-    let mut report = own.robust.clone().ok_or_else(|| unanswered(samples))?;
+    let report = own.robust.as_ref().ok_or_else(|| unanswered(samples))?;
     if !check.proven {
-        return Err(SearchFailure {
-            samples,
-            cause: FailureCause::RobustUnproven {
-                model_lengths: report.model_lengths.len(),
-                work_bound: false,
-                max_swing: check.max_swing,
-                max_residual: check.max_residual,
-            },
-        });
+        return Err(unproven(samples, report.model_lengths.len(), &check));
     }
-    report.max_swing = check.max_swing;
-    report.max_residual_swing = check.max_residual;
-    report.evaluated_lengths = check.evaluated;
     let plan = verify(axis, inputs).map_err(|why| unverified(samples, why))?;
-    Ok((plan, report))
+    Ok((plan, report.clone().proven_by(&check)))
 }
 
 /// The least feasible horizon of the joint program in `from ..= to` (galloping up from
@@ -574,11 +563,12 @@ fn total_swing(
 ) -> Result<Found, SearchFailure> {
     let backends = [ClarabelBackend::default(), ClarabelBackend::tight()];
     let oracle = JointOracle::new(problem, &backends, work);
-    let strategy = match work.settings().method {
-        Method::Fast => Strategy::Secant,
-        _ => Strategy::Bisection,
-    };
-    match least_feasible(&oracle, lower, problem.axes[0].max_samples(), strategy)? {
+    match least_feasible(
+        &oracle,
+        lower,
+        problem.axes[0].max_samples(),
+        strategy(work),
+    )? {
         Least::Found {
             samples,
             plan,
@@ -620,10 +610,7 @@ fn robust_total(
 ) -> Result<Found, SearchFailure> {
     let x = &problem.axes[0];
     let range = x.robust.as_ref().expect("a robust problem");
-    let strategy = match work.settings().method {
-        Method::Fast => Strategy::Secant,
-        _ => Strategy::Bisection,
-    };
+    let residual = range.residual_swing * (1.0 - robust::MODEL_MARGIN);
     let backends = [ClarabelBackend::default(), ClarabelBackend::tight()];
     let bounds = (0..2).filter_map(|a| {
         let r = optimal[a].robust.as_ref()?;
@@ -639,9 +626,9 @@ fn robust_total(
         for axis in &mut planned.axes {
             *axis = robust::with_lengths(axis, &lengths, true);
         }
-        let residual = range.residual_swing * (1.0 - robust::MODEL_MARGIN);
         let oracle = JointOracle::new(&planned, &backends, work).with_total_residual(residual);
-        let (samples, plan) = match least_feasible(&oracle, from, x.max_samples(), strategy)? {
+        let (samples, plan) = match least_feasible(&oracle, from, x.max_samples(), strategy(work))?
+        {
             Least::Found {
                 samples,
                 plan,
@@ -674,11 +661,9 @@ fn robust_total(
             let reports = [0, 1].map(|a| {
                 let axis = &problem.axes[a];
                 let own = interval::check(axis, inputs[a]);
-                optimal[a].robust.clone().map(|mut r| {
+                optimal[a].robust.clone().map(|r| {
+                    let mut r = r.proven_by(&own);
                     r.model_lengths = lengths.clone();
-                    r.max_swing = own.max_swing;
-                    r.max_residual_swing = own.max_residual;
-                    r.evaluated_lengths = own.evaluated;
                     r.residual = interval::residuals(axis, inputs[a], &r.lengths);
                     r
                 })
@@ -698,17 +683,7 @@ fn robust_total(
             Some(l) if lengths.len() < robust::MAX_MODEL_LENGTHS && !robust::holds(&lengths, l) => {
                 lengths.push(l)
             }
-            _ => {
-                return Err(SearchFailure {
-                    samples,
-                    cause: FailureCause::RobustUnproven {
-                        model_lengths: lengths.len(),
-                        work_bound: false,
-                        max_swing: check.max_swing,
-                        max_residual: check.max_residual,
-                    },
-                })
-            }
+            _ => return Err(unproven(samples, lengths.len(), &check)),
         }
         from = samples;
     }
@@ -794,6 +769,31 @@ fn line_problem(problem: &TwoAxisProblem) -> (crate::Problem, [f64; 2]) {
         }
     }
     (line, c)
+}
+
+/// The search on the reference method bisects; the fast method's takes secants.
+fn strategy(work: &Work) -> Strategy {
+    match work.settings().method {
+        Method::Fast => Strategy::Secant,
+        _ => Strategy::Bisection,
+    }
+}
+
+/// A plan at `samples` on `model_lengths` lengths that `check` did not prove over the range.
+fn unproven(
+    samples: usize,
+    model_lengths: usize,
+    check: &interval::IntervalCheck,
+) -> SearchFailure {
+    SearchFailure {
+        samples,
+        cause: FailureCause::RobustUnproven {
+            model_lengths,
+            work_bound: false,
+            max_swing: check.max_swing,
+            max_residual: check.max_residual,
+        },
+    }
 }
 
 /// No usable answer at `samples`.
