@@ -1,6 +1,8 @@
 //! One replan of the paper's simulation case (T = 0.02 s, N* = 384), warm-started by the plan
-//! it replaces, against a cold plan from the same state in the same run: from the state the
-//! old plan predicted 10 samples in, and from that state with the swing pushed 0.005 rad off.
+//! it replaces and its certificate, against a cold plan from the same state and a plan told
+//! only the remaining horizon (`hint-only`, the warm start before), in the same run: from the
+//! state the old plan predicted 10 samples in, and from that state with the swing pushed
+//! 0.005 rad off.
 //! Run: `cargo bench --bench replan`.
 
 #[path = "../tests/common/mod.rs"]
@@ -52,6 +54,14 @@ fn replan(c: &mut Criterion) {
         cold.start.swing_rate = state.swing_rate;
         group.bench_function(format!("paper-simulation/{name}/cold"), |b| {
             b.iter(|| plan_with(&cold, &PlanSettings::default()).expect("valid"))
+        });
+        // The warm start before the plan and certificate were moved on: the search told
+        // only the remaining horizon, which it decides first with the one below.
+        let mut hinted = PlanSettings::default();
+        let remaining = replanner.plan().expect("a plan").samples() - replanner.progress();
+        hinted.horizon_hint = Some(remaining);
+        group.bench_function(format!("paper-simulation/{name}/hint-only"), |b| {
+            b.iter(|| plan_with(&cold, &hinted).expect("valid"))
         });
     }
     group.finish();

@@ -496,3 +496,107 @@ fn replanning_ends_an_impulse_on_the_double_pendulum_with_no_residual_swing() {
     assert!(replan["arrival_time"].is_number(), "it arrives");
     assert!(replan["trajectory"]["theta2"].is_array());
 }
+
+/// `inputs` (accelerations, or jerks with `jerk`) held over `t` each, re-simulated on eq. (2)
+/// with the tests' own RK4 (64 steps per sample) from `(x, v, θ, ω, a)`: the largest `|θ|`
+/// and `|v|` at the samples and the final state.
+fn resimulated(
+    start: [f64; 5],
+    inputs: &[f64],
+    t: f64,
+    l: f64,
+    g: f64,
+    jerk: bool,
+) -> (f64, f64, [f64; 5]) {
+    let steps = 64;
+    let h = t / steps as f64;
+    let (mut swing, mut speed) = (start[2].abs(), start[1].abs());
+    let mut y = start;
+    for &u in inputs {
+        let f = |_: f64, s: [f64; 5]| {
+            let a = if jerk { s[4] } else { u };
+            let da = if jerk { u } else { 0.0 };
+            [s[1], a, s[3], -(g * s[2] + a) / l, da]
+        };
+        for i in 0..steps {
+            y = common::rk4_step(f, i as f64 * h, y, h);
+        }
+        swing = swing.max(y[2].abs());
+        speed = speed.max(y[1].abs());
+    }
+    (swing, speed, y)
+}
+
+proptest::proptest! {
+    #![proptest_config(proptest::prelude::ProptestConfig {
+        cases: 24,
+        failure_persistence: None,
+        rng_seed: common::proptest_seed(),
+        ..proptest::prelude::ProptestConfig::default()
+    })]
+
+    /// A replan from near where the plan said, `m` samples in, finds the cold plan's `N*`
+    /// from the same state, and its plan (the moved plan landed, when the warm start
+    /// answered) re-simulates within the limits to rest at the target.
+    #[test]
+    fn a_warm_started_replan_finds_the_cold_minimum_and_its_plan_resimulates(
+        target in 2.0..14.0f64,
+        jerk in proptest::bool::ANY,
+        m in 1usize..200,
+        off in -1.0..1.0f64,
+        swing_off in -1.0..1.0f64,
+    ) {
+        let mut p = example(if jerk { "paper-simulation-jerk" } else { "paper-simulation" });
+        p.target.position = Some(target);
+        let mut r = Replanner::new(&p, &PlanSettings::default()).unwrap();
+        r.replan(&Measured { position: p.start.position, ..Measured::default() });
+        let tr = r.plan().unwrap().clone();
+        proptest::prop_assume!(m + 2 < tr.samples());
+        for _ in 1..m {
+            r.follow();
+        }
+        let k = r.progress();
+        // Off the plan by up to 1 mm and 0.1 mrad: a measurement's errors.
+        let measured = Measured {
+            position: tr.x[k] + 1e-3 * off,
+            swing_angle: tr.theta[k] + 1e-4 * swing_off,
+            ..Measured::at_sample(&tr, k)
+        };
+        let warm = r.replan(&measured);
+        proptest::prop_assume!(warm.status == ReplanStatus::Planned);
+        let mut cold = p.clone();
+        cold.start.position = measured.position;
+        cold.start.velocity = measured.velocity;
+        cold.start.swing_angle = measured.swing_angle;
+        cold.start.swing_rate = measured.swing_rate;
+        cold.start.acceleration = if jerk { measured.acceleration } else { 0.0 };
+        let (_, cold) = common::optimal(&cold);
+        let plan = r.plan().unwrap();
+        proptest::prop_assert_eq!(plan.samples(), cold.certificate.samples);
+        let lim = &p.limits;
+        let inputs: Vec<f64> = match &plan.jerk {
+            Some(j) => j[..plan.samples()].to_vec(),
+            None => plan.a[..plan.samples()].to_vec(),
+        };
+        let start = [
+            measured.position,
+            measured.velocity,
+            measured.swing_angle,
+            measured.swing_rate,
+            if jerk { measured.acceleration } else { 0.0 },
+        ];
+        let (swing, speed, end) = resimulated(
+            start,
+            &inputs,
+            p.planner.sample_period,
+            p.crane.rope_length,
+            p.crane.gravity,
+            jerk,
+        );
+        proptest::prop_assert!(swing <= lim.swing_angle * (1.0 + 1e-5), "swing {}", swing);
+        proptest::prop_assert!(speed <= lim.velocity * (1.0 + 1e-6), "speed {}", speed);
+        proptest::prop_assert!((end[0] - target).abs() <= 1e-6 * target, "x {}", end[0]);
+        proptest::prop_assert!(end[1].abs() <= 1e-6 * lim.velocity, "v {}", end[1]);
+        proptest::prop_assert!(end[2].abs() <= 1e-6 * lim.swing_angle, "theta {}", end[2]);
+    }
+}

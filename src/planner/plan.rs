@@ -25,12 +25,13 @@ use crate::crane::discretize::zero_order_hold;
 use crate::crane::model::{ContinuousModel, ModelKind};
 use crate::crane::trajectory::Trajectory;
 use crate::error::Error;
+use crate::planner::lp::warm_start::WarmStart;
 use crate::planner::lp::{dynamics_only, ClarabelBackend, LpBackend, StructuredBackend};
 use crate::planner::refine::{refine, NonlinearReport};
 use crate::planner::robust::{self, RobustReport};
 use crate::planner::search::{
     minimum_horizon, Certificate, HorizonOracle, Infeasibility, NoPlanEvidence, Precision, Probe,
-    SearchFailure, SearchOutcome, Solve, Strategy, Work,
+    SearchFailure, SearchOutcome, Solve, Strategy, Work, WARM_START,
 };
 use crate::planner::settings::{Method, PlanSettings};
 use crate::planner::verify::Verification;
@@ -130,11 +131,13 @@ pub struct Stats {
     pub lp_backend: &'static str,
     /// The search strategy.
     pub search: Strategy,
-    /// Number of LPs solved (the coarse calibration and every backend asked included).
+    /// Number of LPs solved (the coarse calibration and every backend asked included), with
+    /// the horizons decided without one: by the dynamics alone (`lp::dynamics_only`) or by a
+    /// replan's warm start (`backend: "warm-start"`, [`crate::planner::lp::warm_start`]).
     pub lp_solves: usize,
     /// LPs answered by a backend after the first (a failure or an answer that did not
     /// check passed them on); the exact decisions of the dynamics alone
-    /// (`lp::dynamics_only`) are not among them.
+    /// (`lp::dynamics_only`) and a warm start's are not among them.
     pub fallback_solves: usize,
     /// Every LP solved, in order.
     pub solves: Vec<Solve>,
@@ -241,6 +244,16 @@ pub fn plan_by(problem: &Problem, method: Method) -> Result<Plan, Error> {
 pub fn plan_with(problem: &Problem, settings: &PlanSettings) -> Result<Plan, Error> {
     with_method(settings, |backends, strategy| {
         plan_with_backends(problem, backends, strategy, settings)
+    })
+}
+
+/// Plans `problem` with `settings`, trying `warm`'s candidate plan and certificate first
+/// (a replan's: [`crate::planner::lp::warm_start`]) on the linearized crane with one rope
+/// model (not `[robust]`, not nonlinear, where they would not be the LPs' answers). Errors
+/// only for an invalid problem or settings.
+pub fn plan_warm(problem: &Problem, settings: &PlanSettings, warm: &WarmStart) -> Result<Plan, Error> {
+    with_method(settings, |backends, strategy| {
+        plan_on(problem, backends, strategy, settings, Some(warm))
     })
 }
 
@@ -354,6 +367,17 @@ pub fn plan_with_backends(
     strategy: Strategy,
     settings: &PlanSettings,
 ) -> Result<Plan, Error> {
+    plan_on(problem, backends, strategy, settings, None)
+}
+
+/// [`plan_with_backends`], with a warm start where it applies ([`plan_warm`]).
+fn plan_on(
+    problem: &Problem,
+    backends: &[&dyn LpBackend],
+    strategy: Strategy,
+    settings: &PlanSettings,
+    warm: Option<&WarmStart>,
+) -> Result<Plan, Error> {
     problem.validate()?;
     settings.validate()?;
     let Some(first) = backends.first() else {
@@ -368,6 +392,12 @@ pub fn plan_with_backends(
         Some(_) => robust::search(problem, backends, &work, strategy),
         None => {
             let oracle = HorizonOracle::new(problem, backends, &work);
+            let oracle = match warm {
+                Some(warm) if problem.planner.model == SwingModel::Linear => {
+                    oracle.with_warm_start(warm)
+                }
+                _ => oracle,
+            };
             (minimum_horizon(problem, &oracle, strategy), None)
         }
     };
@@ -428,7 +458,7 @@ pub fn plan_with_backends(
     let fallback_solves = solves
         .iter()
         .filter(|s| s.feasible.is_some())
-        .filter(|s| s.backend != first.name() && s.backend != dynamics_only::NAME)
+        .filter(|s| ![first.name(), dynamics_only::NAME, WARM_START].contains(&s.backend))
         .count();
     Ok(Plan {
         outcome,

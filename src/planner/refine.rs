@@ -400,6 +400,7 @@ impl Linearizer<'_> {
                         farkas: check,
                         sign_only: false,
                         binding: lp.binding(&cert.y_le, self.problem.planner.sample_period),
+                        multipliers: None,
                     }));
                 }
                 LpAnswer::Failed(why) => {
@@ -464,6 +465,7 @@ impl Linearizer<'_> {
                     farkas,
                     sign_only: false,
                     binding: lp.binding(&dual.y_le, self.problem.planner.sample_period),
+                    multipliers: None,
                 }));
             }
         }

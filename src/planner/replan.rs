@@ -44,7 +44,9 @@
 
 use crate::crane::trajectory::Trajectory;
 use crate::error::Error;
-use crate::planner::plan::{decide_horizon, plan_with, HorizonAnswer, Status};
+use crate::planner::lp::warm_start::{StageMultipliers, WarmStart};
+use crate::planner::plan::{decide_horizon, plan_warm, plan_with, HorizonAnswer, Status};
+use crate::planner::search::{Solve, WARM_START};
 use crate::planner::settings::PlanSettings;
 use crate::problem::{HoistClock, Limits, Problem, Target};
 use std::time::{Duration, Instant};
@@ -153,8 +155,13 @@ pub struct Replan {
     pub setpoint: Option<Setpoint>,
     /// The samples left in the plan being followed, after this cycle.
     pub remaining_samples: usize,
-    /// The LPs this replan solved.
+    /// The horizons this replan decided: the LPs it solved, with those its warm start
+    /// decided.
     pub lp_solves: usize,
+    /// Of `lp_solves`, those the warm start decided without an LP: the plan followed, moved
+    /// on and landed, verified at its remaining horizon, or its certificate, moved on,
+    /// proven at the one below ([`crate::planner::lp::warm_start`]).
+    pub warm_started: usize,
     /// Its wall time.
     pub solve_time: Duration,
 }
@@ -182,6 +189,8 @@ struct Followed {
     done: usize,
     /// `T` (s).
     period: f64,
+    /// The multipliers of its certificate at one sample less, if an LP's proved it.
+    multipliers: Option<StageMultipliers>,
 }
 
 impl Followed {
@@ -210,6 +219,15 @@ impl Followed {
 
     fn remaining(&self) -> usize {
         self.inputs.len().saturating_sub(self.done)
+    }
+
+    /// The plan and its certificate from the sample the crane is at on
+    /// ([`crate::planner::lp::warm_start`]).
+    fn warm_start(&self) -> WarmStart {
+        WarmStart {
+            inputs: self.inputs[self.done.min(self.inputs.len())..].to_vec(),
+            multipliers: self.multipliers.as_ref().and_then(|m| m.shifted(self.done)),
+        }
     }
 }
 
@@ -390,6 +408,7 @@ impl Replanner {
                 inputs: Vec::new(),
                 done: 0,
                 period: self.problem.planner.sample_period,
+                multipliers: None,
             });
             return self.answer(ReplanStatus::AtTarget, 0, started);
         }
@@ -407,8 +426,16 @@ impl Replanner {
             let cap = CAP_FACTOR * n as f64 * t + CAP_PERIODS * period;
             problem.planner.max_duration = Some(cap.min(problem.max_duration()));
         }
-        let mut planned = plan_with(&problem, &settings);
+        let warm = self.followed.as_ref().map(Followed::warm_start);
+        let mut planned = match &warm {
+            Some(warm) => plan_warm(&problem, &settings, warm),
+            None => plan_with(&problem, &settings),
+        };
         let mut lp_solves = planned.as_ref().map_or(0, |p| p.stats.lp_solves);
+        let warm_started = planned.as_ref().map_or(0, |p| {
+            let warm = |s: &&Solve| s.backend == WARM_START && s.feasible.is_some();
+            p.stats.solves.iter().filter(warm).count()
+        });
         let no_plan = matches!(&planned, Ok(plan) if plan.status() == Status::Infeasible);
         if let (true, Some(n)) = (no_plan, hint.filter(|&n| n > 0)) {
             if let Some((relaxed, shortfall)) = relax_by_shortfall(&problem, &settings, n) {
@@ -426,6 +453,11 @@ impl Replanner {
                         inputs: optimal.inputs.clone(),
                         done: 0,
                         period: problem.planner.sample_period,
+                        multipliers: optimal
+                            .certificate
+                            .infeasibility
+                            .as_ref()
+                            .and_then(|evidence| evidence.multipliers.clone()),
                     });
                     match loosened.is_empty() {
                         true => ReplanStatus::Planned,
@@ -440,7 +472,9 @@ impl Replanner {
                 reason: e.to_string(),
             },
         };
-        self.answer(status, lp_solves, started)
+        let mut answer = self.answer(status, lp_solves, started);
+        answer.warm_started = warm_started;
+        answer
     }
 
     /// This cycle's answer: `status`, the next set-point of the plan now followed, and what
@@ -452,6 +486,7 @@ impl Replanner {
             setpoint,
             remaining_samples: self.followed.as_ref().map_or(0, Followed::remaining),
             lp_solves,
+            warm_started: 0,
             solve_time: started.elapsed(),
         }
     }
@@ -535,6 +570,28 @@ mod tests {
         assert_eq!(again.status, ReplanStatus::Planned);
         assert_eq!(again.remaining_samples + 1, 384 - 10);
         assert_eq!(again.lp_solves, 2, "the hint and the one below it");
+        assert_eq!(again.warm_started, 2, "both by the plan and certificate moved on");
+        // Pushed off the plan, the moved plan breaks the swing limit and an LP answers; the
+        // moved certificate still proves the horizon below.
+        for _ in 0..9 {
+            r.follow();
+        }
+        let tr = r.plan().unwrap().clone();
+        let mut pushed = Measured::at_sample(&tr, r.progress());
+        pushed.swing_angle += 0.005;
+        let cold = {
+            let mut p = p.clone();
+            p.start.position = pushed.position;
+            p.start.velocity = pushed.velocity;
+            p.start.swing_angle = pushed.swing_angle;
+            p.start.swing_rate = pushed.swing_rate;
+            plan_with(&p, &PlanSettings::default()).unwrap()
+        };
+        let replanned = r.replan(&pushed);
+        assert_eq!(replanned.status, ReplanStatus::Planned);
+        let n_star = cold.optimal().unwrap().certificate.samples;
+        assert_eq!(replanned.remaining_samples + 1, n_star, "the cold plan's minimum");
+        assert!(replanned.warm_started < replanned.lp_solves, "{replanned:?}");
     }
 
     #[test]

@@ -360,6 +360,14 @@ impl HorizonLp {
         (k >= 1 && k < self.horizon).then(|| (k - 1) * (self.state_dim + 1) + 1 + i)
     }
 
+    /// The sample `k` and state component `i` of variable `col`, when it is a state's
+    /// (inverse of [`HorizonLp::state_index`]).
+    pub fn state_of_variable(&self, col: usize) -> Option<(usize, usize)> {
+        let stride = self.state_dim + 1;
+        let within = col % stride;
+        (within > 0 && col < self.lp.num_vars).then(|| (col / stride + 1, within - 1))
+    }
+
     /// The input sequence `u_0 … u_{N-1}` read from a solution `z`.
     pub fn inputs(&self, z: &[f64]) -> Vec<f64> {
         (0..self.horizon)

@@ -23,6 +23,7 @@ pub mod formulation;
 pub mod intersample;
 pub(crate) mod landing;
 pub mod structured;
+pub mod warm_start;
 
 use crate::crane::layout::Components;
 use crate::planner::settings::Observer;

@@ -39,7 +39,7 @@ pub(crate) mod work;
 
 pub use failure::{Attempt, AttemptProblem, FailureCause, RefineFailure, SearchFailure};
 pub(crate) use oracle::unreachable;
-pub use oracle::Infeasibility;
+pub use oracle::{Infeasibility, WARM_START};
 pub(crate) use oracle::{HorizonOracle, Precision, Probe};
 pub(crate) use work::Work;
 pub use work::{Purpose, Solve};

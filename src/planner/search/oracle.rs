@@ -13,8 +13,9 @@ use crate::planner::lp::formulation::Dynamics;
 use crate::planner::lp::formulation::{start_state, target_state, SizeRule};
 use crate::planner::lp::intersample::Intersample;
 use crate::planner::lp::landing::land;
+use crate::planner::lp::warm_start::{StageMultipliers, WarmStart};
 use crate::planner::lp::{FarkasCertificate, HorizonLp, LpAnswer, LpBackend};
-use crate::planner::verify::{verify, VerifiedPlan};
+use crate::planner::verify::{verify, Verification, VerifiedPlan};
 use crate::problem::Problem;
 use serde::Serialize;
 use std::time::Instant;
@@ -59,6 +60,10 @@ pub struct Infeasibility {
     /// ([`crate::planner::lp::binding`]); `None` when the dynamics alone are the reason.
     #[serde(skip)]
     pub binding: Option<Binding>,
+    /// The proven certificate's multipliers in physical units, for a replan's warm start
+    /// ([`crate::planner::lp::warm_start`]); `None` when no LP's certificate proved it.
+    #[serde(skip)]
+    pub multipliers: Option<StageMultipliers>,
 }
 
 /// Builds, solves and checks feasibility LPs for one problem.
@@ -77,6 +82,8 @@ pub struct HorizonOracle<'a> {
     stages: Option<StageMaps>,
     intersample: Option<Intersample>,
     size: SizeRule,
+    /// A replan's candidate answers ([`HorizonOracle::with_warm_start`]).
+    warm: Option<&'a WarmStart>,
 }
 
 /// A backend's answer, checked.
@@ -109,7 +116,16 @@ impl<'a> HorizonOracle<'a> {
             stages,
             model,
             intersample,
+            warm: None,
         }
+    }
+
+    /// Tries `warm`'s candidates first where they apply: its plan at its own horizon, its
+    /// certificate at the one below, each checked as a backend's answer would be
+    /// ([`crate::planner::lp::warm_start`]), for a probe of the sign only.
+    pub fn with_warm_start(mut self, warm: &'a WarmStart) -> Self {
+        self.warm = Some(warm);
+        self
     }
 
     /// The maps of the dynamics rows.
@@ -150,6 +166,11 @@ impl<'a> HorizonOracle<'a> {
         // The dynamics alone decide only when every component of q_N is held.
         if samples <= lp.state_dim && lp.layout.free_at_arrival().is_empty() {
             if let Some(decided) = self.dynamics_only(&lp)? {
+                return Ok(decided);
+            }
+        }
+        if let (Some(warm), Precision::Sign) = (self.warm, precision) {
+            if let Some(decided) = self.warm_answer(&lp, warm)? {
                 return Ok(decided);
             }
         }
@@ -255,6 +276,67 @@ impl<'a> HorizonOracle<'a> {
         Ok(decided)
     }
 
+    /// `warm`'s candidate for `lp`'s horizon, checked: its plan landed and verified, or its
+    /// certificate rebuilt and proven; `None` when it has none for this horizon or the
+    /// candidate does not check (the backends are asked then).
+    fn warm_answer(&self, lp: &HorizonLp, warm: &WarmStart) -> Result<Option<Probe>, SearchFailure> {
+        let samples = lp.horizon;
+        let plan = warm.inputs.len() == samples;
+        let multipliers = warm.multipliers.as_ref().filter(|m| m.horizon() == samples);
+        if !plan && multipliers.is_none() {
+            return Ok(None);
+        }
+        self.work
+            .spend()
+            .map_err(|cause| SearchFailure { samples, cause })?;
+        let started = Instant::now();
+        let decided = match multipliers {
+            _ if plan => {
+                let mut inputs = warm.inputs.clone();
+                land(
+                    self.dynamics(),
+                    &start_state(self.problem),
+                    &target_state(self.problem),
+                    &lp.state_scale,
+                    lp.input_scale,
+                    &mut inputs,
+                    lp.layout.free_at_arrival(),
+                );
+                verify(self.problem, inputs).ok().map(|plan| Probe::Feasible {
+                    slack: limit_slack(self.problem, &plan.verification),
+                    plan: Box::new(plan),
+                })
+            }
+            Some(multipliers) => multipliers
+                .certificate_for(lp)
+                .map(|candidate| lp.rebuild_certificate(&candidate))
+                .and_then(|cert| {
+                    let farkas = certificate::check(&lp.lp, &lp.variable_bounds, &cert);
+                    farkas.proven.then(|| {
+                        Probe::Infeasible(Infeasibility {
+                            limit_shortfall: Some(shortfall_bound(lp, &cert, &farkas)),
+                            farkas,
+                            sign_only: true,
+                            binding: lp.binding(&cert.y_le, self.problem.planner.sample_period),
+                            multipliers: Some(StageMultipliers::of(lp, &cert)),
+                        })
+                    })
+                }),
+            None => None,
+        };
+        let solve = Solve {
+            samples,
+            purpose: Purpose::Search,
+            backend: WARM_START,
+            feasible: decided
+                .as_ref()
+                .map(|probe| matches!(probe, Probe::Feasible { .. })),
+            sign_only: true,
+        };
+        self.work.record(solve, None, None, started.elapsed());
+        Ok(decided)
+    }
+
     /// Decides two horizons at once, the second on another thread (the LPs are
     /// independent); the results in the same order.
     pub fn probe_pair(
@@ -337,18 +419,26 @@ impl<'a> HorizonOracle<'a> {
                     Err(why) => Checked::Unusable(AttemptProblem::Unverified(why)),
                 }
             }
-            LpAnswer::Margin { margin, dual, .. } => Checked::Infeasible(Infeasibility {
-                limit_shortfall: Some(margin),
-                farkas: best_check(lp, &dual),
-                sign_only,
-                binding: lp.binding(&dual.y_le, self.problem.planner.sample_period),
-            }),
-            LpAnswer::Infeasible(cert) => Checked::Infeasible(Infeasibility {
-                limit_shortfall: None,
-                farkas: best_check(lp, &cert),
-                sign_only: false,
-                binding: lp.binding(&cert.y_le, self.problem.planner.sample_period),
-            }),
+            LpAnswer::Margin { margin, dual, .. } => {
+                let (farkas, multipliers) = best_check(lp, &dual);
+                Checked::Infeasible(Infeasibility {
+                    limit_shortfall: Some(margin),
+                    farkas,
+                    sign_only,
+                    binding: lp.binding(&dual.y_le, self.problem.planner.sample_period),
+                    multipliers,
+                })
+            }
+            LpAnswer::Infeasible(cert) => {
+                let (farkas, multipliers) = best_check(lp, &cert);
+                Checked::Infeasible(Infeasibility {
+                    limit_shortfall: None,
+                    farkas,
+                    sign_only: false,
+                    binding: lp.binding(&cert.y_le, self.problem.planner.sample_period),
+                    multipliers,
+                })
+            }
             LpAnswer::Failed(why) => Checked::Unusable(AttemptProblem::Failed(why)),
         }
     }
@@ -366,15 +456,64 @@ pub(crate) fn unreachable(lp: &HorizonLp) -> Option<Infeasibility> {
             farkas,
             sign_only: false,
             binding: None,
+            multipliers: None,
         })
 }
 
-/// Checks the rebuilt certificate, and the solver's own where rebuilding did not prove it.
-fn best_check(lp: &HorizonLp, cert: &FarkasCertificate) -> InfeasibilityCheck {
-    let rebuilt = certificate::check(&lp.lp, &lp.variable_bounds, &lp.rebuild_certificate(cert));
+/// The name a warm start's answers are recorded under ([`crate::planner::lp::warm_start`]).
+pub const WARM_START: &str = "warm-start";
+
+/// Checks the rebuilt certificate, and the solver's own where rebuilding did not prove it;
+/// with the proven one's multipliers in physical units.
+fn best_check(
+    lp: &HorizonLp,
+    cert: &FarkasCertificate,
+) -> (InfeasibilityCheck, Option<StageMultipliers>) {
+    let rebuilt_cert = lp.rebuild_certificate(cert);
+    let rebuilt = certificate::check(&lp.lp, &lp.variable_bounds, &rebuilt_cert);
     if rebuilt.proven {
-        rebuilt
-    } else {
-        certificate::check(&lp.lp, &lp.variable_bounds, cert)
+        return (rebuilt, Some(StageMultipliers::of(lp, &rebuilt_cert)));
     }
+    let own = certificate::check(&lp.lp, &lp.variable_bounds, cert);
+    (own, own.proven.then(|| StageMultipliers::of(lp, cert)))
+}
+
+/// The least relaxation `t` of the margin LP that a proven certificate `cert` of `lp`
+/// allows: any `z` with `A z ≤ b + w t` gives `0 ≤ yᵀ(b + w t) + R` (`R` the check's
+/// residual term), so `t ≥ (−yᵀb − R) / wᵀy_le > 0`.
+fn shortfall_bound(lp: &HorizonLp, cert: &FarkasCertificate, check: &InfeasibilityCheck) -> f64 {
+    let weighted: f64 = cert
+        .y_le
+        .iter()
+        .zip(&lp.lp.relaxation_weights)
+        .map(|(y, w)| y.max(0.0) * w)
+        .sum();
+    match weighted > 0.0 {
+        true => ((-check.farkas_value - check.residual_term) / weighted).max(0.0),
+        false => 0.0,
+    }
+}
+
+/// The relative slack of the tightest limit in a verified plan: `1 − max(value / limit)`
+/// over the swing, velocity and input (continuous maxima where the limits hold between
+/// samples), at least 0.
+fn limit_slack(problem: &Problem, v: &Verification) -> f64 {
+    let l = &problem.limits;
+    let (swing, velocity) = match problem.planner.between_samples {
+        true => (v.max_swing_continuous, v.max_velocity_continuous),
+        false => (v.max_swing, v.max_velocity),
+    };
+    let input = match (v.max_jerk, l.jerk) {
+        (Some(jerk), Some(limit)) => jerk / limit,
+        _ => v.max_acceleration / l.acceleration,
+    };
+    let acceleration = match l.jerk {
+        Some(_) => v.max_acceleration / l.acceleration,
+        None => input,
+    };
+    let used = (swing / l.swing_angle)
+        .max(velocity / l.velocity)
+        .max(input)
+        .max(acceleration);
+    (1.0 - used).max(0.0)
 }

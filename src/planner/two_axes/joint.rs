@@ -584,6 +584,7 @@ impl<'a> JointOracle<'a> {
                 farkas: certificate::check(&lp, &joint.bounds, &cert),
                 sign_only: false,
                 binding: Binding::of(&rows, &lp.relaxation_weights, &cert.y_le, period),
+                multipliers: None,
             })
         };
         match answer {
