@@ -1,6 +1,6 @@
 //! One replan of the paper's simulation case (T = 0.02 s, N* = 384), warm-started by the plan
 //! it replaces and its certificate, against a cold plan from the same state and a plan told
-//! only the remaining horizon (`hint-only`, the warm start before), in the same run: from the
+//! only the remaining horizon (`hint-only`: no plan or certificate moved on), in the same run: from the
 //! state the old plan predicted 10 samples in, and from that state with the swing pushed
 //! 0.005 rad off.
 //! Run: `cargo bench --bench replan`.
@@ -55,8 +55,8 @@ fn replan(c: &mut Criterion) {
         group.bench_function(format!("paper-simulation/{name}/cold"), |b| {
             b.iter(|| plan_with(&cold, &PlanSettings::default()).expect("valid"))
         });
-        // The warm start before the plan and certificate were moved on: the search told
-        // only the remaining horizon, which it decides first with the one below.
+        // The search told only the remaining horizon, which it decides first with the one
+        // below, with no plan or certificate to try.
         let mut hinted = PlanSettings::default();
         let remaining = replanner.plan().expect("a plan").samples() - replanner.progress();
         hinted.horizon_hint = Some(remaining);

@@ -483,3 +483,38 @@ fn the_observer_hears_every_lp_and_the_iterations_of_each_at_its_horizon() {
         .count();
     assert_eq!(coarse, calibrations);
 }
+
+/// A hint decides its horizon and the one below first; a sample or two off `N*` (384 on the
+/// paper's case), the next pair that way brackets it, with no calibration LP; farther off,
+/// the search goes on as usual and still finds 384.
+#[test]
+fn a_hint_off_by_a_sample_or_two_is_settled_by_the_next_pair_that_way() {
+    let p = example("paper-simulation");
+    for (hint, solves) in [(384, 2), (383, 4), (386, 4), (380, 0)] {
+        let mut settings = PlanSettings::default();
+        settings.horizon_hint = Some(hint);
+        let plan = plan_with(&p, &settings).unwrap();
+        let optimal = plan.optimal().expect("a plan");
+        assert_eq!(optimal.certificate.samples, 384, "hint {hint}");
+        let calibrated = plan
+            .stats
+            .solves
+            .iter()
+            .any(|s| s.purpose == Purpose::Calibration);
+        if solves > 0 {
+            assert_eq!(
+                plan.stats.lp_solves, solves,
+                "hint {hint}: {:?}",
+                plan.stats.solves
+            );
+            assert!(!calibrated, "hint {hint}");
+        } else {
+            // Two pairs below N*, then the secant (with its calibration) from there.
+            assert!(
+                plan.stats.lp_solves > 4 && calibrated,
+                "{:?}",
+                plan.stats.solves
+            );
+        }
+    }
+}

@@ -251,7 +251,11 @@ pub fn plan_with(problem: &Problem, settings: &PlanSettings) -> Result<Plan, Err
 /// (a replan's: [`crate::planner::lp::warm_start`]) on the linearized crane with one rope
 /// model (not `[robust]`, not nonlinear, where they would not be the LPs' answers). Errors
 /// only for an invalid problem or settings.
-pub fn plan_warm(problem: &Problem, settings: &PlanSettings, warm: &WarmStart) -> Result<Plan, Error> {
+pub fn plan_warm(
+    problem: &Problem,
+    settings: &PlanSettings,
+    warm: &WarmStart,
+) -> Result<Plan, Error> {
     with_method(settings, |backends, strategy| {
         plan_on(problem, backends, strategy, settings, Some(warm))
     })

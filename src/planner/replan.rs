@@ -570,7 +570,10 @@ mod tests {
         assert_eq!(again.status, ReplanStatus::Planned);
         assert_eq!(again.remaining_samples + 1, 384 - 10);
         assert_eq!(again.lp_solves, 2, "the hint and the one below it");
-        assert_eq!(again.warm_started, 2, "both by the plan and certificate moved on");
+        assert_eq!(
+            again.warm_started, 2,
+            "both by the plan and certificate moved on"
+        );
         // Pushed off the plan, the moved plan breaks the swing limit and an LP answers; the
         // moved certificate still proves the horizon below.
         for _ in 0..9 {
@@ -590,8 +593,15 @@ mod tests {
         let replanned = r.replan(&pushed);
         assert_eq!(replanned.status, ReplanStatus::Planned);
         let n_star = cold.optimal().unwrap().certificate.samples;
-        assert_eq!(replanned.remaining_samples + 1, n_star, "the cold plan's minimum");
-        assert!(replanned.warm_started < replanned.lp_solves, "{replanned:?}");
+        assert_eq!(
+            replanned.remaining_samples + 1,
+            n_star,
+            "the cold plan's minimum"
+        );
+        assert!(
+            replanned.warm_started < replanned.lp_solves,
+            "{replanned:?}"
+        );
     }
 
     #[test]

@@ -69,8 +69,8 @@ impl StageMultipliers {
     pub fn of(lp: &HorizonLp, certificate: &FarkasCertificate) -> Self {
         let mut rows: Vec<StateRow> = single_entry_state_rows(lp)
             .filter_map(|(r, sample, component, value)| {
-                let multiplier = certificate.y_le[r].max(0.0) * value.abs()
-                    / lp.state_scale[component];
+                let multiplier =
+                    certificate.y_le[r].max(0.0) * value.abs() / lp.state_scale[component];
                 (multiplier > 0.0).then_some(StateRow {
                     sample,
                     component,
@@ -146,7 +146,10 @@ impl StageMultipliers {
         let mut used = vec![false; self.rows.len()];
         let mut y_le = vec![0.0; lp.lp.inequalities.len()];
         for (r, sample, component, value) in single_entry_state_rows(lp) {
-            let (from, to) = (start[sample], start.get(sample + 1).copied().unwrap_or(total));
+            let (from, to) = (
+                start[sample],
+                start.get(sample + 1).copied().unwrap_or(total),
+            );
             let matching = (from..to).find(|&j| {
                 let row = &self.rows[j];
                 !used[j] && row.component == component && row.sign == value.signum()
@@ -161,7 +164,9 @@ impl StageMultipliers {
 }
 
 /// The inequality rows of `lp` with one entry, on a state: `(row, sample, component, value)`.
-fn single_entry_state_rows(lp: &HorizonLp) -> impl Iterator<Item = (usize, usize, usize, f64)> + '_ {
+fn single_entry_state_rows(
+    lp: &HorizonLp,
+) -> impl Iterator<Item = (usize, usize, usize, f64)> + '_ {
     let rows = &lp.lp.inequalities;
     let mut entries = vec![0usize; rows.len()];
     for &r in &rows.row {
@@ -254,7 +259,8 @@ mod tests {
         let mut scales = crate::planner::lp::formulation::Scales::of(&p, layout);
         scales.state.iter_mut().for_each(|s| *s *= 10.0);
         scales.input *= 10.0;
-        let wide = HorizonLp::build_scaled(&p, Dynamics::Invariant(&model), 383, None, Some(scales));
+        let wide =
+            HorizonLp::build_scaled(&p, Dynamics::Invariant(&model), 383, None, Some(scales));
         assert!(proven(&wide, &multipliers.certificate_for(&wide).unwrap()));
     }
 }

@@ -15,7 +15,9 @@
 //!
 //! With a horizon hint ([`crate::PlanSettings::horizon_hint`], a replanner's previous plan
 //! shifted) the hint and the horizon below it are decided first, both for their sign; when
-//! they bracket `N*` nothing else is solved.
+//! they bracket `N*` nothing else is solved. When both are feasible, or both infeasible, the
+//! next two that way are decided as well (a replan's `N*` moves by a sample or two when the
+//! crane is pushed off its plan), before the search goes on as usual.
 //!
 //! Every "feasible" answer is re-simulated and checked ([`crate::planner::verify`]) before the search
 //! uses it.
@@ -39,8 +41,8 @@ pub(crate) mod work;
 
 pub use failure::{Attempt, AttemptProblem, FailureCause, RefineFailure, SearchFailure};
 pub(crate) use oracle::unreachable;
-pub use oracle::{Infeasibility, WARM_START};
 pub(crate) use oracle::{HorizonOracle, Precision, Probe};
+pub use oracle::{Infeasibility, WARM_START};
 pub(crate) use work::Work;
 pub use work::{Purpose, Solve};
 
@@ -52,6 +54,9 @@ use serde::Serialize;
 
 /// Most horizons one search passes over when no backend answers them.
 pub const MAX_PASSED_OVER: usize = 8;
+/// Pairs of horizons a hint probes at most, the hint's and then the next one way
+/// ([`crate::PlanSettings::horizon_hint`]).
+pub const HINT_PAIRS: usize = 2;
 /// Most horizons passed over in a row: where the backends fail on one horizon after another
 /// (large LPs the interior-point method cannot solve, too large for the fallback), more
 /// tries cost seconds each and do not help.
@@ -188,33 +193,54 @@ fn search(
     };
     let mut passed = PassedOver::default();
     // A hint and the horizon below it, at once: when they bracket N*, the search is done
-    // (before the secant's calibration LP, which it then does not need).
+    // (before the secant's calibration LP, which it then does not need). When both are on
+    // one side of N*, the next pair that way ([`HINT_PAIRS`]): a replan's N* moves by a
+    // sample or two when the crane is pushed off its plan.
     let hint = oracle.work().settings().horizon_hint;
-    let mut hinted = None;
+    // (horizon, answer, whether it was expected feasible), in the order probed.
+    let mut hinted: Vec<(usize, Probe, bool)> = Vec::new();
     // A hint at the lower bound is worth its pair too: the horizon below it needs an LP's
     // evidence for the certificate all the same.
     if let Some(at) = hint.filter(|&n| n > bracket.lo.max(1) && n <= max_samples) {
-        let [above, below] = oracle.probe_pair((at, at - 1), Precision::Sign);
-        if let (Some(above), Some(below)) = (passed.answer(above)?, passed.answer(below)?) {
-            hinted = Some((at, above, below));
+        let mut pair = (at, at - 1);
+        for round in 1..=HINT_PAIRS {
+            let [above, below] = oracle.probe_pair(pair, Precision::Sign);
+            let (Some(above), Some(below)) = (passed.answer(above)?, passed.answer(below)?) else {
+                break;
+            };
+            let feasible = |p: &Probe| matches!(p, Probe::Feasible { .. });
+            let next = match (feasible(&above), feasible(&below)) {
+                (false, _) if pair.0 + 2 <= max_samples => Some((pair.0 + 2, pair.0 + 1)),
+                (true, true) if pair.1 >= bracket.lo.max(1) + 3 => Some((pair.1 - 1, pair.1 - 2)),
+                _ => None,
+            };
+            hinted.push((pair.1, below, false));
+            hinted.push((pair.0, above, true));
+            match next {
+                Some(further) if round < HINT_PAIRS => pair = further,
+                _ => break,
+            }
         }
     }
-    let decided = matches!(
-        &hinted,
-        Some((_, Probe::Feasible { .. }, Probe::Infeasible(_)))
-    );
+    let feasible_at = |n: usize| {
+        hinted
+            .iter()
+            .find(|(m, ..)| *m == n)
+            .map(|(_, p, _)| matches!(p, Probe::Feasible { .. }))
+    };
+    let decided = hinted.iter().any(|&(n, ref p, _)| {
+        matches!(p, Probe::Feasible { .. }) && feasible_at(n - 1) == Some(false)
+    });
     let mut next = match strategy {
         Strategy::Bisection => Next::Bisection(Gallop::new(lower.samples)),
         Strategy::Secant if decided => Next::Bisection(Gallop::new(lower.samples)),
         Strategy::Secant => Next::Secant(secant::Secant::new(problem, oracle)?),
     };
-    if let Some((at, above, below)) = hinted {
+    for (n, probe, expected) in hinted {
         if let Next::Secant(secant) = &mut next {
-            secant.record(at - 1, &below, Precision::Sign, false, false);
-            secant.record(at, &above, Precision::Sign, true, true);
+            secant.record(n, &probe, Precision::Sign, expected, expected);
         }
-        bracket.record(at - 1, below);
-        bracket.record(at, above);
+        bracket.record(n, probe);
     }
     let hi = loop {
         if bracket.hi_samples() == bracket.lo + 1 {

@@ -279,7 +279,11 @@ impl<'a> HorizonOracle<'a> {
     /// `warm`'s candidate for `lp`'s horizon, checked: its plan landed and verified, or its
     /// certificate rebuilt and proven; `None` when it has none for this horizon or the
     /// candidate does not check (the backends are asked then).
-    fn warm_answer(&self, lp: &HorizonLp, warm: &WarmStart) -> Result<Option<Probe>, SearchFailure> {
+    fn warm_answer(
+        &self,
+        lp: &HorizonLp,
+        warm: &WarmStart,
+    ) -> Result<Option<Probe>, SearchFailure> {
         let samples = lp.horizon;
         let plan = warm.inputs.len() == samples;
         let multipliers = warm.multipliers.as_ref().filter(|m| m.horizon() == samples);
@@ -302,10 +306,12 @@ impl<'a> HorizonOracle<'a> {
                     &mut inputs,
                     lp.layout.free_at_arrival(),
                 );
-                verify(self.problem, inputs).ok().map(|plan| Probe::Feasible {
-                    slack: limit_slack(self.problem, &plan.verification),
-                    plan: Box::new(plan),
-                })
+                verify(self.problem, inputs)
+                    .ok()
+                    .map(|plan| Probe::Feasible {
+                        slack: limit_slack(self.problem, &plan.verification),
+                        plan: Box::new(plan),
+                    })
             }
             Some(multipliers) => multipliers
                 .certificate_for(lp)
