@@ -857,3 +857,89 @@ fn robust_with_the_total_swing_between_samples_is_refused_with_its_reason() {
         "{err}"
     );
 }
+
+/// Between samples the total swing holds on the double pendulum and on a hoisting rope too:
+/// both axes re-simulated by the tests' own RK4 (64 steps per sample, on the linearized
+/// equations written here), every block's total angle checked at every step.
+#[test]
+fn between_samples_the_total_swing_holds_on_the_double_pendulum_and_a_hoisting_rope() {
+    // Short pendulums at coarse sample periods, where the check points bind: each plans a
+    // sample later than at the samples alone.
+    let double = "[crane]\nrope_length = 1.0\nrigging_length = 1.0\nhook_mass = 1.0\n\
+                  payload_mass = 4.0\ngravity = 9.81\n[target]\nposition = [5.0, 5.0]\n\
+                  [limits]\nswing_angle = 0.1\nvelocity = [1.0, 1.0]\nacceleration = [1.0, 1.0]\n\
+                  [planner]\nsample_period = 0.16\nbetween_samples = true\n";
+    let hoisting = "[crane]\nrope_length = 0.8\ngravity = 9.8\n[target]\nposition = [5.0, 5.0]\n\
+                    [limits]\nswing_angle = 0.1\nvelocity = [1.5, 1.5]\nacceleration = [1.0, 1.0]\n\
+                    [planner]\nsample_period = 0.1\nbetween_samples = true\n\
+                    [[hoist]]\nrope_length = 0.4\nvelocity = 0.5\nacceleration = 0.5\n";
+    for (what, text) in [("double", double), ("hoisting", hoisting)] {
+        let at_samples = two_axis_text(&text.replace("between_samples = true", ""));
+        let at_samples = optimal_of(&at_samples, Method::Fast).samples;
+        let problem = two_axis_text(text);
+        let plan = optimal_of(&problem, Method::Fast);
+        assert_eq!(plan.certificate.infeasible_samples, Some(plan.samples - 1));
+        assert!(proven(&plan), "{what}");
+        assert_eq!(
+            plan.samples,
+            at_samples + 1,
+            "{what}: the check points bind"
+        );
+        let axis = &problem.axes[0];
+        let c = &axis.crane;
+        let (l1, g, t) = (c.rope_length, c.gravity, axis.planner.sample_period);
+        let profile = axis.rope_profile();
+        let steps = 64;
+        let h = t / steps as f64;
+        // (x, v, θ1, ω1, θ2, ω2): θ2 the payload's on the double pendulum, else unused.
+        let runs = [0, 1].map(|a| {
+            let mut y = [0.0; 6];
+            let mut angles = Vec::new();
+            for (k, &u) in plan.axes[a].inputs.iter().enumerate() {
+                let f =
+                    |tau: f64, q: [f64; 6]| match (c.rigging_length, c.hook_mass, c.payload_mass) {
+                        (Some(l2), Some(m1), Some(m2)) => {
+                            // (m1+m2) l1 θ1'' + m2 l2 θ2'' = −(m1+m2)(u + g θ1),
+                            // l1 θ1'' + l2 θ2'' = −(u + g θ2).
+                            let r1 = -(m1 + m2) * (u + g * q[2]);
+                            let r2 = -(u + g * q[4]);
+                            let det = (m1 + m2) * l1 * l2 - m2 * l2 * l1;
+                            let a1 = (r1 * l2 - m2 * l2 * r2) / det;
+                            let a2 = ((m1 + m2) * l1 * r2 - l1 * r1) / det;
+                            [q[1], u, q[3], a1, q[5], a2]
+                        }
+                        _ => {
+                            // l θ'' + 2 l' θ' + g θ = −u on the hoist moves' rope.
+                            let (l, rate, _) = profile.at(tau);
+                            [
+                                q[1],
+                                u,
+                                q[3],
+                                -(g * q[2] + u + 2.0 * rate * q[3]) / l,
+                                0.0,
+                                0.0,
+                            ]
+                        }
+                    };
+                for i in 0..steps {
+                    y = rk4_step(f, k as f64 * t + i as f64 * h, y, h);
+                    angles.push([y[2], y[4]]);
+                }
+            }
+            angles
+        });
+        let worst = runs[0]
+            .iter()
+            .zip(&runs[1])
+            .map(|(x, y)| x[0].hypot(y[0]).max(x[1].hypot(y[1])))
+            .fold(0.0, f64::max);
+        assert!(worst <= 0.1 * (1.0 + 1e-5), "{what}: {worst}");
+        let reported = plan.max_total_swing_continuous.expect("between samples");
+        assert!(
+            (reported - worst).abs() < 1e-4,
+            "{what}: {reported} against {worst}"
+        );
+        let reference = optimal_of(&problem, Method::Reference);
+        assert_eq!(reference.samples, plan.samples, "{what}");
+    }
+}

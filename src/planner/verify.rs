@@ -426,24 +426,32 @@ fn double_pendulum_rates([l1, l2, m1, m2, g]: [f64; 5], y: [f64; 7], jerk: f64) 
     [v, a, omega1, alpha1, omega2, alpha2, jerk]
 }
 
-/// Re-simulates `inputs` on the linearized double pendulum (module docs) and checks every
-/// limit on both angles and the arrival of both at rest.
-fn verify_double(problem: &Problem, inputs: Vec<f64>) -> Result<VerifiedPlan, VerificationFailure> {
+/// The double pendulum's parameters `[l1, l2, m1, m2, g]` and start
+/// `[x, v, θ1, ω1, θ2, ω2, a]`, for [`double_pendulum_rates`].
+fn double_pendulum_start(problem: &Problem) -> ([f64; 5], [f64; 7]) {
     let c = &problem.crane;
     let (Some(l2), Some(m1), Some(m2)) = (c.rigging_length, c.hook_mass, c.payload_mass) else {
         unreachable!("a validated double pendulum has its rigging and both masses");
     };
-    let parameters = [c.rope_length, l2, m1, m2, c.gravity];
     let s = &problem.start;
-    let start = [
-        s.position,
-        s.velocity,
-        s.swing_angle,
-        s.swing_rate,
-        s.swing_angle2,
-        s.swing_rate2,
-        s.acceleration,
-    ];
+    (
+        [c.rope_length, l2, m1, m2, c.gravity],
+        [
+            s.position,
+            s.velocity,
+            s.swing_angle,
+            s.swing_rate,
+            s.swing_angle2,
+            s.swing_rate2,
+            s.acceleration,
+        ],
+    )
+}
+
+/// Re-simulates `inputs` on the linearized double pendulum (module docs) and checks every
+/// limit on both angles and the arrival of both at rest.
+fn verify_double(problem: &Problem, inputs: Vec<f64>) -> Result<VerifiedPlan, VerificationFailure> {
+    let (parameters, start) = double_pendulum_start(problem);
     let rows = inputs.len() + 1;
     let tr = Trajectory::with_capacity(rows, problem.model_kind() == ModelKind::Jerk)
         .with_payload_columns();
@@ -458,13 +466,13 @@ fn verify_double(problem: &Problem, inputs: Vec<f64>) -> Result<VerifiedPlan, Ve
     )
 }
 
-/// Re-simulates `inputs` on the linearized crane with the rope length `l(t)` of the problem's
-/// hoist moves (module docs), `l θ'' + 2 l' θ' + g θ = −a`, and checks every limit and the
-/// arrival at rest; the trajectory gains the rope's length and rate.
-fn verify_hoisting(
-    problem: &Problem,
-    inputs: Vec<f64>,
-) -> Result<VerifiedPlan, VerificationFailure> {
+/// The derivative `f(t, y, j)` of a stepped re-simulation's state `y` under the jerk `j`.
+trait Rates<const M: usize>: Fn(f64, [f64; M], f64) -> [f64; M] {}
+impl<const M: usize, F: Fn(f64, [f64; M], f64) -> [f64; M]> Rates<M> for F {}
+
+/// The start `[x, v, θ, ω, a]` of the linearized crane on a hoisting rope and its derivative
+/// `[v, a, ω, −(g θ + a + 2 l' ω)/l, j]` at `(t, y, j)`, `l(t)` the hoist moves' profile.
+fn hoisting_model(problem: &Problem) -> ([f64; 5], impl Rates<5>) {
     let profile = problem.rope_profile();
     let g = problem.crane.gravity;
     let s = &problem.start;
@@ -475,6 +483,29 @@ fn verify_hoisting(
         s.swing_rate,
         s.acceleration,
     ];
+    let rates = move |tau: f64, y: [f64; 5], jerk: f64| {
+        let [_, v, theta, omega, a] = y;
+        let (l, l_rate, _) = profile.at(tau);
+        [
+            v,
+            a,
+            omega,
+            -(g * theta + a + 2.0 * l_rate * omega) / l,
+            jerk,
+        ]
+    };
+    (start, rates)
+}
+
+/// Re-simulates `inputs` on the linearized crane with the rope length `l(t)` of the problem's
+/// hoist moves (module docs), `l θ'' + 2 l' θ' + g θ = −a`, and checks every limit and the
+/// arrival at rest; the trajectory gains the rope's length and rate.
+fn verify_hoisting(
+    problem: &Problem,
+    inputs: Vec<f64>,
+) -> Result<VerifiedPlan, VerificationFailure> {
+    let profile = problem.rope_profile();
+    let (start, rates) = hoisting_model(problem);
     let rows = inputs.len() + 1;
     let tr = Trajectory::with_capacity(rows, problem.model_kind() == ModelKind::Jerk)
         .with_rope_columns();
@@ -483,17 +514,7 @@ fn verify_hoisting(
         inputs,
         start,
         tr,
-        |tau, y, jerk| {
-            let [_, v, theta, omega, a] = y;
-            let (l, l_rate, _) = profile.at(tau);
-            [
-                v,
-                a,
-                omega,
-                -(g * theta + a + 2.0 * l_rate * omega) / l,
-                jerk,
-            ]
-        },
+        rates,
         |y| y[2].abs(),
         |tr, t, _| {
             let (length, rate, _) = profile.at(t);
@@ -502,30 +523,61 @@ fn verify_hoisting(
     )
 }
 
-/// Re-simulates `inputs` from `start` by 3/8-rule steps of a state `y = [x, v, …, a]` (the
-/// acceleration last), [`NONLINEAR_STEPS`] per sample or more (`w h ≤`
-/// [`NONLINEAR_STEP_RATE`] for the fastest swing), into `tr`, and checks it: every limit at
-/// the samples, C1 and C2 at every step with `planner.between_samples`, the arrival at rest.
-/// `rates(t, y, jerk)` is the derivative, `swing(y)` the largest angle in `y`, `record` what a
-/// sample adds to the trajectory beyond the crane state; the continuous maxima are taken over
-/// the steps.
-fn verify_stepped<const M: usize>(
+/// The angles `[θ, θ2]` (`θ2 = 0` on a single pendulum) at the end of every integration step
+/// of the stepped re-simulation of `inputs` ([`verify_stepped`]: the double pendulum, or a
+/// hoisting rope), [`stepped_steps`] per sample in time order; empty for a problem the
+/// closed form re-simulates.
+pub(crate) fn step_angles(problem: &Problem, inputs: &[f64]) -> Vec<[f64; 2]> {
+    let mut angles = Vec::with_capacity(inputs.len() * stepped_steps(problem));
+    if problem.crane.is_double() {
+        let (parameters, start) = double_pendulum_start(problem);
+        let rates = |_, y, jerk| double_pendulum_rates(parameters, y, jerk);
+        integrate(
+            problem,
+            inputs,
+            start,
+            rates,
+            |_, _, _| {},
+            |_, y| angles.push([y[2], y[4]]),
+        );
+    } else if problem.hoists() {
+        let (start, rates) = hoisting_model(problem);
+        integrate(
+            problem,
+            inputs,
+            start,
+            rates,
+            |_, _, _| {},
+            |_, y| angles.push([y[2], 0.0]),
+        );
+    }
+    angles
+}
+
+/// Integration steps per sample of the stepped re-simulation: [`NONLINEAR_STEPS`] or more,
+/// `w h ≤` [`NONLINEAR_STEP_RATE`] for the fastest swing.
+pub(crate) fn stepped_steps(problem: &Problem) -> usize {
+    let rate = problem.swing_frequency() * problem.planner.sample_period / NONLINEAR_STEP_RATE;
+    NONLINEAR_STEPS.max(rate.ceil() as usize)
+}
+
+/// Integrates a state `y = [x, v, …, a]` (the acceleration last) from `start` under `inputs`
+/// by 3/8-rule steps, [`stepped_steps`] per sample: `on_sample(t, y, jerk)` at every sample
+/// (the last one after the inputs included, with input 0), `on_step(t, y)` after every step.
+fn integrate<const M: usize>(
     problem: &Problem,
-    inputs: Vec<f64>,
+    inputs: &[f64],
     start: [f64; M],
-    mut tr: Trajectory,
     rates: impl Fn(f64, [f64; M], f64) -> [f64; M],
-    swing_of: impl Fn(&[f64; M]) -> f64,
-    record: impl Fn(&mut Trajectory, f64, &[f64; M]),
-) -> Result<VerifiedPlan, VerificationFailure> {
+    mut on_sample: impl FnMut(f64, &[f64; M], f64),
+    mut on_step: impl FnMut(f64, &[f64; M]),
+) {
     let dt = problem.planner.sample_period;
-    let rate = problem.swing_frequency() * dt / NONLINEAR_STEP_RATE;
-    let steps = NONLINEAR_STEPS.max(rate.ceil() as usize);
+    let steps = stepped_steps(problem);
     let h = dt / steps as f64;
     let kind = problem.model_kind();
     let acc = M - 1;
     let mut y = start;
-    let (mut swing, mut speed) = ((0.0f64, 0.0), (0.0f64, 0.0));
     for k in 0..=inputs.len() {
         let u = inputs.get(k).copied().unwrap_or(0.0);
         let jerk = match kind {
@@ -536,30 +588,61 @@ fn verify_stepped<const M: usize>(
             ModelKind::Jerk => u,
         };
         let t = grid_time(k, dt);
-        let state = CraneState {
-            x: y[0],
-            v: y[1],
-            theta: y[2],
-            omega: y[3],
-            a: y[acc],
-        };
-        tr.push(t, &state, jerk);
-        record(&mut tr, t, &y);
+        on_sample(t, &y, jerk);
         if k == inputs.len() {
             break;
         }
         for i in 0..steps {
             let tau = t + i as f64 * h;
             y = three_eighths(tau, y, h, |tau, y| rates(tau, y, jerk));
-            let peak = swing_of(&y);
-            if peak > swing.0 {
-                swing = (peak, tau + h);
-            }
-            if y[1].abs() > speed.0 {
-                speed = (y[1].abs(), tau + h);
-            }
+            on_step(tau + h, &y);
         }
     }
+}
+
+/// Re-simulates `inputs` from `start` by 3/8-rule steps of a state `y = [x, v, …, a]` (the
+/// acceleration last), [`stepped_steps`] per sample ([`integrate`]), into `tr`, and checks
+/// it: every limit at the samples, C1 and C2 at every step with `planner.between_samples`,
+/// the arrival at rest. `rates(t, y, jerk)` is the derivative, `swing(y)` the largest angle
+/// in `y`, `record` what a sample adds to the trajectory beyond the crane state; the
+/// continuous maxima are taken over the steps.
+fn verify_stepped<const M: usize>(
+    problem: &Problem,
+    inputs: Vec<f64>,
+    start: [f64; M],
+    mut tr: Trajectory,
+    rates: impl Fn(f64, [f64; M], f64) -> [f64; M],
+    swing_of: impl Fn(&[f64; M]) -> f64,
+    record: impl Fn(&mut Trajectory, f64, &[f64; M]),
+) -> Result<VerifiedPlan, VerificationFailure> {
+    let acc = M - 1;
+    let (mut swing, mut speed) = ((0.0f64, 0.0), (0.0f64, 0.0));
+    integrate(
+        problem,
+        &inputs,
+        start,
+        rates,
+        |t, y, jerk| {
+            let state = CraneState {
+                x: y[0],
+                v: y[1],
+                theta: y[2],
+                omega: y[3],
+                a: y[acc],
+            };
+            tr.push(t, &state, jerk);
+            record(&mut tr, t, y);
+        },
+        |t, y| {
+            let peak = swing_of(y);
+            if peak > swing.0 {
+                swing = (peak, t);
+            }
+            if y[1].abs() > speed.0 {
+                speed = (y[1].abs(), t);
+            }
+        },
+    );
     if let Some(k) = (0..tr.t.len()).find(|&k| !(tr.theta[k].is_finite() && tr.x[k].is_finite())) {
         return Err(VerificationFailure::NotFinite { time: tr.t[k] });
     }

@@ -210,24 +210,7 @@ impl TwoAxisProblem {
         });
         // (refused, the key, its value, what it is not supported with)
         let unsupported = match self.path {
-            PathShape::Free => {
-                let between = x.planner.between_samples && self.swing_limit == SwingLimit::Total;
-                let with = "planner.swing_limit = \"total\"";
-                vec![
-                    (
-                        between && x.hoists(),
-                        "planner.between_samples",
-                        "true",
-                        format!("{with} and [[hoist]]"),
-                    ),
-                    (
-                        between && x.crane.is_double(),
-                        "planner.between_samples",
-                        "true",
-                        format!("{with} on the double pendulum"),
-                    ),
-                ]
-            }
+            PathShape::Free => Vec::new(),
             PathShape::Straight => {
                 let with = |what: &str| format!("planner.path = \"straight\" and {what}");
                 vec![

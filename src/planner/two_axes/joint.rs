@@ -11,7 +11,10 @@
 //! its own, on the affine forms `θ(t_k + τ) = G(τ) q_k + H(τ) u_k`. For the peak
 //! `M = ‖θ(t*)‖` and its direction `n`, `f = n · θ` peaks at `t*` too, with
 //! `f'' = −w² f − n · a / l` and `|n · a| ≤ ‖(a_x,max, a_y,max)‖`: the one-axis argument of
-//! [`Intersample`] with that acceleration bound gives the bound at the check points.
+//! [`Intersample`] with that acceleration bound gives the bound at the check points. On the
+//! double pendulum and a hoisting rope the same projection holds block by block
+//! (`total_checks`), and the plan's total swing is checked at every step of both axes'
+//! stepped re-simulation ([`stepped_total_swing`]).
 //!
 //! With `[robust]` every model length is a pendulum block of each axis, with its cones at
 //! every sample; `JointOracle::with_total_residual` adds, for every block free at arrival,
@@ -50,7 +53,9 @@ use crate::planner::lp::{
 use crate::planner::search::{
     Attempt, AttemptProblem, FailureCause, Infeasibility, Purpose, SearchFailure, Solve, Work,
 };
-use crate::planner::verify::{verify, VerificationFailure, VerifiedPlan, LIMIT_TOLERANCE};
+use crate::planner::verify::{
+    step_angles, stepped_steps, verify, VerificationFailure, VerifiedPlan, LIMIT_TOLERANCE,
+};
 use crate::problem::{Limit, PathShape, Problem, SwingLimit, TwoAxisProblem};
 use std::time::Instant;
 
@@ -93,11 +98,33 @@ struct Checks {
 /// `|n · a| ≤ ‖(a_x,max, a_y,max)‖`: the one-axis argument of [`Intersample`] with that
 /// acceleration bound, so the first axis's check points for a copy of it whose acceleration
 /// limit is the norm give the bound on `‖θ‖` at the check points.
+///
+/// The same projection serves the double pendulum (both axes have the same blocks, so
+/// `f_b = n · θ_b` obeys block `b`'s row with `|n · θ_c| ≤ θ_max` for every block `c`) and a
+/// hoisting rope (`l f'' + 2 l' f' + g f = −n · a`, with `|n · ω| ≤ ‖ω‖`: the copy's rate
+/// bound takes the norms of both axes' velocity and jerk limits and of their distances from
+/// the target, the bounds its rows are built on).
 fn total_checks(problem: &TwoAxisProblem) -> Intersample {
     let [x, y] = &problem.axes;
     let mut norm = x.clone();
-    norm.limits.acceleration = x.limits.acceleration.hypot(y.limits.acceleration);
-    Intersample::new(&norm, &linear_model(&norm))
+    let l = &mut norm.limits;
+    l.acceleration = x.limits.acceleration.hypot(y.limits.acceleration);
+    if !x.hoists() {
+        return Intersample::new(&norm, &linear_model(&norm));
+    }
+    l.velocity = x.limits.velocity.hypot(y.limits.velocity);
+    l.jerk = x.limits.jerk.zip(y.limits.jerk).map(|(a, b)| a.hypot(b));
+    let offset = |p: &Problem| p.start.position - p.reference_position();
+    norm.start.position = norm.reference_position() + offset(x).hypot(offset(y));
+    Intersample::hoisting(&norm, &StageMaps::of(&norm))
+}
+
+/// One axis's own check points between samples: on a hoisting rope, its intervals' own.
+fn axis_checks(axis: &Problem) -> Intersample {
+    match axis.hoists() {
+        true => Intersample::hoisting(axis, &StageMaps::of(axis)),
+        false => Intersample::new(axis, &linear_model(axis)),
+    }
 }
 
 impl JointProgram {
@@ -357,6 +384,31 @@ pub fn continuous_total_swing(
     worst
 }
 
+/// The largest total swing between samples of `trajectories` on the double pendulum or a
+/// hoisting rope, over every block: both axes' inputs re-simulated by the verification's
+/// stepped integration ([`crate::planner::verify`]), the norm taken at every step. Returns
+/// the largest value and its time (s).
+pub fn stepped_total_swing(problem: &TwoAxisProblem, trajectories: [&Trajectory; 2]) -> (f64, f64) {
+    let inputs = |tr: &Trajectory| {
+        let n = tr.samples();
+        match &tr.jerk {
+            Some(jerk) => jerk[..n].to_vec(),
+            None => tr.a[..n].to_vec(),
+        }
+    };
+    let [ax, ay] = [0, 1].map(|a| step_angles(&problem.axes[a], &inputs(trajectories[a])));
+    let steps = stepped_steps(&problem.axes[0]) as f64;
+    let h = problem.axes[0].planner.sample_period / steps;
+    let mut worst = (0.0, 0.0);
+    for (i, (x, y)) in ax.iter().zip(&ay).enumerate() {
+        let total = x[0].hypot(y[0]).max(x[1].hypot(y[1]));
+        if total > worst.0 {
+            worst = (total, (i + 1) as f64 * h);
+        }
+    }
+    worst
+}
+
 /// Measures the coupling on the re-simulated `trajectories` of `problem`'s axes and checks
 /// it: the total swing (with [`SwingLimit::Total`]) and the straight path.
 pub fn check_coupling(
@@ -386,14 +438,23 @@ pub fn check_coupling(
             }
         }
     }
-    let between = problem.swing_limit == SwingLimit::Total
-        && problem.axes[0].planner.between_samples
-        && x.theta2.is_none()
-        && x.rope_length.is_none();
-    let continuous = between.then(|| continuous_total_swing(problem, trajectories));
+    let between =
+        problem.swing_limit == SwingLimit::Total && problem.axes[0].planner.between_samples;
+    let stepped = x.theta2.is_some() || x.rope_length.is_some();
+    let continuous = between.then(|| match stepped {
+        true => stepped_total_swing(problem, trajectories),
+        false => continuous_total_swing(problem, trajectories),
+    });
     let max_total_swing_continuous = continuous.map(|(worst, _)| worst);
+    // At the steps, the tolerance of each axis's own check there; between the closed form's
+    // points, half of it (the other half is the curvature's, [`continuous_total_swing`]).
+    let tolerance = if stepped {
+        LIMIT_TOLERANCE
+    } else {
+        LIMIT_TOLERANCE / 2.0
+    };
     if let Some((worst, time)) = continuous {
-        if worst > limit * (1.0 + LIMIT_TOLERANCE / 2.0) {
+        if worst > limit * (1.0 + tolerance) {
             return Err(VerificationFailure::Limit {
                 limit: Limit::Swing,
                 time,
@@ -475,10 +536,7 @@ impl<'a> JointOracle<'a> {
     ) -> Self {
         let x = &problem.axes[0];
         let checks = x.planner.between_samples.then(|| Checks {
-            axes: [0, 1].map(|a| {
-                let axis = &problem.axes[a];
-                Intersample::new(axis, &linear_model(axis))
-            }),
+            axes: [0, 1].map(|a| axis_checks(&problem.axes[a])),
             total: total_checks(problem),
         });
         JointOracle {
