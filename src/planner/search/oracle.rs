@@ -15,7 +15,7 @@ use crate::planner::lp::intersample::Intersample;
 use crate::planner::lp::landing::land;
 use crate::planner::lp::warm_start::{StageMultipliers, WarmStart};
 use crate::planner::lp::{FarkasCertificate, HorizonLp, LpAnswer, LpBackend};
-use crate::planner::verify::{verify, Verification, VerifiedPlan};
+use crate::planner::verify::{verify, Verification, VerificationFailure, VerifiedPlan};
 use crate::problem::Problem;
 use serde::Serialize;
 use std::time::Instant;
@@ -295,24 +295,13 @@ impl<'a> HorizonOracle<'a> {
             .map_err(|cause| SearchFailure { samples, cause })?;
         let started = Instant::now();
         let decided = match multipliers {
-            _ if plan => {
-                let mut inputs = warm.inputs.clone();
-                land(
-                    self.dynamics(),
-                    &start_state(self.problem),
-                    &target_state(self.problem),
-                    &lp.state_scale,
-                    lp.input_scale,
-                    &mut inputs,
-                    lp.layout.free_at_arrival(),
-                );
-                verify(self.problem, inputs)
-                    .ok()
-                    .map(|plan| Probe::Feasible {
-                        slack: limit_slack(self.problem, &plan.verification),
-                        plan: Box::new(plan),
-                    })
-            }
+            _ if plan => self
+                .land_and_verify(lp, warm.inputs.clone())
+                .ok()
+                .map(|plan| Probe::Feasible {
+                    slack: limit_slack(self.problem, &plan.verification),
+                    plan: Box::new(plan),
+                }),
             Some(multipliers) => multipliers
                 .certificate_for(lp)
                 .map(|candidate| lp.rebuild_certificate(&candidate))
@@ -404,23 +393,32 @@ impl<'a> HorizonOracle<'a> {
         ))
     }
 
+    /// `inputs` for `lp`'s horizon landed exactly on the target
+    /// ([`crate::planner::lp::landing`]) and re-simulated.
+    fn land_and_verify(
+        &self,
+        lp: &HorizonLp,
+        mut inputs: Vec<f64>,
+    ) -> Result<VerifiedPlan, VerificationFailure> {
+        land(
+            self.dynamics(),
+            &start_state(self.problem),
+            &target_state(self.problem),
+            &lp.state_scale,
+            lp.input_scale,
+            &mut inputs,
+            lp.layout.free_at_arrival(),
+        );
+        verify(self.problem, inputs)
+    }
+
     /// Checks `answer` for `lp`: a plan is landed exactly on the target
     /// ([`crate::planner::lp::landing`]) and re-simulated, a certificate checked.
     fn check(&self, lp: &HorizonLp, answer: LpAnswer, precision: Precision) -> Checked {
         let sign_only = precision == Precision::Sign;
         match answer {
             LpAnswer::Margin { margin, z, .. } if margin <= 0.0 => {
-                let mut inputs = lp.inputs(&z);
-                land(
-                    self.dynamics(),
-                    &start_state(self.problem),
-                    &target_state(self.problem),
-                    &lp.state_scale,
-                    lp.input_scale,
-                    &mut inputs,
-                    lp.layout.free_at_arrival(),
-                );
-                match verify(self.problem, inputs) {
+                match self.land_and_verify(lp, lp.inputs(&z)) {
                     Ok(plan) => Checked::Feasible(Box::new(plan), -margin),
                     Err(why) => Checked::Unusable(AttemptProblem::Unverified(why)),
                 }
