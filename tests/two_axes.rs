@@ -943,3 +943,102 @@ fn between_samples_the_total_swing_holds_on_the_double_pendulum_and_a_hoisting_r
         assert_eq!(reference.samples, plan.samples, "{what}");
     }
 }
+
+/// `[requirement]` on two axes: not met in 8 s (the diagonal needs 8.24 s with the total
+/// swing, 8.08 s with each component), short by the shortfall of the program of both at the
+/// required 400 samples, which is exact: every limit that much looser and a hair arrives in
+/// time, a hair less does not. With each component limited the axes are independent and the
+/// shortfall is axis y's. In 8.5 s it is met with the time to spare.
+#[test]
+fn a_requirement_on_two_axes_is_short_by_exactly_its_shortfall_or_met() {
+    use craneplan::analysis::requirement::check_two_axes;
+    use craneplan::problem::Requirement;
+    let settings = PlanSettings::default();
+    for (limit, blamed) in [(SwingLimit::Total, None), (SwingLimit::PerAxis, Some("y"))] {
+        let mut p = diagonal(limit, PathShape::Free);
+        for a in &mut p.axes {
+            a.requirement = Some(Requirement::new(8.0));
+        }
+        let plan = plan_two_axes(&p, &settings).unwrap();
+        let check = check_two_axes(&p, &settings, &plan).unwrap().unwrap();
+        assert!(!check.met && check.samples == 400, "{check:?}");
+        assert_eq!((check.proven, check.axis), (Some(true), blamed));
+        let shortfall = check.shortfall.flatten().expect("a shortfall");
+        let looser = |factor: f64| {
+            let mut q = p.clone();
+            for a in &mut q.axes {
+                a.requirement = None;
+                a.limits.swing_angle *= factor;
+                a.limits.velocity *= factor;
+                a.limits.acceleration *= factor;
+            }
+            optimal_of(&q, Method::Fast).samples
+        };
+        assert!(looser(1.0 + shortfall * 1.01) <= 400, "{limit:?}");
+        assert!(looser(1.0 + shortfall * 0.99) > 400, "{limit:?}");
+        let shares: f64 = check
+            .binding
+            .expect("binding")
+            .shares()
+            .map(|s| s.share)
+            .sum();
+        assert!((shares - 1.0).abs() < 1e-9);
+        let keys: Vec<String> = check
+            .sensitivity
+            .expect("sensitivities")
+            .savings
+            .iter()
+            .map(|s| s.key())
+            .collect();
+        assert_eq!(
+            keys,
+            [
+                "swing",
+                "velocity_x",
+                "acceleration_x",
+                "velocity_y",
+                "acceleration_y"
+            ]
+        );
+    }
+    let text = std::fs::read_to_string(example_path("two-axis-diagonal")).unwrap();
+    let dir = tempfile::tempdir().unwrap();
+    for (time, code) in [("8.0", 1), ("8.5", 0)] {
+        let path = dir.path().join(format!("{time}.toml"));
+        let with = text.replace(
+            "[planner]",
+            &format!("[requirement]\narrival_time = {time}\n\n[planner]"),
+        );
+        std::fs::write(&path, with).unwrap();
+        let run = craneplan(["plan", path.to_str().unwrap(), "--format", "json"]);
+        assert_eq!(run.code, Some(code), "{time} s: {}", run.stderr);
+        let doc = json(&run.stdout);
+        let r = &doc["requirement"];
+        assert_eq!(r["met"], code == 0, "{r}");
+        if code == 0 {
+            assert!(
+                (r["spare_time"].as_f64().unwrap() - 0.26).abs() < 1e-9,
+                "{r}"
+            );
+        } else {
+            assert!(run
+                .stderr
+                .contains("cannot arrive within requirement.arrival_time = 8 s"));
+        }
+    }
+    // Not yet with [robust]: refused, naming the table.
+    let robust = std::fs::read_to_string(example_path("two-axis-robust")).unwrap();
+    let path = dir.path().join("robust.toml");
+    std::fs::write(
+        &path,
+        format!("{robust}\n[requirement]\narrival_time = 8.0\n"),
+    )
+    .unwrap();
+    let run = craneplan(["plan", path.to_str().unwrap()]);
+    assert_eq!(run.code, Some(2), "{}", run.stderr);
+    assert!(
+        run.stderr.contains("[requirement]") && run.stderr.contains("[robust]"),
+        "{}",
+        run.stderr
+    );
+}

@@ -13,13 +13,15 @@
 //! range arrives in `N_r`, and its shortfall is how much every limit must loosen at least
 //! (`lower_bound`). When the relaxation is feasible nothing is proven either way.
 
-use super::sensitivity::{sensitivity, Sensitivity};
+use super::sensitivity::{sensitivity, sensitivity_two_axes, Sensitivity};
 use crate::error::Error;
 use crate::planner::lp::binding::Binding;
 use crate::planner::plan::{decide_horizon, decide_relaxed_horizon, HorizonAnswer, Plan};
 use crate::planner::robust::first_lengths;
+use crate::planner::search::Infeasibility;
 use crate::planner::settings::PlanSettings;
-use crate::problem::Problem;
+use crate::planner::two_axes::{decide_two_axis_horizon, TwoAxisPlan};
+use crate::problem::{Problem, TwoAxisProblem, AXIS_NAMES};
 use serde::Serialize;
 
 /// The answer to a requirement.
@@ -57,6 +59,37 @@ pub struct RequirementCheck {
     /// loosen at least `shortfall`.
     #[serde(skip_serializing_if = "std::ops::Not::not")]
     pub lower_bound: bool,
+    /// Not met on two axes with per-axis limits: the axis whose LP the shortfall, its proof
+    /// and the binding limits are (`"x"`, `"y"`), the one that needs the most.
+    #[serde(skip_serializing_if = "Option::is_none")]
+    pub axis: Option<&'static str>,
+}
+
+impl RequirementCheck {
+    /// The requirement `arrival_time` (s) on the grid of `period` (s), not yet answered.
+    fn new(arrival_time: f64, period: f64) -> Self {
+        RequirementCheck {
+            arrival_time,
+            // Within rounding of a whole number of samples: 7.68 s of 0.02 s is 384, not 383.
+            samples: (arrival_time / period * (1.0 + 1e-12)).floor() as usize,
+            met: false,
+            spare_time: None,
+            shortfall: None,
+            proven: None,
+            binding: None,
+            sensitivity: None,
+            failure: None,
+            lower_bound: false,
+            axis: None,
+        }
+    }
+
+    /// Not met, by `evidence` at the required horizon.
+    fn short_by(&mut self, evidence: Infeasibility) {
+        self.shortfall = Some(evidence.limit_shortfall);
+        self.proven = Some(evidence.farkas.proven);
+        self.binding = evidence.binding;
+    }
 }
 
 /// Checks `problem`'s requirement against its `plan` (made with `settings`); `None` when the
@@ -69,22 +102,10 @@ pub fn check(
     let Some(requirement) = problem.requirement else {
         return Ok(None);
     };
-    let period = problem.planner.sample_period;
     let required = requirement.arrival_time;
-    // Within rounding of a whole number of samples: 7.68 s of 0.02 s is 384, not 383.
-    let samples = (required / period * (1.0 + 1e-12)).floor() as usize;
-    let mut answer = RequirementCheck {
-        arrival_time: required,
-        samples,
-        met: false,
-        spare_time: None,
-        shortfall: None,
-        proven: None,
-        binding: None,
-        sensitivity: None,
-        failure: None,
-        lower_bound: problem.robust.is_some(),
-    };
+    let mut answer = RequirementCheck::new(required, problem.planner.sample_period);
+    answer.lower_bound = problem.robust.is_some();
+    let samples = answer.samples;
     if let Some(needed) = plan.optimal().map(|o| o.certificate.samples) {
         if needed <= samples {
             answer.met = true;
@@ -119,14 +140,53 @@ pub fn check(
                 answer.met = true;
                 return Ok(Some(answer));
             }
-            Ok(HorizonAnswer::Infeasible(evidence)) => {
-                answer.shortfall = Some(evidence.limit_shortfall);
-                answer.proven = Some(evidence.farkas.proven);
-                answer.binding = evidence.binding;
-            }
+            Ok(HorizonAnswer::Infeasible(evidence)) => answer.short_by(evidence),
             Err(failure) => answer.failure = Some(failure.to_string()),
         }
     }
     answer.sensitivity = Some(sensitivity(problem, settings, plan)?);
+    Ok(Some(answer))
+}
+
+/// [`check`] on two axes: met when the plan of both arrives within the time; else the margin
+/// program of both at the required horizon
+/// ([`crate::planner::two_axes::decide_two_axis_horizon`]) says by how much every limit must
+/// loosen, proves it and blames the limits, and the sensitivities are both axes' drives'.
+/// `None` when the problem has no requirement. Errors only for an invalid problem.
+pub fn check_two_axes(
+    problem: &TwoAxisProblem,
+    settings: &PlanSettings,
+    plan: &TwoAxisPlan,
+) -> Result<Option<RequirementCheck>, Error> {
+    let x = &problem.axes[0];
+    let Some(requirement) = x.requirement else {
+        return Ok(None);
+    };
+    let required = requirement.arrival_time;
+    let mut answer = RequirementCheck::new(required, x.planner.sample_period);
+    let samples = answer.samples;
+    if plan.optimal().is_some_and(|o| o.samples <= samples) {
+        answer.met = true;
+        answer.spare_time = plan.arrival_time().map(|t| required - t);
+        return Ok(Some(answer));
+    }
+    if samples == 0 {
+        answer.shortfall = Some(None);
+        answer.proven = Some(true);
+    } else {
+        match decide_two_axis_horizon(problem, settings, samples)? {
+            Ok((HorizonAnswer::Feasible { .. }, _)) => {
+                // Only when the plan stopped at its cap below the requirement.
+                answer.met = true;
+                return Ok(Some(answer));
+            }
+            Ok((HorizonAnswer::Infeasible(evidence), axis)) => {
+                answer.short_by(evidence);
+                answer.axis = axis.map(|a| AXIS_NAMES[a]);
+            }
+            Err(failure) => answer.failure = Some(failure.to_string()),
+        }
+    }
+    answer.sensitivity = Some(sensitivity_two_axes(problem, settings, plan)?);
     Ok(Some(answer))
 }

@@ -8,8 +8,8 @@ use crate::error::Error;
 use crate::numbers::grid_time;
 use crate::planner::plan::{plan_with, Plan};
 use crate::planner::settings::PlanSettings;
-use crate::problem::Limit;
-use crate::problem::Problem;
+use crate::planner::two_axes::{plan_two_axes, TwoAxisPlan};
+use crate::problem::{Limit, Problem, TwoAxisProblem, AXIS_NAMES};
 use rayon::prelude::*;
 use serde::ser::{SerializeMap, Serializer};
 use serde::Serialize;
@@ -23,6 +23,9 @@ pub const LOOSENING: f64 = 0.01;
 pub struct Saving {
     /// The limit.
     pub limit: Limit,
+    /// On two axes, the axis whose drive limit it is (0: x, 1: y); `None` for a limit of
+    /// both (the swing) or of one axis's problem.
+    pub axis: Option<usize>,
     /// The arrival time with the limit loosened, less the plan's (s): ≤ 0 when loosening
     /// helps. `None` when either has no plan, or the loosened value breaks a rule of the file.
     pub change: Option<f64>,
@@ -41,9 +44,30 @@ impl Serialize for Sensitivity {
     fn serialize<S: Serializer>(&self, serializer: S) -> Result<S::Ok, S::Error> {
         let mut map = serializer.serialize_map(Some(self.savings.len()))?;
         for s in &self.savings {
-            map.serialize_entry(s.limit.name(), &s.change)?;
+            map.serialize_entry(&s.key(), &s.change)?;
         }
         map.end()
+    }
+}
+
+impl Saving {
+    /// Its name in reports: the limit's (`velocity`), with the axis on two axes
+    /// (`velocity_x`).
+    pub fn key(&self) -> String {
+        match self.axis {
+            Some(a) => format!("{}_{}", self.limit.name(), AXIS_NAMES[a]),
+            None => self.limit.name().to_string(),
+        }
+    }
+}
+
+/// The change in the arrival time from `before` to `after` samples of `period` (s), on the
+/// time grid as people write it: -0.02 s, not -0.019999999999999574 s.
+fn change(before: usize, after: usize, period: f64) -> f64 {
+    match after.cmp(&before) {
+        Ordering::Less => -grid_time(before - after, period),
+        Ordering::Equal => 0.0,
+        Ordering::Greater => grid_time(after - before, period),
     }
 }
 
@@ -86,15 +110,57 @@ pub fn sensitivity(
             let after = plan_with(&looser, settings)
                 .ok()
                 .and_then(|p| p.optimal().map(|o| o.certificate.samples));
-            // On the time grid, as people write it: -0.02 s, not -0.019999999999999574 s.
             let change = base
                 .zip(after)
-                .map(|(before, after)| match after.cmp(&before) {
-                    Ordering::Less => -grid_time(before - after, period),
-                    Ordering::Equal => 0.0,
-                    Ordering::Greater => grid_time(after - before, period),
-                });
-            Some(Saving { limit, change })
+                .map(|(before, after)| change(before, after, period));
+            Some(Saving {
+                limit,
+                axis: None,
+                change,
+            })
+        })
+        .collect();
+    Ok(Sensitivity { savings })
+}
+
+/// The change in a two-axis `plan`'s arrival time when each limit of `problem` is loosened
+/// by 1 %: the swing (both axes'), then each drive's velocity, acceleration and jerk, axis
+/// x first, each planned with `settings` (several at once). Errors only for an invalid
+/// problem.
+pub fn sensitivity_two_axes(
+    problem: &TwoAxisProblem,
+    settings: &PlanSettings,
+    plan: &TwoAxisPlan,
+) -> Result<Sensitivity, Error> {
+    problem.validate()?;
+    let base = plan.optimal().map(|o| o.samples);
+    let period = problem.axes[0].planner.sample_period;
+    let mut limits = vec![(Limit::Swing, None)];
+    for a in 0..2 {
+        for limit in [Limit::Velocity, Limit::Acceleration, Limit::Jerk] {
+            limits.push((limit, Some(a)));
+        }
+    }
+    let savings = limits
+        .par_iter()
+        .filter_map(|&(limit, axis)| {
+            let mut looser = problem.clone();
+            for (a, one) in looser.axes.iter_mut().enumerate() {
+                if axis.is_none_or(|b| b == a) {
+                    *one = loosened(one, limit)?;
+                }
+            }
+            let after = plan_two_axes(&looser, settings)
+                .ok()
+                .and_then(|p| p.optimal().map(|o| o.samples));
+            let change = base
+                .zip(after)
+                .map(|(before, after)| change(before, after, period));
+            Some(Saving {
+                limit,
+                axis,
+                change,
+            })
         })
         .collect();
     Ok(Sensitivity { savings })

@@ -10,8 +10,9 @@ use super::progress;
 use craneplan::analysis::compare::{compare, label};
 use craneplan::analysis::compare_axes::compare_axes;
 use craneplan::analysis::evaluate::{self, EvaluateOptions, Recording};
+use craneplan::analysis::requirement::{self, RequirementCheck};
+use craneplan::analysis::sensitivity;
 use craneplan::analysis::simulate::{self, SimulationOptions};
-use craneplan::analysis::{requirement, sensitivity};
 use craneplan::crane::double_pendulum::DoublePendulum;
 use craneplan::io::plot::two_axes::{plot_two_axes, TwoAxisFigure};
 use craneplan::io::plot::{self, Figure, Sensitivity, Series, Stroke};
@@ -219,19 +220,7 @@ pub fn plan(
     if !optimal && format != Format::Json {
         return Ok(exit(false));
     }
-    let met = requirement.as_ref().is_none_or(|r| r.met);
-    if let (Some(r), false) = (&requirement, met) {
-        let verdict = match r.proven {
-            Some(false) => "no plan was found that arrives",
-            _ => "the move cannot arrive",
-        };
-        eprintln!(
-            "craneplan: {}: {verdict} within requirement.arrival_time = {} s",
-            file.display(),
-            approx(r.arrival_time)
-        );
-    }
-    Ok(exit(optimal && met))
+    Ok(exit(optimal && requirement_met(file, requirement.as_ref())))
 }
 
 /// `craneplan plan` on a two-axis problem.
@@ -243,17 +232,20 @@ fn plan_two_axes(
     output: &OutputArgs,
     args: &PlanningArgs,
 ) -> Outcome {
-    if with_sensitivity {
-        return Err(Error::invalid_option(
-            "--sensitivity",
-            file.display(),
-            "is not available for two-axis problems yet",
-        )
-        .into());
-    }
     check_outputs(output)?;
     let settings = settings(args)?;
     let plan = craneplan::plan_two_axes(problem, &settings)?;
+    let requirement = requirement::check_two_axes(problem, &settings, &plan)?;
+    let sensitivity = match with_sensitivity {
+        true => Some(sensitivity::sensitivity_two_axes(
+            problem, &settings, &plan,
+        )?),
+        false => None,
+    };
+    let answers = Answers {
+        requirement: requirement.as_ref(),
+        sensitivity: sensitivity.as_ref(),
+    };
     match (&output.plot, plan.optimal(), plan.arrival_time()) {
         (Some(path), Some(optimal), Some(t)) => {
             let [x, y] = &problem.axes;
@@ -279,17 +271,34 @@ fn plan_two_axes(
         (None, _, _) => {}
     }
     let text = match (format, plan.optimal()) {
-        (Format::Json, _) => two_axes::two_axis_json(&plan, problem),
+        (Format::Json, _) => two_axes::two_axis_json(&plan, problem, answers),
         (Format::Csv, Some(optimal)) => two_axes::two_axis_csv(optimal),
-        (Format::Table, _) | (Format::Csv, None) => two_axes::two_axis_table(&plan, problem),
+        (Format::Table, _) | (Format::Csv, None) => {
+            two_axes::two_axis_table(&plan, problem, answers)
+        }
     };
-    Ok(exit(emit_plan(
-        file,
-        format,
-        output,
-        &text,
-        plan.message(),
-    )?))
+    let optimal = emit_plan(file, format, output, &text, plan.message())?;
+    if !optimal && format != Format::Json {
+        return Ok(exit(false));
+    }
+    Ok(exit(optimal && requirement_met(file, requirement.as_ref())))
+}
+
+/// Whether `requirement` is met (or there is none); says why not on standard error.
+fn requirement_met(file: &Path, requirement: Option<&RequirementCheck>) -> bool {
+    let Some(r) = requirement.filter(|r| !r.met) else {
+        return true;
+    };
+    let verdict = match r.proven {
+        Some(false) => "no plan was found that arrives",
+        _ => "the move cannot arrive",
+    };
+    eprintln!(
+        "craneplan: {}: {verdict} within requirement.arrival_time = {} s",
+        file.display(),
+        approx(r.arrival_time)
+    );
+    false
 }
 
 /// `craneplan compare` on a two-axis problem.
@@ -542,7 +551,10 @@ fn simulate_two_axes(
     let Some(optimal) = plan.optimal() else {
         no_plan(file, plan.message());
         if format == Format::Json {
-            emit(&two_axes::two_axis_json(&plan, problem), output)?;
+            emit(
+                &two_axes::two_axis_json(&plan, problem, Answers::default()),
+                output,
+            )?;
         }
         return Ok(exit(false));
     };

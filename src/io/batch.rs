@@ -107,8 +107,21 @@ pub fn answer(item: &Item, settings: &PlanSettings) -> Answer {
         Ok(Axes::Two(problem)) => {
             return match crate::plan_two_axes(problem, settings) {
                 Ok(plan) => {
-                    let exit_code = if plan.optimal().is_some() { 0 } else { 1 };
-                    let json = two_axis_json_line(&plan, problem);
+                    let requirement = match requirement::check_two_axes(problem, settings, &plan) {
+                        Ok(requirement) => requirement,
+                        Err(e) => return error(&e, 2),
+                    };
+                    let met = requirement.as_ref().is_none_or(|r| r.met);
+                    let exit_code = if plan.optimal().is_some() && met {
+                        0
+                    } else {
+                        1
+                    };
+                    let answers = Answers {
+                        requirement: requirement.as_ref(),
+                        sensitivity: None,
+                    };
+                    let json = two_axis_json_line(&plan, problem, answers);
                     Answer {
                         exit_code,
                         line: format!(

@@ -148,10 +148,10 @@ impl TwoAxisProblem {
                  a straight path hold it between samples too)",
             ),
             (
-                x.requirement.is_some(),
+                x.requirement.is_some() && x.robust.is_some(),
                 "requirement",
                 "[requirement]",
-                not_yet,
+                "with [robust] is not supported on two axes yet",
             ),
             (
                 x.planner.model == SwingModel::Nonlinear,

@@ -186,15 +186,15 @@ fn savings(sensitivity: &Sensitivity) -> String {
         .savings
         .iter()
         .map(|s| match s.change {
-            Some(dt) => format!("{} {} s", s.limit.name(), approx(dt)),
-            None => format!("{} (no plan)", s.limit.name()),
+            Some(dt) => format!("{} {} s", s.key(), approx(dt)),
+            None => format!("{} (no plan)", s.key()),
         })
         .collect();
     parts.join(", ")
 }
 
 /// The lines of the requirement check and the sensitivities.
-fn answer_lines(answers: Answers) -> Vec<String> {
+pub(crate) fn answer_lines(answers: Answers) -> Vec<String> {
     let mut lines = Vec::new();
     if let Some(r) = answers.requirement {
         let within = format!(
@@ -213,9 +213,11 @@ fn answer_lines(answers: Answers) -> Vec<String> {
             (false, _) => format!("  requirement       {within}: NOT met"),
         });
         if !r.met {
-            let proof = match r.proven {
-                Some(true) => "proven",
-                _ => "not proven",
+            let proof = match (r.proven, r.axis) {
+                (Some(true), None) => "proven".to_string(),
+                (Some(true), Some(axis)) => format!("proven, axis {axis} alone"),
+                (_, None) => "not proven".to_string(),
+                (_, Some(axis)) => format!("not proven, axis {axis} alone"),
             };
             lines.push(match (r.shortfall, &r.failure) {
                 (_, Some(why)) => format!("  shortfall         not decided: {why}"),

@@ -37,7 +37,8 @@
 use crate::analysis::compare_axes::{AxesMethod, AxesTrajectories};
 use crate::analysis::simulate::spherical::SphericalRun;
 use crate::io::report::csv::trajectory_csv;
-use crate::io::report::plan_table::{lower_bound, range_proven};
+use crate::io::report::plan_json::Answers;
+use crate::io::report::plan_table::{answer_lines, lower_bound, range_proven};
 use crate::numbers::{approx, exact, fixed};
 use crate::planner::two_axes::{ProvenBy, TwoAxisOptimal, TwoAxisOutcome, TwoAxisPlan};
 use crate::problem::{SwingLimit, TwoAxisProblem, AXIS_NAMES};
@@ -86,19 +87,23 @@ fn proven_by_name(by: ProvenBy) -> &'static str {
 }
 
 /// The plan as pretty-printed JSON with a trailing newline.
-pub fn two_axis_json(plan: &TwoAxisPlan, problem: &TwoAxisProblem) -> String {
-    let doc = document(plan, problem);
+pub fn two_axis_json(plan: &TwoAxisPlan, problem: &TwoAxisProblem, answers: Answers) -> String {
+    let doc = document(plan, problem, answers);
     let mut text = serde_json::to_string_pretty(&doc).expect("JSON values");
     text.push('\n');
     text
 }
 
 /// The same document on one line, without a newline (for JSON lines).
-pub fn two_axis_json_line(plan: &TwoAxisPlan, problem: &TwoAxisProblem) -> String {
-    serde_json::to_string(&document(plan, problem)).expect("JSON values")
+pub fn two_axis_json_line(
+    plan: &TwoAxisPlan,
+    problem: &TwoAxisProblem,
+    answers: Answers,
+) -> String {
+    serde_json::to_string(&document(plan, problem, answers)).expect("JSON values")
 }
 
-fn document(plan: &TwoAxisPlan, problem: &TwoAxisProblem) -> Value {
+fn document(plan: &TwoAxisPlan, problem: &TwoAxisProblem, answers: Answers) -> Value {
     let stats = &plan.stats;
     let mut doc = Map::new();
     let mut put = |key: &str, value: Value| {
@@ -174,16 +179,27 @@ fn document(plan: &TwoAxisPlan, problem: &TwoAxisProblem) -> Value {
             }
         }
     }
+    if let Some(r) = answers.requirement {
+        put("requirement", json!(r));
+    }
+    if let Some(s) = answers.sensitivity {
+        put("sensitivity", json!(s));
+    }
     put("solves", json!(stats.solves));
     Value::Object(doc)
 }
 
 /// The plan as a text report for a person: a summary and each axis's extremes (angles also
 /// in degrees, labelled).
-pub fn two_axis_table(plan: &TwoAxisPlan, problem: &TwoAxisProblem) -> String {
+pub fn two_axis_table(plan: &TwoAxisPlan, problem: &TwoAxisProblem, answers: Answers) -> String {
+    let questions = answer_lines(answers);
     let Some(o) = plan.optimal() else {
         let msg = plan.message().unwrap_or_else(|| "no plan".into());
-        return format!("status: {}\n{msg}\n", plan.status().name());
+        let mut text = format!("status: {}\n{msg}\n", plan.status().name());
+        for line in questions {
+            text += &(line + "\n");
+        }
+        return text;
     };
     let limit = problem.axes[0].limits.swing_angle;
     let cert = &o.certificate;
@@ -308,6 +324,7 @@ pub fn two_axis_table(plan: &TwoAxisPlan, problem: &TwoAxisProblem) -> String {
                 .unwrap_or_default()
         ));
     }
+    lines.extend(questions);
     lines.push(format!(
         "  work              {} LPs in {} ms",
         plan.stats.lp_solves,

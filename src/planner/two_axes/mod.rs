@@ -54,7 +54,9 @@ pub mod joint;
 use crate::crane::trajectory::Trajectory;
 use crate::error::Error;
 use crate::planner::lp::ClarabelBackend;
-use crate::planner::plan::{plan_with, with_method, NoPlan, Outcome, Plan};
+use crate::planner::plan::{
+    decide_horizon, plan_with, with_method, HorizonAnswer, NoPlan, Outcome, Plan,
+};
 use crate::planner::robust::{self, interval, RobustReport};
 use crate::planner::search::{
     FailureCause, HorizonOracle, Infeasibility, NoPlanEvidence, Precision, Probe, SearchFailure,
@@ -299,6 +301,68 @@ pub fn plan_two_axes(
             solve_time: started.elapsed(),
         },
     })
+}
+
+/// What the margin program of both axes says at exactly `samples ≥ 1` samples (one axis's
+/// [`decide_horizon`], for both), with the axis whose LP it is when it is one axis's:
+///
+/// - per-axis limits on a free path: each axis's own LP. The axes are independent, so every
+///   limit loosened by `t` holds both iff `t` is at least both axes' `t*`: the answer is the
+///   axis with the larger shortfall (or the one that cannot reach its target at all);
+/// - the total swing on a free path: the cone program of both axes ([`joint`]);
+/// - a straight path: the line's LP.
+///
+/// Errors for an invalid problem or settings, `samples = 0` or `[robust]` (not yet);
+/// `Ok(Err(failure))` when no backend answers.
+pub fn decide_two_axis_horizon(
+    problem: &TwoAxisProblem,
+    settings: &PlanSettings,
+    samples: usize,
+) -> Result<Result<(HorizonAnswer, Option<usize>), SearchFailure>, Error> {
+    problem.validate()?;
+    settings.validate()?;
+    if samples == 0 || problem.axes[0].robust.is_some() {
+        return Err(Error::invalid_option(
+            "samples",
+            samples,
+            "a horizon of two axes is decided for at least one sample, without [robust]",
+        ));
+    }
+    match (problem.path, problem.swing_limit) {
+        (PathShape::Straight, _) => {
+            let (line, _) = line_problem(problem);
+            Ok(decide_horizon(&line, settings, samples)?.map(|answer| (answer, None)))
+        }
+        (PathShape::Free, SwingLimit::PerAxis) => {
+            let x = decide_horizon(&problem.axes[0], settings, samples)?;
+            let y = decide_horizon(&problem.axes[1], settings, samples)?;
+            let (x, y) = match (x, y) {
+                (Ok(x), Ok(y)) => (x, y),
+                (Err(failure), _) | (_, Err(failure)) => return Ok(Err(failure)),
+            };
+            // The larger shortfall, a target out of reach (no shortfall) the largest.
+            let shortfall = |answer: &HorizonAnswer| match answer {
+                HorizonAnswer::Infeasible(e) => Some(e.limit_shortfall.unwrap_or(f64::INFINITY)),
+                _ => None,
+            };
+            Ok(Ok(match (x, y) {
+                (HorizonAnswer::Feasible { slack: sx }, HorizonAnswer::Feasible { slack: sy }) => {
+                    (HorizonAnswer::Feasible { slack: sx.min(sy) }, None)
+                }
+                (x, y) if shortfall(&y) > shortfall(&x) => (y, Some(1)),
+                (x, _) => (x, Some(0)),
+            }))
+        }
+        (PathShape::Free, _) => {
+            let work = Work::new(settings);
+            let backends = [ClarabelBackend::default(), ClarabelBackend::tight()];
+            let oracle = JointOracle::new(problem, &backends, &work);
+            Ok(oracle.probe(samples).map(|probe| match probe {
+                JointProbe::Feasible(plan) => (HorizonAnswer::Feasible { slack: plan.slack }, None),
+                JointProbe::Infeasible(evidence) => (HorizonAnswer::Infeasible(evidence), None),
+            }))
+        }
+    }
 }
 
 /// From the axes' plans alone to the joint plan.
