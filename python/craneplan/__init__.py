@@ -58,7 +58,10 @@ class Problem:
     """A validated planning problem: the tables and keys of a problem file.
 
     Make one with :meth:`from_toml` or :meth:`from_dict`; :meth:`to_dict` gives its tables
-    back, with every default filled in.
+    back, with every default filled in. A file with values written ``[x, y]`` is a two-axis
+    problem: :func:`plan` and :func:`compare` answer it (as ``craneplan plan`` and
+    ``compare`` do); ``to_dict``, :func:`evaluate` and :func:`simulate` raise
+    :class:`ProblemError` for it, as :meth:`from_dict` does for ``[x, y]`` values.
     """
 
     __slots__ = ("_native",)
@@ -180,7 +183,9 @@ class Plan(_Report):
     def trajectory(self) -> Dict[str, np.ndarray]:
         """The sampled motion: ``t`` (s), ``x`` (m), ``v`` (m/s), ``theta`` (rad),
         ``omega`` (rad/s), ``a`` (m/s^2), and ``jerk``, ``theta2``, ``omega2``,
-        ``rope_length``, ``rope_rate`` where the model has them; empty without a plan."""
+        ``rope_length``, ``rope_rate`` where the model has them; on two axes the second
+        axis's too (``y``, ``v_y``, ``theta_y``, ``omega_y``, ``a_y``, ...); empty without a
+        plan."""
         return _arrays(self._doc.get("trajectory"))
 
 
@@ -196,8 +201,8 @@ class Comparison(_Report):
 
     @property
     def notes(self) -> list:
-        """What the comparison noticed, in words."""
-        return list(self._doc["notes"])
+        """What the comparison noticed, in words (none on two axes)."""
+        return list(self._doc.get("notes", []))
 
     def _summary(self) -> str:
         return ", ".join(f"{m['name']}={m['arrival_time']!r}" for m in self._doc["methods"])

@@ -8,13 +8,14 @@
 //! plans several moves at once. Bad input raises `ProblemError` (a `ValueError`) with the
 //! command line's message; "no plan" is an answer, not an exception.
 
+use craneplan::analysis::compare_axes::compare_axes;
 use craneplan::analysis::evaluate::{self as judge, Columns, EvaluateOptions, Recording};
 use craneplan::analysis::simulate::{self as simulation_run, ControllerKind, SimulationOptions};
 use craneplan::analysis::{requirement, sensitivity as limit_costs};
-use craneplan::io::problem_file::{self, ProblemFile};
+use craneplan::io::problem_file::{self, Axes, ProblemFile};
 use craneplan::io::recording_file;
 use craneplan::io::report::plan_json::Answers;
-use craneplan::io::report::{comparison, evaluation, plan_json, simulation};
+use craneplan::io::report::{comparison, evaluation, plan_json, simulation, two_axes};
 use craneplan::{Error, Method, PlanSettings};
 use pyo3::create_exception;
 use pyo3::exceptions::{PyOSError, PyValueError};
@@ -41,10 +42,24 @@ fn raised(e: Error) -> PyErr {
 }
 
 /// A planning problem: the crane, the start, the target, the limits, the planner's settings
-/// and what only simulation reads (masses, friction, gains, a disturbance).
+/// and what only simulation reads (masses, friction, gains, a disturbance); of one axis or
+/// two (a file with values written `[x, y]`).
 #[pyclass(frozen, module = "craneplan._native")]
 struct Problem {
-    file: ProblemFile,
+    axes: Axes,
+}
+
+impl Problem {
+    /// The problem of one axis, for what two axes do not have in Python yet (`what`).
+    fn one_axis(&self, what: &str) -> PyResult<&ProblemFile> {
+        match &self.axes {
+            Axes::One(file) => Ok(file),
+            Axes::Two(_) => Err(ProblemError::new_err(format!(
+                "{what} is not available for two-axis problems in Python yet (plan and \
+                 compare are)"
+            ))),
+        }
+    }
 }
 
 #[pymethods]
@@ -52,8 +67,8 @@ impl Problem {
     /// Reads and validates the problem file (TOML) at `path`.
     #[staticmethod]
     fn from_toml(path: PathBuf) -> PyResult<Self> {
-        let file = problem_file::load_with_setup(&path).map_err(raised)?;
-        Ok(Problem { file })
+        let axes = problem_file::load_axes(&path).map_err(raised)?;
+        Ok(Problem { axes })
     }
 
     /// Reads and validates a problem given as JSON text: the file's tables and keys, nested.
@@ -69,16 +84,38 @@ impl Problem {
             ProblemError::new_err(format!("problem: not a JSON table of tables: {e}"))
         })?;
         let file = problem_file::from_tree(&tree).map_err(in_tree)?;
-        Ok(Problem { file })
+        Ok(Problem {
+            axes: Axes::One(Box::new(file)),
+        })
     }
 
     /// The problem's tables and keys as JSON text, defaults included.
-    fn to_json(&self) -> String {
-        problem_file::to_tree(&self.file).to_string()
+    fn to_json(&self) -> PyResult<String> {
+        Ok(problem_file::to_tree(self.one_axis("to_dict")?).to_string())
     }
 
     fn __repr__(&self) -> String {
-        let p = &self.file.problem;
+        let file = match &self.axes {
+            Axes::One(file) => file,
+            Axes::Two(two) => {
+                let [x, y] = &two.axes;
+                let to = |a: &craneplan::Problem| match a.target.position {
+                    Some(x_f) => format!("{x_f} m"),
+                    None => format!("{} m/s", a.target.end_velocity()),
+                };
+                return format!(
+                    "Problem(two axes, rope_length={} m, from ({} m, {} m) to ({}, {}), \
+                     sample_period={} s)",
+                    x.crane.rope_length,
+                    x.start.position,
+                    y.start.position,
+                    to(x),
+                    to(y),
+                    x.planner.sample_period
+                );
+            }
+        };
+        let p = &file.problem;
         let target = match (p.target.position, p.target.velocity) {
             (Some(x_f), _) => format!("from {} m to {} m", p.start.position, x_f),
             (None, v_f) => format!(
@@ -130,7 +167,26 @@ fn plan(
     sensitivity: bool,
 ) -> PyResult<String> {
     let settings = settings(method, time_limit)?;
-    let p = &problem.file.problem;
+    let p = match &problem.axes {
+        Axes::One(file) => &file.problem,
+        Axes::Two(two) => {
+            return py
+                .detach(|| {
+                    let plan = craneplan::plan_two_axes(two, &settings)?;
+                    let checked = requirement::check_two_axes(two, &settings, &plan)?;
+                    let savings = match sensitivity {
+                        true => Some(limit_costs::sensitivity_two_axes(two, &settings, &plan)?),
+                        false => None,
+                    };
+                    let answers = Answers {
+                        requirement: checked.as_ref(),
+                        sensitivity: savings.as_ref(),
+                    };
+                    Ok(two_axes::two_axis_json(&plan, two, answers))
+                })
+                .map_err(raised)
+        }
+    };
     py.detach(|| {
         let plan = craneplan::plan_with(p, &settings)?;
         let checked = requirement::check(p, &settings, &plan)?;
@@ -157,7 +213,13 @@ fn compare(
     time_limit: Option<f64>,
 ) -> PyResult<String> {
     let settings = settings(method, time_limit)?;
-    let p = &problem.file.problem;
+    let p = match &problem.axes {
+        Axes::One(file) => &file.problem,
+        Axes::Two(two) => {
+            let methods = py.detach(|| compare_axes(two, &settings)).map_err(raised)?;
+            return Ok(two_axes::comparison_json(&methods));
+        }
+    };
     let result = py
         .detach(|| craneplan::analysis::compare::compare(p, &settings))
         .map_err(raised)?;
@@ -224,7 +286,7 @@ fn evaluate(
         position_tolerance,
         velocity_tolerance,
     };
-    let p = &problem.file.problem;
+    let p = &problem.one_axis("evaluate")?.problem;
     let verdict = py
         .detach(|| judge::evaluate(p, &recording, &options, &settings))
         .map_err(raised)?;
@@ -259,7 +321,7 @@ fn simulate(
         replan_period,
         ..SimulationOptions::default()
     };
-    let file = &problem.file;
+    let file = problem.one_axis("simulate")?;
     let outcome = py
         .detach(|| simulation_run::simulate(&file.problem, &file.setup, &options, &settings))
         .map_err(raised)?;

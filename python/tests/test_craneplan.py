@@ -49,9 +49,28 @@ def test_to_dict_is_the_command_lines_json_on_every_example(cli, example):
 
 
 @pytest.mark.parametrize("example", TWO_AXIS_EXAMPLES, ids=lambda p: p.name)
-def test_a_two_axis_file_is_refused_naming_its_key(example):
-    with pytest.raises(craneplan.ProblemError, match="two-axis"):
-        craneplan.Problem.from_toml(example)
+def test_a_two_axis_plan_and_comparison_are_the_command_lines(cli, example):
+    problem = craneplan.Problem.from_toml(example)
+    code, expected = cli_json(cli, "plan", example)
+    plan = craneplan.plan(problem)
+    assert code == (0 if plan.status == "optimal" else 1)
+    assert without_timing(plan.to_dict()) == without_timing(expected)
+    assert plan["axes"] == 2
+    tr = plan.trajectory
+    assert len(tr["y"]) == len(tr["x"]) == plan.samples + 1
+    _, expected = cli_json(cli, "compare", example)
+    assert without_timing(craneplan.compare(problem).to_dict()) == without_timing(expected)
+
+
+@pytest.mark.parametrize("example", TWO_AXIS_EXAMPLES[:1], ids=lambda p: p.name)
+def test_what_two_axes_do_not_have_in_python_yet_is_refused_by_name(example):
+    problem = craneplan.Problem.from_toml(example)
+    for call, what in [
+        (problem.to_dict, "to_dict"),
+        (lambda: craneplan.simulate(problem), "simulate"),
+    ]:
+        with pytest.raises(craneplan.ProblemError, match=what):
+            call()
 
 
 def test_reference_method_gives_the_command_lines_answer(cli):
