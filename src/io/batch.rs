@@ -13,7 +13,7 @@
 //! `exit_code` is what `craneplan plan` exits with on that problem alone: 0 a plan, 1 no plan
 //! (`plan.status` says which) or a `[requirement]` not met, 2 a problem that cannot be read.
 
-use crate::analysis::requirement;
+use crate::analysis::requirement::{self, RequirementCheck};
 use crate::error::{shortened, Error, ProblemFileError};
 use crate::io::problem_file::{self, Axes, ProblemFile, SHOWN_CHARACTERS};
 use crate::io::report::plan_json::{plan_json_line, Answers};
@@ -102,60 +102,57 @@ pub fn answer(item: &Item, settings: &PlanSettings) -> Answer {
             line: format!("{{\"name\":{name},\"exit_code\":{exit_code},\"error\":{message}}}"),
         }
     };
-    let problem = match &item.problem {
-        Ok(Axes::One(file)) => &file.problem,
-        Ok(Axes::Two(problem)) => {
-            return match crate::plan_two_axes(problem, settings) {
-                Ok(plan) => {
-                    let requirement = match requirement::check_two_axes(problem, settings, &plan) {
-                        Ok(requirement) => requirement,
-                        Err(e) => return error(&e, 2),
-                    };
-                    let met = requirement.as_ref().is_none_or(|r| r.met);
-                    let exit_code = if plan.optimal().is_some() && met {
-                        0
-                    } else {
-                        1
-                    };
-                    let answers = Answers {
-                        requirement: requirement.as_ref(),
-                        sensitivity: None,
-                    };
-                    let json = two_axis_json_line(&plan, problem, answers);
-                    Answer {
-                        exit_code,
-                        line: format!(
-                            "{{\"name\":{name},\"exit_code\":{exit_code},\"plan\":{json}}}"
-                        ),
-                    }
+    let failed = |e: Error| error(&e, if e.is_invalid_input() { 2 } else { 1 });
+    match &item.problem {
+        Ok(Axes::One(file)) => {
+            let problem = &file.problem;
+            let planned = crate::plan_with(problem, settings).and_then(|plan| {
+                let requirement = requirement::check(problem, settings, &plan)?;
+                Ok((plan, requirement))
+            });
+            match planned {
+                Ok((plan, requirement)) => {
+                    line(&name, plan.optimal().is_some(), requirement, |a| {
+                        plan_json_line(&plan, &problem.limits, a)
+                    })
                 }
-                Err(e) => error(&e, if e.is_invalid_input() { 2 } else { 1 }),
+                Err(e) => failed(e),
             }
         }
-        Err(e) => return error(e, 2),
-    };
-    match crate::plan_with(problem, settings) {
-        Ok(plan) => {
-            let requirement = match requirement::check(problem, settings, &plan) {
-                Ok(requirement) => requirement,
-                Err(e) => return error(&e, 2),
-            };
-            let met = requirement.as_ref().is_none_or(|r| r.met);
-            let exit_code = if plan.optimal().is_some() && met {
-                0
-            } else {
-                1
-            };
-            let answers = Answers {
-                requirement: requirement.as_ref(),
-                sensitivity: None,
-            };
-            let json = plan_json_line(&plan, &problem.limits, answers);
-            Answer {
-                exit_code,
-                line: format!("{{\"name\":{name},\"exit_code\":{exit_code},\"plan\":{json}}}"),
+        Ok(Axes::Two(problem)) => {
+            let planned = crate::plan_two_axes(problem, settings).and_then(|plan| {
+                let requirement = requirement::check_two_axes(problem, settings, &plan)?;
+                Ok((plan, requirement))
+            });
+            match planned {
+                Ok((plan, requirement)) => {
+                    line(&name, plan.optimal().is_some(), requirement, |a| {
+                        two_axis_json_line(&plan, problem, a)
+                    })
+                }
+                Err(e) => failed(e),
             }
         }
-        Err(e) => error(&e, if e.is_invalid_input() { 2 } else { 1 }),
+        Err(e) => error(e, 2),
+    }
+}
+
+/// The answer line of a plan (`name` already JSON): exit 0 with a plan that meets its
+/// requirement (if any), else 1; `json` writes the plan with the requirement's answer.
+fn line(
+    name: &str,
+    planned: bool,
+    requirement: Option<RequirementCheck>,
+    json: impl FnOnce(Answers) -> String,
+) -> Answer {
+    let met = requirement.as_ref().is_none_or(|r| r.met);
+    let exit_code = if planned && met { 0 } else { 1 };
+    let json = json(Answers {
+        requirement: requirement.as_ref(),
+        sensitivity: None,
+    });
+    Answer {
+        exit_code,
+        line: format!("{{\"name\":{name},\"exit_code\":{exit_code},\"plan\":{json}}}"),
     }
 }
