@@ -84,6 +84,25 @@ impl RequirementCheck {
         }
     }
 
+    /// Whether a plan of `planned` samples arriving at `arrival` (s) meets it; then it is
+    /// met with the time to spare.
+    fn met_by(&mut self, planned: Option<(usize, Option<f64>)>) -> bool {
+        match planned {
+            Some((needed, arrival)) if needed <= self.samples => {
+                self.met = true;
+                self.spare_time = arrival.map(|t| self.arrival_time - t);
+                true
+            }
+            _ => false,
+        }
+    }
+
+    /// Not met: no sample at all, where no loosening helps.
+    fn in_no_samples(&mut self) {
+        self.shortfall = Some(None);
+        self.proven = Some(true);
+    }
+
     /// Not met, by `evidence` at the required horizon.
     fn short_by(&mut self, evidence: Infeasibility) {
         self.shortfall = Some(evidence.limit_shortfall);
@@ -106,16 +125,14 @@ pub fn check(
     let mut answer = RequirementCheck::new(required, problem.planner.sample_period);
     answer.lower_bound = problem.robust.is_some();
     let samples = answer.samples;
-    if let Some(needed) = plan.optimal().map(|o| o.certificate.samples) {
-        if needed <= samples {
-            answer.met = true;
-            answer.spare_time = plan.arrival_time().map(|t| required - t);
-            return Ok(Some(answer));
-        }
+    let planned = plan
+        .optimal()
+        .map(|o| (o.certificate.samples, plan.arrival_time()));
+    if answer.met_by(planned) {
+        return Ok(Some(answer));
     }
     if samples == 0 {
-        answer.shortfall = Some(None);
-        answer.proven = Some(true);
+        answer.in_no_samples();
     } else {
         let report = plan.optimal().and_then(|o| o.robust.as_ref());
         let decided = match (&problem.robust, report) {
@@ -165,14 +182,11 @@ pub fn check_two_axes(
     let required = requirement.arrival_time;
     let mut answer = RequirementCheck::new(required, x.planner.sample_period);
     let samples = answer.samples;
-    if plan.optimal().is_some_and(|o| o.samples <= samples) {
-        answer.met = true;
-        answer.spare_time = plan.arrival_time().map(|t| required - t);
+    if answer.met_by(plan.optimal().map(|o| (o.samples, plan.arrival_time()))) {
         return Ok(Some(answer));
     }
     if samples == 0 {
-        answer.shortfall = Some(None);
-        answer.proven = Some(true);
+        answer.in_no_samples();
     } else {
         match decide_two_axis_horizon(problem, settings, samples)? {
             Ok((HorizonAnswer::Feasible { .. }, _)) => {
