@@ -572,6 +572,36 @@ fn plot_draws_the_top_view_and_the_total_swing() {
 }
 
 #[test]
+fn compare_plot_draws_every_method_s_path_and_total_swing() {
+    let dir = tempfile::tempdir().unwrap();
+    let svg = dir.path().join("compare.svg");
+    let file = example_path("two-axis-diagonal");
+    let run = craneplan([
+        "compare",
+        file.to_str().unwrap(),
+        "--plot",
+        svg.to_str().unwrap(),
+    ]);
+    assert_eq!(run.code, Some(0), "{}", run.stderr);
+    let text = std::fs::read_to_string(&svg).unwrap();
+    assert!(text.trim_end().ends_with("</svg>"));
+    for label in [
+        "independent",
+        "per_axis",
+        "total",
+        "straight",
+        "x [m]",
+        "y [m]",
+        "total swing [deg]",
+        "every method",
+    ] {
+        assert!(text.contains(label), "{label}");
+    }
+    // One path and one total swing per method, each a polyline.
+    assert!(text.matches("<polyline").count() >= 8);
+}
+
+#[test]
 fn between_samples_the_total_swing_holds_at_every_instant() {
     let base = std::fs::read_to_string(example_path("two-axis-diagonal")).unwrap();
     let text = base.replace("[planner]", "[planner]\nbetween_samples = true");

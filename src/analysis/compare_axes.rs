@@ -50,6 +50,18 @@ pub enum AxesTrajectories {
     Together(Box<TwoAxisOptimal>),
 }
 
+impl AxesTrajectories {
+    /// The x axis's and the y axis's trajectories.
+    pub fn axes(&self) -> [&Trajectory; 2] {
+        match self {
+            AxesTrajectories::Apart(axes) => [&axes[0], &axes[1]],
+            AxesTrajectories::Together(plan) => {
+                [&plan.axes[0].trajectory, &plan.axes[1].trajectory]
+            }
+        }
+    }
+}
+
 impl AxesMethod {
     fn none(name: &'static str, message: String) -> Self {
         AxesMethod {

@@ -14,7 +14,9 @@ use craneplan::analysis::requirement::{self, RequirementCheck};
 use craneplan::analysis::sensitivity;
 use craneplan::analysis::simulate::{self, SimulationOptions};
 use craneplan::crane::double_pendulum::DoublePendulum;
-use craneplan::io::plot::two_axes::{plot_two_axes, TwoAxisFigure};
+use craneplan::io::plot::two_axes::{
+    plot_comparison, plot_two_axes, ComparisonFigure, TwoAxisFigure,
+};
 use craneplan::io::plot::{self, Figure, Sensitivity, Series, Stroke};
 use craneplan::io::report::plan_json::Answers;
 use craneplan::io::report::{
@@ -310,16 +312,23 @@ fn compare_two_axes(
     output: &OutputArgs,
     args: &PlanningArgs,
 ) -> Outcome {
-    if output.plot.is_some() {
-        return Err(Error::invalid_option(
-            "--plot",
-            file.display(),
-            "is not available for two-axis problems yet",
-        )
-        .into());
-    }
     check_outputs(output)?;
     let methods = compare_axes(problem, &settings(args)?)?;
+    if let Some(path) = &output.plot {
+        let x = &problem.axes[0];
+        let title = format!("{}: both axes, every method", file.display());
+        let figure = ComparisonFigure {
+            title: &title,
+            methods: methods
+                .iter()
+                .filter_map(|m| Some((m.name, m.trajectories.as_ref()?.axes())))
+                .collect(),
+            rope_length: x.crane.rope_length,
+            swing_limit: x.limits.swing_angle,
+            target: x.target.position.zip(problem.axes[1].target.position),
+        };
+        plot_comparison(path, &figure)?;
+    }
     if let Some(dir) = trajectories {
         write::write_set(dir, &two_axes::comparison_files(&methods))?;
     }

@@ -1,8 +1,9 @@
 //! The figure of a two-axis plan: a top view of the paths (`y [m]` against `x [m]`: the
 //! payload's, linearized `(x + l θ_x, y + l θ_y)`, and the trolley's, with the target
 //! dotted), then over time the total swing `√(θ_x² + θ_y²)` in degrees with its limit, and
-//! each axis's velocity and acceleration with its own limits (dashed, in its colour). Format,
-//! fonts and whole-or-nothing writing are [`super::plot`]'s.
+//! each axis's velocity and acceleration with its own limits (dashed, in its colour); and the
+//! figure of a two-axis comparison ([`ComparisonFigure`]): each method's payload path and
+//! total swing. Format, fonts and whole-or-nothing writing are [`super::plot`]'s.
 
 use super::{
     colour, extent, header, house_style, padded, render, staircase, Drawing, AXIS_HEIGHT, DASH,
@@ -116,19 +117,29 @@ fn draw<DB: DrawingBackend>(
 }
 
 fn draw_legend<DB: DrawingBackend>(area: &DrawingArea<DB, Shift>) -> DrawResult<DB> {
+    draw_entries(
+        area,
+        &[
+            ("x axis (bridge)", colour(0)),
+            ("y axis (trolley)", colour(1)),
+            ("payload (top view), total swing", colour(2)),
+            ("trolley (top view)", colour(9)),
+        ],
+    )
+}
+
+/// The legend's `entries` (name, colour) in a row.
+fn draw_entries<DB: DrawingBackend>(
+    area: &DrawingArea<DB, Shift>,
+    entries: &[(&str, RGBColor)],
+) -> DrawResult<DB> {
     let style =
         TextStyle::from((FONT, LEGEND_SIZE).into_font()).pos(Pos::new(HPos::Left, VPos::Center));
-    let entries = [
-        ("x axis (bridge)", colour(0)),
-        ("y axis (trolley)", colour(1)),
-        ("payload (top view), total swing", colour(2)),
-        ("trolley (top view)", colour(9)),
-    ];
     let (mut x, y) = (
         Y_LABEL_AREA as i32 + 4,
         (HEADER_HEIGHT - TITLE_HEIGHT) as i32 / 2,
     );
-    for (name, c) in entries {
+    for &(name, c) in entries {
         area.draw(&PathElement::new(
             vec![(x, y), (x + 34, y)],
             c.stroke_width(LINE_WIDTH + 1),
@@ -145,17 +156,19 @@ fn draw_top_view<DB: DrawingBackend>(
     f: &TwoAxisFigure,
 ) -> DrawResult<DB> {
     let [x, y] = f.trajectories;
-    let length = |k: usize| x.rope_length.as_ref().map_or(f.rope_length, |l| l[k]);
     let trolley: Vec<(f64, f64)> = x.x.iter().copied().zip(y.x.iter().copied()).collect();
-    let payload: Vec<(f64, f64)> = (0..x.x.len())
-        .map(|k| {
-            (
-                x.x[k] + length(k) * x.theta[k],
-                y.x[k] + length(k) * y.theta[k],
-            )
-        })
-        .collect();
-    let points = || trolley.iter().chain(&payload).copied();
+    let payload = payload_path(f.trajectories, f.rope_length);
+    draw_paths(area, &[(trolley, 9), (payload, 2)], f.target)
+}
+
+/// The top view (`y` against `x`) of `paths` (points, colour index), with the target's
+/// lines dotted.
+fn draw_paths<DB: DrawingBackend>(
+    area: &DrawingArea<DB, Shift>,
+    paths: &[(Vec<(f64, f64)>, usize)],
+    target: Option<(f64, f64)>,
+) -> DrawResult<DB> {
+    let points = || paths.iter().flat_map(|(p, _)| p.iter().copied());
     let xs = extent(points().map(|p| p.0)).unwrap_or((0.0, 1.0));
     let ys = extent(points().map(|p| p.1)).unwrap_or((0.0, 1.0));
     let (x0, x1) = padded(xs, 0.05);
@@ -172,9 +185,13 @@ fn draw_top_view<DB: DrawingBackend>(
         .x_desc("x [m]")
         .y_desc("y [m]")
         .draw()?;
-    chart.draw_series(LineSeries::new(trolley, colour(9).stroke_width(LINE_WIDTH)))?;
-    chart.draw_series(LineSeries::new(payload, colour(2).stroke_width(LINE_WIDTH)))?;
-    if let Some((tx, ty)) = f.target {
+    for (path, index) in paths {
+        chart.draw_series(LineSeries::new(
+            path.iter().copied(),
+            colour(*index).stroke_width(LINE_WIDTH),
+        ))?;
+    }
+    if let Some((tx, ty)) = target {
         for line in [vec![(x0, ty), (x1, ty)], vec![(tx, y0), (tx, y1)]] {
             chart.draw_series(DashedLineSeries::new(
                 line,
@@ -244,4 +261,88 @@ fn draw_time_panel<DB: DrawingBackend>(
         ))?;
     }
     Ok(())
+}
+
+/// What a two-axis comparison figure shows: each way of moving both axes (`compare` on a
+/// two-axis file) in its own colour, the payload's path in the top view and its total swing
+/// over time, with the swing limit.
+#[derive(Debug, Clone)]
+pub struct ComparisonFigure<'a> {
+    /// The title line.
+    pub title: &'a str,
+    /// Each method's name and its axes' trajectories, `[x, y]` (each axis's own times: the
+    /// independent plans end apart).
+    pub methods: Vec<(&'a str, [&'a Trajectory; 2])>,
+    /// The rope length (m) for the payload's position; with hoisting each sample's.
+    pub rope_length: f64,
+    /// The swing limit (rad).
+    pub swing_limit: f64,
+    /// The target `(x, y)` (m), for a position target.
+    pub target: Option<(f64, f64)>,
+}
+
+/// The comparison figure's size: the header, the top view and the total swing's panel.
+pub fn comparison_size() -> (u32, u32) {
+    let height = HEADER_HEIGHT + TOP_VIEW_HEIGHT + AXIS_HEIGHT + PANEL_HEIGHT + AXIS_HEIGHT;
+    (WIDTH, height)
+}
+
+/// Draws `figure` to `path` (`.svg` or `.png`), whole or not at all.
+pub fn plot_comparison(path: &Path, figure: &ComparisonFigure) -> Result<(), Error> {
+    render(path, comparison_size(), figure)
+}
+
+impl Drawing for ComparisonFigure<'_> {
+    fn draw<DB: DrawingBackend>(&self, root: &DrawingArea<DB, Shift>) -> Result<(), String> {
+        let e = |e: DrawingAreaErrorKind<DB::ErrorType>| e.to_string();
+        let (legend, body) = header(root, self.title)?;
+        let names: Vec<(&str, RGBColor)> = (0..self.methods.len())
+            .map(|i| (self.methods[i].0, colour(i)))
+            .collect();
+        draw_entries(&legend, &names).map_err(e)?;
+        let (top, swing) = body.split_vertically(TOP_VIEW_HEIGHT + AXIS_HEIGHT);
+        let paths: Vec<(Vec<(f64, f64)>, usize)> = self
+            .methods
+            .iter()
+            .enumerate()
+            .map(|(i, (_, axes))| (payload_path(*axes, self.rope_length), i))
+            .collect();
+        draw_paths(&top, &paths, self.target).map_err(e)?;
+        // Each axis holds its end after its own arrival: the total swing until the later.
+        let totals: Vec<(Vec<(f64, f64)>, usize)> = self
+            .methods
+            .iter()
+            .enumerate()
+            .map(|(i, (_, [x, y]))| {
+                let n = x.t.len().max(y.t.len());
+                let at = |tr: &Trajectory, k: usize| tr.theta[k.min(tr.t.len() - 1)];
+                let longer = if x.t.len() >= y.t.len() { x } else { y };
+                let curve = (0..n)
+                    .map(|k| (longer.t[k], at(x, k).hypot(at(y, k)).to_degrees()))
+                    .collect();
+                (curve, i)
+            })
+            .collect();
+        let limit = self.swing_limit.to_degrees();
+        draw_time_panel(
+            &swing,
+            "total swing [deg]",
+            &totals,
+            &[(limit, LIMIT_COLOR)],
+            true,
+        )
+        .map_err(e)
+    }
+}
+
+/// The payload's linearized position `(x + l θ_x, y + l θ_y)` of both axes' trajectories at
+/// every sample, each axis holding its end after its own arrival.
+fn payload_path([x, y]: [&Trajectory; 2], rope_length: f64) -> Vec<(f64, f64)> {
+    let n = x.t.len().max(y.t.len());
+    let at = |tr: &Trajectory, k: usize| {
+        let k = k.min(tr.t.len() - 1);
+        let l = tr.rope_length.as_ref().map_or(rope_length, |l| l[k]);
+        tr.x[k] + l * tr.theta[k]
+    };
+    (0..n).map(|k| (at(x, k), at(y, k))).collect()
 }
