@@ -13,7 +13,9 @@
 //! `--reference-every`-th case (with a cap of at most 10 000 samples) is also planned on the
 //! reference path, which must give the same status and `N*` (a
 //! difference where one side's certificate is unproven is counted apart: the verified plan
-//! stands, and the solver's unproven "infeasible" was wrong). Each
+//! stands, and the solver's unproven "infeasible" was wrong). A `--replans` share of the
+//! cases is also replanned warm-started from a state a little off the plan a few samples in,
+//! and must find a cold plan's `N*` from there, with a plan that passes the same check. Each
 //! case's time and peak heap (a counting allocator) are recorded.
 //!
 //! Run: `cargo run --release --example soak -- --cases 1000 --seed 1` (`--help` lists the
@@ -869,6 +871,96 @@ impl Tally {
 }
 
 /// One case's result.
+/// A warm-started replan of `p` (whose plan has `n` samples) a few samples in, from a state a
+/// little off the plan: its `N*` must be a cold plan's from that state, and its plan must pass
+/// [`check`] from there. The outcome to count when it agrees, `None` when it does not apply
+/// (the nonlinear crane, hoisting, `[robust]`, a plan too short to replan), the failure
+/// otherwise.
+fn check_replan(r: &mut Random, p: &Problem, n: usize) -> Result<Option<&'static str>, String> {
+    use craneplan::planner::replan::{Measured, ReplanStatus, Replanner};
+    if p.planner.model != SwingModel::Linear || p.hoists() || p.robust.is_some() || n < 4 {
+        return Ok(None);
+    }
+    let settings = PlanSettings::default();
+    let mut replanner = Replanner::new(p, &settings).map_err(|e| e.to_string())?;
+    let s = &p.start;
+    let first = replanner.replan(&Measured {
+        position: s.position,
+        velocity: s.velocity,
+        swing_angle: s.swing_angle,
+        swing_rate: s.swing_rate,
+        swing_angle2: s.swing_angle2,
+        swing_rate2: s.swing_rate2,
+        acceleration: s.acceleration,
+        rope_length: None,
+    });
+    match first.status {
+        ReplanStatus::Planned => {}
+        // A move within rounding of the target is held, not planned.
+        ReplanStatus::AtTarget => return Ok(None),
+        other => return Err(format!("the first replan is {other:?}, not the plan")),
+    }
+    let m = 1 + (r.unit() * (n / 2) as f64) as usize;
+    for _ in 1..m {
+        replanner.follow();
+    }
+    let plan = replanner
+        .plan()
+        .ok_or("no plan after the first replan")?
+        .clone();
+    let mut measured = Measured::at_sample(&plan, replanner.progress());
+    // Off the plan by up to 1e-4 of the swing limit and of a millimetre: a measurement's.
+    measured.swing_angle += r.uniform(-1e-4, 1e-4) * p.limits.swing_angle;
+    measured.position +=
+        r.uniform(-1e-3, 1e-3) * (p.start.position - p.reference_position()).abs().min(1.0);
+    let warm = replanner.replan(&measured);
+    if warm.status != ReplanStatus::Planned {
+        return Ok(Some("replans not planned (limits loosened, or kept)"));
+    }
+    let mut cold = p.clone();
+    let c = &mut cold.start;
+    c.position = measured.position;
+    c.velocity = measured.velocity;
+    c.swing_angle = measured.swing_angle;
+    c.swing_rate = measured.swing_rate;
+    c.swing_angle2 = measured.swing_angle2;
+    c.swing_rate2 = measured.swing_rate2;
+    c.acceleration = if p.limits.jerk.is_some() {
+        measured.acceleration
+    } else {
+        0.0
+    };
+    let (cold_case, _) = run(&cold, Method::Fast)?;
+    let Some(expected) = cold_case.samples else {
+        return Ok(Some("replans whose cold plan is not optimal"));
+    };
+    let got = warm.remaining_samples + 1;
+    // Below as many samples as states the dynamics alone decide, exactly, while a plan is
+    // accepted within its arrival tolerance: a plan that arrives within it where exact
+    // arithmetic cannot is known (the verification's tolerance), not the replan's.
+    let states = craneplan::crane::state_layout(p).dim();
+    if got != expected && got.min(expected) < states {
+        return Ok(Some(
+            "replans off a cold plan below as many samples as states (explained)",
+        ));
+    }
+    if got != expected {
+        return Err(format!(
+            "{m} samples in, the warm replan arrives in {got} samples, a cold plan in {expected}"
+        ));
+    }
+    let tr = replanner.plan().ok_or("no plan after the replan")?;
+    let inputs = match &tr.jerk {
+        Some(jerk) => jerk[..tr.samples()].to_vec(),
+        None => tr.a[..tr.samples()].to_vec(),
+    };
+    match check(&cold, &inputs) {
+        Some(why) => Err(why),
+        None if warm.warm_started == 2 => Ok(Some("replans decided by the warm start alone")),
+        None => Ok(Some("replans decided with LPs")),
+    }
+}
+
 struct Case {
     status: &'static str,
     samples: Option<usize>,
@@ -971,7 +1063,15 @@ struct Options {
     /// component.
     #[arg(long, value_name = "P", default_value_t = TWO_AXES, value_parser = fraction)]
     two_axes: f64,
+    /// The fraction of the one-axis cases with a plan (on the linear crane, one rope, without
+    /// `[robust]`) also replanned warm-started, a few samples into the plan from a state a
+    /// little off it; the replan's `N*` must be a cold plan's from that state (0 to 1).
+    #[arg(long, value_name = "P", default_value_t = REPLANS, value_parser = fraction)]
+    replans: f64,
 }
+
+/// The default `--replans`.
+const REPLANS: f64 = 0.1;
 
 /// The default `--two-axes`.
 const TWO_AXES: f64 = 0.1;
@@ -1005,6 +1105,7 @@ fn main() {
         robust,
         velocity_targets,
         two_axes,
+        replans,
     } = Options::parse();
     let kinds = Kinds {
         double_pendulums,
@@ -1109,6 +1210,15 @@ fn main() {
         if let Some(why) = checked {
             report(format!("independent check: {why}"));
         }
+        // Drawn from a generator of its own, as the second axis is.
+        let mut r3 = Random(seed.wrapping_mul(9_000_011).wrapping_add(index as u64));
+        let replanned = match (fast.samples, r3.chance(replans)) {
+            (Some(n), true) => check_replan(&mut r3, &p, n),
+            _ => Ok(None),
+        };
+        if let Err(why) = &replanned {
+            report(format!("replan: {why}"));
+        }
         let small = p.max_samples() <= REFERENCE_SAMPLES;
         if every > 0 && index % every == 0 && p.planner.model == SwingModel::Linear && small {
             tally.reference_runs += 1;
@@ -1150,6 +1260,9 @@ fn main() {
                 }
                 Err(why) => report(format!("reference: {why}")),
             }
+        }
+        if let Ok(Some(outcome)) = replanned {
+            *tally.counts.entry(outcome).or_default() += 1;
         }
     }
     println!(
