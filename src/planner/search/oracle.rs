@@ -237,43 +237,26 @@ impl<'a> HorizonOracle<'a> {
     /// they cannot reach; as many, the one point they allow, checked as any backend's answer
     /// (verified, or its certificate proven). `None` leaves the horizon to the backends.
     fn dynamics_only(&self, lp: &HorizonLp) -> Result<Option<Probe>, SearchFailure> {
-        let samples = lp.horizon;
-        self.work
-            .spend()
-            .map_err(|cause| SearchFailure { samples, cause })?;
-        let started = Instant::now();
-        let (decided, margin) = if samples < lp.state_dim {
-            (unreachable(lp).map(Probe::Infeasible), None)
-        } else {
-            match dynamics_only::fixed(&lp.lp) {
-                Some(answer) => {
-                    let margin = match &answer {
-                        LpAnswer::Margin { margin, .. } => Some(*margin),
-                        _ => None,
-                    };
-                    let decided = match self.check(lp, answer, Precision::Margin) {
-                        Checked::Feasible(plan, slack) => Some(Probe::Feasible { plan, slack }),
-                        Checked::Infeasible(evidence) if evidence.farkas.proven => {
-                            Some(Probe::Infeasible(evidence))
-                        }
-                        _ => None,
-                    };
-                    (decided, margin)
-                }
-                None => (None, None),
+        self.decide_without_lp(lp, dynamics_only::NAME, false, || {
+            if lp.horizon < lp.state_dim {
+                return (unreachable(lp).map(Probe::Infeasible), None);
             }
-        };
-        let solve = Solve {
-            samples,
-            purpose: Purpose::Search,
-            backend: dynamics_only::NAME,
-            feasible: decided
-                .as_ref()
-                .map(|probe| matches!(probe, Probe::Feasible { .. })),
-            sign_only: false,
-        };
-        self.work.record(solve, margin, None, started.elapsed());
-        Ok(decided)
+            let Some(answer) = dynamics_only::fixed(&lp.lp) else {
+                return (None, None);
+            };
+            let margin = match &answer {
+                LpAnswer::Margin { margin, .. } => Some(*margin),
+                _ => None,
+            };
+            let decided = match self.check(lp, answer, Precision::Margin) {
+                Checked::Feasible(plan, slack) => Some(Probe::Feasible { plan, slack }),
+                Checked::Infeasible(evidence) if evidence.farkas.proven => {
+                    Some(Probe::Infeasible(evidence))
+                }
+                _ => None,
+            };
+            (decided, margin)
+        })
     }
 
     /// `warm`'s candidate for `lp`'s horizon, checked: its plan landed and verified, or its
@@ -284,51 +267,69 @@ impl<'a> HorizonOracle<'a> {
         lp: &HorizonLp,
         warm: &WarmStart,
     ) -> Result<Option<Probe>, SearchFailure> {
-        let samples = lp.horizon;
-        let plan = warm.inputs.len() == samples;
-        let multipliers = warm.multipliers.as_ref().filter(|m| m.horizon() == samples);
+        let plan = warm.inputs.len() == lp.horizon;
+        let multipliers = warm
+            .multipliers
+            .as_ref()
+            .filter(|m| m.horizon() == lp.horizon);
         if !plan && multipliers.is_none() {
             return Ok(None);
         }
+        self.decide_without_lp(lp, WARM_START, true, || {
+            let decided = if plan {
+                self.land_and_verify(lp, warm.inputs.clone())
+                    .ok()
+                    .map(|plan| Probe::Feasible {
+                        slack: limit_slack(self.problem, &plan.verification),
+                        plan: Box::new(plan),
+                    })
+            } else {
+                multipliers
+                    .and_then(|m| m.certificate_for(lp))
+                    .map(|candidate| lp.rebuild_certificate(&candidate))
+                    .and_then(|cert| {
+                        let farkas = certificate::check(&lp.lp, &lp.variable_bounds, &cert);
+                        farkas.proven.then(|| {
+                            Probe::Infeasible(Infeasibility {
+                                limit_shortfall: Some(shortfall_bound(lp, &cert, &farkas)),
+                                farkas,
+                                sign_only: true,
+                                binding: lp.binding(&cert.y_le, self.problem.planner.sample_period),
+                                multipliers: Some(StageMultipliers::of(lp, &cert)),
+                            })
+                        })
+                    })
+            };
+            (decided, None)
+        })
+    }
+
+    /// A horizon decided without asking a backend (by `backend`, e.g. the dynamics alone):
+    /// `decide` gives the answer, if any, and its margin; it counts as one solve of the
+    /// budget and is recorded like a backend's.
+    fn decide_without_lp(
+        &self,
+        lp: &HorizonLp,
+        backend: &'static str,
+        sign_only: bool,
+        decide: impl FnOnce() -> (Option<Probe>, Option<f64>),
+    ) -> Result<Option<Probe>, SearchFailure> {
+        let samples = lp.horizon;
         self.work
             .spend()
             .map_err(|cause| SearchFailure { samples, cause })?;
         let started = Instant::now();
-        let decided = match multipliers {
-            _ if plan => self
-                .land_and_verify(lp, warm.inputs.clone())
-                .ok()
-                .map(|plan| Probe::Feasible {
-                    slack: limit_slack(self.problem, &plan.verification),
-                    plan: Box::new(plan),
-                }),
-            Some(multipliers) => multipliers
-                .certificate_for(lp)
-                .map(|candidate| lp.rebuild_certificate(&candidate))
-                .and_then(|cert| {
-                    let farkas = certificate::check(&lp.lp, &lp.variable_bounds, &cert);
-                    farkas.proven.then(|| {
-                        Probe::Infeasible(Infeasibility {
-                            limit_shortfall: Some(shortfall_bound(lp, &cert, &farkas)),
-                            farkas,
-                            sign_only: true,
-                            binding: lp.binding(&cert.y_le, self.problem.planner.sample_period),
-                            multipliers: Some(StageMultipliers::of(lp, &cert)),
-                        })
-                    })
-                }),
-            None => None,
-        };
+        let (decided, margin) = decide();
         let solve = Solve {
             samples,
             purpose: Purpose::Search,
-            backend: WARM_START,
+            backend,
             feasible: decided
                 .as_ref()
                 .map(|probe| matches!(probe, Probe::Feasible { .. })),
-            sign_only: true,
+            sign_only,
         };
-        self.work.record(solve, None, None, started.elapsed());
+        self.work.record(solve, margin, None, started.elapsed());
         Ok(decided)
     }
 

@@ -355,7 +355,7 @@ pub fn decide_two_axis_horizon(
         }
         (PathShape::Free, _) => {
             let work = Work::new(settings);
-            let backends = [ClarabelBackend::default(), ClarabelBackend::tight()];
+            let backends = cone_backends();
             let oracle = JointOracle::new(problem, &backends, &work);
             Ok(oracle.probe(samples).map(|probe| match probe {
                 JointProbe::Feasible(plan) => (HorizonAnswer::Feasible { slack: plan.slack }, None),
@@ -363,6 +363,12 @@ pub fn decide_two_axis_horizon(
             }))
         }
     }
+}
+
+/// The backends of the programs of both axes: Clarabel, then Clarabel at tighter
+/// tolerances (the cones are Clarabel's alone).
+fn cone_backends() -> [ClarabelBackend; 2] {
+    [ClarabelBackend::default(), ClarabelBackend::tight()]
 }
 
 /// From the axes' plans alone to the joint plan.
@@ -625,7 +631,7 @@ fn total_swing(
     work: &Work,
     axis_certificate: JointCertificate,
 ) -> Result<Found, SearchFailure> {
-    let backends = [ClarabelBackend::default(), ClarabelBackend::tight()];
+    let backends = cone_backends();
     let oracle = JointOracle::new(problem, &backends, work);
     match least_feasible(
         &oracle,
@@ -675,7 +681,7 @@ fn robust_total(
     let x = &problem.axes[0];
     let range = x.robust.as_ref().expect("a robust problem");
     let residual = range.residual_swing * (1.0 - robust::MODEL_MARGIN);
-    let backends = [ClarabelBackend::default(), ClarabelBackend::tight()];
+    let backends = cone_backends();
     let bounds = (0..2).filter_map(|a| {
         let r = optimal[a].robust.as_ref()?;
         Some((r.lower_bound_samples.filter(|_| r.lower_bound_proven)?, a))
