@@ -935,18 +935,12 @@ fn check_replan(r: &mut Random, p: &Problem, n: usize) -> Result<Option<&'static
         return Ok(Some("replans whose cold plan is not optimal"));
     };
     let got = warm.remaining_samples + 1;
-    // Below as many samples as states the dynamics alone decide, exactly, while a plan is
-    // accepted within its arrival tolerance: a plan that arrives within it where exact
-    // arithmetic cannot is known (the verification's tolerance), not the replan's.
-    let states = craneplan::crane::state_layout(p).dim();
-    if got != expected && got.min(expected) < states {
-        return Ok(Some(
-            "replans off a cold plan below as many samples as states (explained)",
-        ));
-    }
+    // Below as many samples as states too: the dynamics alone decide those horizons, before
+    // a warm start or a solver is asked, on both paths alike.
     if got != expected {
         return Err(format!(
-            "{m} samples in, the warm replan arrives in {got} samples, a cold plan in {expected}"
+            "{m} samples in, the warm replan arrives in {got} samples, a cold plan in \
+             {expected} (from {measured:?})"
         ));
     }
     let tr = replanner.plan().ok_or("no plan after the replan")?;

@@ -813,6 +813,9 @@ fn a_last_correction_of_a_few_hundredths_of_a_millimetre_plans_on_both_methods()
     // the hook still swinging 1.7e-5 rad, the payload 1.1e-7 rad. The payload's own travel
     // is a hundredth of the hook's, and the arrival tolerance once followed it alone
     // (1.1e-13 rad): both methods failed on rounding. The angles share their scale now.
+    // Five samples once planned too, arriving within that tolerance; but with six states, five
+    // inputs reach only a five-dimensional set of end states, and this start is off it: the
+    // dynamics alone prove it, so no plan of five samples exists and six is the minimum.
     let dir = tempfile::tempdir().unwrap();
     let text = std::fs::read_to_string(example_path("double-pendulum")).unwrap();
     let start = "[start]\nposition = 9.999915991140272\nvelocity = 0.0033617090663268625\n\
@@ -823,8 +826,10 @@ fn a_last_correction_of_a_few_hundredths_of_a_millimetre_plans_on_both_methods()
     std::fs::write(&path, text.replacen("[target]", start, 1)).unwrap();
     for method in ["fast", "reference"] {
         let doc = cli_json("plan", &path, &["--method", method], 0);
-        assert_eq!(doc["samples"], 5, "{method}");
+        assert_eq!(doc["samples"], 6, "{method}");
         assert_eq!(doc["certificate"]["farkas"]["proven"], true, "{method}");
+        // No loosening of any limit would do: the dynamics alone are the reason.
+        assert!(doc["certificate"]["limit_shortfall"].is_null(), "{method}");
         // It arrives: every angle within a millionth of the hook's swing of rest.
         let (theta, theta2) = (column(&doc, "theta"), column(&doc, "theta2"));
         let scale = max_abs(&theta).max(max_abs(&theta2));

@@ -600,3 +600,59 @@ proptest::proptest! {
         proptest::prop_assert!(end[2].abs() <= 1e-6 * lim.swing_angle, "theta {}", end[2]);
     }
 }
+
+/// Near the end of a plan fewer samples remain than the state has components, and they
+/// reach only a lower-dimensional set of states: a replan from a state a little off that set
+/// cannot keep the plan's horizon, however close it arrives. A soak case (seed 4, case 216):
+/// four samples of 0.164 s for 0.157 m under limits millions of times loose. Replanned one
+/// sample in, three samples once "arrived" from a start pushed 1 µm (1e-6 m short, within
+/// the arrival tolerance of the plan's 2.2 m travel) while a cold plan proved three
+/// unreachable; from a swing pushed 1.4e-8 rad both accepted three. The dynamics alone now
+/// prove both, so the warm replan and the cold plan agree on the exact minimum, four.
+#[test]
+fn a_replan_off_the_set_its_remaining_samples_reach_takes_one_more_as_a_cold_plan_does() {
+    let mut p = example("paper-simulation");
+    p.crane.rope_length = 7.531040283366482;
+    p.crane.gravity = 9.81;
+    p.start.position = 7.41635940099707;
+    p.target.position = Some(7.57319548964756);
+    p.limits.swing_angle = 1.3717703447170009;
+    p.limits.velocity = 1e6;
+    p.limits.acceleration = 6087.901551612124;
+    p.planner.sample_period = 0.16426021223848383;
+    let (_, plan) = common::optimal(&p);
+    assert_eq!(plan.trajectory.samples(), 4);
+    let pushes = [
+        (0.0, 0.0, 3),
+        (1e-6, 0.0, 4),
+        (0.0, 1e-8 * p.limits.swing_angle, 4),
+    ];
+    for (position, swing, expected) in pushes {
+        let mut r = Replanner::new(&p, &PlanSettings::default()).unwrap();
+        r.replan(&Measured {
+            position: p.start.position,
+            ..Measured::default()
+        });
+        let tr = r.plan().unwrap().clone();
+        let mut measured = Measured::at_sample(&tr, r.progress());
+        measured.position += position;
+        measured.swing_angle += swing;
+        let warm = r.replan(&measured);
+        assert_eq!(warm.status, ReplanStatus::Planned);
+        let mut cold = p.clone();
+        cold.start.position = measured.position;
+        cold.start.velocity = measured.velocity;
+        cold.start.swing_angle = measured.swing_angle;
+        cold.start.swing_rate = measured.swing_rate;
+        let (_, cold) = common::optimal(&cold);
+        let what = format!("pushed {position:e} m, {swing:e} rad");
+        assert_eq!(cold.trajectory.samples(), expected, "{what}");
+        assert_eq!(r.plan().unwrap().samples(), expected, "{what}");
+        // Three samples from off their set: no limit is to blame.
+        if expected == 4 {
+            let proof = cold.certificate.infeasibility.as_ref().unwrap();
+            assert!(proof.farkas.proven, "{what}");
+            assert!(proof.limit_shortfall.is_none(), "{what}");
+        }
+    }
+}

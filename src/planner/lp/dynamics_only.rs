@@ -8,7 +8,12 @@
 //! least-squares residual `r = b_eq − A_eq z*` satisfies `A_eqᵀ r = 0` (the normal
 //! equations), and when `r ≠ 0`, `y_eq = −r` is a Farkas certificate: `A_eqᵀ y_eq = 0` and
 //! `b_eqᵀ y_eq = −‖r‖² < 0`. It is checked by the same independent test as every solver's
-//! certificate ([`super::certificate`]), rounding included.
+//! certificate ([`super::certificate`]), rounding included. Computed, `r` carries rounding of
+//! `‖b_eq‖` in `A_eq`'s range, which swamps the proof when the target is only just off the
+//! reachable set; one more projection, `y = r − A_eq A_eq⁺ r`, removes it (`A_eqᵀ y` is then
+//! rounding of `‖r‖`). This decides the horizon before a warm start or a solver is asked, so a
+//! plan that stops within the arrival tolerance of a target it cannot reach is never taken
+//! for one that arrives.
 //!
 //! With as many samples as states the system is square, and when it is regular the dynamics
 //! fix the plan: one point `z*` meets the equalities, and the margin LP's optimum is
@@ -28,8 +33,10 @@ pub const NAME: &str = "dynamics-only";
 /// Most equality rows decided this way (5 states × fewer than 5 samples, with room).
 pub const MAX_ROWS: usize = 64;
 
-/// Least-squares residuals below this, relative to `‖b_eq‖`, count as reachable.
-pub const REACHABLE: f64 = 1e-9;
+/// Least-squares residuals below this, relative to `‖b_eq‖`, count as reachable: rounding of
+/// the start itself (a replan's measured state is a simulation's), which no certificate could
+/// prove off the set; above it the independent check decides whether the certificate proves.
+pub const REACHABLE: f64 = 1e-12;
 
 /// The certificate that `lp`'s equalities cannot hold, when they cannot and the system is
 /// small enough; `None` when they can (the limits decide) or the system is large.
@@ -43,8 +50,14 @@ pub fn certificate(lp: &FeasibilityLp) -> Option<FarkasCertificate> {
     if !unreachable {
         return None;
     }
+    // `r` was computed as a difference of terms of the size of `b`, so `A_eqᵀ r` is rounding
+    // of `‖b‖`, not of `‖r‖`: far above `r`'s own size when the target is only just off the
+    // reachable set. Projecting `r` once more on the left null space, `y = r − A_eq A_eq⁺ r`,
+    // leaves `A_eqᵀ y` at rounding of `‖r‖`, and `b_eqᵀ y = ‖y‖²` still.
+    let correction = svd.solve(&residual, rank_floor).ok()?;
+    let null = &residual - &a * correction;
     Some(FarkasCertificate {
-        y_eq: residual.iter().map(|r| -r).collect(),
+        y_eq: null.iter().map(|r| -r).collect(),
         y_le: vec![0.0; lp.inequalities.len()],
     })
 }
@@ -181,6 +194,38 @@ mod tests {
         let check = certificate::check(&lp, &[1.0, 1.0], &dual);
         assert!(check.proven, "{check:?}");
         assert!((check.farkas_value + margin).abs() < 1e-14, "{check:?}");
+    }
+
+    #[test]
+    fn a_target_just_off_the_reachable_set_is_proven_unreachable() {
+        // z₀ = 1, z₁ = 1, z₀ + z₁ = 2 + δ with |z| ≤ 1000: off by δ = 1e-7, a residual of
+        // δ/√3 against rounding of the right-hand sides' size, 2e-16 · 1000 per column.
+        let mut equalities = SparseRows::default();
+        for (cols, rhs) in [(&[0][..], 1.0), (&[1][..], 1.0), (&[0, 1][..], 2.0 + 1e-7)] {
+            let row = equalities.push_row(rhs);
+            for &col in cols {
+                equalities.add(row, col, 1.0);
+            }
+        }
+        let lp = FeasibilityLp {
+            num_vars: 2,
+            equalities,
+            inequalities: SparseRows::default(),
+            relaxation_weights: Vec::new(),
+            stages: None,
+        };
+        let cert = certificate(&lp).expect("unreachable");
+        let check = certificate::check(&lp, &[1000.0, 1000.0], &cert);
+        assert!(check.proven, "{check:?}");
+        // bᵀy = −‖y‖², ‖y‖ = δ/√3.
+        assert!(
+            (check.farkas_value + 1e-14 / 3.0).abs() < 1e-20,
+            "{check:?}"
+        );
+        // On the reachable set itself (δ = 0) there is nothing to prove.
+        let mut reachable = lp.clone();
+        reachable.equalities.rhs[2] = 2.0;
+        assert!(certificate(&reachable).is_none());
     }
 
     #[test]
