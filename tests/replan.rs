@@ -656,3 +656,116 @@ fn a_replan_off_the_set_its_remaining_samples_reach_takes_one_more_as_a_cold_pla
         }
     }
 }
+
+/// With `planner.between_samples` the LP holds each limit tightened by up to 1e-4 of it at
+/// its check points, so a plan can keep every limit exactly and still not be one of the LP's.
+/// A soak case (seed 7, case 204: jerk model, 55 m at the velocity limit) replanned 245
+/// samples in, a little off the plan: the moved plan kept every limit, but broke the tightened
+/// rows, and was taken for a plan at 758 samples, where a cold plan from the same state
+/// proves the LP infeasible (short by 1.5e-5 of the limits) and answers 759. The warm start
+/// now holds the moved plan to the LP's rows, as a solver's plan is; on the plan itself it
+/// still decides both horizons.
+#[test]
+fn a_moved_plan_is_held_to_the_lp_s_rows_and_the_replan_agrees_with_a_cold_plan() {
+    let mut p = example("paper-simulation-jerk");
+    p.crane.rope_length = 2.648355682889726;
+    p.crane.gravity = 9.81;
+    p.start.position = 5.5814477002802505;
+    p.target.position = Some(-49.49021494914159);
+    p.limits.swing_angle = 0.24319339834576154;
+    p.limits.velocity = 0.2413895935061567;
+    p.limits.acceleration = 0.27696209331250177;
+    p.limits.jerk = Some(0.56439958317059);
+    p.planner.sample_period = 0.2290158734945464;
+    p.planner.max_duration = Some(9160.634939781856);
+    p.planner.between_samples = true;
+    let measured = Measured {
+        position: -7.785028859414167,
+        velocity: -0.24137622202234635,
+        swing_angle: -0.002305695030156372,
+        swing_rate: 0.07626578384173475,
+        acceleration: 9.796236506596943e-8,
+        ..Measured::default()
+    };
+    let replanner = || {
+        let mut r = Replanner::new(&p, &PlanSettings::default()).unwrap();
+        r.replan(&Measured {
+            position: p.start.position,
+            ..Measured::default()
+        });
+        assert_eq!(r.plan().unwrap().samples(), 1003);
+        for _ in 1..245 {
+            r.follow();
+        }
+        r
+    };
+    let mut r = replanner();
+    let warm = r.replan(&measured);
+    assert_eq!(warm.status, ReplanStatus::Planned);
+    let mut cold = p.clone();
+    cold.start.position = measured.position;
+    cold.start.velocity = measured.velocity;
+    cold.start.swing_angle = measured.swing_angle;
+    cold.start.swing_rate = measured.swing_rate;
+    cold.start.acceleration = measured.acceleration;
+    let (_, cold) = common::optimal(&cold);
+    assert_eq!(cold.trajectory.samples(), 759);
+    assert!(
+        cold.certificate
+            .infeasibility
+            .as_ref()
+            .unwrap()
+            .farkas
+            .proven
+    );
+    assert_eq!(r.plan().unwrap().samples(), 759);
+    // On the plan, the moved plan is the LP's, and the moved certificate proves one less.
+    let mut r = replanner();
+    let k = r.progress();
+    let tr = r.plan().unwrap().clone();
+    let on = r.replan(&Measured::at_sample(&tr, k));
+    assert_eq!(r.plan().unwrap().samples(), 1003 - k);
+    assert!(on.warm_started >= 1, "{on:?}");
+}
+
+/// On the paper's plan, the moved plan and the moved certificate decide both horizons, with
+/// no LP solved.
+#[test]
+fn on_the_plan_the_warm_start_decides_both_horizons() {
+    for name in [
+        "paper-simulation",
+        "paper-simulation-jerk",
+        "paper-moving-start",
+    ] {
+        let p = example(name);
+        let mut r = Replanner::new(&p, &PlanSettings::default()).unwrap();
+        let s = &p.start;
+        r.replan(&Measured {
+            position: s.position,
+            velocity: s.velocity,
+            swing_angle: s.swing_angle,
+            swing_rate: s.swing_rate,
+            acceleration: s.acceleration,
+            ..Measured::default()
+        });
+        let n = r.plan().unwrap().samples();
+        for m in [1, 50, 200] {
+            let mut r = Replanner::new(&p, &PlanSettings::default()).unwrap();
+            r.replan(&Measured {
+                position: s.position,
+                velocity: s.velocity,
+                swing_angle: s.swing_angle,
+                swing_rate: s.swing_rate,
+                acceleration: s.acceleration,
+                ..Measured::default()
+            });
+            for _ in 1..m {
+                r.follow();
+            }
+            let tr = r.plan().unwrap().clone();
+            let replan = r.replan(&Measured::at_sample(&tr, r.progress()));
+            assert_eq!(replan.warm_started, 2, "{name}, {m} samples in: {replan:?}");
+            assert_eq!(r.plan().unwrap().samples(), n - m, "{name}, {m} samples in");
+        }
+    }
+}

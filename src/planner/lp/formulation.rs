@@ -93,6 +93,15 @@ impl Dynamics<'_> {
         }
     }
 
+    /// `q_{k+1} = G_k q_k + H_k u_k` (`+ c_k` for maps that vary), into `next`.
+    pub(crate) fn step(&self, k: usize, q: &DVector<f64>, u: f64, next: &mut DVector<f64>) {
+        next.gemv(1.0, self.g(k), q, 0.0);
+        next.axpy(u, self.h(k), 1.0);
+        if let Dynamics::Varying { steps, .. } = self {
+            *next += &steps[k].c;
+        }
+    }
+
     /// The constant of step `k` in deviation coordinates, `c + G q_f − q_f` (0 for the linear
     /// model, whose target is an equilibrium whatever the rope length does).
     fn deviation_offset(&self, k: usize, target: &DVector<f64>) -> Option<DVector<f64>> {
@@ -105,6 +114,10 @@ impl Dynamics<'_> {
         }
     }
 }
+
+/// How far a row no margin relaxes (a trust region's) may be exceeded, in the LP's scaled
+/// units, by a plan [`HorizonLp::margin_at`] evaluates: rounding.
+pub const UNRELAXED_ROUNDING: f64 = 1e-12;
 
 /// The LP for one horizon, with the map from variables back to inputs and states.
 #[derive(Debug, Clone)]
@@ -373,6 +386,41 @@ impl HorizonLp {
         (0..self.horizon)
             .map(|k| self.input_scale * z[self.input_index(k)])
             .collect()
+    }
+
+    /// The margin `max_r (a_r z − b_r) / w_r` of the inequality rows at the plan `inputs` from
+    /// `start` ([`start_state`]): `z` holds the scaled inputs and the states the LP's own maps
+    /// give, `q_{k+1} = G_k q_k + H_k u_k`, encoded ([`HorizonLp::encode_state`]), so the
+    /// dynamics rows hold to rounding. `+∞` when a row no margin relaxes (`w_r = 0`) is broken
+    /// by more than [`UNRELAXED_ROUNDING`]. A plan found without this LP (a replan's warm start)
+    /// is one of its plans when this is at most 0, as a solver's is.
+    pub fn margin_at(&self, dynamics: Dynamics, start: &DVector<f64>, inputs: &[f64]) -> f64 {
+        let mut z = vec![0.0; self.lp.num_vars];
+        let (mut q, mut next) = (start.clone(), DVector::zeros(self.state_dim));
+        for (k, &u) in inputs.iter().enumerate().take(self.horizon) {
+            z[self.input_index(k)] = u / self.input_scale;
+            dynamics.step(k, &q, u, &mut next);
+            std::mem::swap(&mut q, &mut next);
+            for i in 0..self.state_dim {
+                if let Some(col) = self.state_index(k + 1, i) {
+                    z[col] = self.encode_state(i, q[i]);
+                }
+            }
+        }
+        let le = &self.lp.inequalities;
+        let mut value: Vec<f64> = le.rhs.iter().map(|b| -b).collect();
+        for ((&r, &c), &v) in le.row.iter().zip(&le.col).zip(&le.val) {
+            value[r] += v * z[c];
+        }
+        value
+            .iter()
+            .zip(&self.lp.relaxation_weights)
+            .map(|(&excess, &w)| match w > 0.0 {
+                true => excess / w,
+                false if excess <= UNRELAXED_ROUNDING => f64::NEG_INFINITY,
+                false => f64::INFINITY,
+            })
+            .fold(f64::NEG_INFINITY, f64::max)
     }
 
     /// The variable value `ζ_{k,i}` that encodes state value `q_i` (inverse of the scaling).
@@ -807,6 +855,34 @@ mod tests {
             assert!((violation - miss).abs() < 1e-12, "{violation} vs {miss}");
             assert_eq!(lp.lp.equalities.len(), horizon * lp.state_dim);
         }
+    }
+
+    #[test]
+    fn the_margin_at_a_plan_is_its_tightest_limit_s_relative_excess() {
+        // a <= 1 m/s^2 and 1.1 m/s^2 held for one sample: every other limit keeps far inside
+        // (0.11 m/s of 2, 0.01 rad of 0.1, 5 cm of the 1 m move), so the margin is the input's
+        // (1.1 - 1) / 1. With no input at all every row is a full limit inside: -1.
+        let p = problem(None);
+        let model = zero_order_hold(
+            &ContinuousModel::crane(p.model_kind(), p.crane.rope_length, p.crane.gravity),
+            p.planner.sample_period,
+        );
+        let lp = HorizonLp::build(&p, &model, 7);
+        let start = start_state(&p);
+        let margin = |inputs: &[f64]| lp.margin_at(Dynamics::Invariant(&model), &start, inputs);
+        let pulse = margin(&[0.0, 0.0, 1.1, 0.0, 0.0, 0.0, 0.0]);
+        assert!((pulse - 0.1).abs() < 1e-12, "{pulse}");
+        let still = margin(&[0.0; 7]);
+        assert!((still + 1.0).abs() < 1e-12, "{still}");
+        // A trust region (a row no margin relaxes) broken: no margin makes the plan the LP's.
+        let mut region = lp.clone();
+        region.add_trust_region(&[0.0; 7], 0.5);
+        let broken = region.margin_at(
+            Dynamics::Invariant(&model),
+            &start,
+            &[0.0, 0.0, 0.6, 0.0, 0.0, 0.0, 0.0],
+        );
+        assert_eq!(broken, f64::INFINITY);
     }
 
     #[test]

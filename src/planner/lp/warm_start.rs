@@ -7,7 +7,11 @@
 //!
 //! * the plan's remaining inputs `u_m … u_{N*−1}`: from the state the plan predicted they
 //!   arrive in `N* − m` samples within every limit; from a measured state near it they are
-//!   landed on the target (`super::landing`) and re-simulated, like any solver's plan;
+//!   landed on the target (`super::landing`) and re-simulated, like any solver's plan, and
+//!   held to the LP's own rows (`HorizonLp::margin_at` at most 0), as a solver's plan is:
+//!   between samples those are the limits tightened at check points, and a moved plan that
+//!   keeps the limits themselves but not the rows would answer a horizon whose LP is proven
+//!   infeasible from the same state;
 //! * the certificate's multipliers after sample `m`. Split `y = (y_P, y_Q)` into the rows of
 //!   the first `m` steps (with the limit rows at samples `≤ m`) and the rest, and the
 //!   variables into the prefix `z_P` (up to `q_m`) and the tail. The tail's columns appear only

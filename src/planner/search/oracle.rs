@@ -276,9 +276,16 @@ impl<'a> HorizonOracle<'a> {
             return Ok(None);
         }
         self.decide_without_lp(lp, WARM_START, true, || {
+            // The moved plan must be this LP's plan, as a solver's is: within its rows (the
+            // limits tightened between samples), not only within the limits themselves, or
+            // a horizon whose LP is proven infeasible would be taken as feasible.
             let decided = if plan {
                 self.land_and_verify(lp, warm.inputs.clone())
                     .ok()
+                    .filter(|plan| {
+                        let start = start_state(self.problem);
+                        lp.margin_at(self.dynamics(), &start, &plan.inputs) <= 0.0
+                    })
                     .map(|plan| Probe::Feasible {
                         slack: limit_slack(self.problem, &plan.verification),
                         plan: Box::new(plan),
