@@ -558,11 +558,7 @@ fn second_axis(r: &mut Random, p: &Problem) -> Option<TwoAxisProblem> {
     };
     if r.chance(0.2) {
         two.path = PathShape::Straight;
-        for a in &mut two.axes {
-            let at = a.start.position;
-            a.start = Default::default();
-            a.start.position = at;
-        }
+        along_the_line(r, &mut two);
     }
     // [robust] with the total swing on a free path holds it at the samples only.
     if p.robust.is_some() && two.path == PathShape::Free && p.planner.between_samples {
@@ -586,6 +582,44 @@ fn second_axis(r: &mut Random, p: &Problem) -> Option<TwoAxisProblem> {
         two.swing_limit = SwingLimit::PerAxis;
     }
     two.validate().is_ok().then_some(two)
+}
+
+/// A straight path's start: at rest (half the draws), or moving and swinging as the first
+/// axis does, with the second axis in the line's proportion `ρ` (of the move, or of the
+/// commanded velocity), both scaled down together into the second axis's limits.
+fn along_the_line(r: &mut Random, two: &mut TwoAxisProblem) {
+    let [x, y] = &mut two.axes;
+    let ratio = match (x.target.position, y.target.position) {
+        (Some(xf), Some(yf)) => (yf - y.start.position) / (xf - x.start.position),
+        _ => y.target.end_velocity() / x.target.end_velocity(),
+    };
+    if r.chance(0.5) || !ratio.is_finite() {
+        for a in [x, y] {
+            let at = a.start.position;
+            a.start = Default::default();
+            a.start.position = at;
+        }
+        return;
+    }
+    let (sx, sy) = (&mut x.start, &mut y.start);
+    let limits = [
+        (sx.velocity, y.limits.velocity),
+        (sx.acceleration, y.limits.acceleration),
+    ];
+    let scale = limits
+        .iter()
+        .filter(|(w, _)| *w != 0.0)
+        .map(|(w, limit)| 0.9 * limit / (ratio * w).abs())
+        .fold(1.0f64, f64::min);
+    for (wx, wy) in [
+        (&mut sx.velocity, &mut sy.velocity),
+        (&mut sx.swing_angle, &mut sy.swing_angle),
+        (&mut sx.swing_rate, &mut sy.swing_rate),
+        (&mut sx.acceleration, &mut sy.acceleration),
+    ] {
+        *wx *= scale;
+        *wy = ratio * *wx;
+    }
 }
 
 /// `two` as a problem file: the first axis's tables, each value that differs on the second
@@ -748,9 +782,23 @@ fn check_two_axes(two: &TwoAxisProblem, inputs: [&[f64]; 2]) -> Option<String> {
     }
     if two.path == PathShape::Straight {
         let l = two.axes[0].crane.rope_length;
-        let p0 = [two.axes[0].start.position, two.axes[1].start.position];
-        let pf = [0, 1].map(|a| two.axes[a].target.position.unwrap_or(p0[a]));
-        let (dx, dy) = (pf[0] - p0[0], pf[1] - p0[1]);
+        let [sx, sy] = [&two.axes[0].start, &two.axes[1].start];
+        let p0 = [
+            sx.position + l * sx.swing_angle,
+            sy.position + l * sy.swing_angle,
+        ];
+        // The line from the payload's start to the target, or along the commanded velocity
+        // (the soak commands a speed on its lines, never a stop).
+        let (pf, (dx, dy)) = match (two.axes[0].target.position, two.axes[1].target.position) {
+            (Some(xf), Some(yf)) => ([xf, yf], (xf - p0[0], yf - p0[1])),
+            _ => (
+                p0,
+                (
+                    two.axes[0].target.end_velocity(),
+                    two.axes[1].target.end_velocity(),
+                ),
+            ),
+        };
         let length = dx.hypot(dy);
         // Samples only: without between_samples the trace holds just them.
         let samples = !two.axes[0].planner.between_samples;

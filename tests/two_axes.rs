@@ -1072,3 +1072,120 @@ fn a_requirement_on_two_axes_is_short_by_exactly_its_shortfall_or_met() {
         run.stderr
     );
 }
+
+#[test]
+fn a_straight_path_from_a_state_on_its_line_takes_the_rest_of_the_plan() {
+    // The plan from rest is the fastest, so from its state k samples in nothing is faster
+    // than its remaining N* − k samples, and those are a plan: N* − k exactly.
+    let problem = two_axis_example("two-axis-straight");
+    let plan = optimal_of(&problem, Method::Fast);
+    let k = 150;
+    let mut later = problem.clone();
+    for (a, axis) in later.axes.iter_mut().enumerate() {
+        let tr = &plan.axes[a].trajectory;
+        axis.start.position = tr.x[k];
+        axis.start.velocity = tr.v[k];
+        axis.start.swing_angle = tr.theta[k];
+        axis.start.swing_rate = tr.omega[k];
+    }
+    assert!(!later.axes[0].start.is_at_rest() && !later.axes[1].start.is_at_rest());
+    for method in [Method::Fast, Method::Reference] {
+        let rest = optimal_of(&later, method);
+        assert_eq!(rest.samples, plan.samples - k, "{method:?}");
+        assert!(proven(&rest), "{method:?}");
+        // On the line of the whole move, from (0, 0) to (10, 6), re-simulated.
+        let runs = both_axes(&later, &rest);
+        let l = problem.axes[0].crane.rope_length;
+        let off = runs[0]
+            .iter()
+            .zip(&runs[1])
+            .map(|(x, y)| {
+                (6.0 * (x[0] + l * x[2]) - 10.0 * (y[0] + l * y[2])).abs() / 136f64.sqrt()
+            })
+            .fold(0.0, f64::max);
+        assert!(off <= 1e-6, "{method:?}: {off}");
+        assert!(max_total_swing(&runs) <= 0.1 * (1.0 + 1e-6), "{method:?}");
+    }
+}
+
+#[test]
+fn a_joystick_command_on_a_straight_path_is_the_binding_axis_s_own_move() {
+    // To [1.0, 0.6] m/s along its own direction ĉ = (5, 3)/√34: y's 0.5 m/s^2 over its share
+    // 3/√34 is the line's binding acceleration (x's allows more), so the move is y's alone
+    // to 0.6 m/s with the swing within 3/√34 of 0.1 rad.
+    let text = "[crane]\nrope_length = 1.2\ngravity = 9.8\n[target]\nvelocity = [1.0, 0.6]\n\
+                [limits]\nswing_angle = 0.1\nvelocity = [2.0, 1.0]\nacceleration = [1.0, 0.5]\n\
+                [planner]\nsample_period = 0.02\npath = \"straight\"\n";
+    let problem = two_axis_text(text);
+    let plan = optimal_of(&problem, Method::Fast);
+    assert!(proven(&plan));
+    let share = 3.0 / 34f64.sqrt();
+    let mut y = Problem::new(
+        Crane::new(1.2, 9.8),
+        0.0,
+        Limits::new(0.1 * share, 1.0, 0.5),
+        0.02,
+    );
+    y.target = craneplan::problem::Target::moving_at(0.6);
+    assert_eq!(plan.samples, plan_samples(&y));
+    let l = 1.2;
+    for (a, v) in [(0, 1.0), (1, 0.6)] {
+        let tr = &plan.axes[a].trajectory;
+        assert!((tr.v.last().unwrap() - v).abs() < 1e-6, "{a}");
+        assert!(tr.theta.last().unwrap().abs() < 1e-6, "{a}");
+    }
+    // The payload on the line through the origin along (5, 3), at every sample.
+    let (x, yy) = (&plan.axes[0].trajectory, &plan.axes[1].trajectory);
+    let off = (0..x.t.len())
+        .map(|k| (3.0 * (x.x[k] + l * x.theta[k]) - 5.0 * (yy.x[k] + l * yy.theta[k])).abs())
+        .fold(0.0, f64::max)
+        / 34f64.sqrt();
+    assert!(off <= 1e-6, "{off}");
+    // A free path with the total swing limited is no slower.
+    let mut free = problem.clone();
+    free.path = PathShape::Free;
+    assert!(optimal_of(&free, Method::Fast).samples <= plan.samples);
+    // Full speed on both drives: the line's speed is its limit exactly (here rounding once
+    // put it 2e-16 above), and plans.
+    let full = two_axis_text(
+        &text
+            .replace("velocity = [1.0, 0.6]", "velocity = [0.1, 1.0]")
+            .replace("velocity = [2.0, 1.0]", "velocity = [0.1, 1.0]"),
+    );
+    let plan = optimal_of(&full, Method::Fast);
+    for (a, v) in [(0, 0.1), (1, 1.0)] {
+        let tr = &plan.axes[a].trajectory;
+        assert!((tr.v.last().unwrap() - v).abs() < 1e-6, "{a}");
+    }
+}
+
+#[test]
+fn a_start_across_a_straight_path_s_line_is_refused_with_the_component() {
+    let straight = |extra: &str| {
+        let text = std::fs::read_to_string(example_path("two-axis-straight")).unwrap();
+        let text = text.replace("[target]", &format!("[start]\n{extra}\n\n[target]"));
+        problem_file::parse_axes(&text).map(|_| ())
+    };
+    // Along the line to (10, 6): accepted.
+    straight("velocity = [0.5, 0.3]\nswing_angle = [-0.05, -0.03]").unwrap();
+    let e = straight("velocity = [0.5, 0.0]").unwrap_err().to_string();
+    assert!(
+        e.contains("line 9: start.velocity = [0.5, 0.0]")
+            && e.contains("-0.257")
+            && e.contains("across the line"),
+        "{e}"
+    );
+    let e = straight("swing_rate = [0.0, 0.01]")
+        .unwrap_err()
+        .to_string();
+    assert!(e.contains("start.swing_rate") && e.contains("rad/s"), "{e}");
+    // A velocity target sets the line; at rest, to a stop, there is none.
+    let text = "[crane]\nrope_length = 1.2\n[target]\nvelocity = [0.0, 0.0]\n[limits]\n\
+                swing_angle = 0.1\nvelocity = 1.0\nacceleration = 0.5\n[planner]\n\
+                sample_period = 0.02\npath = \"straight\"\n";
+    let e = problem_file::parse_axes(text).unwrap_err().to_string();
+    assert!(
+        e.contains("planner.path") && e.contains("needs a direction"),
+        "{e}"
+    );
+}

@@ -7,7 +7,7 @@
 //! * `total`: both arriving together, the rope's total angle within the limit
 //!   ([`SwingLimit::Total`]);
 //! * `straight`: `total` with the payload on the line from start to target
-//!   ([`PathShape::Straight`]), when the problem allows it (a start at rest).
+//!   ([`PathShape::Straight`]), when the problem allows it (a start that moves along the line).
 //!
 //! For each: the arrival time of each axis and of the move, the largest total swing
 //! `max_k √(θ_x,k² + θ_y,k²)` of the re-simulated samples (an axis that has arrived hangs

@@ -19,6 +19,12 @@ use crate::error::Error;
 use crate::numbers::approx;
 use serde::{Deserialize, Serialize};
 
+/// The most a start's vector may have across a straight path's line, relative to its size:
+/// rounding of a vector written along it. What it leaves across the line moves freely; the
+/// verification measures the payload's distance from the line at every sample, and a plan
+/// that strays beyond [`crate::planner::two_axes::PATH_TOLERANCE`] is not returned.
+pub const ALONG_LINE: f64 = 1e-9;
+
 /// How the swing limit `limits.swing_angle` holds on two axes (`planner.swing_limit`).
 #[derive(Debug, Clone, Copy, PartialEq, Eq, Default, Serialize, Deserialize)]
 #[serde(rename_all = "snake_case")]
@@ -50,7 +56,10 @@ pub enum PathShape {
     #[default]
     Free,
     /// At every sample the payload (linearized: `x + l θ_x`, `y + l θ_y`) lies on the line
-    /// from its start to the target, within [`crate::planner::two_axes::PATH_TOLERANCE`].
+    /// from its start to the target, within [`crate::planner::two_axes::PATH_TOLERANCE`]; with
+    /// a velocity target, on the line from its start along the commanded velocity (or, to a
+    /// stop, along the start's motion). The start moves and swings along that line only
+    /// ([`TwoAxisProblem::line_direction`]).
     Straight,
 }
 
@@ -101,6 +110,45 @@ impl TwoAxisProblem {
     pub fn payload_start(&self, axis: usize) -> f64 {
         let p = &self.axes[axis];
         p.start.position + p.crane.rope_length * p.start.swing_angle
+    }
+
+    /// The unit direction `ĉ` of a straight path's line, `None` when there is none: from the
+    /// payload's start to the target; with a velocity target, the commanded velocity's, or to
+    /// a stop, the start's motion's (its velocity, else its swing, swing rate, acceleration).
+    pub fn line_direction(&self) -> Option<[f64; 2]> {
+        let [x, y] = &self.axes;
+        let unit = |d: [f64; 2]| {
+            let length = d[0].hypot(d[1]);
+            (length > 0.0 && length.is_finite()).then(|| d.map(|d| d / length))
+        };
+        match (x.target.position, y.target.position) {
+            (Some(xf), Some(yf)) => unit([xf - self.payload_start(0), yf - self.payload_start(1)]),
+            _ => {
+                let (sx, sy) = (&x.start, &y.start);
+                unit([x.target.end_velocity(), y.target.end_velocity()])
+                    .or_else(|| unit([sx.velocity, sy.velocity]))
+                    .or_else(|| unit([sx.swing_angle, sy.swing_angle]))
+                    .or_else(|| unit([sx.swing_rate, sy.swing_rate]))
+                    .or_else(|| unit([sx.acceleration, sy.acceleration]))
+            }
+        }
+    }
+
+    /// Each vector `w` of the start (velocity, swing, swing rate, acceleration) across a
+    /// straight path's line `ĉ`: its key, its unit, `w` and `n̂ · w`.
+    fn across_line(&self, c: [f64; 2]) -> [(&'static str, &'static str, [f64; 2], f64); 4] {
+        let (sx, sy) = (&self.axes[0].start, &self.axes[1].start);
+        [
+            ("start.velocity", "m/s", [sx.velocity, sy.velocity]),
+            ("start.swing_angle", "rad", [sx.swing_angle, sy.swing_angle]),
+            ("start.swing_rate", "rad/s", [sx.swing_rate, sy.swing_rate]),
+            (
+                "start.acceleration",
+                "m/s^2",
+                [sx.acceleration, sy.acceleration],
+            ),
+        ]
+        .map(|(key, unit, w)| (key, unit, w, c[0] * w[1] - c[1] * w[0]))
     }
 
     /// Checks each axis ([`Problem::validate`], a key of axis `i` named `key[i]` from 1, as a
@@ -201,13 +249,6 @@ impl TwoAxisProblem {
                 ));
             }
         }
-        let moving = self.axes.iter().any(|a| {
-            let s = &a.start;
-            s.velocity != 0.0
-                || s.swing_angle != 0.0
-                || s.swing_rate != 0.0
-                || s.acceleration != 0.0
-        });
         // (refused, the key, its value, what it is not supported with)
         let unsupported = match self.path {
             PathShape::Free => Vec::new(),
@@ -215,24 +256,12 @@ impl TwoAxisProblem {
                 let with = |what: &str| format!("planner.path = \"straight\" and {what}");
                 vec![
                     (
-                        x.target.is_velocity(),
-                        "target.velocity",
-                        "[x, y]",
-                        with("no end point"),
-                    ),
-                    (
                         x.crane.is_double(),
                         "crane.rigging_length",
                         "(set)",
                         with("the double pendulum"),
                     ),
                     (x.hoists(), "hoist", "[[hoist]]", with("hoisting")),
-                    (
-                        moving,
-                        "start",
-                        "(moving or swinging)",
-                        with("a start that is not at rest with no swing"),
-                    ),
                 ]
             }
         };
@@ -247,15 +276,40 @@ impl TwoAxisProblem {
             ));
         }
         if self.path == PathShape::Straight {
-            let d: Vec<f64> = (0..2)
-                .map(|a| self.axes[a].target.position.unwrap_or(0.0) - self.axes[a].start.position)
-                .collect();
-            if d[0] == 0.0 && d[1] == 0.0 {
-                return Err(Error::invalid(
-                    "planner.path",
-                    "\"straight\"",
+            self.validate_line()?;
+        }
+        Ok(())
+    }
+
+    /// A straight path has a line, and the start moves and swings along it: across it, the
+    /// line's plan cannot steer (each axis is driven by its share of the line's input).
+    fn validate_line(&self) -> Result<(), Error> {
+        let Some(c) = self.line_direction() else {
+            let rule = match self.axes[0].target.is_velocity() {
+                true => {
+                    "needs a direction: the target velocity, or a start that moves or \
+                         swings, sets the line (both are zero)"
+                }
+                false => {
                     "needs a move: the payload starts at the target, so there is no line to \
-                     keep to",
+                          keep to"
+                }
+            };
+            return Err(Error::invalid("planner.path", "\"straight\"", rule));
+        };
+        for (key, unit, w, across) in self.across_line(c) {
+            if across.abs() > ALONG_LINE * w[0].hypot(w[1]) {
+                return Err(Error::invalid(
+                    key,
+                    format!("[{}, {}]", approx(w[0]), approx(w[1])),
+                    format!(
+                        "has {} {unit} across the line of planner.path = \"straight\" \
+                         (direction [{}, {}]): a start on a straight path moves and swings along \
+                         its line only",
+                        approx(across),
+                        approx(c[0]),
+                        approx(c[1])
+                    ),
                 ));
             }
         }

@@ -322,10 +322,8 @@ type AffineForm = (Vec<(usize, f64)>, f64);
 /// The straight path's unit normal `n̂` and the payload's start `p_0` (linearized).
 fn line(problem: &TwoAxisProblem) -> ([f64; 2], [f64; 2]) {
     let p0 = [problem.payload_start(0), problem.payload_start(1)];
-    let target = [0, 1].map(|a| problem.axes[a].target.position.unwrap_or(p0[a]));
-    let (dx, dy) = (target[0] - p0[0], target[1] - p0[1]);
-    let length = dx.hypot(dy);
-    ([-dy / length, dx / length], p0)
+    let c = problem.line_direction().unwrap_or([1.0, 0.0]);
+    ([-c[1], c[0]], p0)
 }
 
 /// What the coupling measures on two re-simulated axes.

@@ -27,11 +27,14 @@
 //! straight path (below) the line's robust plan is the two-axis one: every length's
 //! linearized pendulum swings along the line only, each component `c_a` of the line's.
 //!
-//! **A straight path** from rest is one axis along the line. On the linearized crane, with
-//! `c = (p_f − p_0)/|p_f − p_0|` and `p_⊥` the payload's position across the line, `p_⊥`
-//! follows the same linear dynamics as one axis, driven by the input across it, `u_⊥`; from
-//! rest `p_⊥,1 = h_p u_⊥,0` with `h_p ≠ 0`, so `p_⊥,k = 0` at every sample forces `u_⊥ = 0`
-//! step by step: the trolley moves along the line and the rope swings in its plane. The
+//! **A straight path** from a start on its line is one axis along the line. On the
+//! linearized crane, with `c` the line's direction ([`TwoAxisProblem::line_direction`]:
+//! `(p_f − p_0)/|p_f − p_0|`, or a velocity target's) and `p_⊥` the payload's position across
+//! the line, `p_⊥` follows the same linear dynamics as one axis, driven by the input across
+//! it, `u_⊥`. The start is at rest, or moves and swings along the line (validated), so its
+//! state across the line is zero; then `p_⊥,1 = h_p u_⊥,0` with `h_p ≠ 0`, so `p_⊥,k = 0` at
+//! every sample forces `u_⊥ = 0` and keeps the state across the line zero, step by step: the
+//! trolley moves along the line and the rope swings in its plane. The
 //! two-axis plan is then a one-axis plan `s` along the line, `u_a = c_a u_s`, whose limits
 //! are the axes' over their share of it, `v_s ≤ min_a v_a / |c_a|` (the same for
 //! acceleration and jerk), and whose swing limit is `θ_max` for the total swing (`θ_⊥ = 0`)
@@ -759,7 +762,7 @@ fn robust_total(
     }
 }
 
-/// The straight path from rest, as one axis along the line (module docs).
+/// The straight path from a start on its line, as one axis along the line (module docs).
 fn straight(problem: &TwoAxisProblem, settings: &PlanSettings) -> Result<(Found, Plan), Error> {
     let (line, c) = line_problem(problem);
     let plan = plan_with(&line, settings)?;
@@ -807,24 +810,48 @@ fn along_line(
     Ok(Found::Plan(plan))
 }
 
-/// The one-axis problem along a straight path's line, and the axes' shares `c` of it.
+/// The one-axis problem along a straight path's line `ĉ`
+/// ([`TwoAxisProblem::line_direction`]), and the axes' shares `c` of it: the trolley at
+/// `x_a = x_a(0) + c_a s`, its start `ĉ ·` each of the start's vectors (which lie along the
+/// line, [`TwoAxisProblem::validate`]), its target `ĉ · (x_f − x(0))`, or `ĉ · v_f`.
 fn line_problem(problem: &TwoAxisProblem) -> (crate::Problem, [f64; 2]) {
     let [x, y] = &problem.axes;
-    let d = [0, 1]
-        .map(|a| problem.axes[a].target.position.unwrap_or(0.0) - problem.axes[a].start.position);
-    let length = d[0].hypot(d[1]);
-    let c = d.map(|d| d / length);
+    let c = problem
+        .line_direction()
+        .expect("a validated straight path has a line");
+    let along = |w: [f64; 2]| c[0] * w[0] + c[1] * w[1];
+    let (sx, sy) = (&x.start, &y.start);
     let over_share = |limit: [f64; 2]| {
         (0..2)
             .filter(|&a| c[a] != 0.0)
             .map(|a| limit[a] / c[a].abs())
             .fold(f64::INFINITY, f64::min)
     };
+    // A vector `w` along the line has `|ĉ · w| = |w| ≤ limit_a / |c_a|` for each axis that
+    // holds it, so the line's limits hold it but for rounding, which the clamps remove (a
+    // start or a command at full speed).
+    let within = |w: [f64; 2], limit: f64| along(w).clamp(-limit, limit);
+    let line_velocity = over_share([x.limits.velocity, y.limits.velocity]);
+    let line_acceleration = over_share([x.limits.acceleration, y.limits.acceleration]);
     let mut line = x.clone();
-    line.start = crate::problem::Start::default();
-    line.target = crate::problem::Target::at(length);
-    line.limits.velocity = over_share([x.limits.velocity, y.limits.velocity]);
-    line.limits.acceleration = over_share([x.limits.acceleration, y.limits.acceleration]);
+    line.start = crate::problem::Start {
+        velocity: within([sx.velocity, sy.velocity], line_velocity),
+        swing_angle: along([sx.swing_angle, sy.swing_angle]),
+        swing_rate: along([sx.swing_rate, sy.swing_rate]),
+        acceleration: within([sx.acceleration, sy.acceleration], line_acceleration),
+        ..crate::problem::Start::default()
+    };
+    line.target = match (x.target.position, y.target.position) {
+        (Some(xf), Some(yf)) => {
+            crate::problem::Target::at(along([xf - sx.position, yf - sy.position]))
+        }
+        _ => crate::problem::Target::moving_at(within(
+            [x.target.end_velocity(), y.target.end_velocity()],
+            line_velocity,
+        )),
+    };
+    line.limits.velocity = line_velocity;
+    line.limits.acceleration = line_acceleration;
     line.limits.jerk = match (x.limits.jerk, y.limits.jerk) {
         (Some(jx), Some(jy)) => Some(over_share([jx, jy])),
         _ => None,
