@@ -225,6 +225,17 @@ pub enum RecordingErrorKind {
          simulated from the trolley motion"
     )]
     OmegaWithoutTheta,
+    /// A second axis's rate without its angle (`omega_y` without `theta_y`).
+    #[error(
+        "column {rate} without column {angle}: give {angle} too, or leave out {rate} to have \
+         both simulated from the trolley motion"
+    )]
+    RateWithoutAngle {
+        /// The rate's column.
+        rate: &'static str,
+        /// The angle's column.
+        angle: &'static str,
+    },
     /// `theta2` without `theta`, or `omega2` without `theta2`.
     #[error(
         "column theta2 (the payload's angle) needs theta (the hook's), and omega2 needs \

@@ -410,12 +410,9 @@ fn compare_writes_each_method_s_trajectories_to_a_directory() {
 }
 
 #[test]
-fn commands_of_one_axis_refuse_a_two_axis_file() {
+fn simulate_under_a_controller_refuses_a_two_axis_file() {
     let file = example_path("two-axis-diagonal");
     let file = file.to_str().unwrap();
-    let run = craneplan(["evaluate", file, "--trajectory", file]);
-    assert_eq!(run.code, Some(2), "{}", run.stderr);
-    assert!(run.stderr.contains("two-axis"), "{}", run.stderr);
     // simulate runs two axes open loop only.
     let run = craneplan(["simulate", file, "--controller", "pd"]);
     assert_eq!(run.code, Some(2), "{}", run.stderr);
@@ -1188,4 +1185,158 @@ fn a_start_across_a_straight_path_s_line_is_refused_with_the_component() {
         e.contains("planner.path") && e.contains("needs a direction"),
         "{e}"
     );
+}
+
+/// `(header, rows)` of a CSV file of numbers.
+fn read_csv(path: &std::path::Path) -> (Vec<String>, Vec<Vec<f64>>) {
+    let text = std::fs::read_to_string(path).unwrap();
+    let mut lines = text.lines();
+    let header = lines.next().unwrap().split(',').map(String::from).collect();
+    let rows = lines
+        .map(|l| l.split(',').map(|c| c.parse().unwrap()).collect())
+        .collect();
+    (header, rows)
+}
+
+/// `craneplan evaluate FILE --trajectory RUN --format json`, with its exit code.
+fn evaluated(file: &str, run: &std::path::Path) -> (Option<i32>, serde_json::Value) {
+    let file = example_path(file);
+    let out = craneplan([
+        "evaluate",
+        file.to_str().unwrap(),
+        "--trajectory",
+        run.to_str().unwrap(),
+        "--format",
+        "json",
+    ]);
+    assert!(out.code == Some(0) || out.code == Some(1), "{}", out.stderr);
+    (out.code, json(&out.stdout))
+}
+
+#[test]
+fn evaluate_judges_both_axes_of_a_recording_on_the_total_swing_and_the_path() {
+    let dir = tempfile::tempdir().unwrap();
+    let file = example_path("two-axis-diagonal");
+    let run = craneplan([
+        "compare",
+        file.to_str().unwrap(),
+        "--trajectories",
+        dir.path().to_str().unwrap(),
+    ]);
+    assert_eq!(run.code, Some(0), "{}", run.stderr);
+    // The total-swing plan itself: passed, at the minimum, its total swing as in the file.
+    let (code, doc) = evaluated("two-axis-diagonal", &dir.path().join("total.csv"));
+    assert_eq!(code, Some(0), "{doc}");
+    assert_eq!(doc["efficiency"], 1.0, "{doc}");
+    assert_eq!(doc["violations"].as_array().unwrap().len(), 0, "{doc}");
+    let total = |name: &str| {
+        let (header, rows) = read_csv(&dir.path().join(name));
+        let column = |c: &str| header.iter().position(|h| h == c).unwrap();
+        let (tx, ty) = (column("theta"), column("theta_y"));
+        rows.iter().map(|r| r[tx].hypot(r[ty])).fold(0.0, f64::max)
+    };
+    let reported = doc["max_total_swing"].as_f64().unwrap();
+    assert!((reported - total("total.csv")).abs() < 1e-12, "{doc}");
+    // Each axis held to 0.1 rad on its own: each axis passes, the total breaks the limit.
+    let (code, doc) = evaluated("two-axis-diagonal", &dir.path().join("per_axis.csv"));
+    assert_eq!(code, Some(1), "{doc}");
+    let violations = doc["violations"].as_array().unwrap();
+    assert_eq!(violations.len(), 1, "{doc}");
+    assert_eq!(violations[0]["limit"], "total_swing");
+    assert!(violations[0]["axis"].is_null());
+    let value = violations[0]["value"].as_f64().unwrap();
+    assert!(
+        value > 0.13 && (value - total("per_axis.csv")).abs() < 1e-12,
+        "{doc}"
+    );
+    for axis in ["x", "y"] {
+        assert_eq!(doc["axes"][axis]["passed"], true, "{axis}: {doc}");
+    }
+    // On the straight path's problem: the straight plan keeps to the line, the per-axis one
+    // leaves it; the distance checked here from the file's own columns.
+    let (code, doc) = evaluated("two-axis-straight", &dir.path().join("straight.csv"));
+    assert_eq!(code, Some(0), "{doc}");
+    assert!(doc["max_path_deviation"].as_f64().unwrap() <= 1e-6, "{doc}");
+    let (code, doc) = evaluated("two-axis-straight", &dir.path().join("per_axis.csv"));
+    assert_eq!(code, Some(1), "{doc}");
+    let path = doc["violations"]
+        .as_array()
+        .unwrap()
+        .iter()
+        .find(|v| v["limit"] == "path")
+        .expect("a path violation");
+    let (header, rows) = read_csv(&dir.path().join("per_axis.csv"));
+    let column = |c: &str| header.iter().position(|h| h == c).unwrap();
+    let l = 1.2;
+    let off = rows
+        .iter()
+        .map(|r| {
+            let p = [
+                r[column("x")] + l * r[column("theta")],
+                r[column("y")] + l * r[column("theta_y")],
+            ];
+            (6.0 * p[0] - 10.0 * p[1]).abs() / 136f64.sqrt()
+        })
+        .fold(0.0, f64::max);
+    assert!(off > 0.1, "{off}");
+    assert!(
+        (path["value"].as_f64().unwrap() - off).abs() < 1e-9,
+        "{doc}"
+    );
+    // The trolley's columns alone: both swings simulated from them, as the plan's.
+    let (header, rows) = read_csv(&dir.path().join("total.csv"));
+    let keep: Vec<usize> = ["t", "x", "v", "a", "y", "v_y", "a_y"]
+        .iter()
+        .map(|c| header.iter().position(|h| h == c).unwrap())
+        .collect();
+    let mut text = "t,x,v,a,y,v_y,a_y\n".to_string();
+    for r in &rows {
+        let cells: Vec<String> = keep.iter().map(|&i| r[i].to_string()).collect();
+        text += &(cells.join(",") + "\n");
+    }
+    let trolley = dir.path().join("trolley.csv");
+    std::fs::write(&trolley, text).unwrap();
+    let (code, doc) = evaluated("two-axis-diagonal", &trolley);
+    assert_eq!(code, Some(0), "{doc}");
+    assert!(
+        (doc["max_total_swing"].as_f64().unwrap() - reported).abs() < 1e-6,
+        "{doc}"
+    );
+    assert_eq!(
+        doc["axes"]["y"]["derived_columns"],
+        serde_json::json!(["theta", "omega"])
+    );
+}
+
+#[test]
+fn a_two_axis_recording_names_its_bad_columns() {
+    let dir = tempfile::tempdir().unwrap();
+    let file = example_path("two-axis-diagonal");
+    let cases = [
+        ("t,x,v\n0,0,0\n1,0,0\n", "no column y"),
+        (
+            "t,x,y,omega_y\n0,0,0,0\n1,0,0,0\n",
+            "column omega_y without column theta_y",
+        ),
+        (
+            "t,x,y,theta_yy\n0,0,0,0\n1,0,0,0\n",
+            "unknown column theta_yy, did you mean theta_y?",
+        ),
+        (
+            "t,x,y,v_y\n0,0,0,0\n1,0,0,abc\n",
+            "line 3: column v_y = \"abc\": not a number",
+        ),
+    ];
+    for (text, message) in cases {
+        let run = dir.path().join("run.csv");
+        std::fs::write(&run, text).unwrap();
+        let out = craneplan([
+            "evaluate",
+            file.to_str().unwrap(),
+            "--trajectory",
+            run.to_str().unwrap(),
+        ]);
+        assert_eq!(out.code, Some(2), "{text}: {}", out.stderr);
+        assert!(out.stderr.contains(message), "{text}: {}", out.stderr);
+    }
 }

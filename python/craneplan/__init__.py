@@ -59,8 +59,8 @@ class Problem:
 
     Make one with :meth:`from_toml` or :meth:`from_dict`; :meth:`to_dict` gives its tables
     back, with every default filled in. A file with values written ``[x, y]`` is a two-axis
-    problem: :func:`plan` and :func:`compare` answer it (as ``craneplan plan`` and
-    ``compare`` do); ``to_dict``, :func:`evaluate` and :func:`simulate` raise
+    problem: :func:`plan`, :func:`compare` and :func:`evaluate` answer it (as ``craneplan
+    plan``, ``compare`` and ``evaluate`` do); ``to_dict`` and :func:`simulate` raise
     :class:`ProblemError` for it, as :meth:`from_dict` does for ``[x, y]`` values.
     """
 
@@ -295,8 +295,9 @@ def evaluate(
 ) -> Evaluation:
     """Judges a recorded motion against ``problem``'s limits and its minimum time.
     ``trajectory`` is a CSV path (columns ``t,x`` and optionally ``v,a,theta,omega,jerk``)
-    or a dict of the same columns as arrays. The tolerances (m, m/s) default to the command
-    line's."""
+    or a dict of the same columns as arrays; for a two-axis problem the second axis's are
+    ``y`` and ``v_y``, ``theta_y``, ... beside them. The tolerances (m, m/s) default to the
+    command line's."""
     csv: Optional[str] = None
     columns: Optional[Dict[str, list]] = None
     if isinstance(trajectory, Mapping):

@@ -55,8 +55,8 @@ impl Problem {
         match &self.axes {
             Axes::One(file) => Ok(file),
             Axes::Two(_) => Err(ProblemError::new_err(format!(
-                "{what} is not available for two-axis problems in Python yet (plan and \
-                 compare are)"
+                "{what} is not available for two-axis problems in Python yet (plan, \
+                 compare and evaluate are)"
             ))),
         }
     }
@@ -281,11 +281,49 @@ fn evaluate(
     time_limit: Option<f64>,
 ) -> PyResult<String> {
     let settings = settings(method, time_limit)?;
-    let recording = recording(csv, columns)?;
     let options = EvaluateOptions {
         position_tolerance,
         velocity_tolerance,
     };
+    if let Axes::Two(two) = &problem.axes {
+        let recordings = match (csv, columns) {
+            (Some(path), None) => recording_file::load_two_axes(&path).map_err(raised)?,
+            (None, Some(named)) => {
+                // The second axis's columns are `y` and the `_y` ones; `t` and the rope's
+                // are both axes'.
+                let mut axes: [HashMap<String, Vec<f64>>; 2] = Default::default();
+                for (name, values) in named {
+                    let (axis, own) = match name.as_str() {
+                        "y" => (1, "x".to_string()),
+                        "t" | "rope_length" | "rope_rate" => {
+                            axes[1].insert(name.clone(), values.clone());
+                            (0, name)
+                        }
+                        other => match other.strip_suffix("_y") {
+                            Some(base) => (1, base.to_string()),
+                            None => (0, name),
+                        },
+                    };
+                    axes[axis].insert(own, values);
+                }
+                let [x, y] = axes;
+                [recording(None, Some(x))?, recording(None, Some(y))?]
+            }
+            _ => {
+                return Err(ProblemError::new_err(
+                    "trajectory: give either a CSV path or columns, not both",
+                ))
+            }
+        };
+        let verdict = py
+            .detach(|| {
+                let plan = craneplan::plan_two_axes(two, &settings)?;
+                judge::two_axes::evaluate_two_axes_with_plan(two, &recordings, &options, &plan)
+            })
+            .map_err(raised)?;
+        return Ok(evaluation::two_axis_evaluation_json(&verdict));
+    }
+    let recording = recording(csv, columns)?;
     let p = &problem.one_axis("evaluate")?.problem;
     let verdict = py
         .detach(|| judge::evaluate(p, &recording, &options, &settings))

@@ -103,6 +103,32 @@ def test_compare_evaluate_and_simulate_are_the_command_lines(cli, tmp_path):
     assert from_csv.passed is True
 
 
+@pytest.mark.parametrize("example", TWO_AXIS_EXAMPLES[:1], ids=lambda p: p.name)
+def test_a_two_axis_evaluation_is_the_command_lines_from_a_file_and_from_columns(
+    cli, example, tmp_path
+):
+    problem = craneplan.Problem.from_toml(example)
+    code, out, _ = cli("plan", example, "--format", "csv")
+    assert code == 0
+    recording = tmp_path / "run.csv"
+    recording.write_text(out)
+    _, expected = cli_json(cli, "evaluate", example, "--trajectory", recording)
+    from_csv = craneplan.evaluate(problem, recording)
+    assert without_timing(from_csv.to_dict()) == without_timing(expected)
+    assert from_csv.passed is True
+    assert from_csv["efficiency"] == 1.0
+    # The trolley columns of both axes as arrays: both swings simulated, the same verdict.
+    tr = craneplan.plan(problem).trajectory
+    names = ["t", "x", "v", "a", "y", "v_y", "a_y"]
+    from_columns = craneplan.evaluate(problem, {name: tr[name] for name in names})
+    assert from_columns.passed is True
+    assert from_columns["max_total_swing"] == pytest.approx(expected["max_total_swing"], abs=1e-6)
+    # Twice as fast in time: the total swing breaks its limit.
+    fast = craneplan.evaluate(problem, {"t": tr["t"] / 2, "x": tr["x"], "y": tr["y"]})
+    assert fast.passed is False
+    assert any(v["limit"] == "total_swing" for v in fast["violations"])
+
+
 def test_evaluate_takes_numpy_columns_and_judges_them():
     problem = craneplan.Problem.from_toml(PAPER)
     tr = craneplan.plan(problem).trajectory

@@ -434,7 +434,12 @@ pub fn evaluate_recording(
     output: &OutputArgs,
     args: &PlanningArgs,
 ) -> Outcome {
-    let problem = problem_file::load(file)?;
+    let problem = match problem_file::load_axes(file)? {
+        problem_file::Axes::One(loaded) => loaded.problem,
+        problem_file::Axes::Two(problem) => {
+            return evaluate_two_axes(&problem, run, format, options, output, args)
+        }
+    };
     options.validate()?;
     check_outputs(output)?;
     let recording = recording_file::load(run)?;
@@ -477,6 +482,39 @@ pub fn evaluate_recording(
     let report = match format {
         ReportFormat::Table => evaluation::evaluation_table(&verdict),
         ReportFormat::Json => evaluation::evaluation_json(&verdict),
+    };
+    emit(&report, output)?;
+    Ok(exit(verdict.passed))
+}
+
+/// `craneplan evaluate` on a two-axis problem: both axes' columns of one recording, against
+/// the minimum time of both.
+fn evaluate_two_axes(
+    problem: &TwoAxisProblem,
+    run: &Path,
+    format: ReportFormat,
+    options: &EvaluateOptions,
+    output: &OutputArgs,
+    args: &PlanningArgs,
+) -> Outcome {
+    options.validate()?;
+    check_outputs(output)?;
+    if output.plot.is_some() {
+        return Err(Error::invalid_option(
+            "--plot",
+            "(two axes)",
+            "evaluate does not draw two axes yet: leave out --plot (plan --plot draws a \
+             two-axis plan)",
+        )
+        .into());
+    }
+    let recordings = recording_file::load_two_axes(run)?;
+    let plan = craneplan::plan_two_axes(problem, &settings(args)?)?;
+    let verdict =
+        evaluate::two_axes::evaluate_two_axes_with_plan(problem, &recordings, options, &plan)?;
+    let report = match format {
+        ReportFormat::Table => evaluation::two_axis_evaluation_table(&verdict),
+        ReportFormat::Json => evaluation::two_axis_evaluation_json(&verdict),
     };
     emit(&report, output)?;
     Ok(exit(verdict.passed))

@@ -24,6 +24,13 @@
 //! (`t,x,v,theta,omega[,theta2,omega2],a[,jerk][,rope_length,rope_rate]`) is such a file. The derivation
 //! rules are in [`crate::analysis::evaluate::derive`].
 //!
+//! # Two axes
+//!
+//! A two-axis problem's recording ([`load_two_axes`]) has both axes' columns in one file, as
+//! craneplan's two-axis CSV writes them: the first axis's under the names above, the second's
+//! as `y` and `v_y`, `theta_y`, `omega_y`, `a_y`, `jerk_y` (one `t` and one rope for both).
+//! `t`, `x` and `y` are required; each axis's other columns are derived as above when absent.
+//!
 //! # What is refused
 //!
 //! Each with the 1-based line number of the file (the header is where column errors are):
@@ -65,13 +72,63 @@ pub fn load(path: &Path) -> Result<Recording, Error> {
     read_csv(&text).map_err(in_file)
 }
 
+/// Reads a two-axis recording in `path` (module docs): the first axis's, then the second's.
+pub fn load_two_axes(path: &Path) -> Result<[Recording; 2], Error> {
+    let in_file = |error| Error::Recording {
+        path: Some(path.to_path_buf()),
+        error: Box::new(error),
+    };
+    let text = std::fs::read_to_string(path).map_err(|e| {
+        in_file(RecordingError {
+            line: None,
+            kind: RecordingErrorKind::Read(e.to_string()),
+        })
+    })?;
+    read_two_axis_csv(&text).map_err(in_file)
+}
+
+/// Reads a two-axis recording from CSV text (module docs), as [`read_csv`] reads one axis.
+pub fn read_two_axis_csv(text: &str) -> Result<[Recording; 2], RecordingError> {
+    let [x, y] = parse_axes(text, Axes::Two)?;
+    check_steps(&x)?;
+    Ok([x, y].map(|table| Recording::from_columns(table.columns)))
+}
+
 /// Reads a recording from CSV text (see the module docs); derives the missing trolley
 /// columns. The error has no file name (the caller has it), for example
 /// `line 7: column v = "abc": not a number`.
 pub fn read_csv(text: &str) -> Result<Recording, RecordingError> {
-    let table = parse(text)?;
+    let [table, _] = parse_axes(text, Axes::One)?;
     check_steps(&table)?;
     Ok(Recording::from_columns(table.columns))
+}
+
+/// How many axes a file's columns are read for.
+#[derive(Debug, Clone, Copy, PartialEq, Eq)]
+enum Axes {
+    One,
+    Two,
+}
+
+/// The second axis's name of each column of [`KNOWN_COLUMNS`], the shared ones (`t`, the
+/// rope's) as they are.
+const SECOND_AXIS_COLUMNS: [&str; 11] = [
+    "t",
+    "y",
+    "v_y",
+    "theta_y",
+    "omega_y",
+    "theta2_y",
+    "omega2_y",
+    "a_y",
+    "jerk_y",
+    "rope_length",
+    "rope_rate",
+];
+
+/// Whether column `index` of [`KNOWN_COLUMNS`] is one for both axes.
+fn shared(index: usize) -> bool {
+    matches!(KNOWN_COLUMNS[index], "t" | "rope_length" | "rope_rate")
 }
 
 /// An error at `line`.
@@ -96,8 +153,29 @@ fn column_index(name: &str) -> Option<usize> {
     KNOWN_COLUMNS.iter().position(|c| *c == name)
 }
 
-/// Header, cells and time order.
-fn parse(text: &str) -> Result<Table, RecordingError> {
+/// The axis and the [`KNOWN_COLUMNS`] index of a header name (lower case).
+fn axis_column(name: &str, axes: Axes) -> Option<(usize, usize)> {
+    match column_index(name) {
+        Some(index) => Some((0, index)),
+        None if axes == Axes::Two => SECOND_AXIS_COLUMNS
+            .iter()
+            .position(|c| *c == name)
+            .map(|index| (1, index)),
+        None => None,
+    }
+}
+
+/// The name of column `index` of axis `axis`, as a file writes it.
+fn column_name(axis: usize, index: usize) -> &'static str {
+    match axis {
+        0 => KNOWN_COLUMNS[index],
+        _ => SECOND_AXIS_COLUMNS[index],
+    }
+}
+
+/// Header, cells and time order, for each axis (the second empty for one axis); the shared
+/// columns are each axis's.
+fn parse_axes(text: &str, axes: Axes) -> Result<[Table; 2], RecordingError> {
     let text = text.strip_prefix('\u{feff}').unwrap_or(text);
     let mut rows = text
         .lines()
@@ -110,14 +188,14 @@ fn parse(text: &str) -> Result<Table, RecordingError> {
             kind: RecordingErrorKind::Empty,
         });
     };
-    let names = parse_header(header_line, header)?;
+    let names = parse_header(header_line, header, axes)?;
     let mut values: Vec<Vec<f64>> = vec![Vec::new(); names.len()];
     let (mut t_text, mut lines) = (Vec::new(), Vec::new());
-    let t_cell = names.iter().position(|&i| i == 0).unwrap_or(0);
+    let t_cell = names.iter().position(|&c| c == (0, 0)).unwrap_or(0);
     for (line, row) in rows {
         let cells: Vec<&str> = row.split(',').map(str::trim).collect();
         if cells.len() != names.len() {
-            let list: Vec<&str> = names.iter().map(|&i| KNOWN_COLUMNS[i]).collect();
+            let list: Vec<&str> = names.iter().map(|&(a, i)| column_name(a, i)).collect();
             return Err(at(
                 line,
                 RecordingErrorKind::CellCount {
@@ -127,8 +205,8 @@ fn parse(text: &str) -> Result<Table, RecordingError> {
                 },
             ));
         }
-        for ((&index, cell), column) in names.iter().zip(&cells).zip(&mut values) {
-            column.push(parse_cell(line, KNOWN_COLUMNS[index], cell)?);
+        for ((&(axis, index), cell), column) in names.iter().zip(&cells).zip(&mut values) {
+            column.push(parse_cell(line, column_name(axis, index), cell)?);
         }
         if let [.., before, now] = values[t_cell].as_slice() {
             if now <= before {
@@ -153,33 +231,41 @@ fn parse(text: &str) -> Result<Table, RecordingError> {
             },
         });
     }
-    let mut by_name: [Option<Vec<f64>>; 11] = Default::default();
-    for (&index, column) in names.iter().zip(values) {
-        by_name[index] = Some(column);
+    let mut by_name: [[Option<Vec<f64>>; 11]; 2] = Default::default();
+    for (&(axis, index), column) in names.iter().zip(values) {
+        if shared(index) {
+            by_name[1][index] = Some(column.clone());
+        }
+        by_name[axis][index] = Some(column);
     }
-    let [t, x, v, theta, omega, theta2, omega2, a, jerk, rope_length, rope_rate] = by_name;
-    let columns = Columns {
-        t: t.unwrap_or_default(),
-        x: x.unwrap_or_default(),
-        v,
-        theta,
-        omega,
-        theta2,
-        omega2,
-        a,
-        jerk,
-        rope_length,
-        rope_rate,
-    };
-    Ok(Table {
-        columns,
-        t_text,
-        lines,
-    })
+    Ok(by_name.map(|columns| {
+        let [t, x, v, theta, omega, theta2, omega2, a, jerk, rope_length, rope_rate] = columns;
+        Table {
+            columns: Columns {
+                t: t.unwrap_or_default(),
+                x: x.unwrap_or_default(),
+                v,
+                theta,
+                omega,
+                theta2,
+                omega2,
+                a,
+                jerk,
+                rope_length,
+                rope_rate,
+            },
+            t_text: t_text.clone(),
+            lines: lines.clone(),
+        }
+    }))
 }
 
-/// The header's columns as indices into [`KNOWN_COLUMNS`], in file order.
-fn parse_header(line: usize, header: &str) -> Result<Vec<usize>, RecordingError> {
+/// The header's columns as axes and indices into [`KNOWN_COLUMNS`], in file order.
+fn parse_header(
+    line: usize,
+    header: &str,
+    axes: Axes,
+) -> Result<Vec<(usize, usize)>, RecordingError> {
     let mut names = Vec::new();
     for (position, cell) in header.split(',').map(str::trim).enumerate() {
         if cell.is_empty() {
@@ -191,7 +277,7 @@ fn parse_header(line: usize, header: &str) -> Result<Vec<usize>, RecordingError>
             ));
         }
         let name = cell.to_ascii_lowercase();
-        let Some(index) = column_index(&name) else {
+        let Some(index) = axis_column(&name, axes) else {
             if cell.parse::<f64>().is_ok() {
                 return Err(at(line, RecordingErrorKind::HeaderIsData));
             }
@@ -199,7 +285,7 @@ fn parse_header(line: usize, header: &str) -> Result<Vec<usize>, RecordingError>
                 line,
                 RecordingErrorKind::UnknownColumn {
                     name: shortened(cell, SHOWN_CHARACTERS),
-                    hint: suggestion(&name),
+                    hint: suggestion(&name, axes),
                 },
             ));
         };
@@ -208,8 +294,12 @@ fn parse_header(line: usize, header: &str) -> Result<Vec<usize>, RecordingError>
         }
         names.push(index);
     }
-    let has = |name: &str| column_index(name).is_some_and(|i| names.contains(&i));
-    for required in ["t", "x"] {
+    let has = |name: &str| axis_column(name, axes).is_some_and(|c| names.contains(&c));
+    let required: &[&'static str] = match axes {
+        Axes::One => &["t", "x"],
+        Axes::Two => &["t", "x", "y"],
+    };
+    for &required in required {
         if !has(required) {
             return Err(at(line, RecordingErrorKind::MissingColumn(required)));
         }
@@ -217,12 +307,25 @@ fn parse_header(line: usize, header: &str) -> Result<Vec<usize>, RecordingError>
     if has("omega") && !has("theta") {
         return Err(at(line, RecordingErrorKind::OmegaWithoutTheta));
     }
+    if has("omega_y") && !has("theta_y") {
+        let (rate, angle) = ("omega_y", "theta_y");
+        return Err(at(
+            line,
+            RecordingErrorKind::RateWithoutAngle { rate, angle },
+        ));
+    }
     Ok(names)
 }
 
 /// `", did you mean theta?"` when one known column is nearest and close; otherwise the list.
-fn suggestion(name: &str) -> String {
-    let mut by_distance: Vec<(usize, &str)> = KNOWN_COLUMNS
+fn suggestion(name: &str, axes: Axes) -> String {
+    let second: &[&str] = match axes {
+        Axes::One => &[],
+        Axes::Two => &SECOND_AXIS_COLUMNS,
+    };
+    let mut known: Vec<&str> = KNOWN_COLUMNS.to_vec();
+    known.extend(second.iter().filter(|c| !KNOWN_COLUMNS.contains(c)));
+    let mut by_distance: Vec<(usize, &str)> = known
         .iter()
         .map(|k| (strsim::damerau_levenshtein(name, k), *k))
         .collect();
@@ -232,7 +335,7 @@ fn suggestion(name: &str) -> String {
         [(d, best), (next, _), ..] if *d <= close && d < next => {
             format!(", did you mean {best}?")
         }
-        _ => format!(" (known columns: {})", KNOWN_COLUMNS.join(", ")),
+        _ => format!(" (known columns: {})", known.join(", ")),
     }
 }
 

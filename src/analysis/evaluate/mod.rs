@@ -61,9 +61,13 @@
 //!   ([`crate::crane::double_pendulum::DoublePendulum::free_swing_bound`]).
 //! * **Verdict**: `passed` is true when the recording arrives and breaks no limit; the
 //!   command's exit code is 0 then and 1 otherwise.
+//!
+//! Two axes are judged axis by axis by these rules, with the total swing and the path of
+//! both ([`two_axes`]).
 
 pub mod derive;
 pub mod recording;
+pub mod two_axes;
 
 pub use recording::{Columns, Derived, Recording};
 
@@ -217,6 +221,24 @@ pub fn evaluate_with_plan(
     options: &EvaluateOptions,
     plan: &Plan,
 ) -> Result<Evaluation, Error> {
+    let minimum = plan.arrival_time().ok_or_else(|| {
+        format!(
+            "no minimum time: craneplan's plan for this problem is {}: {}",
+            plan.status().name(),
+            plan.message().unwrap_or_else(|| "no plan".into())
+        )
+    });
+    judge(problem, recording, options, minimum)
+}
+
+/// Evaluates `recording` for `problem` against the minimum time `minimum` (s), or the note
+/// that says why there is none.
+pub(crate) fn judge(
+    problem: &Problem,
+    recording: &Recording,
+    options: &EvaluateOptions,
+    minimum: Result<f64, String>,
+) -> Result<Evaluation, Error> {
     problem.validate()?;
     double_pendulum_swing_not_recorded(problem, recording)?;
     options.validate()?;
@@ -264,14 +286,10 @@ pub fn evaluate_with_plan(
         });
     }
 
-    let minimum_time = match plan.arrival_time() {
-        Some(t) => Some(t),
-        None => {
-            notes.push(format!(
-                "no minimum time: craneplan's plan for this problem is {}: {}",
-                plan.status().name(),
-                plan.message().unwrap_or_else(|| "no plan".into())
-            ));
+    let minimum_time = match minimum {
+        Ok(t) => Some(t),
+        Err(note) => {
+            notes.push(note);
             None
         }
     };

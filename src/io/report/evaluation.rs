@@ -7,7 +7,14 @@
 //! `max_swing`, `max_velocity`, `max_acceleration`, `max_jerk` (`null` when unbounded),
 //! `residual_swing`, `position_tolerance`, `velocity_tolerance`, `derived_columns` and
 //! `notes`. SI units, radians.
+//!
+//! On two axes ([`two_axis_evaluation_json`]): `craneplan_version`, `passed`,
+//! `arrival_time`, `minimum_time`, `efficiency`, `violations` (each
+//! `{"axis", "limit", "time", "value"}`: `axis` `x`, `y` or `null`, `limit` one of the above
+//! or `total_swing`, `path`), `max_total_swing`, `max_path_deviation` (`null` on a free path)
+//! and `axes` (`{"x": …, "y": …}`, each axis's evaluation with the fields above).
 
+use crate::analysis::evaluate::two_axes::{TwoAxisEvaluation, AXES};
 use crate::analysis::evaluate::{Evaluation, Violation};
 use crate::numbers::{approx, fixed};
 use crate::problem::Limit;
@@ -154,4 +161,115 @@ fn violation_line(v: &Violation) -> String {
         fixed(bound, 4),
         fixed(over, 2)
     )
+}
+
+#[derive(Serialize)]
+struct TwoAxisDocument<'a> {
+    craneplan_version: &'static str,
+    passed: bool,
+    arrival_time: Option<f64>,
+    minimum_time: Option<f64>,
+    efficiency: Option<f64>,
+    violations: &'a [crate::analysis::evaluate::two_axes::TwoAxisViolation],
+    max_total_swing: f64,
+    max_path_deviation: Option<f64>,
+    axes: ByAxis<'a>,
+}
+
+#[derive(Serialize)]
+struct ByAxis<'a> {
+    x: &'a Evaluation,
+    y: &'a Evaluation,
+}
+
+/// The two-axis evaluation as pretty-printed JSON with a trailing newline (module docs).
+pub fn two_axis_evaluation_json(ev: &TwoAxisEvaluation) -> String {
+    let doc = TwoAxisDocument {
+        craneplan_version: crate::VERSION,
+        passed: ev.passed,
+        arrival_time: ev.arrival_time,
+        minimum_time: ev.minimum_time,
+        efficiency: ev.efficiency,
+        violations: &ev.violations,
+        max_total_swing: ev.max_total_swing,
+        max_path_deviation: ev.max_path_deviation,
+        axes: ByAxis {
+            x: &ev.axes[0],
+            y: &ev.axes[1],
+        },
+    };
+    let mut text = serde_json::to_string_pretty(&doc).expect("the evaluation serializes");
+    text.push('\n');
+    text
+}
+
+/// The two-axis evaluation for a person: the verdict and times of the move, the total swing
+/// and the path, the coupled violations, then each axis's own report, indented.
+pub fn two_axis_evaluation_table(ev: &TwoAxisEvaluation) -> String {
+    let limit = ev.axes[0].context.limits.swing_angle;
+    let mut lines = vec![
+        "craneplan: evaluation of a recorded motion of two axes".to_string(),
+        format!(
+            "  verdict           {}",
+            if ev.passed {
+                "passed: both axes arrive and keep every limit"
+            } else {
+                "failed: see the violations and the arrival"
+            }
+        ),
+        match ev.arrival_time {
+            Some(t) => format!("  arrival time      {} s  (the later axis)", fixed(t, 4)),
+            None => "  arrival time      never  (an axis does not arrive)".to_string(),
+        },
+        match ev.minimum_time {
+            Some(t) => format!(
+                "  minimum time      {} s  (craneplan's plan of both axes)",
+                fixed(t, 4)
+            ),
+            None => "  minimum time      unknown  (see each axis's notes)".to_string(),
+        },
+        match ev.efficiency {
+            Some(e) => format!(
+                "  efficiency        {} %  (minimum / arrival)",
+                fixed(100.0 * e, 2)
+            ),
+            None => "  efficiency        unknown".to_string(),
+        },
+        format!(
+            "  total swing       max {} deg  (limit {} deg)",
+            fixed(ev.max_total_swing.to_degrees(), 4),
+            fixed(limit.to_degrees(), 4)
+        ),
+    ];
+    if let Some(d) = ev.max_path_deviation {
+        lines.push(format!(
+            "  straight path     the payload within {} m of the line",
+            approx(d)
+        ));
+    }
+    for v in ev.violations.iter().filter(|v| v.axis.is_none()) {
+        let at = format!("at t = {} s", fixed(v.time, 4));
+        let value = v.value.unwrap_or(f64::NAN);
+        lines.push(match v.limit {
+            "path" => format!(
+                "  violation         path: the payload {} m off the line {at}  (tolerance {} m)",
+                approx(value),
+                approx(v.bound)
+            ),
+            _ => format!(
+                "  violation         total swing {} deg {at}  (limit {} deg, {} % over)",
+                fixed(value.to_degrees(), 4),
+                fixed(v.bound.to_degrees(), 4),
+                fixed(100.0 * (value / v.bound - 1.0), 2)
+            ),
+        });
+    }
+    let mut text = lines.join("\n") + "\n";
+    for (name, axis) in AXES.iter().zip(&ev.axes) {
+        text.push_str(&format!("axis {name}:\n"));
+        for line in evaluation_table(axis).lines() {
+            text.push_str(&format!("  {line}\n"));
+        }
+    }
+    text
 }
