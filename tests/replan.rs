@@ -26,6 +26,21 @@ fn simulated(file: &str, extra: &[&str]) -> Value {
     json(&run.stdout)
 }
 
+/// `p` starting from the measured state, planned cold: the acceleration is the start's in the
+/// jerk model only (the acceleration model has none).
+fn cold_from(p: &craneplan::Problem, measured: &Measured) -> craneplan::Problem {
+    let mut cold = p.clone();
+    cold.start.position = measured.position;
+    cold.start.velocity = measured.velocity;
+    cold.start.swing_angle = measured.swing_angle;
+    cold.start.swing_rate = measured.swing_rate;
+    cold.start.acceleration = match p.limits.jerk {
+        Some(_) => measured.acceleration,
+        None => 0.0,
+    };
+    cold
+}
+
 fn number(doc: &Value, key: &str) -> f64 {
     doc[key]
         .as_f64()
@@ -564,13 +579,7 @@ proptest::proptest! {
         };
         let warm = r.replan(&measured);
         proptest::prop_assume!(warm.status == ReplanStatus::Planned);
-        let mut cold = p.clone();
-        cold.start.position = measured.position;
-        cold.start.velocity = measured.velocity;
-        cold.start.swing_angle = measured.swing_angle;
-        cold.start.swing_rate = measured.swing_rate;
-        cold.start.acceleration = if jerk { measured.acceleration } else { 0.0 };
-        let (_, cold) = common::optimal(&cold);
+        let (_, cold) = common::optimal(&cold_from(&p, &measured));
         let plan = r.plan().unwrap();
         proptest::prop_assert_eq!(plan.samples(), cold.certificate.samples);
         let lim = &p.limits;
@@ -639,12 +648,7 @@ fn a_replan_off_the_set_its_remaining_samples_reach_takes_one_more_as_a_cold_pla
         measured.swing_angle += swing;
         let warm = r.replan(&measured);
         assert_eq!(warm.status, ReplanStatus::Planned);
-        let mut cold = p.clone();
-        cold.start.position = measured.position;
-        cold.start.velocity = measured.velocity;
-        cold.start.swing_angle = measured.swing_angle;
-        cold.start.swing_rate = measured.swing_rate;
-        let (_, cold) = common::optimal(&cold);
+        let (_, cold) = common::optimal(&cold_from(&p, &measured));
         let what = format!("pushed {position:e} m, {swing:e} rad");
         assert_eq!(cold.trajectory.samples(), expected, "{what}");
         assert_eq!(r.plan().unwrap().samples(), expected, "{what}");
@@ -702,13 +706,7 @@ fn a_moved_plan_is_held_to_the_lp_s_rows_and_the_replan_agrees_with_a_cold_plan(
     let mut r = replanner();
     let warm = r.replan(&measured);
     assert_eq!(warm.status, ReplanStatus::Planned);
-    let mut cold = p.clone();
-    cold.start.position = measured.position;
-    cold.start.velocity = measured.velocity;
-    cold.start.swing_angle = measured.swing_angle;
-    cold.start.swing_rate = measured.swing_rate;
-    cold.start.acceleration = measured.acceleration;
-    let (_, cold) = common::optimal(&cold);
+    let (_, cold) = common::optimal(&cold_from(&p, &measured));
     assert_eq!(cold.trajectory.samples(), 759);
     assert!(
         cold.certificate

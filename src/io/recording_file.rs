@@ -59,21 +59,19 @@ const SHOWN_CHARACTERS: usize = 40;
 
 /// Reads the recording in `path` (see the module docs).
 pub fn load(path: &Path) -> Result<Recording, Error> {
-    let in_file = |error| Error::Recording {
-        path: Some(path.to_path_buf()),
-        error: Box::new(error),
-    };
-    let text = std::fs::read_to_string(path).map_err(|e| {
-        in_file(RecordingError {
-            line: None,
-            kind: RecordingErrorKind::Read(e.to_string()),
-        })
-    })?;
-    read_csv(&text).map_err(in_file)
+    read_file(path, read_csv)
 }
 
 /// Reads a two-axis recording in `path` (module docs): the first axis's, then the second's.
 pub fn load_two_axes(path: &Path) -> Result<[Recording; 2], Error> {
+    read_file(path, read_two_axis_csv)
+}
+
+/// `read` of the text in `path`, its errors (and a file that cannot be read) naming `path`.
+fn read_file<T>(
+    path: &Path,
+    read: impl FnOnce(&str) -> Result<T, RecordingError>,
+) -> Result<T, Error> {
     let in_file = |error| Error::Recording {
         path: Some(path.to_path_buf()),
         error: Box::new(error),
@@ -84,7 +82,7 @@ pub fn load_two_axes(path: &Path) -> Result<[Recording; 2], Error> {
             kind: RecordingErrorKind::Read(e.to_string()),
         })
     })?;
-    read_two_axis_csv(&text).map_err(in_file)
+    read(&text).map_err(in_file)
 }
 
 /// Reads a two-axis recording from CSV text (module docs), as [`read_csv`] reads one axis.

@@ -221,14 +221,19 @@ pub fn evaluate_with_plan(
     options: &EvaluateOptions,
     plan: &Plan,
 ) -> Result<Evaluation, Error> {
-    let minimum = plan.arrival_time().ok_or_else(|| {
-        format!(
-            "no minimum time: craneplan's plan for this problem is {}: {}",
-            plan.status().name(),
-            plan.message().unwrap_or_else(|| "no plan".into())
-        )
-    });
+    let minimum = plan
+        .arrival_time()
+        .ok_or_else(|| no_minimum(plan.status(), plan.message()));
     judge(problem, recording, options, minimum)
+}
+
+/// The note for a problem whose plan (of `status`, saying `message`) is not optimal.
+pub(crate) fn no_minimum(status: crate::Status, message: Option<String>) -> String {
+    format!(
+        "no minimum time: craneplan's plan for this problem is {}: {}",
+        status.name(),
+        message.unwrap_or_else(|| "no plan".into())
+    )
 }
 
 /// Evaluates `recording` for `problem` against the minimum time `minimum` (s), or the note

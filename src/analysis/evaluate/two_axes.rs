@@ -24,7 +24,7 @@
 //!
 //! The double pendulum on two axes is refused (two angles per axis, not yet).
 
-use super::{judge, EvaluateOptions, Evaluation, Recording};
+use super::{judge, no_minimum, EvaluateOptions, Evaluation, Recording};
 use crate::error::Error;
 use crate::planner::two_axes::TwoAxisPlan;
 use crate::planner::verify::LIMIT_TOLERANCE;
@@ -105,13 +105,9 @@ pub fn evaluate_two_axes_with_plan(
             "both axes' recordings must share one time column",
         ));
     }
-    let minimum = plan.arrival_time().ok_or_else(|| {
-        format!(
-            "no minimum time: craneplan's plan for this problem is {}: {}",
-            plan.status().name(),
-            plan.message().unwrap_or_else(|| "no plan".into())
-        )
-    });
+    let minimum = plan
+        .arrival_time()
+        .ok_or_else(|| no_minimum(plan.status(), plan.message()));
     let mut completed = recordings.clone();
     let mut axes = Vec::with_capacity(2);
     for (axis, r) in problem.axes.iter().zip(&mut completed) {
