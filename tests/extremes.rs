@@ -255,6 +255,44 @@ fn tiny_moves_plan_in_the_samples_their_states_need() {
 }
 
 #[test]
+fn a_femtometre_plans_in_four_samples_and_no_move_is_made_in_fewer_than_its_states_need() {
+    // 1e-15 m with limits 1e15 times the move: the dynamics-only certificate of three samples
+    // was lost in the rounding of A^T y times the a-priori bounds (1e13 in the LP's units);
+    // with its costates rebuilt (A^T y = 0 on the states by construction) it is proven.
+    let limits = "swing_angle = 0.1\nvelocity = 1.0\nacceleration = 1.0";
+    let text = problem(
+        "rope_length = 0.5\ngravity = 9.8",
+        1e-15,
+        limits,
+        "sample_period = 0.05",
+    );
+    for method in ["fast", "reference"] {
+        let (doc, code) = run_bounded(&format!("plan --method {method}"), &text);
+        assert_eq!(code, 0, "{method}: {doc}");
+        assert_eq!(doc["samples"], 4, "{method}: {doc}");
+        assert_eq!(
+            doc["certificate"]["farkas"]["proven"], true,
+            "{method}: {doc}"
+        );
+    }
+    // Far below anything physical, no plan of fewer samples than states is accepted: a
+    // 1e-30 m move once "arrived" in one sample, its velocity 4e-29 m/s counted as rest
+    // against a floor of 1e-12 of the velocity limit.
+    for target in [1e-20, 1e-30, 1e-100] {
+        let text = problem(
+            "rope_length = 0.5\ngravity = 9.8",
+            target,
+            limits,
+            "sample_period = 0.05",
+        );
+        let (doc, _) = plan_bounded(&text);
+        if doc["status"] == "optimal" {
+            assert!(doc["samples"].as_u64().unwrap() >= 4, "{target:e}: {doc}");
+        }
+    }
+}
+
+#[test]
 fn a_tiny_move_under_limits_at_the_top_of_the_range_plans_in_as_many_samples_as_states() {
     // Soak seed 707, case 1525: 2.9e-8 m with the velocity limit at 1e6 m/s. At N = 4 the
     // dynamics allow one plan, every limit 90 000 times loose; both interior-point solvers

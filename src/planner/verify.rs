@@ -12,8 +12,9 @@
 //!   along the plan (how far that component travels; on the double pendulum both angles
 //!   share the larger of their two scales, and both rates, since every swing mode moves
 //!   both), or within [`ROUNDING_FLOOR`] of the
-//!   problem's own size (`|x_0| + |x_f|` for the position, the limit for the others) where
-//!   that is larger: floating-point rounding alone lies there. The tolerance follows the
+//!   problem's own size (`|x_0| + |x_f|` for the position, the limit for the others, scaled
+//!   down by a move shorter than full speed covers in one sample: by the position's travel
+//!   over `v_max T`) where that is larger: floating-point rounding alone lies there. The tolerance follows the
 //!   move: a 10 m move from the origin may end 10 µm off, a 1e-7 m move 1e-13 m off. A plan that gets the size of its move
 //!   wrong therefore never passes, however small the move: a 1e-9 m move cannot be made in
 //!   2 samples (it needs 4), and re-simulating such inputs leaves a swing as large as the
@@ -51,7 +52,7 @@ use crate::crane::closed_form::{self, advance, CraneState};
 use crate::crane::model::ModelKind;
 use crate::crane::trajectory::Trajectory;
 use crate::numbers::{approx, grid_time, sci};
-use crate::problem::{Limit, Problem};
+use crate::problem::{Limit, Limits, Problem};
 use serde::Serialize;
 
 /// Relative tolerance on C1-C4: a limit `L` is met when `|value| ≤ L (1 + LIMIT_TOLERANCE)`.
@@ -781,9 +782,24 @@ fn arrival_tolerances(
 ) -> Vec<(&'static str, f64, &'static str, f64, f64)> {
     let lim = &problem.limits;
     let last = tr.t.len() - 1;
-    let rate_floor = lim.swing_angle * problem.swing_frequency();
     let excursion =
         |values: &[f64], end: f64| values.iter().fold(0.0f64, |m, x| m.max((x - end).abs()));
+    // The floors of the rates, angles and input shrink with a move shorter than full speed
+    // covers in one sample: its motion is that much smaller than the limits.
+    let small = match problem.target.position {
+        Some(xf) => {
+            let reach = lim.velocity * problem.planner.sample_period;
+            (excursion(&tr.x, xf) / reach).min(1.0)
+        }
+        None => 1.0,
+    };
+    let floors = Limits {
+        swing_angle: small * lim.swing_angle,
+        velocity: small * lim.velocity,
+        acceleration: small * lim.acceleration,
+        ..*lim
+    };
+    let rate_floor = floors.swing_angle * problem.swing_frequency();
     // (name, column, its final value's deviation, unit, floor, excursion)
     let mut components = Vec::new();
     match (problem.target.position, problem.target.velocity) {
@@ -799,7 +815,7 @@ fn arrival_tolerances(
                 "v",
                 tr.v[last],
                 "m/s",
-                lim.velocity,
+                floors.velocity,
                 Trajectory::max_abs(&tr.v),
             ));
         }
@@ -809,7 +825,7 @@ fn arrival_tolerances(
                 "v - v_f",
                 tr.v[last] - v_f,
                 "m/s",
-                lim.velocity,
+                floors.velocity,
                 excursion(&tr.v, v_f),
             ));
         }
@@ -820,18 +836,18 @@ fn arrival_tolerances(
     let angles = Trajectory::max_abs(&tr.theta).max(payload(&tr.theta2));
     let rates = Trajectory::max_abs(&tr.omega).max(payload(&tr.omega2));
     components.extend([
-        ("theta", tr.theta[last], "rad", lim.swing_angle, angles),
+        ("theta", tr.theta[last], "rad", floors.swing_angle, angles),
         ("omega", tr.omega[last], "rad/s", rate_floor, rates),
     ]);
     if let (Some(theta2), Some(omega2)) = (&tr.theta2, &tr.omega2) {
-        components.push(("theta2", theta2[last], "rad", lim.swing_angle, angles));
+        components.push(("theta2", theta2[last], "rad", floors.swing_angle, angles));
         components.push(("omega2", omega2[last], "rad/s", rate_floor, rates));
     }
     components.push((
         "a",
         tr.a[last],
         "m/s^2",
-        lim.acceleration,
+        floors.acceleration,
         Trajectory::max_abs(&tr.a),
     ));
     components

@@ -461,7 +461,7 @@ impl<'a> HorizonOracle<'a> {
 /// they can, or it is not proven.
 pub(crate) fn unreachable(lp: &HorizonLp) -> Option<Infeasibility> {
     dynamics_only::certificate(&lp.lp)
-        .map(|cert| certificate::check(&lp.lp, &lp.variable_bounds, &cert))
+        .map(|cert| best_check(lp, &cert).0)
         .filter(|check| check.proven)
         .map(|farkas| Infeasibility {
             limit_shortfall: None,
