@@ -221,28 +221,40 @@ pub fn evaluate_with_plan(
     options: &EvaluateOptions,
     plan: &Plan,
 ) -> Result<Evaluation, Error> {
-    let minimum = plan
-        .arrival_time()
-        .ok_or_else(|| no_minimum(plan.status(), plan.message()));
+    let minimum = MinimumTime::of(plan.arrival_time(), plan.status(), plan.message());
     judge(problem, recording, options, minimum)
 }
 
-/// The note for a problem whose plan (of `status`, saying `message`) is not optimal.
-pub(crate) fn no_minimum(status: crate::Status, message: Option<String>) -> String {
-    format!(
-        "no minimum time: craneplan's plan for this problem is {}: {}",
-        status.name(),
-        message.unwrap_or_else(|| "no plan".into())
-    )
+/// The minimum time a recording is measured against.
+#[derive(Debug, Clone, PartialEq)]
+pub(crate) enum MinimumTime {
+    /// The optimal plan's arrival time (s).
+    Planned(f64),
+    /// No optimal plan; the note says why.
+    Unknown(String),
 }
 
-/// Evaluates `recording` for `problem` against the minimum time `minimum` (s), or the note
-/// that says why there is none.
+impl MinimumTime {
+    /// The arrival time of a plan of `status`, or the note for one that is not optimal
+    /// (saying `message`).
+    pub(crate) fn of(arrival: Option<f64>, status: crate::Status, message: Option<String>) -> Self {
+        match arrival {
+            Some(t) => MinimumTime::Planned(t),
+            None => MinimumTime::Unknown(format!(
+                "no minimum time: craneplan's plan for this problem is {}: {}",
+                status.name(),
+                message.unwrap_or_else(|| "no plan".into())
+            )),
+        }
+    }
+}
+
+/// Evaluates `recording` for `problem` against `minimum`.
 pub(crate) fn judge(
     problem: &Problem,
     recording: &Recording,
     options: &EvaluateOptions,
-    minimum: Result<f64, String>,
+    minimum: MinimumTime,
 ) -> Result<Evaluation, Error> {
     problem.validate()?;
     double_pendulum_swing_not_recorded(problem, recording)?;
@@ -292,8 +304,8 @@ pub(crate) fn judge(
     }
 
     let minimum_time = match minimum {
-        Ok(t) => Some(t),
-        Err(note) => {
+        MinimumTime::Planned(t) => Some(t),
+        MinimumTime::Unknown(note) => {
             notes.push(note);
             None
         }

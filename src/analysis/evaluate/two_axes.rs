@@ -24,7 +24,7 @@
 //!
 //! The double pendulum on two axes is refused (two angles per axis, not yet).
 
-use super::{judge, no_minimum, EvaluateOptions, Evaluation, Recording};
+use super::{judge, EvaluateOptions, Evaluation, MinimumTime, Recording};
 use crate::error::Error;
 use crate::planner::two_axes::TwoAxisPlan;
 use crate::planner::verify::LIMIT_TOLERANCE;
@@ -105,9 +105,7 @@ pub fn evaluate_two_axes_with_plan(
             "both axes' recordings must share one time column",
         ));
     }
-    let minimum = plan
-        .arrival_time()
-        .ok_or_else(|| no_minimum(plan.status(), plan.message()));
+    let minimum = MinimumTime::of(plan.arrival_time(), plan.status(), plan.message());
     let mut completed = recordings.clone();
     let mut axes = Vec::with_capacity(2);
     for (axis, r) in problem.axes.iter().zip(&mut completed) {
