@@ -736,18 +736,8 @@ fn on_the_plan_the_warm_start_decides_both_horizons() {
         "paper-moving-start",
     ] {
         let p = example(name);
-        let mut r = Replanner::new(&p, &PlanSettings::default()).unwrap();
         let s = &p.start;
-        r.replan(&Measured {
-            position: s.position,
-            velocity: s.velocity,
-            swing_angle: s.swing_angle,
-            swing_rate: s.swing_rate,
-            acceleration: s.acceleration,
-            ..Measured::default()
-        });
-        let n = r.plan().unwrap().samples();
-        for m in [1, 50, 200] {
+        let planned = || {
             let mut r = Replanner::new(&p, &PlanSettings::default()).unwrap();
             r.replan(&Measured {
                 position: s.position,
@@ -757,6 +747,11 @@ fn on_the_plan_the_warm_start_decides_both_horizons() {
                 acceleration: s.acceleration,
                 ..Measured::default()
             });
+            r
+        };
+        let n = planned().plan().unwrap().samples();
+        for m in [1, 50, 200] {
+            let mut r = planned();
             for _ in 1..m {
                 r.follow();
             }

@@ -376,15 +376,7 @@ fn compare_writes_each_method_s_trajectories_to_a_directory() {
     ]);
     assert_eq!(run.code, Some(0), "{}", run.stderr);
     let doc = json(&run.stdout);
-    let read = |name: &str| -> (Vec<String>, Vec<Vec<f64>>) {
-        let text = std::fs::read_to_string(dir.join(name)).unwrap();
-        let mut lines = text.lines();
-        let header = lines.next().unwrap().split(',').map(String::from).collect();
-        let rows = lines
-            .map(|l| l.split(',').map(|c| c.parse().unwrap()).collect())
-            .collect();
-        (header, rows)
-    };
+    let read = |name: &str| read_csv(&dir.join(name));
     // Apart: each axis's own columns, ending at its own arrival (7.68 s and 8.08 s).
     for (name, arrival) in [("independent_x.csv", 7.68), ("independent_y.csv", 8.08)] {
         let (header, rows) = read(name);

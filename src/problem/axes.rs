@@ -123,20 +123,17 @@ impl TwoAxisProblem {
         };
         match (x.target.position, y.target.position) {
             (Some(xf), Some(yf)) => unit([xf - self.payload_start(0), yf - self.payload_start(1)]),
-            _ => {
-                let (sx, sy) = (&x.start, &y.start);
-                unit([x.target.end_velocity(), y.target.end_velocity()])
-                    .or_else(|| unit([sx.velocity, sy.velocity]))
-                    .or_else(|| unit([sx.swing_angle, sy.swing_angle]))
-                    .or_else(|| unit([sx.swing_rate, sy.swing_rate]))
-                    .or_else(|| unit([sx.acceleration, sy.acceleration]))
-            }
+            _ => unit([x.target.end_velocity(), y.target.end_velocity()]).or_else(|| {
+                self.start_vectors()
+                    .into_iter()
+                    .find_map(|(_, _, w)| unit(w))
+            }),
         }
     }
 
-    /// Each vector `w` of the start (velocity, swing, swing rate, acceleration) across a
-    /// straight path's line `ĉ`: its key, its unit, `w` and `n̂ · w`.
-    fn across_line(&self, c: [f64; 2]) -> [(&'static str, &'static str, [f64; 2], f64); 4] {
+    /// The start's vectors `w` of both axes, each with its key and unit: velocity, swing,
+    /// swing rate, acceleration.
+    fn start_vectors(&self) -> [(&'static str, &'static str, [f64; 2]); 4] {
         let (sx, sy) = (&self.axes[0].start, &self.axes[1].start);
         [
             ("start.velocity", "m/s", [sx.velocity, sy.velocity]),
@@ -148,7 +145,13 @@ impl TwoAxisProblem {
                 [sx.acceleration, sy.acceleration],
             ),
         ]
-        .map(|(key, unit, w)| (key, unit, w, c[0] * w[1] - c[1] * w[0]))
+    }
+
+    /// Each of the start's vectors `w` across a straight path's line `ĉ`: its key, its unit,
+    /// `w` and `n̂ · w`.
+    fn across_line(&self, c: [f64; 2]) -> [(&'static str, &'static str, [f64; 2], f64); 4] {
+        self.start_vectors()
+            .map(|(key, unit, w)| (key, unit, w, c[0] * w[1] - c[1] * w[0]))
     }
 
     /// Checks each axis ([`Problem::validate`], a key of axis `i` named `key[i]` from 1, as a

@@ -24,7 +24,7 @@
 //!
 //! The double pendulum on two axes is refused (two angles per axis, not yet).
 
-use super::{judge, EvaluateOptions, Evaluation, MinimumTime, Recording};
+use super::{judge, worst, EvaluateOptions, Evaluation, MinimumTime, Recording};
 use crate::error::Error;
 use crate::planner::two_axes::TwoAxisPlan;
 use crate::planner::verify::LIMIT_TOLERANCE;
@@ -125,7 +125,7 @@ pub fn evaluate_two_axes_with_plan(
         .zip(&ry.theta)
         .map(|(a, b)| a.hypot(*b))
         .collect();
-    let k = largest(&totals);
+    let k = worst(&totals);
     let limit = problem.axes[0].limits.swing_angle;
     if problem.swing_limit == SwingLimit::Total {
         for axis in [&mut x, &mut y] {
@@ -156,7 +156,7 @@ pub fn evaluate_two_axes_with_plan(
                     (c[0] * (p[1] - p0[1]) - c[1] * (p[0] - p0[0])).abs()
                 })
                 .collect();
-            let k = largest(&distances);
+            let k = worst(&distances);
             if distances[k] > options.position_tolerance {
                 violations.push(TwoAxisViolation {
                     axis: None,
@@ -198,9 +198,4 @@ pub fn evaluate_two_axes_with_plan(
         max_path_deviation,
         axes: [x, y],
     })
-}
-
-/// Index of the largest value, the first one on a tie.
-fn largest(values: &[f64]) -> usize {
-    (0..values.len()).fold(0, |best, k| if values[k] > values[best] { k } else { best })
 }
