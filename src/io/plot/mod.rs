@@ -158,7 +158,7 @@ pub fn plot(path: &Path, figure: &Figure) -> Result<(), Error> {
 /// What a figure draws onto any backend (SVG or PNG).
 trait Drawing {
     /// Draws the whole figure onto `root`.
-    fn draw<DB: DrawingBackend>(&self, root: &DrawingArea<DB, Shift>) -> Result<(), String>;
+    fn draw<DB: DrawingBackend>(&self, root: &DrawingArea<DB, Shift>) -> DrawResult<DB>;
 }
 
 /// [`plot`]'s figure and its panels.
@@ -168,7 +168,7 @@ struct TimePanels<'a> {
 }
 
 impl Drawing for TimePanels<'_> {
-    fn draw<DB: DrawingBackend>(&self, root: &DrawingArea<DB, Shift>) -> Result<(), String> {
+    fn draw<DB: DrawingBackend>(&self, root: &DrawingArea<DB, Shift>) -> DrawResult<DB> {
         draw(root, self.figure, &self.panels)
     }
 }
@@ -178,23 +178,21 @@ impl Drawing for TimePanels<'_> {
 /// which selects the encoder), then renamed over it ([`write_atomic_with`]).
 fn render(path: &Path, size: (u32, u32), drawing: &impl Drawing) -> Result<(), Error> {
     let format = Format::of(path)?;
-    register_font().map_err(|e| output_error(path, e))?;
+    register_font(path)?;
     match format {
         Format::Svg => {
             let mut svg = String::new();
             {
                 let root = SVGBackend::with_string(&mut svg, size).into_drawing_area();
                 drawing.draw(&root).map_err(|e| output_error(path, e))?;
-                root.present()
-                    .map_err(|e| output_error(path, e.to_string()))?;
+                root.present().map_err(|e| output_error(path, e))?;
             }
             write_atomic(path, &svg)
         }
         Format::Png => write_atomic_with(path, ".png", |tmp| {
             let root = BitMapBackend::new(tmp, size).into_drawing_area();
             drawing.draw(&root).map_err(|e| output_error(path, e))?;
-            root.present()
-                .map_err(|e| output_error(path, e.to_string()))
+            root.present().map_err(|e| output_error(path, e))
         }),
     }
 }
@@ -202,24 +200,27 @@ fn render(path: &Path, size: (u32, u32), drawing: &impl Drawing) -> Result<(), E
 /// A part of a figure's drawing area.
 type Area<DB> = DrawingArea<DB, Shift>;
 
+/// What drawing onto a backend can fail with: plotters' own error, about that backend's.
+type DrawError<DB> = DrawingAreaErrorKind<<DB as DrawingBackend>::ErrorType>;
+/// A drawing step's outcome.
+type DrawResult<DB> = Result<(), DrawError<DB>>;
+
 /// Fills `root` white and draws `title` in the header band; returns the legend's band and
 /// the body below the header.
 fn header<DB: DrawingBackend>(
     root: &Area<DB>,
     title: &str,
-) -> Result<(Area<DB>, Area<DB>), String> {
-    root.fill(&WHITE).map_err(|e| e.to_string())?;
+) -> Result<(Area<DB>, Area<DB>), DrawError<DB>> {
+    root.fill(&WHITE)?;
     let (header, body) = root.split_vertically(HEADER_HEIGHT);
     let (title_band, legend) = header.split_vertically(TITLE_HEIGHT);
     let style =
         TextStyle::from((FONT, TITLE_SIZE).into_font()).pos(Pos::new(HPos::Left, VPos::Center));
-    title_band
-        .draw(&Text::new(
-            title.to_string(),
-            (Y_LABEL_AREA as i32 + 4, TITLE_HEIGHT as i32 / 2 + 4),
-            &style,
-        ))
-        .map_err(|e| e.to_string())?;
+    title_band.draw(&Text::new(
+        title.to_string(),
+        (Y_LABEL_AREA as i32 + 4, TITLE_HEIGHT as i32 / 2 + 4),
+        &style,
+    ))?;
     Ok((legend, body))
 }
 
@@ -426,16 +427,17 @@ fn colour(index: usize) -> RGBColor {
     PALETTE[index % PALETTE.len()]
 }
 
-fn output_error(path: &Path, message: impl ToString) -> Error {
+/// A drawing that failed, as the output error of `path`.
+fn output_error<E: std::error::Error + Send + Sync + 'static>(path: &Path, error: E) -> Error {
     Error::Output {
         path: path.to_path_buf(),
-        source: std::io::Error::other(message.to_string()),
+        source: std::io::Error::other(error),
     }
 }
 
 /// Registers the embedded font once per process, for text layout (SVG and PNG) and
 /// rasterization (PNG).
-fn register_font() -> Result<(), String> {
+fn register_font(path: &Path) -> Result<(), Error> {
     static REGISTERED: OnceLock<bool> = OnceLock::new();
     let ok = *REGISTERED.get_or_init(|| {
         plotters::style::register_font(FONT, FontStyle::Normal, ttf_noto_sans::REGULAR).is_ok()
@@ -443,7 +445,10 @@ fn register_font() -> Result<(), String> {
     if ok {
         Ok(())
     } else {
-        Err("the embedded font (Noto Sans) cannot be read".to_string())
+        Err(Error::Output {
+            path: path.to_path_buf(),
+            source: std::io::Error::other("the embedded font (Noto Sans) cannot be read"),
+        })
     }
 }
 
@@ -452,10 +457,10 @@ fn draw<DB: DrawingBackend>(
     root: &DrawingArea<DB, Shift>,
     figure: &Figure,
     panels: &[Panel],
-) -> Result<(), String> {
+) -> DrawResult<DB> {
     let series = figure.series;
     let (legend, body) = header(root, figure.title)?;
-    draw_legend(&legend, figure).map_err(|e| e.to_string())?;
+    draw_legend(&legend, figure)?;
 
     let times = extent(series.iter().flat_map(|s| s.trajectory.t.iter().copied()));
     let (t0, t1) = match times {
@@ -490,10 +495,10 @@ fn draw<DB: DrawingBackend>(
         };
         rest = below;
         let strokes: Vec<Stroke> = series.iter().map(|s| s.stroke).collect();
-        draw_panel(&area, panel, curves, &strokes, (t0, t1), last).map_err(|e| e.to_string())?;
+        draw_panel(&area, panel, curves, &strokes, (t0, t1), last)?;
     }
     if let Some((area, s)) = sensitivity {
-        draw_sensitivity(&area, s, &names(figure)).map_err(|e| e.to_string())?;
+        draw_sensitivity(&area, s, &names(figure))?;
     }
     Ok(())
 }
@@ -564,8 +569,6 @@ fn draw_sensitivity<DB: DrawingBackend>(
     }
     Ok(())
 }
-
-type DrawResult<DB> = Result<(), DrawingAreaErrorKind<<DB as DrawingBackend>::ErrorType>>;
 
 fn draw_legend<DB: DrawingBackend>(
     area: &DrawingArea<DB, Shift>,

@@ -6,9 +6,9 @@
 //! total swing. Format, fonts and whole-or-nothing writing are [`super::plot`]'s.
 
 use super::{
-    colour, extent, header, house_style, padded, render, staircase, Drawing, AXIS_HEIGHT, DASH,
-    DASH_GAP, DOT, FONT, HEADER_HEIGHT, LABEL_SIZE, LEGEND_SIZE, LIMIT_COLOR, LINE_WIDTH,
-    PANEL_GAP, PANEL_HEIGHT, RIGHT_MARGIN, TITLE_HEIGHT, WIDTH, Y_LABEL_AREA,
+    colour, extent, header, house_style, padded, render, staircase, DrawResult, Drawing,
+    AXIS_HEIGHT, DASH, DASH_GAP, DOT, FONT, HEADER_HEIGHT, LABEL_SIZE, LEGEND_SIZE, LIMIT_COLOR,
+    LINE_WIDTH, PANEL_GAP, PANEL_HEIGHT, RIGHT_MARGIN, TITLE_HEIGHT, WIDTH, Y_LABEL_AREA,
 };
 use crate::crane::trajectory::Trajectory;
 use crate::error::Error;
@@ -51,22 +51,16 @@ pub fn plot_two_axes(path: &Path, figure: &TwoAxisFigure) -> Result<(), Error> {
 }
 
 impl Drawing for TwoAxisFigure<'_> {
-    fn draw<DB: DrawingBackend>(&self, root: &DrawingArea<DB, Shift>) -> Result<(), String> {
+    fn draw<DB: DrawingBackend>(&self, root: &DrawingArea<DB, Shift>) -> DrawResult<DB> {
         draw(root, self)
     }
 }
 
-type DrawResult<DB> = Result<(), DrawingAreaErrorKind<<DB as DrawingBackend>::ErrorType>>;
-
-fn draw<DB: DrawingBackend>(
-    root: &DrawingArea<DB, Shift>,
-    f: &TwoAxisFigure,
-) -> Result<(), String> {
-    let e = |e: DrawingAreaErrorKind<DB::ErrorType>| e.to_string();
+fn draw<DB: DrawingBackend>(root: &DrawingArea<DB, Shift>, f: &TwoAxisFigure) -> DrawResult<DB> {
     let (legend, body) = header(root, f.title)?;
-    draw_legend(&legend).map_err(e)?;
+    draw_legend(&legend)?;
     let (top, time) = body.split_vertically(TOP_VIEW_HEIGHT + AXIS_HEIGHT);
-    draw_top_view(&top, f).map_err(e)?;
+    draw_top_view(&top, f)?;
     let [x, y] = f.trajectories;
     let t = &x.t;
     let total: Vec<(f64, f64)> = t
@@ -82,8 +76,7 @@ fn draw<DB: DrawingBackend>(
         &[(total, 2)],
         &[(limit, LIMIT_COLOR)],
         false,
-    )
-    .map_err(e)?;
+    )?;
     let (velocity, acceleration) = rest.split_vertically(PANEL_HEIGHT);
     let lines = |tr: &Trajectory| t.iter().copied().zip(tr.v.iter().copied()).collect();
     draw_time_panel(
@@ -95,8 +88,7 @@ fn draw<DB: DrawingBackend>(
             (f.velocity_limits[1], colour(1)),
         ],
         false,
-    )
-    .map_err(e)?;
+    )?;
     let held = |tr: &Trajectory| match tr.jerk {
         // The jerk model's acceleration is a state: straight lines between samples.
         Some(_) => t.iter().copied().zip(tr.a.iter().copied()).collect(),
@@ -111,8 +103,7 @@ fn draw<DB: DrawingBackend>(
             (f.acceleration_limits[1], colour(1)),
         ],
         true,
-    )
-    .map_err(e)?;
+    )?;
     Ok(())
 }
 
@@ -293,13 +284,12 @@ pub fn plot_comparison(path: &Path, figure: &ComparisonFigure) -> Result<(), Err
 }
 
 impl Drawing for ComparisonFigure<'_> {
-    fn draw<DB: DrawingBackend>(&self, root: &DrawingArea<DB, Shift>) -> Result<(), String> {
-        let e = |e: DrawingAreaErrorKind<DB::ErrorType>| e.to_string();
+    fn draw<DB: DrawingBackend>(&self, root: &DrawingArea<DB, Shift>) -> DrawResult<DB> {
         let (legend, body) = header(root, self.title)?;
         let names: Vec<(&str, RGBColor)> = (0..self.methods.len())
             .map(|i| (self.methods[i].0, colour(i)))
             .collect();
-        draw_entries(&legend, &names).map_err(e)?;
+        draw_entries(&legend, &names)?;
         let (top, swing) = body.split_vertically(TOP_VIEW_HEIGHT + AXIS_HEIGHT);
         let paths: Vec<(Vec<(f64, f64)>, usize)> = self
             .methods
@@ -307,7 +297,7 @@ impl Drawing for ComparisonFigure<'_> {
             .enumerate()
             .map(|(i, (_, axes))| (payload_path(*axes, self.rope_length), i))
             .collect();
-        draw_paths(&top, &paths, self.target).map_err(e)?;
+        draw_paths(&top, &paths, self.target)?;
         // Each axis holds its end after its own arrival: the total swing until the later.
         let totals: Vec<(Vec<(f64, f64)>, usize)> = self
             .methods
@@ -331,7 +321,6 @@ impl Drawing for ComparisonFigure<'_> {
             &[(limit, LIMIT_COLOR)],
             true,
         )
-        .map_err(e)
     }
 }
 
