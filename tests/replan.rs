@@ -5,7 +5,7 @@
 mod common;
 
 use common::{craneplan, example, example_path, json};
-use craneplan::planner::replan::{Measured, ReplanStatus, Replanner};
+use craneplan::planner::replan::{KeptReason, Measured, ReplanStatus, Replanner};
 use craneplan::PlanSettings;
 use serde_json::Value;
 
@@ -420,8 +420,19 @@ fn with_hoisting_the_replanner_plans_on_the_hoist_moves_clock() {
         ..there
     };
     match r.replan(&off).status {
-        ReplanStatus::Kept { reason } => {
-            assert!(reason.contains("is off the hoist moves'"), "{reason}")
+        ReplanStatus::Kept {
+            reason:
+                reason @ KeptReason::RopeOffProfile {
+                    measured,
+                    profile: length,
+                    time,
+                },
+        } => {
+            let planned = rope_now(1).unwrap();
+            assert_eq!(measured, planned * 1.002);
+            assert!((length - planned).abs() < 1e-12 * planned, "{reason}");
+            assert!((time - (k + 1) as f64 * period).abs() < 1e-12, "{reason}");
+            assert!(reason.to_string().contains("is off the hoist moves'"));
         }
         other => panic!("{other:?}"),
     }

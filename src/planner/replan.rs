@@ -44,9 +44,12 @@
 
 use crate::crane::trajectory::Trajectory;
 use crate::error::Error;
+use crate::numbers::approx;
 use crate::planner::lp::warm_start::{StageMultipliers, WarmStart};
-use crate::planner::plan::{decide_horizon, plan_warm, plan_with, HorizonAnswer, Status};
-use crate::planner::search::{Solve, WARM_START};
+use crate::planner::plan::{
+    decide_horizon, plan_warm, plan_with, HorizonAnswer, NoPlan, Outcome, Status,
+};
+use crate::planner::search::{SearchFailure, Solve, WARM_START};
 use crate::planner::settings::PlanSettings;
 use crate::problem::{HoistClock, Limits, Problem, Target};
 use std::time::{Duration, Instant};
@@ -142,8 +145,41 @@ pub enum ReplanStatus {
     /// No new plan (the deadline passed, or no plan exists): the previous plan goes on.
     Kept {
         /// Why.
-        reason: String,
+        reason: KeptReason,
     },
+}
+
+/// Why a replan kept the plan it had.
+#[derive(Debug, Clone, PartialEq, thiserror::Error)]
+#[non_exhaustive]
+pub enum KeptReason {
+    /// The measured rope length is off the hoist moves' profile by more than
+    /// [`ROPE_TOLERANCE`]: the plan follows the profile.
+    #[error(
+        "the measured rope length {} m is off the hoist moves' {} m at t = {} s: the plan \
+         follows their profile",
+        approx(*measured), approx(*profile), approx(*time)
+    )]
+    RopeOffProfile {
+        /// The measured length (m).
+        measured: f64,
+        /// The profile's length then (m).
+        profile: f64,
+        /// The time on the hoist moves' clock (s).
+        time: f64,
+    },
+    /// Nothing arrives from the measured state within the replan's cap, even within the
+    /// limits the margin LP loosened.
+    #[error("{0}")]
+    NoPlan(Box<NoPlan>),
+    /// The search had no usable answer: the deadline passed
+    /// ([`crate::planner::search::FailureCause::TimeLimit`]) or the solvers failed.
+    #[error("{0}")]
+    SolverFailure(Box<SearchFailure>),
+    /// The problem from the measured state is refused (a measured value out of the range
+    /// rule, say); the refusal's message.
+    #[error("{0}")]
+    Refused(String),
 }
 
 /// One cycle's answer.
@@ -332,7 +368,7 @@ impl Replanner {
     /// The problem from the state `measured`, `elapsed` samples after the problem's start:
     /// with hoisting, on the hoist moves' clock from then on ([`HoistClock`]). Errors when
     /// the measured rope is off the moves' profile.
-    fn problem_at(&self, m: &Measured) -> Result<Problem, String> {
+    fn problem_at(&self, m: &Measured) -> Result<Problem, KeptReason> {
         let mut problem = self.problem.clone();
         let s = &mut problem.start;
         s.position = m.position;
@@ -356,13 +392,11 @@ impl Replanner {
                 .rope_length
                 .filter(|l| (l - length).abs() > ROPE_TOLERANCE * length)
             {
-                return Err(format!(
-                    "the measured rope length {} m is off the hoist moves' {} m at t = {} s: \
-                     the plan follows their profile",
-                    crate::numbers::approx(l),
-                    crate::numbers::approx(length),
-                    crate::numbers::approx(time)
-                ));
+                return Err(KeptReason::RopeOffProfile {
+                    measured: l,
+                    profile: length,
+                    time,
+                });
             }
             problem.crane.rope_length = length;
             problem.hoist_clock = Some(HoistClock { time, ..base });
@@ -446,8 +480,8 @@ impl Replanner {
             }
         }
         let status = match planned {
-            Ok(plan) => match plan.optimal() {
-                Some(optimal) => {
+            Ok(plan) => match &plan.outcome {
+                Outcome::Optimal(optimal) => {
                     self.followed = Some(Followed {
                         trajectory: optimal.trajectory.clone(),
                         inputs: optimal.inputs.clone(),
@@ -464,12 +498,15 @@ impl Replanner {
                         false => ReplanStatus::Relaxed { loosened },
                     }
                 }
-                None => ReplanStatus::Kept {
-                    reason: plan.message().unwrap_or_else(|| "no plan".to_string()),
+                Outcome::Infeasible(no_plan) => ReplanStatus::Kept {
+                    reason: KeptReason::NoPlan(Box::new(no_plan.clone())),
+                },
+                Outcome::SolverFailure(failure) => ReplanStatus::Kept {
+                    reason: KeptReason::SolverFailure(Box::new(failure.clone())),
                 },
             },
             Err(e) => ReplanStatus::Kept {
-                reason: e.to_string(),
+                reason: KeptReason::Refused(e.to_string()),
             },
         };
         let mut answer = self.answer(status, lp_solves, started);
@@ -660,10 +697,18 @@ mod tests {
             position: 0.5,
             ..Measured::default()
         });
-        assert!(
-            matches!(answer.status, ReplanStatus::Kept { .. }),
-            "{answer:?}"
-        );
+        match &answer.status {
+            ReplanStatus::Kept {
+                reason: KeptReason::SolverFailure(failure),
+            } => assert!(
+                matches!(
+                    failure.cause,
+                    crate::planner::search::FailureCause::TimeLimit(_)
+                ),
+                "{failure}"
+            ),
+            other => panic!("{other:?}"),
+        }
         assert_eq!(late.plan(), Some(&before));
         // The previous plan's second sample: one was handed out before.
         let sp = answer.setpoint.unwrap();

@@ -97,7 +97,7 @@ use crate::crane::trajectory::Trajectory;
 use crate::error::Error;
 use crate::numbers;
 use crate::planner::plan::{plan_with, Plan};
-use crate::planner::replan::{Measured, ReplanStatus, Replanner, Thresholds};
+use crate::planner::replan::{KeptReason, Measured, ReplanStatus, Replanner, Thresholds};
 use crate::planner::settings::PlanSettings;
 use crate::planner::verify::LIMIT_TOLERANCE;
 use crate::problem::{Limits, Problem, RopeProfile, SwingModel, Target};
@@ -358,7 +358,7 @@ struct ReplanLog {
     kept: usize,
     /// Replans skipped: the measured state was within the noise's thresholds of the plan.
     followed: usize,
-    first_kept: Option<String>,
+    first_kept: Option<KeptReason>,
 }
 
 /// The full state and input of the crane at one instant, as the run observes it.
