@@ -146,6 +146,23 @@ fn a_moving_start_near_the_horizon_cap_plans_within_the_bounds() {
 }
 
 #[test]
+fn a_moving_start_in_the_jerk_model_near_the_horizon_cap_plans_within_the_bounds() {
+    // The slowest case found at the cap: the moving start in the jerk model, N* = 48 744 of
+    // 50 000 at T = 0.000152 s, in 9 LPs (10.2-17.2 s before the search's steps were solved
+    // to a percent of their margin).
+    let text = std::fs::read_to_string(common::example_path("paper-moving-start"))
+        .unwrap()
+        .replace("sample_period = 0.02", "sample_period = 0.000152")
+        .replace("acceleration = 1.0 ", "jerk = 2.0\nacceleration = 1.0 ");
+    assert!(text.contains("jerk = 2.0"));
+    let (doc, code) = plan_bounded(&text);
+    assert_eq!(code, 0, "{doc}");
+    assert_eq!(doc["samples"], 48744, "{doc}");
+    assert_eq!(doc["infeasible_samples"], 48743, "{doc}");
+    assert_eq!(doc["certificate"]["farkas"]["proven"], true, "{doc}");
+}
+
+#[test]
 fn no_plan_at_the_horizon_cap_is_proven_within_the_bounds() {
     // 7.68 s does not fit in 7.6 s: the LP at the cap (47 500 samples) proves it.
     let text = problem(

@@ -29,9 +29,9 @@
 //!   `failure` (`samples`, `cause`).
 //!
 //! With `--method reference` the slack and the shortfall are the LP optima `−t*` and `t*`;
-//! the fast path solves the last probes for the sign only, so its slack is the returned
-//! plan's own and its shortfall a lower bound on `t*` (`sign_only: true`), proven by the same
-//! certificate.
+//! the fast path solves the last probes for the sign only (and, once a horizon is feasible,
+//! its other steps to a percent of their margin), so its slack is the returned plan's own and
+//! its shortfall a lower bound on `t*` (`sign_only: true`), proven by the same certificate.
 
 use crate::analysis::requirement::RequirementCheck;
 use crate::analysis::sensitivity::Sensitivity;

@@ -348,4 +348,11 @@ pub trait LpBackend: Sync {
     fn solve_for_sign(&self, lp: &FeasibilityLp, context: &SolveContext) -> LpAnswer {
         self.solve(lp, context)
     }
+    /// Like [`LpBackend::solve`], but `t*` is needed only to about a percent of itself (a
+    /// search step interpolating margins): the margin is then the one `z` attains when
+    /// `≤ 0`, or the bound the dual multipliers give when `> 0` (a lower bound within that
+    /// accuracy). The default solves to optimality.
+    fn solve_roughly(&self, lp: &FeasibilityLp, context: &SolveContext) -> LpAnswer {
+        self.solve(lp, context)
+    }
 }

@@ -285,6 +285,9 @@ fn search(
             Next::Secant(s) if s.may_decide_sign_only(adjacent) && (near || adjacent) => {
                 Precision::Sign
             }
+            // Once a horizon is feasible the interpolation needs the margins to a percent
+            // (before, the plateau test compares two to 0.2 %).
+            Next::Secant(_) if bracket.hi.is_some() => Precision::Rough,
             _ => Precision::Margin,
         };
         // A sharp guess with room below it: N* and N* − 1 at once, on two threads.

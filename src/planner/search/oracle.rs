@@ -29,6 +29,17 @@ pub enum Precision {
     /// Its sign, with the evidence ([`LpBackend::solve_for_sign`]): the margin reported is
     /// then the slack of the plan returned, or a lower bound on the shortfall.
     Sign,
+    /// `t*` to about a percent, with the evidence ([`LpBackend::solve_roughly`]): the
+    /// margin reported is the slack of the plan returned, or a lower bound on the shortfall
+    /// within that accuracy.
+    Rough,
+}
+
+impl Precision {
+    /// Whether an infeasible answer's margin is a lower bound on the shortfall, not `t*`.
+    pub fn bounds_shortfall(self) -> bool {
+        self != Precision::Margin
+    }
 }
 
 /// A checked answer.
@@ -54,7 +65,8 @@ pub struct Infeasibility {
     pub limit_shortfall: Option<f64>,
     /// The independent check of the Farkas certificate.
     pub farkas: InfeasibilityCheck,
-    /// Solved for the sign only: `limit_shortfall` is a lower bound.
+    /// Solved for the sign only, or to about a percent of the margin (a search step once a
+    /// horizon is feasible): `limit_shortfall` is a lower bound.
     pub sign_only: bool,
     /// The certificate's multipliers by limit: which limits set the time
     /// ([`crate::planner::lp::binding`]); `None` when the dynamics alone are the reason.
@@ -188,6 +200,7 @@ impl<'a> HorizonOracle<'a> {
             let answer = match precision {
                 Precision::Margin => backend.solve(&lp.lp, &context),
                 Precision::Sign => backend.solve_for_sign(&lp.lp, &context),
+                Precision::Rough => backend.solve_roughly(&lp.lp, &context),
             };
             let margin = match &answer {
                 LpAnswer::Margin { margin, .. } => Some(*margin),
@@ -423,7 +436,7 @@ impl<'a> HorizonOracle<'a> {
     /// Checks `answer` for `lp`: a plan is landed exactly on the target
     /// ([`crate::planner::lp::landing`]) and re-simulated, a certificate checked.
     fn check(&self, lp: &HorizonLp, answer: LpAnswer, precision: Precision) -> Checked {
-        let sign_only = precision == Precision::Sign;
+        let sign_only = precision.bounds_shortfall();
         match answer {
             LpAnswer::Margin { margin, z, .. } if margin <= 0.0 => {
                 match self.land_and_verify(lp, lp.inputs(&z)) {

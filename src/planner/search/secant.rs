@@ -13,7 +13,10 @@
 //!   (regula falsi), else through the last two probes;
 //! * round the root up (the first `N` predicted feasible); the search then probes `N* − 1`;
 //! * a guess interpolated near a probe ([`NEAR`]) is most likely `N*` or `N* − 1`: the search
-//!   solves it for the sign of its margin only, together with its neighbour below.
+//!   solves it for the sign of its margin only, together with its neighbour below;
+//! * once a horizon is feasible, the other steps are solved to a percent of their margin
+//!   ([`Precision::Rough`]: the interpolation needs no more); before, the plateau test
+//!   ([`FLAT_SHORTFALL`]) compares two margins to 0.2 %, and they are solved to 0.1 %.
 //!
 //! It is a guess, never trusted: the bracket keeps only what probes showed, candidates are
 //! clamped inside it (and in the jerk model, until one is feasible, to [`MAX_GROWTH`] times

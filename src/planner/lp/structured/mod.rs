@@ -24,6 +24,8 @@
 //!
 //! [`LpBackend::solve`] stops when the residuals are below `TOLERANCE` (1e-8) and the duality
 //! gap `(C t − dual objective) / C` is below `TOLERANCE` or [`MARGIN_ACCURACY`]` |t|`.
+//! [`LpBackend::solve_roughly`] stops the same way at a gap of [`ROUGH_ACCURACY`]` |t|`, and
+//! answers a positive margin by its dual bound.
 //! [`LpBackend::solve_for_sign`] stops as soon as the sign of `t*` is decided: at a primal
 //! feasible iterate with `t < 0` (answering that `t`, the margin of the point returned) or at
 //! dual feasible multipliers with a positive dual objective (answering that lower bound).
@@ -61,6 +63,12 @@ pub(crate) const TOLERANCE: f64 = 1e-8;
 /// of itself, which decides its sign (`[t − gap, t]` excludes 0). Far from the boundary this
 /// saves iterations; near it, where `|t*|` is small, `TOLERANCE` (1e-8) is what stops it.
 pub const MARGIN_ACCURACY: f64 = 1e-3;
+/// The margin's relative accuracy of [`LpBackend::solve_roughly`]: a search step that
+/// interpolates margins misses by a fraction of the step for a percent of the margin, and
+/// far from `t* = 0` the last digits cost a third of the iterations (a moving start in the
+/// jerk model at 45 453 samples, `t* = 0.14`: 17 iterations to this accuracy, 23 to
+/// [`MARGIN_ACCURACY`]).
+pub const ROUGH_ACCURACY: f64 = 1e-2;
 /// When the Newton step breaks down numerically (weights `σ` spanning over 20 orders of
 /// magnitude near the optimum), the iterate is the answer if its error is at most this. It
 /// is trusted no more than any answer: its plan is landed and re-simulated, its certificate
@@ -96,6 +104,10 @@ impl LpBackend for StructuredBackend {
     fn solve_for_sign(&self, lp: &FeasibilityLp, context: &SolveContext) -> LpAnswer {
         solve(lp, Goal::Sign, context)
     }
+
+    fn solve_roughly(&self, lp: &FeasibilityLp, context: &SolveContext) -> LpAnswer {
+        solve(lp, Goal::Rough, context)
+    }
 }
 
 /// The last iterate of a margin solve whose evidence decided the sign of `t*` (a primal
@@ -122,6 +134,18 @@ enum Goal {
     /// As soon as the sign of `t*` is decided by a primal point with `t < 0` or dual
     /// multipliers with a positive objective.
     Sign,
+    /// At `t*` to [`ROUGH_ACCURACY`]; a positive one answered by its dual bound.
+    Rough,
+}
+
+impl Goal {
+    /// The duality gap allowed, relative to `|t|`.
+    fn accuracy(self) -> f64 {
+        match self {
+            Goal::Rough => ROUGH_ACCURACY,
+            Goal::Margin | Goal::Sign => MARGIN_ACCURACY,
+        }
+    }
 }
 
 fn solve(lp: &FeasibilityLp, goal: Goal, context: &SolveContext) -> LpAnswer {
@@ -271,9 +295,12 @@ where
             if context.expired() {
                 return LpAnswer::Failed(LpFailure::Deadline);
             }
-            let (error, decided) = self.error();
+            let (error, decided) = self.error(goal.accuracy());
             if error <= TOLERANCE {
-                return self.answer(self.t);
+                return match (goal, decided) {
+                    (Goal::Rough, Some(lower)) if self.t > 0.0 => self.answer(lower),
+                    _ => self.answer(self.t),
+                };
             }
             best = best.min(error);
             if error > BREAKDOWN_GROWTH * best {
@@ -281,7 +308,7 @@ where
             }
             match (goal, decided) {
                 (Goal::Sign, Some(margin)) => return self.answer(margin),
-                (Goal::Margin, Some(margin)) => self.keep(margin),
+                (Goal::Margin | Goal::Rough, Some(margin)) => self.keep(margin),
                 _ => {}
             }
             for r in 0..rows {
@@ -459,12 +486,12 @@ where
     }
 
     /// The largest of the primal residual, the dual residual (relative to the largest
-    /// multiplier) and the duality gap scaled so that the gap allowed maps to
-    /// [`TOLERANCE`], for the stopping tests.
+    /// multiplier) and the duality gap scaled so that the gap allowed (`accuracy |t|`, or
+    /// [`TOLERANCE`] when more) maps to [`TOLERANCE`], for the stopping tests.
     ///
     /// Also the margin's sign when it is decided: `t` once `t < 0` at a primal feasible
     /// point, or the dual bound once it is positive at dual feasible multipliers.
-    fn error(&self) -> (f64, Option<f64>) {
+    fn error(&self, accuracy: f64) -> (f64, Option<f64>) {
         let dynamics = self.r_e.iter().map(|r| r.amax()).fold(0.0, f64::max);
         let rows = self.r_i.iter().map(|r| r.abs()).fold(0.0, f64::max);
         let primal = dynamics.max(rows);
@@ -486,7 +513,7 @@ where
                 .map(|(b, l)| b * l)
                 .sum::<f64>();
         let gap = (self.scale * self.t - dual_objective).abs() / self.scale;
-        let allowed_gap = (TOLERANCE * self.t.abs().max(1.0)).max(MARGIN_ACCURACY * self.t.abs());
+        let allowed_gap = (TOLERANCE * self.t.abs().max(1.0)).max(accuracy * self.t.abs());
         let lower = dual_objective / self.scale;
         // The sign may also be claimed on looser evidence that the planner makes exact: a
         // plan whose limits hold and whose dynamics miss by at most CLAIM_TOLERANCE (it is
@@ -766,6 +793,67 @@ mod tests {
                 );
             }
         }
+    }
+
+    /// Counts the interior-point iterations it hears of.
+    #[derive(Default)]
+    struct Iterations(std::sync::atomic::AtomicUsize);
+
+    impl crate::planner::settings::Observer for Iterations {
+        fn notify(&self, event: &Event) {
+            if matches!(event, Event::Iteration { .. }) {
+                self.0.fetch_add(1, std::sync::atomic::Ordering::Relaxed);
+            }
+        }
+    }
+
+    #[test]
+    fn a_rough_solve_bounds_a_shortfall_from_below_to_a_percent_in_fewer_iterations() {
+        let p = paper_simulation();
+        let c = ContinuousModel::crane(p.model_kind(), p.crane.rope_length, p.crane.gravity);
+        let model = zero_order_hold(&c, p.planner.sample_period);
+        // N* = 384 at T = 0.02 s: 330 samples are short by about a tenth.
+        let lp = HorizonLp::build(&p, &model, 330);
+        let solve = |goal: Goal| {
+            let counted = Iterations::default();
+            let context = SolveContext {
+                observer: Some(&counted),
+                deadline: None,
+            };
+            let answer = solve(&lp.lp, goal, &context);
+            (answer, counted.0.into_inner())
+        };
+        let (LpAnswer::Margin { margin: exact, .. }, exact_iterations) = solve(Goal::Margin) else {
+            panic!("no margin");
+        };
+        let (LpAnswer::Margin { margin, dual, .. }, iterations) = solve(Goal::Rough) else {
+            panic!("no rough margin");
+        };
+        let reference = match ClarabelBackend::default().solve(&lp.lp, &SolveContext::default()) {
+            LpAnswer::Margin { margin, .. } => margin,
+            other => panic!("{other:?}"),
+        };
+        assert!(reference > 0.05, "{reference}");
+        assert!((exact - reference).abs() <= MARGIN_ACCURACY * reference);
+        // A lower bound, within the accuracy, proven by its own multipliers.
+        assert!(
+            margin <= reference * (1.0 + 1e-9),
+            "{margin} vs {reference}"
+        );
+        assert!(
+            margin >= reference * (1.0 - ROUGH_ACCURACY),
+            "{margin} vs {reference}"
+        );
+        let check = crate::planner::lp::certificate::check(
+            &lp.lp,
+            &lp.variable_bounds,
+            &lp.rebuild_certificate(&dual),
+        );
+        assert!(check.proven, "{check:?}");
+        assert!(
+            iterations < exact_iterations,
+            "{iterations} rough against {exact_iterations}"
+        );
     }
 
     #[test]
