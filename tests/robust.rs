@@ -191,7 +191,9 @@ fn the_nominal_plan_leaves_more_than_the_swing_limit_on_a_rope_20_percent_shorte
     assert!((ends[0] - 0.115).abs() < 5e-4, "{ends:?}");
     assert!((ends[1] - 0.043).abs() < 5e-4, "{ends:?}");
     // And the proof refuses it: the check finds a length breaking the residual limit.
-    let check = interval::check(&example("robust-rope"), inputs);
+    let problem = example("robust-rope");
+    let range = problem.robust.as_ref().unwrap();
+    let check = interval::check(&problem, range, inputs);
     assert!(!check.proven);
     assert!(check.grid_max.1 > 0.1, "{check:?}");
     assert!(check.worst_length.is_some());

@@ -9,7 +9,7 @@
 //! save ([`super::sensitivity`]).
 //!
 //! With `[robust]` the LP at `N_r` is the relaxation on the plan's model lengths
-//! ([`crate::planner::robust::relaxation`]): its infeasibility proves that no plan holding the
+//! (`planner::robust::relaxation`): its infeasibility proves that no plan holding the
 //! range arrives in `N_r`, and its shortfall is how much every limit must loosen at least
 //! (`lower_bound`). When the relaxation is feasible nothing is proven either way.
 
@@ -139,8 +139,9 @@ pub fn check(
             (Some(_), Some(report)) => {
                 decide_relaxed_horizon(problem, settings, &report.model_lengths, samples)?
             }
-            (Some(_), None) => {
-                decide_relaxed_horizon(problem, settings, &first_lengths(problem), samples)?
+            (Some(range), None) => {
+                let lengths = first_lengths(problem, range);
+                decide_relaxed_horizon(problem, settings, &lengths, samples)?
             }
             (None, _) => decide_horizon(problem, settings, samples)?,
         };

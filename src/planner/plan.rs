@@ -321,7 +321,7 @@ pub fn decide_horizon(
 }
 
 /// [`decide_horizon`] for the relaxation of a robust `problem` on the model `lengths` (the
-/// nominal first, [`crate::planner::robust::relaxation`]): infeasible there, no plan that
+/// nominal first, `planner::robust::relaxation`): infeasible there, no plan that
 /// holds the range arrives in `samples`, and every limit must loosen at least its shortfall.
 pub fn decide_relaxed_horizon(
     problem: &Problem,
@@ -331,15 +331,15 @@ pub fn decide_relaxed_horizon(
 ) -> Result<Result<HorizonAnswer, SearchFailure>, Error> {
     problem.validate()?;
     settings.validate()?;
-    if samples == 0 || problem.robust.is_none() {
+    let (Some(range), true) = (&problem.robust, samples > 0) else {
         return Err(Error::invalid_option(
             "samples",
             samples,
             "a relaxation's horizon is decided for at least one sample, on a problem with \
              [robust]",
         ));
-    }
-    let relaxed = crate::planner::robust::relaxation(problem, lengths);
+    };
+    let relaxed = crate::planner::robust::relaxation(problem, range, lengths);
     Ok(probe_horizon(&relaxed, settings, samples))
 }
 
@@ -392,8 +392,8 @@ fn plan_on(
         ));
     };
     let work = Work::new(settings);
-    let (searched, robust) = match problem.robust {
-        Some(_) => robust::search(problem, backends, &work, strategy),
+    let (searched, robust) = match &problem.robust {
+        Some(range) => robust::search(problem, range, backends, &work, strategy),
         None => {
             let oracle = HorizonOracle::new(problem, backends, &work);
             let oracle = match warm {

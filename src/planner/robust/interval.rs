@@ -34,7 +34,7 @@
 //! `B` bounds `|∂θ/∂w|` at every `t ≤ t_N`, not only at the samples, so the largest over
 //! `t` changes with `w` no faster than `B` either, and the same cones prove it.
 
-use crate::problem::{Problem, TwoAxisProblem};
+use crate::problem::{Problem, Robust, TwoAxisProblem};
 
 /// Intervals of the first grid, uniform in `w`.
 pub const FIRST_INTERVALS: usize = 128;
@@ -198,16 +198,13 @@ pub fn peak_within((e0, rate0): (f64, f64), (a, j): (f64, f64), w: f64, g: f64, 
     largest
 }
 
-/// Checks `inputs` on every rope length of `problem.robust`'s range against
-/// `limits.swing_angle` and `robust.residual_swing` (module docs).
-///
-/// # Panics
-/// Without `[robust]`.
-pub fn check(problem: &Problem, inputs: &[f64]) -> IntervalCheck {
+/// Checks `inputs` on every rope length of `range` (`problem`'s `[robust]`) against
+/// `limits.swing_angle` and `range.residual_swing` (module docs).
+pub fn check(problem: &Problem, range: &Robust, inputs: &[f64]) -> IntervalCheck {
     let drive = Drive::of(problem, inputs);
-    let (w_lo, w_hi) = frequencies(problem);
+    let (w_lo, w_hi) = frequencies(problem, range);
     let slope = drive.slope_bound(w_lo, w_hi);
-    check_response(problem, inputs.len(), slope, |w| drive.response(w))
+    check_response(problem, range, inputs.len(), slope, |w| drive.response(w))
 }
 
 /// [`check`] for the two axes of `problem` (with `[robust]`, one rope for both) driven by
@@ -216,18 +213,15 @@ pub fn check(problem: &Problem, inputs: &[f64]) -> IntervalCheck {
 /// oscillates with its own amplitude and phase, at one frequency). Both change with `w` no
 /// faster than `√(B_x² + B_y²)` (the norm's change is at most the change's norm), so the
 /// same cones prove them. At the samples only (not between them).
-///
-/// # Panics
-/// Without `[robust]`.
-pub fn check_total(problem: &TwoAxisProblem, inputs: [&[f64]; 2]) -> IntervalCheck {
+pub fn check_total(problem: &TwoAxisProblem, range: &Robust, inputs: [&[f64]; 2]) -> IntervalCheck {
     let drives = [0, 1].map(|a| Drive::of(&problem.axes[a], inputs[a]));
     let x = &problem.axes[0];
-    let (w_lo, w_hi) = frequencies(x);
+    let (w_lo, w_hi) = frequencies(x, range);
     let slope = drives[0]
         .slope_bound(w_lo, w_hi)
         .hypot(drives[1].slope_bound(w_lo, w_hi));
     let steps = inputs[0].len().max(inputs[1].len());
-    check_response(x, 2 * steps, slope, |w| {
+    check_response(x, range, 2 * steps, slope, |w| {
         let mut swing = 0.0f64;
         // Both drives have the same samples (one horizon), the start at least.
         let mut last = [(0.0, 0.0); 2];
@@ -241,8 +235,7 @@ pub fn check_total(problem: &TwoAxisProblem, inputs: [&[f64]; 2]) -> IntervalChe
 }
 
 /// The range's pendulum frequencies `(w_lo, w_hi)` (rad/s).
-fn frequencies(problem: &Problem) -> (f64, f64) {
-    let robust = problem.robust.as_ref().expect("a robust problem");
+fn frequencies(problem: &Problem, robust: &Robust) -> (f64, f64) {
     let g = problem.crane.gravity;
     (
         (g / robust.rope_length_max).sqrt(),
@@ -255,14 +248,14 @@ fn frequencies(problem: &Problem) -> (f64, f64) {
 /// one evaluation takes, sets the budget ([`MAX_STEPS`]).
 fn check_response(
     problem: &Problem,
+    robust: &Robust,
     steps: usize,
     slope: f64,
     response: impl Fn(f64) -> (f64, f64),
 ) -> IntervalCheck {
-    let robust = problem.robust.as_ref().expect("a robust problem");
     let g = problem.crane.gravity;
     let (swing_limit, residual_limit) = (problem.limits.swing_angle, robust.residual_swing);
-    let (w_lo, w_hi) = frequencies(problem);
+    let (w_lo, w_hi) = frequencies(problem, robust);
     let budget = (MAX_STEPS / steps.max(1)).max(4 * FIRST_INTERVALS);
     let mut out = IntervalCheck {
         proven: true,
@@ -372,15 +365,16 @@ mod tests {
         // A move on x alone, y at rest: the total swing and residual are x's, and so is the
         // proof's every bound.
         let mut x = problem();
-        x.robust = Some(crate::problem::Robust::new(1.0, 1.4, 0.01));
+        let range = Robust::new(1.0, 1.4, 0.01);
+        x.robust = Some(range.clone());
         let inputs: Vec<f64> = (0..40).map(|k| if k < 20 { 0.5 } else { -0.5 }).collect();
         let still = vec![0.0; inputs.len()];
         let two = TwoAxisProblem::new(x.clone(), x.clone());
-        let alone = check(&x, &inputs);
-        let total = check_total(&two, [&inputs, &still]);
+        let alone = check(&x, &range, &inputs);
+        let total = check_total(&two, &range, [&inputs, &still]);
         assert_eq!(total, alone);
         // The same move on both axes: every angle `√2` times one axis's.
-        let both = check_total(&two, [&inputs, &inputs]);
+        let both = check_total(&two, &range, [&inputs, &inputs]);
         let ratio = both.grid_max.0 / alone.grid_max.0;
         assert!((ratio - 2f64.sqrt()).abs() < 1e-12, "{ratio}");
     }

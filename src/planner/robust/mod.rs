@@ -28,7 +28,7 @@ use crate::planner::lp::LpBackend;
 use crate::planner::search::{
     minimum_horizon, FailureCause, HorizonOracle, SearchFailure, SearchOutcome, Strategy, Work,
 };
-use crate::problem::Problem;
+use crate::problem::{Problem, Robust};
 use interval::IntervalCheck;
 use serde::Serialize;
 
@@ -111,28 +111,27 @@ impl RobustReport {
 /// The robust search's answer: the plan's search outcome and, with a plan, its report.
 pub(crate) fn search(
     problem: &Problem,
+    range: &Robust,
     backends: &[&dyn LpBackend],
     work: &Work,
     strategy: Strategy,
 ) -> (SearchOutcome, Option<RobustReport>) {
-    let mut lengths = first_lengths(problem);
+    let mut lengths = first_lengths(problem, range);
     loop {
-        let planned = with_lengths(problem, &lengths, true);
+        let planned = with_lengths(problem, range, &lengths, true);
         let oracle = HorizonOracle::new(&planned, backends, work);
         let (certificate, plan) = match minimum_horizon(&planned, &oracle, strategy) {
             SearchOutcome::Found { certificate, plan } => (certificate, plan),
             other => return (other, None),
         };
-        let check = interval::check(problem, &plan.inputs);
+        let check = interval::check(problem, range, &plan.inputs);
         if check.proven {
             let report = report(
-                problem,
+                (problem, range),
                 backends,
                 work,
                 strategy,
-                &lengths,
-                &plan.inputs,
-                &check,
+                (&lengths, &plan.inputs, &check),
             );
             return (SearchOutcome::Found { certificate, plan }, Some(report));
         }
@@ -181,19 +180,19 @@ pub(crate) fn holds(lengths: &[f64], l: f64) -> bool {
     lengths.iter().any(|m| (m - l).abs() <= 1e-9 * l)
 }
 
-/// The relaxation of `problem`'s range on the model lengths `lengths` (the nominal first):
-/// the limits themselves at those lengths, the residual polygon around its circle and the
-/// limits at the samples only (module docs). A horizon it cannot do, no plan holding the
+/// The relaxation of `problem`'s range `range` on the model lengths `lengths` (the nominal
+/// first): the limits themselves at those lengths, the residual polygon around its circle and
+/// the limits at the samples only (module docs). A horizon it cannot do, no plan holding the
 /// range can.
-pub fn relaxation(problem: &Problem, lengths: &[f64]) -> Problem {
-    with_lengths(problem, lengths, false)
+pub(crate) fn relaxation(problem: &Problem, range: &Robust, lengths: &[f64]) -> Problem {
+    with_lengths(problem, range, lengths, false)
 }
 
-/// The lengths the exchange method starts from: the nominal and the range's ends.
-pub fn first_lengths(problem: &Problem) -> Vec<f64> {
-    let robust = problem.robust.as_ref().expect("a robust problem");
+/// The lengths the exchange method starts from: the nominal and the ends of `range`
+/// (`problem`'s `[robust]`).
+pub(crate) fn first_lengths(problem: &Problem, range: &Robust) -> Vec<f64> {
     let mut lengths = problem.model_lengths();
-    for end in [robust.rope_length_min, robust.rope_length_max] {
+    for end in [range.rope_length_min, range.rope_length_max] {
         if !holds(&lengths, end) {
             lengths.push(end);
         }
@@ -201,12 +200,17 @@ pub fn first_lengths(problem: &Problem) -> Vec<f64> {
     lengths
 }
 
-/// `problem` with the LP's model lengths `lengths` (the nominal first); `margin`: the
-/// planning LP's limits ([`MODEL_MARGIN`] below, the polygon inside the residual circle),
-/// otherwise the relaxation's (the limits, the polygon around the circle).
-pub(crate) fn with_lengths(problem: &Problem, lengths: &[f64], margin: bool) -> Problem {
+/// `problem` with the range `range` and the LP's model lengths `lengths` (the nominal
+/// first); `margin`: the planning LP's limits ([`MODEL_MARGIN`] below, the polygon inside the
+/// residual circle), otherwise the relaxation's (the limits, the polygon around the circle).
+pub(crate) fn with_lengths(
+    problem: &Problem,
+    range: &Robust,
+    lengths: &[f64],
+    margin: bool,
+) -> Problem {
     let mut p = problem.clone();
-    let robust = p.robust.as_mut().expect("a robust problem");
+    let robust = p.robust.insert(range.clone());
     robust.model_lengths = lengths[1..].to_vec();
     if margin {
         let inside = (std::f64::consts::PI / RESIDUAL_SIDES as f64).cos();
@@ -220,17 +224,16 @@ pub(crate) fn with_lengths(problem: &Problem, lengths: &[f64], margin: bool) -> 
     p
 }
 
+/// The report of a plan of `inputs` proven over `robust` (`check`) with the model lengths
+/// `lengths`: its proof's bounds, the relaxation's lower bound and both plans' residuals.
 fn report(
-    problem: &Problem,
+    (problem, robust): (&Problem, &Robust),
     backends: &[&dyn LpBackend],
     work: &Work,
     strategy: Strategy,
-    lengths: &[f64],
-    inputs: &[f64],
-    check: &IntervalCheck,
+    (lengths, inputs, check): (&[f64], &[f64], &IntervalCheck),
 ) -> RobustReport {
-    let robust = problem.robust.as_ref().expect("a robust problem");
-    let relaxed = with_lengths(problem, lengths, false);
+    let relaxed = with_lengths(problem, robust, lengths, false);
     let oracle = HorizonOracle::new(&relaxed, backends, work);
     let (lower_bound_samples, lower_bound_proven) =
         match minimum_horizon(&relaxed, &oracle, strategy) {

@@ -67,7 +67,7 @@ use crate::planner::search::{
 };
 use crate::planner::settings::{Method, PlanSettings};
 use crate::planner::verify::{verify, Verification, VerifiedPlan};
-use crate::problem::{PathShape, SwingLimit, TwoAxisProblem};
+use crate::problem::{PathShape, Robust, SwingLimit, TwoAxisProblem};
 use crate::ModelKind;
 use joint::{Coupled, JointOracle, JointPlan, JointProbe};
 use std::time::Duration;
@@ -417,8 +417,8 @@ fn plan_jointly(
         let (found, line) = straight(problem, settings)?;
         line_solves = line.stats.lp_solves;
         Ok(found)
-    } else if problem.axes[0].robust.is_some() {
-        robust_total(problem, &optimal, work)
+    } else if let Some(range) = &problem.axes[0].robust {
+        robust_total(problem, range, &optimal, work)
     } else {
         total_swing(problem, lower, work, axis_certificate)
     };
@@ -494,8 +494,8 @@ fn per_axis(
                 verification: own.verification,
             };
             (plan, own.robust.clone())
-        } else if problem.axes[a].robust.is_some() {
-            let (plan, report) = robust_axis(&problem.axes[a], own, samples)?;
+        } else if let Some(range) = &problem.axes[a].robust {
+            let (plan, report) = robust_axis(&problem.axes[a], range, own, samples)?;
             (plan, Some(report))
         } else if own.certificate.samples == 0 {
             // At rest at its target: it stays, with no input.
@@ -530,12 +530,13 @@ fn per_axis(
 /// with its report's proven bounds from that proof.
 fn robust_axis(
     axis: &crate::Problem,
+    range: &Robust,
     own: &crate::Optimal,
     samples: usize,
 ) -> Result<(VerifiedPlan, RobustReport), SearchFailure> {
     let mut inputs = own.inputs.clone();
     inputs.resize(samples, 0.0);
-    let check = interval::check(axis, &inputs);
+    let check = interval::check(axis, range, &inputs);
     let report = own.robust.as_ref().ok_or_else(|| unanswered(samples))?;
     if !check.proven {
         return Err(unproven(samples, report.model_lengths.len(), &check));
@@ -678,11 +679,11 @@ fn total_swing(
 /// added, at the last plan's horizon (more lengths only constrain more).
 fn robust_total(
     problem: &TwoAxisProblem,
+    range: &Robust,
     optimal: &[&crate::Optimal; 2],
     work: &Work,
 ) -> Result<Found, SearchFailure> {
     let x = &problem.axes[0];
-    let range = x.robust.as_ref().expect("a robust problem");
     let residual = range.residual_swing * (1.0 - robust::MODEL_MARGIN);
     let backends = cone_backends();
     let bounds = (0..2).filter_map(|a| {
@@ -691,13 +692,13 @@ fn robust_total(
     });
     let lower = bounds.max();
     let mut from = lower.map_or(1, |(n, _)| n);
-    let mut lengths = robust::first_lengths(x);
+    let mut lengths = robust::first_lengths(x, range);
     // The joint program's evidence at `from − 1`, once a search has found it.
     let mut below: Option<Infeasibility> = None;
     loop {
         let mut planned = problem.clone();
         for axis in &mut planned.axes {
-            *axis = robust::with_lengths(axis, &lengths, true);
+            *axis = robust::with_lengths(axis, range, &lengths, true);
         }
         let oracle = JointOracle::new(&planned, &backends, work).with_total_residual(residual);
         let (samples, plan) = match least_feasible(&oracle, from, x.max_samples(), strategy(work))?
@@ -716,7 +717,7 @@ fn robust_total(
         };
         let JointPlan { plans, coupled, .. } = *plan;
         let inputs = [&plans[0].inputs[..], &plans[1].inputs[..]];
-        let check = interval::check_total(problem, inputs);
+        let check = interval::check_total(problem, range, inputs);
         if check.proven {
             let certificate = match (below, lower) {
                 (Some(infeasibility), _) => JointCertificate {
@@ -733,7 +734,7 @@ fn robust_total(
             };
             let reports = [0, 1].map(|a| {
                 let axis = &problem.axes[a];
-                let own = interval::check(axis, inputs[a]);
+                let own = interval::check(axis, range, inputs[a]);
                 optimal[a].robust.clone().map(|r| {
                     let mut r = r.proven_by(&own);
                     r.model_lengths = lengths.clone();
