@@ -125,12 +125,8 @@ pub fn compare(problem: &Problem, settings: &PlanSettings) -> Result<Comparison,
         notes: Vec::new(),
     };
     let mttp = plan_with(problem, settings)?;
-    let mttp_motion = match mttp.optimal() {
-        Some(optimal) => Ok(Motion::from_trajectory(&optimal.trajectory)),
-        None => Err(Unavailable::NoPlan(
-            mttp.message().unwrap_or_else(|| "no plan".into()),
-        )),
-    };
+    let mttp_motion =
+        Unavailable::optimal(&mttp).map(|optimal| Motion::from_trajectory(&optimal.trajectory));
     // The baselines plan and shape for the nominal rope; the robust plan is `mttp`.
     let nominal = {
         let mut p = problem.clone();
@@ -233,13 +229,8 @@ pub fn compare(problem: &Problem, settings: &PlanSettings) -> Result<Comparison,
 
 /// The minimum-time plan of `problem` as a motion.
 fn planned_motion(problem: &Problem, settings: &PlanSettings) -> Result<Motion, Unavailable> {
-    let plan = plan_with(problem, settings).map_err(|e| Unavailable::NoPlan(e.to_string()))?;
-    match plan.optimal() {
-        Some(optimal) => Ok(Motion::from_trajectory(&optimal.trajectory)),
-        None => Err(Unavailable::NoPlan(
-            plan.message().unwrap_or_else(|| "no plan".into()),
-        )),
-    }
+    let plan = plan_with(problem, settings).map_err(Unavailable::refused)?;
+    Unavailable::optimal(&plan).map(|optimal| Motion::from_trajectory(&optimal.trajectory))
 }
 
 /// The minimum-time plan for the single pendulum of the whole length `l1 + l2` (the hook
@@ -277,12 +268,8 @@ fn sequential_motion(problem: &Problem, settings: &PlanSettings) -> MethodMotion
     let mut travel = problem.clone();
     travel.hoist.clear();
     travel.crane.rope_length = length;
-    let plan = plan_with(&travel, settings).map_err(|e| Unavailable::NoPlan(e.to_string()))?;
-    let Some(optimal) = plan.optimal() else {
-        return Err(Unavailable::NoPlan(
-            plan.message().unwrap_or_else(|| "no plan".into()),
-        ));
-    };
+    let plan = plan_with(&travel, settings).map_err(Unavailable::refused)?;
+    let optimal = Unavailable::optimal(&plan)?;
     let travel = Motion::from_trajectory(&optimal.trajectory);
     let before: Vec<HoistMove> = problem.hoist[..lifts]
         .iter()

@@ -38,12 +38,8 @@ pub fn bang_bang_motion(problem: &Problem, settings: &PlanSettings) -> Result<Mo
     for _ in 0..4 {
         relaxed.limits.velocity = velocity;
         relaxed.limits.swing_angle = swing;
-        let result =
-            plan_with(&relaxed, settings).map_err(|e| Unavailable::NoPlan(e.to_string()))?;
-        let Some(optimal) = result.optimal() else {
-            let why = result.message().unwrap_or_else(|| "no plan".into());
-            return Err(Unavailable::NoPlan(why));
-        };
+        let result = plan_with(&relaxed, settings).map_err(Unavailable::refused)?;
+        let optimal = Unavailable::optimal(&result)?;
         let ver = &optimal.verification;
         let binds = |value: f64, limit: f64| value > 0.99 * limit;
         if !binds(ver.max_velocity, velocity) && !binds(ver.max_swing, swing) {
