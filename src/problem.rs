@@ -685,11 +685,12 @@ impl Problem {
             let on_it = self.rope_profile().initial_length();
             let (time, length) = (clock.time, self.crane.rope_length);
             if !(time.is_finite() && time >= 0.0) || (on_it - length).abs() > 1e-9 * length {
-                return Err(Error::invalid(
+                return Err(Error::invalid_option(
                     "Problem::hoist_clock",
                     format!("{} s", approx(time)),
                     format!(
-                        "must be a time >= 0 at which the hoist moves' rope is                          crane.rope_length = {} m (it is {} m)",
+                        "must be a time >= 0 at which the hoist moves' rope is \
+                         crane.rope_length = {} m (it is {} m)",
                         approx(length),
                         approx(on_it)
                     ),

@@ -33,7 +33,7 @@ pub struct Item {
 /// The problems of `source`: a folder of `*.toml` files or a JSON-lines file (module docs).
 /// Fails only when `source` itself cannot be read.
 pub fn read(source: &Path) -> Result<Vec<Item>, Error> {
-    let unreadable = |rule: String| Error::invalid("batch source", source.display(), rule);
+    let unreadable = |rule: String| Error::invalid_option("batch SOURCE", source.display(), rule);
     let meta = std::fs::metadata(source).map_err(|e| unreadable(format!("cannot be read: {e}")))?;
     if meta.is_dir() {
         let entries =

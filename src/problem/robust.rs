@@ -89,8 +89,8 @@ impl Robust {
             .iter()
             .find(|l| !(self.rope_length_min..=self.rope_length_max).contains(*l))
         {
-            Some(l) => Err(Error::invalid(
-                "robust.model_lengths",
+            Some(l) => Err(Error::invalid_option(
+                "Robust::model_lengths",
                 approx(*l),
                 format!(
                     "must lie in [robust.rope_length_min, robust.rope_length_max] = [{}, {}] m",
