@@ -41,6 +41,7 @@ pub const DEFAULT_CORRELATION_TIME: f64 = 1.0;
 
 /// Where a number must lie, beyond being finite and at most [`MAX_MAGNITUDE`] in magnitude.
 #[derive(Debug, Clone, Copy, PartialEq, Eq)]
+#[non_exhaustive]
 pub enum Range {
     /// Any sign.
     Any,
@@ -54,6 +55,7 @@ pub enum Range {
 
 /// The kind of value a key takes.
 #[derive(Debug, Clone, Copy, PartialEq)]
+#[non_exhaustive]
 pub enum Kind {
     /// A number in `unit`, within `range`; integers are accepted.
     Number {

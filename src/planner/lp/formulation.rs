@@ -22,8 +22,8 @@
 //! `O(N)` nonzeros instead of `O(N²)`.
 //!
 //! The variables are scaled deviations from the origin `q_o` (rest at the target position,
-//! [`origin_state`]), `ζ_{k,i} = (q_{k,i} − q_{o,i}) / s_i` and `ζ_{u,k} = u_k / s_u`, with
-//! `s` the natural size of each quantity in this move ([`Scales`]), and each dynamics row is
+//! `origin_state`), `ζ_{k,i} = (q_{k,i} − q_{o,i}) / s_i` and `ζ_{u,k} = u_k / s_u`, with
+//! `s` the natural size of each quantity in this move (`Scales`), and each dynamics row is
 //! divided by `s_i`. Since `G q_o = q_o`, the deviations obey the same eq. (10).
 //!
 //! A velocity target (the joystick) ends at `q_f = q_o + v_f e_v` instead, moving: the last
@@ -117,7 +117,7 @@ impl Dynamics<'_> {
 
 /// How far a row no margin relaxes (a trust region's) may be exceeded, in the LP's scaled
 /// units, by a plan [`HorizonLp::margin_at`] evaluates: rounding.
-pub const UNRELAXED_ROUNDING: f64 = 1e-12;
+pub(crate) const UNRELAXED_ROUNDING: f64 = 1e-12;
 
 /// The LP for one horizon, with the map from variables back to inputs and states.
 #[derive(Debug, Clone)]
@@ -177,7 +177,7 @@ pub fn start_state(problem: &Problem) -> DVector<f64> {
 /// The origin `q_o` of the LP's deviation coordinates: at rest with no swing at
 /// [`Problem::reference_position`] (the target position, or the start's for a velocity
 /// target). It is an equilibrium of the linear models, `G q_o = q_o`.
-pub fn origin_state(problem: &Problem) -> DVector<f64> {
+pub(crate) fn origin_state(problem: &Problem) -> DVector<f64> {
     let layout = crate::crane::state_layout(problem);
     let mut q = DVector::zeros(layout.dim());
     q[layout.position()] = problem.reference_position();
@@ -198,14 +198,14 @@ pub fn target_state(problem: &Problem) -> DVector<f64> {
 /// Sides of the polygon that holds a robust model length's residual swing
 /// ([`HorizonLp`]'s residual rows): 16 sides keep the circle of radius `ρ` inside and lose at
 /// most `1 − cos(π/16) ≈ 1.9 %` of the circle of radius `ρ / cos(π/16)` around them.
-pub const RESIDUAL_SIDES: usize = 16;
+pub(crate) const RESIDUAL_SIDES: usize = 16;
 
 /// The nonzeros of a problem's LP as a function of its horizon, known before the LP is built:
 /// every sample but the first and the last adds the same rows, so past the first few the
 /// count is affine in `N`, `size(N) = size(N₀) + (N − N₀) · (size(N₀ + 1) − size(N₀))`,
 /// read off two small builds.
 #[derive(Debug, Clone, Copy, PartialEq, Eq)]
-pub struct SizeRule {
+pub(crate) struct SizeRule {
     from: usize,
     at_from: usize,
     per_sample: usize,
@@ -272,7 +272,7 @@ impl HorizonLp {
     /// [`HorizonLp::build_with`] with the variables scaled by `scales` instead of the
     /// problem's own ([`Scales::of`]): the feasible set is the same, the conditioning is
     /// the caller's (two axes share their swing's scales).
-    pub fn build_scaled(
+    pub(crate) fn build_scaled(
         problem: &Problem,
         dynamics: Dynamics,
         horizon: usize,
@@ -392,7 +392,7 @@ impl HorizonLp {
     /// `start` ([`start_state`]): `z` holds the scaled inputs and the states the LP's own maps
     /// give, `q_{k+1} = G_k q_k + H_k u_k`, encoded ([`HorizonLp::encode_state`]), so the
     /// dynamics rows hold to rounding. `+∞` when a row no margin relaxes (`w_r = 0`) is broken
-    /// by more than [`UNRELAXED_ROUNDING`]. A plan found without this LP (a replan's warm start)
+    /// by more than `UNRELAXED_ROUNDING` (1e-12). A plan found without this LP (a replan's warm start)
     /// is one of its plans when this is at most 0, as a solver's is.
     pub fn margin_at(&self, dynamics: Dynamics, start: &DVector<f64>, inputs: &[f64]) -> f64 {
         let mut z = vec![0.0; self.lp.num_vars];
@@ -684,7 +684,7 @@ pub(crate) fn rate_bounds(
 /// ([`Problem::swing_frequency`]). The scaling changes the LP's conditioning, not its
 /// feasible set.
 #[derive(Debug, Clone, PartialEq)]
-pub struct Scales {
+pub(crate) struct Scales {
     /// `s_i` of each state component.
     pub state: Vec<f64>,
     /// `s_u` of the input.
@@ -692,13 +692,13 @@ pub struct Scales {
 }
 
 /// How far above its estimated size a quantity's scale is set ([`Scales`]).
-pub const SCALE_SPAN: f64 = 10.0;
+pub(crate) const SCALE_SPAN: f64 = 10.0;
 /// The least scale, relative to the quantity's limit ([`Scales`]).
-pub const SCALE_FLOOR: f64 = 1e-12;
+pub(crate) const SCALE_FLOOR: f64 = 1e-12;
 /// The least position scale, relative to `max(|x_0|, |x_f|)`: where rounding lies. The
 /// position is always scaled by the move itself, so that a plan that gets the move wrong
 /// misses by the whole move in the LP's units.
-pub const POSITION_FLOOR: f64 = 1e-12;
+pub(crate) const POSITION_FLOOR: f64 = 1e-12;
 
 impl Scales {
     /// The scales of `problem` for a model with the states of `layout`.
@@ -791,7 +791,7 @@ pub(super) fn add_box(lp: &mut FeasibilityLp, col: usize, bound: f64) {
 
 /// The largest weight of a row in the margin LP: a limit row's weight is its scaled bound,
 /// but at most this (see the module docs of [`crate::planner::lp`]).
-pub const MAX_WEIGHT: f64 = 1e3;
+pub(crate) const MAX_WEIGHT: f64 = 1e3;
 
 /// The weight of a limit row with scaled bound `b`: `b` itself (so that `t` relaxes every
 /// limit by the same fraction), but at most [`MAX_WEIGHT`]. Any weights `w ≥ 0` leave the

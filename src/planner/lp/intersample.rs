@@ -29,8 +29,8 @@
 //!
 //! The acceleration is held or linear between samples, so C3 and C4 at the samples already
 //! hold everywhere. `M` is the least number of sub-intervals for which each margin is at most
-//! [`MARGIN_FRACTION`] of its limit, but at most [`MAX_SUBINTERVALS`] (with a larger margin)
-//! unless the margin would then exceed [`MAX_MARGIN_FRACTION`]; the cost in arrival time is
+//! `MARGIN_FRACTION` (1e-4) of its limit, but at most `MAX_SUBINTERVALS` (64) (with a larger margin)
+//! unless the margin would then exceed `MAX_MARGIN_FRACTION` (0.1); the cost in arrival time is
 //! what that margin costs.
 
 use super::formulation::{add_box, origin_state, rate_bounds, relaxation, start_state, HorizonLp};
@@ -45,13 +45,13 @@ use std::sync::OnceLock;
 
 /// Largest margin, as a fraction of its limit, that the check points leave when at most
 /// [`MAX_SUBINTERVALS`] per interval suffice.
-pub const MARGIN_FRACTION: f64 = 1e-4;
+pub(crate) const MARGIN_FRACTION: f64 = 1e-4;
 /// Most sub-intervals per sample interval, unless the margin would exceed
 /// [`MAX_MARGIN_FRACTION`]: a coarse sample period with a jerk limit far above the
 /// acceleration limit would otherwise ask for hundreds per interval (a million rows).
-pub const MAX_SUBINTERVALS: usize = 64;
+pub(crate) const MAX_SUBINTERVALS: usize = 64;
 /// The margin the check points may leave at most, as a fraction of its limit.
-pub const MAX_MARGIN_FRACTION: f64 = 0.1;
+pub(crate) const MAX_MARGIN_FRACTION: f64 = 0.1;
 
 /// The check points of one interval and the bounds that hold there.
 #[derive(Debug, Clone, PartialEq)]
@@ -62,7 +62,7 @@ pub struct Intersample {
     pub points: Vec<DiscreteModel>,
     /// With hoisting, the check points of each interval while the rope moves (its own maps
     /// to `t_k + τ_i`), made when an LP first needs them; `points` serve every later interval.
-    pub staged: Option<StagedChecks>,
+    pub(crate) staged: Option<StagedChecks>,
     /// Bound on `|θ|` at every check point (rad).
     pub swing_bound: f64,
     /// Bound on `|v|` at every check point (m/s).
@@ -223,7 +223,7 @@ fn angle_coupling(continuous: &ContinuousModel, b: usize) -> f64 {
 /// when the first LP that reaches it is built: their memory grows with the largest LP built,
 /// which the plan's size limit bounds, not with the hoist's length.
 #[derive(Debug, Clone, PartialEq)]
-pub struct StagedChecks {
+pub(crate) struct StagedChecks {
     kind: ModelKind,
     gravity: f64,
     sample_period: f64,

@@ -107,6 +107,7 @@ pub fn velocity_change_time(dv: f64, a_max: f64, j_max: Option<f64>, a0: f64) ->
 /// Which argument gives a [`LowerBound`].
 #[derive(Debug, Clone, Copy, PartialEq, Eq, Serialize)]
 #[serde(rename_all = "snake_case")]
+#[non_exhaustive]
 pub enum BoundKind {
     /// The trolley alone, without the swing: [`rigid_body_time`].
     RigidBody,
