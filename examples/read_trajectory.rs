@@ -5,6 +5,7 @@
 //! (default `examples/paper-simulation-jerk.toml`)
 
 use craneplan::io::problem_file;
+use craneplan::numbers::fixed;
 
 fn main() -> Result<(), craneplan::Error> {
     let path = std::env::args()
@@ -22,13 +23,17 @@ fn main() -> Result<(), craneplan::Error> {
     );
     for k in (0..tr.t.len()).step_by(10) {
         println!(
-            "{:>7.2} {:>9.4} {:>8.4} {:>10.5} {:>9.4}",
-            tr.t[k], tr.x[k], tr.v[k], tr.theta[k], tr.a[k]
+            "{:>7} {:>9} {:>8} {:>10} {:>9}",
+            fixed(tr.t[k], 2),
+            fixed(tr.x[k], 4),
+            fixed(tr.v[k], 4),
+            fixed(tr.theta[k], 5),
+            fixed(tr.a[k], 4)
         );
     }
     if let Some(jerk) = &tr.jerk {
         let peak = jerk.iter().fold(0.0f64, |m, j| m.max(j.abs()));
-        println!("jerk-limited plan: max |jerk| {peak:.4} m/s³");
+        println!("jerk-limited plan: max |jerk| {} m/s³", fixed(peak, 4));
     }
     Ok(())
 }
