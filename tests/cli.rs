@@ -1745,7 +1745,7 @@ fn evaluate_fails_a_recording_that_breaks_a_limit_and_exits_1() {
         "violation         swing ",
         "(limit 5.7296 deg, ",
         "violation         velocity ",
-        "(limit 2.0000 m/s, ",
+        "(limit 2 m/s, ",
     ] {
         assert!(
             run.stdout.contains(fragment),

@@ -403,7 +403,12 @@ fn a_bang_bang_move_reports_each_broken_limit_at_its_worst() {
     );
 
     let table = evaluation_table(&ev);
-    assert!(table.contains("  violation         velocity 2.5000 m/s at t = 2.0000 s  (limit 2.0000 m/s, 25.00 % over)"), "{table}");
+    assert!(
+        table.contains(
+            "  violation         velocity 2.5000 m/s at t = 2 s  (limit 2 m/s, 25.00 % over)"
+        ),
+        "{table}"
+    );
     assert!(
         table.contains(
             "  max |jerk|        unbounded (the acceleration jumps between rows)  (limit 2 m/s^3)"
@@ -412,8 +417,8 @@ fn a_bang_bang_move_reports_each_broken_limit_at_its_worst() {
     );
     assert!(
         table.contains(&format!(
-            "  violation         jerk unbounded (the acceleration jumps) at t = {:.4} s  (limit 2 m/s^3)",
-            jerk.time
+            "  violation         jerk unbounded (the acceleration jumps) at t = {} s  (limit 2 m/s^3)",
+            craneplan::numbers::approx(jerk.time)
         )),
         "{table}"
     );
@@ -541,7 +546,7 @@ fn passing_the_target_is_an_overshoot_when_the_problem_forbids_it() {
     assert!(!ev.passed);
     let table = evaluation_table(&ev);
     assert!(
-        table.contains("overshoot x - x_f = 0.6250 m at t = 6.2500 s  (tolerance 0.001 m)"),
+        table.contains("overshoot x - x_f = 0.6250 m at t = 6.25 s  (tolerance 0.001 m)"),
         "{table}"
     );
 }

@@ -93,7 +93,7 @@ pub fn evaluation_table(ev: &Evaluation) -> String {
         format!(
             "  max |swing|       {} deg  (limit {} deg)",
             fixed(ev.max_swing.to_degrees(), 4),
-            fixed(lim.swing_angle.to_degrees(), 4)
+            limit_value(Limit::Swing, lim.swing_angle)
         ),
         format!(
             "  max |velocity|    {} m/s  (limit {} m/s)",
@@ -131,9 +131,23 @@ pub fn evaluation_table(ev: &Evaluation) -> String {
     lines.join("\n") + "\n"
 }
 
-/// `violation         swing -6.2000 deg at t = 3.2000 s  (limit 5.7296 deg, 8.21 % over)`.
+/// Where a violation happened: the recording's own time of the row, as written.
+fn at_time(time: f64) -> String {
+    format!("at t = {} s", approx(time))
+}
+
+/// A limit as the problem gives it: in its unit as written, a swing limit in degrees to 4
+/// decimals (its radians converted).
+fn limit_value(limit: Limit, bound: f64) -> String {
+    match limit {
+        Limit::Swing => fixed(bound.to_degrees(), 4),
+        _ => approx(bound),
+    }
+}
+
+/// `violation         swing -6.2000 deg at t = 3.2 s  (limit 5.7296 deg, 8.21 % over)`.
 fn violation_line(v: &Violation) -> String {
-    let at = format!("at t = {} s", fixed(v.time, 4));
+    let at = at_time(v.time);
     let Some(value) = v.value else {
         return format!(
             "  violation         {} unbounded (the acceleration jumps) {at}  (limit {} {})",
@@ -150,15 +164,15 @@ fn violation_line(v: &Violation) -> String {
         );
     }
     let over = 100.0 * (value.abs() / v.bound - 1.0);
-    let (value, bound, unit) = match v.limit {
-        Limit::Swing => (value.to_degrees(), v.bound.to_degrees(), "deg"),
-        limit => (value, v.bound, limit.unit()),
+    let (value, unit) = match v.limit {
+        Limit::Swing => (value.to_degrees(), "deg"),
+        limit => (value, limit.unit()),
     };
     format!(
         "  violation         {} {} {unit} {at}  (limit {} {unit}, {} % over)",
         v.limit.name(),
         fixed(value, 4),
-        fixed(bound, 4),
+        limit_value(v.limit, v.bound),
         fixed(over, 2)
     )
 }
@@ -248,7 +262,7 @@ pub fn two_axis_evaluation_table(ev: &TwoAxisEvaluation) -> String {
         ));
     }
     for v in ev.violations.iter().filter(|v| v.axis.is_none()) {
-        let at = format!("at t = {} s", fixed(v.time, 4));
+        let at = at_time(v.time);
         let value = v.value.unwrap_or(f64::NAN);
         lines.push(match v.limit {
             "path" => format!(
