@@ -272,8 +272,19 @@ fn diagonal_with(starting: &str, line: &str) -> String {
 fn a_bad_component_is_named_with_its_axis_and_line() {
     let error = |text: &str| problem_file::parse_axes(text).unwrap_err().to_string();
     let e = error(&diagonal_with("velocity", "velocity = [2.0, -1.0]"));
-    assert!(e.contains("limits.velocity[2] = -1"), "{e}");
+    assert!(e.contains("limits.velocity[2] = -1.0: must be > 0"), "{e}");
     assert!(e.contains("line 16"), "{e}");
+    // The component as the file writes it, not as a number prints.
+    let e = error(&diagonal_with("position = [10", "position = [1e-7, 1e7]"));
+    assert!(
+        e.contains("target.position[2] = 1e7: must be at most 1e6 in magnitude (m)"),
+        "{e}"
+    );
+    let e = error(&diagonal_with("velocity", "velocity = [ 2.5e-7 , 1.0 ]"));
+    assert!(
+        e.contains("limits.velocity[1] = 2.5e-7: must be at least 1e-6 (m/s)"),
+        "{e}"
+    );
     let e = error(&diagonal_with(
         "position = [10",
         "position = [10.0, 6.0, 1.0]",

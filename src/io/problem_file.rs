@@ -144,14 +144,22 @@ fn located(text: &str, e: toml::de::Error) -> ProblemFileError {
 fn in_place(e: Error, written: &Written) -> ProblemFileError {
     match e {
         Error::InvalidParameter { key, value, rule } => {
+            // `key[i]`: component i (1 for x, 2 for y) of a key written `[x, y]`.
             let (name, component) = match key.split_once('[') {
-                Some((name, _)) if written.arrays.iter().any(|k| k == name) => (name, true),
-                _ => (key.as_str(), false),
+                Some((name, index)) if written.arrays.iter().any(|k| k == name) => {
+                    let i = index.trim_end_matches(']').parse::<usize>().ok();
+                    (name, Some(i.and_then(|i| i.checked_sub(1))))
+                }
+                _ => (key.as_str(), None),
             };
-            let (location, value) = match written.at.get(name) {
-                Some((at, _)) if component => (Some(*at), value),
-                Some((at, as_written)) => (Some(*at), as_written.clone()),
-                None => (None, value),
+            let (location, value) = match (written.at.get(name), component) {
+                (Some((at, as_written)), Some(axis)) => (
+                    Some(*at),
+                    axis.and_then(|a| component_as_written(as_written, a))
+                        .unwrap_or(value),
+                ),
+                (Some((at, as_written)), None) => (Some(*at), as_written.clone()),
+                (None, _) => (None, value),
             };
             ProblemFileError::Value {
                 location,
@@ -176,9 +184,10 @@ fn component_in_place(e: ProblemFileError, axis: usize, written: &Written) -> Pr
         } => {
             let array = written.arrays.contains(&key);
             let location = written.at.get(&key).map(|(at, _)| *at);
-            let value = match array {
-                true => value,
-                false => written.at.get(&key).map_or(value, |(_, v)| v.clone()),
+            let value = match (written.at.get(&key), array) {
+                (Some((_, v)), true) => component_as_written(v, axis).unwrap_or(value),
+                (Some((_, v)), false) => v.clone(),
+                (None, _) => value,
             };
             ProblemFileError::Value {
                 location,
@@ -191,6 +200,17 @@ fn component_in_place(e: ProblemFileError, axis: usize, written: &Written) -> Pr
             }
         }
         other => other.without_location(),
+    }
+}
+
+/// Component `axis` (0 for x, 1 for y) of a value written `[x, y]`, as the file writes it;
+/// `None` when `as_written` is not such a pair.
+fn component_as_written(as_written: &str, axis: usize) -> Option<String> {
+    let inner = as_written.trim().strip_prefix('[')?.strip_suffix(']')?;
+    let items: Vec<&str> = inner.split(',').map(str::trim).collect();
+    match items.as_slice() {
+        [x, y] | [x, y, ""] => Some([x, y][axis].to_string()),
+        _ => None,
     }
 }
 
