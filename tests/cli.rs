@@ -1719,6 +1719,25 @@ fn evaluate_passes_the_plans_own_csv_and_exits_0() {
     );
     let text = std::fs::read_to_string(&svg).unwrap();
     assert!(text.contains(&title), "no title {title:?}");
+    // `--output` writes the report the command prints, and prints nothing.
+    let printed = craneplan([&args[..], &["--format", "json"]].concat()).stdout;
+    let report = path.with_file_name("evaluation.json");
+    let run = craneplan(
+        [
+            &args[..],
+            &["--format", "json", "--output", text_of(&report)],
+        ]
+        .concat(),
+    );
+    assert_eq!(run.code, Some(0), "{}", run.stderr);
+    assert_eq!(run.stdout, "");
+    let written = std::fs::read_to_string(&report).unwrap();
+    let without_time = |doc: &str| {
+        let mut doc = json(doc);
+        doc.as_object_mut().unwrap().remove("solve_time_ms");
+        doc
+    };
+    assert_eq!(without_time(&written), without_time(&printed));
 }
 
 #[test]

@@ -480,3 +480,37 @@ fn plan_on(
         },
     })
 }
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    /// The backends a method asks, in order, with the largest LP each is asked about.
+    fn chain(method: Method) -> (Vec<(&'static str, Option<usize>)>, Strategy) {
+        let settings = PlanSettings {
+            method,
+            ..PlanSettings::default()
+        };
+        with_method(&settings, |backends, strategy| {
+            let named = backends.iter().map(|b| (b.name(), b.max_size())).collect();
+            (named, strategy)
+        })
+    }
+
+    #[test]
+    fn an_answer_that_fails_its_check_is_asked_again_of_clarabel_then_clarabel_tighter() {
+        let (fast, strategy) = chain(Method::Fast);
+        assert_eq!(
+            fast,
+            [
+                ("structured-ipm", None),
+                ("clarabel", Some(FALLBACK_SIZE)),
+                ("clarabel-tight", Some(TIGHT_FALLBACK_SIZE)),
+            ]
+        );
+        assert_eq!(strategy, Strategy::Secant);
+        let (reference, strategy) = chain(Method::Reference);
+        assert_eq!(reference, [("clarabel", None), ("clarabel-tight", None)]);
+        assert_eq!(strategy, Strategy::Bisection);
+    }
+}
