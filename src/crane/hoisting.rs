@@ -114,6 +114,19 @@ impl StageMaps {
     pub fn h(&self, k: usize) -> &DVector<f64> {
         self.stages.get(k).map_or(&self.after.h, |s| &s.h)
     }
+
+    /// The maps from sample `m` on: those of the same profile on the hoist moves' clock
+    /// `m T` later ([`crate::problem::HoistClock`]), whose interval `k` is this one's
+    /// `m + k`. A replan takes them instead of discretizing the rope again.
+    pub fn from_sample(&self, m: usize) -> StageMaps {
+        StageMaps {
+            stages: self
+                .stages
+                .get(m..)
+                .map_or_else(Vec::new, <[AffineStep]>::to_vec),
+            after: self.after.clone(),
+        }
+    }
 }
 
 /// The maps from the start of interval `k` (of `sample_period` s, input model `kind`, gravity
@@ -206,6 +219,38 @@ mod tests {
         }
         p.hoist = moves;
         p
+    }
+
+    #[test]
+    fn the_maps_from_a_sample_on_are_those_of_the_problem_on_the_later_clock() {
+        // A lift that starts 0.3 s in and a lowering after it: still, moving and still again.
+        let p = problem(
+            ModelKind::Jerk,
+            vec![
+                HoistMove::new(1.5, 0.5, 0.5).starting_at(0.3),
+                HoistMove::new(2.5, 0.4, 0.3),
+            ],
+            0.05,
+        );
+        let maps = StageMaps::of(&p);
+        assert!(maps.stages.len() > 100, "{}", maps.stages.len());
+        let profile = p.rope_profile();
+        for m in [0, 3, 40, 97, maps.stages.len() - 1, maps.stages.len() + 5] {
+            let t = m as f64 * p.planner.sample_period;
+            let mut later = p.clone();
+            later.crane.rope_length = profile.length(t);
+            later.hoist_clock = Some(crate::problem::HoistClock {
+                initial_length: p.crane.rope_length,
+                time: t,
+            });
+            let (own, moved) = (StageMaps::of(&later), maps.from_sample(m));
+            for k in 0..maps.stages.len() + 3 {
+                let differ = (own.g(k) - moved.g(k))
+                    .amax()
+                    .max((own.h(k) - moved.h(k)).amax());
+                assert!(differ < 1e-12, "m = {m}, k = {k}: {differ:e}");
+            }
+        }
     }
 
     /// An independent integration of `q' = A(t) q + B(t) u` over `[from, to]` from `q`:

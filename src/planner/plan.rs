@@ -395,7 +395,11 @@ fn plan_on(
     let (searched, robust) = match &problem.robust {
         Some(range) => robust::search(problem, range, backends, &work, strategy),
         None => {
-            let oracle = HorizonOracle::new(problem, backends, &work);
+            let stages = warm.and_then(|w| w.stages.clone());
+            let oracle = match stages {
+                Some(maps) => HorizonOracle::on_stages(problem, backends, &work, Some(maps)),
+                None => HorizonOracle::new(problem, backends, &work),
+            };
             let oracle = match warm {
                 Some(warm) if problem.planner.model == SwingModel::Linear => {
                     oracle.with_warm_start(warm)

@@ -42,6 +42,7 @@
 //! loop a plan much slower than the one it replaces is no answer, and proving that none
 //! exists up to the problem's cap would cost the cycle.
 
+use crate::crane::hoisting::StageMaps;
 use crate::crane::trajectory::Trajectory;
 use crate::error::Error;
 use crate::numbers::approx;
@@ -52,6 +53,7 @@ use crate::planner::plan::{
 use crate::planner::search::{SearchFailure, Solve, WARM_START};
 use crate::planner::settings::PlanSettings;
 use crate::problem::{HoistClock, Limits, Problem, Target};
+use std::sync::Arc;
 use std::time::{Duration, Instant};
 
 /// How far above a broken limit the measured value the relaxed limit is (relative).
@@ -263,6 +265,7 @@ impl Followed {
         WarmStart {
             inputs: self.inputs[self.done.min(self.inputs.len())..].to_vec(),
             multipliers: self.multipliers.as_ref().and_then(|m| m.shifted(self.done)),
+            stages: None,
         }
     }
 }
@@ -277,6 +280,9 @@ pub struct Replanner {
     /// Set-points handed out since the first call: the samples since the problem's start,
     /// which is where the hoist moves' clock is.
     elapsed: usize,
+    /// With hoisting, the rope's stage maps from the problem's start, made once: a replan
+    /// `m` samples on takes them from sample `m` ([`StageMaps::from_sample`]).
+    stages: Option<Arc<StageMaps>>,
 }
 
 impl Replanner {
@@ -292,6 +298,7 @@ impl Replanner {
             followed: None,
             thresholds: None,
             elapsed: 0,
+            stages: problem.hoists().then(|| Arc::new(StageMaps::of(problem))),
         })
     }
 
@@ -460,7 +467,10 @@ impl Replanner {
             let cap = CAP_FACTOR * n as f64 * t + CAP_PERIODS * period;
             problem.planner.max_duration = Some(cap.min(problem.max_duration()));
         }
-        let warm = self.followed.as_ref().map(Followed::warm_start);
+        let warm = self.followed.as_ref().map(|f| WarmStart {
+            stages: self.stages.as_ref().map(|m| m.from_sample(self.elapsed)),
+            ..f.warm_start()
+        });
         let mut planned = match &warm {
             Some(warm) => plan_warm(&problem, &settings, warm),
             None => plan_with(&problem, &settings),

@@ -36,6 +36,7 @@
 //! no more than a solver's answer: the plan is verified, the certificate rebuilt and checked.
 
 use super::{FarkasCertificate, HorizonLp};
+use crate::crane::hoisting::StageMaps;
 
 /// What a replan starts from: the plan being followed, from the sample the crane is at on,
 /// and its certificate moved on as far (module docs).
@@ -45,6 +46,9 @@ pub struct WarmStart {
     pub inputs: Vec<f64>,
     /// The candidate certificate, for the horizon one sample shorter.
     pub multipliers: Option<StageMultipliers>,
+    /// With hoisting, the rope's stage maps from the crane's sample on
+    /// ([`StageMaps::from_sample`]): the problem's own, without discretizing the rope again.
+    pub stages: Option<StageMaps>,
 }
 
 /// The multiplier of one limit row on a state, in physical units.

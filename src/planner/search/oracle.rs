@@ -113,9 +113,21 @@ impl<'a> HorizonOracle<'a> {
         backends: &'a [&'a dyn LpBackend],
         work: &'a Work<'a>,
     ) -> Self {
+        let stages = problem.hoists().then(|| StageMaps::of(problem));
+        Self::on_stages(problem, backends, work, stages)
+    }
+
+    /// [`HorizonOracle::new`] with the problem's stage maps given (`StageMaps::of(problem)`
+    /// with hoisting, else `None`), as a replan has them.
+    pub fn on_stages(
+        problem: &'a Problem,
+        backends: &'a [&'a dyn LpBackend],
+        work: &'a Work<'a>,
+        stages: Option<StageMaps>,
+    ) -> Self {
         let continuous = linear_model(problem);
         let model = zero_order_hold(&continuous, problem.planner.sample_period);
-        let stages = problem.hoists().then(|| StageMaps::of(problem));
+        let stages = stages.filter(|_| problem.hoists());
         let intersample = problem.planner.between_samples.then(|| match &stages {
             Some(maps) => Intersample::hoisting(problem, maps),
             None => Intersample::new(problem, &continuous),
