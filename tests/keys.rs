@@ -3,19 +3,9 @@
 //! as such. Reads the source as text: the key is the first argument of each
 //! `Error::invalid(` written as a literal.
 
-use craneplan::schema;
-use std::path::{Path, PathBuf};
+mod common;
 
-fn rust_files(dir: &Path, out: &mut Vec<PathBuf>) {
-    for entry in std::fs::read_dir(dir).unwrap() {
-        let path = entry.unwrap().path();
-        if path.is_dir() {
-            rust_files(&path, out);
-        } else if path.extension().is_some_and(|e| e == "rs") {
-            out.push(path);
-        }
-    }
-}
+use craneplan::schema;
 
 /// The literal first arguments of `Error::invalid(` in `code`, with the index of a repeated
 /// table (`hoist[{}]`) dropped.
@@ -37,11 +27,7 @@ fn is_file_key(key: &str) -> bool {
 
 #[test]
 fn every_invalid_parameter_names_a_key_of_the_problem_file() {
-    let mut files = Vec::new();
-    rust_files(
-        Path::new(env!("CARGO_MANIFEST_DIR")).join("src").as_path(),
-        &mut files,
-    );
+    let files = common::source_files();
     let mut seen = 0;
     let mut strays = Vec::new();
     for file in &files {

@@ -3,7 +3,9 @@
 //! only what comes before it (and itself). Doc links (`//!`, `///`) may point anywhere; code
 //! may not. Reads the source as text.
 
-use std::path::{Path, PathBuf};
+mod common;
+
+use std::path::Path;
 
 /// The layers in order; a file may use its own layer and those before it.
 const LAYERS: [&str; 5] = ["foundation", "crane", "planner", "analysis", "io"];
@@ -14,17 +16,6 @@ fn rank(module: &str) -> Option<usize> {
         return Some(0);
     }
     LAYERS.iter().position(|l| *l == module)
-}
-
-fn rust_files(dir: &Path, out: &mut Vec<PathBuf>) {
-    for entry in std::fs::read_dir(dir).unwrap() {
-        let path = entry.unwrap().path();
-        if path.is_dir() {
-            rust_files(&path, out);
-        } else if path.extension().is_some_and(|e| e == "rs") {
-            out.push(path);
-        }
-    }
 }
 
 /// The top modules `code` names as `crate::name`, `crate::{name, ...}` included.
@@ -53,8 +44,7 @@ fn used_modules(code: &str) -> Vec<String> {
 #[test]
 fn every_import_runs_one_way() {
     let src = Path::new(env!("CARGO_MANIFEST_DIR")).join("src");
-    let mut files = Vec::new();
-    rust_files(&src, &mut files);
+    let files = common::source_files();
     let mut broken = Vec::new();
     let mut checked = 0;
     for file in &files {

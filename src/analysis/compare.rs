@@ -24,7 +24,7 @@ use crate::analysis::metrics::{measure, measure_on_rope, Metrics, Satisfies};
 use crate::analysis::motion::{Motion, Segment};
 use crate::crane::trajectory::Trajectory;
 use crate::error::Error;
-use crate::planner::plan::plan_with;
+use crate::planner::plan::{plan_with, Unplanned};
 use crate::planner::settings::PlanSettings;
 use crate::problem::{Crane, HoistMove, Problem, RopeProfile, SwingModel};
 
@@ -125,8 +125,9 @@ pub fn compare(problem: &Problem, settings: &PlanSettings) -> Result<Comparison,
         notes: Vec::new(),
     };
     let mttp = plan_with(problem, settings)?;
-    let mttp_motion =
-        Unavailable::optimal(&mttp).map(|optimal| Motion::from_trajectory(&optimal.trajectory));
+    let mttp_motion = Unplanned::of(&mttp)
+        .map(|optimal| Motion::from_trajectory(&optimal.trajectory))
+        .map_err(Unavailable::Unplanned);
     // The baselines plan and shape for the nominal rope; the robust plan is `mttp`.
     let nominal = {
         let mut p = problem.clone();
@@ -229,8 +230,9 @@ pub fn compare(problem: &Problem, settings: &PlanSettings) -> Result<Comparison,
 
 /// The minimum-time plan of `problem` as a motion.
 fn planned_motion(problem: &Problem, settings: &PlanSettings) -> Result<Motion, Unavailable> {
-    let plan = plan_with(problem, settings).map_err(Unavailable::refused)?;
-    Unavailable::optimal(&plan).map(|optimal| Motion::from_trajectory(&optimal.trajectory))
+    let plan = plan_with(problem, settings);
+    let optimal = Unplanned::optimal(&plan).map_err(Unavailable::Unplanned)?;
+    Ok(Motion::from_trajectory(&optimal.trajectory))
 }
 
 /// The minimum-time plan for the single pendulum of the whole length `l1 + l2` (the hook
@@ -268,8 +270,8 @@ fn sequential_motion(problem: &Problem, settings: &PlanSettings) -> MethodMotion
     let mut travel = problem.clone();
     travel.hoist.clear();
     travel.crane.rope_length = length;
-    let plan = plan_with(&travel, settings).map_err(Unavailable::refused)?;
-    let optimal = Unavailable::optimal(&plan)?;
+    let plan = plan_with(&travel, settings);
+    let optimal = Unplanned::optimal(&plan).map_err(Unavailable::Unplanned)?;
     let travel = Motion::from_trajectory(&optimal.trajectory);
     let before: Vec<HoistMove> = problem.hoist[..lifts]
         .iter()

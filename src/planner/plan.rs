@@ -103,6 +103,43 @@ pub struct Optimal {
     pub robust: Option<RobustReport>,
 }
 
+/// Why planning gave no optimal plan, for those who plan on another's behalf (a replan, a
+/// baseline of `compare`).
+#[derive(Debug, Clone, PartialEq, thiserror::Error)]
+#[non_exhaustive]
+pub enum Unplanned {
+    /// Nothing arrives within the cap.
+    #[error("{0}")]
+    NoPlan(Box<NoPlan>),
+    /// No usable answer (a passed deadline is [`crate::planner::search::FailureCause::TimeLimit`]).
+    #[error("{0}")]
+    SolverFailure(Box<SearchFailure>),
+    /// The problem is refused (a value out of the range rule, say); the refusal's message.
+    #[error("{0}")]
+    Refused(String),
+}
+
+impl Unplanned {
+    /// The optimal plan of `planned`, or why there is none.
+    pub fn optimal(planned: &Result<Plan, Error>) -> Result<&Optimal, Unplanned> {
+        let plan = planned
+            .as_ref()
+            .map_err(|e| Unplanned::Refused(e.to_string()))?;
+        Unplanned::of(plan)
+    }
+
+    /// The optimal plan of `plan`, or why it has none.
+    pub fn of(plan: &Plan) -> Result<&Optimal, Unplanned> {
+        match &plan.outcome {
+            Outcome::Optimal(optimal) => Ok(optimal),
+            Outcome::Infeasible(no_plan) => Err(Unplanned::NoPlan(Box::new(no_plan.clone()))),
+            Outcome::SolverFailure(failure) => {
+                Err(Unplanned::SolverFailure(Box::new(failure.clone())))
+            }
+        }
+    }
+}
+
 /// Nothing arrives within the cap.
 #[derive(Debug, Clone, PartialEq)]
 #[non_exhaustive]

@@ -48,9 +48,9 @@ use crate::error::Error;
 use crate::numbers::approx;
 use crate::planner::lp::warm_start::{StageMultipliers, WarmStart};
 use crate::planner::plan::{
-    decide_horizon, plan_warm, plan_with, HorizonAnswer, NoPlan, Outcome, Status,
+    decide_horizon, plan_warm, plan_with, HorizonAnswer, Status, Unplanned,
 };
-use crate::planner::search::{SearchFailure, Solve, WARM_START};
+use crate::planner::search::{Solve, WARM_START};
 use crate::planner::settings::PlanSettings;
 use crate::problem::{HoistClock, Limits, Problem, Target};
 use std::sync::Arc;
@@ -170,18 +170,11 @@ pub enum KeptReason {
         /// The time on the hoist moves' clock (s).
         time: f64,
     },
-    /// Nothing arrives from the measured state within the replan's cap, even within the
-    /// limits the margin LP loosened.
-    #[error("{0}")]
-    NoPlan(Box<NoPlan>),
-    /// The search had no usable answer: the deadline passed
-    /// ([`crate::planner::search::FailureCause::TimeLimit`]) or the solvers failed.
-    #[error("{0}")]
-    SolverFailure(Box<SearchFailure>),
-    /// The problem from the measured state is refused (a measured value out of the range
-    /// rule, say); the refusal's message.
-    #[error("{0}")]
-    Refused(String),
+    /// No plan from the measured state: nothing arrives within the replan's cap, even within
+    /// the limits the margin LP loosened; no usable answer (the deadline passed, or the
+    /// solvers failed); or a refused problem (a measured value out of the range rule).
+    #[error(transparent)]
+    Unplanned(Unplanned),
 }
 
 /// One cycle's answer.
@@ -489,34 +482,26 @@ impl Replanner {
                 loosened = vec![("every limit", 1.0 + shortfall)];
             }
         }
-        let status = match planned {
-            Ok(plan) => match &plan.outcome {
-                Outcome::Optimal(optimal) => {
-                    self.followed = Some(Followed {
-                        trajectory: optimal.trajectory.clone(),
-                        inputs: optimal.inputs.clone(),
-                        done: 0,
-                        period: problem.planner.sample_period,
-                        multipliers: optimal
-                            .certificate
-                            .infeasibility
-                            .as_ref()
-                            .and_then(|evidence| evidence.multipliers.clone()),
-                    });
-                    match loosened.is_empty() {
-                        true => ReplanStatus::Planned,
-                        false => ReplanStatus::Relaxed { loosened },
-                    }
+        let status = match Unplanned::optimal(&planned) {
+            Ok(optimal) => {
+                self.followed = Some(Followed {
+                    trajectory: optimal.trajectory.clone(),
+                    inputs: optimal.inputs.clone(),
+                    done: 0,
+                    period: problem.planner.sample_period,
+                    multipliers: optimal
+                        .certificate
+                        .infeasibility
+                        .as_ref()
+                        .and_then(|evidence| evidence.multipliers.clone()),
+                });
+                match loosened.is_empty() {
+                    true => ReplanStatus::Planned,
+                    false => ReplanStatus::Relaxed { loosened },
                 }
-                Outcome::Infeasible(no_plan) => ReplanStatus::Kept {
-                    reason: KeptReason::NoPlan(Box::new(no_plan.clone())),
-                },
-                Outcome::SolverFailure(failure) => ReplanStatus::Kept {
-                    reason: KeptReason::SolverFailure(Box::new(failure.clone())),
-                },
-            },
-            Err(e) => ReplanStatus::Kept {
-                reason: KeptReason::Refused(e.to_string()),
+            }
+            Err(why) => ReplanStatus::Kept {
+                reason: KeptReason::Unplanned(why),
             },
         };
         let mut answer = self.answer(status, lp_solves, started);
@@ -709,7 +694,7 @@ mod tests {
         });
         match &answer.status {
             ReplanStatus::Kept {
-                reason: KeptReason::SolverFailure(failure),
+                reason: KeptReason::Unplanned(Unplanned::SolverFailure(failure)),
             } => assert!(
                 matches!(
                     failure.cause,

@@ -11,7 +11,7 @@
 
 use super::Unavailable;
 use crate::analysis::motion::Motion;
-use crate::planner::plan::plan_with;
+use crate::planner::plan::{plan_with, Unplanned};
 use crate::planner::settings::PlanSettings;
 use crate::problem::{Problem, SwingModel};
 
@@ -38,8 +38,8 @@ pub fn bang_bang_motion(problem: &Problem, settings: &PlanSettings) -> Result<Mo
     for _ in 0..4 {
         relaxed.limits.velocity = velocity;
         relaxed.limits.swing_angle = swing;
-        let result = plan_with(&relaxed, settings).map_err(Unavailable::refused)?;
-        let optimal = Unavailable::optimal(&result)?;
+        let result = plan_with(&relaxed, settings);
+        let optimal = Unplanned::optimal(&result).map_err(Unavailable::Unplanned)?;
         let ver = &optimal.verification;
         let binds = |value: f64, limit: f64| value > 0.99 * limit;
         if !binds(ver.max_velocity, velocity) && !binds(ver.max_swing, swing) {

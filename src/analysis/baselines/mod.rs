@@ -10,9 +10,7 @@ pub mod bang_bang;
 pub mod rigid_body;
 pub mod shaping;
 
-use crate::error::Error;
-use crate::planner::plan::{NoPlan, Optimal, Outcome, Plan};
-use crate::planner::search::SearchFailure;
+use crate::planner::plan::Unplanned;
 
 /// Why a baseline does not apply to a problem.
 #[derive(Debug, Clone, PartialEq, thiserror::Error)]
@@ -27,31 +25,7 @@ pub enum Unavailable {
     /// Bang-bang control swings past the small-angle model even with the swing limit lifted.
     #[error("the bang-bang move swings beyond the small-angle model")]
     SwingsBeyondModel,
-    /// Nothing arrives within the cap for the method's problem.
-    #[error("{0}")]
-    NoPlan(Box<NoPlan>),
-    /// The planner had no usable answer for the method's problem.
-    #[error("{0}")]
-    SolverFailure(Box<SearchFailure>),
-    /// The method's problem is refused (its message: a limit relaxed past the range, say).
-    #[error("{0}")]
-    Refused(String),
-}
-
-impl Unavailable {
-    /// The minimum-time plan of `plan`, or why it has none.
-    pub fn optimal(plan: &Plan) -> Result<&Optimal, Unavailable> {
-        match &plan.outcome {
-            Outcome::Optimal(optimal) => Ok(optimal),
-            Outcome::Infeasible(no_plan) => Err(Unavailable::NoPlan(Box::new(no_plan.clone()))),
-            Outcome::SolverFailure(failure) => {
-                Err(Unavailable::SolverFailure(Box::new(failure.clone())))
-            }
-        }
-    }
-
-    /// A method's problem that the planner refused.
-    pub fn refused(error: Error) -> Unavailable {
-        Unavailable::Refused(error.to_string())
-    }
+    /// The planner gave no optimal plan for the method's problem.
+    #[error(transparent)]
+    Unplanned(Unplanned),
 }
