@@ -58,10 +58,10 @@ class Problem:
     """A validated planning problem: the tables and keys of a problem file.
 
     Make one with :meth:`from_toml` or :meth:`from_dict`; :meth:`to_dict` gives its tables
-    back, with every default filled in. A file with values written ``[x, y]`` is a two-axis
-    problem: :func:`plan`, :func:`compare` and :func:`evaluate` answer it (as ``craneplan
-    plan``, ``compare`` and ``evaluate`` do); ``to_dict`` and :func:`simulate` raise
-    :class:`ProblemError` for it, as :meth:`from_dict` does for ``[x, y]`` values.
+    back, with every default filled in. A file (or dict) with values written ``[x, y]`` is a
+    two-axis problem: :func:`plan`, :func:`compare` and :func:`evaluate` answer it (as
+    ``craneplan plan``, ``compare`` and ``evaluate`` do) and ``to_dict`` writes each axis's
+    values ``[x, y]``; :func:`simulate` raises :class:`ProblemError` for it.
     """
 
     __slots__ = ("_native",)
@@ -78,7 +78,8 @@ class Problem:
     def from_dict(cls, tables: Mapping[str, Any]) -> "Problem":
         """Reads and validates a problem given as nested dicts: the file's tables and keys,
         e.g. ``{"crane": {"rope_length": 1.2}, "target": {"position": 10.0}, ...}``
-        (``hoist`` is a list of dicts). Numbers may be numpy scalars."""
+        (``hoist`` is a list of dicts); values written ``[x, y]`` make a two-axis problem, as in
+        a file. Numbers may be numpy scalars."""
         try:
             text = json.dumps(tables, default=_plain, allow_nan=True)
         except (TypeError, ValueError) as e:

@@ -56,7 +56,7 @@ impl Problem {
             Axes::One(file) => Ok(file),
             Axes::Two(_) => Err(ProblemError::new_err(format!(
                 "{what} is not available for two-axis problems in Python yet (plan, \
-                 compare and evaluate are)"
+                 compare, evaluate, from_dict and to_dict are)"
             ))),
         }
     }
@@ -83,15 +83,17 @@ impl Problem {
         let tree: serde_json::Value = serde_json::from_str(text).map_err(|e| {
             ProblemError::new_err(format!("problem: not a JSON table of tables: {e}"))
         })?;
-        let file = problem_file::from_tree(&tree).map_err(in_tree)?;
-        Ok(Problem {
-            axes: Axes::One(Box::new(file)),
-        })
+        let axes = problem_file::from_tree_axes(&tree).map_err(in_tree)?;
+        Ok(Problem { axes })
     }
 
-    /// The problem's tables and keys as JSON text, defaults included.
-    fn to_json(&self) -> PyResult<String> {
-        Ok(problem_file::to_tree(self.one_axis("to_dict")?).to_string())
+    /// The problem's tables and keys as JSON text, defaults included; a two-axis problem's
+    /// values of each axis written `[x, y]`.
+    fn to_json(&self) -> String {
+        match &self.axes {
+            Axes::One(file) => problem_file::to_tree(file).to_string(),
+            Axes::Two(two) => problem_file::to_tree_two_axes(two).to_string(),
+        }
     }
 
     fn __repr__(&self) -> String {

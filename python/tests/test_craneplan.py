@@ -65,12 +65,21 @@ def test_a_two_axis_plan_and_comparison_are_the_command_lines(cli, example):
 @pytest.mark.parametrize("example", TWO_AXIS_EXAMPLES[:1], ids=lambda p: p.name)
 def test_what_two_axes_do_not_have_in_python_yet_is_refused_by_name(example):
     problem = craneplan.Problem.from_toml(example)
-    for call, what in [
-        (problem.to_dict, "to_dict"),
-        (lambda: craneplan.simulate(problem), "simulate"),
-    ]:
-        with pytest.raises(craneplan.ProblemError, match=what):
-            call()
+    with pytest.raises(craneplan.ProblemError, match="simulate"):
+        craneplan.simulate(problem)
+
+
+@pytest.mark.parametrize("example", TWO_AXIS_EXAMPLES, ids=lambda p: p.name)
+def test_a_two_axis_problem_s_dict_plans_what_its_file_does(cli, example):
+    problem = craneplan.Problem.from_toml(example)
+    tables = problem.to_dict()
+    assert isinstance(tables["target"]["position"], list), tables["target"]
+    assert len(tables["target"]["position"]) == 2
+    assert tables["planner"]["swing_limit"] in ("total", "per_axis")
+    again = craneplan.Problem.from_dict(tables)
+    assert again.to_dict() == tables
+    _, expected = cli_json(cli, "plan", example)
+    assert without_timing(craneplan.plan(again).to_dict()) == without_timing(expected)
 
 
 def test_reference_method_gives_the_command_lines_answer(cli):

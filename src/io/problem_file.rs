@@ -220,6 +220,11 @@ fn component_as_written(as_written: &str, axis: usize) -> Option<String> {
 /// a file is, so the schema, the rules and the messages are the file's, without the line
 /// numbers a tree does not have.
 pub fn from_tree(tree: &serde_json::Value) -> Result<ProblemFile, ProblemFileError> {
+    parse(&tree_text(tree)?).map_err(ProblemFileError::without_location)
+}
+
+/// A tree of tables as TOML text, or why it is none.
+fn tree_text(tree: &serde_json::Value) -> Result<String, ProblemFileError> {
     let schema_error = |message: String| ProblemFileError::Schema {
         location: None,
         message,
@@ -235,8 +240,7 @@ pub fn from_tree(tree: &serde_json::Value) -> Result<ProblemFile, ProblemFileErr
             "{key} is null: leave a key out to take its default"
         )));
     }
-    let text = toml::to_string(tree).map_err(|e| schema_error(e.to_string()))?;
-    parse(&text).map_err(ProblemFileError::without_location)
+    toml::to_string(tree).map_err(|e| schema_error(e.to_string()))
 }
 
 /// The tables and keys of `file` as a tree ([`from_tree`] reads it back to the same plan):
@@ -245,6 +249,42 @@ pub fn to_tree(file: &ProblemFile) -> serde_json::Value {
     let mut tree = serde_json::to_value(&file.problem).unwrap_or_default();
     let setup = serde_json::to_value(file.setup).unwrap_or_default();
     merge(&mut tree, setup);
+    tree
+}
+
+/// [`from_tree`] for one axis or two: a tree with values written `[x, y]` is a two-axis
+/// problem, read as [`parse_axes`] reads its file.
+pub fn from_tree_axes(tree: &serde_json::Value) -> Result<Axes, ProblemFileError> {
+    parse_axes(&tree_text(tree)?).map_err(ProblemFileError::without_location)
+}
+
+/// The tables and keys of a two-axis `problem` as a tree ([`from_tree_axes`] reads it back
+/// to the same problem): each axis's values, every key of
+/// [`schema::AXIS_KEYS`] that either axis has written `[x, y]`, and the planner's
+/// `swing_limit` and `path`.
+pub fn to_tree_two_axes(problem: &TwoAxisProblem) -> serde_json::Value {
+    let [x, y] = problem
+        .axes
+        .each_ref()
+        .map(|a| serde_json::to_value(a).unwrap_or_default());
+    let mut tree = x.clone();
+    for dotted in schema::AXIS_KEYS {
+        let (table, key) = dotted.split_once('.').expect("dotted");
+        let pair = [&x, &y].map(|t| t.get(table).and_then(|t| t.get(key)).cloned());
+        if let ([Some(vx), Some(vy)], Some(serde_json::Value::Object(members))) =
+            (pair, tree.get_mut(table))
+        {
+            if !vx.is_null() || !vy.is_null() {
+                members.insert(key.to_string(), serde_json::Value::Array(vec![vx, vy]));
+            }
+        }
+    }
+    if let Some(serde_json::Value::Object(planner)) = tree.get_mut("planner") {
+        let swing_limit = serde_json::to_value(problem.swing_limit).unwrap_or_default();
+        planner.insert("swing_limit".to_string(), swing_limit);
+        let path = serde_json::to_value(problem.path).unwrap_or_default();
+        planner.insert("path".to_string(), path);
+    }
     tree
 }
 
@@ -629,6 +669,37 @@ fn location(text: &str, at: usize) -> Location {
 #[cfg(test)]
 mod tests {
     use super::*;
+
+    #[test]
+    fn a_two_axis_problem_reads_back_from_its_tree() {
+        let examples = Path::new(env!("CARGO_MANIFEST_DIR")).join("examples");
+        for name in ["diagonal", "straight", "hoisting", "robust"] {
+            let path = examples.join(format!("two-axis-{name}.toml"));
+            let Ok(Axes::Two(problem)) = load_axes(&path) else {
+                panic!("{name}: not two axes");
+            };
+            let tree = to_tree_two_axes(&problem);
+            assert!(tree["target"]["position"].is_array(), "{name}: {tree}");
+            match from_tree_axes(&tree) {
+                Ok(Axes::Two(back)) => assert_eq!(back, problem, "{name}"),
+                Ok(Axes::One(_)) => panic!("{name}: read back as one axis"),
+                Err(e) => panic!("{name}: {e}\n{tree}"),
+            }
+        }
+        // Equal components stay two axes: the target's position is always written [x, y].
+        let mut same = load_axes(&examples.join("two-axis-diagonal.toml")).unwrap();
+        if let Axes::Two(p) = &mut same {
+            let [x, y] = &mut p.axes;
+            y.target.position = x.target.position;
+            y.limits = x.limits;
+            let tree = to_tree_two_axes(p);
+            assert!(matches!(from_tree_axes(&tree), Ok(Axes::Two(_))), "{tree}");
+        }
+        // One axis reads as one.
+        let text = std::fs::read_to_string(examples.join("paper-simulation.toml")).unwrap();
+        let one = to_tree(&parse(&text).unwrap());
+        assert!(matches!(from_tree_axes(&one), Ok(Axes::One(_))));
+    }
 
     const FULL: &str = r#"
 [crane]
