@@ -60,8 +60,9 @@ class Problem:
     Make one with :meth:`from_toml` or :meth:`from_dict`; :meth:`to_dict` gives its tables
     back, with every default filled in. A file (or dict) with values written ``[x, y]`` is a
     two-axis problem: :func:`plan`, :func:`compare` and :func:`evaluate` answer it (as
-    ``craneplan plan``, ``compare`` and ``evaluate`` do) and ``to_dict`` writes each axis's
-    values ``[x, y]``; :func:`simulate` raises :class:`ProblemError` for it.
+    ``craneplan plan``, ``compare`` and ``evaluate`` do), :func:`simulate` runs its plan open
+    loop on the spherical pendulum (as ``craneplan simulate`` does; other controllers raise
+    :class:`ProblemError`), and ``to_dict`` writes each axis's values ``[x, y]``.
     """
 
     __slots__ = ("_native",)
@@ -339,7 +340,7 @@ def simulate(
     trolley moves as planned), ``"pd"`` (a force-driven trolley under PD control, with the
     masses, friction, gains and disturbance of the problem) or ``"replan"`` (the same trolley
     tracking a plan made again from the simulated state every ``replan_period`` seconds,
-    default every sample)."""
+    default every sample). A two-axis problem runs open loop on the spherical pendulum."""
     return Simulation(
         _native.simulate(_problem(problem), controller, method, time_limit, replan_period)
     )

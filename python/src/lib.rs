@@ -10,7 +10,9 @@
 
 use craneplan::analysis::compare_axes::compare_axes;
 use craneplan::analysis::evaluate::{self as judge, Columns, EvaluateOptions, Recording};
-use craneplan::analysis::simulate::{self as simulation_run, ControllerKind, SimulationOptions};
+use craneplan::analysis::simulate::{
+    self as simulation_run, spherical, ControllerKind, SimulationOptions,
+};
 use craneplan::analysis::{requirement, sensitivity as limit_costs};
 use craneplan::io::problem_file::{self, Axes, ProblemFile};
 use craneplan::io::recording_file;
@@ -56,7 +58,7 @@ impl Problem {
             Axes::One(file) => Ok(file),
             Axes::Two(_) => Err(ProblemError::new_err(format!(
                 "{what} is not available for two-axis problems in Python yet (plan, \
-                 compare, evaluate, from_dict and to_dict are)"
+                 compare, evaluate, simulate open loop, from_dict and to_dict are)"
             ))),
         }
     }
@@ -356,6 +358,26 @@ fn simulate(
             )))
         }
     };
+    if let Axes::Two(two) = &problem.axes {
+        if controller != ControllerKind::OpenLoop || replan_period.is_some() {
+            return Err(ProblemError::new_err(
+                "simulate on two axes: the spherical pendulum, open loop only \
+                 (controller = \"open_loop\", no replan_period)",
+            ));
+        }
+        spherical::check_model(two, "problem").map_err(raised)?;
+        return py.detach(|| {
+            let plan = craneplan::plan_two_axes(two, &settings).map_err(raised)?;
+            Ok(match plan.optimal() {
+                Some(optimal) => {
+                    let [x, y] = &optimal.axes;
+                    let run = spherical::run_spherical(two, [&x.trajectory, &y.trajectory]);
+                    two_axes::simulation_json(&run)
+                }
+                None => two_axes::two_axis_json(&plan, two, Answers::default()),
+            })
+        });
+    }
     let options = SimulationOptions {
         controller,
         replan_period,

@@ -63,10 +63,15 @@ def test_a_two_axis_plan_and_comparison_are_the_command_lines(cli, example):
 
 
 @pytest.mark.parametrize("example", TWO_AXIS_EXAMPLES[:1], ids=lambda p: p.name)
-def test_what_two_axes_do_not_have_in_python_yet_is_refused_by_name(example):
+def test_a_two_axis_simulation_is_the_command_lines_open_loop_only(cli, example):
     problem = craneplan.Problem.from_toml(example)
-    with pytest.raises(craneplan.ProblemError, match="simulate"):
-        craneplan.simulate(problem)
+    simulation = craneplan.simulate(problem)
+    _, expected = cli_json(cli, "simulate", example)
+    assert without_timing(simulation.to_dict()) == without_timing(expected)
+    assert simulation.to_dict()["pendulum"] == "spherical"
+    assert simulation.status == "optimal"
+    with pytest.raises(craneplan.ProblemError, match="open loop only"):
+        craneplan.simulate(problem, controller="pd")
 
 
 @pytest.mark.parametrize("example", TWO_AXIS_EXAMPLES, ids=lambda p: p.name)

@@ -565,7 +565,6 @@ fn simulate_two_axes(
     output: &OutputArgs,
     args: &PlanningArgs,
 ) -> Outcome {
-    let x = &problem.axes[0];
     let refused = [
         (
             controllers.controller != Controller::OpenLoop,
@@ -579,12 +578,6 @@ fn simulate_two_axes(
             "not yet",
         ),
         (output.plot.is_some(), "--plot", "not yet"),
-        (x.hoists(), "[[hoist]]", "a fixed rope only"),
-        (
-            x.crane.is_double(),
-            "crane.rigging_length",
-            "a single pendulum only",
-        ),
     ];
     if let Some((_, what, rule)) = refused.iter().find(|r| r.0) {
         return Err(Error::invalid_option(
@@ -594,6 +587,7 @@ fn simulate_two_axes(
         )
         .into());
     }
+    craneplan::analysis::simulate::spherical::check_model(problem, &file.display().to_string())?;
     let plan = craneplan::plan_two_axes(problem, &settings(args)?)?;
     let Some(optimal) = plan.optimal() else {
         no_plan(file, plan.message());

@@ -26,6 +26,7 @@
 //! `(1 + LIMIT_TOLERANCE)` ([`crate::planner::verify::LIMIT_TOLERANCE`]).
 
 use crate::crane::trajectory::Trajectory;
+use crate::error::Error;
 use crate::planner::verify::LIMIT_TOLERANCE;
 use crate::problem::{SwingLimit, TwoAxisProblem};
 use serde::Serialize;
@@ -104,8 +105,32 @@ fn start_state(theta: [f64; 2], omega: [f64; 2], l: f64) -> State {
     })
 }
 
+/// Whether the spherical pendulum models `problem`'s crane: a fixed rope and a single
+/// pendulum; otherwise the key it does not model, as an invalid option of `source` (the
+/// problem's file, or what the caller names it).
+pub fn check_model(problem: &TwoAxisProblem, source: &str) -> Result<(), Error> {
+    let x = &problem.axes[0];
+    let unmodelled = [
+        (x.hoists(), "[[hoist]]", "a fixed rope only"),
+        (
+            x.crane.is_double(),
+            "crane.rigging_length",
+            "a single pendulum only",
+        ),
+    ];
+    match unmodelled.iter().find(|u| u.0) {
+        Some((_, what, rule)) => Err(Error::invalid_option(
+            what,
+            source,
+            format!("simulate on two axes: {rule} (the spherical pendulum, open loop)"),
+        )),
+        None => Ok(()),
+    }
+}
+
 /// Runs the plan of `problem`'s two axes (`trajectories`, the re-simulated plans of equal
-/// length) on the spherical pendulum (module docs). For a fixed rope and a single pendulum.
+/// length) on the spherical pendulum (module docs). For a fixed rope and a single pendulum
+/// ([`check_model`]).
 pub fn run_spherical(problem: &TwoAxisProblem, trajectories: [&Trajectory; 2]) -> SphericalRun {
     let x = &problem.axes[0];
     let (l, g, t) = (

@@ -24,8 +24,8 @@
 //! `message`, and `axis` (`x` or `y`) when one axis alone has none.
 //!
 //! **Simulation** on the spherical pendulum ([`crate::analysis::simulate::spherical`]): JSON
-//! `craneplan_version`, `axes` (2), `pendulum` (`spherical`), `controller` (`open-loop`),
-//! `passed`, and the run's `planned_arrival_time`, `window` (s), `max_total_swing`,
+//! `craneplan_version`, `status` (`optimal`, as one axis's), `axes` (2), `pendulum`
+//! (`spherical`), `controller` (`open-loop`), `passed`, and the run's `planned_arrival_time`, `window` (s), `max_total_swing`,
 //! `max_swing` (`[x, y]`), `residual_swing` (rad), `constraint_drift`, `limits_kept`, `step`.
 //!
 //! **Comparison** ([`crate::analysis::compare_axes`]): JSON `craneplan_version`, `axes` (2),
@@ -425,6 +425,7 @@ pub fn comparison_table(methods: &[AxesMethod], problem: &TwoAxisProblem) -> Str
 pub fn simulation_json(run: &SphericalRun) -> String {
     let mut doc = json!({
         "craneplan_version": crate::VERSION,
+        "status": "optimal",
         "axes": 2,
         "pendulum": "spherical",
         "controller": "open-loop",
