@@ -432,11 +432,8 @@ fn plan_on(
     let (searched, robust) = match &problem.robust {
         Some(range) => robust::search(problem, range, backends, &work, strategy),
         None => {
-            let stages = warm.and_then(|w| w.stages.clone());
-            let oracle = match stages {
-                Some(maps) => HorizonOracle::on_stages(problem, backends, &work, Some(maps)),
-                None => HorizonOracle::new(problem, backends, &work),
-            };
+            let given = warm.and_then(|w| w.stages.as_ref());
+            let oracle = HorizonOracle::on_stages(problem, backends, &work, given);
             let oracle = match warm {
                 Some(warm) if problem.planner.model == SwingModel::Linear => {
                     oracle.with_warm_start(warm)

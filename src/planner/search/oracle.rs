@@ -18,6 +18,7 @@ use crate::planner::lp::{FarkasCertificate, HorizonLp, LpAnswer, LpBackend};
 use crate::planner::verify::{verify, Verification, VerificationFailure, VerifiedPlan};
 use crate::problem::Problem;
 use serde::Serialize;
+use std::borrow::Cow;
 use std::time::Instant;
 
 /// How precisely a probe's margin is needed.
@@ -90,8 +91,9 @@ pub struct HorizonOracle<'a> {
     backends: &'a [&'a dyn LpBackend],
     work: &'a Work<'a>,
     model: DiscreteModel,
-    /// The maps of a hoisting rope, when the problem has `[[hoist]]` moves.
-    stages: Option<StageMaps>,
+    /// The maps of a hoisting rope, when the problem has `[[hoist]]` moves: made here, or
+    /// a replan's ([`HorizonOracle::on_stages`]).
+    stages: Option<Cow<'a, StageMaps>>,
     intersample: Option<Intersample>,
     size: SizeRule,
     /// A replan's candidate answers ([`HorizonOracle::with_warm_start`]).
@@ -113,21 +115,23 @@ impl<'a> HorizonOracle<'a> {
         backends: &'a [&'a dyn LpBackend],
         work: &'a Work<'a>,
     ) -> Self {
-        let stages = problem.hoists().then(|| StageMaps::of(problem));
-        Self::on_stages(problem, backends, work, stages)
+        Self::on_stages(problem, backends, work, None)
     }
 
-    /// [`HorizonOracle::new`] with the problem's stage maps given (`StageMaps::of(problem)`
-    /// with hoisting, else `None`), as a replan has them.
+    /// [`HorizonOracle::new`] on the problem's stage maps `given` (what `StageMaps::of`
+    /// would make, as a replan has them moved on); made here when `None` and the rope hoists.
     pub fn on_stages(
         problem: &'a Problem,
         backends: &'a [&'a dyn LpBackend],
         work: &'a Work<'a>,
-        stages: Option<StageMaps>,
+        given: Option<&'a StageMaps>,
     ) -> Self {
         let continuous = linear_model(problem);
         let model = zero_order_hold(&continuous, problem.planner.sample_period);
-        let stages = stages.filter(|_| problem.hoists());
+        let stages = problem.hoists().then(|| match given {
+            Some(maps) => Cow::Borrowed(maps),
+            None => Cow::Owned(StageMaps::of(problem)),
+        });
         let intersample = problem.planner.between_samples.then(|| match &stages {
             Some(maps) => Intersample::hoisting(problem, maps),
             None => Intersample::new(problem, &continuous),
@@ -155,7 +159,7 @@ impl<'a> HorizonOracle<'a> {
     /// The maps of the dynamics rows.
     fn dynamics(&self) -> Dynamics<'_> {
         match &self.stages {
-            Some(maps) => Dynamics::Staged(maps),
+            Some(maps) => Dynamics::Staged(maps.as_ref()),
             None => Dynamics::Invariant(&self.model),
         }
     }
